@@ -1,0 +1,3 @@
+// placeholder: being written
+#include "commands.hpp"
+namespace fingerforge::cli { void add_parts_command(CLI::App&) {} }

@@ -1,0 +1,15 @@
+#pragma once
+// Each subcommand registers itself on the application; the callback parses, calls one
+// library function, and prints (CONVENTIONS habit 13).
+namespace CLI {
+class App;
+}
+
+namespace fingerforge::cli {
+
+void add_inspect_command(CLI::App& app);
+void add_parts_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+void add_quality_command(CLI::App& app);
+
+}  // namespace fingerforge::cli

@@ -1,0 +1,34 @@
+# Every dependency is a Debian 12 package (see docs/dependencies.md and
+# scripts/install-deps.sh). No download steps.
+find_package(Eigen3 3.4 CONFIG REQUIRED)   # CONFIG: CGAL ships a FindEigen3 without a target
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+# lib3MF's .pc lists -lzip, whose -dev package Debian's lib3mf-dev does not pull in; the
+# shared library carries its own dependencies, so link it directly.
+pkg_check_modules(LIB3MF_PC REQUIRED lib3MF)
+find_library(LIB3MF_LIBRARY NAMES 3MF HINTS ${LIB3MF_PC_LIBRARY_DIRS} REQUIRED)
+add_library(fingerforge_lib3mf INTERFACE)
+target_include_directories(fingerforge_lib3mf SYSTEM INTERFACE ${LIB3MF_PC_INCLUDE_DIRS})
+target_link_libraries(fingerforge_lib3mf INTERFACE ${LIB3MF_LIBRARY})
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+find_package(Qhull REQUIRED)
+
+find_package(OpenCASCADE QUIET)
+if(OpenCASCADE_FOUND)
+  set(FINGERFORGE_HAVE_OCCT ON)
+  message(STATUS "OpenCASCADE ${OpenCASCADE_VERSION}: STEP/IGES import and CAD export enabled")
+else()
+  set(FINGERFORGE_HAVE_OCCT OFF)
+  message(WARNING "OpenCASCADE not found: STEP/IGES import and demo part generation are disabled")
+endif()
+
+if(FINGERFORGE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(FINGERFORGE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,19 @@
+option(FINGERFORGE_BUILD_TESTS "Build the test suite" ON)
+option(FINGERFORGE_BUILD_BENCH "Build the benchmarks" ON)
+option(FINGERFORGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# ccache makes a repeat build of the test command incremental.
+find_program(FINGERFORGE_CCACHE ccache)
+if(FINGERFORGE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${FINGERFORGE_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FINGERFORGE_CCACHE})
+endif()
+
+# Warnings for our own targets only (third-party headers are SYSTEM includes).
+add_library(fingerforge_warnings INTERFACE)
+target_compile_options(fingerforge_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(FINGERFORGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -1,0 +1,4 @@
+fingerforge_module(core
+  error.cpp
+)
+target_link_libraries(fingerforge_core PUBLIC Eigen3::Eigen)

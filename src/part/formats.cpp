@@ -1,0 +1,119 @@
+// Format dispatch, whole-file reads and the binary STL writer.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/part/cad_import.hpp"
+#include "fingerforge/part/readers.hpp"
+
+namespace fingerforge {
+
+namespace fs = std::filesystem;
+
+const char* format_name(FileFormat f) {
+  switch (f) {
+    case FileFormat::stl: return "STL";
+    case FileFormat::obj: return "OBJ";
+    case FileFormat::ply: return "PLY";
+    case FileFormat::off: return "OFF";
+    case FileFormat::threemf: return "3MF";
+    case FileFormat::step: return "STEP";
+    case FileFormat::iges: return "IGES";
+  }
+  return "?";
+}
+
+FileFormat format_from_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".stl") return FileFormat::stl;
+  if (ext == ".obj") return FileFormat::obj;
+  if (ext == ".ply") return FileFormat::ply;
+  if (ext == ".off") return FileFormat::off;
+  if (ext == ".3mf") return FileFormat::threemf;
+  if (ext == ".step" || ext == ".stp") return FileFormat::step;
+  if (ext == ".iges" || ext == ".igs") return FileFormat::iges;
+  throw InputError(path.string() + ": unknown file type '" + path.extension().string() +
+                   "'; expected one of .stl .obj .ply .off .3mf .step .stp .iges .igs");
+}
+
+std::string read_file_bytes(const fs::path& path) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(path.string() + ": no such file");
+  if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
+  if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path.string() + ": cannot be opened for reading");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw InputError(path.string() + ": read error");
+  return std::move(ss).str();
+}
+
+static void check_readable_file(const fs::path& path) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(path.string() + ": no such file");
+  if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
+  if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path.string() + ": the file is empty");
+}
+
+RawGeometry read_geometry(const fs::path& path, const ReadOptions& options) {
+  const FileFormat format = format_from_extension(path);
+  const std::string source = path.string();
+  switch (format) {
+    case FileFormat::stl: return parse_stl(read_file_bytes(path), source);
+    case FileFormat::obj: return parse_obj(read_file_bytes(path), source);
+    case FileFormat::ply: return parse_ply(read_file_bytes(path), source);
+    case FileFormat::off: return parse_off(read_file_bytes(path), source);
+    case FileFormat::threemf: check_readable_file(path); return read_3mf(path);
+    case FileFormat::step: check_readable_file(path); return read_step(path, options);
+    case FileFormat::iges: check_readable_file(path); return read_iges(path, options);
+  }
+  throw InputError(source + ": unsupported format");
+}
+
+static void put_f32(std::string& out, double v) {
+  const float f = static_cast<float>(v);
+  char b[4];
+  std::memcpy(b, &f, 4);  // x86_64 and aarch64 are little-endian, as STL is
+  out.append(b, 4);
+}
+
+void write_stl_binary(const TriangleMesh& mesh, const fs::path& path, std::string_view header) {
+  std::string out;
+  out.reserve(84 + 50 * mesh.triangles.size());
+  std::array<char, 80> h{};
+  std::memcpy(h.data(), header.data(), std::min<std::size_t>(header.size(), 80));
+  out.append(h.data(), 80);
+  const auto n = static_cast<std::uint32_t>(mesh.triangles.size());
+  char nb[4];
+  std::memcpy(nb, &n, 4);
+  out.append(nb, 4);
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices[t[0]];
+    const Vec3& b = mesh.vertices[t[1]];
+    const Vec3& c = mesh.vertices[t[2]];
+    Vec3 nrm = (b - a).cross(c - a);
+    const double len = nrm.norm();
+    if (len > 0) nrm /= len;
+    for (int k = 0; k < 3; ++k) put_f32(out, nrm[k]);
+    for (const Vec3* p : {&a, &b, &c}) {
+      for (int k = 0; k < 3; ++k) put_f32(out, (*p)[k]);
+    }
+    out.append(2, '\0');
+  }
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
+  f.write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!f) throw InputError(path.string() + ": write failed");
+}
+
+}  // namespace fingerforge

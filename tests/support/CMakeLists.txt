@@ -1,0 +1,3 @@
+add_library(fingerforge_test_support STATIC support.cpp)
+target_include_directories(fingerforge_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(fingerforge_test_support PUBLIC fingerforge_part GTest::gtest)

@@ -1,0 +1,126 @@
+#include "support/support.hpp"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace fingerforge::test {
+
+namespace fs = std::filesystem;
+
+TriangleMesh box_mesh(double a, double b, double c, const Vec3& origin) {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.push_back(origin + Vec3((i & 1) ? a : 0.0, (i & 2) ? b : 0.0, (i & 4) ? c : 0.0));
+  }
+  // Outward, counter-clockwise seen from outside.
+  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+TriangleMesh prism_mesh(int n, double r, double h, double z0) {
+  TriangleMesh m;
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const double t = 2.0 * M_PI * i / n;
+      m.vertices.emplace_back(r * std::cos(t), r * std::sin(t), z0 + k * h);
+    }
+  }
+  const auto bottom_c = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.emplace_back(0.0, 0.0, z0);
+  const auto top_c = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.emplace_back(0.0, 0.0, z0 + h);
+  const auto un = static_cast<std::uint32_t>(n);
+  for (std::uint32_t i = 0; i < un; ++i) {
+    const std::uint32_t j = (i + 1) % un;
+    m.triangles.push_back({bottom_c, j, i});
+    m.triangles.push_back({top_c, un + i, un + j});
+    m.triangles.push_back({i, j, un + j});
+    m.triangles.push_back({i, un + j, un + i});
+  }
+  return m;
+}
+
+TriangleMesh tetra_mesh(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  TriangleMesh m;
+  m.vertices = {a, b, c, d};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  if ((b - a).cross(c - a).dot(d - a) < 0) {
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  }
+  return m;
+}
+
+TriangleMesh inverted(TriangleMesh mesh) {
+  for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+TempDir::TempDir(const std::string& tag) {
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    auto p = fs::temp_directory_path() / (tag + "-" + std::to_string(rd()) + std::to_string(attempt));
+    if (fs::create_directories(p)) {
+      path_ = p;
+      return;
+    }
+  }
+  throw std::runtime_error("cannot create a temporary folder");
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::optional<fs::path> corpus_dir() {
+  const char* shared = std::getenv("FINGERFORGE_SHARED_DIR");
+  if (shared == nullptr || *shared == '\0') return std::nullopt;
+  fs::path p = fs::path(shared) / "data" / "objects";
+  if (!fs::is_directory(p)) return std::nullopt;
+  return p;
+}
+
+static std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+CommandResult run_fingerforge(const std::string& args) {
+  const char* exe = std::getenv("FINGERFORGE_EXE");
+  if (exe == nullptr) throw std::runtime_error("FINGERFORGE_EXE is not set (run the tests through ctest)");
+  TempDir tmp("ff-run");
+  const std::string cmd = std::string("'") + exe + "' " + args + " > '" + (tmp / "out").string() + "' 2> '" +
+                          (tmp / "err").string() + "' < /dev/null";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  if (WIFEXITED(status)) {
+    r.exit_code = WEXITSTATUS(status);
+    if (r.exit_code > 128) {  // the shell reports a signalled child as 128 + signal
+      r.signal = r.exit_code - 128;
+      r.exit_code = -1;
+    }
+  } else if (WIFSIGNALED(status)) {
+    r.signal = WTERMSIG(status);
+  }
+  r.out = slurp(tmp / "out");
+  r.err = slurp(tmp / "err");
+  return r;
+}
+
+}  // namespace fingerforge::test

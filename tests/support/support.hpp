@@ -1,0 +1,50 @@
+#pragma once
+// Fixtures shared by the test suites: exact meshes, temporary folders, the corpus in
+// ../shared, and running the fingerforge executable.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "fingerforge/part/mesh.hpp"
+
+namespace fingerforge::test {
+
+// Axis-aligned box [0,a]×[0,b]×[0,c] shifted by `origin`, 12 outward triangles.
+TriangleMesh box_mesh(double a, double b, double c, const Vec3& origin = Vec3::Zero());
+// Regular n-gon prism of circumradius r, height h, axis along z from z0 to z0+h.
+TriangleMesh prism_mesh(int n, double r, double h, double z0 = 0.0);
+// Tetrahedron with the given corners (oriented outward whatever their order).
+TriangleMesh tetra_mesh(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+// Every triangle reversed.
+TriangleMesh inverted(TriangleMesh mesh);
+
+// A fresh empty folder below the system temp folder, removed by the destructor.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag = "ff");
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+// ../shared/data/objects when present (FINGERFORGE_SHARED_DIR), else nullopt.
+std::optional<std::filesystem::path> corpus_dir();
+
+struct CommandResult {
+  int exit_code = -1;     // -1 when killed by a signal
+  int signal = 0;
+  std::string out;        // stdout
+  std::string err;        // stderr
+};
+// Runs the fingerforge executable (FINGERFORGE_EXE) with the given argument string
+// (passed through /bin/sh), capturing stdout and stderr.
+CommandResult run_fingerforge(const std::string& args);
+
+}  // namespace fingerforge::test
