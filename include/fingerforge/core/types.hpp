@@ -2,6 +2,7 @@
 // Numeric types used across fingerforge: double precision, fixed-size Eigen, aliased once.
 // Units everywhere: length mm, mass g, force N, torque N·mm, angle rad (SPEC §1).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products, rotations
 
 namespace fingerforge {
 
