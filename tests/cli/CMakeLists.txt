@@ -1,1 +1,1 @@
-fingerforge_test_module(cli fingerforge_part)
+fingerforge_test_module(cli fingerforge_part nlohmann_json::nlohmann_json)
