@@ -18,6 +18,7 @@ get_filename_component(_shared_default "${PROJECT_SOURCE_DIR}/../shared" ABSOLUT
 set(FINGERFORGE_SHARED_DIR "${_shared_default}" CACHE PATH "The shared folder with data/objects (optional)")
 
 add_subdirectory(support)
+add_subdirectory(core)
 add_subdirectory(part)
 if(FINGERFORGE_HAVE_OCCT)
   add_subdirectory(cad)

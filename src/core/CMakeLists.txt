@@ -1,4 +1,5 @@
 fingerforge_module(core
   error.cpp
+  random_stream.cpp
 )
 target_link_libraries(fingerforge_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,1 @@
+fingerforge_test_module(core fingerforge_core)
