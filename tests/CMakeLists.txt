@@ -20,6 +20,7 @@ set(FINGERFORGE_SHARED_DIR "${_shared_default}" CACHE PATH "The shared folder wi
 add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(part)
+add_subdirectory(contact)
 if(FINGERFORGE_HAVE_OCCT)
   add_subdirectory(cad)
 endif()

@@ -1,0 +1,78 @@
+#pragma once
+// The part's exact cross-section at the contact plane z = z_c and the tip-line queries on
+// it (SPEC §3, §4 item 3). Every tip line lies in that plane, so its first and last hits
+// with the mesh are its hits with the section's segments: exact ray–triangle
+// intersection reduced to 2-D, in double precision.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "fingerforge/core/types.hpp"
+#include "fingerforge/part/mesh.hpp"
+
+namespace fingerforge {
+
+// Where one triangle crosses the plane: a segment (a == b when it only touches it).
+struct SectionSegment {
+  Vec2 a = Vec2::Zero();       // (x, y) in O, mm
+  Vec2 b = Vec2::Zero();
+  Vec3 n_out_O = Vec3::Zero(); // outward unit normal of the face
+  std::uint32_t face = 0;      // triangle index in the mesh
+};
+
+struct Section {
+  double z_c = 0.0;
+  std::vector<SectionSegment> segments;  // in face order
+};
+
+// Faces lying in the plane are parallel to every tip line and are left out.
+[[nodiscard]] Section cross_section(const TriangleMesh& mesh_O, double z_c);
+
+// One extreme hit of a tip line.
+struct LineHit {
+  bool hit = false;
+  double s = 0.0;               // position along x_g, mm
+  Vec3 n_out_O = Vec3::Zero();  // outward normal of the chosen face
+  std::uint32_t face = 0;
+};
+
+struct LineHits {
+  LineHit first;  // smallest s: finger 1's contact, closing along +x_g
+  LineHit last;   // largest s: finger 2's contacts, closing along −x_g
+};
+
+// Ties within this distance along the line are one hit on an edge or vertex (SPEC §3).
+inline constexpr double kEdgeTieMm = 1e-9;
+
+// The section seen in the gripper axes of one θ: x_g = (cos θ, sin θ, 0),
+// y_g = (−sin θ, cos θ, 0). Build once per θ; query every lateral offset on it.
+class OrientedSection {
+ public:
+  OrientedSection(const Section& section, double theta);
+
+  // Hits of the line L(s) = lateral·y_g + z_c·z + s·x_g. On an edge or vertex the face
+  // that faces the finger most wins: for `first` the least n_out·x_g, for `last` the greatest.
+  [[nodiscard]] LineHits hits(double lateral) const;
+
+  // sup of s over the section's points whose lateral offset lies in the open interval
+  // (lo, hi); nullopt when no point of the section lies there (SPEC §4 item 3).
+  [[nodiscard]] std::optional<double> max_s_in_open_strip(double lo, double hi) const;
+
+  [[nodiscard]] double theta() const { return theta_; }
+  [[nodiscard]] Vec3 x_g() const { return {c_, s_, 0.0}; }
+  [[nodiscard]] Vec3 y_g() const { return {-s_, c_, 0.0}; }
+
+ private:
+  struct Seg {
+    double l0, l1;   // lateral offsets of the endpoints, l0 ≤ l1
+    double s0, s1;   // positions along x_g at l0 and l1
+    double n_dot_x;  // n_out · x_g
+    std::uint32_t index;  // into the section's segments
+  };
+  const Section* section_;
+  double theta_, c_, s_;
+  std::vector<Seg> segs_;  // sorted by l0
+  double max_len_ = 0.0;   // longest l1 − l0: bounds the search window
+};
+
+}  // namespace fingerforge

@@ -1,0 +1,178 @@
+// Cross-section at the contact plane and tip-line queries on it (SPEC §3, §4).
+#include "fingerforge/contact/section.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fingerforge {
+
+namespace {
+
+// The crossing of edge (p, q) with the plane, computed from the lexicographically smaller
+// endpoint so that the two faces sharing the edge get bitwise the same point.
+Vec2 edge_crossing(const Vec3& p, double dp, const Vec3& q, double dq) {
+  const bool swap = std::lexicographical_compare(q.data(), q.data() + 3, p.data(), p.data() + 3);
+  const Vec3& a = swap ? q : p;
+  const Vec3& b = swap ? p : q;
+  const double da = swap ? dq : dp;
+  const double db = swap ? dp : dq;
+  const double t = da / (da - db);
+  return {a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y())};
+}
+
+}  // namespace
+
+Section cross_section(const TriangleMesh& mesh, double z_c) {
+  Section sec;
+  sec.z_c = z_c;
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3* p[3] = {&mesh.vertices[t[0]], &mesh.vertices[t[1]], &mesh.vertices[t[2]]};
+    const double d[3] = {p[0]->z() - z_c, p[1]->z() - z_c, p[2]->z() - z_c};
+    if (d[0] == 0 && d[1] == 0 && d[2] == 0) continue;  // in the plane: parallel to every line
+    if ((d[0] > 0 && d[1] > 0 && d[2] > 0) || (d[0] < 0 && d[1] < 0 && d[2] < 0)) continue;
+    Vec2 pts[3];
+    int n = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] == 0) pts[n++] = p[i]->head<2>();
+    }
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      if ((d[i] < 0 && d[j] > 0) || (d[i] > 0 && d[j] < 0)) pts[n++] = edge_crossing(*p[i], d[i], *p[j], d[j]);
+    }
+    if (n == 0) continue;
+    Vec3 nrm = (*p[1] - *p[0]).cross(*p[2] - *p[0]);
+    const double len = nrm.norm();
+    if (!(len > 0)) continue;  // zero-area faces were dropped on load; be safe anyway
+    SectionSegment seg;
+    seg.a = pts[0];
+    seg.b = n > 1 ? pts[1] : pts[0];
+    seg.n_out_O = nrm / len;
+    seg.face = f;
+    sec.segments.push_back(seg);
+  }
+  return sec;
+}
+
+OrientedSection::OrientedSection(const Section& section, double theta)
+    : section_(&section), theta_(theta), c_(std::cos(theta)), s_(std::sin(theta)) {
+  segs_.reserve(section.segments.size());
+  for (std::uint32_t i = 0; i < section.segments.size(); ++i) {
+    const SectionSegment& g = section.segments[i];
+    // (s, l) = (p·x_g, p·y_g)
+    const double sa = g.a.x() * c_ + g.a.y() * s_;
+    const double la = -g.a.x() * s_ + g.a.y() * c_;
+    const double sb = g.b.x() * c_ + g.b.y() * s_;
+    const double lb = -g.b.x() * s_ + g.b.y() * c_;
+    Seg seg;
+    if (la <= lb) {
+      seg.l0 = la, seg.l1 = lb, seg.s0 = sa, seg.s1 = sb;
+    } else {
+      seg.l0 = lb, seg.l1 = la, seg.s0 = sb, seg.s1 = sa;
+    }
+    seg.n_dot_x = g.n_out_O.x() * c_ + g.n_out_O.y() * s_;
+    seg.index = i;
+    // With a margin, so that a rounded l1 − l0 never hides a candidate from the search.
+    max_len_ = std::max(max_len_, (seg.l1 - seg.l0) * (1 + 1e-12) + 1e-9);
+    segs_.push_back(seg);
+  }
+  std::sort(segs_.begin(), segs_.end(), [](const Seg& a, const Seg& b) {
+    return a.l0 != b.l0 ? a.l0 < b.l0 : a.index < b.index;
+  });
+}
+
+LineHits OrientedSection::hits(double l) const {
+  // Candidates have l0 in [l − max_len, l].
+  auto lo = std::lower_bound(segs_.begin(), segs_.end(), l - max_len_, [](const Seg& s, double v) { return s.l0 < v; });
+  auto hi = std::upper_bound(lo, segs_.end(), l, [](double v, const Seg& s) { return v < s.l0; });
+  struct Cand {
+    double s;
+    const Seg* seg;
+  };
+  // Two passes: the extreme s, then the tie-break among hits within kEdgeTieMm of it.
+  double smin = INFINITY, smax = -INFINITY;
+  auto s_at = [l](const Seg& g, double& out) {
+    if (l < g.l0 || l > g.l1) return false;
+    if (g.l0 == g.l1) {
+      if (g.s0 != g.s1) return false;  // parallel to the line: not hit
+      out = g.s0;                      // the face touches the plane at one point
+      return true;
+    }
+    if (l == g.l0) {
+      out = g.s0;
+    } else if (l == g.l1) {
+      out = g.s1;
+    } else {
+      out = g.s0 + (g.s1 - g.s0) * ((l - g.l0) / (g.l1 - g.l0));
+    }
+    return true;
+  };
+  for (auto it = lo; it != hi; ++it) {
+    double s;
+    if (!s_at(*it, s)) continue;
+    smin = std::min(smin, s);
+    smax = std::max(smax, s);
+  }
+  LineHits out;
+  if (smin == INFINITY) return out;
+  const Seg* best_first = nullptr;
+  const Seg* best_last = nullptr;
+  for (auto it = lo; it != hi; ++it) {
+    double s;
+    if (!s_at(*it, s)) continue;
+    const Seg& g = *it;
+    const std::uint32_t face = section_->segments[g.index].face;
+    if (s <= smin + kEdgeTieMm) {
+      if (best_first == nullptr || g.n_dot_x < best_first->n_dot_x ||
+          (g.n_dot_x == best_first->n_dot_x && face < section_->segments[best_first->index].face)) {
+        best_first = &g;
+      }
+    }
+    if (s >= smax - kEdgeTieMm) {
+      if (best_last == nullptr || g.n_dot_x > best_last->n_dot_x ||
+          (g.n_dot_x == best_last->n_dot_x && face < section_->segments[best_last->index].face)) {
+        best_last = &g;
+      }
+    }
+  }
+  auto fill = [&](LineHit& h, double s, const Seg* g) {
+    const SectionSegment& sg = section_->segments[g->index];
+    h.hit = true;
+    h.s = s;
+    h.n_out_O = sg.n_out_O;
+    h.face = sg.face;
+  };
+  fill(out.first, smin, best_first);
+  fill(out.last, smax, best_last);
+  return out;
+}
+
+std::optional<double> OrientedSection::max_s_in_open_strip(double lo_l, double hi_l) const {
+  if (!(hi_l > lo_l)) return std::nullopt;
+  // Segments meeting the open strip: l1 > lo and l0 < hi, so l0 in (lo − max_len, hi).
+  auto first = std::lower_bound(segs_.begin(), segs_.end(), lo_l - max_len_,
+                                [](const Seg& s, double v) { return s.l0 < v; });
+  auto last = std::lower_bound(first, segs_.end(), hi_l, [](const Seg& s, double v) { return s.l0 < v; });
+  double best = -INFINITY;
+  bool any = false;
+  for (auto it = first; it != last; ++it) {
+    const Seg& g = *it;
+    if (!(g.l1 > lo_l && g.l0 < hi_l)) continue;
+    any = true;
+    if (g.l0 == g.l1) {
+      best = std::max({best, g.s0, g.s1});
+      continue;
+    }
+    // s is linear in l: its sup over the clipped piece is at one of the clip ends.
+    const double a = std::max(g.l0, lo_l);
+    const double b = std::min(g.l1, hi_l);
+    const double k = (g.s1 - g.s0) / (g.l1 - g.l0);
+    const double sa = a == g.l0 ? g.s0 : g.s0 + k * (a - g.l0);
+    const double sb = b == g.l1 ? g.s1 : g.s0 + k * (b - g.l0);
+    best = std::max({best, sa, sb});
+  }
+  if (!any) return std::nullopt;
+  return best;
+}
+
+}  // namespace fingerforge

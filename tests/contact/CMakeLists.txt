@@ -1,0 +1,1 @@
+fingerforge_test_module(contact fingerforge_contact)
