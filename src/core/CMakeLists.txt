@@ -1,5 +1,6 @@
 fingerforge_module(core
   error.cpp
   random_stream.cpp
+  settings.cpp
 )
 target_link_libraries(fingerforge_core PUBLIC Eigen3::Eigen)

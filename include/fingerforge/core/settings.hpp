@@ -1,0 +1,75 @@
+#pragma once
+// The settings of a design job (SPEC §1–§8 defaults), as plain structs with defaults and a
+// validate() that names the field (CONVENTIONS habit 6). A user's value is never clamped
+// or rescaled silently.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fingerforge {
+
+// {from a, to b, step h}: the values a + i·h, i = 0 … ⌊(b − a)/h + 1e-9⌋ (SPEC §2),
+// computed, never accumulated.
+struct RangeSpec {
+  double from = 0.0;
+  double to = 0.0;
+  double step = 1.0;
+  void validate(const std::string& field) const;
+  [[nodiscard]] std::vector<double> values() const;
+};
+
+struct GraspSpaceSettings {
+  double depth = 5.0;                      // δ, mm below z_top (SPEC §1)
+  RangeSpec theta{0.0, 6.2, 0.1};          // rad (Table 3)
+  RangeSpec y_o{-10.0, 10.0, 1.0};         // mm
+  void validate(const std::string& field) const;
+};
+
+struct FingerSettings {
+  std::vector<double> d_f = default_d_f();  // mm, the design space
+  std::optional<double> d_f_max;           // mm; default: the largest d_f (SPEC §6)
+  double tip_depth = 3.0;                  // h_t, mm (§5.2)
+  double contact_tolerance = 0.1;          // τ, mm (§5.1)
+  double point_cloud_radius = 0.5;         // r_pc, mm (SPEC §3)
+  [[nodiscard]] static std::vector<double> default_d_f();  // 5, 7, …, 33
+  [[nodiscard]] double effective_d_f_max() const;
+  void validate(const std::string& field) const;
+};
+
+struct GripperSettings {
+  std::optional<double> opening_min;       // mm; the stroke check is off unless given
+  std::optional<double> opening_max;
+  [[nodiscard]] bool stroke_check() const { return opening_min.has_value() || opening_max.has_value(); }
+  void validate(const std::string& field) const;
+};
+
+struct QualityWeights {
+  double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
+  // ≥ 0 and summing to 1 within 1e-9 (SPEC §6); InputError naming the weights otherwise.
+  void validate(const std::string& field) const;
+};
+
+struct RobustnessSettings {
+  int samples = 10;             // k
+  double sigma_theta = 0.05;    // rad
+  double sigma_y = 0.5;         // mm
+  double alpha = 0.4;           // Q_fc threshold
+  void validate(const std::string& field) const;
+};
+
+struct QualitySettings {
+  QualityWeights weights;
+  RobustnessSettings robustness;
+  std::uint64_t seed = 0;
+  double gravity = 9.81;        // m/s², for M_G (SPEC §8)
+  void validate(const std::string& field) const;
+};
+
+struct BaselineSettings {
+  int cone_edges = 8;                      // m (SPEC §8)
+  std::optional<double> torque_scale;      // ρ, mm; default each part's standard-grasp radius
+  void validate(const std::string& field) const;
+};
+
+}  // namespace fingerforge

@@ -1,0 +1,49 @@
+#pragma once
+// A design job (issue 4): the grasp and design spaces, the quality settings and the parts,
+// read from a YAML file a designer can read and version. Every key has SPEC's default;
+// unknown keys are errors that name the key and the nearest valid one.
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fingerforge/core/settings.hpp"
+#include "fingerforge/part/part.hpp"
+
+namespace fingerforge {
+
+struct PartSpec {
+  std::string name;              // unique in the job; keys the Q_r stream
+  std::filesystem::path file;    // resolved against the job file's folder
+  LoadOptions load;              // units, up, rotate_deg, com, tessellation
+  double mass_g = 0.0;           // g
+  double friction = 0.6;         // µ > 0
+};
+
+struct Job {
+  std::filesystem::path path;    // the job file ("" for a job built in code)
+  GraspSpaceSettings grasp_space;
+  FingerSettings finger;
+  GripperSettings gripper;
+  QualitySettings quality;
+  BaselineSettings baseline;
+  ReadOptions tessellation;      // CAD import defaults for every part
+  std::vector<PartSpec> parts;
+
+  // Every setting, and the parts: unique names, µ > 0, mass > 0.
+  void validate() const;
+};
+
+// Reads and validates a job file. InputError messages start "<file>:<line>: <field>: ".
+[[nodiscard]] Job read_job(const std::filesystem::path& path);
+
+// The same from text; relative part files resolve against `base_dir`.
+[[nodiscard]] Job parse_job(std::string_view yaml, const std::string& source, const std::filesystem::path& base_dir);
+
+// A complete job with every default spelled out and commented (`design --print-defaults`).
+[[nodiscard]] std::string default_job_yaml();
+
+// The valid key nearest to `key` by edit distance, or "" when none is close.
+[[nodiscard]] std::string nearest_key(const std::string& key, const std::vector<std::string>& valid);
+
+}  // namespace fingerforge

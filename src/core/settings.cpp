@@ -1,0 +1,135 @@
+#include "fingerforge/core/settings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+
+namespace fingerforge {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream ss;
+  ss.precision(12);
+  ss << v;
+  return ss.str();
+}
+
+void require_finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) throw InputError(field + ": expected a finite number, found " + num(v));
+}
+
+void require_positive(double v, const std::string& field, const char* what) {
+  require_finite(v, field);
+  if (!(v > 0)) throw InputError(field + ": expected " + what + " > 0, found " + num(v));
+}
+
+void require_non_negative(double v, const std::string& field, const char* what) {
+  require_finite(v, field);
+  if (v < 0) throw InputError(field + ": expected " + what + " ≥ 0, found " + num(v));
+}
+
+}  // namespace
+
+void RangeSpec::validate(const std::string& field) const {
+  require_finite(from, field + ".from");
+  require_finite(to, field + ".to");
+  require_finite(step, field + ".step");
+  if (!(step > 0)) throw InputError(field + ".step: expected a positive step, found " + num(step));
+  if (from > to) {
+    throw InputError(field + ": 'from' (" + num(from) + ") is greater than 'to' (" + num(to) +
+                     "); the range would be empty");
+  }
+  if ((to - from) / step > 1e7) {
+    throw InputError(field + ": " + num((to - from) / step) + " values from " + num(from) + " to " + num(to) +
+                     " in steps of " + num(step) + " is more than the 10,000,000 allowed");
+  }
+}
+
+std::vector<double> RangeSpec::values() const {
+  const auto n = static_cast<long long>(std::floor((to - from) / step + 1e-9));
+  std::vector<double> v;
+  v.reserve(static_cast<std::size_t>(n + 1));
+  for (long long i = 0; i <= n; ++i) v.push_back(from + static_cast<double>(i) * step);
+  return v;
+}
+
+void GraspSpaceSettings::validate(const std::string& field) const {
+  require_positive(depth, field + ".depth", "a depth in mm");
+  theta.validate(field + ".theta");
+  y_o.validate(field + ".y_o");
+}
+
+std::vector<double> FingerSettings::default_d_f() {
+  std::vector<double> v;
+  for (int d = 5; d <= 33; d += 2) v.push_back(d);
+  return v;
+}
+
+double FingerSettings::effective_d_f_max() const {
+  if (d_f_max) return *d_f_max;
+  return d_f.empty() ? 0.0 : *std::max_element(d_f.begin(), d_f.end());
+}
+
+void FingerSettings::validate(const std::string& field) const {
+  if (d_f.empty()) throw InputError(field + ".d_f: expected at least one contact spacing, found none");
+  for (std::size_t i = 0; i < d_f.size(); ++i) {
+    require_positive(d_f[i], field + ".d_f[" + std::to_string(i) + "]", "a spacing in mm");
+  }
+  std::vector<double> sorted = d_f;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    throw InputError(field + ".d_f: the same spacing is listed twice");
+  }
+  if (d_f_max) require_positive(*d_f_max, field + ".d_f_max", "a spacing in mm");
+  require_non_negative(tip_depth, field + ".tip_depth", "a depth in mm");
+  require_non_negative(contact_tolerance, field + ".contact_tolerance", "a tolerance in mm");
+  require_positive(point_cloud_radius, field + ".point_cloud_radius", "a radius in mm");
+}
+
+void GripperSettings::validate(const std::string& field) const {
+  if (opening_min) require_non_negative(*opening_min, field + ".opening.min", "an opening in mm");
+  if (opening_max) require_positive(*opening_max, field + ".opening.max", "an opening in mm");
+  if (opening_min && opening_max && *opening_min > *opening_max) {
+    throw InputError(field + ".opening: min (" + num(*opening_min) + ") is greater than max (" + num(*opening_max) +
+                     ")");
+  }
+}
+
+void QualityWeights::validate(const std::string& field) const {
+  const double w[4] = {fc, com, r, v};
+  const char* names[4] = {"fc", "com", "r", "v"};
+  for (int i = 0; i < 4; ++i) require_non_negative(w[i], field + "." + names[i], "a weight");
+  const double sum = fc + com + r + v;
+  if (std::abs(sum - 1.0) > 1e-9) {
+    throw InputError(field + ": the weights fc " + num(fc) + ", com " + num(com) + ", r " + num(r) + ", v " + num(v) +
+                     " sum to " + num(sum) + "; they must sum to 1 (they are not rescaled)");
+  }
+}
+
+void RobustnessSettings::validate(const std::string& field) const {
+  if (samples < 1 || samples > 100000) {
+    throw InputError(field + ".samples: expected a whole number from 1 to 100000, found " + std::to_string(samples));
+  }
+  require_non_negative(sigma_theta, field + ".sigma_theta", "a standard deviation in rad");
+  require_non_negative(sigma_y, field + ".sigma_y", "a standard deviation in mm");
+  require_finite(alpha, field + ".alpha");
+  if (alpha < 0 || alpha > 1) throw InputError(field + ".alpha: expected a threshold in [0, 1], found " + num(alpha));
+}
+
+void QualitySettings::validate(const std::string& field) const {
+  weights.validate(field + ".weights");
+  robustness.validate(field + ".robustness");
+  require_positive(gravity, field + ".gravity", "an acceleration in m/s²");
+}
+
+void BaselineSettings::validate(const std::string& field) const {
+  if (cone_edges < 3 || cone_edges > 64) {
+    throw InputError(field + ".cone_edges: expected a whole number from 3 to 64, found " + std::to_string(cone_edges));
+  }
+  if (torque_scale) require_positive(*torque_scale, field + ".torque_scale", "a length in mm");
+}
+
+}  // namespace fingerforge

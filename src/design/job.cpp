@@ -1,0 +1,410 @@
+// The job file reader (issue 4 "Job file").
+#include "fingerforge/design/job.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+
+namespace fingerforge {
+
+namespace fs = std::filesystem;
+
+std::string nearest_key(const std::string& key, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const std::string& v : valid) {
+    // Levenshtein distance, two rows.
+    std::vector<std::size_t> prev(v.size() + 1), cur(v.size() + 1);
+    for (std::size_t j = 0; j <= v.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= key.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= v.size(); ++j) {
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (key[i - 1] == v[j - 1] ? 0 : 1)});
+      }
+      std::swap(prev, cur);
+    }
+    if (prev[v.size()] < best_d) {
+      best_d = prev[v.size()];
+      best = v;
+    }
+  }
+  // Close means at most half the key's length away (and at least a few letters).
+  if (best_d == std::string::npos || best_d > std::max<std::size_t>(2, key.size() / 2)) return "";
+  return best;
+}
+
+namespace {
+
+// Reads one YAML document into a Job, naming "<source>:<line>: <field>" in every error.
+class Reader {
+ public:
+  Reader(std::string source, fs::path base) : source_(std::move(source)), base_(std::move(base)) {}
+
+  Job read(const YAML::Node& root) {
+    Job job;
+    if (!root.IsDefined() || root.IsNull()) fail(root, "job", "the job file is empty; expected a mapping with 'parts'");
+    expect_map(root, "job");
+    keys(root, "", {"grasp_space", "finger", "gripper", "quality", "baseline", "tessellation", "parts"});
+    if (auto n = root["grasp_space"]) grasp_space(n, job.grasp_space);
+    if (auto n = root["finger"]) finger(n, job.finger);
+    if (auto n = root["gripper"]) gripper(n, job.gripper);
+    if (auto n = root["quality"]) quality(n, job.quality);
+    if (auto n = root["baseline"]) baseline(n, job.baseline);
+    if (auto n = root["tessellation"]) tessellation(n, job.tessellation);
+    const YAML::Node parts = root["parts"];
+    if (!parts) fail(root, "parts", "missing; a job needs at least one part");
+    if (!parts.IsSequence()) fail(parts, "parts", "expected a list of parts, found " + kind(parts));
+    if (parts.size() == 0) fail(parts, "parts", "the list is empty; a job needs at least one part");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      PartSpec p = part(parts[i], "parts[" + std::to_string(i) + "]", job.tessellation);
+      if (!names.insert(p.name).second) {
+        fail(parts[i]["name"], "parts[" + std::to_string(i) + "].name",
+             "'" + p.name + "' is used by an earlier part; names must be unique (they key the Q_r stream)");
+      }
+      job.parts.push_back(std::move(p));
+    }
+    // Cross-field checks with the field names of the file.
+    validate(root, "grasp_space", [&] { job.grasp_space.validate("grasp_space"); });
+    validate(root, "finger", [&] { job.finger.validate("finger"); });
+    validate(root, "gripper", [&] { job.gripper.validate("gripper"); });
+    validate(root, "quality", [&] { job.quality.validate("quality"); });
+    validate(root, "baseline", [&] { job.baseline.validate("baseline"); });
+    return job;
+  }
+
+ private:
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
+    std::string where = source_;
+    if (node.IsDefined() && node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
+    throw InputError(where + ": " + field + ": " + what);
+  }
+
+  // An InputError from a settings validate() already names the field: add where it is.
+  [[noreturn]] void rethrow_at(const YAML::Node& node, const InputError& e) const {
+    std::string where = source_;
+    if (node.IsDefined() && node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
+    throw InputError(where + ": " + e.what());
+  }
+
+  void validate(const YAML::Node& root, const std::string& key, const std::function<void()>& f) const {
+    try {
+      f();
+    } catch (const InputError& e) {
+      const YAML::Node n = root[key];
+      std::string where = source_;
+      if (n && n.Mark().line >= 0) where += ":" + std::to_string(n.Mark().line + 1);
+      throw InputError(where + ": " + e.what());
+    }
+  }
+
+  static std::string kind(const YAML::Node& n) {
+    if (n.IsMap()) return "a mapping";
+    if (n.IsSequence()) return "a list";
+    if (n.IsNull()) return "nothing (null)";
+    return "'" + n.Scalar() + "'";
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) fail(n, field, "expected a mapping of keys, found " + kind(n));
+  }
+
+  // Every key of `n` must be in `valid`.
+  void keys(const YAML::Node& n, const std::string& prefix, const std::vector<std::string>& valid) const {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, prefix.empty() ? "job" : prefix, "a key must be a plain name");
+      const std::string k = it->first.Scalar();
+      if (std::find(valid.begin(), valid.end(), k) != valid.end()) continue;
+      std::string msg = "unknown key '" + k + "'";
+      const std::string near = nearest_key(k, valid);
+      if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      else {
+        msg += "; valid keys here:";
+        for (const auto& v : valid) msg += " " + v;
+      }
+      fail(it->first, prefix.empty() ? k : prefix + "." + k, msg);
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& field, const char* unit) const {
+    if (!n.IsScalar()) fail(n, field, std::string("expected a number (") + unit + "), found " + kind(n));
+    const std::string& s = n.Scalar();
+    double v = 0;
+    const char* b = s.data();
+    const char* e = s.data() + s.size();
+    if (b != e && *b == '+') ++b;
+    auto [p, ec] = std::from_chars(b, e, v);
+    if (ec != std::errc() || p != e || s.empty()) {
+      fail(n, field, std::string("expected a number (") + unit + "), found '" + s + "'");
+    }
+    if (!std::isfinite(v)) fail(n, field, "expected a finite number, found '" + s + "'");
+    return v;
+  }
+
+  std::optional<double> optional_number(const YAML::Node& n, const std::string& field, const char* unit) const {
+    if (!n || n.IsNull()) return std::nullopt;
+    return number(n, field, unit);
+  }
+
+  long long integer(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, field, "expected a whole number, found " + kind(n));
+    const std::string& s = n.Scalar();
+    long long v = 0;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size() || s.empty()) {
+      fail(n, field, "expected a whole number, found '" + s + "'");
+    }
+    return v;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, field, "expected a text value, found " + kind(n));
+    return n.Scalar();
+  }
+
+  Vec3 vec3(const YAML::Node& n, const std::string& field, const char* unit) const {
+    if (!n.IsSequence() || n.size() != 3) fail(n, field, std::string("expected [x, y, z] (") + unit + "), found " + kind(n));
+    return {number(n[0], field + "[0]", unit), number(n[1], field + "[1]", unit), number(n[2], field + "[2]", unit)};
+  }
+
+  RangeSpec range(const YAML::Node& n, const std::string& field, const char* unit) const {
+    expect_map(n, field);
+    keys(n, field, {"from", "to", "step"});
+    for (const char* k : {"from", "to", "step"}) {
+      if (!n[k]) fail(n, field + "." + k, std::string("missing; a range needs from, to and step (") + unit + ")");
+    }
+    RangeSpec r{number(n["from"], field + ".from", unit), number(n["to"], field + ".to", unit),
+                number(n["step"], field + ".step", unit)};
+    try {
+      r.validate(field);
+    } catch (const InputError& e) {
+      rethrow_at(n, e);
+    }
+    return r;
+  }
+
+  void grasp_space(const YAML::Node& n, GraspSpaceSettings& g) const {
+    expect_map(n, "grasp_space");
+    keys(n, "grasp_space", {"depth", "theta", "y_o"});
+    if (n["depth"]) g.depth = number(n["depth"], "grasp_space.depth", "mm");
+    if (n["theta"]) g.theta = range(n["theta"], "grasp_space.theta", "rad");
+    if (n["y_o"]) g.y_o = range(n["y_o"], "grasp_space.y_o", "mm");
+  }
+
+  void finger(const YAML::Node& n, FingerSettings& f) const {
+    expect_map(n, "finger");
+    keys(n, "finger", {"d_f", "d_f_max", "tip_depth", "contact_tolerance", "point_cloud_radius"});
+    if (const YAML::Node d = n["d_f"]) {
+      f.d_f.clear();
+      if (d.IsSequence()) {
+        if (d.size() == 0) fail(d, "finger.d_f", "the list is empty; expected at least one spacing (mm)");
+        for (std::size_t i = 0; i < d.size(); ++i) f.d_f.push_back(number(d[i], "finger.d_f[" + std::to_string(i) + "]", "mm"));
+      } else if (d.IsMap()) {
+        f.d_f = range(d, "finger.d_f", "mm").values();
+      } else {
+        fail(d, "finger.d_f", "expected a range {from, to, step} or a list of spacings (mm), found " + kind(d));
+      }
+    }
+    if (n["d_f_max"]) f.d_f_max = optional_number(n["d_f_max"], "finger.d_f_max", "mm");
+    if (n["tip_depth"]) f.tip_depth = number(n["tip_depth"], "finger.tip_depth", "mm");
+    if (n["contact_tolerance"]) f.contact_tolerance = number(n["contact_tolerance"], "finger.contact_tolerance", "mm");
+    if (n["point_cloud_radius"]) f.point_cloud_radius = number(n["point_cloud_radius"], "finger.point_cloud_radius", "mm");
+  }
+
+  void gripper(const YAML::Node& n, GripperSettings& g) const {
+    if (n.IsNull()) return;
+    expect_map(n, "gripper");
+    keys(n, "gripper", {"opening"});
+    if (const YAML::Node o = n["opening"]) {
+      expect_map(o, "gripper.opening");
+      keys(o, "gripper.opening", {"min", "max"});
+      g.opening_min = optional_number(o["min"], "gripper.opening.min", "mm");
+      g.opening_max = optional_number(o["max"], "gripper.opening.max", "mm");
+    }
+  }
+
+  void quality(const YAML::Node& n, QualitySettings& q) const {
+    expect_map(n, "quality");
+    keys(n, "quality", {"weights", "robustness", "seed", "gravity"});
+    if (const YAML::Node w = n["weights"]) {
+      expect_map(w, "quality.weights");
+      keys(w, "quality.weights", {"fc", "com", "r", "v"});
+      if (w["fc"]) q.weights.fc = number(w["fc"], "quality.weights.fc", "weight");
+      if (w["com"]) q.weights.com = number(w["com"], "quality.weights.com", "weight");
+      if (w["r"]) q.weights.r = number(w["r"], "quality.weights.r", "weight");
+      if (w["v"]) q.weights.v = number(w["v"], "quality.weights.v", "weight");
+    }
+    if (const YAML::Node r = n["robustness"]) {
+      expect_map(r, "quality.robustness");
+      keys(r, "quality.robustness", {"samples", "sigma_theta", "sigma_y", "alpha"});
+      if (r["samples"]) {
+        const long long k = integer(r["samples"], "quality.robustness.samples");
+        if (k < 1 || k > 100000) fail(r["samples"], "quality.robustness.samples", "expected 1 to 100000, found " + std::to_string(k));
+        q.robustness.samples = static_cast<int>(k);
+      }
+      if (r["sigma_theta"]) q.robustness.sigma_theta = number(r["sigma_theta"], "quality.robustness.sigma_theta", "rad");
+      if (r["sigma_y"]) q.robustness.sigma_y = number(r["sigma_y"], "quality.robustness.sigma_y", "mm");
+      if (r["alpha"]) q.robustness.alpha = number(r["alpha"], "quality.robustness.alpha", "threshold");
+    }
+    if (n["seed"]) {
+      const long long s = integer(n["seed"], "quality.seed");
+      if (s < 0) fail(n["seed"], "quality.seed", "expected a whole number ≥ 0, found " + std::to_string(s));
+      q.seed = static_cast<std::uint64_t>(s);
+    }
+    if (n["gravity"]) q.gravity = number(n["gravity"], "quality.gravity", "m/s²");
+  }
+
+  void baseline(const YAML::Node& n, BaselineSettings& b) const {
+    expect_map(n, "baseline");
+    keys(n, "baseline", {"cone_edges", "torque_scale"});
+    if (n["cone_edges"]) {
+      const long long m = integer(n["cone_edges"], "baseline.cone_edges");
+      if (m < 3 || m > 64) fail(n["cone_edges"], "baseline.cone_edges", "expected 3 to 64, found " + std::to_string(m));
+      b.cone_edges = static_cast<int>(m);
+    }
+    if (n["torque_scale"]) b.torque_scale = optional_number(n["torque_scale"], "baseline.torque_scale", "mm");
+  }
+
+  void tessellation(const YAML::Node& n, ReadOptions& t) const {
+    expect_map(n, "tessellation");
+    keys(n, "tessellation", {"chordal_deflection", "angular_deflection"});
+    if (n["chordal_deflection"]) t.chordal_deflection_mm = number(n["chordal_deflection"], "tessellation.chordal_deflection", "mm");
+    if (n["angular_deflection"]) t.angular_deflection_rad = number(n["angular_deflection"], "tessellation.angular_deflection", "rad");
+    if (!(t.chordal_deflection_mm > 0)) fail(n, "tessellation.chordal_deflection", "expected a length > 0 (mm)");
+    if (!(t.angular_deflection_rad > 0)) fail(n, "tessellation.angular_deflection", "expected an angle > 0 (rad)");
+  }
+
+  PartSpec part(const YAML::Node& n, const std::string& field, const ReadOptions& tess) const {
+    expect_map(n, field);
+    keys(n, field, {"name", "file", "units", "up", "rotate_deg", "mass", "friction", "com"});
+    PartSpec p;
+    if (!n["name"]) fail(n, field + ".name", "missing; every part needs a name");
+    p.name = text(n["name"], field + ".name");
+    if (p.name.empty()) fail(n["name"], field + ".name", "expected a non-empty name");
+    if (!n["file"]) fail(n, field + ".file", "missing; every part needs a file");
+    const std::string file = text(n["file"], field + ".file");
+    if (file.empty()) fail(n["file"], field + ".file", "expected a file path");
+    p.file = fs::path(file).is_absolute() ? fs::path(file) : base_ / file;
+    if (n["units"]) {
+      try {
+        p.load.units = parse_unit(text(n["units"], field + ".units"), field + ".units");
+      } catch (const InputError& e) {
+        rethrow_at(n["units"], e);
+      }
+      p.load.units_given = true;
+    }
+    if (n["up"]) {
+      try {
+        p.load.up = parse_up_axis(text(n["up"], field + ".up"), field + ".up");
+      } catch (const InputError& e) {
+        rethrow_at(n["up"], e);
+      }
+    }
+    if (n["rotate_deg"]) p.load.rotate_deg = vec3(n["rotate_deg"], field + ".rotate_deg", "degrees");
+    if (!n["mass"]) fail(n, field + ".mass", "missing; give the part's mass in g");
+    p.mass_g = number(n["mass"], field + ".mass", "g");
+    if (!(p.mass_g > 0)) fail(n["mass"], field + ".mass", "expected a mass > 0 (g), found " + n["mass"].Scalar());
+    if (n["friction"]) p.friction = number(n["friction"], field + ".friction", "coefficient µ");
+    if (!(p.friction > 0)) {
+      fail(n["friction"], field + ".friction", "expected µ > 0, found " + n["friction"].Scalar());
+    }
+    if (n["com"] && !n["com"].IsNull()) p.load.com_file = vec3(n["com"], field + ".com", "file units");
+    p.load.read = tess;
+    return p;
+  }
+
+  std::string source_;
+  fs::path base_;
+};
+
+}  // namespace
+
+void Job::validate() const {
+  grasp_space.validate("grasp_space");
+  finger.validate("finger");
+  gripper.validate("gripper");
+  quality.validate("quality");
+  baseline.validate("baseline");
+  if (parts.empty()) throw InputError("parts: a job needs at least one part");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string f = "parts[" + std::to_string(i) + "]";
+    if (parts[i].name.empty()) throw InputError(f + ".name: expected a non-empty name");
+    if (!names.insert(parts[i].name).second) throw InputError(f + ".name: '" + parts[i].name + "' is not unique");
+    if (!(parts[i].mass_g > 0)) throw InputError(f + ".mass: expected a mass > 0 (g)");
+    if (!(parts[i].friction > 0)) throw InputError(f + ".friction: expected µ > 0");
+  }
+}
+
+Job parse_job(std::string_view yaml, const std::string& source, const fs::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  Job job = Reader(source, base_dir).read(root);
+  job.path = source;
+  return job;
+}
+
+Job read_job(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such job file");
+  if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a directory, expected a job file (YAML)");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path.string() + ": cannot be opened for reading");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  Job job = parse_job(ss.str(), path.string(), path.parent_path());
+  job.path = path;
+  return job;
+}
+
+std::string default_job_yaml() {
+  return R"(# fingerforge design job: every key with its default (SPEC). Units: mm, g, rad.
+grasp_space:
+  depth: 5                                  # mm below the part's top: the contact plane
+  theta: {from: 0.0, to: 6.2, step: 0.1}    # rad, 'to' included
+  y_o:   {from: -10, to: 10, step: 1}       # mm, lateral offset of the gripping axis
+finger:
+  d_f: {from: 5, to: 33, step: 2}           # mm, tip spacing of finger 2; or a list [7, 11, 33]
+  d_f_max: null                             # mm, the standard grasp's spacing; null: the largest d_f
+  tip_depth: 3                              # h_t, mm
+  contact_tolerance: 0.1                    # tau, mm
+  point_cloud_radius: 0.5                   # r_pc, mm (point-cloud parts)
+gripper:
+  opening: {min: null, max: null}           # mm, jaw opening range; null: no stroke check
+quality:
+  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
+  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}
+  seed: 0
+  gravity: 9.81                             # m/s^2, for M_G
+baseline:                                   # the Ferrari-Canny epsilon comparison
+  cone_edges: 8
+  torque_scale: null                        # mm; null: each part's standard-grasp radius
+tessellation:                               # STEP/IGES import
+  chordal_deflection: 0.05                  # mm
+  angular_deflection: 0.1                   # rad
+parts:
+  - name: housing                           # unique in the job; it keys the Q_r stream
+    file: parts/housing.step                # relative to the job file
+    units: mm                               # for unitless formats (STL, OBJ, PLY, OFF)
+    up: +z                                  # the file axis that becomes +z
+    rotate_deg: [0, 0, 0]                   # extrinsic X, then Y, then Z, after 'up'
+    mass: 300                               # g
+    friction: 0.6                           # mu > 0
+    com: null                               # [x, y, z] in the file's frame and units; null: computed
+)";
+}
+
+}  // namespace fingerforge

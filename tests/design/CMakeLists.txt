@@ -1,0 +1,1 @@
+fingerforge_test_module(design fingerforge_design)

@@ -1,0 +1,148 @@
+// The job file: defaults, every kind of bad input named with file, line and field.
+#include <gtest/gtest.h>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/job.hpp"
+
+namespace fingerforge {
+namespace {
+
+const char* kMinimal = R"(parts:
+  - name: housing
+    file: parts/housing.step
+    mass: 300
+)";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_job(yaml, "job.yaml", "/jobs");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Job, MinimalJobTakesSpecDefaults) {
+  const Job job = parse_job(kMinimal, "job.yaml", "/jobs");
+  EXPECT_EQ(job.grasp_space.depth, 5.0);
+  const auto theta = job.grasp_space.theta.values();
+  ASSERT_EQ(theta.size(), 63u);
+  EXPECT_DOUBLE_EQ(theta.back(), 6.2);
+  EXPECT_EQ(job.grasp_space.y_o.values().size(), 21u);
+  ASSERT_EQ(job.finger.d_f.size(), 15u);
+  EXPECT_EQ(job.finger.d_f.front(), 5.0);
+  EXPECT_EQ(job.finger.d_f.back(), 33.0);
+  EXPECT_EQ(job.finger.effective_d_f_max(), 33.0);
+  EXPECT_EQ(job.finger.tip_depth, 3.0);
+  EXPECT_EQ(job.finger.contact_tolerance, 0.1);
+  EXPECT_FALSE(job.gripper.stroke_check());
+  EXPECT_EQ(job.quality.robustness.samples, 10);
+  EXPECT_EQ(job.quality.robustness.alpha, 0.4);
+  EXPECT_EQ(job.quality.seed, 0u);
+  EXPECT_EQ(job.baseline.cone_edges, 8);
+  EXPECT_FALSE(job.baseline.torque_scale.has_value());
+  ASSERT_EQ(job.parts.size(), 1u);
+  EXPECT_EQ(job.parts[0].file, std::filesystem::path("/jobs/parts/housing.step"));
+  EXPECT_EQ(job.parts[0].friction, 0.6);
+  EXPECT_EQ(job.parts[0].mass_g, 300.0);
+}
+
+TEST(Job, PrintedDefaultsAreAValidCompleteJob) {
+  const Job job = parse_job(default_job_yaml(), "defaults.yaml", "/d");
+  const Job min = parse_job(kMinimal, "job.yaml", "/d");
+  EXPECT_EQ(job.finger.d_f, min.finger.d_f);
+  EXPECT_EQ(job.grasp_space.theta.values(), min.grasp_space.theta.values());
+  EXPECT_EQ(job.quality.weights.fc, 0.25);
+  EXPECT_EQ(job.tessellation.chordal_deflection_mm, 0.05);
+  EXPECT_EQ(job.parts[0].load.up, UpAxis::pos_z);
+}
+
+TEST(Job, RangeValuesAreComputedNotAccumulated) {
+  const RangeSpec r{0.0, 6.2, 0.1};
+  const auto v = r.values();
+  EXPECT_EQ(v[37], 37 * 0.1);
+  EXPECT_EQ((RangeSpec{-10, 10, 1}.values().size()), 21u);
+  EXPECT_EQ((RangeSpec{0, 0.3, 0.1}.values().size()), 4u);  // 0.3/0.1 = 2.9999999999999996
+}
+
+TEST(Job, DesignSpaceAsAList) {
+  const Job job = parse_job(std::string("finger: {d_f: [7, 11, 33], d_f_max: 40}\n") + kMinimal, "j", "/");
+  EXPECT_EQ(job.finger.d_f, (std::vector<double>{7, 11, 33}));
+  EXPECT_EQ(job.finger.effective_d_f_max(), 40.0);
+}
+
+TEST(Job, UnknownKeySuggestsTheNearest) {
+  EXPECT_EQ(error_of(std::string("finger:\n  tip_dept: 3\n") + kMinimal),
+            "job.yaml:2: finger.tip_dept: unknown key 'tip_dept'; did you mean 'tip_depth'?");
+  EXPECT_EQ(error_of(std::string("qualty: {}\n") + kMinimal),
+            "job.yaml:1: qualty: unknown key 'qualty'; did you mean 'quality'?");
+  const std::string far = error_of(std::string("zzzzzzzz: 1\n") + kMinimal);
+  EXPECT_NE(far.find("unknown key 'zzzzzzzz'; valid keys here: grasp_space finger"), std::string::npos) << far;
+}
+
+TEST(Job, WrongTypeNamesTheFieldAndTheValue) {
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: heavy\n"),
+            "job.yaml:4: parts[0].mass: expected a number (g), found 'heavy'");
+  EXPECT_EQ(error_of(std::string("quality: {robustness: {samples: 2.5}}\n") + kMinimal),
+            "job.yaml:1: quality.robustness.samples: expected a whole number, found '2.5'");
+}
+
+TEST(Job, BadRanges) {
+  EXPECT_EQ(error_of(std::string("grasp_space:\n  theta: {from: 0, to: 1, step: -0.1}\n") + kMinimal),
+            "job.yaml:2: grasp_space.theta.step: expected a positive step, found -0.1");
+  EXPECT_EQ(error_of(std::string("grasp_space:\n  y_o: {from: 5, to: -5, step: 1}\n") + kMinimal),
+            "job.yaml:2: grasp_space.y_o: 'from' (5) is greater than 'to' (-5); the range would be empty");
+  EXPECT_EQ(error_of(std::string("grasp_space:\n  y_o: {from: 5, step: 1}\n") + kMinimal),
+            "job.yaml:2: grasp_space.y_o.to: missing; a range needs from, to and step (mm)");
+  EXPECT_EQ(error_of(std::string("finger: {d_f: []}\n") + kMinimal),
+            "job.yaml:1: finger.d_f: the list is empty; expected at least one spacing (mm)");
+}
+
+TEST(Job, WeightsMustSumToOne) {
+  const std::string e = error_of(std::string("quality:\n  weights: {fc: 0.5, com: 0.25, r: 0.25, v: 0.25}\n") + kMinimal);
+  EXPECT_EQ(e, "job.yaml:2: quality.weights: the weights fc 0.5, com 0.25, r 0.25, v 0.25 sum to 1.25; they must sum "
+               "to 1 (they are not rescaled)");
+  const std::string neg = error_of(std::string("quality:\n  weights: {fc: -0.25, com: 0.75, r: 0.25, v: 0.25}\n") + kMinimal);
+  EXPECT_NE(neg.find("quality.weights.fc: expected a weight ≥ 0, found -0.25"), std::string::npos) << neg;
+}
+
+TEST(Job, PartErrors) {
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 1\n  - name: a\n    file: b.stl\n    mass: 1\n"),
+            "job.yaml:5: parts[1].name: 'a' is used by an earlier part; names must be unique (they key the Q_r stream)");
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 1\n    friction: 0\n"),
+            "job.yaml:5: parts[0].friction: expected µ > 0, found 0");
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n"), "job.yaml:2: parts[0].mass: missing; give the part's mass in g");
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 1\n    units: inch\n"),
+            "job.yaml:5: parts[0].units: expected one of mm, cm, m, in; found 'inch'");
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 1\n    frction: 0.5\n"),
+            "job.yaml:5: parts[0].frction: unknown key 'frction'; did you mean 'friction'?");
+  EXPECT_EQ(error_of("grasp_space: {}\n"), "job.yaml:1: parts: missing; a job needs at least one part");
+  EXPECT_EQ(error_of(""), "job.yaml: job: the job file is empty; expected a mapping with 'parts'");
+  const std::string yaml_err = error_of("parts: [\n");
+  EXPECT_NE(yaml_err.find("job.yaml:"), std::string::npos);
+  EXPECT_NE(yaml_err.find("not valid YAML"), std::string::npos) << yaml_err;
+}
+
+TEST(Job, PartOptions) {
+  const Job job = parse_job(
+      "parts:\n  - name: a\n    file: /abs/a.stl\n    mass: 30\n    units: cm\n    up: -y\n    rotate_deg: [0, 0, 45]\n"
+      "    com: [1, 2, 3]\n    friction: 0.3\n",
+      "j", "/jobs");
+  const PartSpec& p = job.parts[0];
+  EXPECT_EQ(p.file, std::filesystem::path("/abs/a.stl"));
+  EXPECT_EQ(p.load.units, LengthUnit::cm);
+  EXPECT_TRUE(p.load.units_given);
+  EXPECT_EQ(p.load.up, UpAxis::neg_y);
+  EXPECT_EQ(p.load.rotate_deg, Vec3(0, 0, 45));
+  ASSERT_TRUE(p.load.com_file.has_value());
+  EXPECT_EQ(*p.load.com_file, Vec3(1, 2, 3));
+  EXPECT_EQ(p.friction, 0.3);
+}
+
+TEST(Job, NearestKey) {
+  EXPECT_EQ(nearest_key("wieghts", {"weights", "robustness"}), "weights");
+  EXPECT_EQ(nearest_key("xyz", {"weights", "robustness"}), "");
+}
+
+}  // namespace
+}  // namespace fingerforge
