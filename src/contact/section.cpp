@@ -54,24 +54,85 @@ Section cross_section(const TriangleMesh& mesh, double z_c) {
   return sec;
 }
 
+namespace {
+
+struct Projected {
+  double l0, l1;   // lateral offsets of the endpoints, l0 ≤ l1
+  double s0, s1;   // positions along x_g at l0 and l1
+  double n_dot_x;  // n_out · x_g
+};
+
+// The same arithmetic for the sorted and the direct queries, so both give bitwise the same hits.
+Projected project(const SectionSegment& g, double c, double sn) {
+  const double sa = g.a.x() * c + g.a.y() * sn;
+  const double la = -g.a.x() * sn + g.a.y() * c;
+  const double sb = g.b.x() * c + g.b.y() * sn;
+  const double lb = -g.b.x() * sn + g.b.y() * c;
+  Projected p;
+  if (la <= lb) {
+    p.l0 = la, p.l1 = lb, p.s0 = sa, p.s1 = sb;
+  } else {
+    p.l0 = lb, p.l1 = la, p.s0 = sb, p.s1 = sa;
+  }
+  p.n_dot_x = g.n_out_O.x() * c + g.n_out_O.y() * sn;
+  return p;
+}
+
+// Where the line at lateral offset l meets the segment, if it does.
+bool s_at(const Projected& g, double l, double& out) {
+  if (l < g.l0 || l > g.l1) return false;
+  if (g.l0 == g.l1) {
+    if (g.s0 != g.s1) return false;  // parallel to the line: not hit
+    out = g.s0;                      // the face touches the plane at one point
+    return true;
+  }
+  if (l == g.l0) {
+    out = g.s0;
+  } else if (l == g.l1) {
+    out = g.s1;
+  } else {
+    out = g.s0 + (g.s1 - g.s0) * ((l - g.l0) / (g.l1 - g.l0));
+  }
+  return true;
+}
+
+// The extreme hits from a visitor that calls back (s, n·x_g, segment) for every hit; it is
+// called twice (extremes, then ties), and the choice among ties does not depend on order.
+template <class Visit>
+LineHits select_hits(const Visit& visit) {
+  double smin = INFINITY, smax = -INFINITY;
+  visit([&](double s, double, const SectionSegment&) {
+    smin = std::min(smin, s);
+    smax = std::max(smax, s);
+  });
+  LineHits out;
+  if (smin == INFINITY) return out;
+  const SectionSegment* bf = nullptr;
+  const SectionSegment* bl = nullptr;
+  double bf_dot = 0, bl_dot = 0;
+  visit([&](double s, double d, const SectionSegment& g) {
+    if (s <= smin + kEdgeTieMm && (bf == nullptr || d < bf_dot || (d == bf_dot && g.face < bf->face))) {
+      bf = &g;
+      bf_dot = d;
+    }
+    if (s >= smax - kEdgeTieMm && (bl == nullptr || d > bl_dot || (d == bl_dot && g.face < bl->face))) {
+      bl = &g;
+      bl_dot = d;
+    }
+  });
+  out.first = {true, smin, bf->n_out_O, bf->face};
+  out.last = {true, smax, bl->n_out_O, bl->face};
+  return out;
+}
+
+}  // namespace
+
 OrientedSection::OrientedSection(const Section& section, double theta)
     : section_(&section), theta_(theta), c_(std::cos(theta)), s_(std::sin(theta)) {
   segs_.reserve(section.segments.size());
   for (std::uint32_t i = 0; i < section.segments.size(); ++i) {
-    const SectionSegment& g = section.segments[i];
-    // (s, l) = (p·x_g, p·y_g)
-    const double sa = g.a.x() * c_ + g.a.y() * s_;
-    const double la = -g.a.x() * s_ + g.a.y() * c_;
-    const double sb = g.b.x() * c_ + g.b.y() * s_;
-    const double lb = -g.b.x() * s_ + g.b.y() * c_;
-    Seg seg;
-    if (la <= lb) {
-      seg.l0 = la, seg.l1 = lb, seg.s0 = sa, seg.s1 = sb;
-    } else {
-      seg.l0 = lb, seg.l1 = la, seg.s0 = sb, seg.s1 = sa;
-    }
-    seg.n_dot_x = g.n_out_O.x() * c_ + g.n_out_O.y() * s_;
-    seg.index = i;
+    const Projected p = project(section.segments[i], c_, s_);
+    Seg seg{p.l0, p.l1, p.s0, p.s1, p.n_dot_x, i};
     // With a margin, so that a rounded l1 − l0 never hides a candidate from the search.
     max_len_ = std::max(max_len_, (seg.l1 - seg.l0) * (1 + 1e-12) + 1e-9);
     segs_.push_back(seg);
@@ -85,66 +146,24 @@ LineHits OrientedSection::hits(double l) const {
   // Candidates have l0 in [l − max_len, l].
   auto lo = std::lower_bound(segs_.begin(), segs_.end(), l - max_len_, [](const Seg& s, double v) { return s.l0 < v; });
   auto hi = std::upper_bound(lo, segs_.end(), l, [](double v, const Seg& s) { return v < s.l0; });
-  struct Cand {
-    double s;
-    const Seg* seg;
-  };
-  // Two passes: the extreme s, then the tie-break among hits within kEdgeTieMm of it.
-  double smin = INFINITY, smax = -INFINITY;
-  auto s_at = [l](const Seg& g, double& out) {
-    if (l < g.l0 || l > g.l1) return false;
-    if (g.l0 == g.l1) {
-      if (g.s0 != g.s1) return false;  // parallel to the line: not hit
-      out = g.s0;                      // the face touches the plane at one point
-      return true;
+  return select_hits([&](const auto& emit) {
+    for (auto it = lo; it != hi; ++it) {
+      const Projected p{it->l0, it->l1, it->s0, it->s1, it->n_dot_x};
+      double s;
+      if (s_at(p, l, s)) emit(s, it->n_dot_x, section_->segments[it->index]);
     }
-    if (l == g.l0) {
-      out = g.s0;
-    } else if (l == g.l1) {
-      out = g.s1;
-    } else {
-      out = g.s0 + (g.s1 - g.s0) * ((l - g.l0) / (g.l1 - g.l0));
+  });
+}
+
+LineHits section_hits(const Section& section, double theta, double lateral) {
+  const double c = std::cos(theta), sn = std::sin(theta);
+  return select_hits([&](const auto& emit) {
+    for (const SectionSegment& g : section.segments) {
+      const Projected p = project(g, c, sn);
+      double s;
+      if (s_at(p, lateral, s)) emit(s, p.n_dot_x, g);
     }
-    return true;
-  };
-  for (auto it = lo; it != hi; ++it) {
-    double s;
-    if (!s_at(*it, s)) continue;
-    smin = std::min(smin, s);
-    smax = std::max(smax, s);
-  }
-  LineHits out;
-  if (smin == INFINITY) return out;
-  const Seg* best_first = nullptr;
-  const Seg* best_last = nullptr;
-  for (auto it = lo; it != hi; ++it) {
-    double s;
-    if (!s_at(*it, s)) continue;
-    const Seg& g = *it;
-    const std::uint32_t face = section_->segments[g.index].face;
-    if (s <= smin + kEdgeTieMm) {
-      if (best_first == nullptr || g.n_dot_x < best_first->n_dot_x ||
-          (g.n_dot_x == best_first->n_dot_x && face < section_->segments[best_first->index].face)) {
-        best_first = &g;
-      }
-    }
-    if (s >= smax - kEdgeTieMm) {
-      if (best_last == nullptr || g.n_dot_x > best_last->n_dot_x ||
-          (g.n_dot_x == best_last->n_dot_x && face < section_->segments[best_last->index].face)) {
-        best_last = &g;
-      }
-    }
-  }
-  auto fill = [&](LineHit& h, double s, const Seg* g) {
-    const SectionSegment& sg = section_->segments[g->index];
-    h.hit = true;
-    h.s = s;
-    h.n_out_O = sg.n_out_O;
-    h.face = sg.face;
-  };
-  fill(out.first, smin, best_first);
-  fill(out.last, smax, best_last);
-  return out;
+  });
 }
 
 std::optional<double> OrientedSection::max_s_in_open_strip(double lo_l, double hi_l) const {

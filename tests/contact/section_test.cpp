@@ -73,6 +73,15 @@ void cross_check(const TriangleMesh& mesh, std::mt19937_64& rng, int n_lines, St
       }
       const Vec3 origin = lateral * os.y_g() + Vec3(0, 0, z_c);
       const LineHits fast = os.hits(lateral);
+      const LineHits direct = section_hits(sec, theta, lateral);
+      ASSERT_EQ(direct.first.hit, fast.first.hit);
+      if (direct.first.hit) {
+        // Bitwise the same as the sorted query: Q_r's perturbed poses and the grid agree.
+        EXPECT_EQ(direct.first.s, fast.first.s);
+        EXPECT_EQ(direct.last.s, fast.last.s);
+        EXPECT_EQ(direct.first.face, fast.first.face);
+        EXPECT_EQ(direct.last.face, fast.last.face);
+      }
       // Through a vertex of the section the line meets an edge of the mesh: the reference
       // widens its barycentric bounds so that rounding cannot make it miss both faces.
       const LineHits slow = extreme_hits_bruteforce(mesh, origin, os.x_g(), through_vertex ? 1e-10 : 0.0);

@@ -75,4 +75,8 @@ class OrientedSection {
   double max_len_ = 0.0;   // longest l1 − l0: bounds the search window
 };
 
+// The same hits as OrientedSection(section, theta).hits(lateral), bitwise, by one scan of
+// every segment: for single queries at arbitrary θ (the perturbed poses of Q_r).
+[[nodiscard]] LineHits section_hits(const Section& section, double theta, double lateral);
+
 }  // namespace fingerforge
