@@ -1,6 +1,7 @@
 # The design search (SPEC §2–4, §6 Q_r, §7, §8) and its job file.
 fingerforge_module(design
   job.cpp
+  search.cpp
 )
 target_link_libraries(fingerforge_design PUBLIC fingerforge_contact fingerforge_grasp fingerforge_part fingerforge_core
-                      PRIVATE yaml-cpp)
+                      PRIVATE yaml-cpp TBB::tbb)

@@ -48,6 +48,41 @@ TriangleMesh prism_mesh(int n, double r, double h, double z0) {
   return m;
 }
 
+TriangleMesh extrude_polygon(const std::vector<Vec2>& poly, double z0, double z1) {
+  TriangleMesh m;
+  Vec2 c = Vec2::Zero();
+  for (const Vec2& p : poly) c += p;
+  c /= static_cast<double>(poly.size());
+  const auto n = static_cast<std::uint32_t>(poly.size());
+  for (double z : {z0, z1}) {
+    for (const Vec2& p : poly) m.vertices.emplace_back(p.x(), p.y(), z);
+  }
+  m.vertices.emplace_back(c.x(), c.y(), z0);
+  m.vertices.emplace_back(c.x(), c.y(), z1);
+  const std::uint32_t cb = 2 * n, ct = 2 * n + 1;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t j = (i + 1) % n;
+    m.triangles.push_back({cb, j, i});
+    m.triangles.push_back({ct, n + i, n + j});
+    m.triangles.push_back({i, j, n + j});
+    m.triangles.push_back({i, n + j, n + i});
+  }
+  return m;
+}
+
+std::vector<Vec2> ellipse_polygon(double a, double b, int n) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * i / n;
+    p.emplace_back(a * std::cos(t), b * std::sin(t));
+  }
+  return p;
+}
+
+std::vector<Vec2> rectangle_polygon(double w, double h) {
+  return {{-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}};
+}
+
 TriangleMesh tetra_mesh(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   TriangleMesh m;
   m.vertices = {a, b, c, d};

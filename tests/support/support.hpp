@@ -13,6 +13,13 @@ namespace fingerforge::test {
 TriangleMesh box_mesh(double a, double b, double c, const Vec3& origin = Vec3::Zero());
 // Regular n-gon prism of circumradius r, height h, axis along z from z0 to z0+h.
 TriangleMesh prism_mesh(int n, double r, double h, double z0 = 0.0);
+// A polygon (counter-clockwise, star-shaped about its centroid) extruded from z0 to z1.
+TriangleMesh extrude_polygon(const std::vector<Vec2>& polygon, double z0, double z1);
+// Points of an ellipse with semi-axes a (x) and b (y), counter-clockwise.
+std::vector<Vec2> ellipse_polygon(double a, double b, int n);
+// A w (x) × h (y) rectangle centred on the origin, counter-clockwise.
+std::vector<Vec2> rectangle_polygon(double w, double h);
+
 // Tetrahedron with the given corners (oriented outward whatever their order).
 TriangleMesh tetra_mesh(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 // Every triangle reversed.

@@ -1,0 +1,164 @@
+#pragma once
+// The pose × design search (SPEC §2–4, §6 Q_r, §7, §8): contacts of every grasp pose on
+// every part for every fingertip design, the feasibility checks in SPEC §4 order, the four
+// measures, the best grasp per part and design, the fingertip score and the chosen design.
+// Pure functions of (job, seed): the same on any thread count.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/contact/section.hpp"
+#include "fingerforge/design/job.hpp"
+#include "fingerforge/grasp/quality.hpp"
+
+namespace fingerforge {
+
+// The outcome of SPEC §4's checks, in their order; the first that fails rejects.
+enum class Check : std::uint8_t {
+  feasible = 0,
+  no_contact = 1,
+  contact_feasibility = 2,
+  base_collision = 3,
+  stroke = 4,
+  force_closure = 5,
+};
+inline constexpr int kNumRejections = 5;
+[[nodiscard]] const char* check_name(Check c);  // "feasible", "no_contact", …
+
+// The discrete pose space, θ-major: pose index = θ index × |y_o| + y_o index.
+struct PoseGrid {
+  std::vector<double> theta;  // rad
+  std::vector<double> y_o;    // mm
+  [[nodiscard]] std::size_t size() const { return theta.size() * y_o.size(); }
+  [[nodiscard]] double theta_of(std::size_t pose) const { return theta[pose / y_o.size()]; }
+  [[nodiscard]] double y_o_of(std::size_t pose) const { return y_o[pose % y_o.size()]; }
+};
+[[nodiscard]] PoseGrid make_grid(const GraspSpaceSettings& space);
+
+// A part ready for the search: loaded, framed, cut at the contact plane. Immutable.
+struct PreparedPart {
+  PartSpec spec;
+  Part part;
+  double z_c = 0.0;                 // contact plane z in O (mm)
+  Section section;
+  std::uint64_t part_key = 0;       // FNV-1a of the name (SPEC §6)
+  grasp::QualitySettings quality;   // µ, box, d_f,max, ε settings
+  std::optional<grasp::QualityModel> model;
+};
+
+// Loads the part and checks that the contact depth lies inside it. InputError otherwise,
+// naming the part and the field.
+[[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, const Job& job);
+[[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job);
+
+struct Measures {
+  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0;
+  double v = 0;                     // Π σ_i
+};
+
+// One (part, design, pose): what the checks found and, when feasible, the measures.
+struct PoseOutcome {
+  Check check = Check::no_contact;
+  std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
+  std::array<std::uint32_t, 3> face{};       // the hit faces
+  double h = 0.0;                            // finger-base depth (valid from check 3 on)
+  Measures m;                                // valid when feasible
+  [[nodiscard]] bool feasible() const { return check == Check::feasible; }
+};
+
+// The three contacts of a pose with contacts (inward unit normals, frame O).
+[[nodiscard]] grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y_o, double d_f,
+                                              const PoseOutcome& outcome);
+
+// Per-thread scratch: the LP solver.
+struct SearchWorkspace {
+  explicit SearchWorkspace(grasp::LpBackend backend = grasp::LpBackend::in_house) : quality(backend) {}
+  grasp::QualityWorkspace quality;
+  std::uint64_t lp_solves = 0;
+  std::uint64_t line_queries = 0;
+};
+
+// Every design for the poses of one θ: out[design][y_o index]. Line hits depend only on
+// (θ, lateral offset) and are shared across poses and designs.
+void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t theta_index,
+                    SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
+
+// Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream.
+[[nodiscard]] double robustness(const PreparedPart& part, const Job& job, double theta, double y_o, double d_f,
+                                SearchWorkspace& ws);
+
+// Ranking with SPEC §7's tie rules: Q_net then Q_fc rounded to 9 decimals, then smaller
+// |y_o|, smaller θ, smaller signed y_o. True when pose a ranks above pose b.
+[[nodiscard]] bool ranks_above(const Measures& a, double theta_a, double y_a, const Measures& b, double theta_b,
+                               double y_b);
+
+struct PartDesignSummary {
+  std::size_t feasible = 0;
+  std::array<std::size_t, kNumRejections> rejected{};  // indexed by Check − 1
+  std::optional<std::size_t> best;    // pose index
+  std::optional<std::size_t> worst;   // lowest Q_net (ties: lower Q_fc, then as best)
+  std::optional<double> best_epsilon;
+};
+
+struct DesignSummary {
+  double d_f = 0.0;
+  bool feasible_for_set = false;
+  double fs = 0.0;                    // mean best Q_net (only when feasible for the set)
+  std::vector<PartDesignSummary> parts;
+  std::string why_infeasible;         // names the part(s) and the check that rejected most
+};
+
+// Table 13's comparison for the chosen design: per part the top three by Q_net and by ε.
+struct RankedGrasp {
+  std::size_t pose = 0;
+  double theta = 0, y_o = 0, q_net = 0, epsilon = 0, m_g = 0;
+};
+struct PartComparison {
+  std::vector<RankedGrasp> by_q_net;
+  std::vector<RankedGrasp> by_epsilon;
+};
+struct Comparison {
+  std::vector<PartComparison> parts;
+  double mean_m_g_q_net = 0.0;
+  double mean_m_g_epsilon = 0.0;
+};
+
+struct SearchOptions {
+  grasp::LpBackend lp = grasp::LpBackend::in_house;
+  int threads = 0;                    // 0: all cores
+  // Called from worker threads with (done, total) units of work; may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct SearchStats {
+  double search_s = 0.0;
+  std::uint64_t poses = 0;            // (part, design, pose) evaluated
+  std::uint64_t lp_solves = 0;
+  std::uint64_t line_queries = 0;
+};
+
+struct SearchResult {
+  PoseGrid grid;
+  std::vector<double> designs;                              // d_f, in job order
+  // outcomes[part][design][pose]
+  std::vector<std::vector<std::vector<PoseOutcome>>> outcomes;
+  std::vector<DesignSummary> summaries;                     // per design
+  std::optional<std::size_t> chosen;                        // design index
+  std::string why_none;
+  Comparison comparison;                                    // for the chosen design
+  SearchStats stats;
+};
+
+// Runs the search over prepared parts. `parts` must outlive the result's use of it.
+[[nodiscard]] SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job,
+                                      const SearchOptions& options = {});
+
+// The summaries, chosen design and comparison from outcomes already computed (by this
+// process or read back from the results store).
+void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result,
+               grasp::LpBackend lp = grasp::LpBackend::in_house);
+
+}  // namespace fingerforge

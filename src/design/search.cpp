@@ -1,0 +1,406 @@
+// The pose × design search (SPEC §2–4, §6, §7, §8).
+#include "fingerforge/design/search.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+#include "fingerforge/contact/ray_mesh.hpp"
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/core/random_stream.hpp"
+
+namespace fingerforge {
+
+namespace {
+
+constexpr double kLengthSlack = 1e-9;  // mm, in the accepting direction (SPEC §4)
+
+std::int64_t r9(double x) { return std::llround(x * 1e9); }
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream ss;
+  ss.precision(precision);
+  ss << v;
+  return ss.str();
+}
+
+}  // namespace
+
+const char* check_name(Check c) {
+  switch (c) {
+    case Check::feasible: return "feasible";
+    case Check::no_contact: return "no_contact";
+    case Check::contact_feasibility: return "contact_feasibility";
+    case Check::base_collision: return "base_collision";
+    case Check::stroke: return "stroke";
+    case Check::force_closure: return "force_closure";
+  }
+  return "?";
+}
+
+PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
+
+PreparedPart prepare_part(const PartSpec& spec, const Job& job) {
+  return prepare_part(spec, load_part(spec.file, spec.load), job);
+}
+
+PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
+  PreparedPart p;
+  p.spec = spec;
+  p.part = std::move(part);
+  if (p.part.is_point_cloud) {
+    throw InputError(spec.file.string() + ": part '" + spec.name +
+                     "' is a point cloud; the design search reads triangle meshes and CAD solids only so far");
+  }
+  const double depth = job.grasp_space.depth;
+  const double height = p.part.z_top - p.part.bbox_O.min.z();
+  p.z_c = p.part.z_top - depth;
+  if (!(depth > 0) || !(depth < height)) {
+    throw InputError("grasp_space.depth: " + fmt(depth) + " mm is not inside part '" + spec.name + "', which is " +
+                     fmt(height) + " mm tall; the contact plane must cut the part");
+  }
+  p.section = cross_section(p.part.mesh_O, p.z_c);
+  p.part_key = fnv1a64(spec.name);
+  const Vec3 e = p.part.bbox_O.extents();
+  p.quality.mu = spec.friction;
+  p.quality.bbox = Vec2(e.x(), e.y());
+  p.quality.d_f_max = job.finger.effective_d_f_max();
+  p.quality.cone_edges = job.baseline.cone_edges;
+  p.quality.torque_scale = job.baseline.torque_scale;
+  p.model.emplace(p.quality);
+  return p;
+}
+
+grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y_o, double d_f,
+                                const PoseOutcome& o) {
+  const Vec3 x_g(std::cos(theta), std::sin(theta), 0.0);
+  const Vec3 y_g(-std::sin(theta), std::cos(theta), 0.0);
+  const double lateral[3] = {y_o, y_o + d_f / 2, y_o - d_f / 2};
+  grasp::ContactSet c;
+  for (int i = 0; i < 3; ++i) {
+    c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + o.s[i] * x_g;
+    c[i].n_O = -face_normal(part.part.mesh_O, o.face[i]);
+  }
+  return c;
+}
+
+namespace {
+
+// The contact set of three line hits.
+grasp::ContactSet contacts_of(const PreparedPart& part, const Vec3& x_g, const Vec3& y_g, const double lateral[3],
+                              const LineHit* h[3]) {
+  grasp::ContactSet c;
+  for (int i = 0; i < 3; ++i) {
+    c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + h[i]->s * x_g;
+    c[i].n_O = -h[i]->n_out_O;
+  }
+  return c;
+}
+
+}  // namespace
+
+double robustness(const PreparedPart& part, const Job& job, double theta, double y_o, double d_f,
+                  SearchWorkspace& ws) {
+  const RobustnessSettings& rs = job.quality.robustness;
+  const std::uint64_t key = pose_key(job.quality.seed, part.part_key, theta, y_o);
+  int successes = 0;
+  grasp::QualityResult qr;
+  for (int j = 0; j < rs.samples; ++j) {
+    const PoseDraw d = pose_draw(key, static_cast<std::uint64_t>(j), rs.sigma_theta, rs.sigma_y);
+    const double th = theta + d.d_theta;
+    const double y = y_o + d.d_y;
+    const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
+    const LineHits a = section_hits(part.section, th, lateral[0]);
+    const LineHits b = section_hits(part.section, th, lateral[1]);
+    const LineHits c = section_hits(part.section, th, lateral[2]);
+    ws.line_queries += 3;
+    if (!a.first.hit || !b.last.hit || !c.last.hit) continue;  // checks 2–4 are skipped (SPEC §6)
+    const LineHit* h[3] = {&a.first, &b.last, &c.last};
+    grasp::QualityRequest req;
+    req.contacts = contacts_of(part, Vec3(std::cos(th), std::sin(th), 0), Vec3(-std::sin(th), std::cos(th), 0),
+                               lateral, h);
+    ++ws.lp_solves;
+    if (grasp::evaluate(*part.model, ws.quality, req, qr) != grasp::LpStatus::optimal) continue;
+    if (qr.rank() == 6 && qr.force_closure() && qr.q_fc >= rs.alpha - 1e-9) ++successes;
+  }
+  return static_cast<double>(successes) / rs.samples;
+}
+
+void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
+                    SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out) {
+  const double theta = grid.theta[ti];
+  const OrientedSection os(part.section, theta);
+  const Vec3 x_g = os.x_g(), y_g = os.y_g();
+  const FingerSettings& fs = job.finger;
+  const QualityWeights& w = job.quality.weights;
+  const GripperSettings& grip = job.gripper;
+  std::unordered_map<double, LineHits> cache;
+  cache.reserve(grid.y_o.size() * (1 + 2 * fs.d_f.size()));
+  auto hits = [&](double l) -> const LineHits& {
+    auto it = cache.find(l);
+    if (it != cache.end()) return it->second;
+    ++ws.line_queries;
+    return cache.emplace(l, os.hits(l)).first->second;
+  };
+  out.resize(fs.d_f.size());
+  grasp::QualityResult qr;
+  for (std::size_t di = 0; di < fs.d_f.size(); ++di) {
+    const double d_f = fs.d_f[di];
+    out[di].assign(grid.y_o.size(), PoseOutcome{});
+    for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
+      const double y = grid.y_o[yi];
+      PoseOutcome& o = out[di][yi];
+      const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
+      // Copies: the cache may rehash while the three are looked up.
+      const LineHit h1 = hits(lateral[0]).first;
+      const LineHit h2 = hits(lateral[1]).last;
+      const LineHit h3 = hits(lateral[2]).last;
+      // 1. Contact: all three lines hit the part.
+      if (!h1.hit || !h2.hit || !h3.hit) {
+        o.check = Check::no_contact;
+        continue;
+      }
+      o.s = {h1.s, h2.s, h3.s};
+      o.face = {h1.face, h2.face, h3.face};
+      // 2. Contact feasibility (§5.1): both tips of finger 2 touch.
+      if (!(std::abs(h2.s - h3.s) <= fs.contact_tolerance + kLengthSlack)) {
+        o.check = Check::contact_feasibility;
+        continue;
+      }
+      // 3. Finger-base collision (§5.2), exact on the section.
+      const double s_tips = std::max(h2.s, h3.s);
+      const std::optional<double> sup = os.max_s_in_open_strip(y - d_f / 2, y + d_f / 2);
+      o.h = sup ? *sup - s_tips : 0.0;
+      if (!(o.h <= fs.tip_depth + kLengthSlack)) {
+        o.check = Check::base_collision;
+        continue;
+      }
+      // 4. Gripper stroke (only when the job names the opening range).
+      const double opening = s_tips - h1.s;
+      if ((grip.opening_min && opening < *grip.opening_min - kLengthSlack) ||
+          (grip.opening_max && opening > *grip.opening_max + kLengthSlack)) {
+        o.check = Check::stroke;
+        continue;
+      }
+      // 5. Force closure (§3.2.2).
+      const LineHit* h[3] = {&h1, &h2, &h3};
+      grasp::QualityRequest req;
+      req.contacts = contacts_of(part, x_g, y_g, lateral, h);
+      ++ws.lp_solves;
+      const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
+      if (st != grasp::LpStatus::optimal || qr.rank() != 6 || !qr.force_closure()) {
+        o.check = Check::force_closure;
+        continue;
+      }
+      o.check = Check::feasible;
+      o.m.q_fc = qr.q_fc;
+      o.m.q_com = qr.q_com;
+      o.m.q_v = qr.q_v.value_or(0.0);
+      o.m.v = qr.v;
+      o.m.q_r = robustness(part, job, theta, y, d_f, ws);
+      o.m.q_net = w.fc * o.m.q_fc + w.com * o.m.q_com + w.r * o.m.q_r + w.v * o.m.q_v;
+    }
+  }
+}
+
+bool ranks_above(const Measures& a, double ta, double ya, const Measures& b, double tb, double yb) {
+  if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) > r9(b.q_net);
+  if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) > r9(b.q_fc);
+  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
+  if (ta != tb) return ta < tb;
+  return ya < yb;
+}
+
+namespace {
+
+// The worst: lowest Q_net, then lower Q_fc, then the same position rules as the best.
+bool ranks_below(const Measures& a, double ta, double ya, const Measures& b, double tb, double yb) {
+  if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) < r9(b.q_net);
+  if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) < r9(b.q_fc);
+  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
+  if (ta != tb) return ta < tb;
+  return ya < yb;
+}
+
+// ε ranking (SPEC §8): ε rounded to 9 decimals, then smaller |y_o|, θ, signed y_o.
+bool eps_above(double ea, double ta, double ya, double eb, double tb, double yb) {
+  if (r9(ea) != r9(eb)) return r9(ea) > r9(eb);
+  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
+  if (ta != tb) return ta < tb;
+  return ya < yb;
+}
+
+double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, grasp::QualityWorkspace& ws) {
+  grasp::QualityRequest req;
+  req.contacts = contacts;
+  req.with_epsilon = true;
+  grasp::QualityResult qr;
+  (void)grasp::evaluate(*part.model, ws, req, qr);
+  return qr.epsilon ? qr.epsilon->epsilon : 0.0;
+}
+
+std::string join_parts(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "; " : "") + v[i];
+  return s;
+}
+
+}  // namespace
+
+void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+  const PoseGrid& g = r.grid;
+  r.summaries.assign(r.designs.size(), DesignSummary{});
+  grasp::QualityWorkspace ws(lp);
+  for (std::size_t di = 0; di < r.designs.size(); ++di) {
+    DesignSummary& ds = r.summaries[di];
+    ds.d_f = r.designs[di];
+    ds.parts.resize(parts.size());
+    std::vector<std::string> why;
+    bool all = true;
+    double sum = 0.0;
+    for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+      PartDesignSummary& s = ds.parts[pi];
+      const auto& outs = r.outcomes[pi][di];
+      for (std::size_t k = 0; k < outs.size(); ++k) {
+        const PoseOutcome& o = outs[k];
+        if (!o.feasible()) {
+          ++s.rejected[static_cast<int>(o.check) - 1];
+          continue;
+        }
+        ++s.feasible;
+        const double t = g.theta_of(k), y = g.y_o_of(k);
+        if (!s.best || ranks_above(o.m, t, y, outs[*s.best].m, g.theta_of(*s.best), g.y_o_of(*s.best))) s.best = k;
+        if (!s.worst || ranks_below(o.m, t, y, outs[*s.worst].m, g.theta_of(*s.worst), g.y_o_of(*s.worst))) {
+          s.worst = k;
+        }
+      }
+      if (s.best) {
+        sum += outs[*s.best].m.q_net;
+        s.best_epsilon = epsilon_of(parts[pi],
+                                    pose_contacts(parts[pi], g.theta_of(*s.best), g.y_o_of(*s.best), ds.d_f,
+                                                  outs[*s.best]),
+                                    ws);
+      } else {
+        all = false;
+        const auto most = std::max_element(s.rejected.begin(), s.rejected.end()) - s.rejected.begin();
+        why.push_back("part '" + parts[pi].spec.name + "' has no feasible grasp (most poses fail " +
+                      check_name(static_cast<Check>(most + 1)) + ": " + std::to_string(s.rejected[most]) + " of " +
+                      std::to_string(outs.size()) + ")");
+      }
+    }
+    ds.feasible_for_set = all && !parts.empty();
+    ds.fs = ds.feasible_for_set ? sum / static_cast<double>(parts.size()) : 0.0;
+    ds.why_infeasible = join_parts(why);
+  }
+  // The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
+  r.chosen.reset();
+  for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+    const DesignSummary& ds = r.summaries[di];
+    if (!ds.feasible_for_set) continue;
+    if (!r.chosen) {
+      r.chosen = di;
+      continue;
+    }
+    const DesignSummary& c = r.summaries[*r.chosen];
+    if (r9(ds.fs) > r9(c.fs) || (r9(ds.fs) == r9(c.fs) && ds.d_f < c.d_f)) r.chosen = di;
+  }
+  r.why_none.clear();
+  if (!r.chosen) {
+    std::vector<std::string> why;
+    for (const DesignSummary& ds : r.summaries) why.push_back("d_f = " + fmt(ds.d_f) + " mm: " + ds.why_infeasible);
+    r.why_none = "no design is feasible for every part: " + join_parts(why);
+  }
+  // Table 13's comparison on the chosen design.
+  r.comparison = Comparison{};
+  if (!r.chosen) return;
+  const std::size_t dc = *r.chosen;
+  const double d_f = r.designs[dc];
+  double sum_q = 0, sum_e = 0;
+  std::size_t n_q = 0, n_e = 0;
+  for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+    const auto& outs = r.outcomes[pi][dc];
+    std::vector<std::size_t> feas;
+    for (std::size_t k = 0; k < outs.size(); ++k) {
+      if (outs[k].feasible()) feas.push_back(k);
+    }
+    std::vector<double> eps(outs.size(), 0.0);
+    // ε for every feasible grasp of the chosen design, in parallel (deterministic per slot).
+    tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
+    tbb::parallel_for(std::size_t{0}, feas.size(), [&](std::size_t i) {
+      const std::size_t k = feas[i];
+      eps[k] = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), d_f, outs[k]), tws.local());
+    });
+    auto by_q = feas, by_e = feas;
+    std::sort(by_q.begin(), by_q.end(), [&](std::size_t a, std::size_t b) {
+      return ranks_above(outs[a].m, g.theta_of(a), g.y_o_of(a), outs[b].m, g.theta_of(b), g.y_o_of(b));
+    });
+    std::sort(by_e.begin(), by_e.end(), [&](std::size_t a, std::size_t b) {
+      return eps_above(eps[a], g.theta_of(a), g.y_o_of(a), eps[b], g.theta_of(b), g.y_o_of(b));
+    });
+    PartComparison pc;
+    auto row = [&](std::size_t k) {
+      return RankedGrasp{k, g.theta_of(k), g.y_o_of(k), outs[k].m.q_net, eps[k],
+                         grasp::weight_moment(parts[pi].spec.mass_g, g.y_o_of(k), job.quality.gravity)};
+    };
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, by_q.size()); ++i) {
+      pc.by_q_net.push_back(row(by_q[i]));
+      sum_q += pc.by_q_net.back().m_g;
+      ++n_q;
+    }
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, by_e.size()); ++i) {
+      pc.by_epsilon.push_back(row(by_e[i]));
+      sum_e += pc.by_epsilon.back().m_g;
+      ++n_e;
+    }
+    r.comparison.parts.push_back(std::move(pc));
+  }
+  r.comparison.mean_m_g_q_net = n_q ? sum_q / static_cast<double>(n_q) : 0.0;
+  r.comparison.mean_m_g_epsilon = n_e ? sum_e / static_cast<double>(n_e) : 0.0;
+}
+
+SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job, const SearchOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchResult r;
+  r.grid = make_grid(job.grasp_space);
+  r.designs = job.finger.d_f;
+  const std::size_t nt = r.grid.theta.size(), ny = r.grid.y_o.size(), nd = r.designs.size();
+  r.outcomes.assign(parts.size(), std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(nt * ny)));
+  const std::size_t tasks = parts.size() * nt;
+  std::atomic<std::size_t> done{0};
+  tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& br) {
+      SearchWorkspace& ws = tws.local();
+      std::vector<std::vector<PoseOutcome>> slab;
+      for (std::size_t task = br.begin(); task != br.end(); ++task) {
+        const std::size_t pi = task / nt, ti = task % nt;
+        evaluate_theta(parts[pi], job, r.grid, ti, ws, slab);
+        for (std::size_t di = 0; di < nd; ++di) {
+          std::copy(slab[di].begin(), slab[di].end(), r.outcomes[pi][di].begin() + static_cast<long>(ti * ny));
+        }
+        const std::size_t n = ++done;
+        if (options.progress) options.progress(n, tasks);
+      }
+    });
+    summarize(parts, job, r, options.lp);
+  });
+  for (const SearchWorkspace& ws : tws) {
+    r.stats.lp_solves += ws.lp_solves;
+    r.stats.line_queries += ws.line_queries;
+  }
+  r.stats.poses = static_cast<std::uint64_t>(parts.size() * nd * nt * ny);
+  r.stats.search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace fingerforge

@@ -1,0 +1,178 @@
+// The search on analytic prisms (issue 4 item 10) and its determinism (item 11).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fingerforge/contact/ray_mesh.hpp"
+#include "fingerforge/design/search.hpp"
+#include "support/support.hpp"
+
+namespace fingerforge {
+namespace {
+
+Job job_with(std::vector<double> d_f, double mu = 0.6) {
+  Job job;
+  job.finger.d_f = std::move(d_f);
+  (void)mu;
+  return job;
+}
+
+PreparedPart prism_part(const std::string& name, const TriangleMesh& mesh, const Job& job, double mu = 0.6,
+                        double mass = 100) {
+  RawGeometry raw;
+  raw.mesh = mesh;
+  PartSpec spec;
+  spec.name = name;
+  spec.file = name + ".stl";
+  spec.mass_g = mass;
+  spec.friction = mu;
+  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+}
+
+std::size_t feasible_count(const SearchResult& r, std::size_t part, std::size_t design) {
+  return r.summaries[design].parts[part].feasible;
+}
+
+TEST(Search, DiscMeasuresHardlyDependOnTheta) {
+  Job job = job_with({11});
+  job.grasp_space.y_o = {0, 0, 1};
+  const PreparedPart disc = prism_part("disc", test::extrude_polygon(test::ellipse_polygon(40, 40, 720), 0, 20), job);
+  const SearchResult r = run_search({disc}, job);
+  const auto& outs = r.outcomes[0][0];
+  ASSERT_EQ(outs.size(), 63u);
+  double lo_fc = 1, hi_fc = 0, lo_com = 1, hi_com = 0;
+  for (const PoseOutcome& o : outs) {
+    ASSERT_TRUE(o.feasible()) << check_name(o.check);
+    lo_fc = std::min(lo_fc, o.m.q_fc), hi_fc = std::max(hi_fc, o.m.q_fc);
+    lo_com = std::min(lo_com, o.m.q_com), hi_com = std::max(hi_com, o.m.q_com);
+  }
+  // 720 facets: the normals wander by at most half a facet angle (0.25°).
+  EXPECT_LT(hi_fc - lo_fc, 0.01);
+  EXPECT_LT(hi_com - lo_com, 0.01);
+  EXPECT_GT(lo_fc, 0.5);
+}
+
+// SPEC §4 checks 1–4 by a slow, independent route: brute-force ray casting over the whole
+// mesh and a base check sampled every 0.01 mm.
+Check slow_checks(const PreparedPart& p, const Job& job, double theta, double y, double d_f) {
+  const Vec3 x_g(std::cos(theta), std::sin(theta), 0), y_g(-std::sin(theta), std::cos(theta), 0);
+  auto line = [&](double l) { return extreme_hits_bruteforce(p.part.mesh_O, l * y_g + Vec3(0, 0, p.z_c), x_g, 1e-12); };
+  const LineHits a = line(y), b = line(y + d_f / 2), c = line(y - d_f / 2);
+  if (!a.first.hit || !b.last.hit || !c.last.hit) return Check::no_contact;
+  if (std::abs(b.last.s - c.last.s) > job.finger.contact_tolerance + 1e-9) return Check::contact_feasibility;
+  double sup = -INFINITY;
+  for (double l = y - d_f / 2 + 0.005; l < y + d_f / 2; l += 0.01) {
+    const LineHits h = line(l);
+    if (h.last.hit) sup = std::max(sup, h.last.s);
+  }
+  if (sup - std::max(b.last.s, c.last.s) > job.finger.tip_depth + 1e-9) return Check::base_collision;
+  return Check::feasible;
+}
+
+TEST(Search, RectangleTipsTouchTogetherOnlyOnSquareFlatsOrLowCorners) {
+  Job job = job_with({5, 11, 21, 33});
+  const PreparedPart rect = prism_part("rect", test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 20), job);
+  const SearchResult r = run_search({rect}, job);
+  const PoseGrid& g = r.grid;
+  for (std::size_t di = 0; di < r.designs.size(); ++di) {
+    const double d_f = r.designs[di];
+    std::size_t at_zero = 0;
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      const PoseOutcome& o = r.outcomes[0][di][k];
+      // Everything the fast path passes to force closure, the slow path passes too, and
+      // the other way round.
+      const Check slow = slow_checks(rect, job, g.theta_of(k), g.y_o_of(k), d_f);
+      const Check fast = o.check == Check::force_closure || o.check == Check::feasible ? Check::feasible : o.check;
+      ASSERT_EQ(fast, slow) << "d_f " << d_f << " theta " << g.theta_of(k) << " y_o " << g.y_o_of(k);
+      if (o.feasible() && g.theta_of(k) == 0.0) ++at_zero;
+    }
+    // At θ = 0 both tips are on the x = 30 face: |y_o ± d_f/2| ≤ 20.
+    std::size_t expected = 0;
+    for (double y : g.y_o) expected += std::abs(y) + d_f / 2 <= 20 ? 1 : 0;
+    EXPECT_EQ(at_zero, expected) << "d_f " << d_f;
+  }
+  // More feasible grasps at d_f = 5 than at 33 (Table 4's trend).
+  EXPECT_GT(feasible_count(r, 0, 0), feasible_count(r, 0, 3));
+}
+
+TEST(Search, EllipseIsRobustAcrossItsMinorAxisNotItsMajor) {
+  // 100 × 30 mm ellipse, µ = 0.3, d_f = 10 (Fig. 7); grasps at y_o = 0 evaluated directly.
+  Job job = job_with({10});
+  const PreparedPart e =
+      prism_part("ellipse", test::extrude_polygon(test::ellipse_polygon(50, 15, 2000), 0, 20), job, 0.3);
+  SearchWorkspace ws;
+  double minor = 0, major = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    job.quality.seed = seed;
+    minor += robustness(e, job, M_PI / 2, 0.0, 10.0, ws);
+    major += robustness(e, job, 0.0, 0.0, 10.0, ws);
+  }
+  EXPECT_GE(minor / 100, 0.99);
+  EXPECT_LE(major / 100, 0.3);
+}
+
+TEST(Search, FeasibleCountsFallWithDf) {
+  Job job;  // the default design space 5 … 33
+  const PreparedPart e = prism_part("e", test::extrude_polygon(test::ellipse_polygon(45, 30, 400), 0, 20), job);
+  const SearchResult r = run_search({e}, job);
+  const std::size_t first = feasible_count(r, 0, 0), last = feasible_count(r, 0, r.designs.size() - 1);
+  EXPECT_GT(first, last);
+  // Overall trend: the first half of the designs has more feasible grasps than the second.
+  std::size_t a = 0, b = 0;
+  for (std::size_t d = 0; d < r.designs.size(); ++d) (d < r.designs.size() / 2 ? a : b) += feasible_count(r, 0, d);
+  EXPECT_GT(a, b);
+}
+
+TEST(Search, ASmallPartCapsTheDesign) {
+  Job job;
+  const PreparedPart big = prism_part("big", test::extrude_polygon(test::ellipse_polygon(50, 35, 400), 0, 25), job);
+  const PreparedPart small = prism_part("small", test::extrude_polygon(test::ellipse_polygon(9, 6, 200), 0, 10), job);
+  const SearchResult alone = run_search({big}, job);
+  const SearchResult both = run_search({big, small}, job);
+  std::size_t last_alone = 0, last_both = 0;
+  for (std::size_t d = 0; d < both.designs.size(); ++d) {
+    if (alone.summaries[d].feasible_for_set) last_alone = d;
+    if (both.summaries[d].feasible_for_set) last_both = d;
+  }
+  EXPECT_LT(last_both, last_alone);
+  ASSERT_TRUE(both.chosen.has_value());
+  EXPECT_LE(*both.chosen, last_both);
+  // Beyond the cap the set is infeasible and the reason names the small part.
+  const DesignSummary& over = both.summaries.back();
+  EXPECT_FALSE(over.feasible_for_set);
+  EXPECT_NE(over.why_infeasible.find("part 'small' has no feasible grasp"), std::string::npos) << over.why_infeasible;
+  // FS is the mean of the per-part best Q_net.
+  const DesignSummary& c = both.summaries[*both.chosen];
+  const double mean = (both.outcomes[0][*both.chosen][*c.parts[0].best].m.q_net +
+                       both.outcomes[1][*both.chosen][*c.parts[1].best].m.q_net) / 2;
+  EXPECT_DOUBLE_EQ(c.fs, mean);
+}
+
+TEST(Search, IdenticalOnOneAndTwoThreads) {
+  Job job;
+  job.finger.d_f = {7, 13, 21};
+  const PreparedPart a = prism_part("a", test::extrude_polygon(test::ellipse_polygon(40, 25, 300), 0, 20), job);
+  const PreparedPart b = prism_part("b", test::extrude_polygon(test::rectangle_polygon(50, 30), 0, 15), job);
+  SearchOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const SearchResult r1 = run_search({a, b}, job, one);
+  const SearchResult r2 = run_search({a, b}, job, two);
+  for (std::size_t p = 0; p < 2; ++p) {
+    for (std::size_t d = 0; d < 3; ++d) {
+      for (std::size_t k = 0; k < r1.grid.size(); ++k) {
+        const PoseOutcome& x = r1.outcomes[p][d][k];
+        const PoseOutcome& y = r2.outcomes[p][d][k];
+        ASSERT_EQ(x.check, y.check);
+        ASSERT_EQ(x.s, y.s);
+        ASSERT_EQ(x.m.q_net, y.m.q_net);
+        ASSERT_EQ(x.m.q_r, y.m.q_r);
+      }
+    }
+  }
+  ASSERT_EQ(r1.chosen, r2.chosen);
+  EXPECT_EQ(r1.stats.lp_solves, r2.stats.lp_solves);
+}
+
+}  // namespace
+}  // namespace fingerforge
