@@ -17,6 +17,7 @@ target_link_libraries(fingerforge_lib3mf INTERFACE ${LIB3MF_LIBRARY})
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_package(Qhull REQUIRED)
 find_package(TBB REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 find_package(OpenCASCADE QUIET)
 if(OpenCASCADE_FOUND)

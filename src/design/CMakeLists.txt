@@ -3,5 +3,5 @@ fingerforge_module(design
   job.cpp
   search.cpp
 )
-target_link_libraries(fingerforge_design PUBLIC fingerforge_contact fingerforge_grasp fingerforge_part fingerforge_core
+target_link_libraries(fingerforge_design PUBLIC fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
                       PRIVATE yaml-cpp TBB::tbb)

@@ -1,0 +1,98 @@
+#pragma once
+// The results store (issue 4 item 6): SQLite, one row per (part, design, pose) with its
+// contacts, the check that rejected it and its measures, keyed by the part's cache key (a
+// hash of its loaded geometry, its name — it keys Q_r — and every setting that affects
+// the row). Runs record their provenance. Rows are pure functions of their key, so a rerun
+// reuses them, and a run that was killed resumes where it stopped.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/core/types.hpp"
+
+namespace fingerforge::store {
+
+inline constexpr int kSchemaVersion = 1;
+
+// Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
+[[nodiscard]] std::int64_t quantize(double v);
+
+struct PoseRow {
+  std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm)
+  std::uint8_t check = 1;                      // fingerforge::Check
+  std::array<double, 3> s{};
+  std::array<std::uint32_t, 3> face{};
+  double h = 0.0;
+  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0, v = 0;
+  bool has_contacts = false;
+  std::array<Contact, 3> contacts{};           // frame O, inward unit normals
+};
+
+struct PartRecord {
+  std::string cache_key;        // hex
+  std::string name;
+  std::string file;
+  std::string info_json;        // the part model summary (volume, com, box, …)
+  std::string warnings_json;    // load warnings
+  std::vector<double> section;  // segments at the contact plane: x0, y0, x1, y1, …
+};
+
+struct RunRecord {
+  std::int64_t id = 0;
+  std::string started;          // ISO 8601 UTC
+  std::string finished;         // "" while unfinished
+  std::string version, git_revision;
+  std::string job_path;
+  std::string settings_json;
+  std::uint64_t seed = 0;
+  int schema_version = kSchemaVersion;
+  std::string result_json;      // "" until finished
+};
+
+class ResultsStore {
+ public:
+  // Opens (creating when missing) with WAL and a busy timeout, so that concurrent runs on
+  // one file wait for each other. InputError for a file that is not a fingerforge store or
+  // has another schema version, naming the file and the versions.
+  static std::unique_ptr<ResultsStore> open(const std::filesystem::path& path);
+  ~ResultsStore();
+  ResultsStore(const ResultsStore&) = delete;
+  ResultsStore& operator=(const ResultsStore&) = delete;
+
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+  // The part's id, inserting its record when the cache key is new.
+  [[nodiscard]] std::int64_t part_id(const PartRecord& part);
+  [[nodiscard]] std::optional<PartRecord> part(std::int64_t part_id) const;
+
+  // All rows stored for a part.
+  [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id) const;
+  // Inserts in one transaction; rows already present are kept (they are equal).
+  void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
+  [[nodiscard]] std::size_t row_count(std::int64_t part_id) const;
+
+  [[nodiscard]] std::int64_t begin_run(const RunRecord& run);
+  void add_run_part(std::int64_t run_id, std::int64_t part_id, int position);
+  void finish_run(std::int64_t run_id, const std::string& result_json);
+  [[nodiscard]] std::optional<RunRecord> run(std::int64_t run_id) const;
+  [[nodiscard]] std::optional<std::int64_t> latest_finished_run() const;
+  [[nodiscard]] std::vector<std::int64_t> run_parts(std::int64_t run_id) const;  // in job order
+
+  // PRAGMA integrity_check == "ok".
+  [[nodiscard]] bool integrity_ok() const;
+
+ private:
+  ResultsStore() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::filesystem::path path_;
+};
+
+// ISO 8601 UTC time now, e.g. "2026-12-13T02:15:00Z".
+[[nodiscard]] std::string utc_now();
+
+}  // namespace fingerforge::store

@@ -1,0 +1,5 @@
+# The SQLite results store with provenance (issue 4 item 6).
+fingerforge_module(store
+  store.cpp
+)
+target_link_libraries(fingerforge_store PUBLIC fingerforge_core PRIVATE SQLite::SQLite3)

@@ -1,0 +1,1 @@
+fingerforge_test_module(store fingerforge_store SQLite::SQLite3)

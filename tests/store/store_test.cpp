@@ -1,0 +1,133 @@
+// The results store: bitwise round trips, reuse, provenance, and clear refusals.
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/store/store.hpp"
+#include "support/support.hpp"
+
+namespace fingerforge::store {
+namespace {
+
+PoseRow feasible_row(int i) {
+  PoseRow r;
+  r.d_q = quantize(11);
+  r.theta_q = quantize(0.1 * i);
+  r.y_q = quantize(-3);
+  r.check = 0;
+  r.s = {-30.123456789, 29.9, 29.95 + 1e-13 * i};
+  r.face = {1, 2, 3};
+  r.h = 0.75;
+  r.q_fc = 0.75, r.q_com = 2.0 / 3, r.q_r = 0.9, r.q_v = 0.2389, r.q_net = 0.1 + 1e-15 * i, r.v = 1234.5;
+  r.has_contacts = true;
+  r.contacts[0] = {Vec3(-30, 1, 2), Vec3(1, 0, 0)};
+  r.contacts[1] = {Vec3(30, 6.5, 2), Vec3(-1, 0, 0)};
+  r.contacts[2] = {Vec3(30, -4.5, 2), Vec3(-0.6, 0.8, 0)};
+  return r;
+}
+
+PartRecord part_record(const std::string& key) {
+  PartRecord p;
+  p.cache_key = key;
+  p.name = "housing";
+  p.file = "parts/housing.step";
+  p.info_json = "{\"volume\": 1}";
+  p.warnings_json = "[]";
+  p.section = {0, 0, 1, 0, 1, 0, 1, 1};
+  return p;
+}
+
+TEST(Store, RowsRoundTripBitwise) {
+  test::TempDir dir("ff-store");
+  auto s = ResultsStore::open(dir / "r.db");
+  const std::int64_t id = s->part_id(part_record("abc"));
+  EXPECT_EQ(s->part_id(part_record("abc")), id);
+  std::vector<PoseRow> rows;
+  for (int i = 0; i < 50; ++i) rows.push_back(feasible_row(i));
+  PoseRow miss;
+  miss.theta_q = quantize(7);
+  miss.check = 1;
+  rows.push_back(miss);
+  s->insert(id, rows);
+  s->insert(id, rows);  // again: kept once
+  EXPECT_EQ(s->row_count(id), 51u);
+  const auto back = s->rows(id);
+  ASSERT_EQ(back.size(), 51u);
+  for (const PoseRow& r : back) {
+    if (r.check == 1) {
+      EXPECT_FALSE(r.has_contacts);
+      continue;
+    }
+    const int i = static_cast<int>(std::llround(r.theta_q / 1e5));
+    const PoseRow e = feasible_row(i);
+    EXPECT_EQ(r.s, e.s);
+    EXPECT_EQ(r.q_net, e.q_net);
+    EXPECT_EQ(r.contacts[2].n_O, e.contacts[2].n_O);
+    EXPECT_EQ(r.face, e.face);
+  }
+  const auto p = s->part(id);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->section, (std::vector<double>{0, 0, 1, 0, 1, 0, 1, 1}));
+  EXPECT_TRUE(s->integrity_ok());
+}
+
+TEST(Store, RunsRecordProvenance) {
+  test::TempDir dir("ff-store");
+  auto s = ResultsStore::open(dir / "r.db");
+  EXPECT_FALSE(s->latest_finished_run().has_value());
+  RunRecord run;
+  run.started = utc_now();
+  run.version = "0.1.0";
+  run.git_revision = "abc123";
+  run.job_path = "job.yaml";
+  run.settings_json = "{}";
+  run.seed = 42;
+  const std::int64_t a = s->begin_run(run);
+  const std::int64_t b = s->begin_run(run);
+  s->add_run_part(a, s->part_id(part_record("k")), 0);
+  s->finish_run(a, "{\"chosen\": null}");
+  EXPECT_EQ(s->latest_finished_run(), a);  // b never finished
+  const auto r = s->run(a);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->seed, 42u);
+  EXPECT_EQ(r->git_revision, "abc123");
+  EXPECT_EQ(r->result_json, "{\"chosen\": null}");
+  EXPECT_FALSE(r->finished.empty());
+  EXPECT_TRUE(s->run(b)->finished.empty());
+  EXPECT_EQ(s->run_parts(a).size(), 1u);
+}
+
+TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
+  test::TempDir dir("ff-store");
+  { auto s = ResultsStore::open(dir / "old.db"); }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "old.db").c_str(), &db), SQLITE_OK);
+  sqlite3_exec(db, "UPDATE meta SET value='0' WHERE key='schema_version'", nullptr, nullptr, nullptr);
+  sqlite3_exec(db, "CREATE TABLE x(a)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  try {
+    (void)ResultsStore::open(dir / "old.db");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 1"), std::string::npos)
+        << e.what();
+  }
+  ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
+  sqlite3_exec(db, "CREATE TABLE stuff(a)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  EXPECT_THROW((void)ResultsStore::open(dir / "other.db"), InputError);
+  test::write_text(dir / "text.db", "this is not a database at all, just some text that is long enough");
+  try {
+    (void)ResultsStore::open(dir / "text.db");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a fingerforge results store"), std::string::npos) << e.what();
+  }
+  // Below a regular file (permission bits do not stop root).
+  test::write_text(dir / "file", "x");
+  EXPECT_THROW((void)ResultsStore::open(dir / "file" / "r.db"), InputError);
+}
+
+}  // namespace
+}  // namespace fingerforge::store
