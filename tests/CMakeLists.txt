@@ -9,8 +9,7 @@ function(fingerforge_test_module name)
   add_executable(${name}_tests ${_srcs})
   target_link_libraries(${name}_tests PRIVATE ${ARGN} fingerforge_test_support GTest::gtest_main fingerforge_warnings)
   target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
-  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "FINGERFORGE_SHARED_DIR=${FINGERFORGE_SHARED_DIR};FINGERFORGE_EXE=$<TARGET_FILE:fingerforge_cli>")
+  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # ../shared beside the checkout holds the third-party corpus; tests skip when absent.

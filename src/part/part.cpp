@@ -135,7 +135,15 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
       const Vec3 d = com_rot - mp.com;
       mp.inertia_per_density += mp.volume * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
     } else {
-      if (!v.volume_trustworthy()) throw InputError(open_mesh_message(src, v));
+      if (!v.volume_trustworthy()) {
+        // What the importer said about how the surface was made (e.g. sewn from surfaces)
+        // explains the refusal, so it goes with it.
+        std::string msg = open_mesh_message(src, v);
+        for (const Warning& w : part.warnings) {
+          if (w.code == "sewn") msg += "; " + w.message;
+        }
+        throw InputError(msg);
+      }
       if (!(mp.volume > 0)) {
         throw InputError(src + ": the closed mesh encloses no volume (" + std::to_string(mp.volume) + " mm³)");
       }

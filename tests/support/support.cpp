@@ -123,7 +123,8 @@ void write_text(const fs::path& path, const std::string& text) {
 
 std::optional<fs::path> corpus_dir() {
   const char* shared = std::getenv("FINGERFORGE_SHARED_DIR");
-  if (shared == nullptr || *shared == '\0') return std::nullopt;
+  if (shared == nullptr || *shared == '\0') shared = FINGERFORGE_SHARED_DIR_DEFAULT;
+  if (*shared == '\0') return std::nullopt;
   fs::path p = fs::path(shared) / "data" / "objects";
   if (!fs::is_directory(p)) return std::nullopt;
   return p;
@@ -138,7 +139,7 @@ static std::string slurp(const fs::path& p) {
 
 CommandResult run_fingerforge(const std::string& args) {
   const char* exe = std::getenv("FINGERFORGE_EXE");
-  if (exe == nullptr) throw std::runtime_error("FINGERFORGE_EXE is not set (run the tests through ctest)");
+  if (exe == nullptr || *exe == '\0') exe = FINGERFORGE_EXE_DEFAULT;
   TempDir tmp("ff-run");
   const std::string cmd = std::string("'") + exe + "' " + args + " > '" + (tmp / "out").string() + "' 2> '" +
                           (tmp / "err").string() + "' < /dev/null";

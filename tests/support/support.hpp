@@ -41,7 +41,8 @@ class TempDir {
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 
-// ../shared/data/objects when present (FINGERFORGE_SHARED_DIR), else nullopt.
+// ../shared/data/objects when present (FINGERFORGE_SHARED_DIR, else the folder configured
+// at build time), else nullopt.
 std::optional<std::filesystem::path> corpus_dir();
 
 struct CommandResult {
@@ -50,7 +51,7 @@ struct CommandResult {
   std::string out;        // stdout
   std::string err;        // stderr
 };
-// Runs the fingerforge executable (FINGERFORGE_EXE) with the given argument string
+// Runs the fingerforge executable (FINGERFORGE_EXE, else the one built here) with the given argument string
 // (passed through /bin/sh), capturing stdout and stderr.
 CommandResult run_fingerforge(const std::string& args);
 
