@@ -1,3 +1,96 @@
-// placeholder: being written
+// fingerforge demo: generate the demo parts and run the demo design job on them.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <sstream>
+
 #include "commands.hpp"
-namespace fingerforge::cli { void add_demo_command(CLI::App&) {} }
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+#include "progress.hpp"
+
+#ifdef FINGERFORGE_HAVE_OCCT
+#include "fingerforge/cad/demo_parts.hpp"
+#endif
+
+namespace fingerforge::cli {
+
+grasp::LpBackend lp_backend_arg(const std::string& name);
+
+namespace {
+
+struct DemoArgs {
+  std::string out = "demo-out";
+  int threads = 0;
+  std::string lp = "in-house";
+};
+
+#ifdef FINGERFORGE_HAVE_OCCT
+// The demo job: SPEC's default spaces over the generated parts. The three parts that
+// stand in for the paper's Table 2 are read as STEP, the two extra ones as STL, so both
+// paths run.
+std::string demo_job_yaml(const std::vector<DemoPartFiles>& files) {
+  std::ostringstream y;
+  y << "# The fingerforge demo job: SPEC's defaults over the generated demo parts.\n"
+    << "# Regenerate the parts with: fingerforge parts --out parts\n"
+    << "parts:\n";
+  for (const DemoPartFiles& f : files) {
+    const bool step = f.part.paper_object.has_value();
+    char mass[32];
+    std::snprintf(mass, sizeof mass, "%.1f", f.mass_g);
+    y << "  - name: " << f.part.name << "\n"
+      << "    file: parts/" << (step ? f.step : f.stl).filename().string() << "\n"
+      << "    units: mm\n"
+      << "    mass: " << mass << "            # g, PLA at " << f.part.density_g_per_cm3 << " g/cm3\n"
+      << "    friction: " << f.part.friction << "\n";
+  }
+  return y.str();
+}
+#endif
+
+void run_demo(const DemoArgs& a) {
+#ifdef FINGERFORGE_HAVE_OCCT
+  namespace fs = std::filesystem;
+  const fs::path out = a.out;
+  ensure_output_dir(out);
+  const auto files = write_demo_parts(out / "parts", DemoPartOptions{});
+  std::printf("generated %zu demo parts in %s\n", files.size(), (out / "parts").string().c_str());
+  const fs::path job_path = out / "demo.yaml";
+  write_text_file(job_path, demo_job_yaml(files));
+  const Job job = read_job(job_path);
+  DesignRunOptions opt;
+  opt.out_dir = out;
+  opt.threads = a.threads;
+  opt.lp = lp_backend_arg(a.lp);
+  ProgressBar bar;
+  opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
+  const DesignRun run = run_design(job, opt);
+  bar.finish();
+  std::printf("%s", summary_text(run).c_str());
+  std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(), job_path.string().c_str(),
+              run.times.total_s);
+  if (run.result.chosen) {
+    const std::size_t di = *run.result.chosen;
+    std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
+                run.result.designs[di], run.parts.size(), run.result.summaries[di].fs);
+  } else {
+    std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
+  }
+#else
+  (void)a;
+  throw InputError("demo: this fingerforge was built without OpenCASCADE, which generates the demo parts; "
+                   "install libocct-*-dev and rebuild");
+#endif
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app) {
+  auto a = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app.add_subcommand("demo", "Generate the demo parts and run the demo design job on them");
+  cmd->add_option("--out", a->out, "output folder (default: demo-out)");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp");
+  cmd->callback([a] { run_demo(*a); });
+}
+
+}  // namespace fingerforge::cli

@@ -2,6 +2,8 @@
 fingerforge_module(design
   job.cpp
   search.cpp
+  run.cpp
+  outputs.cpp
 )
-target_link_libraries(fingerforge_design PUBLIC fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
+target_link_libraries(fingerforge_design PUBLIC nlohmann_json::nlohmann_json fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
                       PRIVATE yaml-cpp TBB::tbb)

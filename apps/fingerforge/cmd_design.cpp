@@ -1,0 +1,80 @@
+// fingerforge design JOB.yaml: the design search end to end (issue 4).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+#include "progress.hpp"
+
+namespace fingerforge::cli {
+
+namespace {
+
+struct DesignArgs {
+  std::string job;
+  std::string out = "out";
+  std::string db;
+  std::string lp = "in-house";
+  int threads = 0;
+  bool print_defaults = false;
+  bool no_report = false;
+  bool no_fingers = false;
+  bool quiet = false;
+};
+
+}  // namespace
+
+grasp::LpBackend lp_backend_arg(const std::string& name) {
+  const auto b = grasp::parse_lp_backend(name);
+  if (!b) throw InputError("--lp: expected 'in-house' or 'clp', found '" + name + "'");
+  return *b;
+}
+
+void add_design_command(CLI::App& app) {
+  auto a = std::make_shared<DesignArgs>();
+  CLI::App* cmd = app.add_subcommand("design", "Run a design job: search grasps and fingertip designs together and "
+                                               "choose the fingertip that grasps every part best");
+  cmd->add_option("job", a->job, "the job file (YAML); see --print-defaults");
+  cmd->add_option("--out", a->out, "output folder (default: out)");
+  cmd->add_option("--db", a->db, "results store (default: OUT/fingerforge.db)");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp (the COIN-OR reference)");
+  cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
+  cmd->add_flag("--no-report", a->no_report, "do not write the report");
+  cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
+  cmd->add_flag("--quiet", a->quiet, "print only the result line");
+  cmd->callback([a] {
+    if (a->print_defaults) {
+      std::cout << default_job_yaml();
+      return;
+    }
+    if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
+    if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
+    const Job job = read_job(a->job);
+    DesignRunOptions opt;
+    opt.out_dir = a->out;
+    if (!a->db.empty()) opt.db = a->db;
+    opt.lp = lp_backend_arg(a->lp);
+    opt.threads = a->threads;
+    ProgressBar bar;
+    opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
+    const DesignRun run = run_design(job, opt);
+    bar.finish();
+    if (!a->quiet) {
+      for (const PreparedPart& p : run.parts) {
+        for (const Warning& w : p.part.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+      }
+    }
+    std::printf("%s", summary_text(run).c_str());
+    if (!a->quiet) {
+      std::printf("results in %s (run %lld in %s; %llu rows computed, %llu reused; %.2f s)\n", a->out.c_str(),
+                  static_cast<long long>(run.run_id), run.db_path.string().c_str(),
+                  static_cast<unsigned long long>(run.computed_rows), static_cast<unsigned long long>(run.reused_rows),
+                  run.times.total_s);
+    }
+  });
+}
+
+}  // namespace fingerforge::cli

@@ -1,0 +1,64 @@
+#pragma once
+// A whole design run (issue 4): load the parts, reuse what the results store already has,
+// compute the rest in parallel, summarise, store, and write the outputs. The library side
+// of `fingerforge design`.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/design/job.hpp"
+#include "fingerforge/design/search.hpp"
+
+namespace fingerforge {
+
+struct DesignRunOptions {
+  std::filesystem::path out_dir = "out";
+  std::optional<std::filesystem::path> db;   // default out_dir/fingerforge.db
+  grasp::LpBackend lp = grasp::LpBackend::in_house;
+  int threads = 0;                           // 0: all cores
+  bool write_outputs = true;                 // result.json and the CSV tables
+  // (stage, done, total): stage "load", "search"; called from worker threads.
+  std::function<void(const char*, std::size_t, std::size_t)> progress;
+};
+
+struct StageTimes {
+  double load_s = 0, search_s = 0, store_s = 0, output_s = 0, total_s = 0;
+};
+
+struct DesignRun {
+  Job job;
+  std::vector<PreparedPart> parts;
+  SearchResult result;
+  std::int64_t run_id = 0;
+  std::filesystem::path db_path;
+  std::string started;                       // ISO 8601 UTC
+  std::uint64_t computed_rows = 0;           // (part, design, pose) evaluated this run
+  std::uint64_t reused_rows = 0;             // taken from the store
+  StageTimes times;
+};
+
+[[nodiscard]] DesignRun run_design(const Job& job, const DesignRunOptions& options);
+
+// The part's cache key: its loaded geometry, its name (it keys Q_r) and every setting
+// that affects a pose row (hex).
+[[nodiscard]] std::string part_cache_key(const PreparedPart& part, const Job& job, grasp::LpBackend lp);
+
+// Outputs (issue 4 item 7), written into out_dir. result.json's text (docs/result-json.md).
+[[nodiscard]] nlohmann::json result_json(const DesignRun& run);
+void write_tables(const DesignRun& run, const std::filesystem::path& out_dir);
+// Every setting of the job as JSON (provenance).
+[[nodiscard]] nlohmann::json job_settings_json(const Job& job);
+// Writes the whole file or throws InputError naming it.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+// The closing summary: chosen d_f, FS, each part's grasp (or why none).
+[[nodiscard]] std::string summary_text(const DesignRun& run);
+
+// Creates out_dir (and parents); InputError naming the path when it cannot, e.g. when a
+// parent is a regular file.
+void ensure_output_dir(const std::filesystem::path& out_dir);
+
+}  // namespace fingerforge

@@ -1,0 +1,264 @@
+// result.json, the CSV tables mirroring the paper, and the closing summary (issue 4 item 7).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/core/version.hpp"
+#include "fingerforge/design/run.hpp"
+
+namespace fingerforge {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void write_text_file(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
+  f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  f.close();
+  if (!f) throw InputError(path.string() + ": write failed");
+}
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// Numbers in the CSVs: 10 significant digits, the same text for the same value.
+std::string num(double v) {
+  if (v == 0) return "0";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
+  const SearchResult& r = run.result;
+  const PoseOutcome& o = r.outcomes[pi][di][k];
+  const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
+  const auto c = pose_contacts(run.parts[pi], t, y, r.designs[di], o);
+  json contacts = json::array();
+  for (const Contact& x : c) contacts.push_back({{"p", vec(x.p_O)}, {"n", vec(x.n_O)}});
+  json j{{"theta", t},          {"y_o", y},           {"q_fc", o.m.q_fc}, {"q_com", o.m.q_com},
+         {"q_r", o.m.q_r},      {"q_v", o.m.q_v},     {"q_net", o.m.q_net}, {"v", o.m.v},
+         {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
+  j["epsilon"] = eps ? json(*eps) : json(nullptr);
+  j["m_g"] = grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity);
+  return j;
+}
+
+}  // namespace
+
+json result_json(const DesignRun& run) {
+  const SearchResult& r = run.result;
+  json j;
+  j["version"] = kVersion;
+  json parts = json::array();
+  for (const PreparedPart& p : run.parts) {
+    const Part& part = p.part;
+    const auto& sg = p.model->standard_grasp();
+    parts.push_back({{"name", p.spec.name},
+                     {"file", p.spec.file.string()},
+                     {"mass", p.spec.mass_g},
+                     {"friction", p.spec.friction},
+                     {"volume", part.mass.volume},
+                     {"com", vec(part.com_file_mm)},
+                     {"z_top", part.z_top},
+                     {"z_c", p.z_c},
+                     {"bbox", {{"min", vec(part.bbox_O.min)}, {"max", vec(part.bbox_O.max)},
+                               {"extents", vec(part.bbox_O.extents())}}},
+                     {"v_std", sg ? json(sg->v_std) : json(nullptr)},
+                     {"warnings", [&] {
+                        json w = json::array();
+                        for (const Warning& x : part.warnings) w.push_back({{"code", x.code}, {"message", x.message}});
+                        return w;
+                      }()}});
+  }
+  j["parts"] = parts;
+  json designs = json::array();
+  for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+    const DesignSummary& ds = r.summaries[di];
+    json dp = json::array();
+    for (std::size_t pi = 0; pi < ds.parts.size(); ++pi) {
+      const PartDesignSummary& s = ds.parts[pi];
+      json e{{"name", run.parts[pi].spec.name}, {"feasible_count", s.feasible}};
+      json rej;
+      for (int c = 1; c <= kNumRejections; ++c) rej[check_name(static_cast<Check>(c))] = s.rejected[c - 1];
+      e["rejected"] = rej;
+      e["best"] = s.best ? grasp_json(run, pi, di, *s.best, s.best_epsilon) : json(nullptr);
+      e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt) : json(nullptr);
+      dp.push_back(e);
+    }
+    json d{{"d_f", ds.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};
+    d["fs"] = ds.feasible_for_set ? json(ds.fs) : json(nullptr);
+    d["why_infeasible"] = ds.why_infeasible.empty() ? json(nullptr) : json(ds.why_infeasible);
+    designs.push_back(d);
+  }
+  j["designs"] = designs;
+  if (r.chosen) {
+    j["chosen"] = {{"d_f", r.designs[*r.chosen]}, {"fs", r.summaries[*r.chosen].fs}};
+    j["why_none"] = nullptr;
+    json cmp = json::array();
+    for (std::size_t pi = 0; pi < r.comparison.parts.size(); ++pi) {
+      auto rows = [](const std::vector<RankedGrasp>& v) {
+        json a = json::array();
+        for (const RankedGrasp& g : v) {
+          a.push_back({{"theta", g.theta}, {"y_o", g.y_o}, {"q_net", g.q_net}, {"epsilon", g.epsilon}, {"m_g", g.m_g}});
+        }
+        return a;
+      };
+      cmp.push_back({{"name", run.parts[pi].spec.name},
+                     {"by_q_net", rows(r.comparison.parts[pi].by_q_net)},
+                     {"by_epsilon", rows(r.comparison.parts[pi].by_epsilon)}});
+    }
+    j["comparison"] = {{"parts", cmp},
+                       {"mean_m_g_q_net", r.comparison.mean_m_g_q_net},
+                       {"mean_m_g_epsilon", r.comparison.mean_m_g_epsilon}};
+  } else {
+    j["chosen"] = nullptr;
+    j["why_none"] = r.why_none;
+    j["comparison"] = nullptr;
+  }
+  j["grid"] = {{"theta", r.grid.theta.size()}, {"y_o", r.grid.y_o.size()}, {"designs", r.designs.size()}};
+  j["settings"] = job_settings_json(run.job);
+  j["provenance"] = {{"version", kVersion},       {"git_revision", kGitRevision}, {"run_id", run.run_id},
+                     {"started", run.started},     {"seed", run.job.quality.seed},
+                     {"db", run.db_path.string()}, {"computed_rows", run.computed_rows},
+                     {"reused_rows", run.reused_rows}};
+  return j;
+}
+
+void write_tables(const DesignRun& run, const fs::path& dir) {
+  const SearchResult& r = run.result;
+  const std::size_t np = run.parts.size();
+  // Table 4: feasible grasps per design and part, with the rejections by check.
+  {
+    std::ostringstream f;
+    f << "d_f,part,feasible,no_contact,contact_feasibility,base_collision,stroke,force_closure\n";
+    for (const DesignSummary& ds : r.summaries) {
+      for (std::size_t pi = 0; pi < np; ++pi) {
+        const PartDesignSummary& s = ds.parts[pi];
+        f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << "," << s.feasible;
+        for (std::size_t c : s.rejected) f << "," << c;
+        f << "\n";
+      }
+    }
+    write_text_file(dir / "feasible_counts.csv", f.str());
+  }
+  auto grasp_row = [&](std::ostringstream& f, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
+    const PoseOutcome& o = r.outcomes[pi][di][k];
+    const double y = r.grid.y_o_of(k);
+    f << num(r.grid.theta_of(k)) << "," << num(y) << "," << num(o.m.q_fc) << "," << num(o.m.q_com) << ","
+      << num(o.m.q_r) << "," << num(o.m.q_v) << "," << num(o.m.q_net) << "," << (eps ? num(*eps) : "") << ","
+      << num(grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity));
+  };
+  // Tables 5–7: the best and the worst feasible grasp per design and part.
+  {
+    std::ostringstream f;
+    f << "d_f,part,grasp,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g\n";
+    for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+      const DesignSummary& ds = r.summaries[di];
+      for (std::size_t pi = 0; pi < np; ++pi) {
+        const PartDesignSummary& s = ds.parts[pi];
+        if (!s.best) continue;
+        f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << ",best,";
+        grasp_row(f, pi, di, *s.best, s.best_epsilon);
+        f << "\n" << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << ",worst,";
+        grasp_row(f, pi, di, *s.worst, std::nullopt);
+        f << "\n";
+      }
+    }
+    write_text_file(dir / "best_worst.csv", f.str());
+  }
+  // Tables 10–11: FS per design with each part's best Q_net.
+  {
+    std::ostringstream f;
+    f << "d_f,feasible_for_set,fs";
+    for (const PreparedPart& p : run.parts) f << ",q_net_" << csv_text(p.spec.name);
+    f << "\n";
+    for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+      const DesignSummary& ds = r.summaries[di];
+      f << num(ds.d_f) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.fs) : "");
+      for (std::size_t pi = 0; pi < np; ++pi) {
+        const auto& b = ds.parts[pi].best;
+        f << "," << (b ? num(r.outcomes[pi][di][*b].m.q_net) : "");
+      }
+      f << "\n";
+    }
+    write_text_file(dir / "fingertip_scores.csv", f.str());
+  }
+  // Table 12: the chosen design's grasps, with their contacts.
+  {
+    std::ostringstream f;
+    f << "part,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g,p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z\n";
+    if (r.chosen) {
+      const std::size_t di = *r.chosen;
+      for (std::size_t pi = 0; pi < np; ++pi) {
+        const PartDesignSummary& s = r.summaries[di].parts[pi];
+        f << csv_text(run.parts[pi].spec.name) << ",";
+        grasp_row(f, pi, di, *s.best, s.best_epsilon);
+        const auto c = pose_contacts(run.parts[pi], r.grid.theta_of(*s.best), r.grid.y_o_of(*s.best), r.designs[di],
+                                     r.outcomes[pi][di][*s.best]);
+        for (const Contact& x : c) f << "," << num(x.p_O.x()) << "," << num(x.p_O.y()) << "," << num(x.p_O.z());
+        f << "\n";
+      }
+    }
+    write_text_file(dir / "chosen_grasps.csv", f.str());
+  }
+  // Table 13: Q_net vs ε top three with M_G, and the means.
+  {
+    std::ostringstream f;
+    f << "part,method,rank,theta,y_o,q_net,epsilon,m_g\n";
+    for (std::size_t pi = 0; pi < r.comparison.parts.size(); ++pi) {
+      const PartComparison& pc = r.comparison.parts[pi];
+      for (const auto& [method, rows] : {std::pair{"q_net", &pc.by_q_net}, std::pair{"epsilon", &pc.by_epsilon}}) {
+        for (std::size_t i = 0; i < rows->size(); ++i) {
+          const RankedGrasp& g = (*rows)[i];
+          f << csv_text(run.parts[pi].spec.name) << "," << method << "," << i + 1 << "," << num(g.theta) << ","
+            << num(g.y_o) << "," << num(g.q_net) << "," << num(g.epsilon) << "," << num(g.m_g) << "\n";
+        }
+      }
+    }
+    if (r.chosen) {
+      f << "mean,q_net,,,,,," << num(r.comparison.mean_m_g_q_net) << "\n";
+      f << "mean,epsilon,,,,,," << num(r.comparison.mean_m_g_epsilon) << "\n";
+    }
+    write_text_file(dir / "epsilon_comparison.csv", f.str());
+  }
+}
+
+std::string summary_text(const DesignRun& run) {
+  const SearchResult& r = run.result;
+  std::ostringstream s;
+  char buf[256];
+  if (!r.chosen) {
+    s << "no fingertip design grasps every part: " << r.why_none << "\n";
+    return s.str();
+  }
+  const std::size_t di = *r.chosen;
+  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%zu parts, %zu designs, %zu poses each)\n",
+                r.designs[di], r.summaries[di].fs, run.parts.size(), r.designs.size(), r.grid.size());
+  s << buf;
+  for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
+    const PartDesignSummary& ps = r.summaries[di].parts[pi];
+    const PoseOutcome& o = r.outcomes[pi][di][*ps.best];
+    std::snprintf(buf, sizeof buf,
+                  "  %-12s theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); "
+                  "%zu feasible grasps\n",
+                  run.parts[pi].spec.name.c_str(), r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net,
+                  o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v, ps.feasible);
+    s << buf;
+  }
+  return s.str();
+}
+
+}  // namespace fingerforge

@@ -1,0 +1,366 @@
+// A whole design run: load, reuse, compute, summarise, store (issue 4 items 4–6).
+#include "fingerforge/design/run.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/version.hpp"
+#include "fingerforge/store/store.hpp"
+
+namespace fingerforge {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Bump when a change to the search changes any stored row, so old rows are not reused.
+inline constexpr int kRowsVersion = 1;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Fnv {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 0x100000001b3ull;
+    }
+  }
+  void f64(double v) { bytes(&v, sizeof v); }
+  void str(const std::string& s) {
+    const std::uint64_t n = s.size();
+    bytes(&n, sizeof n);
+    bytes(s.data(), s.size());
+  }
+};
+
+json opt_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+json job_settings_json(const Job& job) {
+  json j;
+  const auto range = [](const RangeSpec& r) { return json{{"from", r.from}, {"to", r.to}, {"step", r.step}}; };
+  j["grasp_space"] = {{"depth", job.grasp_space.depth}, {"theta", range(job.grasp_space.theta)},
+                      {"y_o", range(job.grasp_space.y_o)}};
+  j["finger"] = {{"d_f", job.finger.d_f},
+                 {"d_f_max", job.finger.effective_d_f_max()},
+                 {"tip_depth", job.finger.tip_depth},
+                 {"contact_tolerance", job.finger.contact_tolerance},
+                 {"point_cloud_radius", job.finger.point_cloud_radius}};
+  j["gripper"] = {{"opening", {{"min", opt_json(job.gripper.opening_min)}, {"max", opt_json(job.gripper.opening_max)}}}};
+  const QualityWeights& w = job.quality.weights;
+  const RobustnessSettings& r = job.quality.robustness;
+  j["quality"] = {{"weights", {{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}}},
+                  {"robustness",
+                   {{"samples", r.samples}, {"sigma_theta", r.sigma_theta}, {"sigma_y", r.sigma_y}, {"alpha", r.alpha}}},
+                  {"seed", job.quality.seed},
+                  {"gravity", job.quality.gravity}};
+  j["baseline"] = {{"cone_edges", job.baseline.cone_edges}, {"torque_scale", opt_json(job.baseline.torque_scale)}};
+  j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
+                       {"angular_deflection", job.tessellation.angular_deflection_rad}};
+  json parts = json::array();
+  for (const PartSpec& p : job.parts) {
+    json e{{"name", p.name}, {"file", p.file.string()}, {"units", unit_name(p.load.units)},
+           {"up", up_axis_name(p.load.up)}, {"rotate_deg", vec_json(p.load.rotate_deg)},
+           {"mass", p.mass_g}, {"friction", p.friction}};
+    e["com"] = p.load.com_file ? vec_json(*p.load.com_file) : json(nullptr);
+    parts.push_back(e);
+  }
+  j["parts"] = parts;
+  return j;
+}
+
+std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBackend lp) {
+  Fnv f;
+  f.str("fingerforge-rows");
+  const int rv = kRowsVersion;
+  f.bytes(&rv, sizeof rv);
+  f.str(p.spec.name);
+  const TriangleMesh& m = p.part.mesh_O;
+  const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
+  f.bytes(&nv, sizeof nv);
+  for (const Vec3& v : m.vertices) f.bytes(v.data(), 3 * sizeof(double));
+  f.bytes(&nt, sizeof nt);
+  if (nt) f.bytes(m.triangles.data(), nt * sizeof(Triangle));
+  // Every setting a row depends on (d_f, θ, y_o are in the row's own key).
+  f.f64(job.grasp_space.depth);
+  f.f64(job.finger.tip_depth);
+  f.f64(job.finger.contact_tolerance);
+  f.f64(job.finger.effective_d_f_max());
+  f.f64(job.gripper.opening_min.value_or(-1));
+  f.f64(job.gripper.opening_max.value_or(-1));
+  const QualityWeights& w = job.quality.weights;
+  for (double x : {w.fc, w.com, w.r, w.v}) f.f64(x);
+  const RobustnessSettings& r = job.quality.robustness;
+  f.f64(r.samples);
+  f.f64(r.sigma_theta);
+  f.f64(r.sigma_y);
+  f.f64(r.alpha);
+  f.bytes(&job.quality.seed, sizeof job.quality.seed);
+  f.f64(p.spec.friction);
+  f.str(std::string(grasp::to_string(lp)));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  // A second, differently seeded pass halves the chance of a collision again.
+  Fnv g = f;
+  g.str("second");
+  char hex2[17];
+  std::snprintf(hex2, sizeof hex2, "%016llx", static_cast<unsigned long long>(g.h));
+  return std::string(hex) + hex2;
+}
+
+void ensure_output_dir(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) return;
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+      throw InputError(dir.string() + ": cannot create the output folder: " + p.string() +
+                       " exists and is not a folder");
+    }
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(dir.string() + ": cannot create the output folder: " + ec.message());
+  }
+}
+
+namespace {
+
+store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double y, const PoseOutcome& o) {
+  store::PoseRow r;
+  r.d_q = store::quantize(d_f);
+  r.theta_q = store::quantize(theta);
+  r.y_q = store::quantize(y);
+  r.check = static_cast<std::uint8_t>(o.check);
+  r.s = o.s;
+  r.face = o.face;
+  r.h = o.h;
+  r.q_fc = o.m.q_fc, r.q_com = o.m.q_com, r.q_r = o.m.q_r, r.q_v = o.m.q_v, r.q_net = o.m.q_net, r.v = o.m.v;
+  if (o.check != Check::no_contact) {
+    const auto c = pose_contacts(part, theta, y, d_f, o);
+    for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
+    r.has_contacts = true;
+  }
+  return r;
+}
+
+PoseOutcome from_row(const store::PoseRow& r) {
+  PoseOutcome o;
+  o.check = static_cast<Check>(r.check);
+  o.s = r.s;
+  o.face = r.face;
+  o.h = r.h;
+  o.m = {r.q_fc, r.q_com, r.q_r, r.q_v, r.q_net, r.v};
+  return o;
+}
+
+struct RowKey {
+  std::int64_t d, t, y;
+  bool operator==(const RowKey&) const = default;
+};
+struct RowKeyHash {
+  std::size_t operator()(const RowKey& k) const {
+    return static_cast<std::size_t>(mix64(static_cast<std::uint64_t>(k.d) ^ mix64(static_cast<std::uint64_t>(k.t) ^
+                                                                                   mix64(static_cast<std::uint64_t>(k.y)))));
+  }
+};
+
+json part_info_json(const PreparedPart& p) {
+  const Part& part = p.part;
+  const Vec3 e = part.bbox_O.extents();
+  json j{{"name", p.spec.name},
+         {"file", p.spec.file.string()},
+         {"format", format_name(part.format)},
+         {"mass", p.spec.mass_g},
+         {"friction", p.spec.friction},
+         {"volume", part.mass.volume},
+         {"com", vec_json(part.com_file_mm)},
+         {"z_top", part.z_top},
+         {"z_c", p.z_c},
+         {"bbox", {{"min", vec_json(part.bbox_O.min)}, {"max", vec_json(part.bbox_O.max)}, {"extents", vec_json(e)}}},
+         {"triangles", part.mesh_O.triangles.size()}};
+  const auto& sg = p.model->standard_grasp();
+  j["v_std"] = sg ? json(sg->v_std) : json(nullptr);
+  j["standard_radius"] = sg ? json(sg->radius) : json(nullptr);
+  return j;
+}
+
+json warnings_json(const Part& part) {
+  json w = json::array();
+  for (const Warning& x : part.warnings) w.push_back({{"code", x.code}, {"message", x.message}});
+  return w;
+}
+
+}  // namespace
+
+DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
+  const auto t_start = Clock::now();
+  DesignRun run;
+  run.job = job_in;
+  const Job& job = run.job;
+  job.validate();
+  ensure_output_dir(options.out_dir);
+  run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
+  auto db = store::ResultsStore::open(run.db_path);
+
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+
+  // Load every part (in parallel; each slot is its own).
+  const auto t_load = Clock::now();
+  run.parts.resize(job.parts.size());
+  std::vector<std::string> errors(job.parts.size());
+  std::atomic<std::size_t> loaded{0};
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, job.parts.size(), [&](std::size_t i) {
+      try {
+        run.parts[i] = prepare_part(job.parts[i], job);
+      } catch (const InputError& e) {
+        errors[i] = "parts[" + std::to_string(i) + "] '" + job.parts[i].name + "': " + e.what();
+      }
+      if (options.progress) options.progress("load", ++loaded, job.parts.size());
+    });
+  });
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") + e);
+  }
+  run.times.load_s = seconds_since(t_load);
+
+  // Provenance first, so that even an interrupted run is recorded.
+  store::RunRecord rec;
+  rec.started = store::utc_now();
+  rec.version = kVersion;
+  rec.git_revision = kGitRevision;
+  rec.job_path = job.path.string();
+  rec.settings_json = job_settings_json(job).dump();
+  rec.seed = job.quality.seed;
+  run.started = rec.started;
+  run.run_id = db->begin_run(rec);
+
+  SearchResult& r = run.result;
+  r.grid = make_grid(job.grasp_space);
+  r.designs = job.finger.d_f;
+  const PoseGrid& g = r.grid;
+  const std::size_t nt = g.theta.size(), ny = g.y_o.size(), nd = r.designs.size();
+  r.outcomes.assign(run.parts.size(), std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(nt * ny)));
+
+  // What the store already has, and what is left to compute.
+  std::vector<std::int64_t> part_ids(run.parts.size());
+  std::vector<std::vector<std::size_t>> todo(run.parts.size());  // θ indices per part
+  double store_s = 0.0;
+  std::size_t total_tasks = 0;
+  for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
+    const auto t0 = Clock::now();
+    const PreparedPart& p = run.parts[pi];
+    store::PartRecord pr;
+    pr.cache_key = part_cache_key(p, job, options.lp);
+    pr.name = p.spec.name;
+    pr.file = p.spec.file.string();
+    pr.info_json = part_info_json(p).dump();
+    pr.warnings_json = warnings_json(p.part).dump();
+    for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
+    part_ids[pi] = db->part_id(pr);
+    db->add_run_part(run.run_id, part_ids[pi], static_cast<int>(pi));
+    std::unordered_map<RowKey, store::PoseRow, RowKeyHash> have;
+    for (const store::PoseRow& row : db->rows(part_ids[pi])) have.emplace(RowKey{row.d_q, row.theta_q, row.y_q}, row);
+    store_s += seconds_since(t0);
+    for (std::size_t ti = 0; ti < nt; ++ti) {
+      bool complete = true;
+      for (std::size_t di = 0; di < nd && complete; ++di) {
+        for (std::size_t yi = 0; yi < ny; ++yi) {
+          auto it = have.find(RowKey{store::quantize(r.designs[di]), store::quantize(g.theta[ti]), store::quantize(g.y_o[yi])});
+          if (it == have.end()) {
+            complete = false;
+            break;
+          }
+          r.outcomes[pi][di][ti * ny + yi] = from_row(it->second);
+        }
+      }
+      if (complete) {
+        run.reused_rows += nd * ny;
+      } else {
+        todo[pi].push_back(ti);
+      }
+    }
+    total_tasks += todo[pi].size();
+  }
+
+  // Compute the rest in batches; each batch is stored in one transaction, so a run that
+  // is killed loses at most the batch in flight.
+  const auto t_search = Clock::now();
+  double store_insert_s = 0.0;
+  tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
+  std::atomic<std::size_t> done{0};
+  const std::size_t batch = 64;
+  for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
+    const PreparedPart& p = run.parts[pi];
+    for (std::size_t b0 = 0; b0 < todo[pi].size(); b0 += batch) {
+      const std::size_t b1 = std::min(todo[pi].size(), b0 + batch);
+      arena.execute([&] {
+        tbb::parallel_for(b0, b1, [&](std::size_t k) {
+          const std::size_t ti = todo[pi][k];
+          std::vector<std::vector<PoseOutcome>> slab;
+          evaluate_theta(p, job, g, ti, tws.local(), slab);
+          for (std::size_t di = 0; di < nd; ++di) {
+            std::copy(slab[di].begin(), slab[di].end(), r.outcomes[pi][di].begin() + static_cast<long>(ti * ny));
+          }
+          if (options.progress) options.progress("search", ++done, total_tasks);
+        });
+      });
+      const auto t0 = Clock::now();
+      std::vector<store::PoseRow> rows;
+      rows.reserve((b1 - b0) * nd * ny);
+      for (std::size_t k = b0; k < b1; ++k) {
+        const std::size_t ti = todo[pi][k];
+        for (std::size_t di = 0; di < nd; ++di) {
+          for (std::size_t yi = 0; yi < ny; ++yi) {
+            rows.push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], r.outcomes[pi][di][ti * ny + yi]));
+          }
+        }
+      }
+      db->insert(part_ids[pi], rows);
+      run.computed_rows += rows.size();
+      store_s += seconds_since(t0);
+      store_insert_s += seconds_since(t0);
+    }
+  }
+  arena.execute([&] { summarize(run.parts, job, r, options.lp); });
+  for (const SearchWorkspace& ws : tws) {
+    r.stats.lp_solves += ws.lp_solves;
+    r.stats.line_queries += ws.line_queries;
+  }
+  r.stats.poses = run.computed_rows;
+  run.times.store_s = store_s;
+  run.times.search_s = seconds_since(t_search) - store_insert_s;
+  r.stats.search_s = run.times.search_s;
+
+  const auto t_out = Clock::now();
+  const json result = result_json(run);
+  if (options.write_outputs) {
+    write_text_file(options.out_dir / "result.json", result.dump(2) + "\n");
+    write_tables(run, options.out_dir);
+  }
+  run.times.output_s = seconds_since(t_out);
+  const auto t_fin = Clock::now();
+  db->finish_run(run.run_id, result.dump());
+  run.times.store_s += seconds_since(t_fin);
+  run.times.total_s = seconds_since(t_start);
+  return run;
+}
+
+}  // namespace fingerforge
