@@ -1,0 +1,256 @@
+// fingerforge design end to end: reuse when a part is added, resume after kill -9,
+// identical results on 1 and 2 threads, the demo job, and a job over corpus parts.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "fingerforge/design/run.hpp"
+#include "fingerforge/part/readers.hpp"
+#include "fingerforge/store/store.hpp"
+#include "support/support.hpp"
+
+namespace fingerforge {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// result.json without its provenance block, and every CSV: what must be byte-identical.
+std::string results_of(const fs::path& out) {
+  json j = json::parse(slurp(out / "result.json"));
+  j.erase("provenance");
+  std::string s = j.dump();
+  for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
+                          "epsilon_comparison.csv"}) {
+    s += "\n--" + std::string(csv) + "\n" + slurp(out / csv);
+  }
+  return s;
+}
+
+void write_parts(const fs::path& dir) {
+  fs::create_directories(dir);
+  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(40, 25, 200), 0, 20), dir / "ellipse.stl");
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 15), dir / "rect.stl");
+  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(30, 30, 300), 0, 12), dir / "disc.stl");
+}
+
+std::string job_text(const std::vector<std::string>& names, const std::string& extra = "") {
+  std::string s = extra + "finger: {d_f: [5, 11, 17, 25]}\nparts:\n";
+  for (const std::string& n : names) s += "  - {name: " + n + ", file: parts/" + n + ".stl, mass: 100}\n";
+  return s;
+}
+
+TEST(DesignRun, AddingAPartComputesOnlyThatPart) {
+  test::TempDir dir("ff-design");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "two.yaml", job_text({"ellipse", "rect"}));
+  test::write_text(dir / "three.yaml", job_text({"ellipse", "rect", "disc"}));
+  DesignRunOptions opt;
+  opt.out_dir = dir / "out2";
+  opt.db = dir / "shared.db";
+  const DesignRun a = run_design(read_job(dir / "two.yaml"), opt);
+  const std::uint64_t per_part = 4 * 63 * 21;
+  EXPECT_EQ(a.computed_rows, 2 * per_part);
+  EXPECT_EQ(a.reused_rows, 0u);
+  opt.out_dir = dir / "out3";
+  const DesignRun b = run_design(read_job(dir / "three.yaml"), opt);
+  EXPECT_EQ(b.computed_rows, per_part);
+  EXPECT_EQ(b.reused_rows, 2 * per_part);
+  // The reused parts' results are those computed before.
+  for (std::size_t p = 0; p < 2; ++p) {
+    for (std::size_t d = 0; d < 4; ++d) {
+      for (std::size_t k = 0; k < a.result.grid.size(); ++k) {
+        ASSERT_EQ(a.result.outcomes[p][d][k].m.q_net, b.result.outcomes[p][d][k].m.q_net);
+        ASSERT_EQ(a.result.outcomes[p][d][k].check, b.result.outcomes[p][d][k].check);
+      }
+    }
+  }
+  // A changed setting that rows depend on is not reused.
+  test::write_text(dir / "seed.yaml", job_text({"ellipse"}, "quality: {seed: 7}\n"));
+  opt.out_dir = dir / "outs";
+  const DesignRun c = run_design(read_job(dir / "seed.yaml"), opt);
+  EXPECT_EQ(c.computed_rows, per_part);
+}
+
+TEST(DesignRun, SameResultsOnOneAndTwoThreads) {
+  test::TempDir dir("ff-design");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "job.yaml", job_text({"ellipse", "rect", "disc"}));
+  const auto r1 = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --threads 1 --out '" +
+                                        (dir / "o1").string() + "'");
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  const auto r2 = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --threads 2 --out '" +
+                                        (dir / "o2").string() + "'");
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_EQ(results_of(dir / "o1"), results_of(dir / "o2"));
+  EXPECT_NE(r1.out.find("chosen design: d_f = "), std::string::npos) << r1.out;
+}
+
+TEST(DesignRun, ResumesAfterKill9WithIdenticalResults) {
+  test::TempDir dir("ff-design");
+  write_parts(dir.path() / "parts");
+  // A finer grid, so that the run lasts long enough to be killed in the middle.
+  test::write_text(dir / "job.yaml",
+                   job_text({"ellipse", "rect", "disc"}, "grasp_space: {theta: {from: 0, to: 6.28, step: 0.005}}\n"));
+  const std::string exe = std::getenv("FINGERFORGE_EXE") ? std::getenv("FINGERFORGE_EXE") : FINGERFORGE_EXE_DEFAULT;
+  const fs::path killed = dir / "killed";
+  bool killed_mid_run = false;
+  for (int attempt = 0; attempt < 3 && !killed_mid_run; ++attempt) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      freopen("/dev/null", "w", stdout);
+      freopen("/dev/null", "w", stderr);
+      execl(exe.c_str(), exe.c_str(), "design", (dir / "job.yaml").c_str(), "--out", killed.c_str(), "--threads", "2",
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Kill once some rows are stored but not all.
+    const auto t0 = std::chrono::steady_clock::now();
+    bool stored_some = false;
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (fs::exists(killed / "fingerforge.db")) {
+        try {
+          auto db = store::ResultsStore::open(killed / "fingerforge.db");
+          std::size_t rows = 0;
+          for (std::int64_t id = 1; id <= 3; ++id) rows += db->row_count(id);
+          if (rows > 0) {
+            stored_some = true;
+            break;
+          }
+        } catch (...) {
+        }
+      }
+      int st = 0;
+      if (waitpid(pid, &st, WNOHANG) == pid) break;  // finished before we could kill it
+    }
+    kill(pid, SIGKILL);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    killed_mid_run = stored_some && WIFSIGNALED(st) && !fs::exists(killed / "result.json");
+  }
+  ASSERT_TRUE(killed_mid_run) << "could not kill the run in the middle";
+  {
+    auto db = store::ResultsStore::open(killed / "fingerforge.db");
+    EXPECT_TRUE(db->integrity_ok());
+  }
+  const auto resumed = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" +
+                                             killed.string() + "'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("reused"), std::string::npos);
+  const auto fresh = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" +
+                                           (dir / "fresh").string() + "'");
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
+  EXPECT_EQ(results_of(killed), results_of(dir / "fresh"));
+}
+
+TEST(DesignCli, PrintDefaultsIsAValidJob) {
+  const auto r = test::run_fingerforge("design --print-defaults");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("contact_tolerance: 0.1"), std::string::npos);
+  EXPECT_NO_THROW((void)parse_job(r.out, "defaults", "/"));
+}
+
+TEST(DesignCli, BadJobIsAClearErrorAndExit2) {
+  test::TempDir dir("ff-design");
+  test::write_text(dir / "job.yaml", "parts:\n  - {name: a, file: nope.stl, mass: heavy}\n");
+  auto r = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" + (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("job.yaml:2: parts[0].mass: expected a number (g), found 'heavy'"), std::string::npos) << r.err;
+  test::write_text(dir / "job.yaml", "parts:\n  - {name: a, file: nope.stl, mass: 10}\n");
+  r = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" + (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nope.stl: no such file"), std::string::npos) << r.err;
+  // An output path below a regular file.
+  test::write_text(dir / "file", "x");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "ok.yaml", job_text({"rect"}));
+  r = test::run_fingerforge("design '" + (dir / "ok.yaml").string() + "' --out '" + (dir / "file" / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("exists and is not a folder"), std::string::npos) << r.err;
+  // A contact depth outside the part's height.
+  test::write_text(dir / "deep.yaml", "grasp_space: {depth: 40}\n" + job_text({"rect"}));
+  r = test::run_fingerforge("design '" + (dir / "deep.yaml").string() + "' --out '" + (dir / "o").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("grasp_space.depth: 40 mm is not inside part 'rect', which is 15 mm tall"), std::string::npos)
+      << r.err;
+}
+
+TEST(DemoCli, DemoJobRunsEndToEnd) {
+  test::TempDir dir("ff-demo");
+  const auto r = test::run_fingerforge("demo --out '" + dir.path().string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("demo result: the fingertip with d_f = "), std::string::npos) << r.out;
+  const json j = json::parse(slurp(dir / "result.json"));
+  ASSERT_EQ(j["parts"].size(), 5u);
+  ASSERT_EQ(j["designs"].size(), 15u);
+  ASSERT_FALSE(j["chosen"].is_null());
+  for (const auto& d : j["designs"]) {
+    for (const auto& p : d["parts"]) {
+      EXPECT_TRUE(p["feasible_count"].is_number_integer());
+      std::size_t total = p["feasible_count"].get<std::size_t>();
+      for (const char* k : {"no_contact", "contact_feasibility", "base_collision", "stroke", "force_closure"}) {
+        total += p["rejected"][k].get<std::size_t>();
+      }
+      EXPECT_EQ(total, 63u * 21u);
+      if (!p["best"].is_null()) {
+        EXPECT_EQ(p["best"]["contacts"].size(), 3u);
+        EXPECT_TRUE(p["best"]["epsilon"].is_number());
+        const double n = std::hypot(p["best"]["contacts"][0]["n"][0].get<double>(),
+                                    p["best"]["contacts"][0]["n"][1].get<double>(),
+                                    p["best"]["contacts"][0]["n"][2].get<double>());
+        EXPECT_NEAR(n, 1.0, 1e-12);
+      }
+    }
+  }
+  // The chosen design is the best FS among the feasible designs.
+  double best = -1;
+  for (const auto& d : j["designs"]) {
+    if (d["feasible_for_set"].get<bool>()) best = std::max(best, d["fs"].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(j["chosen"]["fs"].get<double>(), best);
+  for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
+                          "epsilon_comparison.csv"}) {
+    EXPECT_TRUE(fs::file_size(dir / csv) > 40) << csv;
+  }
+}
+
+TEST(DesignCli, JobOverThreeCorpusParts) {
+  const auto corpus = test::corpus_dir();
+  if (!corpus) GTEST_SKIP() << "../shared/data/objects is not present: corpus job skipped";
+  test::TempDir dir("ff-corpus");
+  std::ostringstream job;
+  job << "finger: {d_f: [7, 15, 25]}\nparts:\n"
+      << "  - {name: block, file: '" << (*corpus / "ycb-kwonathan-ycb_urdfs/036_wood_block.stl").string()
+      << "', units: m, mass: 400}\n"
+      << "  - {name: can, file: '" << (*corpus / "ycb-eleramp-pybullet-object-models/YcbTomatoSoupCan.obj").string()
+      << "', units: m, mass: 350}\n"
+      << "  - {name: nut, file: '" << (*corpus / "debian-occt-misc/Pump_Nut.step").string()
+      << "', up: +y, mass: 190}\n";
+  test::write_text(dir / "job.yaml", job.str());
+  const auto r = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" + dir.path().string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(slurp(dir / "result.json"));
+  ASSERT_EQ(j["parts"].size(), 3u);
+  EXPECT_NEAR(j["parts"][0]["bbox"]["extents"][2].get<double>(), 206, 2);
+  // Either a chosen design or the reason there is none.
+  EXPECT_TRUE(!j["chosen"].is_null() || j["why_none"].is_string());
+}
+
+}  // namespace
+}  // namespace fingerforge
