@@ -1,0 +1,143 @@
+// fingerforge bench [JOB]: the design run in-process, timed per stage (issue 4 item 9).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+
+#ifdef FINGERFORGE_HAVE_OCCT
+#include "fingerforge/cad/demo_parts.hpp"
+#endif
+
+namespace fingerforge::cli {
+
+grasp::LpBackend lp_backend_arg(const std::string& name);
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct BenchArgs {
+  std::string job;
+  bool json = false;
+  bool scale = false;
+  int threads = 0;
+  std::string lp = "in-house";
+  std::string work;
+};
+
+Job demo_job(const fs::path& dir) {
+#ifdef FINGERFORGE_HAVE_OCCT
+  const auto files = write_demo_parts(dir / "parts", DemoPartOptions{});
+  Job job;
+  for (const DemoPartFiles& f : files) {
+    PartSpec p;
+    p.name = f.part.name;
+    p.file = f.part.paper_object ? f.step : f.stl;
+    p.mass_g = f.mass_g;
+    p.friction = f.part.friction;
+    job.parts.push_back(p);
+  }
+  job.path = dir / "demo.yaml";
+  return job;
+#else
+  (void)dir;
+  throw InputError("bench: without a job file the bench runs the demo parts, which need OpenCASCADE");
+#endif
+}
+
+json stage_json(const DesignRun& r) {
+  return {{"load_s", r.times.load_s},
+          {"search_s", r.times.search_s},
+          {"store_s", r.times.store_s},
+          {"output_s", r.times.output_s},
+          {"total_s", r.times.total_s},
+          {"poses", r.result.stats.poses},
+          {"lp_solves", r.result.stats.lp_solves},
+          {"line_queries", r.result.stats.line_queries}};
+}
+
+DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
+  DesignRunOptions opt;
+  opt.out_dir = dir / tag;
+  opt.db = dir / (tag + ".db");
+  std::error_code ec;
+  fs::remove(*opt.db, ec);  // a fresh store: everything is computed
+  fs::remove(dir / (tag + ".db-wal"), ec);
+  fs::remove(dir / (tag + ".db-shm"), ec);
+  opt.threads = threads;
+  opt.lp = lp;
+  return run_design(job, opt);
+}
+
+void print_run(const char* title, const DesignRun& r) {
+  const auto& s = r.result.stats;
+  std::printf("%s\n", title);
+  std::printf("  load    %8.4f s  (%zu parts)\n", r.times.load_s, r.parts.size());
+  std::printf("  search  %8.4f s  %10.0f poses/s  %10.0f LP solves/s  %10.0f line queries/s\n", r.times.search_s,
+              static_cast<double>(s.poses) / r.times.search_s, static_cast<double>(s.lp_solves) / r.times.search_s,
+              static_cast<double>(s.line_queries) / r.times.search_s);
+  std::printf("  store   %8.4f s\n  output  %8.4f s\n  total   %8.4f s  (%llu poses, %llu LP solves, %llu line queries)\n",
+              r.times.store_s, r.times.output_s, r.times.total_s, static_cast<unsigned long long>(s.poses),
+              static_cast<unsigned long long>(s.lp_solves), static_cast<unsigned long long>(s.line_queries));
+}
+
+void run_bench(const BenchArgs& a) {
+  const fs::path dir = a.work.empty() ? fs::temp_directory_path() / ("fingerforge-bench-" + std::to_string(::getpid()))
+                                      : fs::path(a.work);
+  ensure_output_dir(dir);
+  Job job = a.job.empty() ? demo_job(dir) : read_job(a.job);
+  const grasp::LpBackend lp = lp_backend_arg(a.lp);
+  const DesignRun base = timed_run(job, dir, "base", a.threads, lp);
+  const DesignRun one = timed_run(job, dir, "one", 1, lp);
+  json out = stage_json(base);
+  out["threads_1_search_s"] = one.times.search_s;
+  out["thread_speedup"] = one.times.search_s / base.times.search_s;
+  std::optional<DesignRun> fine;
+  if (a.scale) {
+    Job f = job;
+    f.grasp_space.theta.step /= 10;
+    f.grasp_space.y_o.step /= 10;
+    fine = timed_run(f, dir, "scale", a.threads, lp);
+    out["scale"] = stage_json(*fine);
+    out["scale"]["pose_ratio"] = static_cast<double>(fine->result.stats.poses) / static_cast<double>(base.result.stats.poses);
+    out["scale"]["time_ratio"] = fine->times.search_s / base.times.search_s;
+  }
+  if (a.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    print_run("design run, all threads:", base);
+    std::printf("search on 1 thread: %.4f s; speed-up with all threads: %.2fx\n", one.times.search_s,
+                one.times.search_s / base.times.search_s);
+    if (fine) {
+      print_run("10x finer theta and y_o steps:", *fine);
+      std::printf("finer grid: %.1fx the poses, %.1fx the search time\n", out["scale"]["pose_ratio"].get<double>(),
+                  out["scale"]["time_ratio"].get<double>());
+    }
+  }
+  if (a.work.empty()) {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Time a design run per stage (default: the demo parts, SPEC's default "
+                                              "spaces), on all threads and on one; --scale adds a 10x finer grid");
+  cmd->add_option("job", a->job, "job file (default: the demo job)");
+  cmd->add_flag("--json", a->json, "print JSON: load_s, search_s, store_s, output_s, total_s, poses, lp_solves, …");
+  cmd->add_flag("--scale", a->scale, "also run with theta and y_o steps ten times finer");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp");
+  cmd->add_option("--work", a->work, "keep the bench's parts, stores and outputs in this folder");
+  cmd->callback([a] { run_bench(*a); });
+}
+
+}  // namespace fingerforge::cli
