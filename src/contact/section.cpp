@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fingerforge/core/error.hpp"
+
 namespace fingerforge {
 
 namespace {
@@ -162,6 +164,93 @@ LineHits section_hits(const Section& section, double theta, double lateral) {
       const Projected p = project(g, c, sn);
       double s;
       if (s_at(p, lateral, s)) emit(s, p.n_dot_x, g);
+    }
+  });
+}
+
+SectionIndex::SectionIndex(const Section& section) : section_(&section) {
+  const std::size_t n = section.segments.size();
+  order_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) order_[i] = i;
+  double extent = 0.0;
+  for (const SectionSegment& g : section.segments) {
+    extent = std::max({extent, std::abs(g.a.x()), std::abs(g.a.y()), std::abs(g.b.x()), std::abs(g.b.y())});
+  }
+  margin_ = 1e-9 * (extent + 1.0);
+  if (n == 0) return;
+  // Median splits along the longer box side; leaves of up to 4 segments.
+  struct Build {
+    std::uint32_t node, begin, end;
+  };
+  auto box_of = [&](std::uint32_t b, std::uint32_t e, Vec2& lo, Vec2& hi) {
+    lo = Vec2(INFINITY, INFINITY);
+    hi = Vec2(-INFINITY, -INFINITY);
+    for (std::uint32_t k = b; k < e; ++k) {
+      const SectionSegment& g = section.segments[order_[k]];
+      lo = lo.cwiseMin(g.a).cwiseMin(g.b);
+      hi = hi.cwiseMax(g.a).cwiseMax(g.b);
+    }
+  };
+  nodes_.push_back({});
+  std::vector<Build> stack{{0, 0, static_cast<std::uint32_t>(n)}};
+  while (!stack.empty()) {
+    const Build b = stack.back();
+    stack.pop_back();
+    Node node;
+    box_of(b.begin, b.end, node.lo, node.hi);
+    if (b.end - b.begin <= 4) {
+      node.first = b.begin;
+      node.count = b.end - b.begin;
+      nodes_[b.node] = node;
+      continue;
+    }
+    const int axis = (node.hi.x() - node.lo.x()) >= (node.hi.y() - node.lo.y()) ? 0 : 1;
+    const std::uint32_t mid = b.begin + (b.end - b.begin) / 2;
+    std::nth_element(order_.begin() + b.begin, order_.begin() + mid, order_.begin() + b.end,
+                     [&](std::uint32_t x, std::uint32_t y) {
+                       const SectionSegment& gx = section.segments[x];
+                       const SectionSegment& gy = section.segments[y];
+                       const double cx = gx.a[axis] + gx.b[axis], cy = gy.a[axis] + gy.b[axis];
+                       return cx != cy ? cx < cy : x < y;
+                     });
+    node.first = static_cast<std::uint32_t>(nodes_.size());
+    node.count = 0;
+    nodes_[b.node] = node;
+    nodes_.push_back({});
+    nodes_.push_back({});
+    stack.push_back({node.first, b.begin, mid});
+    stack.push_back({node.first + 1, mid, b.end});
+  }
+}
+
+LineHits SectionIndex::hits(double theta, double l) const {
+  if (section_ == nullptr || nodes_.empty()) return {};
+  const double c = std::cos(theta), sn = std::sin(theta);
+  // The visitor walks the boxes the line crosses; select_hits walks twice, and its choice
+  // does not depend on the visiting order.
+  return select_hits([&](const auto& emit) {
+    // Depth ≤ ⌈log2 n⌉ + 1 ≤ 33 for 32-bit indices; each level leaves one node on the stack.
+    std::uint32_t stack[64];
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
+      // Lateral range of the box: l = −x·sin θ + y·cos θ is linear, so its corners bound it.
+      const double a = -node.lo.x() * sn, b = -node.hi.x() * sn;
+      const double e = node.lo.y() * c, f = node.hi.y() * c;
+      if (l < std::min(a, b) + std::min(e, f) - margin_ || l > std::max(a, b) + std::max(e, f) + margin_) continue;
+      if (node.count == 0) {
+        FF_ASSERT(top + 2 <= 64, "section index deeper than its bound");
+        stack[top++] = node.first;
+        stack[top++] = node.first + 1;
+        continue;
+      }
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const SectionSegment& g = section_->segments[order_[k]];
+        const Projected p = project(g, c, sn);
+        double s;
+        if (s_at(p, l, s)) emit(s, p.n_dot_x, g);
+      }
     }
   });
 }

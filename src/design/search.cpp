@@ -49,6 +49,31 @@ const char* check_name(Check c) {
 
 PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
 
+PreparedPart& PreparedPart::operator=(PreparedPart&& o) noexcept {
+  spec = std::move(o.spec);
+  part = std::move(o.part);
+  z_c = o.z_c;
+  section = std::move(o.section);
+  section_index = SectionIndex(section);  // rebuilt: it points into this part's section
+  part_key = o.part_key;
+  quality = o.quality;
+  model = std::move(o.model);
+  return *this;
+}
+
+PreparedPart& PreparedPart::operator=(const PreparedPart& o) {
+  if (this == &o) return *this;
+  spec = o.spec;
+  part = o.part;
+  z_c = o.z_c;
+  section = o.section;
+  section_index = SectionIndex(section);
+  part_key = o.part_key;
+  quality = o.quality;
+  model = o.model;
+  return *this;
+}
+
 PreparedPart prepare_part(const PartSpec& spec, const Job& job) {
   return prepare_part(spec, load_part(spec.file, spec.load), job);
 }
@@ -69,6 +94,7 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
                      fmt(height) + " mm tall; the contact plane must cut the part");
   }
   p.section = cross_section(p.part.mesh_O, p.z_c);
+  p.section_index = SectionIndex(p.section);
   p.part_key = fnv1a64(spec.name);
   const Vec3 e = p.part.bbox_O.extents();
   p.quality.mu = spec.friction;
@@ -119,9 +145,9 @@ double robustness(const PreparedPart& part, const Job& job, double theta, double
     const double th = theta + d.d_theta;
     const double y = y_o + d.d_y;
     const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
-    const LineHits a = section_hits(part.section, th, lateral[0]);
-    const LineHits b = section_hits(part.section, th, lateral[1]);
-    const LineHits c = section_hits(part.section, th, lateral[2]);
+    const LineHits a = part.section_index.hits(th, lateral[0]);
+    const LineHits b = part.section_index.hits(th, lateral[1]);
+    const LineHits c = part.section_index.hits(th, lateral[2]);
     ws.line_queries += 3;
     if (!a.first.hit || !b.last.hit || !c.last.hit) continue;  // checks 2–4 are skipped (SPEC §6)
     const LineHit* h[3] = {&a.first, &b.last, &c.last};

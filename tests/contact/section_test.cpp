@@ -74,6 +74,14 @@ void cross_check(const TriangleMesh& mesh, std::mt19937_64& rng, int n_lines, St
       const Vec3 origin = lateral * os.y_g() + Vec3(0, 0, z_c);
       const LineHits fast = os.hits(lateral);
       const LineHits direct = section_hits(sec, theta, lateral);
+      const LineHits indexed = SectionIndex(sec).hits(theta, lateral);
+      ASSERT_EQ(indexed.first.hit, direct.first.hit);
+      if (indexed.first.hit) {
+        EXPECT_EQ(indexed.first.s, direct.first.s);
+        EXPECT_EQ(indexed.last.s, direct.last.s);
+        EXPECT_EQ(indexed.first.face, direct.first.face);
+        EXPECT_EQ(indexed.last.face, direct.last.face);
+      }
       ASSERT_EQ(direct.first.hit, fast.first.hit);
       if (direct.first.hit) {
         // Bitwise the same as the sorted query: Q_r's perturbed poses and the grid agree.

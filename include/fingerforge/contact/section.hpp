@@ -76,7 +76,28 @@ class OrientedSection {
 };
 
 // The same hits as OrientedSection(section, theta).hits(lateral), bitwise, by one scan of
-// every segment: for single queries at arbitrary θ (the perturbed poses of Q_r).
+// every segment: the slow reference for single queries at arbitrary θ.
 [[nodiscard]] LineHits section_hits(const Section& section, double theta, double lateral);
+
+// A bounding-volume hierarchy over the section's segments for single queries at arbitrary
+// θ (the perturbed poses of Q_r): the same hits as section_hits, bitwise, visiting only the
+// boxes the line crosses. Keeps a pointer to the section, which must outlive it.
+class SectionIndex {
+ public:
+  SectionIndex() = default;
+  explicit SectionIndex(const Section& section);
+  [[nodiscard]] LineHits hits(double theta, double lateral) const;
+
+ private:
+  struct Node {
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // box of the segments below
+    std::uint32_t first = 0;  // leaf: first index into order_; inner: left child (right = left + 1)
+    std::uint32_t count = 0;  // leaf: number of segments; inner: 0
+  };
+  const Section* section_ = nullptr;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> order_;  // segment indices, leaves contiguous
+  double margin_ = 0.0;               // box test slack for rounding
+};
 
 }  // namespace fingerforge

@@ -38,12 +38,20 @@ struct PoseGrid {
 };
 [[nodiscard]] PoseGrid make_grid(const GraspSpaceSettings& space);
 
-// A part ready for the search: loaded, framed, cut at the contact plane. Immutable.
+// A part ready for the search: loaded, framed, cut at the contact plane. Immutable; not
+// copyable once indexed (the index points into the section), but movable.
 struct PreparedPart {
+  PreparedPart() = default;
+  PreparedPart(PreparedPart&& other) noexcept { *this = std::move(other); }
+  PreparedPart& operator=(PreparedPart&& other) noexcept;
+  PreparedPart(const PreparedPart& other) { *this = other; }
+  PreparedPart& operator=(const PreparedPart& other);
+
   PartSpec spec;
   Part part;
   double z_c = 0.0;                 // contact plane z in O (mm)
   Section section;
+  SectionIndex section_index;       // over `section`: single queries at arbitrary θ (Q_r)
   std::uint64_t part_key = 0;       // FNV-1a of the name (SPEC §6)
   grasp::QualitySettings quality;   // µ, box, d_f,max, ε settings
   std::optional<grasp::QualityModel> model;
