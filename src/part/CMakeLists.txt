@@ -1,6 +1,7 @@
 fingerforge_module(part
   mesh.cpp
   formats.cpp
+  reader_util.cpp
   stl_reader.cpp
   obj_reader.cpp
   ply_reader.cpp

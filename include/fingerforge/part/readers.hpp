@@ -57,4 +57,9 @@ struct ReadOptions {
 void write_stl_binary(const TriangleMesh& mesh, const std::filesystem::path& path,
                       std::string_view header = "fingerforge");
 
+// 3MF of a mesh through lib3mf: one mesh object called `name`, one build item, unit
+// millimetre. Deterministic bytes (the UUIDs are derived from the content). InputError
+// naming the path when it cannot be written.
+void write_3mf(const TriangleMesh& mesh, const std::filesystem::path& path, const std::string& name);
+
 }  // namespace fingerforge
