@@ -2,5 +2,6 @@
 fingerforge_module(contact
   section.cpp
   ray_mesh.cpp
+  point_band.cpp
 )
 target_link_libraries(fingerforge_contact PUBLIC fingerforge_part fingerforge_core)

@@ -97,6 +97,14 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   for (const Vec3& v : m.vertices) f.bytes(v.data(), 3 * sizeof(double));
   f.bytes(&nt, sizeof nt);
   if (nt) f.bytes(m.triangles.data(), nt * sizeof(Triangle));
+  const PointCloud& cl = p.part.cloud_O;
+  const std::uint64_t np = cl.points.size();
+  f.bytes(&np, sizeof np);
+  for (std::size_t i = 0; i < cl.points.size(); ++i) {
+    f.bytes(cl.points[i].data(), 3 * sizeof(double));
+    if (i < cl.normals.size()) f.bytes(cl.normals[i].data(), 3 * sizeof(double));
+  }
+  f.f64(job.finger.point_cloud_radius);
   // Every setting a row depends on (d_f, θ, y_o are in the row's own key).
   f.f64(job.grasp_space.depth);
   f.f64(job.finger.tip_depth);
@@ -274,6 +282,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
     pr.info_json = part_info_json(p).dump();
     pr.warnings_json = warnings_json(p.part).dump();
     for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
+    for (const BandPoint& b : p.band.points) pr.section.insert(pr.section.end(), {b.xy.x(), b.xy.y(), b.xy.x(), b.xy.y()});
     part_ids[pi] = db->part_id(pr);
     db->add_run_part(run.run_id, part_ids[pi], static_cast<int>(pi));
     std::unordered_map<RowKey, store::PoseRow, RowKeyHash> have;

@@ -55,6 +55,7 @@ PreparedPart& PreparedPart::operator=(PreparedPart&& o) noexcept {
   z_c = o.z_c;
   section = std::move(o.section);
   section_index = SectionIndex(section);  // rebuilt: it points into this part's section
+  band = std::move(o.band);
   part_key = o.part_key;
   quality = o.quality;
   model = std::move(o.model);
@@ -68,6 +69,7 @@ PreparedPart& PreparedPart::operator=(const PreparedPart& o) {
   z_c = o.z_c;
   section = o.section;
   section_index = SectionIndex(section);
+  band = o.band;
   part_key = o.part_key;
   quality = o.quality;
   model = o.model;
@@ -82,10 +84,6 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
   PreparedPart p;
   p.spec = spec;
   p.part = std::move(part);
-  if (p.part.is_point_cloud) {
-    throw InputError(spec.file.string() + ": part '" + spec.name +
-                     "' is a point cloud; the design search reads triangle meshes and CAD solids only so far");
-  }
   const double depth = job.grasp_space.depth;
   const double height = p.part.z_top - p.part.bbox_O.min.z();
   p.z_c = p.part.z_top - depth;
@@ -93,8 +91,12 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
     throw InputError("grasp_space.depth: " + fmt(depth) + " mm is not inside part '" + spec.name + "', which is " +
                      fmt(height) + " mm tall; the contact plane must cut the part");
   }
-  p.section = cross_section(p.part.mesh_O, p.z_c);
-  p.section_index = SectionIndex(p.section);
+  if (p.part.is_point_cloud) {
+    p.band = point_band(p.part.cloud_O, p.z_c, job.finger.point_cloud_radius);
+  } else {
+    p.section = cross_section(p.part.mesh_O, p.z_c);
+    p.section_index = SectionIndex(p.section);
+  }
   p.part_key = fnv1a64(spec.name);
   const Vec3 e = p.part.bbox_O.extents();
   p.quality.mu = spec.friction;
@@ -114,9 +116,14 @@ grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y
   grasp::ContactSet c;
   for (int i = 0; i < 3; ++i) {
     c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + o.s[i] * x_g;
-    c[i].n_O = -face_normal(part.part.mesh_O, o.face[i]);
+    c[i].n_O = -part.n_out(o.face[i]);
   }
   return c;
+}
+
+Vec3 PreparedPart::n_out(std::uint32_t id) const {
+  if (part.is_point_cloud) return part.cloud_O.normals[id];
+  return face_normal(part.mesh_O, id);
 }
 
 namespace {
@@ -145,9 +152,12 @@ double robustness(const PreparedPart& part, const Job& job, double theta, double
     const double th = theta + d.d_theta;
     const double y = y_o + d.d_y;
     const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
-    const LineHits a = part.section_index.hits(th, lateral[0]);
-    const LineHits b = part.section_index.hits(th, lateral[1]);
-    const LineHits c = part.section_index.hits(th, lateral[2]);
+    auto query = [&](double l) {
+      return part.is_cloud() ? band_hits(part.band, th, l) : part.section_index.hits(th, l);
+    };
+    const LineHits a = query(lateral[0]);
+    const LineHits b = query(lateral[1]);
+    const LineHits c = query(lateral[2]);
     ws.line_queries += 3;
     if (!a.first.hit || !b.last.hit || !c.last.hit) continue;  // checks 2–4 are skipped (SPEC §6)
     const LineHit* h[3] = {&a.first, &b.last, &c.last};
@@ -161,10 +171,13 @@ double robustness(const PreparedPart& part, const Job& job, double theta, double
   return static_cast<double>(successes) / rs.samples;
 }
 
-void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
-                    SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out) {
+namespace {
+
+// The checks and measures of every pose of one θ, on a mesh section or a point band.
+template <class Oriented>
+void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
+                       SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out, const Oriented& os) {
   const double theta = grid.theta[ti];
-  const OrientedSection os(part.section, theta);
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
   const FingerSettings& fs = job.finger;
   const QualityWeights& w = job.quality.weights;
@@ -235,6 +248,17 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& gr
       o.m.q_r = robustness(part, job, theta, y, d_f, ws);
       o.m.q_net = w.fc * o.m.q_fc + w.com * o.m.q_com + w.r * o.m.q_r + w.v * o.m.q_v;
     }
+  }
+}
+
+}  // namespace
+
+void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
+                    SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out) {
+  if (part.is_cloud()) {
+    evaluate_oriented(part, job, grid, ti, ws, out, OrientedBand(part.band, grid.theta[ti]));
+  } else {
+    evaluate_oriented(part, job, grid, ti, ws, out, OrientedSection(part.section, grid.theta[ti]));
   }
 }
 

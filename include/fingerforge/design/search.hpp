@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/contact/point_band.hpp"
 #include "fingerforge/contact/section.hpp"
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/grasp/quality.hpp"
@@ -50,8 +51,12 @@ struct PreparedPart {
   PartSpec spec;
   Part part;
   double z_c = 0.0;                 // contact plane z in O (mm)
-  Section section;
+  Section section;                  // meshes: the exact cross-section at z_c
   SectionIndex section_index;       // over `section`: single queries at arbitrary θ (Q_r)
+  PointBand band;                   // point clouds: the points within r_pc of the plane
+  [[nodiscard]] bool is_cloud() const { return part.is_point_cloud; }
+  // Outward normal of a hit face (mesh) or point (cloud).
+  [[nodiscard]] Vec3 n_out(std::uint32_t id) const;
   std::uint64_t part_key = 0;       // FNV-1a of the name (SPEC §6)
   grasp::QualitySettings quality;   // µ, box, d_f,max, ε settings
   std::optional<grasp::QualityModel> model;
@@ -71,7 +76,7 @@ struct Measures {
 struct PoseOutcome {
   Check check = Check::no_contact;
   std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
-  std::array<std::uint32_t, 3> face{};       // the hit faces
+  std::array<std::uint32_t, 3> face{};       // the hit faces (meshes) or points (clouds)
   double h = 0.0;                            // finger-base depth (valid from check 3 on)
   Measures m;                                // valid when feasible
   [[nodiscard]] bool feasible() const { return check == Check::feasible; }
