@@ -198,7 +198,7 @@ SectionIndex::SectionIndex(const Section& section) : section_(&section) {
     stack.pop_back();
     Node node;
     box_of(b.begin, b.end, node.lo, node.hi);
-    if (b.end - b.begin <= 4) {
+    if (b.end - b.begin <= 2) {
       node.first = b.begin;
       node.count = b.end - b.begin;
       nodes_[b.node] = node;
@@ -226,9 +226,8 @@ SectionIndex::SectionIndex(const Section& section) : section_(&section) {
 LineHits SectionIndex::hits(double theta, double l) const {
   if (section_ == nullptr || nodes_.empty()) return {};
   const double c = std::cos(theta), sn = std::sin(theta);
-  // The visitor walks the boxes the line crosses; select_hits walks twice, and its choice
-  // does not depend on the visiting order.
-  return select_hits([&](const auto& emit) {
+  // Walks the boxes the line crosses and calls emit for every hit segment.
+  auto walk = [&](const auto& emit) {
     // Depth ≤ ⌈log2 n⌉ + 1 ≤ 33 for 32-bit indices; each level leaves one node on the stack.
     std::uint32_t stack[64];
     std::size_t top = 0;
@@ -252,6 +251,24 @@ LineHits SectionIndex::hits(double theta, double l) const {
         if (s_at(p, l, s)) emit(s, p.n_dot_x, g);
       }
     }
+  };
+  // One walk into a small buffer; a line that meets more segments than it holds (a long
+  // wall cut into many pieces along the line) walks again for each of select_hits' passes.
+  struct Hit {
+    double s, d;
+    const SectionSegment* g;
+  };
+  constexpr std::size_t kBuf = 64;
+  Hit buf[kBuf];
+  std::size_t n = 0;
+  bool overflow = false;
+  walk([&](double s, double d, const SectionSegment& g) {
+    if (n < kBuf) buf[n++] = {s, d, &g};
+    else overflow = true;
+  });
+  if (overflow) return select_hits(walk);
+  return select_hits([&](const auto& emit) {
+    for (std::size_t i = 0; i < n; ++i) emit(buf[i].s, buf[i].d, *buf[i].g);
   });
 }
 

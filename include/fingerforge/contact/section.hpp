@@ -79,7 +79,7 @@ class OrientedSection {
 // every segment: the slow reference for single queries at arbitrary θ.
 [[nodiscard]] LineHits section_hits(const Section& section, double theta, double lateral);
 
-// A bounding-volume hierarchy over the section's segments for single queries at arbitrary
+// A bounding-volume hierarchy (leaves of two segments) over the section's segments for single queries at arbitrary
 // θ (the perturbed poses of Q_r): the same hits as section_hits, bitwise, visiting only the
 // boxes the line crosses. Keeps a pointer to the section, which must outlive it.
 class SectionIndex {
