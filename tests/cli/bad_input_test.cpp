@@ -1,0 +1,164 @@
+// The bad-input catalogue (issue 7 item 1): each case gives the exact error (file or field
+// named, what was expected, what was found) and exit status 2, never a signal; the two
+// warning cases give the warning and a correct result.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+
+#include "fingerforge/part/readers.hpp"
+#include "support/support.hpp"
+
+namespace fingerforge {
+namespace {
+
+namespace fs = std::filesystem;
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fs::create_directories(dir_.path() / "parts");
+    write_stl_binary(test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 15), dir_ / "parts/rect.stl");
+  }
+  // A job over `file` (relative to the job) with optional extra top-level YAML.
+  std::string job(const std::string& file, const std::string& extra = "", const std::string& part_extra = "") {
+    const fs::path p = dir_ / "job.yaml";
+    test::write_text(p, extra + "finger: {d_f: [11]}\nparts:\n  - name: p\n    file: " + file + "\n    mass: 100\n" +
+                            part_extra);
+    return p.string();
+  }
+  test::CommandResult design(const std::string& job_path, const std::string& more = "") {
+    return test::run_fingerforge("design '" + job_path + "' --out '" + (dir_ / "out").string() + "' " + more);
+  }
+  void expect_error(const test::CommandResult& r, const std::string& what) {
+    EXPECT_EQ(r.signal, 0) << "killed by a signal";
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << "stderr: " << r.err;
+  }
+  std::string path(const std::string& rel) const { return (dir_ / rel).string(); }
+  test::TempDir dir_{"ff-bad"};
+};
+
+std::string binary_stl_bytes(std::uint32_t claimed, std::size_t actual_triangles) {
+  std::string s(80, '\0');
+  s.append(reinterpret_cast<const char*>(&claimed), 4);
+  s.append(actual_triangles * 50, '\0');
+  return s;
+}
+
+TEST_F(BadInput, TruncatedBinaryStl) {
+  test::write_text(dir_ / "parts/t.stl", binary_stl_bytes(10, 3));
+  expect_error(design(job("parts/t.stl")), "truncated binary STL: header says 10 triangles");
+}
+
+TEST_F(BadInput, StlCountDisagreesWithSize) {
+  test::write_text(dir_ / "parts/c.stl", binary_stl_bytes(2, 5));
+  expect_error(design(job("parts/c.stl")), "triangle count 2 disagrees with the file size");
+}
+
+TEST_F(BadInput, NonFiniteCoordinates) {
+  test::write_text(dir_ / "parts/n.stl",
+                   "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\n"
+                   "endfacet\nendsolid x\n");
+  expect_error(design(job("parts/n.stl")), "not finite");
+  test::write_text(dir_ / "parts/i.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n");
+  expect_error(design(job("parts/i.obj")), "i.obj: line 3: vertex coordinate 'inf' is not finite");
+}
+
+TEST_F(BadInput, ZeroAreaTrianglesOnly) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  m.triangles = {{0, 1, 2}, {2, 1, 0}, {0, 2, 1}};
+  write_stl_binary(m, dir_ / "parts/z.stl");
+  expect_error(design(job("parts/z.stl")), "no usable triangles: all 3 faces are degenerate");
+}
+
+TEST_F(BadInput, EmptyFile) {
+  test::write_text(dir_ / "parts/e.stl", "");
+  expect_error(design(job("parts/e.stl")), "e.stl: the file is empty");
+}
+
+TEST_F(BadInput, DirectoryOrMissingFileAsAPart) {
+  fs::create_directories(dir_ / "parts/d.stl");
+  expect_error(design(job("parts/d.stl")), "d.stl: is a directory, expected a part file");
+  expect_error(design(job("parts/missing.stl")), "missing.stl: no such file");
+}
+
+TEST_F(BadInput, OpenMeshWithoutCom) {
+  TriangleMesh m = test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 15);
+  m.triangles.pop_back();
+  write_stl_binary(m, dir_ / "parts/open.stl");
+  expect_error(design(job("parts/open.stl")), "open.stl: the mesh is not closed and consistently oriented (3 open "
+                                              "boundary edges");
+}
+
+TEST_F(BadInput, MetresDeclaredAsMmWarnsAndRunsOn) {
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(0.06, 0.04), 0, 0.015), dir_ / "parts/m.stl");
+  // Read as mm the part is 0.06 mm across; a job scaled to that size still runs.
+  const fs::path p = dir_ / "metres.yaml";
+  test::write_text(p, "grasp_space: {depth: 0.005, y_o: {from: -0.01, to: 0.01, step: 0.001}}\n"
+                      "finger: {d_f: [0.011], tip_depth: 0.003, contact_tolerance: 0.0001}\n"
+                      "parts:\n  - {name: p, file: parts/m.stl, mass: 100}\n");
+  const auto ok = design(p.string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.err.find("the part is 0.06 mm across read in mm, implausibly small; it is likely in m (60 mm across): "
+                        "give units m"),
+            std::string::npos)
+      << ok.err;
+  EXPECT_NE(ok.out.find("chosen design"), std::string::npos) << ok.out;
+}
+
+TEST_F(BadInput, ContactDepthOutsideThePart) {
+  expect_error(design(job("parts/rect.stl", "grasp_space: {depth: 15}\n")),
+               "grasp_space.depth: 15 mm is not inside part 'p', which is 15 mm tall");
+}
+
+TEST_F(BadInput, WeightsThatDoNotSumToOne) {
+  expect_error(design(job("parts/rect.stl", "quality: {weights: {fc: 0.3, com: 0.3, r: 0.3, v: 0.3}}\n")),
+               "job.yaml:1: quality.weights: the weights fc 0.3, com 0.3, r 0.3, v 0.3 sum to 1.2; they must sum to 1");
+}
+
+TEST_F(BadInput, EmptyOrNegativeStepRange) {
+  expect_error(design(job("parts/rect.stl", "grasp_space: {theta: {from: 0, to: 1, step: 0}}\n")),
+               "grasp_space.theta.step: expected a positive step, found 0");
+  expect_error(design(job("parts/rect.stl", "grasp_space: {theta: {from: 0, to: 1, step: -0.1}}\n")),
+               "grasp_space.theta.step: expected a positive step, found -0.1");
+}
+
+TEST_F(BadInput, FromGreaterThanTo) {
+  expect_error(design(job("parts/rect.stl", "grasp_space: {y_o: {from: 3, to: -3, step: 1}}\n")),
+               "grasp_space.y_o: 'from' (3) is greater than 'to' (-3)");
+}
+
+TEST_F(BadInput, UnknownKeyWithTheNearestSuggested) {
+  expect_error(design(job("parts/rect.stl", "", "    frictoin: 0.5\n")),
+               "job.yaml:6: parts[0].frictoin: unknown key 'frictoin'; did you mean 'friction'?");
+}
+
+TEST_F(BadInput, WrongType) {
+  const fs::path p = dir_ / "heavy.yaml";
+  test::write_text(p, "parts:\n  - name: p\n    file: parts/rect.stl\n    mass: heavy\n");
+  expect_error(design(p.string()), "heavy.yaml:4: parts[0].mass: expected a number (g), found 'heavy'");
+}
+
+TEST_F(BadInput, OutputPathBelowARegularFile) {
+  test::write_text(dir_ / "plain", "x");
+  const auto r = test::run_fingerforge("design '" + job("parts/rect.stl") + "' --out '" + path("plain/out") + "'");
+  expect_error(r, "plain/out: cannot create the output folder: " + path("plain") + " exists and is not a folder");
+}
+
+TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
+  const auto first = design(job("parts/rect.stl"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path("out/fingerforge.db").c_str(), &db), SQLITE_OK);
+  sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  expect_error(design(job("parts/rect.stl")),
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 1");
+}
+
+}  // namespace
+}  // namespace fingerforge
