@@ -1,5 +1,13 @@
-# Grasp analysis (SPEC §5, §6, §8): being written.
+# Grasp analysis (SPEC §5, §6, §8): grasp matrix and SVD, the force-closure LP (in-house exact
+# solver + Clp reference), the measures, the Ferrari–Canny ε. Depends only on core; Clp and
+# Qhull stay private (their headers never reach the public grasp headers).
 fingerforge_module(grasp
-  placeholder.cpp
+  grasp_matrix.cpp
+  lp.cpp
+  lp_in_house.cpp
+  lp_clp.cpp
+  measures.cpp
+  epsilon.cpp
+  quality.cpp
 )
-target_link_libraries(fingerforge_grasp PUBLIC fingerforge_core)
+target_link_libraries(fingerforge_grasp PUBLIC fingerforge_core PRIVATE PkgConfig::CLP Qhull::qhull_r)

@@ -1,1 +1,2 @@
-fingerforge_test_module(grasp fingerforge_grasp)
+# grasp_tests: every tests/grasp/*_test.cpp. nlohmann_json parses the quality command's output.
+fingerforge_test_module(grasp fingerforge_grasp nlohmann_json::nlohmann_json)
