@@ -202,7 +202,36 @@ class Reader {
 
   void finger(const YAML::Node& n, FingerSettings& f) const {
     expect_map(n, "finger");
-    keys(n, "finger", {"d_f", "d_f_max", "tip_depth", "contact_tolerance", "point_cloud_radius"});
+    keys(n, "finger", {"d_f", "d_f_max", "tip_depth", "contact_tolerance", "point_cloud_radius", "tip_radius",
+                       "tip_height", "base_length", "base_width", "base_height", "mount", "flat"});
+    FingerShapeSettings& sh = f.shape;
+    if (n["tip_radius"]) sh.tip_radius = number(n["tip_radius"], "finger.tip_radius", "mm");
+    if (n["tip_height"]) sh.tip_height = number(n["tip_height"], "finger.tip_height", "mm");
+    if (n["base_length"]) sh.base_length = number(n["base_length"], "finger.base_length", "mm");
+    if (n["base_width"]) sh.base_width = number(n["base_width"], "finger.base_width", "mm");
+    if (n["base_height"]) sh.base_height = number(n["base_height"], "finger.base_height", "mm");
+    if (n["mount"]) {
+      sh.mount = text(n["mount"], "finger.mount");
+      if (sh.mount != "franka" && sh.mount != "flat") {
+        fail(n["mount"], "finger.mount", "expected 'franka' or 'flat', found '" + sh.mount + "'");
+      }
+    }
+    if (const YAML::Node fl = n["flat"]) {
+      expect_map(fl, "finger.flat");
+      keys(fl, "finger.flat", {"plate_thickness", "plate_depth", "bolts_lateral", "bolts_depth", "bolt_pitch_lateral",
+                               "bolt_pitch_depth", "bolt_hole_diameter", "counterbore_diameter", "counterbore_depth"});
+      auto& F = sh.flat;
+      for (auto [key, ptr] : {std::pair{"plate_thickness", &F.plate_thickness}, std::pair{"plate_depth", &F.plate_depth},
+                              std::pair{"bolt_pitch_lateral", &F.bolt_pitch_lateral},
+                              std::pair{"bolt_pitch_depth", &F.bolt_pitch_depth},
+                              std::pair{"bolt_hole_diameter", &F.bolt_hole_diameter},
+                              std::pair{"counterbore_diameter", &F.counterbore_diameter},
+                              std::pair{"counterbore_depth", &F.counterbore_depth}}) {
+        if (fl[key]) *ptr = number(fl[key], std::string("finger.flat.") + key, "mm");
+      }
+      if (fl["bolts_lateral"]) F.bolts_lateral = static_cast<int>(integer(fl["bolts_lateral"], "finger.flat.bolts_lateral"));
+      if (fl["bolts_depth"]) F.bolts_depth = static_cast<int>(integer(fl["bolts_depth"], "finger.flat.bolts_depth"));
+    }
     if (const YAML::Node d = n["d_f"]) {
       f.d_f.clear();
       if (d.IsSequence()) {
@@ -382,6 +411,14 @@ finger:
   tip_depth: 3                              # h_t, mm
   contact_tolerance: 0.1                    # tau, mm
   point_cloud_radius: 0.5                   # r_pc, mm (point-cloud parts)
+  tip_radius: 1                             # mm, printable finger: half-cylinder tips (docs/fingers.md)
+  tip_height: 4                             # mm, centred on the contact plane
+  base_length: 44                           # mm, along the tip row
+  base_width: 6                             # mm, plate behind the base face
+  base_height: 47                           # mm, tips' bottom to the mount datum
+  mount: franka                             # franka | flat
+  flat: {plate_thickness: 6, plate_depth: 12, bolts_lateral: 2, bolts_depth: 1, bolt_pitch_lateral: 20,
+         bolt_pitch_depth: 6, bolt_hole_diameter: 3.4, counterbore_diameter: 6.5, counterbore_depth: 3.5}
 gripper:
   opening: {min: null, max: null}           # mm, jaw opening range; null: no stroke check
 quality:

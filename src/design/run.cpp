@@ -62,6 +62,16 @@ json job_settings_json(const Job& job) {
                  {"tip_depth", job.finger.tip_depth},
                  {"contact_tolerance", job.finger.contact_tolerance},
                  {"point_cloud_radius", job.finger.point_cloud_radius}};
+  const FingerShapeSettings& sh = job.finger.shape;
+  j["finger"]["shape"] = {{"tip_radius", sh.tip_radius}, {"tip_height", sh.tip_height}, {"base_length", sh.base_length},
+                          {"base_width", sh.base_width}, {"base_height", sh.base_height}, {"mount", sh.mount},
+                          {"flat", {{"plate_thickness", sh.flat.plate_thickness}, {"plate_depth", sh.flat.plate_depth},
+                                    {"bolts_lateral", sh.flat.bolts_lateral}, {"bolts_depth", sh.flat.bolts_depth},
+                                    {"bolt_pitch_lateral", sh.flat.bolt_pitch_lateral},
+                                    {"bolt_pitch_depth", sh.flat.bolt_pitch_depth},
+                                    {"bolt_hole_diameter", sh.flat.bolt_hole_diameter},
+                                    {"counterbore_diameter", sh.flat.counterbore_diameter},
+                                    {"counterbore_depth", sh.flat.counterbore_depth}}}};
   j["gripper"] = {{"opening", {{"min", opt_json(job.gripper.opening_min)}, {"max", opt_json(job.gripper.opening_max)}}}};
   const QualityWeights& w = job.quality.weights;
   const RobustnessSettings& r = job.quality.robustness;

@@ -146,3 +146,19 @@ TEST(Job, NearestKey) {
 
 }  // namespace
 }  // namespace fingerforge
+
+namespace fingerforge {
+namespace {
+
+TEST(Job, FingerShapeKeys) {
+  const Job job = parse_job(std::string("finger:\n  tip_radius: 1.5\n  mount: flat\n  flat: {bolts_lateral: 3}\n") + kMinimal,
+                            "j", "/");
+  EXPECT_EQ(job.finger.shape.tip_radius, 1.5);
+  EXPECT_EQ(job.finger.shape.mount, "flat");
+  EXPECT_EQ(job.finger.shape.flat.bolts_lateral, 3);
+  EXPECT_EQ(error_of(std::string("finger: {mount: gecko}\n") + kMinimal),
+            "job.yaml:1: finger.mount: expected 'franka' or 'flat', found 'gecko'");
+}
+
+}  // namespace
+}  // namespace fingerforge

@@ -26,12 +26,31 @@ struct GraspSpaceSettings {
   void validate(const std::string& field) const;
 };
 
+// The printable finger's shape (issue 6, docs/fingers.md): the job keys finger.tip_radius …
+// finger.mount and finger.flat.*. The cad module turns it into its FingerGeometry
+// (finger_geometry() in fingerforge/cad/finger.hpp), which checks buildability.
+struct FingerShapeSettings {
+  double tip_radius = 1.0;       // mm, the half-cylinder tips' radius
+  double tip_height = 4.0;       // mm, along z, centred on the contact plane
+  double base_length = 44.0;     // mm, lateral, along the tip row
+  double base_width = 6.0;       // mm, plate thickness behind the base face
+  double base_height = 47.0;     // mm, from the tips' bottom up to the mount datum
+  std::string mount = "franka";  // franka | flat
+  struct Flat {
+    double plate_thickness = 6.0, plate_depth = 12.0;
+    int bolts_lateral = 2, bolts_depth = 1;
+    double bolt_pitch_lateral = 20.0, bolt_pitch_depth = 6.0;
+    double bolt_hole_diameter = 3.4, counterbore_diameter = 6.5, counterbore_depth = 3.5;
+  } flat;
+};
+
 struct FingerSettings {
   std::vector<double> d_f = default_d_f();  // mm, the design space
   std::optional<double> d_f_max;           // mm; default: the largest d_f (SPEC §6)
   double tip_depth = 3.0;                  // h_t, mm (§5.2)
   double contact_tolerance = 0.1;          // τ, mm (§5.1)
   double point_cloud_radius = 0.5;         // r_pc, mm (SPEC §3)
+  FingerShapeSettings shape;               // the printable finger (issue 6)
   [[nodiscard]] static std::vector<double> default_d_f();  // 5, 7, …, 33
   [[nodiscard]] double effective_d_f_max() const;
   void validate(const std::string& field) const;
