@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "fingerforge/core/error.hpp"
 #include "lp_backends.hpp"
 
 namespace fingerforge::grasp::detail {
@@ -184,6 +185,7 @@ LpStatus solve_reduced(const ForceClosureLp& lp, LpResult& result) {
 
   const NMat N = lp.svd.null_space();
   const int k = static_cast<int>(N.cols());
+  FF_ASSERT(k >= 1 && k <= kMaxVars, "null-space dimension out of range (σ_1 > 0 gives rank ≥ 1)");
   const double a = pyramid_slope(lp.mu);
 
   ZVec s = ZVec::Zero(k);
