@@ -5,7 +5,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
+#include <tuple>
 #include <chrono>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -352,6 +354,10 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
           }
         }
       }
+      // In key order, so that the B-tree only appends.
+      std::sort(rows.begin(), rows.end(), [](const store::PoseRow& a, const store::PoseRow& b) {
+        return std::tie(a.d_q, a.theta_q, a.y_q) < std::tie(b.d_q, b.theta_q, b.y_q);
+      });
       db->insert(part_ids[pi], rows);
       run.computed_rows += rows.size();
       store_s += seconds_since(t0);

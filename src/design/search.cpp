@@ -309,7 +309,6 @@ std::string join_parts(const std::vector<std::string>& v) {
 void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
   const PoseGrid& g = r.grid;
   r.summaries.assign(r.designs.size(), DesignSummary{});
-  grasp::QualityWorkspace ws(lp);
   for (std::size_t di = 0; di < r.designs.size(); ++di) {
     DesignSummary& ds = r.summaries[di];
     ds.d_f = r.designs[di];
@@ -335,10 +334,6 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
       }
       if (s.best) {
         sum += outs[*s.best].m.q_net;
-        s.best_epsilon = epsilon_of(parts[pi],
-                                    pose_contacts(parts[pi], g.theta_of(*s.best), g.y_o_of(*s.best), ds.d_f,
-                                                  outs[*s.best]),
-                                    ws);
       } else {
         all = false;
         const auto most = std::max_element(s.rejected.begin(), s.rejected.end()) - s.rejected.begin();
@@ -350,6 +345,24 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
     ds.feasible_for_set = all && !parts.empty();
     ds.fs = ds.feasible_for_set ? sum / static_cast<double>(parts.size()) : 0.0;
     ds.why_infeasible = join_parts(why);
+  }
+  // ε of every design's best grasps (Qhull, ~1.4 ms each), in parallel, one slot each.
+  {
+    std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (design, part)
+    for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+      for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+        if (r.summaries[di].parts[pi].best) jobs.emplace_back(di, pi);
+      }
+    }
+    tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
+    tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+      const auto [di, pi] = jobs[i];
+      PartDesignSummary& s = r.summaries[di].parts[pi];
+      const std::size_t k = *s.best;
+      s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), r.designs[di],
+                                                           r.outcomes[pi][di][k]),
+                                  tws.local());
+    });
   }
   // The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
   r.chosen.reset();
@@ -383,10 +396,16 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
       if (outs[k].feasible()) feas.push_back(k);
     }
     std::vector<double> eps(outs.size(), 0.0);
-    // ε for every feasible grasp of the chosen design, in parallel (deterministic per slot).
+    // ε for every feasible grasp of the chosen design, in parallel (deterministic per slot);
+    // the best grasp's is known already.
+    const PartDesignSummary& cs = r.summaries[dc].parts[pi];
     tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
     tbb::parallel_for(std::size_t{0}, feas.size(), [&](std::size_t i) {
       const std::size_t k = feas[i];
+      if (cs.best && k == *cs.best && cs.best_epsilon) {
+        eps[k] = *cs.best_epsilon;
+        return;
+      }
       eps[k] = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), d_f, outs[k]), tws.local());
     });
     auto by_q = feas, by_e = feas;
