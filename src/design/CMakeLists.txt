@@ -4,6 +4,7 @@ fingerforge_module(design
   search.cpp
   run.cpp
   outputs.cpp
+  sensitivity.cpp
 )
 target_link_libraries(fingerforge_design PUBLIC nlohmann_json::nlohmann_json fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
                       PRIVATE yaml-cpp TBB::tbb)

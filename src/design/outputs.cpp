@@ -8,6 +8,7 @@
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/design/sensitivity.hpp"
 
 namespace fingerforge {
 
@@ -127,6 +128,11 @@ json result_json(const DesignRun& run) {
     j["chosen"] = nullptr;
     j["why_none"] = r.why_none;
     j["comparison"] = nullptr;
+  }
+  {
+    std::vector<std::string> names;
+    for (const PreparedPart& p : run.parts) names.push_back(p.spec.name);
+    j["sensitivity"] = sensitivity_json(weight_sensitivity(r, run.job.quality.weights), r, names);
   }
   j["grid"] = {{"theta", r.grid.theta.size()}, {"y_o", r.grid.y_o.size()}, {"designs", r.designs.size()}};
   j["settings"] = job_settings_json(run.job);

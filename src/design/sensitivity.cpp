@@ -1,0 +1,168 @@
+// The weight-sensitivity table (issue 5 item 2): the search's choice under each weight
+// moved by ±0.1, from the outcomes already computed.
+#include "fingerforge/design/sensitivity.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "fingerforge/core/error.hpp"
+
+namespace fingerforge {
+
+namespace {
+
+constexpr double kSlack = 1e-9;  // the weights' own tolerance (SPEC §6)
+
+std::int64_t r9(double x) { return std::llround(x * 1e9); }
+
+double& weight_ref(QualityWeights& w, int i) {
+  switch (i) {
+    case 0: return w.fc;
+    case 1: return w.com;
+    case 2: return w.r;
+    default: return w.v;
+  }
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// The best feasible pose of one part and design under `w`; SPEC §7's order.
+std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi, std::size_t di,
+                                           const QualityWeights& w) {
+  const auto& outs = r.outcomes[pi][di];
+  std::optional<SensitivityGrasp> best;
+  Measures best_m;
+  for (std::size_t k = 0; k < outs.size(); ++k) {
+    if (!outs[k].feasible()) continue;
+    Measures m = outs[k].m;
+    m.q_net = q_net_under(m, w);
+    const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
+    if (!best || ranks_above(m, t, y, best_m, best->theta, best->y_o)) {
+      best = SensitivityGrasp{k, t, y, m.q_net};
+      best_m = m;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+const char* weight_key(int weight) {
+  static const char* const keys[kNumWeights] = {"fc", "com", "r", "v"};
+  FF_ASSERT(weight >= 0 && weight < kNumWeights, "weight index out of range");
+  return keys[weight];
+}
+
+double weight_value(const QualityWeights& w, int weight) {
+  QualityWeights c = w;
+  return weight_ref(c, weight);
+}
+
+double q_net_under(const Measures& m, const QualityWeights& w) {
+  return w.fc * m.q_fc + w.com * m.q_com + w.r * m.q_r + w.v * m.q_v;
+}
+
+WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights& base, double step) {
+  WeightSensitivity s;
+  s.step = step;
+  s.base = base;
+  const std::size_t nd = r.designs.size();
+  const std::size_t np = r.outcomes.size();
+  FF_ASSERT(r.summaries.size() == nd, "weight_sensitivity needs the summaries (run_search or summarize)");
+  for (int wi = 0; wi < kNumWeights; ++wi) {
+    for (const double delta : {-step, step}) {
+      const double old_w = weight_value(base, wi);
+      double new_w = old_w + delta;
+      if (new_w < -kSlack || new_w > 1.0 + kSlack) {
+        s.skipped.push_back({wi, delta, "w_" + std::string(weight_key(wi)) + (delta < 0 ? " - " : " + ") +
+                                            num(std::abs(delta)) + " = " + num(new_w) + " leaves [0, 1]"});
+        continue;
+      }
+      new_w = std::min(1.0, std::max(0.0, new_w));
+      double others = 0.0;
+      for (int j = 0; j < kNumWeights; ++j) {
+        if (j != wi) others += weight_value(base, j);
+      }
+      if (!(others > kSlack)) {
+        s.skipped.push_back({wi, delta, "the other weights are all 0"});
+        continue;
+      }
+      WeightVariant v;
+      v.weight = wi;
+      v.delta = delta;
+      v.weights = base;
+      const double factor = (1.0 - new_w) / others;
+      for (int j = 0; j < kNumWeights; ++j) weight_ref(v.weights, j) = j == wi ? new_w : weight_value(base, j) * factor;
+
+      v.fs.assign(nd, std::nullopt);
+      std::vector<std::vector<std::optional<SensitivityGrasp>>> best(nd);
+      for (std::size_t di = 0; di < nd; ++di) {
+        best[di].resize(np);
+        if (!r.summaries[di].feasible_for_set) continue;
+        double sum = 0.0;
+        for (std::size_t pi = 0; pi < np; ++pi) {
+          best[di][pi] = best_under(r, pi, di, v.weights);
+          FF_ASSERT(best[di][pi].has_value(), "a design feasible for the set has a grasp on every part");
+          sum += best[di][pi]->q_net;
+        }
+        v.fs[di] = sum / static_cast<double>(np);
+      }
+      // SPEC §7: max FS rounded to 9 decimals, ties to the smaller d_f.
+      for (std::size_t di = 0; di < nd; ++di) {
+        if (!v.fs[di]) continue;
+        if (!v.chosen || r9(*v.fs[di]) > r9(*v.fs[*v.chosen]) ||
+            (r9(*v.fs[di]) == r9(*v.fs[*v.chosen]) && r.designs[di] < r.designs[*v.chosen])) {
+          v.chosen = di;
+        }
+      }
+      if (v.chosen) {
+        for (std::size_t pi = 0; pi < np; ++pi) {
+          const SensitivityGrasp& g = *best[*v.chosen][pi];
+          v.best.push_back(g);
+          const auto& base_best = r.summaries[*v.chosen].parts[pi].best;
+          v.best_moved.push_back(!base_best || *base_best != g.pose);
+        }
+      }
+      s.variants.push_back(std::move(v));
+    }
+  }
+  return s;
+}
+
+nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& r,
+                                const std::vector<std::string>& part_names) {
+  using nlohmann::json;
+  const auto weights = [](const QualityWeights& w) {
+    return json{{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}};
+  };
+  json variants = json::array();
+  for (const WeightVariant& v : s.variants) {
+    json fs = json::array();
+    for (const auto& f : v.fs) fs.push_back(f ? json(*f) : json(nullptr));
+    json parts = json::array();
+    for (std::size_t pi = 0; pi < v.best.size(); ++pi) {
+      const SensitivityGrasp& g = v.best[pi];
+      parts.push_back({{"name", pi < part_names.size() ? part_names[pi] : std::string()},
+                       {"theta", g.theta},
+                       {"y_o", g.y_o},
+                       {"q_net", g.q_net},
+                       {"moved", static_cast<bool>(v.best_moved[pi])}});
+    }
+    json e{{"weight", weight_key(v.weight)}, {"delta", v.delta}, {"weights", weights(v.weights)}, {"fs", fs},
+           {"parts", parts}};
+    e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen]}, {"fs", *v.fs[*v.chosen]}} : json(nullptr);
+    variants.push_back(std::move(e));
+  }
+  json skipped = json::array();
+  for (const SkippedVariant& k : s.skipped) {
+    skipped.push_back({{"weight", weight_key(k.weight)}, {"delta", k.delta}, {"reason", k.reason}});
+  }
+  return json{{"step", s.step}, {"base", weights(s.base)}, {"variants", variants}, {"skipped", skipped}};
+}
+
+}  // namespace fingerforge
