@@ -1,0 +1,60 @@
+// fingerforge report DB [--run ID] --out DIR: re-draw a finished run's report from the
+// results store alone, without recomputing (issue 5 item 1).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/report/report.hpp"
+
+namespace fingerforge::cli {
+
+namespace {
+
+struct ReportArgs {
+  std::string db;
+  std::int64_t run = 0;
+  std::string out;
+  bool no_pdf = false;
+};
+
+}  // namespace
+
+// The report of a run just finished (design, demo): true with `line` naming report.html,
+// false with `line` saying why not.
+bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
+                      std::string& line) {
+  try {
+    report::ReportOptions o;
+    o.out_dir = out_dir;
+    o.run_id = run_id;
+    const report::ReportFiles files = report::write_report(db, o);
+    line = "report in " + files.html.string() + " (" + std::to_string(files.figures) + " figures in " +
+           (out_dir / "figures").string() + ")";
+    return true;
+  } catch (const InputError& e) {
+    line = std::string("report not written: ") + e.what();
+    return false;
+  }
+}
+
+void add_report_command(CLI::App& app) {
+  auto a = std::make_shared<ReportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Draw the report of a finished run from its results store: report.html and figures/ (SVG, PNG, PDF)");
+  cmd->add_option("db", a->db, "the results store (OUT/fingerforge.db of a design run)")->required();
+  cmd->add_option("--run", a->run, "the run to draw (default: the latest finished one)");
+  cmd->add_option("--out", a->out, "output folder for report.html and figures/")->required();
+  cmd->add_flag("--no-pdf", a->no_pdf, "do not write figures/figures.pdf");
+  cmd->callback([a] {
+    report::ReportOptions o;
+    o.out_dir = a->out;
+    if (a->run != 0) o.run_id = a->run;
+    o.pdf = !a->no_pdf;
+    const report::ReportFiles files = report::write_report(std::filesystem::path(a->db), o);
+    std::printf("report of run %lld in %s (%zu figures in %s)\n", static_cast<long long>(files.run_id),
+                files.html.string().c_str(), files.figures, (std::filesystem::path(a->out) / "figures").string().c_str());
+  });
+}
+
+}  // namespace fingerforge::cli

@@ -1,0 +1,141 @@
+#pragma once
+// Everything the report shows, read back from the results store alone (issue 5 item 1):
+// the run's record and its stored result.json, each part's record (cross-section, load
+// warnings) and its pose rows. Nothing here knows the search (CONVENTIONS: report ↛
+// design); a run is re-drawn without recomputing anything.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fingerforge/core/types.hpp"
+#include "fingerforge/store/store.hpp"
+
+namespace fingerforge::report {
+
+// The store's check ids (PoseRow::check), in SPEC §4's order.
+inline constexpr int kNumChecks = 6;  // 0 feasible, 1 … 5 the rejections
+[[nodiscard]] const char* check_label(int check);  // "feasible", "no contact", "contact feasibility", …
+
+struct GraspRecord {
+  double theta = 0, y_o = 0;                          // rad, mm
+  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0, v = 0;
+  std::array<double, 3> s{};                          // s_1..s_3 along x_g (mm)
+  double h = 0;                                       // finger-base depth (mm)
+  std::optional<double> epsilon;                      // ε (best grasps only)
+  double m_g = 0;                                     // N·mm
+  std::array<Contact, 3> contacts{};                  // frame O, inward unit normals
+};
+
+struct PartDesignRecord {
+  std::size_t feasible = 0;
+  std::array<std::size_t, kNumChecks> rejected{};     // indexed by check id (0 unused)
+  std::optional<GraspRecord> best, worst;
+};
+
+struct DesignRecord {
+  double d_f = 0;                                     // mm
+  bool feasible_for_set = false;
+  std::optional<double> fs;
+  std::string why_infeasible;
+  std::vector<PartDesignRecord> parts;                // job order
+};
+
+struct WarningRecord {
+  std::string code, message;
+};
+
+// One pose of the map: what the store holds for (part, design, θ, y_o).
+struct PoseCell {
+  bool present = false;                               // a row exists in the store
+  std::uint8_t check = 1;
+  double q_net = 0;
+};
+
+struct PartData {
+  std::string name, file;                             // file as the job named it, relative to the job's folder
+  double mass_g = 0, friction = 0;
+  double volume = 0, z_top = 0, z_c = 0;              // mm³, mm (frame O)
+  Vec3 bbox_min = Vec3::Zero(), bbox_max = Vec3::Zero();
+  std::optional<double> v_std;
+  std::vector<WarningRecord> warnings;
+  std::vector<std::array<double, 4>> section;         // segments x0, y0, x1, y1 at z_c (frame O, mm)
+  std::vector<std::vector<PoseCell>> poses;           // [design][pose], pose θ-major as in the grid
+};
+
+struct RankedRow {
+  double theta = 0, y_o = 0, q_net = 0, epsilon = 0, m_g = 0;
+};
+struct ComparisonPart {
+  std::vector<RankedRow> by_q_net, by_epsilon;
+};
+struct ComparisonData {
+  std::vector<ComparisonPart> parts;                  // job order
+  double mean_m_g_q_net = 0, mean_m_g_epsilon = 0;
+};
+
+struct Weights {
+  double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
+};
+
+struct SensitivityPartRecord {
+  double theta = 0, y_o = 0, q_net = 0;
+  bool moved = false;                                 // differs from the base weights' best on that design
+};
+struct SensitivityVariantRecord {
+  std::string weight;                                 // "fc", "com", "r", "v"
+  double delta = 0;
+  Weights weights;
+  std::vector<std::optional<double>> fs;              // per design
+  std::optional<std::size_t> chosen;                  // design index
+  std::vector<SensitivityPartRecord> parts;
+};
+struct SkippedVariantRecord {
+  std::string weight;
+  double delta = 0;
+  std::string reason;
+};
+struct SensitivityData {
+  double step = 0.1;
+  Weights base;
+  std::vector<SensitivityVariantRecord> variants;
+  std::vector<SkippedVariantRecord> skipped;
+};
+
+// The finger as drawn (top view at the contact plane): the job's tip depth and the
+// default printable finger of docs/fingers.md unless the settings name other values.
+struct FingerDrawing {
+  double tip_depth = 3.0;     // h_t, mm
+  double tip_radius = 1.0;    // mm
+  double base_length = 44.0;  // mm, lateral
+  double base_width = 6.0;    // mm, plate thickness behind the base face
+};
+
+struct ReportData {
+  store::RunRecord run;                               // provenance, settings, result text
+  std::uint64_t computed_rows = 0, reused_rows = 0;
+  std::string db_path;
+  std::vector<double> theta, y_o;                     // the pose grid (rad, mm)
+  std::vector<PartData> parts;                        // job order
+  std::vector<DesignRecord> designs;                  // job order
+  std::optional<std::size_t> chosen;                  // design index
+  std::string why_none;
+  std::optional<ComparisonData> comparison;
+  std::optional<SensitivityData> sensitivity;         // absent in runs stored before it existed
+  Weights weights;
+  FingerDrawing finger;
+  double gravity = 9.81;
+  // Every job setting but the parts, flattened: ("quality.weights.fc", "0.25").
+  std::vector<std::pair<std::string, std::string>> settings;
+  [[nodiscard]] std::size_t pose_count() const { return theta.size() * y_o.size(); }
+};
+
+// The run `run_id`, or the latest finished one. InputError when the store has no finished
+// run, the run does not exist or did not finish, or its stored result cannot be read —
+// naming the store and the run.
+[[nodiscard]] ReportData load_report_data(const store::ResultsStore& db, std::optional<std::int64_t> run_id = {});
+
+}  // namespace fingerforge::report

@@ -1,0 +1,286 @@
+// Reading a run back from the results store for the report (issue 5 item 1).
+#include "fingerforge/report/data.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/core/settings.hpp"
+
+namespace fingerforge::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const char* check_label(int check) {
+  switch (check) {
+    case 0: return "feasible";
+    case 1: return "no contact";
+    case 2: return "contact feasibility";
+    case 3: return "finger-base collision";
+    case 4: return "gripper stroke";
+    case 5: return "no force closure";
+    default: return "?";
+  }
+}
+
+namespace {
+
+// The JSON key of each rejection in result.json, by check id.
+constexpr const char* kCheckKeys[kNumChecks] = {"feasible",       "no_contact", "contact_feasibility",
+                                               "base_collision", "stroke",     "force_closure"};
+
+Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
+
+std::optional<double> opt_num(const json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return std::nullopt;
+  return it->get<double>();
+}
+
+GraspRecord grasp(const json& j) {
+  GraspRecord g;
+  g.theta = j.at("theta").get<double>();
+  g.y_o = j.at("y_o").get<double>();
+  g.q_fc = j.at("q_fc").get<double>();
+  g.q_com = j.at("q_com").get<double>();
+  g.q_r = j.at("q_r").get<double>();
+  g.q_v = j.at("q_v").get<double>();
+  g.q_net = j.at("q_net").get<double>();
+  g.v = j.value("v", 0.0);
+  g.h = j.value("h", 0.0);
+  g.m_g = j.value("m_g", 0.0);
+  g.epsilon = opt_num(j, "epsilon");
+  const json& s = j.at("s");
+  for (int i = 0; i < 3; ++i) g.s[i] = s.at(i).get<double>();
+  const json& c = j.at("contacts");
+  for (int i = 0; i < 3; ++i) {
+    g.contacts[i].p_O = vec3(c.at(i).at("p"));
+    g.contacts[i].n_O = vec3(c.at(i).at("n"));
+  }
+  return g;
+}
+
+Weights weights(const json& j) {
+  Weights w;
+  w.fc = j.at("fc").get<double>();
+  w.com = j.at("com").get<double>();
+  w.r = j.at("r").get<double>();
+  w.v = j.at("v").get<double>();
+  return w;
+}
+
+std::vector<double> range_values(const json& j) {
+  RangeSpec r;
+  r.from = j.at("from").get<double>();
+  r.to = j.at("to").get<double>();
+  r.step = j.at("step").get<double>();
+  return r.values();
+}
+
+// A value as the settings table shows it: numbers with up to 10 significant digits.
+std::string value_text(const json& v) {
+  if (v.is_null()) return "not set";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number()) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.10g", v.get<double>());
+    return b;
+  }
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_array()) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + value_text(v[i]);
+    return s;
+  }
+  return v.dump();
+}
+
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (prefix.empty() && it.key() == "parts") continue;  // shown as the parts table
+      flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    }
+    return;
+  }
+  out.emplace_back(prefix, value_text(j));
+}
+
+// The part's file as the job named it: relative to the job's folder when inside it.
+std::string job_relative(const std::string& file, const std::string& job_path) {
+  if (job_path.empty()) return file;
+  const fs::path base = fs::path(job_path).parent_path();
+  const fs::path rel = fs::path(file).lexically_relative(base);
+  if (rel.empty() || *rel.begin() == "..") return file;
+  return rel.generic_string();
+}
+
+}  // namespace
+
+ReportData load_report_data(const store::ResultsStore& db, std::optional<std::int64_t> run_id) {
+  const std::string where = db.path().string();
+  if (!run_id) {
+    run_id = db.latest_finished_run();
+    if (!run_id) throw InputError(where + ": the results store has no finished run to report");
+  }
+  const auto run = db.run(*run_id);
+  if (!run) throw InputError(where + ": run " + std::to_string(*run_id) + " does not exist in the results store");
+  if (run->finished.empty() || run->result_json.empty()) {
+    throw InputError(where + ": run " + std::to_string(*run_id) +
+                     " did not finish (it was interrupted); rerun the job to complete it");
+  }
+  ReportData d;
+  d.run = *run;
+  d.db_path = where;
+  json r;
+  try {
+    r = json::parse(run->result_json);
+  } catch (const json::exception& e) {
+    throw InputError(where + ": run " + std::to_string(*run_id) + ": its stored result is not valid JSON: " + e.what());
+  }
+  try {
+    const json& settings = r.at("settings");
+    d.theta = range_values(settings.at("grasp_space").at("theta"));
+    d.y_o = range_values(settings.at("grasp_space").at("y_o"));
+    d.weights = weights(settings.at("quality").at("weights"));
+    d.gravity = settings.at("quality").value("gravity", 9.81);
+    const json& finger = settings.at("finger");
+    d.finger.tip_depth = finger.at("tip_depth").get<double>();
+    // The printable finger's shape (finger.shape, docs/fingers.md) when the run stored it.
+    const json& shape = finger.contains("shape") && finger.at("shape").is_object() ? finger.at("shape") : finger;
+    d.finger.tip_radius = shape.value("tip_radius", d.finger.tip_radius);
+    d.finger.base_length = shape.value("base_length", d.finger.base_length);
+    d.finger.base_width = shape.value("base_width", d.finger.base_width);
+    flatten(settings, "", d.settings);
+    if (const auto p = r.find("provenance"); p != r.end()) {
+      d.computed_rows = p->value("computed_rows", std::uint64_t{0});
+      d.reused_rows = p->value("reused_rows", std::uint64_t{0});
+    }
+
+    // Parts: the store's records (section, warnings) in job order, with the run's numbers.
+    const std::vector<std::int64_t> ids = db.run_parts(*run_id);
+    const json& parts = r.at("parts");
+    if (ids.size() != parts.size()) {
+      throw InputError(where + ": run " + std::to_string(*run_id) + " lists " + std::to_string(ids.size()) +
+                       " parts in run_parts but " + std::to_string(parts.size()) + " in its result");
+    }
+    const json& designs = r.at("designs");
+    std::map<std::int64_t, std::size_t> design_of, theta_of, y_of;
+    std::vector<double> d_f;
+    for (const json& dj : designs) d_f.push_back(dj.at("d_f").get<double>());
+    for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(store::quantize(d_f[i]), i);
+    for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(store::quantize(d.theta[i]), i);
+    for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(store::quantize(d.y_o[i]), i);
+    for (std::size_t pi = 0; pi < ids.size(); ++pi) {
+      const auto rec = db.part(ids[pi]);
+      if (!rec) throw InputError(where + ": part " + std::to_string(ids[pi]) + " of run " + std::to_string(*run_id) + " is missing");
+      const json& pj = parts.at(pi);
+      PartData p;
+      p.name = rec->name;
+      p.file = job_relative(pj.value("file", rec->file), run->job_path);
+      p.mass_g = pj.at("mass").get<double>();
+      p.friction = pj.at("friction").get<double>();
+      p.volume = pj.value("volume", 0.0);
+      p.z_top = pj.at("z_top").get<double>();
+      p.z_c = pj.at("z_c").get<double>();
+      p.bbox_min = vec3(pj.at("bbox").at("min"));
+      p.bbox_max = vec3(pj.at("bbox").at("max"));
+      p.v_std = opt_num(pj, "v_std");
+      const json w = rec->warnings_json.empty() ? json::array() : json::parse(rec->warnings_json);
+      for (const json& x : w) p.warnings.push_back({x.value("code", ""), x.value("message", "")});
+      for (std::size_t k = 0; k + 3 < rec->section.size(); k += 4) {
+        p.section.push_back({rec->section[k], rec->section[k + 1], rec->section[k + 2], rec->section[k + 3]});
+      }
+      p.poses.assign(d_f.size(), std::vector<PoseCell>(d.pose_count()));
+      for (const store::PoseRow& row : db.rows(ids[pi])) {
+        const auto a = design_of.find(row.d_q), b = theta_of.find(row.theta_q), c = y_of.find(row.y_q);
+        if (a == design_of.end() || b == theta_of.end() || c == y_of.end()) continue;  // another job's grid
+        PoseCell& cell = p.poses[a->second][b->second * d.y_o.size() + c->second];
+        cell.present = true;
+        cell.check = row.check;
+        cell.q_net = row.q_net;
+      }
+      d.parts.push_back(std::move(p));
+    }
+
+    for (const json& dj : designs) {
+      DesignRecord dr;
+      dr.d_f = dj.at("d_f").get<double>();
+      dr.feasible_for_set = dj.at("feasible_for_set").get<bool>();
+      dr.fs = opt_num(dj, "fs");
+      if (const auto w = dj.find("why_infeasible"); w != dj.end() && w->is_string()) dr.why_infeasible = *w;
+      for (const json& pj : dj.at("parts")) {
+        PartDesignRecord pr;
+        pr.feasible = pj.at("feasible_count").get<std::size_t>();
+        const json& rej = pj.at("rejected");
+        for (int c = 1; c < kNumChecks; ++c) pr.rejected[c] = rej.value(kCheckKeys[c], std::size_t{0});
+        if (!pj.at("best").is_null()) pr.best = grasp(pj.at("best"));
+        if (!pj.at("worst").is_null()) pr.worst = grasp(pj.at("worst"));
+        dr.parts.push_back(std::move(pr));
+      }
+      d.designs.push_back(std::move(dr));
+    }
+    if (const json& c = r.at("chosen"); !c.is_null()) {
+      const double chosen_d_f = c.at("d_f").get<double>();
+      for (std::size_t i = 0; i < d.designs.size(); ++i) {
+        if (d.designs[i].d_f == chosen_d_f) d.chosen = i;
+      }
+    }
+    if (const auto w = r.find("why_none"); w != r.end() && w->is_string()) d.why_none = *w;
+
+    if (const auto c = r.find("comparison"); c != r.end() && !c->is_null()) {
+      ComparisonData cd;
+      const auto rows = [](const json& a) {
+        std::vector<RankedRow> v;
+        for (const json& x : a) {
+          v.push_back({x.at("theta").get<double>(), x.at("y_o").get<double>(), x.at("q_net").get<double>(),
+                       x.at("epsilon").get<double>(), x.at("m_g").get<double>()});
+        }
+        return v;
+      };
+      for (const json& pc : c->at("parts")) cd.parts.push_back({rows(pc.at("by_q_net")), rows(pc.at("by_epsilon"))});
+      cd.mean_m_g_q_net = c->at("mean_m_g_q_net").get<double>();
+      cd.mean_m_g_epsilon = c->at("mean_m_g_epsilon").get<double>();
+      d.comparison = std::move(cd);
+    }
+
+    if (const auto s = r.find("sensitivity"); s != r.end() && !s->is_null()) {
+      SensitivityData sd;
+      sd.step = s->at("step").get<double>();
+      sd.base = weights(s->at("base"));
+      for (const json& v : s->at("variants")) {
+        SensitivityVariantRecord vr;
+        vr.weight = v.at("weight").get<std::string>();
+        vr.delta = v.at("delta").get<double>();
+        vr.weights = weights(v.at("weights"));
+        for (const json& f : v.at("fs")) vr.fs.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
+        if (const json& c = v.at("chosen"); !c.is_null()) {
+          const double cd_f = c.at("d_f").get<double>();
+          for (std::size_t i = 0; i < d.designs.size(); ++i) {
+            if (d.designs[i].d_f == cd_f) vr.chosen = i;
+          }
+        }
+        for (const json& pj : v.at("parts")) {
+          vr.parts.push_back({pj.at("theta").get<double>(), pj.at("y_o").get<double>(), pj.at("q_net").get<double>(),
+                              pj.at("moved").get<bool>()});
+        }
+        sd.variants.push_back(std::move(vr));
+      }
+      for (const json& k : s->at("skipped")) {
+        sd.skipped.push_back({k.at("weight").get<std::string>(), k.at("delta").get<double>(),
+                              k.at("reason").get<std::string>()});
+      }
+      d.sensitivity = std::move(sd);
+    }
+  } catch (const json::exception& e) {
+    throw InputError(where + ": run " + std::to_string(*run_id) + ": its stored result lacks what the report needs (" +
+                     e.what() + "); was it written by another fingerforge version?");
+  }
+  return d;
+}
+
+}  // namespace fingerforge::report

@@ -1,0 +1,663 @@
+// The chart figures: FS against d_f (the paper's Figs. 19–20), the Q_net map over the
+// pose grid, the measures of the best grasps, and the weight sensitivity.
+#include <algorithm>
+#include <cmath>
+
+#include "canvas.hpp"
+#include "fingerforge/report/figure.hpp"
+
+namespace fingerforge::report {
+
+using namespace draw;
+
+namespace {
+
+std::string mm_text(double v) { return fmt("%g", v) + " mm"; }
+
+// Part i of n: a colour, a marker and a dash, so that lines differ without colour too.
+Rgb part_colour(std::size_t i, std::size_t n) {
+  return viridis(n <= 1 ? 0.35 : 0.02 + 0.80 * static_cast<double>(i) / static_cast<double>(n - 1));
+}
+Marker part_marker(std::size_t i) {
+  static constexpr Marker m[] = {Marker::circle, Marker::square, Marker::triangle, Marker::diamond,
+                                 Marker::triangle_down, Marker::star};
+  return m[i % 6];
+}
+int part_dash(std::size_t i) { return 1 + static_cast<int>(i % 4); }
+
+// The swatch of a rejected pose in the map (fill, hatch), by check id.
+struct CellStyle {
+  Rgb fill;
+  Rgb ink;
+  Hatch hatch;
+};
+CellStyle reject_style(int check) {
+  switch (check) {
+    case 1: return {kWhite, kWhite, Hatch::none};                                     // no contact
+    case 2: return {{0.87, 0.87, 0.87}, {0.87, 0.87, 0.87}, Hatch::none};             // contact feasibility
+    case 3: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};         // base collision
+    case 4: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::horizontal};       // stroke
+    default: return {{0.70, 0.70, 0.70}, {0.25, 0.25, 0.25}, Hatch::cross};           // force closure
+  }
+}
+
+void colour_bar(cairo_t* cr, double x, double y, double w, double h, double lo, double hi, const std::string& label) {
+  const int n = 64;
+  for (int i = 0; i < n; ++i) {
+    const double t0 = static_cast<double>(i) / n;
+    cairo_rectangle(cr, x, y + h - (t0 + 1.0 / n) * h, w, h / n + 0.3);
+    set(cr, viridis(t0 + 0.5 / n));
+    cairo_fill(cr);
+  }
+  set(cr, kAxis);
+  cairo_set_line_width(cr, 0.8);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_stroke(cr);
+  const auto t = ticks(lo, hi, 4);
+  const double step = t.size() > 1 ? t[1] - t[0] : 1;
+  set(cr, kText);
+  for (double v : t) {
+    if (v < lo - 1e-12 || v > hi + 1e-12) continue;
+    const double py = y + h - (v - lo) / (hi - lo) * h;
+    set(cr, kAxis);
+    cairo_move_to(cr, x + w, py);
+    cairo_line_to(cr, x + w + 3, py);
+    cairo_stroke(cr);
+    set(cr, kText);
+    text(cr, x + w + 5, py, tick_label(v, step), 9, Align::left, VAlign::middle);
+  }
+  text(cr, x, y - 8, label, 10, Align::left, VAlign::baseline, true);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+Figure fs_figure(const ReportData& d) {
+  Figure f;
+  f.name = "fs_vs_df";
+  f.caption = "Fingertip score FS and each part's best Q_{net} against the design parameter d_{f}; hatched designs are "
+              "infeasible for the set, the highlighted one is chosen.";
+  f.width = 820;
+  f.height = 440;
+  f.draw = [&d, W = f.width, H = f.height](cairo_t* cr) {
+    const std::size_t np = d.parts.size(), nd = d.designs.size();
+    title(cr, 16, 12, "Fingertip score against the design parameter d_{f} (paper Figs. 19–20)");
+    double lo = 1, hi = 0;
+    for (const DesignRecord& ds : d.designs) {
+      if (ds.fs) {
+        lo = std::min(lo, *ds.fs);
+        hi = std::max(hi, *ds.fs);
+      }
+      for (const PartDesignRecord& p : ds.parts) {
+        if (p.best) {
+          lo = std::min(lo, p.best->q_net);
+          hi = std::max(hi, p.best->q_net);
+        }
+      }
+    }
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    }
+    lo = std::max(0.0, std::floor((lo - 0.04) * 10) / 10);
+    hi = std::min(1.0, std::ceil((hi + 0.04) * 10) / 10);
+    if (hi - lo < 0.2) hi = std::min(1.0, lo + 0.2);
+    double x0 = d.designs.empty() ? 0 : d.designs.front().d_f, x1 = x0;
+    for (const DesignRecord& ds : d.designs) {
+      x0 = std::min(x0, ds.d_f);
+      x1 = std::max(x1, ds.d_f);
+    }
+    double spacing = 0;  // the smallest gap between designs
+    for (std::size_t i = 1; i < nd; ++i) {
+      const double gap = std::abs(d.designs[i].d_f - d.designs[i - 1].d_f);
+      if (gap > 0 && (spacing == 0 || gap < spacing)) spacing = gap;
+    }
+    if (!(spacing > 0)) spacing = 2;
+    const double pad = std::max({1.0, spacing * 0.6, (x1 - x0) * 0.04});
+    const double pu = 66, pv = 44, pw = 520, ph = 320;
+    Axes ax = make_axes(pu, pv, pw, ph, x0 - pad, x1 + pad, lo, hi, 8, 6);
+    if (nd <= 20) {
+      ax.xt.clear();
+      for (const DesignRecord& ds : d.designs) ax.xt.push_back(ds.d_f);
+      ax.xstep = spacing == std::round(spacing) ? 1 : 0.1;
+    }
+    const double band = std::max(std::min(spacing * 0.8, 2.0) * pw / (ax.x.hi - ax.x.lo), 10.0);
+    // Bands first: the chosen design and the infeasible ones.
+    for (std::size_t di = 0; di < nd; ++di) {
+      const double x = ax.x(d.designs[di].d_f);
+      if (!d.designs[di].feasible_for_set) {
+        cairo_rectangle(cr, x - band / 2, pv, band, ph);
+        fill_hatched(cr, {0.93, 0.93, 0.93}, {0.60, 0.60, 0.60}, Hatch::diagonal, 5);
+      } else if (d.chosen && *d.chosen == di) {
+        cairo_rectangle(cr, x - band / 2, pv, band, ph);
+        set(cr, kHighlight);
+        cairo_fill(cr);
+      }
+    }
+    draw_axes(cr, ax, "fingertip design parameter d_{f} (mm)", "FS and best Q_{net} (–)", true, 10);
+    cairo_save(cr);
+    cairo_rectangle(cr, pu, pv, pw, ph);
+    cairo_clip(cr);
+    // Each part's best Q_net: its own line, broken where the part has no feasible grasp.
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const Rgb c = part_colour(pi, np);
+      set(cr, c);
+      cairo_set_line_width(cr, 1.4);
+      dashes(cr, part_dash(pi));
+      bool pen = false;
+      for (std::size_t di = 0; di < nd; ++di) {
+        const auto& b = d.designs[di].parts[pi].best;
+        if (!b) {
+          pen = false;
+          continue;
+        }
+        const double x = ax.x(d.designs[di].d_f), y = ax.y(b->q_net);
+        if (pen) {
+          cairo_line_to(cr, x, y);
+        } else {
+          cairo_move_to(cr, x, y);
+        }
+        pen = true;
+      }
+      cairo_stroke(cr);
+      dashes(cr, 0);
+      for (std::size_t di = 0; di < nd; ++di) {
+        const auto& b = d.designs[di].parts[pi].best;
+        if (b) marker(cr, part_marker(pi), ax.x(d.designs[di].d_f), ax.y(b->q_net), 3.3, c, kBlack, 0.7);
+      }
+    }
+    // FS: the thick black line, only where the design is feasible for the set.
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.6);
+    bool pen = false;
+    for (std::size_t di = 0; di < nd; ++di) {
+      if (!d.designs[di].fs) {
+        pen = false;
+        continue;
+      }
+      const double x = ax.x(d.designs[di].d_f), y = ax.y(*d.designs[di].fs);
+      if (pen) {
+        cairo_line_to(cr, x, y);
+      } else {
+        cairo_move_to(cr, x, y);
+      }
+      pen = true;
+    }
+    cairo_stroke(cr);
+    for (std::size_t di = 0; di < nd; ++di) {
+      if (d.designs[di].fs) marker(cr, Marker::circle, ax.x(d.designs[di].d_f), ax.y(*d.designs[di].fs), 3.6, kBlack, kBlack);
+    }
+    for (std::size_t di = 0; di < nd; ++di) {
+      if (!d.designs[di].feasible_for_set) {
+        marker(cr, Marker::cross, ax.x(d.designs[di].d_f), pv + ph - 9, 4.5, kBlack, kWorst, 2.0);
+      }
+    }
+    if (d.chosen) {
+      const DesignRecord& c = d.designs[*d.chosen];
+      const double x = ax.x(c.d_f), y = ax.y(*c.fs);
+      cairo_set_line_width(cr, 2.2);
+      set(cr, kBlack);
+      cairo_arc(cr, x, y, 8.5, 0, 2 * M_PI);
+      cairo_stroke(cr);
+    }
+    cairo_restore(cr);
+
+    // Legend.
+    double lx = pu + pw + 22, ly = pv + 8;
+    set(cr, kText);
+    text(cr, lx, ly, "Legend", 10.5, Align::left, VAlign::middle, true);
+    ly += 20;
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.6);
+    cairo_move_to(cr, lx, ly);
+    cairo_line_to(cr, lx + 26, ly);
+    cairo_stroke(cr);
+    marker(cr, Marker::circle, lx + 13, ly, 3.6, kBlack, kBlack);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "FS (mean of best Q_{net})", 9.5, Align::left, VAlign::middle);
+    ly += 19;
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const Rgb c = part_colour(pi, np);
+      set(cr, c);
+      cairo_set_line_width(cr, 1.4);
+      dashes(cr, part_dash(pi));
+      cairo_move_to(cr, lx, ly);
+      cairo_line_to(cr, lx + 26, ly);
+      cairo_stroke(cr);
+      dashes(cr, 0);
+      marker(cr, part_marker(pi), lx + 13, ly, 3.3, c, kBlack, 0.7);
+      set(cr, kText);
+      text(cr, lx + 34, ly, d.parts[pi].name + ": best Q_{net}", 9.5, Align::left, VAlign::middle);
+      ly += 19;
+    }
+    ly += 4;
+    cairo_rectangle(cr, lx, ly - 7, 26, 14);
+    fill_hatched(cr, {0.93, 0.93, 0.93}, {0.60, 0.60, 0.60}, Hatch::diagonal, 5);
+    marker(cr, Marker::cross, lx + 13, ly, 4.0, kBlack, kWorst, 2.0);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "design infeasible for the set", 9.5, Align::left, VAlign::middle);
+    ly += 21;
+    cairo_rectangle(cr, lx, ly - 7, 26, 14);
+    set(cr, kHighlight);
+    cairo_fill(cr);
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.0);
+    cairo_arc(cr, lx + 13, ly, 6, 0, 2 * M_PI);
+    cairo_stroke(cr);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "chosen design (max FS)", 9.5, Align::left, VAlign::middle);
+    if (d.chosen) {
+      const DesignRecord& c = d.designs[*d.chosen];
+      ly += 26;
+      text(cr, lx, ly, "chosen: d_{f} = " + mm_text(c.d_f), 10.5, Align::left, VAlign::middle, true);
+      text(cr, lx, ly + 17, "FS = " + fmt("%.4f", *c.fs), 10.5, Align::left, VAlign::middle, true);
+    } else {
+      ly += 26;
+      text(cr, lx, ly, "no design grasps every part", 10.5, Align::left, VAlign::middle, true);
+    }
+    (void)W;
+    (void)H;
+  };
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------
+Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
+  const PartData& part = d.parts[pi];
+  const DesignRecord& ds = d.designs[di];
+  const std::size_t nt = d.theta.size(), ny = d.y_o.size();
+  const double cw = std::clamp(560.0 / std::max<std::size_t>(1, nt), 2.0, 12.0);
+  const double ch = std::clamp(250.0 / std::max<std::size_t>(1, ny), 2.0, 14.0);
+  const double pu = 64, pv = 44, pw = cw * static_cast<double>(nt), ph = ch * static_cast<double>(ny);
+  Figure f;
+  f.name = "map_" + file_stem(part.name) + "_df" + d_f_stem(ds.d_f);
+  f.caption = part.name + " on d_{f} = " + mm_text(ds.d_f) + ": every pose (θ, y_{o}) coloured by Q_{net}, rejected poses "
+              "by the check that rejected them; the best grasp is ringed.";
+  f.width = pu + pw + 230;
+  f.height = pv + ph + 62;
+  f.draw = [&d, pi, di, cw, ch, pu, pv, pw, ph](cairo_t* cr) {
+    const PartData& part = d.parts[pi];
+    const DesignRecord& ds = d.designs[di];
+    const PartDesignRecord& pr = ds.parts[pi];
+    const std::size_t nt = d.theta.size(), ny = d.y_o.size();
+    title(cr, 16, 12,
+          part.name + " on d_{f} = " + mm_text(ds.d_f) + ": Q_{net} over the pose grid (" + std::to_string(pr.feasible) +
+              " feasible of " + std::to_string(d.pose_count()) + ")");
+    const double dt = nt > 1 ? d.theta[1] - d.theta[0] : 0.1;
+    const double dy = ny > 1 ? d.y_o[1] - d.y_o[0] : 1.0;
+    const double t0 = nt ? d.theta.front() - dt / 2 : 0, t1 = nt ? d.theta.back() + dt / 2 : 1;
+    const double y0 = ny ? d.y_o.front() - dy / 2 : 0, y1 = ny ? d.y_o.back() + dy / 2 : 1;
+    Axes ax = make_axes(pu, pv, pw, ph, t0, t1, y0, y1, 8, 5);
+    const auto& cells = part.poses[di];
+    std::array<std::size_t, kNumChecks> count{};
+    std::size_t missing = 0;
+    // One path per kind of cell, filled (and hatched) once: a grid has thousands of cells.
+    // No antialiasing inside the grid, so that neighbouring cells meet without seams.
+    auto cell = [&](std::size_t k) {
+      const std::size_t ti = k / ny, yi = k % ny;
+      cairo_rectangle(cr, pu + cw * static_cast<double>(ti), pv + ph - ch * static_cast<double>(yi + 1), cw, ch);
+    };
+    // The cells of one kind as rectangles merged along θ, row by row (a smaller SVG).
+    auto runs = [&](auto&& is_kind) {
+      for (std::size_t yi = 0; yi < ny; ++yi) {
+        for (std::size_t ti = 0; ti < nt;) {
+          if (!is_kind(cells[ti * ny + yi])) {
+            ++ti;
+            continue;
+          }
+          std::size_t te = ti;
+          while (te < nt && is_kind(cells[te * ny + yi])) ++te;
+          cairo_rectangle(cr, pu + cw * static_cast<double>(ti), pv + ph - ch * static_cast<double>(yi + 1),
+                          cw * static_cast<double>(te - ti), ch);
+          ti = te;
+        }
+      }
+    };
+    for (const PoseCell& c : cells) {
+      if (!c.present) {
+        ++missing;
+      } else {
+        ++count[std::min<int>(c.check, kNumChecks - 1)];
+      }
+    }
+    cairo_save(cr);
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+    for (int check = 1; check < kNumChecks; ++check) {
+      if (!count[check]) continue;
+      runs([check](const PoseCell& c) { return c.present && c.check == check; });
+      const CellStyle s = reject_style(check);
+      fill_hatched(cr, s.fill, s.ink, s.hatch, 4);
+    }
+    if (missing) {
+      runs([](const PoseCell& c) { return !c.present; });
+      fill_hatched(cr, kWhite, {0.55, 0.55, 0.55}, Hatch::dots, 3);
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (!cells[k].present || cells[k].check != 0) continue;
+      cell(k);
+      set(cr, viridis(cells[k].q_net));
+      cairo_fill(cr);
+    }
+    cairo_restore(cr);
+    // Feasible cells outlined, so that they read apart from the greys in greyscale too.
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 0.6);
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (!cells[k].present || cells[k].check != 0) continue;
+      const std::size_t ti = k / ny, yi = k % ny;
+      cairo_rectangle(cr, pu + cw * static_cast<double>(ti) + 0.3, pv + ph - ch * static_cast<double>(yi + 1) + 0.3,
+                      cw - 0.6, ch - 0.6);
+    }
+    cairo_stroke(cr);
+    draw_axes(cr, ax, "gripper angle θ (rad)", "axis offset y_{o} (mm)", false, 10);
+    // The best (ring) and the worst (dashed square) feasible grasps.
+    auto cell_centre = [&](double theta, double y) {
+      return Vec2(ax.x(theta), ax.y(y));
+    };
+    const double rr = std::max(cw, ch) * 0.95 + 2;
+    if (pr.worst) {
+      const Vec2 c = cell_centre(pr.worst->theta, pr.worst->y_o);
+      set(cr, kWhite);
+      cairo_set_line_width(cr, 3.0);
+      cairo_rectangle(cr, c.x() - rr, c.y() - rr, 2 * rr, 2 * rr);
+      cairo_stroke(cr);
+      set(cr, kWorst);
+      cairo_set_line_width(cr, 1.5);
+      dashes(cr, 1);
+      cairo_rectangle(cr, c.x() - rr, c.y() - rr, 2 * rr, 2 * rr);
+      cairo_stroke(cr);
+      dashes(cr, 0);
+    }
+    if (pr.best) {
+      const Vec2 c = cell_centre(pr.best->theta, pr.best->y_o);
+      set(cr, kWhite);
+      cairo_set_line_width(cr, 4.2);
+      cairo_arc(cr, c.x(), c.y(), rr, 0, 2 * M_PI);
+      cairo_stroke(cr);
+      set(cr, kBlack);
+      cairo_set_line_width(cr, 2.0);
+      cairo_arc(cr, c.x(), c.y(), rr, 0, 2 * M_PI);
+      cairo_stroke(cr);
+    }
+
+    // Legend: the colour bar, then the checks with their counts.
+    const double lx = pu + pw + 24;
+    colour_bar(cr, lx, pv + 14, 13, 96, 0, 1, "Q_{net} (–)");
+    double ly = pv + 134;
+    auto swatch = [&](const CellStyle& s, const std::string& label) {
+      cairo_rectangle(cr, lx, ly - 6, 16, 12);
+      fill_hatched(cr, s.fill, s.ink, s.hatch, 4);
+      set(cr, kAxis);
+      cairo_set_line_width(cr, 0.6);
+      cairo_rectangle(cr, lx, ly - 6, 16, 12);
+      cairo_stroke(cr);
+      set(cr, kText);
+      text(cr, lx + 22, ly, label, 9, Align::left, VAlign::middle);
+      ly += 15;
+    };
+    set(cr, kText);
+    text(cr, lx, ly - 2, "rejected by", 9.5, Align::left, VAlign::baseline, true);
+    ly += 12;
+    for (int c = 1; c < kNumChecks; ++c) swatch(reject_style(c), std::string(check_label(c)) + " (" + std::to_string(count[c]) + ")");
+    if (missing) swatch({kWhite, {0.55, 0.55, 0.55}, Hatch::dots}, "not in the store (" + std::to_string(missing) + ")");
+    ly += 4;
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.0);
+    cairo_arc(cr, lx + 8, ly, 6, 0, 2 * M_PI);
+    cairo_stroke(cr);
+    set(cr, kText);
+    text(cr, lx + 22, ly, "best grasp", 9, Align::left, VAlign::middle);
+    ly += 16;
+    set(cr, kWorst);
+    cairo_set_line_width(cr, 1.5);
+    dashes(cr, 1);
+    cairo_rectangle(cr, lx + 2, ly - 6, 12, 12);
+    cairo_stroke(cr);
+    dashes(cr, 0);
+    set(cr, kText);
+    text(cr, lx + 22, ly, "worst feasible grasp", 9, Align::left, VAlign::middle);
+  };
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------
+Figure measures_figure(const ReportData& d) {
+  Figure f;
+  f.name = "measures";
+  f.caption = "The four measures and Q_{net} of each part's best grasp on the chosen design.";
+  const std::size_t np = d.parts.size();
+  const double group = 4 * 22 + 26;
+  const double pu = 64, pv = 48, pw = std::max(300.0, group * static_cast<double>(np)), ph = 260;
+  f.width = pu + pw + 170;
+  f.height = pv + ph + 70;
+  f.draw = [&d, pu, pv, pw, ph, group](cairo_t* cr) {
+    const std::size_t np = d.parts.size();
+    static const char* const names[4] = {"Q_{fc} force closure", "Q_{com} COM offset", "Q_{r} robustness",
+                                         "Q_{v} wrench volume"};
+    const Rgb colours[4] = {viridis(0.05), viridis(0.38), viridis(0.66), viridis(0.93)};
+    if (!d.chosen) {
+      title(cr, 16, 12, "Measures of each part's best grasp: no design is feasible for every part");
+      set(cr, kText);
+      text(cr, pu, pv + 40, "No chosen design, so no best grasps to compare.", 11);
+      return;
+    }
+    const DesignRecord& ds = d.designs[*d.chosen];
+    title(cr, 16, 12, "Measures of each part's best grasp on the chosen design, d_{f} = " + mm_text(ds.d_f));
+    Axes ax = make_axes(pu, pv, pw, ph, 0, static_cast<double>(np), 0, 1.08, 1, 5);
+    ax.xt.clear();
+    draw_axes(cr, ax, "", "measure value (–)", true, 10);
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const double gx = pu + group * static_cast<double>(pi) + 13 + (pw - group * static_cast<double>(np)) / 2;
+      const auto& b = ds.parts[pi].best;
+      set(cr, kText);
+      text(cr, gx + 44, pv + ph + 16, d.parts[pi].name, 10, Align::center, VAlign::middle, true);
+      if (!b) continue;
+      const double vals[4] = {b->q_fc, b->q_com, b->q_r, b->q_v};
+      for (int k = 0; k < 4; ++k) {
+        const double x = gx + 22 * k, y = ax.y(vals[k]);
+        cairo_rectangle(cr, x + 1, y, 20, pv + ph - y);
+        set(cr, colours[k]);
+        cairo_fill_preserve(cr);
+        set(cr, kBlack);
+        cairo_set_line_width(cr, 0.6);
+        cairo_stroke(cr);
+        set(cr, kText);
+        text(cr, x + 11, y - 3, fmt("%.2f", vals[k]), 7.5, Align::center, VAlign::baseline);
+      }
+      // Q_net: a bar across the group.
+      const double y = ax.y(b->q_net);
+      set(cr, kWhite);
+      cairo_set_line_width(cr, 4.5);
+      cairo_move_to(cr, gx - 3, y);
+      cairo_line_to(cr, gx + 91, y);
+      cairo_stroke(cr);
+      set(cr, kBlack);
+      cairo_set_line_width(cr, 2.2);
+      cairo_move_to(cr, gx - 3, y);
+      cairo_line_to(cr, gx + 91, y);
+      cairo_stroke(cr);
+      set(cr, kText);
+      text(cr, gx + 44, pv + ph + 30, "Q_{net} " + fmt("%.3f", b->q_net), 9, Align::center, VAlign::middle);
+    }
+    double lx = pu + pw + 22, ly = pv + 10;
+    for (int k = 0; k < 4; ++k) {
+      cairo_rectangle(cr, lx, ly - 6, 16, 12);
+      set(cr, colours[k]);
+      cairo_fill_preserve(cr);
+      set(cr, kBlack);
+      cairo_set_line_width(cr, 0.6);
+      cairo_stroke(cr);
+      set(cr, kText);
+      text(cr, lx + 22, ly, names[k], 9.5, Align::left, VAlign::middle);
+      ly += 18;
+    }
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.2);
+    cairo_move_to(cr, lx, ly);
+    cairo_line_to(cr, lx + 16, ly);
+    cairo_stroke(cr);
+    set(cr, kText);
+    text(cr, lx + 22, ly, "Q_{net} (weighted sum)", 9.5, Align::left, VAlign::middle);
+    ly += 18;
+    const Weights& w = d.weights;
+    text(cr, lx, ly + 4, "weights (fc, com, r, v):", 9);
+    text(cr, lx, ly + 18, fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v), 9);
+  };
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------
+Figure sensitivity_figure(const ReportData& d) {
+  Figure f;
+  f.name = "sensitivity";
+  f.caption = "FS of every design under the search's weights and under each weight moved by ±0.1 (the others "
+              "rescaled to keep the sum 1); the ringed cell is each row's chosen design.";
+  const std::size_t nd = d.designs.size();
+  const std::size_t rows = 1 + (d.sensitivity ? d.sensitivity->variants.size() : 0);
+  const double cw = std::clamp(600.0 / std::max<std::size_t>(1, nd), 18.0, 44.0), rh = 24;
+  const double lu = 16, pu = 252, pv = 62, pw = cw * static_cast<double>(nd), ph = rh * static_cast<double>(rows);
+  const std::size_t nskip = d.sensitivity ? d.sensitivity->skipped.size() : 0;
+  f.width = pu + pw + 268;
+  f.height = pv + ph + 56 + 14 * static_cast<double>(nskip);
+  f.draw = [&d, cw, rh, lu, pu, pv, pw, ph](cairo_t* cr) {
+    const std::size_t nd = d.designs.size();
+    title(cr, 16, 12, "How the choice moves when one weight changes by ±0.1");
+    struct Row {
+      std::string label, weights;
+      std::vector<std::optional<double>> fs;
+      std::optional<std::size_t> chosen;
+      std::size_t moved = 0, parts = 0;
+      bool base = false;
+    };
+    std::vector<Row> rows;
+    auto wtext = [](const Weights& w) {
+      return "(" + fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v) + ")";
+    };
+    Row base;
+    base.label = "search weights";
+    base.weights = wtext(d.weights);
+    for (const DesignRecord& ds : d.designs) base.fs.push_back(ds.fs);
+    base.chosen = d.chosen;
+    base.base = true;
+    rows.push_back(base);
+    if (d.sensitivity) {
+      for (const SensitivityVariantRecord& v : d.sensitivity->variants) {
+        Row r;
+        r.label = "w_{" + v.weight + "} " + (v.delta < 0 ? "− " : "+ ") + fmt("%g", std::abs(v.delta));
+        r.weights = wtext(v.weights);
+        r.fs = v.fs;
+        r.chosen = v.chosen;
+        r.parts = v.parts.size();
+        for (const auto& p : v.parts) r.moved += p.moved ? 1 : 0;
+        rows.push_back(r);
+      }
+    }
+    double lo = 1, hi = 0;
+    for (const Row& r : rows) {
+      for (const auto& x : r.fs) {
+        if (x) {
+          lo = std::min(lo, *x);
+          hi = std::max(hi, *x);
+        }
+      }
+    }
+    if (lo > hi) {
+      lo = 0;
+      hi = 1;
+    }
+    if (hi - lo < 1e-3) {
+      lo -= 0.01;
+      hi += 0.01;
+    }
+    set(cr, kText);
+    text(cr, lu, pv - 10, "variant", 9.5, Align::left, VAlign::baseline, true);
+    text(cr, lu + 92, pv - 10, "weights (fc, com, r, v)", 9.5, Align::left, VAlign::baseline, true);
+    text(cr, pu + pw + 12, pv - 10, "chosen d_{f}", 9.5, Align::left, VAlign::baseline, true);
+    text(cr, pu + pw + 100, pv - 10, "best grasps moved", 9.5, Align::left, VAlign::baseline, true);
+    for (std::size_t ri = 0; ri < rows.size(); ++ri) {
+      const Row& r = rows[ri];
+      const double v = pv + rh * static_cast<double>(ri);
+      set(cr, kText);
+      text(cr, lu, v + rh / 2, r.label, 9.5, Align::left, VAlign::middle, r.base);
+      text(cr, lu + 92, v + rh / 2, r.weights, 9, Align::left, VAlign::middle);
+      for (std::size_t di = 0; di < nd; ++di) {
+        const double u = pu + cw * static_cast<double>(di);
+        cairo_rectangle(cr, u, v, cw, rh);
+        if (di < r.fs.size() && r.fs[di]) {
+          const double t = (*r.fs[di] - lo) / (hi - lo);
+          const Rgb c = viridis(t);
+          set(cr, c);
+          cairo_fill(cr);
+          set(cr, luminance(c) > 0.45 ? kBlack : kWhite);
+          std::string s = fmt("%.3f", *r.fs[di]);
+          if (s.rfind("0.", 0) == 0 && cw < 34) s = s.substr(1);
+          text(cr, u + cw / 2, v + rh / 2, s, cw < 34 ? 7.5 : 8.5, Align::center, VAlign::middle);
+        } else {
+          fill_hatched(cr, {0.93, 0.93, 0.93}, {0.6, 0.6, 0.6}, Hatch::diagonal, 5);
+        }
+      }
+      set(cr, kWhite);
+      cairo_set_line_width(cr, 1.0);
+      for (std::size_t di = 0; di <= nd; ++di) {
+        cairo_move_to(cr, pu + cw * static_cast<double>(di), v);
+        cairo_line_to(cr, pu + cw * static_cast<double>(di), v + rh);
+      }
+      cairo_stroke(cr);
+      set(cr, kText);
+      if (r.chosen) {
+        text(cr, pu + pw + 12, v + rh / 2, mm_text(d.designs[*r.chosen].d_f), 9.5, Align::left, VAlign::middle,
+             !r.base && (!d.chosen || *r.chosen != *d.chosen));
+      } else {
+        text(cr, pu + pw + 12, v + rh / 2, "none", 9.5, Align::left, VAlign::middle);
+      }
+      if (!r.base) {
+        text(cr, pu + pw + 100, v + rh / 2, std::to_string(r.moved) + " of " + std::to_string(r.parts), 9.5,
+             Align::left, VAlign::middle, r.moved > 0);
+      }
+    }
+    // Chosen cells ringed (drawn last, over the grid lines).
+    for (std::size_t ri = 0; ri < rows.size(); ++ri) {
+      if (!rows[ri].chosen) continue;
+      const double u = pu + cw * static_cast<double>(*rows[ri].chosen), v = pv + rh * static_cast<double>(ri);
+      set(cr, kWhite);
+      cairo_set_line_width(cr, 4.0);
+      cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, rh - 3);
+      cairo_stroke(cr);
+      set(cr, kBlack);
+      cairo_set_line_width(cr, 2.0);
+      cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, rh - 3);
+      cairo_stroke(cr);
+    }
+    set(cr, kAxis);
+    cairo_set_line_width(cr, 0.8);
+    cairo_rectangle(cr, pu, pv, pw, ph);
+    cairo_move_to(cr, pu, pv + rh);
+    cairo_line_to(cr, pu + pw, pv + rh);
+    cairo_stroke(cr);
+    set(cr, kText);
+    for (std::size_t di = 0; di < nd; ++di) {
+      text(cr, pu + cw * (static_cast<double>(di) + 0.5), pv + ph + 6, fmt("%g", d.designs[di].d_f), 9, Align::center,
+           VAlign::top);
+    }
+    text(cr, pu + pw / 2, pv + ph + 22, "fingertip design parameter d_{f} (mm); cells: FS (–)", 10, Align::center,
+         VAlign::top);
+    colour_bar(cr, pu + pw + 214, pv + 14, 12, std::max(60.0, ph - 20), lo, hi, "FS");
+    if (d.sensitivity) {
+      double y = pv + ph + 48;
+      for (const SkippedVariantRecord& k : d.sensitivity->skipped) {
+        set(cr, kText);
+        text(cr, lu, y,
+             "skipped w_{" + k.weight + "} " + (k.delta < 0 ? "− " : "+ ") + fmt("%g", std::abs(k.delta)) + ": " +
+                 k.reason,
+             9);
+        y += 14;
+      }
+    } else {
+      set(cr, kText);
+      text(cr, lu, pv + ph + 48, "This run was stored without the sensitivity table.", 9);
+    }
+  };
+  return f;
+}
+
+}  // namespace fingerforge::report

@@ -1,0 +1,475 @@
+// report.html: one self-contained page, every figure a data: URI (issue 5 items 1–3).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "fingerforge/report/report.hpp"
+
+namespace fingerforge::report {
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  o.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+// Escaped, with "x_{ab}" as x<sub>ab</sub>.
+std::string rich(const std::string& s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '_' && i + 1 < s.size() && s[i + 1] == '{') {
+      const std::size_t close = s.find('}', i + 2);
+      if (close != std::string::npos) {
+        o += "<sub>" + esc(s.substr(i + 2, close - i - 2)) + "</sub>";
+        i = close;
+        continue;
+      }
+    }
+    o += esc(std::string(1, s[i]));
+  }
+  return o;
+}
+
+// Plain text for attributes: "x_{ab}" as "x_ab".
+std::string plain(const std::string& s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '_' && i + 1 < s.size() && s[i + 1] == '{') {
+      const std::size_t close = s.find('}', i + 2);
+      if (close != std::string::npos) {
+        o += "_" + s.substr(i + 2, close - i - 2);
+        i = close;
+        continue;
+      }
+    }
+    o += s[i];
+  }
+  return esc(o);
+}
+
+std::string num(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  std::string s = b;
+  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s = s.substr(1);
+  if (!s.empty() && s[0] == '-') s = "&minus;" + s.substr(1);
+  return s;
+}
+std::string g(double v) { return num("%g", v); }
+std::string signed_g(double v) { return v > 0 ? "+" + g(v) : g(v); }
+
+const char* kBase64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64(const std::string& in) {
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  const auto* b = reinterpret_cast<const unsigned char*>(in.data());
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (b[i] << 16) | (b[i + 1] << 8) | b[i + 2];
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += kBase64[(v >> 6) & 63];
+    out += kBase64[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = b[i] << 16;
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (b[i] << 16) | (b[i + 1] << 8);
+    out += kBase64[(v >> 18) & 63];
+    out += kBase64[(v >> 12) & 63];
+    out += kBase64[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+// The unit of a flattened setting, for the settings table.
+std::string unit_of(const std::string& key) {
+  static const std::map<std::string, std::string> units = {
+      {"grasp_space.depth", "mm"},          {"grasp_space.theta.from", "rad"},   {"grasp_space.theta.to", "rad"},
+      {"grasp_space.theta.step", "rad"},    {"grasp_space.y_o.from", "mm"},      {"grasp_space.y_o.to", "mm"},
+      {"grasp_space.y_o.step", "mm"},       {"finger.d_f", "mm"},                {"finger.d_f_max", "mm"},
+      {"finger.tip_depth", "mm"},           {"finger.contact_tolerance", "mm"},  {"finger.point_cloud_radius", "mm"},
+      {"finger.tip_radius", "mm"},          {"finger.base_length", "mm"},        {"finger.base_width", "mm"},
+      {"gripper.opening.min", "mm"},        {"gripper.opening.max", "mm"},       {"quality.robustness.sigma_theta", "rad"},
+      {"quality.robustness.sigma_y", "mm"}, {"quality.gravity", "m/s²"},         {"baseline.torque_scale", "mm"},
+      {"tessellation.chordal_deflection", "mm"}, {"tessellation.angular_deflection", "rad"}};
+  const auto it = units.find(key);
+  if (it != units.end()) return it->second;
+  // The finger's shape and mount: lengths in mm, counts and names without a unit.
+  if (key.rfind("finger.shape.", 0) == 0 && key.find("bolts_") == std::string::npos && key != "finger.shape.mount") {
+    return "mm";
+  }
+  return std::string();
+}
+
+class Html {
+ public:
+  Html& operator<<(const std::string& s) {
+    out_ += s;
+    return *this;
+  }
+  [[nodiscard]] const std::string& str() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+const char* kStyle = R"css(
+:root { --ink: #1a1a1a; --muted: #555; --rule: #d0d0d0; --hi: #fff1a8; --bad: #b3261e; --good: #1b7a34; }
+* { box-sizing: border-box; }
+body { font-family: "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color: var(--ink); margin: 0 auto;
+       max-width: 1180px; padding: 24px 28px 60px; line-height: 1.45; font-size: 15px; background: #fff; }
+h1 { font-size: 26px; margin: 0 0 6px; }
+h2 { font-size: 20px; margin: 38px 0 10px; padding-bottom: 4px; border-bottom: 2px solid var(--ink); }
+h3 { font-size: 16px; margin: 24px 0 8px; }
+p { margin: 6px 0 10px; }
+.verdict { font-size: 17px; padding: 10px 14px; background: var(--hi); border-left: 5px solid var(--ink); }
+.verdict.none { background: #fde2e0; border-left-color: var(--bad); }
+.provenance { font-size: 12.5px; color: var(--muted); font-family: "DejaVu Sans Mono", monospace; word-break: break-all; }
+nav { font-size: 14px; margin: 14px 0; }
+nav a { margin-right: 14px; color: #1f4e99; }
+table { border-collapse: collapse; margin: 8px 0 16px; font-size: 13.5px; }
+th, td { border: 1px solid var(--rule); padding: 3px 8px; text-align: right; vertical-align: top; }
+th { background: #f1f1f1; font-weight: bold; text-align: center; }
+td.l, th.l { text-align: left; }
+tr.chosen td { background: var(--hi); font-weight: bold; }
+tr.infeasible td { color: #777; background: repeating-linear-gradient(135deg, #fff 0 6px, #f0f0f0 6px 9px); }
+td.zero { color: var(--bad); font-weight: bold; }
+td.moved { font-weight: bold; }
+.settings { columns: 2; column-gap: 28px; font-size: 13px; }
+.settings div { break-inside: avoid; border-bottom: 1px dotted var(--rule); padding: 1px 0; }
+.settings code { color: var(--muted); }
+figure { margin: 10px 0 22px; }
+figure img { max-width: 100%; height: auto; display: block; border: 1px solid #e4e4e4; }
+figcaption { font-size: 13px; color: var(--muted); margin-top: 4px; }
+.pair { display: grid; grid-template-columns: minmax(0, 460px) minmax(0, 1fr); gap: 16px; align-items: start; }
+.grid2 { display: grid; grid-template-columns: minmax(0, 1fr) minmax(0, 1fr); gap: 12px; align-items: start; }
+.pair figure, .grid2 figure { margin: 6px 0 14px; }
+details { margin: 8px 0; border: 1px solid var(--rule); padding: 6px 12px; }
+details > summary { cursor: pointer; font-weight: bold; }
+.warn { color: var(--bad); }
+.note { font-size: 13px; color: var(--muted); }
+@media print { body { max-width: none; padding: 0; } h2 { break-before: page; } figure { break-inside: avoid; } }
+)css";
+
+// Opens every <details> before printing, so that the printed report holds every figure.
+const char* kPrintScript =
+    "window.addEventListener('beforeprint',function(){document.querySelectorAll('details')"
+    ".forEach(function(d){d.open=true;});});";
+
+}  // namespace
+
+std::string report_html(const ReportData& d, const std::vector<Figure>& figures, const std::vector<std::string>& png) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < figures.size(); ++i) index.emplace(figures[i].name, i);
+  auto fig = [&](const std::string& name) -> std::string {
+    const auto it = index.find(name);
+    if (it == index.end()) return "";
+    const Figure& f = figures[it->second];
+    char size[64];
+    std::snprintf(size, sizeof size, " width=\"%d\" height=\"%d\"", static_cast<int>(std::lround(f.width)),
+                  static_cast<int>(std::lround(f.height)));
+    return "<figure id=\"fig-" + esc(f.name) + "\"><img alt=\"" + plain(f.caption) + "\"" + size +
+           " src=\"data:image/png;base64," + base64(png[it->second]) + "\"><figcaption>" + rich(f.caption) +
+           " <span class=\"note\">(figures/" + esc(f.name) + ".svg, .png)</span></figcaption></figure>\n";
+  };
+  const std::size_t np = d.parts.size(), nd = d.designs.size();
+  std::size_t n_feasible_designs = 0;
+  for (const DesignRecord& ds : d.designs) n_feasible_designs += ds.feasible_for_set ? 1 : 0;
+
+  Html h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+    << "<title>fingerforge report: "
+    << (d.chosen ? "d_f = " + g(d.designs[*d.chosen].d_f) + " mm for " + std::to_string(np) + " parts"
+                 : std::string("no feasible design"))
+    << "</title>\n<style>" << kStyle << "</style>\n<script>" << kPrintScript << "</script>\n</head>\n<body>\n";
+
+  // --- Header: the answer, provenance, settings, parts and their warnings.
+  h << "<header>\n<h1>fingerforge design report</h1>\n";
+  if (d.chosen) {
+    const DesignRecord& c = d.designs[*d.chosen];
+    h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
+      << num("%.4f", *c.fs) << "</b>, grasping all " << std::to_string(np) << " parts; " << std::to_string(n_feasible_designs)
+      << " of " << std::to_string(nd) << " designs grasp every part.</p>\n";
+  } else {
+    h << "<p class=\"verdict none\">No fingertip design grasps every part. " << esc(d.why_none) << "</p>\n";
+  }
+  {
+    const store::RunRecord& r = d.run;
+    h << "<p class=\"provenance\">fingerforge " << esc(r.version) << " · git " << esc(r.git_revision) << " · run "
+      << std::to_string(r.id) << " · started " << esc(r.started) << " · finished " << esc(r.finished) << " · seed "
+      << std::to_string(r.seed) << " · job " << esc(r.job_path.empty() ? std::string("(built in code)") : r.job_path)
+      << " · store " << esc(d.db_path) << " · " << std::to_string(d.computed_rows) << " rows computed, "
+      << std::to_string(d.reused_rows) << " reused</p>\n";
+  }
+  h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
+       "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a><a href=\"#counts\">Feasible counts</a><a "
+       "href=\"#parts\">Every design, per part</a><a href=\"#settings\">Settings</a></nav>\n";
+
+  // The chosen grasps (Table 12).
+  if (d.chosen) {
+    const DesignRecord& c = d.designs[*d.chosen];
+    h << "<h3>Best grasp on each part with the chosen fingertip (paper Table 12)</h3>\n";
+    h << "<table>\n<tr><th class=\"l\">part</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th><th>Q<sub>fc</sub></th>"
+         "<th>Q<sub>com</sub></th><th>Q<sub>r</sub></th><th>Q<sub>v</sub></th><th>Q<sub>net</sub></th><th>ε</th>"
+         "<th>M<sub>G</sub> (N·mm)</th><th>feasible grasps</th></tr>\n";
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const auto& b = c.parts[pi].best;
+      if (!b) continue;
+      h << "<tr><td class=\"l\">" << esc(d.parts[pi].name) << "</td><td>" << num("%.2f", b->theta) << "</td><td>"
+        << signed_g(b->y_o) << "</td><td>" << num("%.3f", b->q_fc) << "</td><td>" << num("%.3f", b->q_com) << "</td><td>"
+        << num("%.2f", b->q_r) << "</td><td>" << num("%.3f", b->q_v) << "</td><td><b>" << num("%.3f", b->q_net)
+        << "</b></td><td>" << (b->epsilon ? num("%.4f", *b->epsilon) : std::string("–")) << "</td><td>"
+        << num("%.2f", b->m_g) << "</td><td>" << std::to_string(c.parts[pi].feasible) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+
+  // Parts and load warnings.
+  h << "<h3>Parts</h3>\n<table>\n<tr><th class=\"l\">part</th><th class=\"l\">file</th><th>mass (g)</th><th>µ</th>"
+       "<th>volume (cm³)</th><th>box in O (mm)</th><th>contact plane z<sub>c</sub> (mm)</th><th>warnings</th></tr>\n";
+  std::size_t n_warn = 0;
+  for (const PartData& p : d.parts) {
+    const Vec3 e = p.bbox_max - p.bbox_min;
+    h << "<tr><td class=\"l\">" << esc(p.name) << "</td><td class=\"l\">" << esc(p.file) << "</td><td>"
+      << num("%.1f", p.mass_g) << "</td><td>" << g(p.friction) << "</td><td>" << num("%.2f", p.volume / 1000) << "</td><td>"
+      << num("%.1f", e.x()) << " × " << num("%.1f", e.y()) << " × " << num("%.1f", e.z()) << "</td><td>"
+      << num("%.2f", p.z_c) << "</td><td" << (p.warnings.empty() ? "" : " class=\"zero\"") << ">"
+      << std::to_string(p.warnings.size()) << "</td></tr>\n";
+    n_warn += p.warnings.size();
+  }
+  h << "</table>\n";
+  if (n_warn == 0) {
+    h << "<p class=\"note\">No warnings were raised while loading the parts.</p>\n";
+  } else {
+    h << "<p class=\"warn\"><b>Warnings raised while loading the parts:</b></p>\n<ul>\n";
+    for (const PartData& p : d.parts) {
+      for (const WarningRecord& w : p.warnings) {
+        h << "<li class=\"warn\"><b>" << esc(p.name) << "</b> [" << esc(w.code) << "]: " << esc(w.message) << "</li>\n";
+      }
+    }
+    h << "</ul>\n";
+  }
+  // --- Settings.
+  h << "<h3 id=\"settings\">Job settings</h3>\n<div class=\"settings\">\n";
+  for (const auto& [key, value] : d.settings) {
+    const std::string unit = value == "not set" ? std::string() : unit_of(key);
+    h << "<div><code>" << esc(key) << "</code> = " << esc(value) << (unit.empty() ? "" : " " + esc(unit)) << "</div>\n";
+  }
+  h << "</div>\n<p class=\"note\">Fingers are drawn with tip depth h<sub>t</sub> = " << g(d.finger.tip_depth)
+    << " mm, tip radius " << g(d.finger.tip_radius) << " mm, base " << g(d.finger.base_length) << " mm long and "
+    << g(d.finger.base_width) << " mm thick (docs/fingers.md).</p>\n";
+  h << "</header>\n";
+
+  // --- Fingertip score (Figs. 19–20, Tables 10–11).
+  h << "<section id=\"fs\">\n<h2>Fingertip score against d<sub>f</sub></h2>\n" << fig("fs_vs_df");
+  h << "<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
+  for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>best Q<sub>net</sub></th>";
+  h << "<th>FS</th><th class=\"l\">note</th></tr>\n";
+  for (std::size_t di = 0; di < nd; ++di) {
+    const DesignRecord& ds = d.designs[di];
+    const bool chosen = d.chosen && *d.chosen == di;
+    h << "<tr" << (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") << "><td>"
+      << g(ds.d_f) << "</td>";
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const auto& b = ds.parts[pi].best;
+      h << (b ? "<td>" + num("%.3f", b->q_net) : std::string("<td class=\"zero\">none")) << "</td>";
+    }
+    h << "<td>" << (ds.fs ? num("%.4f", *ds.fs) : std::string("–")) << "</td><td class=\"l\">"
+      << (chosen ? std::string("chosen") : ds.feasible_for_set ? std::string() : "infeasible: " + esc(ds.why_infeasible))
+      << "</td></tr>\n";
+  }
+  h << "</table>\n</section>\n";
+
+  // --- The chosen design's grasp on every part, with its pose map.
+  h << "<section id=\"chosen\">\n<h2>Grasps on the chosen design</h2>\n";
+  if (d.chosen) {
+    h << "<p>Each part's best grasp on d<sub>f</sub> = " << g(d.designs[*d.chosen].d_f)
+      << " mm: the cross-section at the contact plane (frame O, COM at the origin), both fingers to scale at their "
+         "closed positions, the contacts with their inward normals and friction cones; beside it, every pose of the "
+         "grid coloured by Q<sub>net</sub> or by the check that rejected it.</p>\n";
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      h << "<h3>" << esc(d.parts[pi].name) << "</h3>\n<div class=\"pair\">\n"
+        << fig("chosen_" + file_stem(d.parts[pi].name))
+        << fig("map_" + file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f)) << "</div>\n";
+    }
+  } else {
+    h << "<p>No design is feasible for every part; the grasps of every design are under "
+         "<a href=\"#parts\">Every design, per part</a>.</p>\n";
+  }
+  h << "</section>\n";
+
+  // --- Measures and sensitivity.
+  h << "<section id=\"measures\">\n<h2>Measures and weight sensitivity</h2>\n" << fig("measures") << fig("sensitivity");
+  if (d.sensitivity) {
+    const SensitivityData& s = *d.sensitivity;
+    h << "<table>\n<tr><th class=\"l\">variant</th><th>w<sub>fc</sub></th><th>w<sub>com</sub></th><th>w<sub>r</sub></th>"
+         "<th>w<sub>v</sub></th><th>chosen d<sub>f</sub> (mm)</th><th>FS</th>";
+    for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>θ, y<sub>o</sub></th>";
+    h << "</tr>\n<tr class=\"chosen\"><td class=\"l\">search weights</td><td>" << g(d.weights.fc) << "</td><td>"
+      << g(d.weights.com) << "</td><td>" << g(d.weights.r) << "</td><td>" << g(d.weights.v) << "</td><td>"
+      << (d.chosen ? g(d.designs[*d.chosen].d_f) : std::string("none")) << "</td><td>"
+      << (d.chosen ? num("%.4f", *d.designs[*d.chosen].fs) : std::string("–")) << "</td>";
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const auto* b = d.chosen && d.designs[*d.chosen].parts[pi].best ? &*d.designs[*d.chosen].parts[pi].best : nullptr;
+      h << "<td>" << (b ? num("%.1f", b->theta) + ", " + signed_g(b->y_o) : std::string("–")) << "</td>";
+    }
+    h << "</tr>\n";
+    for (const SensitivityVariantRecord& v : s.variants) {
+      const bool moved_design = v.chosen != d.chosen;
+      h << "<tr><td class=\"l\">w<sub>" << esc(v.weight) << "</sub> " << (v.delta < 0 ? "&minus; " : "+ ")
+        << g(std::abs(v.delta)) << "</td><td>" << num("%.3f", v.weights.fc) << "</td><td>" << num("%.3f", v.weights.com)
+        << "</td><td>" << num("%.3f", v.weights.r) << "</td><td>" << num("%.3f", v.weights.v) << "</td><td"
+        << (moved_design ? " class=\"moved\"" : "") << ">"
+        << (v.chosen ? g(d.designs[*v.chosen].d_f) : std::string("none")) << (moved_design ? " (moved)" : "")
+        << "</td><td>" << (v.chosen && v.fs[*v.chosen] ? num("%.4f", *v.fs[*v.chosen]) : std::string("–")) << "</td>";
+      for (std::size_t pi = 0; pi < np; ++pi) {
+        if (pi < v.parts.size()) {
+          const SensitivityPartRecord& p = v.parts[pi];
+          h << "<td" << (p.moved ? " class=\"moved\"" : "") << ">" << num("%.1f", p.theta) << ", " << signed_g(p.y_o)
+            << (p.moved ? " *" : "") << "</td>";
+        } else {
+          h << "<td>–</td>";
+        }
+      }
+      h << "</tr>\n";
+    }
+    h << "</table>\n<p class=\"note\">Each weight moved by " << g(s.step)
+      << " where it stays in [0, 1], the other three scaled by one factor to keep the sum 1. Bold: the chosen design "
+         "moved; * : the part's best grasp differs from the search weights' best on that design.";
+    for (const SkippedVariantRecord& k : s.skipped) {
+      h << " Skipped w<sub>" << esc(k.weight) << "</sub> " << (k.delta < 0 ? "&minus; " : "+ ") << g(std::abs(k.delta))
+        << ": " << esc(k.reason) << ".";
+    }
+    h << "</p>\n";
+  } else {
+    h << "<p class=\"note\">This run was stored before fingerforge computed the sensitivity table.</p>\n";
+  }
+  h << "</section>\n";
+
+  // --- Table 13.
+  h << "<section id=\"comparison\">\n<h2>Q<sub>net</sub> against the ε ranking (paper Table 13)</h2>\n";
+  if (d.comparison) {
+    const ComparisonData& c = *d.comparison;
+    h << "<p>On the chosen design, each part's top three grasps by Q<sub>net</sub> and by the Ferrari–Canny ε of "
+         "Honarpardaz et al., with the moment of the part's weight about the gripping axis, M<sub>G</sub> = m·g·|y<sub>o</sub>| "
+         "(g = "
+      << g(d.gravity) << " m/s²).</p>\n<table>\n<tr><th class=\"l\" rowspan=\"2\">part</th><th rowspan=\"2\">rank</th>"
+      << "<th colspan=\"5\">by Q<sub>net</sub> (this method)</th><th colspan=\"5\">by ε</th></tr>\n<tr>";
+    for (int k = 0; k < 2; ++k) {
+      h << "<th>θ (rad)</th><th>y<sub>o</sub> (mm)</th><th>Q<sub>net</sub></th><th>ε</th><th>M<sub>G</sub> (N·mm)</th>";
+    }
+    h << "</tr>\n";
+    for (std::size_t pi = 0; pi < c.parts.size() && pi < np; ++pi) {
+      const ComparisonPart& cp = c.parts[pi];
+      const std::size_t rows = std::max(cp.by_q_net.size(), cp.by_epsilon.size());
+      for (std::size_t i = 0; i < rows; ++i) {
+        h << "<tr>";
+        if (i == 0) h << "<td class=\"l\" rowspan=\"" << std::to_string(rows) << "\">" << esc(d.parts[pi].name) << "</td>";
+        h << "<td>" << std::to_string(i + 1) << "</td>";
+        for (const auto* v : {&cp.by_q_net, &cp.by_epsilon}) {
+          if (i < v->size()) {
+            const RankedRow& r = (*v)[i];
+            h << "<td>" << num("%.1f", r.theta) << "</td><td>" << signed_g(r.y_o) << "</td><td>" << num("%.3f", r.q_net)
+              << "</td><td>" << num("%.4f", r.epsilon) << "</td><td>" << num("%.2f", r.m_g) << "</td>";
+          } else {
+            h << "<td colspan=\"5\">–</td>";
+          }
+        }
+        h << "</tr>\n";
+      }
+    }
+    h << "<tr class=\"chosen\"><td class=\"l\" colspan=\"2\">mean M<sub>G</sub></td><td colspan=\"4\"></td><td>"
+      << num("%.2f", c.mean_m_g_q_net) << "</td><td colspan=\"4\"></td><td>" << num("%.2f", c.mean_m_g_epsilon)
+      << "</td></tr>\n</table>\n";
+    if (c.mean_m_g_epsilon > 0) {
+      h << "<p>The Q<sub>net</sub> grasps hold the weight with a mean moment "
+        << num("%.0f", 100 * (1 - c.mean_m_g_q_net / c.mean_m_g_epsilon)) << "% "
+        << (c.mean_m_g_q_net <= c.mean_m_g_epsilon ? "smaller" : "larger (a negative saving)")
+        << " than the ε grasps (the paper reports 34% smaller).</p>\n";
+    }
+  } else {
+    h << "<p>No chosen design, so no comparison.</p>\n";
+  }
+  h << "</section>\n";
+
+  // --- Table 4 and the rejections.
+  h << "<section id=\"counts\">\n<h2>Feasible grasps per design (paper Table 4)</h2>\n<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
+  for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "</th>";
+  h << "<th>feasible for the set</th></tr>\n";
+  for (std::size_t di = 0; di < nd; ++di) {
+    const DesignRecord& ds = d.designs[di];
+    const bool chosen = d.chosen && *d.chosen == di;
+    h << "<tr" << (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") << "><td>"
+      << g(ds.d_f) << "</td>";
+    for (std::size_t pi = 0; pi < np; ++pi) {
+      const PartDesignRecord& pr = ds.parts[pi];
+      std::string tip;
+      for (int c = 1; c < kNumChecks; ++c) {
+        tip += std::string(c > 1 ? ", " : "") + check_label(c) + " " + std::to_string(pr.rejected[c]);
+      }
+      h << "<td" << (pr.feasible == 0 ? " class=\"zero\"" : "") << " title=\"rejected: " << esc(tip) << "\">"
+        << std::to_string(pr.feasible) << "</td>";
+    }
+    h << "<td>" << (ds.feasible_for_set ? "yes" : "no") << "</td></tr>\n";
+  }
+  h << "</table>\n<p class=\"note\">Out of " << std::to_string(d.pose_count()) << " poses per part and design ("
+    << std::to_string(d.theta.size()) << " θ × " << std::to_string(d.y_o.size())
+    << " y<sub>o</sub>). Why the others were rejected, in the order of the checks:</p>\n";
+  h << "<table>\n<tr><th class=\"l\">part</th><th>d<sub>f</sub> (mm)</th>";
+  for (int c = 1; c < kNumChecks; ++c) h << "<th>" << esc(check_label(c)) << "</th>";
+  h << "<th>feasible</th></tr>\n";
+  for (std::size_t pi = 0; pi < np; ++pi) {
+    for (std::size_t di = 0; di < nd; ++di) {
+      if (!(d.chosen && *d.chosen == di) && di != 0 && di + 1 != nd) continue;  // first, chosen and last designs
+      const PartDesignRecord& pr = d.designs[di].parts[pi];
+      h << "<tr" << (d.chosen && *d.chosen == di ? " class=\"chosen\"" : "") << "><td class=\"l\">" << esc(d.parts[pi].name)
+        << "</td><td>" << g(d.designs[di].d_f) << "</td>";
+      for (int c = 1; c < kNumChecks; ++c) h << "<td>" << std::to_string(pr.rejected[c]) << "</td>";
+      h << "<td>" << std::to_string(pr.feasible) << "</td></tr>\n";
+    }
+  }
+  h << "</table>\n<p class=\"note\">Rows: the smallest, the chosen and the largest design; every design's counts are in "
+       "the tooltips above and in feasible_counts.csv.</p>\n</section>\n";
+
+  // --- Every design, per part.
+  h << "<section id=\"parts\">\n<h2>Every design, per part (paper Figs. 16–18)</h2>\n<p>For each part and design: the "
+       "best and the worst feasible grasp, and the map of every pose. Open a part to see its designs.</p>\n";
+  for (std::size_t pi = 0; pi < np; ++pi) {
+    std::size_t with = 0;
+    for (const DesignRecord& ds : d.designs) with += ds.parts[pi].best ? 1 : 0;
+    h << "<details id=\"part-" << esc(file_stem(d.parts[pi].name)) << "\"><summary>" << esc(d.parts[pi].name) << ": "
+      << std::to_string(with) << " of " << std::to_string(nd) << " designs have a feasible grasp</summary>\n";
+    for (std::size_t di = 0; di < nd; ++di) {
+      const std::string stem = file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[di].d_f);
+      h << "<h3>" << esc(d.parts[pi].name) << ", d<sub>f</sub> = " << g(d.designs[di].d_f) << " mm"
+        << (d.chosen && *d.chosen == di ? " (chosen)" : "") << "</h3>\n"
+        << "<div class=\"grid2\">\n" << fig("grasp_" + stem) << fig("map_" + stem) << "</div>\n";
+    }
+    h << "</details>\n";
+  }
+  h << "</section>\n";
+
+  h << "</body>\n</html>\n";
+  return h.str();
+}
+
+}  // namespace fingerforge::report

@@ -1,0 +1,214 @@
+// SVG, PNG and PDF from one drawing routine per figure.
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstdio>
+#include <map>
+#include <regex>
+
+#include "canvas.hpp"
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/report/figure.hpp"
+
+namespace fingerforge::report {
+
+namespace {
+
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+void check(cairo_status_t st, const std::string& what) {
+  if (st != CAIRO_STATUS_SUCCESS) throw InputError(what + ": Cairo failed: " + cairo_status_to_string(st));
+}
+
+void paint(const Figure& f, cairo_t* cr) {
+  // Unhinted outlines and metrics, grey antialiasing: the same glyphs at any scale, on any
+  // surface, whatever fonts the process used before.
+  cairo_font_options_t* fo = cairo_font_options_create();
+  cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+  cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+  cairo_set_font_options(cr, fo);
+  cairo_font_options_destroy(fo);
+  draw::background(cr, f.width, f.height);
+  cairo_save(cr);
+  f.draw(cr);
+  cairo_restore(cr);
+  check(cairo_status(cr), "figure " + f.name);
+}
+
+// Cairo numbers the SVG's surfaces, patterns and clip paths from per-process counters, so
+// the same figure drawn later in a process, or in another one, gets other ids. Renumber
+// every such id in order of first appearance.
+std::string normalize_svg_ids(const std::string& svg) {
+  static const std::regex id(R"((surface|pattern|clip|mask|image|source|linear|radial|filter)(\d+))");
+  std::map<std::string, std::string> renamed;
+  std::map<std::string, int> next;
+  std::string out;
+  out.reserve(svg.size());
+  auto it = std::sregex_iterator(svg.begin(), svg.end(), id);
+  std::size_t last = 0;
+  for (; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const auto pos = static_cast<std::size_t>(m.position(0));
+    // Only whole tokens: "id=\"surface12\"", "#surface12", "url(#clip3)".
+    const char before = pos > 0 ? svg[pos - 1] : ' ';
+    if (before != '"' && before != '#') continue;
+    out.append(svg, last, pos - last);
+    const std::string key = m.str(0);
+    auto r = renamed.find(key);
+    if (r == renamed.end()) r = renamed.emplace(key, m.str(1) + std::to_string(++next[m.str(1)])).first;
+    out += r->second;
+    last = pos + static_cast<std::size_t>(m.length(0));
+  }
+  out.append(svg, last, std::string::npos);
+  return out;
+}
+
+void put32(std::string& s, std::uint32_t v) {
+  for (int k = 3; k >= 0; --k) s += static_cast<char>((v >> (8 * k)) & 0xff);
+}
+
+void chunk(std::string& png, const char type[4], const std::string& data) {
+  put32(png, static_cast<std::uint32_t>(data.size()));
+  std::string body(type, 4);
+  body += data;
+  png += body;
+  put32(png, static_cast<std::uint32_t>(
+                 crc32(0L, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+}
+
+// An RGB24 image surface as an 8-bit RGB PNG. Cairo's own writer (libpng defaults) spends
+// most of a report's time in its adaptive filtering; the Paeth filter on every row with
+// zlib's default level is about twice as fast here and a quarter smaller.
+std::string encode_png(cairo_surface_t* s) {
+  cairo_surface_flush(s);
+  const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  const std::size_t row_bytes = 3 * static_cast<std::size_t>(w);
+  std::vector<unsigned char> raw(static_cast<std::size_t>(h) * (row_bytes + 1));
+  std::vector<unsigned char> prev(row_bytes, 0), cur(row_bytes);
+  for (int y = 0; y < h; ++y) {
+    const auto* px = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::size_t>(y) * stride);
+    for (int x = 0; x < w; ++x) {
+      cur[3 * x] = static_cast<unsigned char>(px[x] >> 16);
+      cur[3 * x + 1] = static_cast<unsigned char>(px[x] >> 8);
+      cur[3 * x + 2] = static_cast<unsigned char>(px[x]);
+    }
+    unsigned char* out = &raw[static_cast<std::size_t>(y) * (row_bytes + 1)];
+    out[0] = 4;  // Paeth
+    for (std::size_t i = 0; i < row_bytes; ++i) {
+      const int a = i >= 3 ? cur[i - 3] : 0, b = prev[i], c = i >= 3 ? prev[i - 3] : 0;
+      const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+      const int pred = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
+      out[i + 1] = static_cast<unsigned char>(cur[i] - pred);
+    }
+    std::swap(prev, cur);
+  }
+  z_stream z{};
+  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15, 9, Z_DEFAULT_STRATEGY) != Z_OK) {
+    throw InputError("PNG: zlib could not start");
+  }
+  std::string idat(deflateBound(&z, static_cast<uLong>(raw.size())), '\0');
+  z.next_in = raw.data();
+  z.avail_in = static_cast<uInt>(raw.size());
+  z.next_out = reinterpret_cast<Bytef*>(idat.data());
+  z.avail_out = static_cast<uInt>(idat.size());
+  const int rc = deflate(&z, Z_FINISH);
+  idat.resize(z.total_out);
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END) throw InputError("PNG: zlib could not compress the image");
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  std::string ihdr;
+  put32(ihdr, static_cast<std::uint32_t>(w));
+  put32(ihdr, static_cast<std::uint32_t>(h));
+  ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB, deflate, adaptive filters, no interlace
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", idat);
+  chunk(png, "IEND", "");
+  return png;
+}
+
+}  // namespace
+
+std::string render_svg(const Figure& f) {
+  std::string out;
+  cairo_surface_t* s = cairo_svg_surface_create_for_stream(append, &out, f.width, f.height);
+  cairo_svg_surface_restrict_to_version(s, CAIRO_SVG_VERSION_1_1);
+  cairo_svg_surface_set_document_unit(s, CAIRO_SVG_UNIT_PT);
+  cairo_t* cr = cairo_create(s);
+  paint(f, cr);
+  cairo_destroy(cr);
+  cairo_surface_finish(s);
+  check(cairo_surface_status(s), "figure " + f.name + " (SVG)");
+  cairo_surface_destroy(s);
+  return normalize_svg_ids(out);
+}
+
+std::string render_png(const Figure& f, double scale) {
+  const int w = static_cast<int>(std::lround(f.width * scale));
+  const int h = static_cast<int>(std::lround(f.height * scale));
+  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t* cr = cairo_create(s);
+  cairo_scale(cr, scale, scale);
+  paint(f, cr);
+  cairo_destroy(cr);
+  check(cairo_surface_status(s), "figure " + f.name + " (PNG)");
+  std::string out = encode_png(s);
+  cairo_surface_destroy(s);
+  return out;
+}
+
+std::string render_pdf(const std::vector<const Figure*>& figures, const std::string& date) {
+  std::string out;
+  const double w0 = figures.empty() ? 100 : figures.front()->width;
+  const double h0 = figures.empty() ? 100 : figures.front()->height;
+  cairo_surface_t* s = cairo_pdf_surface_create_for_stream(append, &out, w0, h0);
+  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_TITLE, "fingerforge report figures");
+  cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATOR, "fingerforge");
+  if (!date.empty()) {
+    cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+    cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+  }
+  cairo_t* cr = cairo_create(s);
+  for (const Figure* f : figures) {
+    cairo_pdf_surface_set_size(s, f->width, f->height);
+    paint(*f, cr);
+    cairo_show_page(cr);
+  }
+  cairo_destroy(cr);
+  cairo_surface_finish(s);
+  check(cairo_surface_status(s), "figures (PDF)");
+  cairo_surface_destroy(s);
+  return out;
+}
+
+std::string file_stem(const std::string& name) {
+  std::string s;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
+    s += ok ? c : '_';
+  }
+  return s.empty() ? "_" : s;
+}
+
+std::string d_f_stem(double d_f) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%g", d_f);
+  std::string s = b;
+  for (char& c : s) {
+    if (c == '.') c = 'p';
+    if (c == '-') c = 'm';
+  }
+  return s;
+}
+
+}  // namespace fingerforge::report

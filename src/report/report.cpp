@@ -1,0 +1,144 @@
+// The report end to end: read the run from the store, draw every figure once into SVG,
+// PNG (and one PDF), write figures/ and report.html.
+#include "fingerforge/report/report.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
+
+#include <fstream>
+#include <set>
+#include <system_error>
+
+#include "fingerforge/core/error.hpp"
+
+namespace fingerforge::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_file(const fs::path& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  f.close();
+  if (!f) throw InputError(path.string() + ": write failed");
+}
+
+void make_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(dir.string() + ": cannot create the report folder" + (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+}
+
+// Figure files of an earlier report in the same folder that this one does not write.
+bool ours(const fs::path& p) {
+  const std::string n = p.filename().string();
+  const std::string ext = p.extension().string();
+  if (n == "figures.pdf") return true;
+  if (ext != ".svg" && ext != ".png") return false;
+  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
+    if (n.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<Figure> report_figures(const ReportData& d) {
+  std::vector<Figure> f;
+  f.push_back(fs_figure(d));
+  if (d.chosen) {
+    for (std::size_t pi = 0; pi < d.parts.size(); ++pi) f.push_back(chosen_grasp_figure(d, pi));
+  }
+  f.push_back(measures_figure(d));
+  f.push_back(sensitivity_figure(d));
+  for (std::size_t pi = 0; pi < d.parts.size(); ++pi) {
+    for (std::size_t di = 0; di < d.designs.size(); ++di) {
+      f.push_back(grasp_figure(d, pi, di));
+      f.push_back(map_figure(d, pi, di));
+    }
+  }
+  return f;
+}
+
+ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) {
+  const ReportData d = load_report_data(db, o.run_id);
+  make_dir(o.out_dir);
+  const fs::path fig_dir = o.out_dir / "figures";
+  make_dir(fig_dir);
+  const std::vector<Figure> figures = report_figures(d);
+
+  ReportFiles out;
+  out.run_id = d.run.id;
+  out.figures = figures.size();
+  // report.html embeds the figures of the "every design" section at 1 pixel per point
+  // (they are shown small there) and the others as the PNG files themselves.
+  std::set<std::string> full;
+  for (const Figure& f : figures) {
+    if (f.name.rfind("grasp_", 0) != 0 && f.name.rfind("map_", 0) != 0) full.insert(f.name);
+  }
+  if (d.chosen) {
+    for (const PartData& p : d.parts) full.insert("map_" + file_stem(p.name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f));
+  }
+  std::vector<std::string> embed(figures.size());
+  std::vector<std::string> errors(figures.size());
+  std::string pdf_error;
+  const fs::path pdf_path = fig_dir / "figures.pdf";
+  // Each figure is its own Cairo surface, so they render in parallel; the bytes do not
+  // depend on the order.
+  tbb::task_group tasks;
+  if (o.pdf) {
+    tasks.run([&] {
+      try {
+        std::vector<const Figure*> all;
+        for (const Figure& f : figures) all.push_back(&f);
+        write_file(pdf_path, render_pdf(all, d.run.started));
+      } catch (const std::exception& e) {
+        pdf_error = e.what();
+      }
+    });
+  }
+  tbb::parallel_for(std::size_t{0}, figures.size(), [&](std::size_t i) {
+    try {
+      const Figure& f = figures[i];
+      std::string png = render_png(f, o.png_scale);
+      write_file(fig_dir / (f.name + ".svg"), render_svg(f));
+      write_file(fig_dir / (f.name + ".png"), png);
+      embed[i] = full.count(f.name) ? std::move(png) : render_png(f, 1.0);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  });
+  tasks.wait();
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw InputError(e);
+  }
+  if (!pdf_error.empty()) throw InputError(pdf_error);
+  for (const Figure& f : figures) {
+    out.files.push_back(fig_dir / (f.name + ".svg"));
+    out.files.push_back(fig_dir / (f.name + ".png"));
+  }
+  if (o.pdf) out.files.push_back(pdf_path);
+  const std::set<fs::path> written(out.files.begin(), out.files.end());
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fig_dir, ec)) {
+    if (e.is_regular_file() && ours(e.path()) && !written.count(e.path())) fs::remove(e.path(), ec);
+  }
+  out.html = o.out_dir / "report.html";
+  write_file(out.html, report_html(d, figures, embed));
+  return out;
+}
+
+ReportFiles write_report(const fs::path& db_path, const ReportOptions& o) {
+  std::error_code ec;
+  if (!fs::is_regular_file(db_path, ec)) {
+    throw InputError(db_path.string() + ": no results store there (expected the fingerforge.db of a design run)");
+  }
+  const auto db = store::ResultsStore::open(db_path);
+  return write_report(*db, o);
+}
+
+}  // namespace fingerforge::report

@@ -1,0 +1,185 @@
+// The report of runs made in process over generated parts: infeasible designs, a run with
+// no feasible design, the colour scale, deterministic SVG, and reading runs back.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+#include "fingerforge/part/readers.hpp"
+#include "fingerforge/report/report.hpp"
+#include "report_fixture.hpp"
+
+namespace fingerforge {
+namespace {
+
+namespace fs = std::filesystem;
+using test::read_bytes;
+
+// Two plates, one small: d_f = 45 mm spans more than the small plate is wide, so that
+// design has no contact on it and is infeasible for the set.
+Job small_job(const fs::path& dir, std::vector<double> d_f) {
+  fs::create_directories(dir / "parts");
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(70, 50), 0, 12), dir / "parts" / "plate.stl");
+  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(18, 14, 120), 0, 10), dir / "parts" / "puck.stl");
+  Job job;
+  job.path = dir / "job.yaml";
+  job.finger.d_f = std::move(d_f);
+  job.grasp_space.theta = {0.0, 6.2, 0.2};
+  job.grasp_space.y_o = {-6, 6, 2};
+  for (const char* n : {"plate", "puck"}) {
+    PartSpec p;
+    p.name = n;
+    p.file = dir / "parts" / (std::string(n) + ".stl");
+    p.mass_g = 80;
+    job.parts.push_back(p);
+  }
+  return job;
+}
+
+DesignRun run_in(const fs::path& dir, const Job& job) {
+  DesignRunOptions o;
+  o.out_dir = dir / "out";
+  o.threads = 2;
+  return run_design(job, o);
+}
+
+TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {5, 15, 45}));
+  ASSERT_TRUE(run.result.chosen.has_value());
+  ASSERT_FALSE(run.result.summaries[2].feasible_for_set);
+  report::ReportOptions o;
+  o.out_dir = tmp / "report";
+  const report::ReportFiles files = report::write_report(run.db_path, o);
+  EXPECT_EQ(files.run_id, run.run_id);
+  const std::string html = read_bytes(files.html);
+  EXPECT_NE(html.find("<tr class=\"infeasible\"><td>45</td>"), std::string::npos);
+  EXPECT_NE(html.find("infeasible: part 'puck' has no feasible grasp"), std::string::npos);
+  // The puck on d_f = 45: a grasp figure with no grasp and a map with only rejections.
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db);
+  const report::Figure g = report::grasp_figure(d, 1, 2);
+  ASSERT_EQ(g.panels.size(), 2u);
+  EXPECT_FALSE(g.panels[0].has_grasp);
+  EXPECT_FALSE(g.panels[1].has_grasp);
+  for (const char* f : {"grasp_puck_df45.png", "map_puck_df45.png", "grasp_puck_df45.svg", "fs_vs_df.svg"}) {
+    EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / f)) << f;
+  }
+  // Every pose of the map came from the store.
+  for (const auto& cells : d.parts[1].poses) {
+    for (const report::PoseCell& c : cells) EXPECT_TRUE(c.present);
+  }
+  EXPECT_EQ(d.parts[1].poses[2].size(), d.pose_count());
+}
+
+TEST(ReportRun, NoFeasibleDesignSaysWhy) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {45, 60}));
+  ASSERT_FALSE(run.result.chosen.has_value());
+  report::ReportOptions o;
+  o.out_dir = tmp / "report";
+  o.pdf = false;
+  const report::ReportFiles files = report::write_report(run.db_path, o);
+  const std::string html = read_bytes(files.html);
+  EXPECT_NE(html.find("No fingertip design grasps every part."), std::string::npos);
+  EXPECT_NE(html.find("part 'puck' has no feasible grasp"), std::string::npos);
+  EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "figures.pdf"));
+  EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / "measures.png"));
+  EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "chosen_plate.png"));
+}
+
+TEST(ReportRun, LoadsWhatTheRunStored) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {5, 15}));
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db, run.run_id);
+  ASSERT_EQ(d.parts.size(), 2u);
+  EXPECT_EQ(d.parts[0].name, "plate");
+  EXPECT_EQ(d.parts[0].file, "parts/plate.stl");  // relative to the job's folder
+  EXPECT_FALSE(d.parts[0].section.empty());
+  EXPECT_EQ(d.theta.size(), run.result.grid.theta.size());
+  EXPECT_EQ(d.y_o.size(), run.result.grid.y_o.size());
+  ASSERT_EQ(d.designs.size(), 2u);
+  ASSERT_TRUE(d.chosen.has_value());
+  EXPECT_EQ(*d.chosen, *run.result.chosen);
+  for (std::size_t di = 0; di < 2; ++di) {
+    for (std::size_t pi = 0; pi < 2; ++pi) {
+      const auto& s = run.result.summaries[di].parts[pi];
+      const auto& r = d.designs[di].parts[pi];
+      EXPECT_EQ(r.feasible, s.feasible);
+      ASSERT_EQ(r.best.has_value(), s.best.has_value());
+      if (!s.best) continue;
+      const PoseOutcome& o = run.result.outcomes[pi][di][*s.best];
+      EXPECT_EQ(r.best->q_net, o.m.q_net);
+      EXPECT_EQ(r.best->theta, run.result.grid.theta_of(*s.best));
+      // The map's cell of the best grasp holds the same Q_net and is feasible.
+      const report::PoseCell& c = d.parts[pi].poses[di][*s.best];
+      EXPECT_EQ(c.check, 0);
+      EXPECT_EQ(c.q_net, o.m.q_net);
+    }
+  }
+  ASSERT_TRUE(d.sensitivity.has_value());
+  EXPECT_EQ(d.sensitivity->variants.size(), 8u);
+}
+
+TEST(ReportRun, UnfinishedAndMissingRunsAreClearErrors) {
+  test::TempDir tmp("ff-report");
+  const auto db = store::ResultsStore::open(tmp / "s.db");
+  try {
+    (void)report::load_report_data(*db);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no finished run"), std::string::npos) << e.what();
+  }
+  store::RunRecord rec;
+  rec.started = "2026-01-01T00:00:00Z";
+  rec.version = "x";
+  rec.git_revision = "y";
+  rec.settings_json = "{}";
+  const std::int64_t id = db->begin_run(rec);
+  try {
+    (void)report::load_report_data(*db, id);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not finish"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReportFigures, ViridisLuminanceRisesMonotonically) {
+  double last = -1;
+  for (int i = 0; i <= 1000; ++i) {
+    const double l = report::luminance(report::viridis(i / 1000.0));
+    EXPECT_GT(l, last) << i;
+    last = l;
+  }
+  EXPECT_LT(report::luminance(report::viridis(0)), 0.1);
+  EXPECT_GT(report::luminance(report::viridis(1)), 0.8);
+}
+
+TEST(ReportFigures, SvgIsTheSameInAnyOrderAndProcess) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {5, 15}));
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db);
+  const std::string a = report::render_svg(report::map_figure(d, 0, 0));
+  (void)report::render_svg(report::fs_figure(d));
+  (void)report::render_png(report::grasp_figure(d, 1, 1));
+  const std::string b = report::render_svg(report::map_figure(d, 0, 0));
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.find("id=\"surface1\""), std::string::npos);
+  EXPECT_EQ(report::render_png(report::grasp_figure(d, 0, 1)), report::render_png(report::grasp_figure(d, 0, 1)));
+  // PDF: the date given is the one written, so the same run gives the same bytes.
+  const report::Figure f = report::fs_figure(d);
+  EXPECT_EQ(report::render_pdf({&f}, "2026-01-01T00:00:00Z"), report::render_pdf({&f}, "2026-01-01T00:00:00Z"));
+}
+
+TEST(ReportFigures, FileStems) {
+  EXPECT_EQ(report::file_stem("skew plate/2"), "skew_plate_2");
+  EXPECT_EQ(report::d_f_stem(31), "31");
+  EXPECT_EQ(report::d_f_stem(12.5), "12p5");
+}
+
+}  // namespace
+}  // namespace fingerforge
