@@ -15,6 +15,8 @@ add_library(fingerforge_lib3mf INTERFACE)
 target_include_directories(fingerforge_lib3mf SYSTEM INTERFACE ${LIB3MF_PC_INCLUDE_DIRS})
 target_link_libraries(fingerforge_lib3mf INTERFACE ${LIB3MF_LIBRARY})
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+# Cairo draws the finger previews (OpenCASCADE renders only through GLX, no headless PNG).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Qhull REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)

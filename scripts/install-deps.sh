@@ -15,10 +15,17 @@ build_pkgs=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev coinor-libclp-dev libqhull-dev libsqlite3-dev
+  libcairo2-dev zlib1g-dev fonts-dejavu-core
 )
 test_pkgs=(
   clang libclang-rt-14-dev
+  chromium
 )
+# The report's browser test drives chromium with playwright-core under Node.js (>= 18):
+# Debian's nodejs and npm, unless a node and npm are already installed (e.g. NodeSource's).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  test_pkgs+=(nodejs npm)
+fi
 
 pkgs=("${build_pkgs[@]}")
 if [ "$mode" = test ]; then pkgs+=("${test_pkgs[@]}"); fi

@@ -15,6 +15,9 @@
 namespace fingerforge::cli {
 
 grasp::LpBackend lp_backend_arg(const std::string& name);
+bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
+bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
+                      std::string& line);
 
 namespace {
 
@@ -72,8 +75,20 @@ void run_demo(const DemoArgs& a) {
     const std::size_t di = *run.result.chosen;
     std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
                 run.result.designs[di], run.parts.size(), run.result.summaries[di].fs);
+    std::string line;
+    if (write_chosen_fingers(run, out / "fingers", line)) {
+      std::printf("%s\n", line.c_str());
+    } else if (!line.empty()) {
+      std::fprintf(stderr, "warning: %s\n", line.c_str());
+    }
   } else {
     std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
+  }
+  std::string report_line;
+  if (write_run_report(run.db_path, run.run_id, out, report_line)) {
+    std::printf("%s\n", report_line.c_str());
+  } else {
+    std::fprintf(stderr, "warning: %s\n", report_line.c_str());
   }
 #else
   (void)a;

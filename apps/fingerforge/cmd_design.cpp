@@ -32,6 +32,10 @@ grasp::LpBackend lp_backend_arg(const std::string& name) {
   return *b;
 }
 
+bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
+bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
+                      std::string& line);
+
 void add_design_command(CLI::App& app) {
   auto a = std::make_shared<DesignArgs>();
   CLI::App* cmd = app.add_subcommand("design", "Run a design job: search grasps and fingertip designs together and "
@@ -68,6 +72,18 @@ void add_design_command(CLI::App& app) {
       }
     }
     std::printf("%s", summary_text(run).c_str());
+    if (!a->no_fingers) {
+      std::string line;
+      const bool ok = write_chosen_fingers(run, std::filesystem::path(a->out) / "fingers", line);
+      if (ok && !a->quiet) std::printf("%s\n", line.c_str());
+      if (!ok && !line.empty()) std::fprintf(stderr, "warning: %s\n", line.c_str());
+    }
+    if (!a->no_report) {
+      std::string line;
+      const bool ok = write_run_report(run.db_path, run.run_id, a->out, line);
+      if (ok && !a->quiet) std::printf("%s\n", line.c_str());
+      if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+    }
     if (!a->quiet) {
       std::printf("results in %s (run %lld in %s; %llu rows computed, %llu reused; %.2f s)\n", a->out.c_str(),
                   static_cast<long long>(run.run_id), run.db_path.string().c_str(),

@@ -12,6 +12,8 @@ void add_parts_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_quality_command(CLI::App& app);
 void add_design_command(CLI::App& app);
+void add_finger_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 
 }  // namespace fingerforge::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   fingerforge::cli::add_demo_command(app);
   fingerforge::cli::add_quality_command(app);
   fingerforge::cli::add_design_command(app);
+  fingerforge::cli::add_finger_command(app);
+  fingerforge::cli::add_report_command(app);
   fingerforge::cli::add_bench_command(app);
   try {
     app.parse(argc, argv);
