@@ -190,6 +190,12 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
       p.bbox_min = vec3(pj.at("bbox").at("min"));
       p.bbox_max = vec3(pj.at("bbox").at("max"));
       p.v_std = opt_num(pj, "v_std");
+      if (const auto sp = settings.find("parts"); sp != settings.end() && sp->is_array() && pi < sp->size()) {
+        const json& js = sp->at(pi);
+        p.units = js.value("units", "");
+        p.up = js.value("up", "");
+        if (const auto r = js.find("rotate_deg"); r != js.end() && r->is_array() && r->size() == 3) p.rotate_deg = vec3(*r);
+      }
       const json w = rec->warnings_json.empty() ? json::array() : json::parse(rec->warnings_json);
       for (const json& x : w) p.warnings.push_back({x.value("code", ""), x.value("message", "")});
       for (std::size_t k = 0; k + 3 < rec->section.size(); k += 4) {

@@ -244,13 +244,15 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   }
 
   // Parts and load warnings.
-  h << "<h3>Parts</h3>\n<table>\n<tr><th class=\"l\">part</th><th class=\"l\">file</th><th>mass (g)</th><th>µ</th>"
+  h << "<h3>Parts</h3>\n<table>\n<tr><th class=\"l\">part</th><th class=\"l\">file</th><th>units, up, rotate (°)</th>"
+       "<th>mass (g)</th><th>µ</th>"
        "<th>volume (cm³)</th><th>box in O (mm)</th><th>contact plane z<sub>c</sub> (mm)</th><th>warnings</th></tr>\n";
   std::size_t n_warn = 0;
   for (const PartData& p : d.parts) {
     const Vec3 e = p.bbox_max - p.bbox_min;
     h << "<tr><td class=\"l\">" << esc(p.name) << "</td><td class=\"l\">" << esc(p.file) << "</td><td>"
-      << num("%.1f", p.mass_g) << "</td><td>" << g(p.friction) << "</td><td>" << num("%.2f", p.volume / 1000) << "</td><td>"
+      << esc(p.units) << ", " << esc(p.up) << ", " << g(p.rotate_deg.x()) << " " << g(p.rotate_deg.y()) << " "
+      << g(p.rotate_deg.z()) << "</td><td>" << num("%.1f", p.mass_g) << "</td><td>" << g(p.friction) << "</td><td>" << num("%.2f", p.volume / 1000) << "</td><td>"
       << num("%.1f", e.x()) << " × " << num("%.1f", e.y()) << " × " << num("%.1f", e.z()) << "</td><td>"
       << num("%.2f", p.z_c) << "</td><td" << (p.warnings.empty() ? "" : " class=\"zero\"") << ">"
       << std::to_string(p.warnings.size()) << "</td></tr>\n";
