@@ -22,24 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// result.json without its provenance block, and every CSV: what must be byte-identical.
-std::string results_of(const fs::path& out) {
-  json j = json::parse(slurp(out / "result.json"));
-  j.erase("provenance");
-  std::string s = j.dump();
-  for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
-                          "epsilon_comparison.csv"}) {
-    s += "\n--" + std::string(csv) + "\n" + slurp(out / csv);
-  }
-  return s;
-}
+std::string slurp(const fs::path& p) { return test::read_text(p); }
+std::string results_of(const fs::path& out) { return test::run_results(out); }
 
 void write_parts(const fs::path& dir) {
   fs::create_directories(dir);

@@ -23,23 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string results_of(const fs::path& out) {
-  json j = json::parse(slurp(out / "result.json"));
-  j.erase("provenance");
-  std::string s = j.dump();
-  for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
-                          "epsilon_comparison.csv"}) {
-    s += "\n" + slurp(out / csv);
-  }
-  return s;
-}
+std::string results_of(const fs::path& out) { return test::run_results(out); }
 
 // The result rows of a store, in key order, as text.
 std::string store_rows(const fs::path& db_path) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -119,6 +120,24 @@ void write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
   if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string run_results(const fs::path& out) {
+  nlohmann::json j = nlohmann::json::parse(read_text(out / "result.json"));
+  j.erase("provenance");
+  std::string s = j.dump();
+  for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
+                          "epsilon_comparison.csv"}) {
+    s += "\n--" + std::string(csv) + "\n" + read_text(out / csv);
+  }
+  return s;
 }
 
 std::optional<fs::path> corpus_dir() {

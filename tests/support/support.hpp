@@ -40,6 +40,11 @@ class TempDir {
 };
 
 void write_text(const std::filesystem::path& path, const std::string& text);
+std::string read_text(const std::filesystem::path& path);
+
+// What a design run's results are for byte-identity checks: result.json without its
+// provenance block, and the five CSV tables, in one string.
+std::string run_results(const std::filesystem::path& out_dir);
 
 // ../shared/data/objects when present (FINGERFORGE_SHARED_DIR, else the folder configured
 // at build time), else nullopt.
