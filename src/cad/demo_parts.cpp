@@ -188,14 +188,7 @@ std::vector<DemoPartFiles> write_demo_parts(const fs::path& out_dir, const DemoP
     for (const auto& n : options.names) selected.push_back(&demo_part(n));
   }
   const ReadOptions& tess = options.tessellation;
-  if (!(std::isfinite(tess.chordal_deflection_mm) && tess.chordal_deflection_mm > 0)) {
-    throw InputError("chordal_deflection_mm: expected a positive number of mm, got " +
-                     std::to_string(tess.chordal_deflection_mm));
-  }
-  if (!(std::isfinite(tess.angular_deflection_rad) && tess.angular_deflection_rad > 0)) {
-    throw InputError("angular_deflection_rad: expected a positive angle, got " +
-                     std::to_string(tess.angular_deflection_rad));
-  }
+  validate_tessellation(tess);
   prepare_out_dir(out_dir);
 
   std::vector<DemoPartFiles> files;

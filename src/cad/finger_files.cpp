@@ -171,14 +171,7 @@ FingerSolidInfo finger_solid_info(const FingerDesign& design, int finger) {
 FingerFiles write_fingers(const FingerDesign& design, const fs::path& out_dir, const FingerWriteOptions& options) {
   design.validate("finger");
   const ReadOptions& tess = options.tessellation;
-  if (!(std::isfinite(tess.chordal_deflection_mm) && tess.chordal_deflection_mm > 0)) {
-    throw InputError("chordal_deflection_mm: expected a positive number of mm, got " +
-                     std::to_string(tess.chordal_deflection_mm));
-  }
-  if (!(std::isfinite(tess.angular_deflection_rad) && tess.angular_deflection_rad > 0)) {
-    throw InputError("angular_deflection_rad: expected a positive angle, got " +
-                     std::to_string(tess.angular_deflection_rad));
-  }
+  validate_tessellation(tess);
   prepare_out_dir(out_dir);
 
   FingerFiles files;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,17 @@ static void check_readable_file(const fs::path& path) {
   if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
   if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
   if (fs::file_size(path, ec) == 0) throw InputError(path.string() + ": the file is empty");
+}
+
+void validate_tessellation(const ReadOptions& tess) {
+  if (!(std::isfinite(tess.chordal_deflection_mm) && tess.chordal_deflection_mm > 0)) {
+    throw InputError("chordal_deflection_mm: expected a positive number of mm, got " +
+                     std::to_string(tess.chordal_deflection_mm));
+  }
+  if (!(std::isfinite(tess.angular_deflection_rad) && tess.angular_deflection_rad > 0)) {
+    throw InputError("angular_deflection_rad: expected a positive angle, got " +
+                     std::to_string(tess.angular_deflection_rad));
+  }
 }
 
 RawGeometry read_geometry(const fs::path& path, const ReadOptions& options) {

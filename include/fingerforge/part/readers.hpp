@@ -51,6 +51,9 @@ struct ReadOptions {
   double chordal_deflection_mm = 0.05;  // SPEC §1
   double angular_deflection_rad = 0.1;  // SPEC §1
 };
+// InputError unless both deflections are finite and positive, naming the field.
+void validate_tessellation(const ReadOptions& options);
+
 [[nodiscard]] RawGeometry read_geometry(const std::filesystem::path& path, const ReadOptions& options = {});
 
 // Binary STL of a mesh (facet normals computed from the winding). Deterministic bytes.
