@@ -66,6 +66,7 @@ void add_design_command(CLI::App& app) {
     opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
     const DesignRun run = run_design(job, opt);
     bar.finish();
+    for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
     if (!a->quiet) {
       for (const PreparedPart& p : run.parts) {
         for (const Warning& w : p.part.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());

@@ -6,6 +6,8 @@
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/part/readers.hpp"
+#include "fingerforge/store/store.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT
 #include "fingerforge/cad/finger.hpp"
@@ -67,6 +69,15 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
   try {
     d.geometry = finger_geometry(run.job.finger.shape);
     const FingerFiles files = write_fingers(d, out_dir);
+    // The preview and the manifest go into the store with the run, so that the report
+    // (drawn from the store alone) shows them and a re-drawn report is the same.
+    {
+      const auto db = store::ResultsStore::open(run.db_path);
+      for (const char* name : {"preview.png", "fingers.json"}) {
+        const std::filesystem::path p = files.dir / name;
+        if (std::filesystem::exists(p)) db->put_attachment(run.run_id, std::string("fingers/") + name, read_file_bytes(p));
+      }
+    }
     char buf[64];
     std::snprintf(buf, sizeof buf, "%g", d.d_f);
     line = "fingers for d_f = " + std::string(buf) + " mm (finger1, finger2 as STEP, STL, 3MF; preview.png) in " +

@@ -238,6 +238,12 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   ensure_output_dir(options.out_dir);
   run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
   auto db = store::ResultsStore::open(run.db_path);
+  if (db->migrated_from() != 0) {
+    run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
+                                                  std::to_string(db->migrated_from()) + " to " +
+                                                  std::to_string(store::kSchemaVersion) +
+                                                  " (added the attachments table; its runs and rows are kept)"});
+  }
 
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
 

@@ -313,6 +313,23 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
         << fig("chosen_" + file_stem(d.parts[pi].name))
         << fig("map_" + file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f)) << "</div>\n";
     }
+    // The printable fingers (issue 6) as fingerforge wrote them for this run.
+    h << "<h3 id=\"fingers\">The printable fingers</h3>\n";
+    if (const auto& f = d.finger_files) {
+      h << "<figure id=\"fig-fingers\"><img alt=\"The two printable fingers of the chosen design\" "
+           "src=\"data:image/png;base64,"
+        << base64(f->preview_png) << "\"><figcaption>Finger 1 (one tip) and finger 2 (two tips " << g(f->d_f)
+        << " mm apart), tips " << g(f->tip_depth) << " mm proud of the base face, " << esc(f->mount)
+        << " mount; solids of " << num("%.1f", f->volume[0]) << " and " << num("%.1f", f->volume[1])
+        << " mm³; measured on the exported mesh: tip distance " << num("%.4f", f->measured_tip_distance)
+        << " mm, tip depth " << num("%.4f", f->measured_tip_depth)
+        << " mm. <span class=\"note\">(fingers/finger1.step, .stl, .3mf; finger2 likewise; "
+           "docs/fingers.md)</span></figcaption></figure>\n";
+    } else {
+      h << "<p class=\"note\">This run did not write the fingers (design --no-fingers, or they could not be "
+           "built); <code>fingerforge finger --d-f "
+        << g(d.designs[*d.chosen].d_f) << "</code> writes them.</p>\n";
+    }
   } else {
     h << "<p>No design is feasible for every part; the grasps of every design are under "
          "<a href=\"#parts\">Every design, per part</a>.</p>\n";

@@ -42,6 +42,16 @@ CREATE TABLE IF NOT EXISTS runs(
   result_json TEXT);
 CREATE TABLE IF NOT EXISTS run_parts(
   run_id INTEGER NOT NULL, part_id INTEGER NOT NULL, position INTEGER NOT NULL, PRIMARY KEY(run_id, position));
+CREATE TABLE IF NOT EXISTS attachments(
+  run_id INTEGER NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY(run_id, name));
+)sql";
+
+// Schema 1 → 2 added the attachments table (files that belong to a run, such as the finger
+// preview); nothing else changed, so the migration is creating it.
+const char* kMigrate1To2 = R"sql(
+CREATE TABLE IF NOT EXISTS attachments(
+  run_id INTEGER NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY(run_id, name));
+UPDATE meta SET value='2' WHERE key='schema_version';
 )sql";
 
 class Stmt {
@@ -142,7 +152,19 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
     }
     if (has_meta) {
       Stmt v(im.db, "SELECT value FROM meta WHERE key='schema_version'", im.where);
-      const int found = v.step(im.where) ? std::stoi(v.text(0)) : -1;
+      int found = -1;
+      if (v.step(im.where)) {
+        try {
+          found = std::stoi(v.text(0));
+        } catch (const std::exception&) {
+          found = -1;
+        }
+      }
+      if (found == 1) {
+        im.exec(kMigrate1To2);
+        s->migrated_from_ = 1;
+        found = kSchemaVersion;
+      }
       if (found != kSchemaVersion) {
         throw InputError(im.where + ": results store written with schema version " + std::to_string(found) +
                          "; this fingerforge reads version " + std::to_string(kSchemaVersion) +
@@ -379,6 +401,35 @@ std::vector<std::int64_t> ResultsStore::run_parts(std::int64_t run_id) const {
   q.bind(1, run_id);
   std::vector<std::int64_t> out;
   while (q.step(im.where)) out.push_back(q.i64(0));
+  return out;
+}
+
+void ResultsStore::put_attachment(std::int64_t run_id, const std::string& name, const std::string& data) {
+  Impl& im = *impl_;
+  Stmt ins(im.db, "INSERT OR REPLACE INTO attachments(run_id, name, data) VALUES(?,?,?)", im.where);
+  ins.bind(1, run_id);
+  ins.bind(2, name);
+  ins.bind_blob(3, data.data(), data.size());
+  ins.step(im.where);
+}
+
+std::optional<std::string> ResultsStore::attachment(std::int64_t run_id, const std::string& name) const {
+  Impl& im = *impl_;
+  Stmt q(im.db, "SELECT data FROM attachments WHERE run_id = ? AND name = ?", im.where);
+  q.bind(1, run_id);
+  q.bind(2, name);
+  if (!q.step(im.where)) return std::nullopt;
+  std::size_t n = 0;
+  const void* p = q.blob(0, n);
+  return n == 0 ? std::string() : std::string(static_cast<const char*>(p), n);
+}
+
+std::vector<std::string> ResultsStore::attachment_names(std::int64_t run_id) const {
+  Impl& im = *impl_;
+  Stmt q(im.db, "SELECT name FROM attachments WHERE run_id = ? ORDER BY name", im.where);
+  q.bind(1, run_id);
+  std::vector<std::string> out;
+  while (q.step(im.where)) out.push_back(q.text(0));
   return out;
 }
 

@@ -157,7 +157,28 @@ TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
   sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   expect_error(design(job("parts/rect.stl")),
-               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 1");
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 2");
+}
+
+// A store of the previous schema (1: no attachments) is migrated with a warning and the run
+// finishes, reusing its rows.
+TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
+  const auto first = design(job("parts/rect.stl"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path("out/fingerforge.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE attachments; UPDATE meta SET value='1' WHERE key='schema_version'", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const auto r = design(job("parts/rect.stl"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") +
+                       ": results store migrated from schema version 1 to 2 (added the attachments table; its runs "
+                       "and rows are kept)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -190,7 +190,8 @@ TEST(ReportDemo, ReportIsSelfContained) {
     }
   }
   EXPECT_GT(attributes, data_uris);  // the in-page links
-  EXPECT_EQ(data_uris, demo().figures.size() + 5);  // the chosen design's maps appear twice
+  // The chosen design's maps appear twice; the finger preview once.
+  EXPECT_EQ(data_uris, demo().figures.size() + 5 + 1);
   for (const char* never : {"url(", "<link", "@import", "http://", "https://", "<iframe", "<object", "<embed"}) {
     EXPECT_EQ(html.find(never), std::string::npos) << never;
   }
@@ -265,7 +266,7 @@ TEST(ReportDemo, RerunIsByteIdenticalApartFromProvenance) {
   test::TempDir tmp("ff-report");
   fs::copy_file(d.dir / "fingerforge.db", tmp / "copy.db");
   const auto r = run_fingerforge("design '" + (d.dir / "demo.yaml").string() + "' --out '" + (tmp / "out").string() +
-                                 "' --db '" + (tmp / "copy.db").string() + "' --no-fingers");
+                                 "' --db '" + (tmp / "copy.db").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("report in " + (tmp / "out" / "report.html").string()), std::string::npos) << r.out;
   const std::string a = read_bytes(d.dir / "report.html"), b = read_bytes(tmp / "out" / "report.html");
@@ -276,6 +277,56 @@ TEST(ReportDemo, RerunIsByteIdenticalApartFromProvenance) {
     if (name == "figures.pdf") continue;  // carries the run's date
     EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "out" / "figures" / name), read_bytes(e.path()))) << name;
   }
+}
+
+std::string base64_of(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out += t[(v >> k) & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// The report shows the finger preview the run wrote (issue 6), byte for byte, with the
+// measured tip distance of fingers.json; a run with --no-fingers says so instead.
+TEST(ReportDemo, ReportShowsTheFingerPreview) {
+  const Demo& d = demo();
+  const std::string html = read_bytes(d.dir / "report.html");
+  const std::string png = read_bytes(d.dir / "fingers" / "preview.png");
+  ASSERT_GT(png.size(), 1000u);
+  const std::string open = "<figure id=\"fig-fingers\"><img alt=\"The two printable fingers of the chosen design\" "
+                           "src=\"data:image/png;base64,";
+  const std::size_t at = html.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = html.find('"', at + open.size());
+  EXPECT_EQ(html.substr(at + open.size(), end - at - open.size()), base64_of(png));
+  const json manifest = json::parse(read_bytes(d.dir / "fingers" / "fingers.json"));
+  const double measured = manifest.at("fingers").at(1).at("measured_on_mesh").at("tip_distance_mm").get<double>();
+  char line[96];
+  std::snprintf(line, sizeof line, "tip distance %.4f mm", measured);
+  EXPECT_NE(html.find(line, end), std::string::npos) << line;
+  EXPECT_NEAR(measured, d.result.at("chosen").at("d_f").get<double>(), 0.01);
+
+  test::TempDir tmp("ff-report");
+  fs::copy_file(d.dir / "fingerforge.db", tmp / "copy.db");
+  const auto r = run_fingerforge("design '" + (d.dir / "demo.yaml").string() + "' --out '" + (tmp / "out").string() +
+                                 "' --db '" + (tmp / "copy.db").string() + "' --no-fingers");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string none = read_bytes(tmp / "out" / "report.html");
+  EXPECT_EQ(none.find("id=\"fig-fingers\""), std::string::npos);
+  EXPECT_NE(none.find("This run did not write the fingers"), std::string::npos);
 }
 
 TEST(ReportCli, DesignNoReportWritesNone) {
@@ -296,7 +347,7 @@ TEST(ReportCli, RedrawsAnEarlierRunById) {
   fs::copy_file(d.dir / "fingerforge.db", tmp / "copy.db");
   // A second run in the store; --run 1 still draws the first.
   const auto r = run_fingerforge("design '" + (d.dir / "demo.yaml").string() + "' --out '" + (tmp / "out").string() +
-                                 "' --db '" + (tmp / "copy.db").string() + "' --no-fingers --no-report");
+                                 "' --db '" + (tmp / "copy.db").string() + "' --no-report");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto one = run_fingerforge("report '" + (tmp / "copy.db").string() + "' --run 1 --out '" + (tmp / "r1").string() + "'");
   ASSERT_EQ(one.exit_code, 0) << one.err;

@@ -110,7 +110,7 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
     (void)ResultsStore::open(dir / "old.db");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 2"), std::string::npos)
         << e.what();
   }
   ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
@@ -127,6 +127,65 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
   // Below a regular file (permission bits do not stop root).
   test::write_text(dir / "file", "x");
   EXPECT_THROW((void)ResultsStore::open(dir / "file" / "r.db"), InputError);
+}
+
+
+// Attachments (schema 2): binary data round-trips, a second put replaces, names are per run.
+TEST(Store, AttachmentsRoundTripPerRun) {
+  test::TempDir dir("ff-store");
+  auto s = ResultsStore::open(dir / "a.db");
+  EXPECT_EQ(s->migrated_from(), 0);
+  RunRecord r;
+  r.started = "2026-01-01T00:00:00Z";
+  const std::int64_t a = s->begin_run(r), b = s->begin_run(r);
+  const std::string png("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+  s->put_attachment(a, "fingers/preview.png", png);
+  s->put_attachment(a, "fingers/fingers.json", "{}");
+  ASSERT_TRUE(s->attachment(a, "fingers/preview.png"));
+  EXPECT_EQ(*s->attachment(a, "fingers/preview.png"), png);
+  EXPECT_EQ(s->attachment(a, "fingers/preview.png")->size(), 16u);
+  EXPECT_FALSE(s->attachment(b, "fingers/preview.png"));
+  EXPECT_FALSE(s->attachment(a, "validation.json"));
+  s->put_attachment(a, "fingers/fingers.json", "{\"x\": 1}");
+  EXPECT_EQ(*s->attachment(a, "fingers/fingers.json"), "{\"x\": 1}");
+  EXPECT_EQ(s->attachment_names(a), (std::vector<std::string>{"fingers/fingers.json", "fingers/preview.png"}));
+  EXPECT_TRUE(s->attachment_names(b).empty());
+  s->put_attachment(b, "empty", "");
+  ASSERT_TRUE(s->attachment(b, "empty"));
+  EXPECT_TRUE(s->attachment(b, "empty")->empty());
+}
+
+// A schema-1 store (no attachments table) is migrated in place, its runs kept.
+TEST(Store, MigratesSchemaOneInPlace) {
+  test::TempDir dir("ff-store");
+  std::int64_t run_id = 0;
+  {
+    auto s = ResultsStore::open(dir / "v1.db");
+    RunRecord r;
+    r.started = "2026-01-01T00:00:00Z";
+    r.schema_version = 1;
+    run_id = s->begin_run(r);
+    s->finish_run(run_id, "{\"chosen\": null}");
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "v1.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE attachments; UPDATE meta SET value='1' WHERE key='schema_version'", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  {
+    auto s = ResultsStore::open(dir / "v1.db");
+    EXPECT_EQ(s->migrated_from(), 1);
+    ASSERT_TRUE(s->run(run_id));
+    EXPECT_EQ(s->run(run_id)->result_json, "{\"chosen\": null}");
+    EXPECT_EQ(s->run(run_id)->schema_version, 1);  // the run says which schema wrote it
+    s->put_attachment(run_id, "x", "y");
+    EXPECT_EQ(*s->attachment(run_id, "x"), "y");
+    EXPECT_TRUE(s->integrity_ok());
+  }
+  auto again = ResultsStore::open(dir / "v1.db");
+  EXPECT_EQ(again->migrated_from(), 0);
+  EXPECT_EQ(*again->attachment(run_id, "x"), "y");
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ struct DesignRun {
   std::uint64_t computed_rows = 0;           // (part, design, pose) evaluated this run
   std::uint64_t reused_rows = 0;             // taken from the store
   StageTimes times;
+  Warnings warnings;                         // run-level: e.g. the store was migrated
 };
 
 [[nodiscard]] DesignRun run_design(const Job& job, const DesignRunOptions& options);

@@ -116,6 +116,17 @@ struct FingerDrawing {
   double base_width = 6.0;    // mm, plate thickness behind the base face
 };
 
+// The printable fingers written for the run (issue 6), from the store's attachments
+// "fingers/preview.png" and "fingers/fingers.json"; absent with --no-fingers.
+struct FingerFilesRecord {
+  std::string preview_png;                            // the PNG bytes
+  double d_f = 0, tip_depth = 0;                      // mm
+  std::string mount;
+  std::array<double, 2> volume{};                     // mm³, finger 1 and 2 (the solids)
+  double measured_tip_distance = 0;                   // mm, on finger 2's mesh
+  double measured_tip_depth = 0;                      // mm
+};
+
 struct ReportData {
   store::RunRecord run;                               // provenance, settings, result text
   std::uint64_t computed_rows = 0, reused_rows = 0;
@@ -129,6 +140,7 @@ struct ReportData {
   std::optional<SensitivityData> sensitivity;         // absent in runs stored before it existed
   Weights weights;
   FingerDrawing finger;
+  std::optional<FingerFilesRecord> finger_files;
   double gravity = 9.81;
   // Every job setting but the parts, flattened: ("quality.weights.fc", "0.25").
   std::vector<std::pair<std::string, std::string>> settings;

@@ -16,7 +16,10 @@
 
 namespace fingerforge::store {
 
-inline constexpr int kSchemaVersion = 1;
+// 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). A
+// version-1 store is migrated in place when opened (migrated_from() tells); other versions
+// are refused.
+inline constexpr int kSchemaVersion = 2;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 [[nodiscard]] std::int64_t quantize(double v);
@@ -82,6 +85,15 @@ class ResultsStore {
   [[nodiscard]] std::optional<std::int64_t> latest_finished_run() const;
   [[nodiscard]] std::vector<std::int64_t> run_parts(std::int64_t run_id) const;  // in job order
 
+  // Files that belong to a run (e.g. "fingers/preview.png", "validation.json"), so that the
+  // report can be drawn from the store alone. Putting a name again replaces its data.
+  void put_attachment(std::int64_t run_id, const std::string& name, const std::string& data);
+  [[nodiscard]] std::optional<std::string> attachment(std::int64_t run_id, const std::string& name) const;
+  [[nodiscard]] std::vector<std::string> attachment_names(std::int64_t run_id) const;
+
+  // The schema version this file had when opened, if open() migrated it (0 otherwise).
+  [[nodiscard]] int migrated_from() const { return migrated_from_; }
+
   // PRAGMA integrity_check == "ok".
   [[nodiscard]] bool integrity_ok() const;
 
@@ -90,6 +102,7 @@ class ResultsStore {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::filesystem::path path_;
+  int migrated_from_ = 0;
 };
 
 // ISO 8601 UTC time now, e.g. "2026-12-13T02:15:00Z".
