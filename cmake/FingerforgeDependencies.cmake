@@ -30,6 +30,19 @@ else()
   message(WARNING "OpenCASCADE not found: STEP/IGES import and demo part generation are disabled")
 endif()
 
+# Physics validation (issue 8, docs/validation.md): MuJoCo 2.2 for the simulation and CGAL 5.5
+# (header-only) for the convex pieces of the part's collision geometry. Optional like
+# OpenCASCADE: without them the sim module and `fingerforge validate` are left out.
+find_package(mujoco QUIET)
+find_package(CGAL QUIET)
+if(mujoco_FOUND AND CGAL_FOUND)
+  set(FINGERFORGE_HAVE_SIM ON)
+  message(STATUS "MuJoCo ${mujoco_VERSION} and CGAL ${CGAL_VERSION}: physics validation enabled")
+else()
+  set(FINGERFORGE_HAVE_SIM OFF)
+  message(WARNING "MuJoCo (libmujoco-dev) or CGAL (libcgal-dev) not found: physics validation is disabled")
+endif()
+
 if(FINGERFORGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -16,6 +16,7 @@ build_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev coinor-libclp-dev libqhull-dev libsqlite3-dev
   libcairo2-dev zlib1g-dev fonts-dejavu-core
+  libmujoco-dev libcgal-dev
 )
 test_pkgs=(
   clang libclang-rt-14-dev

@@ -8,6 +8,10 @@
 #include "fingerforge/design/run.hpp"
 #include "progress.hpp"
 
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/sim/validate.hpp"
+#endif
+
 namespace fingerforge::cli {
 
 namespace {
@@ -22,6 +26,7 @@ struct DesignArgs {
   bool no_report = false;
   bool no_fingers = false;
   bool quiet = false;
+  bool validate = false;
 };
 
 }  // namespace
@@ -49,6 +54,9 @@ void add_design_command(CLI::App& app) {
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
   cmd->add_flag("--quiet", a->quiet, "print only the result line");
+  cmd->add_flag("--validate", a->validate,
+                "then try the chosen, best-ε and worst grasps in MuJoCo, as `fingerforge validate OUT` does "
+                "(docs/validation.md)");
   cmd->callback([a] {
     if (a->print_defaults) {
       std::cout << default_job_yaml();
@@ -78,6 +86,26 @@ void add_design_command(CLI::App& app) {
       const bool ok = write_chosen_fingers(run, std::filesystem::path(a->out) / "fingers", line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
       if (!ok && !line.empty()) std::fprintf(stderr, "warning: %s\n", line.c_str());
+    }
+    if (a->validate) {
+#ifdef FINGERFORGE_HAVE_SIM
+      if (!run.result.chosen) {
+        std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
+      } else {
+        sim::ValidationOptions o;
+        o.threads = a->threads;
+        o.db = run.db_path;
+        o.run_id = run.run_id;
+        ProgressBar vbar;
+        o.progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
+        const sim::ValidationResult v = sim::validate_run(a->out, o);
+        vbar.finish();
+        if (!a->quiet) std::printf("%s", sim::validation_summary_text(v).c_str());
+      }
+#else
+      throw InputError("--validate: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
+                       "libcgal-dev and rebuild (the design results are in " + a->out + ")");
+#endif
     }
     if (!a->no_report) {
       std::string line;

@@ -15,5 +15,6 @@ void add_design_command(CLI::App& app);
 void add_finger_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
 
 }  // namespace fingerforge::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   fingerforge::cli::add_finger_command(app);
   fingerforge::cli::add_report_command(app);
   fingerforge::cli::add_bench_command(app);
+  fingerforge::cli::add_validate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

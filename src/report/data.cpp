@@ -182,6 +182,8 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
       d.finger_files = std::move(f);
     }
 
+    d.validation_json = db.attachment(*run_id, "validation.json");
+
     // Parts: the store's records (section, warnings) in job order, with the run's numbers.
     const std::vector<std::int64_t> ids = db.run_parts(*run_id);
     const json& parts = r.at("parts");

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "fingerforge/report/report.hpp"
 
@@ -153,6 +155,8 @@ tr.chosen td { background: var(--hi); font-weight: bold; }
 tr.infeasible td { color: #777; background: repeating-linear-gradient(135deg, #fff 0 6px, #f0f0f0 6px 9px); }
 td.zero { color: var(--bad); font-weight: bold; }
 td.moved { font-weight: bold; }
+td.pass { color: var(--good); font-weight: bold; }
+td.fail { color: var(--bad); font-weight: bold; }
 .settings { columns: 2; column-gap: 28px; font-size: 13px; }
 .settings div { break-inside: avoid; border-bottom: 1px dotted var(--rule); padding: 1px 0; }
 .settings code { color: var(--muted); }
@@ -173,6 +177,67 @@ details > summary { cursor: pointer; font-weight: bold; }
 const char* kPrintScript =
     "window.addEventListener('beforeprint',function(){document.querySelectorAll('details')"
     ".forEach(function(d){d.open=true;});});";
+
+// The "Validation in physics" section from the run's validation.json (issue 8;
+// docs/validation.md has the format).
+using json = nlohmann::json;
+std::string validation_html(const json& v) {
+  std::ostringstream o;
+  auto val = [](const json& j, const char* f) { return j.is_number() ? num(f, j.get<double>()) : std::string("—"); };
+  const int k = v.value("samples", 0);
+  o << "<section class=\"validation\" id=\"validation\">\n<h2>Validation in physics (MuJoCo)</h2>\n";
+  const json& ts = v.at("settings").at("trial");
+  const json& ps = v.at("settings").at("physics");
+  o << "<p>d<sub>f</sub> = " << (val(v.at("d_f"), "%g")) << " mm. Each grasp: " << ts.value("cycles", 0)
+    << " pick-and-place cycles (lift " << (val(ts.at("lift"), "%g")) << " mm, carry "
+    << (val(ts.at("carry"), "%g")) << " mm at up to " << (val(ts.at("max_acceleration"), "%g"))
+    << " m/s²), then " << (val(ts.at("load"), "%g")) << " N along −z at the point farthest from the grasp "
+    << "triangle for " << (val(ts.at("load_time"), "%g")) << " s; grip " << (val(ps.at("grip_force"), "%g"))
+    << " N per finger. It holds when the part never moves more than " << (val(ts.at("slip_limit"), "%g"))
+    << " mm or " << (val(ts.at("rotation_limit"), "%g")) << "° in the hand. Simulated robustness: the share of "
+    << k << " poses perturbed as for Q<sub>r</sub> (the same draws) that hold.</p>\n";
+  o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
+    << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
+    << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th></tr></thead>\n<tbody>\n";
+  for (const json& p : v.at("parts")) {
+    const std::string name = p.at("name").get<std::string>();
+    if (!p.at("skipped").is_null()) {
+      o << "<tr><td>" << esc(name) << "</td><td colspan=\"12\">skipped: " << esc(p.at("skipped").get<std::string>())
+        << "</td></tr>\n";
+      continue;
+    }
+    for (const json& g : p.at("grasps")) {
+      const json& n = g.at("nominal");
+      const bool ok = n.at("success").get<bool>();
+      const json& r = g.at("ranks");
+      o << "<tr><td>" << esc(name) << "</td><td>" << esc(g.at("role").get<std::string>());
+      if (!g.at("same_as").is_null()) o << " (= " << esc(g.at("same_as").get<std::string>()) << ")";
+      o << "</td><td>" << val(g.at("theta"), "%.2f") << "</td><td>" << val(g.at("y_o"), "%+.0f") << "</td><td>"
+        << val(g.at("q_net"), "%.3f") << "</td><td>" << val(g.at("q_r"), "%.2f") << "</td><td>"
+        << val(g.at("epsilon"), "%.4f") << "</td><td class=\"" << (ok ? "pass" : "fail") << "\">"
+        << (ok ? "yes" : "no") << "</td><td>" << val(n.at("slip_mm"), "%.2f") << "</td><td>"
+        << val(n.at("rotation_deg"), "%.2f") << "</td><td>"
+        << (n.at("failed_phase").is_null() ? std::string("—") : esc(n.at("failed_phase").get<std::string>()))
+        << "</td><td>" << g.at("perturbed_successes").get<int>() << "/" << g.at("perturbed").size() << " ("
+        << val(g.at("sim_robustness"), "%.2f") << ")</td><td>" << r.at("q_net").get<int>() << " / "
+        << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>()
+        << "</td></tr>\n";
+    }
+  }
+  o << "</tbody>\n</table>\n";
+  if (v.contains("summary") && v.at("summary").contains("agreement")) {
+    o << "<p>Pairs of grasps on one part ordered the same way by the measure and by the share of trials that held "
+         "(concordant / discordant / tied):";
+    for (const auto& [name, a] : v.at("summary").at("agreement").items()) {
+      o << " " << (name == "epsilon" ? std::string("ε") : name == "q_net" ? std::string("Q<sub>net</sub>") : name == "q_r" ? std::string("Q<sub>r</sub>") : esc(name)) << " "
+        << a.at("concordant").get<int>() << " / " << a.at("discordant").get<int>() << " / " << a.at("tied").get<int>()
+        << ";";
+    }
+    o << "</p>\n";
+  }
+  o << "</section>\n";
+  return o.str();
+}
 
 }  // namespace
 
@@ -221,7 +286,9 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
       << std::to_string(d.reused_rows) << " reused</p>\n";
   }
   h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
-       "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a><a href=\"#counts\">Feasible counts</a><a "
+       "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a>" +
+       std::string(d.validation_json ? "<a href=\"#validation\">Validation</a>" : "") +
+       "<a href=\"#counts\">Feasible counts</a><a "
        "href=\"#parts\">Every design, per part</a><a href=\"#settings\">Settings</a></nav>\n";
 
   // The chosen grasps (Table 12).
@@ -431,6 +498,17 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   h << "</section>\n";
 
   // --- Table 4 and the rejections.
+  // --- Validation in physics, when the run was validated (fingerforge validate).
+  if (d.validation_json) {
+    try {
+      h << validation_html(json::parse(*d.validation_json));
+    } catch (const json::exception& e) {
+      h << "<section class=\"validation\" id=\"validation\">\n<h2>Validation in physics (MuJoCo)</h2>\n<p class=\"warn\">"
+           "The run's validation.json could not be read: "
+        << esc(e.what()) << "</p>\n</section>\n";
+    }
+  }
+
   h << "<section id=\"counts\">\n<h2>Feasible grasps per design (paper Table 4)</h2>\n<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "</th>";
   h << "<th>feasible for the set</th></tr>\n";

@@ -1,0 +1,98 @@
+// fingerforge validate RESULT_DIR: the chosen fingers and grasps of a design run tried in
+// MuJoCo after the paper's robot validation (issue 8, docs/validation.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "fingerforge/core/error.hpp"
+#include "progress.hpp"
+
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/sim/validate.hpp"
+#endif
+
+namespace fingerforge::cli {
+
+bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
+                      std::string& line);
+
+namespace {
+
+struct ValidateArgs {
+  std::string dir;
+  std::string db;
+  std::int64_t run = 0;
+  int threads = 0;
+  int samples = -1;
+  int cycles = 5;
+  double grip_force = 20.0;
+  double load = 5.0;
+  double timestep = 1e-3;
+  double slip_limit = 2.0;
+  double rotation_limit = 2.0;
+  bool chosen_only = false;
+  bool no_report = false;
+  std::string write_mjcf;
+};
+
+}  // namespace
+
+void add_validate_command(CLI::App& app) {
+  auto a = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part, "
+                  "pick-and-place and an offset load, nominal and perturbed as for Q_r (writes validation.json)");
+  cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)")->required();
+  cmd->add_option("--db", a->db, "results store (default: the run's, else RESULT_DIR/fingerforge.db)");
+  cmd->add_option("--run", a->run, "run id in the store (default: result.json's)");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--samples", a->samples, "perturbed poses per grasp (default: the run's Q_r k)");
+  cmd->add_option("--cycles", a->cycles, "pick-and-place cycles per trial (default 5)");
+  cmd->add_option("--grip-force", a->grip_force, "grip force per finger, N (default 20)");
+  cmd->add_option("--load", a->load, "extra load along -z at the farthest point, N (default 5; 0: none)");
+  cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.001)");
+  cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
+  cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
+  cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
+  cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
+  cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
+  cmd->callback([a] {
+#ifdef FINGERFORGE_HAVE_SIM
+    if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
+    sim::ValidationOptions o;
+    o.threads = a->threads;
+    if (!a->db.empty()) o.db = a->db;
+    if (a->run != 0) o.run_id = a->run;
+    if (a->samples >= 0) o.settings.samples = a->samples;
+    o.settings.chosen_only = a->chosen_only;
+    o.settings.trial.cycles = a->cycles;
+    o.settings.trial.load = a->load;
+    o.settings.trial.slip_limit = a->slip_limit;
+    o.settings.trial.rotation_limit = a->rotation_limit;
+    o.settings.physics.grip_force = a->grip_force;
+    o.settings.physics.timestep = a->timestep;
+    if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
+    if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
+    ProgressBar bar;
+    o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };
+    const sim::ValidationResult r = sim::validate_run(a->dir, o);
+    bar.finish();
+    std::printf("%s", sim::validation_summary_text(r).c_str());
+    std::printf("stored with run %lld in %s\n", static_cast<long long>(r.run_id), r.db.string().c_str());
+    const std::filesystem::path dir = a->dir;
+    if (!a->no_report && std::filesystem::exists(dir / "report.html")) {
+      std::string line;
+      if (write_run_report(r.db, r.run_id, dir, line)) {
+        std::printf("%s\n", line.c_str());
+      } else {
+        std::fprintf(stderr, "warning: %s\n", line.c_str());
+      }
+    }
+#else
+    throw InputError("validate: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
+                     "libcgal-dev and rebuild");
+#endif
+  });
+}
+
+}  // namespace fingerforge::cli

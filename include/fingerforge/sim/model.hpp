@@ -1,0 +1,128 @@
+#pragma once
+// The MuJoCo model of one part in one fingertip design (issue 8 item 1, docs/validation.md):
+// built in code as MJCF text and compiled through MuJoCo's virtual file system (nothing is
+// written to disk unless asked). World frame W: z up, the table is the plane z = 0; the
+// part starts on it with its frame O (SPEC §1) at (0, 0, −z_min) and O's axes.
+//
+// - part: a free body with the job's mass and the inertia of its mesh (uniform density);
+//   collision geometry from decompose_band over the fingers' band, and its convex hull
+//   for the table;
+// - hand: a free body welded to a mocap target (fingers that are children of a mocap body
+//   cannot lift a part by friction in MuJoCo 2.2). Its frame H is the gripper frame of
+//   SPEC §2 (x_H = x_g) with the origin on the gripping axis, at the middle of the jaw;
+// - fingers 1 and 2: children of the hand on prismatic joints along x_g, each driven by a
+//   position servo whose force is limited to the grip force, so a closed finger pushes
+//   with exactly that force. Their geometry is the printable finger of docs/fingers.md in
+//   its frame F: the half-cylinder tips (apex at x_F = 0, centred on the contact plane),
+//   the base face h_t behind them and the base plate.
+//
+// MuJoCo types stay out of this header. Units here are fingerforge's (mm, g, N, s); the
+// model is in SI.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/contact/section.hpp"
+#include "fingerforge/core/types.hpp"
+#include "fingerforge/part/mesh.hpp"
+#include "fingerforge/sim/decomposition.hpp"
+
+namespace fingerforge::sim {
+
+// Physics settings (docs/validation.md "Settings"; validate() names the field and value).
+struct PhysicsSettings {
+  double grip_force = 20.0;          // N per finger (finger 2's two tips share it)
+  double finger_mass = 50.0;         // g per finger
+  double finger_damping = 400.0;     // N·s/m on each finger joint: closes at grip_force / damping = 50 mm/s
+  double finger_servo_gain = 1e5;    // N/m, the position servo (its force is limited to grip_force)
+  double hand_mass = 730.0;          // g (the Franka Hand)
+  double timestep = 1e-3;            // s
+  double contact_time_constant = 2e-3;  // s, MuJoCo solref[0] (≥ 2 timesteps)
+  double contact_damping_ratio = 1.0;   // MuJoCo solref[1]
+  double contact_dmin = 0.95, contact_dmax = 0.99;  // MuJoCo solimp[0..1]
+  double contact_width = 0.5;        // mm, MuJoCo solimp[2]
+  // MuJoCo's friction is soft: under a static load a contact creeps at a speed that grows with
+  // the friction constraints' impedance. impratio (elliptic cones) stiffens them relative to
+  // the normal ones: at 1000 a gripped part creeps by ~0.1 mm in 4 s (docs/validation.md).
+  double friction_impedance_ratio = 1000.0;  // MuJoCo impratio
+  int noslip_iterations = 10;        // MuJoCo's no-slip pass
+  double table_friction = 0.5;       // µ of the table (MuJoCo takes the larger of a pair)
+  std::optional<double> friction;    // µ at the tips; default: the part's µ from the job
+  double gravity = 9.81;             // m/s²
+  void validate(const std::string& field) const;
+};
+
+// The finger pair of one design (docs/fingers.md), mm.
+struct FingerSpec {
+  double d_f = 33.0;          // CP2–CP3
+  double tip_depth = 3.0;     // h_t
+  double tip_radius = 1.0;
+  double tip_height = 4.0;
+  double base_length = 44.0;
+  double base_width = 6.0;
+  double base_height = 47.0;
+  [[nodiscard]] double datum_height() const { return base_height - tip_height / 2.0; }
+};
+
+// What the simulator needs of a part (frame O, mm, g).
+struct SimPart {
+  std::string name;
+  TriangleMesh mesh_O;
+  double mass_g = 0.0;
+  Mat3 inertia_g_mm2 = Mat3::Zero();  // about the COM, O axes
+  double friction = 0.6;
+  double z_c = 0.0;                    // contact plane
+  Box3 bbox_O;
+  Section section;                     // at z_c: the tip lines' contacts (jaw centre, load point)
+  Decomposition collision;
+  std::vector<Vec3> hull_points;       // the table's view of the part: support_points of the mesh
+};
+
+// The band the fingers can touch: from band_margin below the tips' bottom (z_c − tip_height/2)
+// to the part's top, clipped to the part.
+struct CollisionSettings {
+  DecompositionSettings decomposition;
+  double band_margin = 1.0;  // mm
+  int hull_directions = 256; // support directions of the part's hull for the table
+  void validate(const std::string& field) const;
+};
+
+// Builds the part's simulator view: section at z_c and the convex pieces of the band.
+// `inertia_per_density` (mm⁵) and `volume` (mm³) from the part's mass properties.
+[[nodiscard]] SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, double friction,
+                                    const Mat3& inertia_per_density, double volume_mm3, double z_c,
+                                    const FingerSpec& fingers, const CollisionSettings& collision = {});
+
+// The MJCF text of the model (SI units). Exposed for tests and `validate --write-mjcf`.
+[[nodiscard]] std::string model_mjcf(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics);
+
+// A compiled model: immutable, shared by every trial (each trial has its own MuJoCo data).
+class SimModel {
+ public:
+  // InputError naming the part when MuJoCo refuses the model (its message included).
+  SimModel(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics);
+  ~SimModel();
+  SimModel(const SimModel&) = delete;
+  SimModel& operator=(const SimModel&) = delete;
+
+  [[nodiscard]] const SimPart& part() const { return part_; }
+  [[nodiscard]] const FingerSpec& fingers() const { return fingers_; }
+  [[nodiscard]] const PhysicsSettings& physics() const { return physics_; }
+  [[nodiscard]] std::size_t geoms() const;
+  [[nodiscard]] const std::string& mjcf() const { return mjcf_; }
+
+  struct Impl;
+  [[nodiscard]] const Impl& impl() const { return *impl_; }
+
+ private:
+  SimPart part_;
+  FingerSpec fingers_;
+  PhysicsSettings physics_;
+  std::string mjcf_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fingerforge::sim

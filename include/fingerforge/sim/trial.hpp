@@ -1,0 +1,85 @@
+#pragma once
+// One trial after the paper's robot validation (Hota et al. 2024 §6.6; issue 8 item 3,
+// docs/validation.md "Trials"): the hand approaches the part on the table at the grasp's
+// height, closes, and runs `cycles` pick-and-place cycles (close, lift, carry, place,
+// release); then it grasps once more, lifts, and an extra load along −z is applied at a
+// given point of the part for a while. The trial succeeds when the part's pose relative
+// to the hand never drifts more than the limits while it is held.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fingerforge/core/types.hpp"
+#include "fingerforge/sim/model.hpp"
+
+namespace fingerforge::sim {
+
+struct TrialSettings {
+  int cycles = 5;                   // pick-and-place cycles
+  double lift = 100.0;              // mm
+  double carry = 200.0;             // mm, along world x, alternating +x and −x
+  double max_acceleration = 0.5;    // m/s², every hand motion (bang-bang profile)
+  double approach_height = 30.0;    // mm, the hand starts this far above the grasp height
+  double clearance = 5.0;           // mm, open fingers stand this far off the part's band
+  double settle_time = 0.3;         // s after the fingers reach the part, before lifting
+  double release_time = 0.3;        // s
+  double load = 5.0;                // N along −z (0: no load phase)
+  double load_time = 2.0;           // s, held
+  double load_ramp = 0.1;           // s, the load rises linearly to its value
+  double slip_limit = 2.0;          // mm: largest drift of the part's COM in the hand frame
+  double rotation_limit = 2.0;      // degrees: largest rotation of the part in the hand frame
+  double lost_factor = 10.0;        // a trial stops once a drift exceeds this × its limit
+  void validate(const std::string& field) const;
+};
+
+// A top grasp (SPEC §2) on the model's part with its design d_f.
+struct GraspPose {
+  double theta = 0.0;  // rad
+  double y_o = 0.0;    // mm
+};
+
+struct Drift {
+  double slip_mm = 0.0;       // largest COM displacement in the hand frame
+  double rotation_deg = 0.0;  // largest rotation angle in the hand frame
+};
+
+struct TrialResult {
+  bool success = false;
+  std::string failed_phase;      // "" on success, else e.g. "cycle 2 carry", "load"
+  bool lost = false;             // stopped early: the part was lost (drift > lost_factor × limit)
+  bool unstable = false;         // MuJoCo reported a bad acceleration (the state was reset)
+  Drift max;                     // over every held phase
+  std::vector<Drift> cycles;     // per pick-and-place cycle (lift, carry, place)
+  Drift load;                    // the load sequence (lift, load)
+  int tip_contacts = 0;          // finger–part contacts when the first grip settled
+  std::array<double, 2> apex_s{};  // then: each finger's apex along x_g in the part's frame O (mm),
+                                   // to compare with the planned s_1 and max(s_2, s_3)
+  bool plate_contact = false;    // a finger's base plate touched the part while holding
+  double simulated_s = 0.0;      // simulated time
+  long steps = 0;
+};
+
+// The jaw of a pose: the tip lines' contacts in the section at z_c (SPEC §3), s along x_g.
+struct Jaw {
+  bool contacts = false;         // all three lines hit the part
+  double s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  double centre = 0.0;           // (s1 + max(s2, s3)) / 2, or the band's middle without contacts
+  double open1 = 0.0, open2 = 0.0;  // the open fingers' apex positions along x_g
+};
+[[nodiscard]] Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance);
+
+// Runs one trial. `load_point_O` is where the load acts (frame O, mm). Deterministic: the
+// same model, pose and settings give the same result bit for bit.
+[[nodiscard]] TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
+                                    const TrialSettings& settings);
+
+// The point of the part horizontally farthest from the triangle of the grasp's contacts
+// (among the mesh's vertices, so inside the part; ties to the lower vertex index), and
+// that distance (mm). `triangle_O` are the three contacts.
+struct LoadPoint {
+  Vec3 p_O = Vec3::Zero();
+  double distance = 0.0;
+};
+[[nodiscard]] LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& triangle_O);
+
+}  // namespace fingerforge::sim

@@ -1,0 +1,100 @@
+#pragma once
+// Physics validation of a finished design run (issue 8 item 4, docs/validation.md): for every
+// part, the chosen design's best grasp ("chosen"), the best grasp by Ferrari–Canny ε on the
+// same design (Table 13's comparison, "best_epsilon") and its worst feasible grasp
+// ("worst") are each tried in MuJoCo after the paper's §6.6, at the nominal pose and at k
+// poses perturbed by SPEC §6's exact random stream (the draws of Q_r), so that a simulated
+// robustness stands next to Q_r. The results go to RESULT_DIR/validation.json and into the
+// run's results store as the attachment "validation.json".
+//
+// The library side of `fingerforge validate RESULT_DIR` (and of `design --validate`).
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/sim/model.hpp"
+#include "fingerforge/sim/trial.hpp"
+
+namespace fingerforge::sim {
+
+inline constexpr int kValidationSchema = 1;
+inline constexpr const char* kValidationFile = "validation.json";
+
+struct ValidationSettings {
+  PhysicsSettings physics;
+  TrialSettings trial;
+  CollisionSettings collision;
+  std::optional<int> samples;  // perturbed trials per grasp; default the run's Q_r k
+  bool chosen_only = false;    // only the chosen grasp of each part
+  void validate(const std::string& field) const;
+};
+// Every setting as JSON (stored in validation.json).
+[[nodiscard]] nlohmann::json settings_json(const ValidationSettings& settings);
+
+struct ValidationOptions {
+  ValidationSettings settings;
+  int threads = 0;                                // 0: all cores
+  std::optional<std::filesystem::path> db;        // default: result.json's provenance.db, else RESULT_DIR/fingerforge.db
+  std::optional<std::int64_t> run_id;             // default: result.json's provenance.run_id
+  bool write_file = true;                         // RESULT_DIR/validation.json
+  bool store = true;                              // the run's attachment "validation.json"
+  std::optional<std::filesystem::path> mjcf_dir;  // write each part's model as PART.xml (debugging)
+  // (done, total) trials; called from worker threads; may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct PerturbedTrial {
+  double d_theta = 0.0, d_y = 0.0;  // SPEC §6's draw j
+  GraspPose pose;
+  TrialResult result;
+};
+
+struct GraspValidation {
+  std::string role;                 // "chosen", "best_epsilon", "worst"
+  std::string same_as;              // the earlier role with the same pose, else ""
+  GraspPose pose;
+  double q_net = 0.0, q_r = 0.0, epsilon = 0.0;
+  LoadPoint load_point;             // farthest from the contact triangle (frame O)
+  TrialResult nominal;
+  std::vector<PerturbedTrial> perturbed;
+  int perturbed_successes = 0;
+  double sim_robustness = 0.0;      // perturbed successes / k (0 when k = 0)
+  double seconds = 0.0;             // wall time of its trials, summed (not in validation.json)
+};
+
+struct PartValidation {
+  std::string name;
+  std::string skipped;              // why the part was not simulated, else ""
+  std::size_t prisms = 0, slabs = 0, geoms = 0;
+  Decomposition collision;          // (without the pieces' polygons in the JSON)
+  std::vector<GraspValidation> grasps;
+  double model_seconds = 0.0;       // building and compiling the model (not in validation.json)
+};
+
+struct ValidationResult {
+  std::int64_t run_id = 0;
+  double d_f = 0.0;
+  int samples = 0;
+  std::vector<PartValidation> parts;
+  nlohmann::json json;              // validation.json: deterministic (no times)
+  std::filesystem::path file;       // where it was written ("" when not)
+  std::filesystem::path db;
+  double seconds = 0.0;
+};
+
+// Validates the run whose result.json is in `result_dir`. InputError when the run has no
+// chosen design, its store or run cannot be found, or a part file changed since the run
+// (its volume or box differs). Point-cloud parts are skipped with a message. The same
+// run, settings and seed give the same validation.json on any thread count.
+[[nodiscard]] ValidationResult validate_run(const std::filesystem::path& result_dir,
+                                            const ValidationOptions& options = {});
+
+// One line per part and grasp: success, slip, simulated robustness, run time.
+[[nodiscard]] std::string validation_summary_text(const ValidationResult& result);
+
+
+}  // namespace fingerforge::sim

@@ -1,0 +1,296 @@
+// The MuJoCo model of a part and a finger pair (docs/validation.md "Model").
+#include "fingerforge/sim/model.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+#include "model_impl.hpp"
+
+namespace fingerforge::sim {
+
+namespace {
+
+constexpr double kM = 1e-3;   // m per mm
+constexpr double kKg = 1e-3;  // kg per g
+
+// Collision groups (MuJoCo contype/conaffinity bits): the table touches only the part's
+// hull; the fingers touch only the part's band pieces.
+constexpr int kTableBit = 1;
+constexpr int kBandBit = 2;
+constexpr int kFingerBit = 4;
+constexpr double kTipCrownMm = 0.02;
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string vec(double x, double y, double z) { return num(x) + " " + num(y) + " " + num(z); }
+
+void require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw InputError(field + ": " + what);
+}
+
+// The tip's cross-section in F (mm): a half-disc of radius r whose apex is at x = 0, on a
+// stem back to the base face at x = −h_t; when h_t ≤ r, the part of the circle in front of
+// the base face (docs/fingers.md "The shape").
+Polygon2 tip_polygon(const FingerSpec& f) {
+  const double r = f.tip_radius, ht = f.tip_depth;
+  constexpr int kArc = 16;
+  Polygon2 p;
+  const double a0 = ht > r ? M_PI / 2 : std::acos((r - ht) / r);
+  for (int i = 0; i <= kArc; ++i) {
+    const double a = -a0 + 2 * a0 * i / kArc;
+    p.emplace_back(-r + r * std::cos(a), r * std::sin(a));
+  }
+  if (ht > r) {
+    p.emplace_back(-ht, r);
+    p.emplace_back(-ht, -r);
+  }
+  return p;
+}
+
+std::string prism_vertices(const Polygon2& poly, double z0, double z1, const Vec2& shift = Vec2::Zero()) {
+  std::string s;
+  s.reserve(poly.size() * 2 * 36);
+  for (double z : {z0, z1}) {
+    for (const Vec2& v : poly) {
+      s += vec((v.x() + shift.x()) * kM, (v.y() + shift.y()) * kM, z * kM);
+      s += ' ';
+    }
+  }
+  return s;
+}
+
+void quiet_warnings(const char*) {}
+[[noreturn]] void throw_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo: ") + msg); }
+
+std::mutex& compile_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+void PhysicsSettings::validate(const std::string& field) const {
+  auto positive = [&](double v, const char* key, const char* unit) {
+    require(std::isfinite(v) && v > 0, field + "." + key, std::string("expected a value > 0 (") + unit + "), found " + num(v));
+  };
+  positive(grip_force, "grip_force", "N");
+  positive(finger_mass, "finger_mass", "g");
+  positive(finger_damping, "finger_damping", "N·s/m");
+  positive(finger_servo_gain, "finger_servo_gain", "N/m");
+  positive(hand_mass, "hand_mass", "g");
+  positive(timestep, "timestep", "s");
+  positive(contact_time_constant, "contact_time_constant", "s");
+  require(contact_time_constant >= 2 * timestep - 1e-15, field + ".contact_time_constant",
+          "expected at least two timesteps (" + num(2 * timestep) + " s), found " + num(contact_time_constant) +
+              " (MuJoCo would stiffen it silently)");
+  positive(contact_damping_ratio, "contact_damping_ratio", "1");
+  require(contact_dmin > 0 && contact_dmin <= contact_dmax && contact_dmax < 1, field + ".contact_dmin",
+          "expected 0 < contact_dmin ≤ contact_dmax < 1, found " + num(contact_dmin) + " and " + num(contact_dmax));
+  positive(contact_width, "contact_width", "mm");
+  positive(friction_impedance_ratio, "friction_impedance_ratio", "1");
+  require(noslip_iterations >= 0, field + ".noslip_iterations", "expected ≥ 0, found " + std::to_string(noslip_iterations));
+  require(std::isfinite(table_friction) && table_friction >= 0, field + ".table_friction",
+          "expected µ ≥ 0, found " + num(table_friction));
+  if (friction) positive(*friction, "friction", "µ");
+  require(std::isfinite(gravity) && gravity >= 0, field + ".gravity", "expected ≥ 0 (m/s²), found " + num(gravity));
+}
+
+void CollisionSettings::validate(const std::string& field) const {
+  decomposition.validate(field);
+  require(std::isfinite(band_margin) && band_margin >= 0, field + ".band_margin",
+          "expected ≥ 0 (mm), found " + num(band_margin));
+  require(hull_directions >= 6, field + ".hull_directions", "expected ≥ 6, found " + std::to_string(hull_directions));
+}
+
+SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, double friction,
+                      const Mat3& inertia_per_density, double volume_mm3, double z_c, const FingerSpec& fingers,
+                      const CollisionSettings& collision) {
+  collision.validate("sim.collision");
+  require(mass_g > 0, "part " + name + ": mass", "expected > 0 g, found " + num(mass_g));
+  require(volume_mm3 > 0, "part " + name + ": volume", "expected a closed mesh with volume > 0");
+  SimPart p;
+  p.name = std::move(name);
+  p.mass_g = mass_g;
+  p.friction = friction;
+  p.inertia_g_mm2 = inertia_per_density * (mass_g / volume_mm3);
+  p.z_c = z_c;
+  p.bbox_O = bounding_box(mesh_O.vertices);
+  p.section = cross_section(mesh_O, z_c);
+  const double lo = std::max(p.bbox_O.min.z(), z_c - fingers.tip_height / 2 - collision.band_margin);
+  p.collision = decompose_band(mesh_O, lo, p.bbox_O.max.z(), collision.decomposition);
+  p.hull_points = support_points(mesh_O.vertices, collision.hull_directions);
+  p.mesh_O = std::move(mesh_O);
+  return p;
+}
+
+std::string model_mjcf(const SimPart& part, const FingerSpec& f, const PhysicsSettings& ph) {
+  ph.validate("sim.physics");
+  const double mu = ph.friction.value_or(part.friction);
+  std::ostringstream x;
+  x << "<mujoco model=\"fingerforge " << part.name << "\">\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"true\"/>\n"
+    << "  <option timestep=\"" << num(ph.timestep) << "\" gravity=\"0 0 " << num(-ph.gravity)
+    << "\" cone=\"elliptic\" impratio=\"" << num(ph.friction_impedance_ratio) << "\" noslip_iterations=\""
+    << ph.noslip_iterations << "\"/>\n"
+    << "  <size njmax=\"600\" nconmax=\"150\"/>\n"
+    << "  <default>\n"
+    << "    <geom condim=\"3\" solref=\"" << num(ph.contact_time_constant) << " " << num(ph.contact_damping_ratio)
+    << "\" solimp=\"" << num(ph.contact_dmin) << " " << num(ph.contact_dmax) << " " << num(ph.contact_width * kM)
+    << "\"/>\n"
+    << "  </default>\n"
+    << "  <asset>\n";
+  // The part's hull (MuJoCo takes the hull of a vertex list) and its band pieces.
+  x << "    <mesh name=\"hull\" vertex=\"";
+  for (const Vec3& v : part.hull_points) x << vec(v.x() * kM, v.y() * kM, v.z() * kM) << ' ';
+  x << "\"/>\n";
+  for (std::size_t i = 0; i < part.collision.prisms.size(); ++i) {
+    const ConvexPrism& pr = part.collision.prisms[i];
+    x << "    <mesh name=\"piece" << i << "\" vertex=\"" << prism_vertices(pr.polygon, pr.z0, pr.z1) << "\"/>\n";
+  }
+  // The tip's middle (on the contact plane) stands kTipCrownMm prouder than its ends (the arc
+  // pushed out along its normals): MuJoCo 2.2 gives one contact per pair of convex geoms, and
+  // against a flat wall a straight half-cylinder's deepest points form a line, of which it
+  // would take an arbitrary end; crowned, the contact is at the contact plane, SPEC §2's
+  // point contact, wherever the wall is vertical.
+  {
+    Polygon2 crown = tip_polygon(f);
+    for (Vec2& v : crown) {
+      const Vec2 n(v.x() + f.tip_radius, v.y());
+      if (v.x() > -f.tip_radius + 1e-12 && n.norm() > 0) v += n.normalized() * kTipCrownMm;
+    }
+    x << "    <mesh name=\"tip\" vertex=\"" << prism_vertices(tip_polygon(f), -f.tip_height / 2, -f.tip_height / 2)
+      << ' ' << prism_vertices(crown, 0, 0) << ' ' << prism_vertices(tip_polygon(f), f.tip_height / 2, f.tip_height / 2)
+      << "\"/>\n";
+  }
+  x << "  </asset>\n"
+    << "  <worldbody>\n"
+    << "    <geom name=\"table\" type=\"plane\" size=\"5 5 0.1\" contype=\"" << kTableBit << "\" conaffinity=\""
+    << kTableBit << "\" friction=\"" << num(ph.table_friction) << " 0 0\"/>\n";
+  // The part, its frame O at the body origin (the COM).
+  const Mat3& I = part.inertia_g_mm2;
+  const double ik = kKg * kM * kM;
+  x << "    <body name=\"part\" pos=\"" << vec(0, 0, -part.bbox_O.min.z() * kM) << "\">\n"
+    << "      <freejoint name=\"part\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << num(part.mass_g * kKg) << "\" fullinertia=\"" << num(I(0, 0) * ik)
+    << " " << num(I(1, 1) * ik) << " " << num(I(2, 2) * ik) << " " << num(I(0, 1) * ik) << " " << num(I(0, 2) * ik)
+    << " " << num(I(1, 2) * ik) << "\"/>\n"
+    << "      <geom name=\"hull\" type=\"mesh\" mesh=\"hull\" contype=\"" << kTableBit << "\" conaffinity=\""
+    << kTableBit << "\" friction=\"" << num(mu) << " 0 0\"/>\n";
+  for (std::size_t i = 0; i < part.collision.prisms.size(); ++i) {
+    x << "      <geom name=\"piece" << i << "\" type=\"mesh\" mesh=\"piece" << i << "\" contype=\"" << kBandBit
+      << "\" conaffinity=\"" << kBandBit << "\" friction=\"" << num(mu) << " 0 0\"/>\n";
+  }
+  x << "    </body>\n";
+  // The hand (frame H) and its mocap target, both at the origin so that the weld's
+  // reference pose is the identity; each trial places them.
+  const double datum = f.datum_height();
+  x << "    <body name=\"target\" mocap=\"true\"/>\n"
+    << "    <body name=\"hand\">\n"
+    << "      <freejoint name=\"hand\"/>\n"
+    << "      <inertial pos=\"" << vec(0, 0, (datum + 40) * kM) << "\" mass=\"" << num(ph.hand_mass * kKg)
+    << "\" diaginertia=\"" << vec(3e-3, 1e-3, 3e-3) << "\"/>\n";
+  const double plate_x = -(f.tip_depth + f.base_width / 2);
+  // The plate's collision box stops 1 mm above the part's top: nothing higher can touch it,
+  // and a smaller box is tested against fewer of the part's pieces at every step.
+  const double plate_top = std::min(datum, part.bbox_O.max.z() - part.z_c + 1.0);
+  const double plate_z = (plate_top - f.tip_height / 2) / 2;
+  const double plate_hz = (plate_top + f.tip_height / 2) / 2;
+  const double inertial_z = (datum - f.tip_height / 2) / 2;
+  const double m_f = ph.finger_mass * kKg;
+  const double Lx = f.base_width * kM, Ly = f.base_length * kM, Lz = (datum + f.tip_height / 2) * kM;
+  for (int finger = 1; finger <= 2; ++finger) {
+    x << "      <body name=\"finger" << finger << "\"" << (finger == 2 ? " quat=\"0 0 0 1\"" : "") << ">\n"
+      << "        <joint name=\"finger" << finger << "\" type=\"slide\" axis=\"1 0 0\" limited=\"false\" damping=\""
+      << num(ph.finger_damping) << "\"/>\n"
+      << "        <inertial pos=\"" << vec(plate_x * kM, 0, inertial_z * kM) << "\" mass=\"" << num(m_f)
+      << "\" diaginertia=\"" << vec(m_f / 12 * (Ly * Ly + Lz * Lz), m_f / 12 * (Lx * Lx + Lz * Lz),
+                                    m_f / 12 * (Lx * Lx + Ly * Ly))
+      << "\"/>\n";
+    const std::vector<double> offsets = finger == 1 ? std::vector<double>{0.0}
+                                                    : std::vector<double>{-f.d_f / 2, f.d_f / 2};
+    for (std::size_t t = 0; t < offsets.size(); ++t) {
+      x << "        <geom name=\"tip" << finger << "_" << t << "\" type=\"mesh\" mesh=\"tip\" pos=\""
+        << vec(0, offsets[t] * kM, 0) << "\" contype=\"" << kFingerBit << "\" conaffinity=\"" << kBandBit
+        << "\" friction=\"" << num(mu) << " 0 0\"/>\n";
+    }
+    x << "        <geom name=\"plate" << finger << "\" type=\"box\" pos=\"" << vec(plate_x * kM, 0, plate_z * kM)
+      << "\" size=\"" << vec(f.base_width / 2 * kM, f.base_length / 2 * kM, plate_hz * kM) << "\" contype=\""
+      << kFingerBit << "\" conaffinity=\"" << kBandBit << "\" friction=\"" << num(mu) << " 0 0\"/>\n"
+      << "      </body>\n";
+  }
+  x << "    </body>\n"
+    << "  </worldbody>\n"
+    << "  <equality>\n"
+    << "    <weld name=\"grip\" body1=\"hand\" body2=\"target\" solref=\"0.005 1\"/>\n"
+    << "  </equality>\n"
+    << "  <actuator>\n";
+  for (int finger = 1; finger <= 2; ++finger) {
+    x << "    <position name=\"finger" << finger << "\" joint=\"finger" << finger << "\" kp=\""
+      << num(ph.finger_servo_gain) << "\" forcelimited=\"true\" forcerange=\"" << num(-ph.grip_force) << " "
+      << num(ph.grip_force) << "\"/>\n";
+  }
+  x << "  </actuator>\n"
+    << "</mujoco>\n";
+  return x.str();
+}
+
+SimModel::SimModel(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics)
+    : part_(part), fingers_(fingers), physics_(physics), mjcf_(model_mjcf(part, fingers, physics)),
+      impl_(std::make_unique<Impl>()) {
+  static std::once_flag handlers;
+  std::call_once(handlers, [] {
+    mju_user_warning = quiet_warnings;  // trials read MuJoCo's warning counters instead
+    mju_user_error = throw_error;
+  });
+  char error[1024] = "";
+  {
+    // mj_loadXML keeps global state (the last model, for mj_saveLastXML): one at a time.
+    std::lock_guard<std::mutex> lock(compile_mutex());
+    auto vfs = std::make_unique<mjVFS>();  // ~2 MB: never on the stack
+    mj_defaultVFS(vfs.get());
+    const char* name = "fingerforge.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf_.size())) != 0) {
+      throw InputError("part " + part.name + ": MuJoCo's virtual file system refused the model");
+    }
+    const int slot = mj_findFileVFS(vfs.get(), name);
+    std::memcpy(vfs->filedata[slot], mjcf_.data(), mjcf_.size());
+    impl_->m = mj_loadXML(name, vfs.get(), error, sizeof error);
+    mj_deleteVFS(vfs.get());
+  }
+  if (!impl_->m) throw InputError("part " + part.name + ": MuJoCo refused the model: " + error);
+  mjModel* m = impl_->m;
+  impl_->part_body = mj_name2id(m, mjOBJ_BODY, "part");
+  impl_->hand_body = mj_name2id(m, mjOBJ_BODY, "hand");
+  impl_->target_mocap = m->body_mocapid[mj_name2id(m, mjOBJ_BODY, "target")];
+  impl_->part_qpos = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "part")];
+  impl_->hand_qpos = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "hand")];
+  for (int i = 0; i < 2; ++i) {
+    const std::string n = "finger" + std::to_string(i + 1);
+    const int j = mj_name2id(m, mjOBJ_JOINT, n.c_str());
+    impl_->finger_qpos[i] = m->jnt_qposadr[j];
+    impl_->finger_dof[i] = m->jnt_dofadr[j];
+    impl_->finger_actuator[i] = mj_name2id(m, mjOBJ_ACTUATOR, n.c_str());
+    impl_->plate_geom[i] = mj_name2id(m, mjOBJ_GEOM, ("plate" + std::to_string(i + 1)).c_str());
+    impl_->finger_body[i] = mj_name2id(m, mjOBJ_BODY, n.c_str());
+  }
+}
+
+SimModel::~SimModel() {
+  if (impl_ && impl_->m) mj_deleteModel(impl_->m);
+}
+
+std::size_t SimModel::geoms() const { return static_cast<std::size_t>(impl_->m->ngeom); }
+
+}  // namespace fingerforge::sim

@@ -1,0 +1,552 @@
+// Physics validation of a design run (docs/validation.md).
+#include "fingerforge/sim/validate.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/version.hpp"
+#include "fingerforge/grasp/epsilon.hpp"
+#include "fingerforge/grasp/quality.hpp"
+#include "fingerforge/part/part.hpp"
+#include "fingerforge/store/store.hpp"
+
+namespace fingerforge::sim {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+json read_json_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read (expected the result.json of a design run)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return json::parse(ss.str());
+  } catch (const json::exception& e) {
+    throw InputError(path.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+const json& field(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing key \"" + key + "\"");
+  return j.at(key);
+}
+
+LoadOptions load_options(const json& spec, const json& settings, const std::string& where) {
+  LoadOptions o;
+  o.units = parse_unit(field(spec, "units", where).get<std::string>(), where + ".units");
+  o.units_given = true;
+  o.up = parse_up_axis(field(spec, "up", where).get<std::string>(), where + ".up");
+  const json& r = field(spec, "rotate_deg", where);
+  o.rotate_deg = Vec3(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>());
+  if (spec.contains("com") && !spec.at("com").is_null()) {
+    const json& c = spec.at("com");
+    o.com_file = Vec3(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
+  }
+  if (settings.contains("tessellation")) {
+    const json& t = settings.at("tessellation");
+    o.read.chordal_deflection_mm = t.value("chordal_deflection", o.read.chordal_deflection_mm);
+    o.read.angular_deflection_rad = t.value("angular_deflection", o.read.angular_deflection_rad);
+  }
+  return o;
+}
+
+Vec3 vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+json trial_json(const TrialResult& r) {
+  json cycles = json::array();
+  for (const Drift& d : r.cycles) cycles.push_back({{"slip_mm", d.slip_mm}, {"rotation_deg", d.rotation_deg}});
+  return {{"success", r.success},
+          {"failed_phase", r.failed_phase.empty() ? json(nullptr) : json(r.failed_phase)},
+          {"lost", r.lost},
+          {"unstable", r.unstable},
+          {"slip_mm", r.max.slip_mm},
+          {"rotation_deg", r.max.rotation_deg},
+          {"cycles", cycles},
+          {"load", {{"slip_mm", r.load.slip_mm}, {"rotation_deg", r.load.rotation_deg}}},
+          {"tip_contacts", r.tip_contacts},
+          {"apex_s", {r.apex_s[0], r.apex_s[1]}},
+          {"plate_contact", r.plate_contact},
+          {"simulated_s", r.simulated_s}};
+}
+
+// The share of a grasp's k + 1 trials that held: the simulated score the measures are
+// ranked against.
+double sim_score(const GraspValidation& g) {
+  return (static_cast<double>(g.nominal.success) + g.perturbed_successes) /
+         (1.0 + static_cast<double>(g.perturbed.size()));
+}
+
+// Competition ranks (1 = best; equal values share the better rank), rounded to 9 decimals.
+std::vector<int> ranks(const std::vector<double>& v) {
+  std::vector<int> r(v.size(), 1);
+  auto q = [](double x) { return std::llround(x * 1e9); };
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t j = 0; j < v.size(); ++j)
+      if (q(v[j]) > q(v[i])) ++r[i];
+  return r;
+}
+
+struct Agreement {
+  int concordant = 0, discordant = 0, tied = 0;
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+void ValidationSettings::validate(const std::string& f) const {
+  physics.validate(f + ".physics");
+  trial.validate(f + ".trial");
+  collision.validate(f + ".collision");
+  if (samples && *samples < 0) throw InputError(f + ".samples: expected ≥ 0, found " + std::to_string(*samples));
+}
+
+json settings_json(const ValidationSettings& s) {
+  const PhysicsSettings& p = s.physics;
+  const TrialSettings& t = s.trial;
+  const CollisionSettings& c = s.collision;
+  return {{"physics",
+           {{"grip_force", p.grip_force},
+            {"finger_mass", p.finger_mass},
+            {"finger_damping", p.finger_damping},
+            {"finger_servo_gain", p.finger_servo_gain},
+            {"hand_mass", p.hand_mass},
+            {"timestep", p.timestep},
+            {"contact_time_constant", p.contact_time_constant},
+            {"contact_damping_ratio", p.contact_damping_ratio},
+            {"contact_dmin", p.contact_dmin},
+            {"contact_dmax", p.contact_dmax},
+            {"contact_width", p.contact_width},
+            {"friction_impedance_ratio", p.friction_impedance_ratio},
+            {"noslip_iterations", p.noslip_iterations},
+            {"table_friction", p.table_friction},
+            {"friction", p.friction ? json(*p.friction) : json(nullptr)},
+            {"gravity", p.gravity}}},
+          {"trial",
+           {{"cycles", t.cycles},
+            {"lift", t.lift},
+            {"carry", t.carry},
+            {"max_acceleration", t.max_acceleration},
+            {"approach_height", t.approach_height},
+            {"clearance", t.clearance},
+            {"settle_time", t.settle_time},
+            {"release_time", t.release_time},
+            {"load", t.load},
+            {"load_time", t.load_time},
+            {"load_ramp", t.load_ramp},
+            {"slip_limit", t.slip_limit},
+            {"rotation_limit", t.rotation_limit},
+            {"lost_factor", t.lost_factor}}},
+          {"collision",
+           {{"max_slab", c.decomposition.max_slab},
+            {"min_slab", c.decomposition.min_slab},
+            {"max_slabs", c.decomposition.max_slabs},
+            {"dent_tolerance", c.decomposition.dent_tolerance},
+            {"band_margin", c.band_margin},
+            {"hull_directions", c.hull_directions}}},
+          {"samples", s.samples ? json(*s.samples) : json(nullptr)},
+          {"chosen_only", s.chosen_only}};
+}
+
+ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const ValidationSettings& vs = options.settings;
+  vs.validate("sim");
+  const fs::path result_path = result_dir / "result.json";
+  const json result = read_json_file(result_path);
+  const std::string where = result_path.string();
+  const json& chosen = field(result, "chosen", where);
+  if (chosen.is_null()) {
+    throw InputError(where + ": the run chose no fingertip design (" + result.value("why_none", std::string("")) +
+                     "), so there is nothing to validate");
+  }
+  const double d_f = field(chosen, "d_f", where + ": chosen").get<double>();
+  const json& settings = field(result, "settings", where);
+  const json& prov = field(result, "provenance", where);
+
+  ValidationResult out;
+  out.d_f = d_f;
+  out.run_id = options.run_id.value_or(field(prov, "run_id", where + ": provenance").get<std::int64_t>());
+  if (options.db) {
+    out.db = *options.db;
+  } else {
+    const fs::path recorded = prov.value("db", std::string(""));
+    out.db = !recorded.empty() && fs::exists(recorded) ? recorded : result_dir / "fingerforge.db";
+  }
+  if (!fs::exists(out.db)) {
+    throw InputError(out.db.string() + ": no results store (expected the fingerforge.db of the run in " +
+                     result_dir.string() + "; name it with --db)");
+  }
+  auto store = store::ResultsStore::open(out.db);
+  if (!store->run(out.run_id)) {
+    throw InputError(out.db.string() + ": has no run " + std::to_string(out.run_id));
+  }
+  const std::vector<std::int64_t> part_ids = store->run_parts(out.run_id);
+
+  const json& quality = field(settings, "quality", where + ": settings");
+  const json& robust = field(quality, "robustness", where + ": settings.quality");
+  const std::uint64_t seed = quality.at("seed").get<std::uint64_t>();
+  const double sigma_theta = robust.at("sigma_theta").get<double>();
+  const double sigma_y = robust.at("sigma_y").get<double>();
+  out.samples = vs.samples.value_or(robust.at("samples").get<int>());
+  const json& fset = field(settings, "finger", where + ": settings");
+  const json& shape = field(fset, "shape", where + ": settings.finger");
+  FingerSpec fingers;
+  fingers.d_f = d_f;
+  fingers.tip_depth = fset.at("tip_depth").get<double>();
+  fingers.tip_radius = shape.at("tip_radius").get<double>();
+  fingers.tip_height = shape.at("tip_height").get<double>();
+  fingers.base_length = shape.at("base_length").get<double>();
+  fingers.base_width = shape.at("base_width").get<double>();
+  fingers.base_height = shape.at("base_height").get<double>();
+  const double d_f_max = fset.at("d_f_max").get<double>();
+  const json& baseline = settings.contains("baseline") ? settings.at("baseline") : json::object();
+
+  const json& parts_info = field(result, "parts", where);
+  const json& part_specs = field(settings, "parts", where + ": settings");
+  const json& designs = field(result, "designs", where);
+  std::size_t di = designs.size();
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    if (std::llround(designs[i].at("d_f").get<double>() * 1e6) == std::llround(d_f * 1e6)) di = i;
+  }
+  if (di == designs.size()) throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
+  const json& comparison = result.contains("comparison") ? result.at("comparison") : json(nullptr);
+  if (part_ids.size() != parts_info.size()) {
+    throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has " +
+                     std::to_string(part_ids.size()) + " parts, " + where + " has " +
+                     std::to_string(parts_info.size()));
+  }
+
+  // Parts and their grasps (serial: loading is quick next to the trials).
+  const std::size_t np = parts_info.size();
+  out.parts.resize(np);
+  std::vector<std::optional<SimPart>> sim_parts(np);
+  std::vector<std::vector<std::size_t>> unique(np);  // indices into grasps that are simulated
+  for (std::size_t j = 0; j < np; ++j) {
+    const json& info = parts_info[j];
+    const std::string pw = where + ": parts[" + std::to_string(j) + "]";
+    PartValidation& pv = out.parts[j];
+    pv.name = info.at("name").get<std::string>();
+    const json& spec = part_specs.at(j);
+    const fs::path file = spec.at("file").get<std::string>();
+    const Part part = load_part(file, load_options(spec, settings, pw));
+    if (part.is_point_cloud) {
+      pv.skipped = "a point cloud: it has no volume to simulate";
+      continue;
+    }
+    const double vol = info.at("volume").get<double>();
+    const Vec3 bmin = vec3(info.at("bbox").at("min")), bmax = vec3(info.at("bbox").at("max"));
+    if (std::abs(part.mass.volume - vol) > 1e-6 * std::abs(vol) ||
+        (part.bbox_O.min - bmin).cwiseAbs().maxCoeff() > 1e-6 || (part.bbox_O.max - bmax).cwiseAbs().maxCoeff() > 1e-6) {
+      throw InputError(file.string() + ": part " + pv.name + " changed since run " + std::to_string(out.run_id) +
+                       " (volume " + fmt("%.6f", part.mass.volume) + " mm³, the run had " + fmt("%.6f", vol) +
+                       "); run the design again");
+    }
+    const double mu = info.at("friction").get<double>();
+    sim_parts[j] = make_sim_part(pv.name, part.mesh_O, info.at("mass").get<double>(), mu, part.mass.inertia_per_density,
+                                 part.mass.volume, info.at("z_c").get<double>(), fingers, vs.collision);
+    pv.collision = sim_parts[j]->collision;
+    pv.prisms = pv.collision.prisms.size();
+    pv.slabs = pv.collision.slab_bounds.empty() ? 0 : pv.collision.slab_bounds.size() - 1;
+
+    // The store's rows of the chosen design: measures and contacts of any pose.
+    std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
+    const std::int64_t dq = store::quantize(d_f);
+    for (store::PoseRow& r : store->rows(part_ids[j])) {
+      if (r.d_q == dq) rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
+    }
+    grasp::QualitySettings qs;
+    qs.mu = mu;
+    const Vec3 ext = vec3(info.at("bbox").at("extents"));
+    qs.bbox = Vec2(ext.x(), ext.y());
+    qs.d_f_max = d_f_max;
+    qs.cone_edges = baseline.value("cone_edges", 8);
+    if (baseline.contains("torque_scale") && !baseline.at("torque_scale").is_null()) {
+      qs.torque_scale = baseline.at("torque_scale").get<double>();
+    }
+    const grasp::QualityModel qmodel(qs);
+
+    const json& dp = designs[di].at("parts").at(j);
+    std::vector<std::pair<std::string, json>> wanted;
+    if (!dp.at("best").is_null()) wanted.emplace_back("chosen", dp.at("best"));
+    if (!vs.chosen_only) {
+      if (comparison.is_object() && comparison.contains("parts") && j < comparison.at("parts").size()) {
+        const json& be = comparison.at("parts").at(j).at("by_epsilon");
+        if (!be.empty()) wanted.emplace_back("best_epsilon", be.at(0));
+      }
+      if (!dp.at("worst").is_null()) wanted.emplace_back("worst", dp.at("worst"));
+    }
+    for (const auto& [role, g] : wanted) {
+      GraspValidation gv;
+      gv.role = role;
+      gv.pose = {g.at("theta").get<double>(), g.at("y_o").get<double>()};
+      const auto it = rows.find({store::quantize(gv.pose.theta), store::quantize(gv.pose.y_o)});
+      if (it == rows.end() || !it->second.has_contacts) {
+        throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
+                         fmt("%g", gv.pose.theta) + ", y_o = " + fmt("%g", gv.pose.y_o) + " for part " + pv.name);
+      }
+      const store::PoseRow& row = it->second;
+      gv.q_net = row.q_net;
+      gv.q_r = row.q_r;
+      grasp::EpsilonResult er;
+      if (qmodel.epsilon_options() &&
+          grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
+        gv.epsilon = er.epsilon;
+      }
+      gv.load_point = farthest_point(sim_parts[j]->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
+      for (const GraspValidation& earlier : pv.grasps) {
+        if (earlier.same_as.empty() && store::quantize(earlier.pose.theta) == store::quantize(gv.pose.theta) &&
+            store::quantize(earlier.pose.y_o) == store::quantize(gv.pose.y_o)) {
+          gv.same_as = earlier.role;
+        }
+      }
+      if (gv.same_as.empty()) unique[j].push_back(pv.grasps.size());
+      const std::uint64_t key = pose_key(seed, fnv1a64(pv.name), gv.pose.theta, gv.pose.y_o);
+      for (int k = 0; k < out.samples; ++k) {
+        const PoseDraw draw = pose_draw(key, static_cast<std::uint64_t>(k), sigma_theta, sigma_y);
+        PerturbedTrial pt;
+        pt.d_theta = draw.d_theta;
+        pt.d_y = draw.d_y;
+        pt.pose = {gv.pose.theta + draw.d_theta, gv.pose.y_o + draw.d_y};
+        gv.perturbed.push_back(pt);
+      }
+      pv.grasps.push_back(std::move(gv));
+    }
+  }
+
+  // Models, then trials, in parallel; every task writes only its own slot.
+  struct Task {
+    std::size_t part, grasp;
+    int trial;  // 0: nominal; k ≥ 1: perturbed draw k − 1
+  };
+  std::vector<Task> tasks;
+  for (std::size_t j = 0; j < np; ++j)
+    for (std::size_t g : unique[j])
+      for (int t = 0; t <= out.samples; ++t) tasks.push_back({j, g, t});
+  std::vector<std::unique_ptr<SimModel>> models(np);
+  std::vector<double> task_seconds(tasks.size(), 0.0);
+  std::atomic<std::size_t> done{0};
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, np, [&](std::size_t j) {
+      if (!sim_parts[j]) return;
+      const auto t0 = std::chrono::steady_clock::now();
+      models[j] = std::make_unique<SimModel>(*sim_parts[j], fingers, vs.physics);
+      out.parts[j].model_seconds = seconds_since(t0);
+    });
+    tbb::parallel_for(
+        std::size_t{0}, tasks.size(),
+        [&](std::size_t i) {
+          const Task& t = tasks[i];
+          GraspValidation& g = out.parts[t.part].grasps[t.grasp];
+          const auto t0 = std::chrono::steady_clock::now();
+          if (t.trial == 0) {
+            g.nominal = run_trial(*models[t.part], g.pose, g.load_point.p_O, vs.trial);
+          } else {
+            PerturbedTrial& pt = g.perturbed[static_cast<std::size_t>(t.trial - 1)];
+            pt.result = run_trial(*models[t.part], pt.pose, g.load_point.p_O, vs.trial);
+          }
+          task_seconds[i] = seconds_since(t0);
+          const std::size_t n = ++done;
+          if (options.progress) options.progress(n, tasks.size());
+        },
+        tbb::simple_partitioner{});
+  });
+  for (std::size_t i = 0; i < tasks.size(); ++i) out.parts[tasks[i].part].grasps[tasks[i].grasp].seconds += task_seconds[i];
+  if (options.mjcf_dir) {
+    fs::create_directories(*options.mjcf_dir);
+    for (std::size_t j = 0; j < np; ++j) {
+      if (!models[j]) continue;
+      std::ofstream(*options.mjcf_dir / (out.parts[j].name + ".xml"), std::ios::binary) << models[j]->mjcf();
+    }
+  }
+
+  // Summaries, in a fixed order.
+  std::map<std::string, Agreement> agreement;
+  std::map<std::string, std::pair<int, int>> held;  // role → (nominal successes, parts)
+  json parts_json = json::array();
+  for (std::size_t j = 0; j < np; ++j) {
+    PartValidation& pv = out.parts[j];
+    if (models[j]) pv.geoms = models[j]->geoms();
+    for (GraspValidation& g : pv.grasps) {
+      if (!g.same_as.empty()) {
+        for (const GraspValidation& e : pv.grasps) {
+          if (e.role == g.same_as) {
+            g.nominal = e.nominal;
+            g.perturbed = e.perturbed;
+          }
+        }
+      }
+      g.perturbed_successes = 0;
+      for (const PerturbedTrial& pt : g.perturbed) g.perturbed_successes += pt.result.success ? 1 : 0;
+      g.sim_robustness = g.perturbed.empty() ? 0.0 : static_cast<double>(g.perturbed_successes) / g.perturbed.size();
+      auto& h = held[g.role];
+      h.first += g.nominal.success ? 1 : 0;
+      h.second += 1;
+    }
+    json pj{{"name", pv.name}, {"skipped", pv.skipped.empty() ? json(nullptr) : json(pv.skipped)}};
+    if (!pv.skipped.empty()) {
+      parts_json.push_back(pj);
+      continue;
+    }
+    pj["collision"] = {{"band", {pv.collision.z_lo, pv.collision.z_hi}},
+                       {"slab_bounds", pv.collision.slab_bounds},
+                       {"slabs", pv.slabs},
+                       {"prisms", pv.prisms},
+                       {"geoms", pv.geoms},
+                       {"fallback_hulls", pv.collision.fallback_hulls},
+                       {"open_chains", pv.collision.open_chains},
+                       {"dropped_slivers", pv.collision.dropped_slivers},
+                       {"hull_points", sim_parts[j]->hull_points.size()}};
+    // Ranks over the part's distinct grasps.
+    std::vector<const GraspValidation*> distinct;
+    for (const GraspValidation& g : pv.grasps)
+      if (g.same_as.empty()) distinct.push_back(&g);
+    std::vector<double> qn, qr, eps, sim;
+    for (const GraspValidation* g : distinct) {
+      qn.push_back(g->q_net);
+      qr.push_back(g->q_r);
+      eps.push_back(g->epsilon);
+      sim.push_back(sim_score(*g));
+    }
+    const std::vector<int> rq = ranks(qn), rr = ranks(qr), re = ranks(eps), rs = ranks(sim);
+    auto agree = [&](const char* name, const std::vector<double>& m) {
+      Agreement& a = agreement[name];
+      for (std::size_t x = 0; x < m.size(); ++x) {
+        for (std::size_t y = x + 1; y < m.size(); ++y) {
+          const long dm = std::llround(m[x] * 1e9) - std::llround(m[y] * 1e9);
+          const long ds = std::llround(sim[x] * 1e9) - std::llround(sim[y] * 1e9);
+          if (dm == 0 || ds == 0) {
+            ++a.tied;
+          } else if ((dm > 0) == (ds > 0)) {
+            ++a.concordant;
+          } else {
+            ++a.discordant;
+          }
+        }
+      }
+    };
+    agree("q_net", qn);
+    agree("q_r", qr);
+    agree("epsilon", eps);
+    json grasps = json::array();
+    for (const GraspValidation& g : pv.grasps) {
+      json gj{{"role", g.role},
+              {"same_as", g.same_as.empty() ? json(nullptr) : json(g.same_as)},
+              {"theta", g.pose.theta},
+              {"y_o", g.pose.y_o},
+              {"q_net", g.q_net},
+              {"q_r", g.q_r},
+              {"epsilon", g.epsilon},
+              {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
+              {"load_distance", g.load_point.distance},
+              {"nominal", trial_json(g.nominal)},
+              {"perturbed_successes", g.perturbed_successes},
+              {"sim_robustness", g.sim_robustness},
+              {"sim_score", sim_score(g)}};
+      json pert = json::array();
+      for (const PerturbedTrial& pt : g.perturbed) {
+        json tj = trial_json(pt.result);
+        tj["d_theta"] = pt.d_theta;
+        tj["d_y"] = pt.d_y;
+        tj["theta"] = pt.pose.theta;
+        tj["y_o"] = pt.pose.y_o;
+        pert.push_back(tj);
+      }
+      gj["perturbed"] = pert;
+      // The grasp's place among the part's distinct grasps (a repeated pose shares its ranks).
+      std::size_t k = 0;
+      for (std::size_t x = 0; x < distinct.size(); ++x)
+        if (distinct[x]->role == (g.same_as.empty() ? g.role : g.same_as)) k = x;
+      gj["ranks"] = {{"q_net", rq[k]}, {"q_r", rr[k]}, {"epsilon", re[k]}, {"sim", rs[k]}};
+      grasps.push_back(gj);
+    }
+    pj["grasps"] = grasps;
+    parts_json.push_back(pj);
+  }
+  json agree_json = json::object();
+  for (const auto& [name, a] : agreement) {
+    agree_json[name] = {{"concordant", a.concordant}, {"discordant", a.discordant}, {"tied", a.tied}};
+  }
+  json held_json = json::object();
+  for (const auto& [role, h] : held) held_json[role] = {{"held", h.first}, {"parts", h.second}};
+  out.json = {{"schema", kValidationSchema},
+              {"fingerforge", kVersion},
+              {"run_id", out.run_id},
+              {"d_f", d_f},
+              {"seed", seed},
+              {"samples", out.samples},
+              {"sigma_theta", sigma_theta},
+              {"sigma_y", sigma_y},
+              {"settings", settings_json(vs)},
+              {"parts", parts_json},
+              {"summary", {{"nominal", held_json}, {"agreement", agree_json}}}};
+  const std::string text = out.json.dump(2) + "\n";
+  if (options.write_file) {
+    out.file = result_dir / kValidationFile;
+    std::ofstream f(out.file, std::ios::binary);
+    f << text;
+    if (!f) throw InputError(out.file.string() + ": cannot write");
+  }
+  if (options.store) store->put_attachment(out.run_id, kValidationFile, text);
+  out.seconds = seconds_since(t_start);
+  return out;
+}
+
+std::string validation_summary_text(const ValidationResult& r) {
+  std::ostringstream o;
+  o << "validation of run " << r.run_id << " (d_f = " << fmt("%g", r.d_f) << " mm, " << r.samples
+    << " perturbed poses per grasp)\n";
+  for (const PartValidation& p : r.parts) {
+    if (!p.skipped.empty()) {
+      o << "  " << p.name << ": skipped, " << p.skipped << "\n";
+      continue;
+    }
+    o << "  " << p.name << " (" << p.prisms << " convex pieces in " << p.slabs << " slabs, model "
+      << fmt("%.2f", p.model_seconds) << " s)\n";
+    for (const GraspValidation& g : p.grasps) {
+      char line[512];
+      const TrialResult& n = g.nominal;
+      std::snprintf(line, sizeof line, "    %-12s theta = %.2f rad, y_o = %+.0f mm: %s (slip %.2f mm, %.2f deg%s%s)",
+                    g.role.c_str(), g.pose.theta, g.pose.y_o, n.success ? "holds" : "fails", n.max.slip_mm,
+                    n.max.rotation_deg, n.success ? "" : ", in ", n.success ? "" : n.failed_phase.c_str());
+      o << line;
+      if (!g.perturbed.empty()) {
+        std::snprintf(line, sizeof line, "; perturbed %d/%zu hold (sim. robustness %.2f, Q_r %.2f)",
+                      g.perturbed_successes, g.perturbed.size(), g.sim_robustness, g.q_r);
+        o << line;
+      }
+      if (!g.same_as.empty()) {
+        o << "; same pose as " << g.same_as << "\n";
+      } else {
+        o << "; " << fmt("%.2f", g.seconds) << " s\n";
+      }
+    }
+  }
+  if (!r.file.empty()) o << "validation.json in " << r.file.string() << " (" << fmt("%.2f", r.seconds) << " s)\n";
+  return o.str();
+}
+
+}  // namespace fingerforge::sim

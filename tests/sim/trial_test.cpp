@@ -1,0 +1,151 @@
+// Trials on parts whose outcome is known (issue 8 item 5): a box grasped square across its
+// faces holds; with µ too low for its weight at the grip force it slips; a grasp far from
+// the COM rotates under the 5 N load; the same inputs give the same result.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/sim/trial.hpp"
+#include "sim/sim_fixtures.hpp"
+
+namespace fingerforge::sim {
+namespace {
+
+using test::box_mesh;
+using test::sim_part_of;
+
+FingerSpec fingers_15() {
+  FingerSpec f;
+  f.d_f = 15.0;
+  return f;
+}
+
+// 40 × 30 × 20 mm, grasped along x through its middle, 5 mm below the top.
+SimPart box_part(double mass_g, double mu) {
+  return sim_part_of("box", box_mesh(40, 30, 20), mass_g, mu, 15.0, fingers_15());
+}
+
+void print(const char* what, const TrialResult& r, double seconds) {
+  std::printf("%s: success %d failed '%s' lost %d unstable %d slip %.4f mm rot %.4f deg load %.4f/%.4f contacts %d "
+              "plate %d sim %.2f s wall %.2f s\n",
+              what, r.success, r.failed_phase.c_str(), r.lost, r.unstable, r.max.slip_mm, r.max.rotation_deg,
+              r.load.slip_mm, r.load.rotation_deg, r.tip_contacts, r.plate_contact, r.simulated_s, seconds);
+}
+
+TrialResult timed(const char* what, const SimModel& m, const GraspPose& pose, const Vec3& load, const TrialSettings& ts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TrialResult r = run_trial(m, pose, load, ts);
+  print(what, r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return r;
+}
+
+// The box grasped across its 40 mm with d_f = 25 mm, the 5 N at the point farthest from the
+// grasp triangle (a corner, 15 mm beside the gripping axis: 75 N·mm against the 150 N·mm that
+// friction at finger 2's tips can resist about it).
+TEST(SimTrial, BoxSquareGraspHolds) {
+  FingerSpec f;
+  f.d_f = 25.0;
+  const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
+  const SimModel model(part, f, PhysicsSettings{});
+  const Jaw jaw = jaw_of(model, {0.0, 0.0}, 5.0);
+  ASSERT_TRUE(jaw.contacts);
+  const LoadPoint lp = farthest_point(part.mesh_O, {Vec3(jaw.s1, 0, 0), Vec3(jaw.s2, 12.5, 0), Vec3(jaw.s3, -12.5, 0)});
+  EXPECT_NEAR(std::abs(lp.p_O.y()), 15.0, 1e-9);
+  TrialSettings ts;  // the defaults: five cycles and the 5 N load
+  const TrialResult r = timed("box", model, {0.0, 0.0}, lp.p_O, ts);
+  EXPECT_TRUE(r.success) << r.failed_phase;
+  EXPECT_EQ(r.tip_contacts, 3);
+  EXPECT_LT(r.max.slip_mm, 0.5);
+  EXPECT_LT(r.max.rotation_deg, 1.0);
+  EXPECT_FALSE(r.plate_contact);
+  EXPECT_NEAR(r.apex_s[0], jaw.s1, 0.15);
+  EXPECT_NEAR(r.apex_s[1], jaw.s2, 0.15);
+  ASSERT_EQ(r.cycles.size(), 5u);
+  EXPECT_GT(r.simulated_s, 20.0);
+}
+
+// 200 g, µ = 0.02: the friction the grip can give, µ·(20 N + 2 × 10 N) = 0.8 N, is less than
+// the weight, 1.96 N, so the box slides down as soon as the hand lifts.
+TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
+  const SimPart part = box_part(200, 0.02);
+  const SimModel model(part, fingers_15(), PhysicsSettings{});
+  TrialSettings ts;
+  ts.cycles = 1;
+  ts.load = 0;  // the weight alone
+  const TrialResult r = timed("slippery box", model, {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failed_phase, "cycle 1 lift");
+  EXPECT_GT(r.max.slip_mm, ts.slip_limit);
+  EXPECT_EQ(r.tip_contacts, 3);  // it was gripped, and slipped
+
+  // The same box at µ = 0.1 (4 N of friction) holds it: the slip above is the friction's doing.
+  const SimModel grippy(box_part(200, 0.1), fingers_15(), PhysicsSettings{});
+  const TrialResult ok = timed("box at mu 0.1", grippy, {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_TRUE(ok.success) << ok.failed_phase;
+}
+
+// A 20 × 200 × 20 mm bar (50 g) gripped across its width 80 mm from its middle, so that the
+// COM is 80 mm outside the grasp triangle (lateral ±7.5 mm about the gripping axis). The
+// grip carries the bar's own weight through the cycles, but the 5 N at the far end (180 mm
+// from the gripping axis, 900 N·mm) exceeds what friction at finger 2's two tips can resist
+// about that axis (µ·10 N·15 mm = 90 N·mm): the bar rotates in the grasp under the load.
+TEST(SimTrial, LoadFarOutsideTheGraspTriangleRotatesThePart) {
+  FingerSpec f = fingers_15();
+  const SimPart part = sim_part_of("bar", box_mesh(20, 200, 20), 50, 0.6, 15.0, f);
+  const SimModel model(part, f, PhysicsSettings{});
+  TrialSettings ts;
+  ts.cycles = 1;
+  const GraspPose pose{0.0, -80.0};
+  const std::array<Vec3, 3> tri{Vec3(-10, -80, 5), Vec3(10, -72.5, 5), Vec3(10, -87.5, 5)};
+  const LoadPoint lp = farthest_point(part.mesh_O, tri);
+  EXPECT_NEAR(lp.p_O.y(), 100.0, 1e-9);  // the far end
+  EXPECT_GT(lp.distance, 172.5);  // a far corner, beyond the triangle's far edge
+  const TrialResult r = timed("bar", model, pose, lp.p_O, ts);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failed_phase, "load");
+  EXPECT_GT(r.load.rotation_deg, ts.rotation_limit);
+  ASSERT_EQ(r.cycles.size(), 1u);
+  EXPECT_LT(r.cycles[0].rotation_deg, ts.rotation_limit);  // it held through the cycle
+  EXPECT_LT(r.cycles[0].slip_mm, ts.slip_limit);
+
+  // Without the load the same grasp holds.
+  TrialSettings no_load = ts;
+  no_load.load = 0;
+  EXPECT_TRUE(timed("bar, no load", model, pose, lp.p_O, no_load).success);
+}
+
+TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
+  const SimPart part = box_part(100, 0.6);
+  TrialSettings ts;
+  ts.cycles = 1;
+  const GraspPose pose{0.05, 1.3};
+  const TrialResult a = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
+  const TrialResult b = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
+  EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
+  EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
+  EXPECT_EQ(a.apex_s, b.apex_s);
+  EXPECT_GT(a.max.slip_mm, 0.0);
+}
+
+TEST(SimTrial, SettingsAreCheckedAndNamed) {
+  TrialSettings ts;
+  ts.slip_limit = 0;
+  EXPECT_THROW(ts.validate("sim.trial"), InputError);
+  PhysicsSettings ph;
+  ph.contact_time_constant = ph.timestep;  // MuJoCo would silently stiffen it
+  try {
+    ph.validate("sim.physics");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.physics.contact_time_constant"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fingerforge::sim

@@ -1,0 +1,162 @@
+// The demo job's chosen grasps validated end to end (issue 8 items 4–5): the demo parts, the
+// demo design run, then validate_run on its folder, in-process and through the CLI; the same
+// run and seed give the same validation.json on 1 and 2 threads; the results are stored with
+// the run and the report's table shows every part.
+#include "fingerforge/sim/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+#include "fingerforge/part/readers.hpp"
+#include "fingerforge/report/report.hpp"
+#include "fingerforge/store/store.hpp"
+#include "support/support.hpp"
+
+#ifdef FINGERFORGE_HAVE_OCCT
+#include "fingerforge/cad/demo_parts.hpp"
+#endif
+
+namespace fingerforge::sim {
+namespace {
+
+#ifdef FINGERFORGE_HAVE_OCCT
+// One demo run for the whole suite (generating the parts and the search take ~20 s).
+class SimDemo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("sim-demo");
+    const auto files = write_demo_parts(dir_->path() / "parts", DemoPartOptions{});
+    std::ostringstream y;
+    y << "parts:\n";
+    for (const DemoPartFiles& f : files) {
+      y << "  - name: " << f.part.name << "\n    file: parts/" << f.stl.filename().string() << "\n    units: mm\n"
+        << "    mass: " << f.mass_g << "\n    friction: " << f.part.friction << "\n";
+    }
+    test::write_text(dir_->path() / "demo.yaml", y.str());
+    DesignRunOptions o;
+    o.out_dir = dir_->path();
+    o.threads = 2;
+    run_ = new DesignRun(run_design(read_job(dir_->path() / "demo.yaml"), o));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete dir_;
+  }
+  // The chosen grasps, one cycle, one perturbed pose: the whole path at a test's cost.
+  static ValidationOptions quick(int threads) {
+    ValidationOptions o;
+    o.threads = threads;
+    o.settings.chosen_only = true;
+    o.settings.samples = 1;
+    o.settings.trial.cycles = 1;
+    return o;
+  }
+  static test::TempDir* dir_;
+  static DesignRun* run_;
+};
+test::TempDir* SimDemo::dir_ = nullptr;
+DesignRun* SimDemo::run_ = nullptr;
+
+TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
+  ASSERT_TRUE(run_->result.chosen.has_value());
+  ValidationOptions o = quick(2);
+  const ValidationResult r = validate_run(dir_->path(), o);
+  std::printf("%s", validation_summary_text(r).c_str());
+  EXPECT_EQ(r.run_id, run_->run_id);
+  EXPECT_EQ(r.d_f, run_->result.designs[*run_->result.chosen]);
+  ASSERT_EQ(r.parts.size(), run_->parts.size());
+  for (std::size_t j = 0; j < r.parts.size(); ++j) {
+    const PartValidation& p = r.parts[j];
+    EXPECT_EQ(p.name, run_->job.parts[j].name);
+    EXPECT_TRUE(p.skipped.empty()) << p.skipped;
+    EXPECT_GE(p.prisms, 1u);
+    ASSERT_EQ(p.grasps.size(), 1u);
+    const GraspValidation& g = p.grasps[0];
+    EXPECT_EQ(g.role, "chosen");
+    const PoseOutcome& best = run_->result.outcomes[j][*run_->result.chosen][*run_->result.summaries[*run_->result.chosen].parts[j].best];
+    EXPECT_DOUBLE_EQ(g.q_net, best.m.q_net);
+    EXPECT_DOUBLE_EQ(g.q_r, best.m.q_r);
+    EXPECT_EQ(g.nominal.tip_contacts, 3) << p.name << ": the fingers close on the part's three contacts";
+    EXPECT_GT(g.nominal.steps, 0);
+    ASSERT_EQ(g.perturbed.size(), 1u);
+    EXPECT_GT(g.load_point.distance, 0.0);
+  }
+  // validation.json, and the same text with the run in the store.
+  const std::string text = test::read_text(dir_->path() / kValidationFile);
+  EXPECT_EQ(text, r.json.dump(2) + "\n");
+  auto store = store::ResultsStore::open(run_->db_path);
+  const auto stored = store->attachment(run_->run_id, kValidationFile);
+  ASSERT_TRUE(stored.has_value());
+  EXPECT_EQ(*stored, text);
+  // The report, drawn from the store alone, has the table with every part.
+  const report::ReportData rd = report::load_report_data(*store, run_->run_id);
+  ASSERT_TRUE(rd.validation_json.has_value());
+  EXPECT_EQ(*rd.validation_json, text);
+  const std::string page = report::report_html(rd, {}, {});
+  const std::size_t at = page.find("<section class=\"validation\" id=\"validation\">");
+  ASSERT_NE(at, std::string::npos);
+  const std::string html = page.substr(at, page.find("</section>", at) - at);
+  EXPECT_NE(page.find("<a href=\"#validation\">Validation</a>"), std::string::npos);
+  for (const PartValidation& p : r.parts) EXPECT_NE(html.find("<td>" + p.name + "</td>"), std::string::npos) << p.name;
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"" + std::string(r.parts[0].grasps[0].nominal.success ? "pass\">yes" : "fail\">no")),
+            std::string::npos);
+}
+
+TEST_F(SimDemo, SameSeedGivesTheSameValidationOnOneAndTwoThreads) {
+  ValidationOptions one = quick(1), two = quick(2);
+  one.write_file = two.write_file = false;
+  one.store = two.store = false;
+  one.settings.trial.load = two.settings.trial.load = 0;  // half the simulated time
+  const ValidationResult a = validate_run(dir_->path(), one);
+  const ValidationResult b = validate_run(dir_->path(), two);
+  EXPECT_EQ(a.json.dump(), b.json.dump());
+}
+
+TEST_F(SimDemo, CommandPrintsEveryPartAndStoresTheResults) {
+  const test::CommandResult c = test::run_fingerforge("validate " + dir_->path().string() +
+                                                      " --chosen-only --samples 0 --cycles 1 --load 0 --threads 2");
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  for (const PartSpec& p : run_->job.parts) {
+    EXPECT_NE(c.out.find("  " + p.name + " ("), std::string::npos) << c.out;
+  }
+  EXPECT_NE(c.out.find("chosen"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("slip"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("stored with run"), std::string::npos) << c.out;
+}
+
+// design --validate: the design, then the validation of its chosen, best-ε and worst grasps,
+// stored with the run and in its report (a box, so that it stays quick).
+TEST(SimCli, DesignValidateRunsTheTrialsAndTheReportShowsThem) {
+  test::TempDir dir("sim-design");
+  write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
+  test::write_text(dir.path() / "job.yaml",
+                   "finger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, y_o: {from: -4, to: 4, step: 4}}\n"
+                   "parts:\n  - name: box\n    file: box.stl\n    mass: 100\n    friction: 0.6\n");
+  const test::CommandResult c = test::run_fingerforge("design " + (dir.path() / "job.yaml").string() + " --out " +
+                                                      (dir.path() / "out").string() + " --validate --no-fingers --threads 2");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("validation of run 1"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("  box ("), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("chosen"), std::string::npos) << c.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / kValidationFile));
+  const std::string html = test::read_text(dir.path() / "out" / "report.html");
+  EXPECT_NE(html.find("<section class=\"validation\" id=\"validation\">"), std::string::npos);
+  EXPECT_NE(html.find("<td>box</td>"), std::string::npos);
+}
+
+TEST_F(SimDemo, MissingStoreAndUnchosenRunsAreNamed) {
+  test::TempDir empty("sim-empty");
+  EXPECT_THROW((void)validate_run(empty.path()), InputError);
+  const test::CommandResult c = test::run_fingerforge("validate " + empty.path().string());
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("result.json"), std::string::npos) << c.err;
+}
+#endif
+
+}  // namespace
+}  // namespace fingerforge::sim
