@@ -20,7 +20,9 @@ add_subdirectory(apps/fingerforge)
 
 if(FINGERFORGE_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
+  add_subdirectory(tests)   # with tests/fuzz: the fuzz targets and their replay test
+elseif(FINGERFORGE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FINGERFORGE_BUILD_BENCH)
   add_subdirectory(bench)

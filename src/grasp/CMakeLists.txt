@@ -1,6 +1,7 @@
 # Grasp analysis (SPEC §5, §6, §8): grasp matrix and SVD, the force-closure LP (in-house exact
 # solver + Clp reference), the measures, the Ferrari–Canny ε. Depends only on core; Clp and
-# Qhull stay private (their headers never reach the public grasp headers).
+# Qhull stay private (their headers never reach the public grasp headers); so does nlohmann_json,
+# which reads the quality command's input (quality_input.cpp).
 fingerforge_module(grasp
   grasp_matrix.cpp
   lp.cpp
@@ -9,5 +10,6 @@ fingerforge_module(grasp
   measures.cpp
   epsilon.cpp
   quality.cpp
+  quality_input.cpp
 )
-target_link_libraries(fingerforge_grasp PUBLIC fingerforge_core PRIVATE PkgConfig::CLP Qhull::qhull_r)
+target_link_libraries(fingerforge_grasp PUBLIC fingerforge_core PRIVATE PkgConfig::CLP Qhull::qhull_r nlohmann_json::nlohmann_json)

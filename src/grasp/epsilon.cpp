@@ -24,6 +24,10 @@ void EpsilonOptions::validate() const {
   if (cone_edges < 3) {
     throw InputError("cone_edges: expected an integer >= 3, found " + std::to_string(cone_edges));
   }
+  if (cone_edges > kMaxConeEdges) {
+    throw InputError("cone_edges: expected an integer >= 3 (at most " + std::to_string(kMaxConeEdges) + "), found " +
+                     std::to_string(cone_edges));
+  }
   if (!(std::isfinite(torque_scale) && torque_scale > 0.0)) {
     std::ostringstream m;
     m << "torque_scale: expected a positive length in mm, found " << torque_scale;

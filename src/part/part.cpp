@@ -85,11 +85,30 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
   part.R_OF = rotation_from_degrees(options.rotate_deg) * up_rotation(options.up);
   const Mat3& R = part.R_OF;
 
+  // Coordinates up to kMaxCoordinateMm in mm keep every product of validation and the mass
+  // properties (up to a length to the fifth) finite; beyond it a conversion to mm or those
+  // products overflow (fuzzing found 1e308 read in m). No part is that large or that far
+  // from its file's origin, so the file or its units are wrong.
+  auto check_range = [&](const Vec3& p_file, const std::string& what) {
+    const double c = p_file.cwiseAbs().maxCoeff();
+    if (c * s <= kMaxCoordinateMm) return;
+    std::ostringstream ss;
+    ss << src << ": " << what << " has the coordinate " << c << " (file units), " << c * s << " mm read in "
+       << unit_name(part.units) << "; coordinates are limited to ±" << kMaxCoordinateMm
+       << " mm (no part is that large or that far from the file's origin): check the file and its units";
+    throw InputError(ss.str());
+  };
+  if (options.com_file) {
+    if (!options.com_file->allFinite()) throw InputError(src + ": the given com has a coordinate that is not finite");
+    check_range(*options.com_file, "the given com");
+  }
+
   auto check_finite = [&](const std::vector<Vec3>& pts, const char* what) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (!pts[i].allFinite()) {
         throw InputError(src + ": " + what + " " + std::to_string(i) + " has a coordinate that is not finite");
       }
+      check_range(pts[i], what + (" " + std::to_string(i)));
     }
   };
 
@@ -104,8 +123,15 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     part.cloud_O.points.reserve(raw.cloud.points.size());
     for (const Vec3& p : raw.cloud.points) part.cloud_O.points.push_back(R * (s * p));
     for (const Vec3& n : raw.cloud.normals) {
-      const Vec3 rn = R * n;
-      const double len = rn.norm();
+      Vec3 rn = R * n;
+      double len = rn.norm();
+      if (!(len > 0 && std::isfinite(len))) {
+        // A normal so long (or short) that R·n or its length overflows (or underflows): scale
+        // it to a largest component of 1 first (the fuzz target's result check: 1.7e308 gave NaN).
+        const double m = n.cwiseAbs().maxCoeff();
+        rn = m > 0 ? Vec3(R * (n / m)) : Vec3::Zero();
+        len = rn.norm();
+      }
       part.cloud_O.normals.push_back(len > 0 ? Vec3(rn / len) : Vec3::Zero());
     }
     part.com_given = true;

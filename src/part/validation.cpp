@@ -114,9 +114,12 @@ ValidationReport clean_mesh(TriangleMesh& mesh, const CleanOptions& options, War
   const double diag = box.extents().norm();
   double tol = options.weld_tolerance;
   if (tol < 0) tol = -tol * diag;
-  // A cell index beyond ±2^53 would lose integers: fall back to exact equality.
+  // A cell index beyond ±2^53 would lose integers, and a tolerance that is not finite (a box
+  // too large for a double) has no cells at all: fall back to exact equality. The test is
+  // written so that a NaN ratio (inf / inf) falls back too (fuzzing found the cast of a NaN
+  // cell coordinate to an integer).
   const double far = std::max(box.min.cwiseAbs().maxCoeff(), box.max.cwiseAbs().maxCoeff());
-  if (tol > 0 && far / tol > 1e15) tol = 0.0;
+  if (!std::isfinite(tol) || (tol > 0 && !(far / tol <= 1e15))) tol = 0.0;
   r.weld_tolerance_mm = tol;
   const std::size_t before = mesh.vertices.size();
   const std::vector<std::uint32_t> remap = weld(mesh.vertices, tol);

@@ -11,8 +11,13 @@
 
 namespace fingerforge::grasp {
 
+// The most cone edges ε is computed with: the hull of 3m wrenches in 6-D grows quickly with m
+// (measured for Table 1 object 1: m = 64 1.4 s, 128 14 s, 160 51 s, 1000 over 2 min), while ε
+// has converged to 4 digits by m = 32. The job file's baseline.cone_edges has the same range.
+inline constexpr int kMaxConeEdges = 64;
+
 struct EpsilonOptions {
-  int cone_edges = 8;         // m ≥ 3
+  int cone_edges = 8;         // m, 3 … kMaxConeEdges
   double torque_scale = 1.0;  // ρ (mm) > 0; the quality command defaults it to the standard-grasp R
   // Throws InputError naming `cone_edges` or `torque_scale`.
   void validate() const;

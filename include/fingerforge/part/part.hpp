@@ -58,9 +58,14 @@ struct Part {
   Warnings warnings;
 };
 
+// The largest coordinate magnitude a part may have once converted to mm (10^6 km): far
+// beyond any part, and small enough that validation and the mass properties stay finite.
+inline constexpr double kMaxCoordinateMm = 1e12;
+
 // Loads, validates and frames a part. Throws InputError for an unusable file (naming the
 // file and the problem), including an open or inconsistently wound mesh without a
-// caller-given COM, and a point cloud without one.
+// caller-given COM, a point cloud without one, and a coordinate (or given COM) beyond
+// ±kMaxCoordinateMm in mm.
 [[nodiscard]] Part load_part(const std::filesystem::path& path, const LoadOptions& options);
 
 // The same pipeline on geometry already in memory (tests, generated parts).

@@ -1,0 +1,45 @@
+# Fuzzing (docs/reliability.md "Fuzzing"). Every tests/fuzz/<target>_fuzz.cpp defines
+# LLVMFuzzerTestOneInput; its seeds are corpus/<target>/, its findings regressions/<target>/.
+# - FINGERFORGE_FUZZ=ON (clang, the fuzz preset): one libFuzzer executable per target in
+#   <build>/fuzzers/, all built by the target `fuzzers`; scripts/fuzz runs them.
+# - FINGERFORGE_BUILD_TESTS=ON: fuzz_tests replays every seed and regression through the same
+#   sources in the normal build (replay_test.cpp).
+set(_fuzz_targets stl obj ply off job quality)
+set(_fuzz_links_stl fingerforge_part)
+set(_fuzz_links_obj fingerforge_part)
+set(_fuzz_links_ply fingerforge_part)
+set(_fuzz_links_off fingerforge_part)
+set(_fuzz_links_job fingerforge_design)
+set(_fuzz_links_quality fingerforge_grasp)
+
+if(FINGERFORGE_FUZZ)
+  add_custom_target(fuzzers)
+  foreach(_t IN LISTS _fuzz_targets)
+    add_executable(${_t}_fuzz ${_t}_fuzz.cpp)
+    target_link_libraries(${_t}_fuzz PRIVATE ${_fuzz_links_${_t}} fingerforge_warnings)
+    target_compile_options(${_t}_fuzz PRIVATE -fsanitize=fuzzer)
+    target_link_options(${_t}_fuzz PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${_t}_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzzers)
+    add_dependencies(fuzzers ${_t}_fuzz)
+  endforeach()
+endif()
+
+if(FINGERFORGE_BUILD_TESTS)
+  set(_replay_srcs replay_test.cpp)
+  foreach(_t IN LISTS _fuzz_targets)
+    # One wrapper per target renames its entry point (a per-source definition would leak into
+    # the libFuzzer executable when both are configured).
+    set(_w ${CMAKE_CURRENT_BINARY_DIR}/replay_${_t}.cpp)
+    file(CONFIGURE OUTPUT ${_w} CONTENT
+         "#define FINGERFORGE_FUZZ_ENTRY fingerforge_fuzz_${_t}\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/${_t}_fuzz.cpp\"\n")
+    list(APPEND _replay_srcs ${_w})
+    list(APPEND _replay_links ${_fuzz_links_${_t}})
+  endforeach()
+  list(REMOVE_DUPLICATES _replay_links)
+  add_executable(fuzz_tests ${_replay_srcs})
+  target_include_directories(fuzz_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(fuzz_tests PRIVATE FINGERFORGE_FUZZ_REPLAY=1
+                             FINGERFORGE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(fuzz_tests PRIVATE ${_replay_links} GTest::gtest_main fingerforge_warnings)
+  gtest_discover_tests(fuzz_tests DISCOVERY_TIMEOUT 60)
+endif()

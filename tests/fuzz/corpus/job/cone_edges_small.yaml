@@ -1,0 +1,3 @@
+baseline: {cone_edges: 2}
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}

@@ -1,0 +1,4 @@
+? [a, b]
+: 1
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}

@@ -1,0 +1,3 @@
+finger: {mount: clamp}
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}

@@ -1,0 +1,1 @@
+parts: [ {name: a, file: b

@@ -1,0 +1,41 @@
+# fingerforge design job: every key with its default (SPEC). Units: mm, g, rad.
+grasp_space:
+  depth: 5                                  # mm below the part's top: the contact plane
+  theta: {from: 0.0, to: 6.2, step: 0.1}    # rad, 'to' included
+  y_o:   {from: -10, to: 10, step: 1}       # mm, lateral offset of the gripping axis
+finger:
+  d_f: {from: 5, to: 33, step: 2}           # mm, tip spacing of finger 2; or a list [7, 11, 33]
+  d_f_max: null                             # mm, the standard grasp's spacing; null: the largest d_f
+  tip_depth: 3                              # h_t, mm
+  contact_tolerance: 0.1                    # tau, mm
+  point_cloud_radius: 0.5                   # r_pc, mm (point-cloud parts)
+  tip_radius: 1                             # mm, printable finger: half-cylinder tips (docs/fingers.md)
+  tip_height: 4                             # mm, centred on the contact plane
+  base_length: 44                           # mm, along the tip row
+  base_width: 6                             # mm, plate behind the base face
+  base_height: 47                           # mm, tips' bottom to the mount datum
+  mount: franka                             # franka | flat
+  flat: {plate_thickness: 6, plate_depth: 12, bolts_lateral: 2, bolts_depth: 1, bolt_pitch_lateral: 20,
+         bolt_pitch_depth: 6, bolt_hole_diameter: 3.4, counterbore_diameter: 6.5, counterbore_depth: 3.5}
+gripper:
+  opening: {min: null, max: null}           # mm, jaw opening range; null: no stroke check
+quality:
+  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
+  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}
+  seed: 0
+  gravity: 9.81                             # m/s^2, for M_G
+baseline:                                   # the Ferrari-Canny epsilon comparison
+  cone_edges: 8
+  torque_scale: null                        # mm; null: each part's standard-grasp radius
+tessellation:                               # STEP/IGES import
+  chordal_deflection: 0.05                  # mm
+  angular_deflection: 0.1                   # rad
+parts:
+  - name: housing                           # unique in the job; it keys the Q_r stream
+    file: parts/housing.step                # relative to the job file
+    units: mm                               # for unitless formats (STL, OBJ, PLY, OFF)
+    up: +z                                  # the file axis that becomes +z
+    rotate_deg: [0, 0, 0]                   # extrinsic X, then Y, then Z, after 'up'
+    mass: 300                               # g
+    friction: 0.6                           # mu > 0
+    com: null                               # [x, y, z] in the file's frame and units; null: computed

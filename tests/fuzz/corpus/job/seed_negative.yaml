@@ -1,0 +1,3 @@
+quality: {seed: -1}
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}
