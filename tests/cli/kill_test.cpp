@@ -97,8 +97,15 @@ TEST_F(Interrupted, TwentyKillsThenIdenticalResults) {
     } else {
       kill(pid, SIGKILL);
       waitpid(pid, &st, 0);
-      ASSERT_TRUE(WIFSIGNALED(st));
-      ++kills;
+      if (WIFEXITED(st)) {
+        // It finished between the check above and the kill: as finishing early.
+        ASSERT_EQ(WEXITSTATUS(st), 0);
+        ++finished_early;
+        fs::remove_all(out);
+      } else {
+        ASSERT_TRUE(WIFSIGNALED(st));
+        ++kills;
+      }
     }
     if (fs::exists(out / "fingerforge.db")) {
       auto db = store::ResultsStore::open(out / "fingerforge.db");
