@@ -93,8 +93,14 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     const double c = p_file.cwiseAbs().maxCoeff();
     if (c * s <= kMaxCoordinateMm) return;
     std::ostringstream ss;
-    ss << src << ": " << what << " has the coordinate " << c << " (file units), " << c * s << " mm read in "
-       << unit_name(part.units) << "; coordinates are limited to ±" << kMaxCoordinateMm
+    ss << src << ": " << what << " has the coordinate " << c << " (file units), which read in " << unit_name(part.units)
+       << " is ";
+    if (std::isfinite(c * s)) {
+      ss << c * s << " mm";
+    } else {
+      ss << "more mm than a double holds";
+    }
+    ss << "; coordinates are limited to ±" << kMaxCoordinateMm
        << " mm (no part is that large or that far from the file's origin): check the file and its units";
     throw InputError(ss.str());
   };
@@ -123,15 +129,12 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     part.cloud_O.points.reserve(raw.cloud.points.size());
     for (const Vec3& p : raw.cloud.points) part.cloud_O.points.push_back(R * (s * p));
     for (const Vec3& n : raw.cloud.normals) {
-      Vec3 rn = R * n;
-      double len = rn.norm();
-      if (!(len > 0 && std::isfinite(len))) {
-        // A normal so long (or short) that R·n or its length overflows (or underflows): scale
-        // it to a largest component of 1 first (the fuzz target's result check: 1.7e308 gave NaN).
-        const double m = n.cwiseAbs().maxCoeff();
-        rn = m > 0 ? Vec3(R * (n / m)) : Vec3::Zero();
-        len = rn.norm();
-      }
+      // A normal so long or so short that R·n or its squared length would overflow or
+      // underflow is scaled to a largest component of 1 first (the fuzz target's result check:
+      // 1.7e308 gave a NaN normal, 1e-160 one that was not of unit length).
+      const double m = n.cwiseAbs().maxCoeff();
+      const Vec3 rn = m > 0 && (m < 1e-100 || m > 1e100) ? Vec3(R * (n / m)) : Vec3(R * n);
+      const double len = rn.norm();
       part.cloud_O.normals.push_back(len > 0 ? Vec3(rn / len) : Vec3::Zero());
     }
     part.com_given = true;
