@@ -77,7 +77,7 @@ void FingerSettings::validate(const std::string& field) const {
   if (d_f.empty()) throw InputError(field + ".d_f: expected at least one contact spacing, found none");
   for (std::size_t i = 0; i < d_f.size(); ++i) {
     // The field name only for an error: a range may give 10^7 spacings (building every name
-    // made parse_job take 24 s under ASan, found fuzzing the job file).
+    // made parse_job take 24 s under ASan in the fuzz target, with the largest range allowed).
     if (std::isfinite(d_f[i]) && d_f[i] > 0) continue;
     require_positive(d_f[i], field + ".d_f[" + std::to_string(i) + "]", "a spacing in mm");
   }
