@@ -132,8 +132,13 @@ Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance) {
   } else {
     jaw.centre = 0.5 * (lo + hi);
   }
-  jaw.open1 = lo - clearance;
-  jaw.open2 = hi + clearance;
+  // Open symmetrically about the jaw's centre, as the Franka Hand's coupled fingers do: both
+  // tips then reach their contacts at the same moment. (Opened to the band's extent on each
+  // side instead, one finger arrived first and pushed the part across the table until the other
+  // came: 0.96 mm for a box with a 2 mm bump between finger 2's tips, tests/sim/trial_test.cpp.)
+  const double open = std::max(jaw.centre - lo, hi - jaw.centre) + clearance;
+  jaw.open1 = jaw.centre - open;
+  jaw.open2 = jaw.centre + open;
   return jaw;
 }
 
@@ -187,7 +192,7 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
   // Finger servo targets: finger 1's apex sits at x_H = q1, finger 2's at x_H = −q2.
   const double q_open[2] = {(jaw.open1 - jaw.centre) * kM, (jaw.centre - jaw.open2) * kM};
   const double q_closed[2] = {(jaw.open2 - jaw.centre) * kM, (jaw.centre - jaw.open1) * kM};
-  const double close_speed = ph.grip_force / ph.finger_damping;  // m/s
+  const double close_speed = ph.closing_speed * kM;  // m/s
   const double travel = std::max(jaw.contacts ? jaw.s1 - jaw.open1 : jaw.centre - jaw.open1,
                                  jaw.contacts ? jaw.open2 - std::max(jaw.s2, jaw.s3) : jaw.open2 - jaw.centre);
   const double close_time = 1.2 * travel * kM / close_speed + ts.settle_time;
@@ -267,8 +272,8 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
     R_HP = R_WH.transpose() * R_WP;
     p_HP = R_WH.transpose() * (p_WP - p_WH);
   };
-  auto finger_part_contacts = [&](bool plates_only) {
-    int n = 0;
+  // Calls f(contact, is_plate) for every contact between the part and a finger.
+  auto for_finger_part_contacts = [&](auto&& f) {
     for (int i = 0; i < d->ncon; ++i) {
       const int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
       const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
@@ -276,15 +281,26 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
       const int g = b1 == im.part_body ? g2 : g1;
       const int b = m->geom_bodyid[g];
       if (!part_pair || (b != im.finger_body[0] && b != im.finger_body[1])) continue;
-      const bool plate = g == im.plate_geom[0] || g == im.plate_geom[1];
-      if (plate == plates_only) ++n;
+      f(d->contact[i], g == im.plate_geom[0] || g == im.plate_geom[1]);
     }
+  };
+  auto finger_part_contacts = [&](bool plates_only) {
+    int n = 0;
+    for_finger_part_contacts([&](const mjContact&, bool plate) { n += plate == plates_only; });
     return n;
   };
+
+  auto part_pose_W = [&](Mat3& R, Vec3& p) {
+    R = mat_of(d->xmat + 9 * im.part_body);
+    p = Vec3(d->xpos[3 * im.part_body], d->xpos[3 * im.part_body + 1], d->xpos[3 * im.part_body + 2]);
+  };
+  Mat3 R_before_grip = Mat3::Identity();
+  Vec3 p_before_grip = Vec3::Zero();
 
   bool stop = false;
   for (const Phase& ph_ : phases) {
     if (stop) break;
+    if (ph_.reference_at_end && first_reference) part_pose_W(R_before_grip, p_before_grip);
     const long n = std::max(1L, std::lround(ph_.duration / dt));
     for (long k = 0; k < n && !stop; ++k) {
       const double u = static_cast<double>(k + 1) / static_cast<double>(n);
@@ -330,7 +346,10 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
         if (r.failed_phase.empty() && (now.slip_mm > ts.slip_limit || now.rotation_deg > ts.rotation_limit)) {
           r.failed_phase = ph_.name;
         }
-        if (!r.plate_contact && finger_part_contacts(true) > 0) r.plate_contact = true;
+        for_finger_part_contacts([&](const mjContact& con, bool plate) {
+          r.plate_contact = r.plate_contact || plate;
+          r.penetration_mm = std::max(r.penetration_mm, -con.dist / kM);
+        });
         if (now.slip_mm > slip_lost || now.rotation_deg > rot_lost) {
           r.lost = true;
           stop = true;
@@ -343,8 +362,11 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
       measuring = true;
       if (first_reference) {
         r.tip_contacts = finger_part_contacts(false);
-        const Mat3 R_WP = mat_of(d->xmat + 9 * im.part_body);
-        const Vec3 p_WP(d->xpos[3 * im.part_body], d->xpos[3 * im.part_body + 1], d->xpos[3 * im.part_body + 2]);
+        Mat3 R_WP;
+        Vec3 p_WP;
+        part_pose_W(R_WP, p_WP);
+        r.grip_shift_mm = (p_WP - p_before_grip).head<2>().norm() / kM;
+        r.grip_turn_deg = rotation_angle_deg(R_before_grip.transpose() * R_WP);
         for (int f = 0; f < 2; ++f) {
           const int b = im.finger_body[f];
           const Vec3 apex_W(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);

@@ -83,7 +83,10 @@ json trial_json(const TrialResult& r) {
           {"load", {{"slip_mm", r.load.slip_mm}, {"rotation_deg", r.load.rotation_deg}}},
           {"tip_contacts", r.tip_contacts},
           {"apex_s", {r.apex_s[0], r.apex_s[1]}},
+          {"grip_shift_mm", r.grip_shift_mm},
+          {"grip_turn_deg", r.grip_turn_deg},
           {"plate_contact", r.plate_contact},
+          {"penetration_mm", r.penetration_mm},
           {"simulated_s", r.simulated_s}};
 }
 
@@ -130,7 +133,7 @@ json settings_json(const ValidationSettings& s) {
   return {{"physics",
            {{"grip_force", p.grip_force},
             {"finger_mass", p.finger_mass},
-            {"finger_damping", p.finger_damping},
+            {"closing_speed", p.closing_speed},
             {"finger_servo_gain", p.finger_servo_gain},
             {"hand_mass", p.hand_mass},
             {"timestep", p.timestep},
@@ -529,9 +532,10 @@ std::string validation_summary_text(const ValidationResult& r) {
     for (const GraspValidation& g : p.grasps) {
       char line[512];
       const TrialResult& n = g.nominal;
-      std::snprintf(line, sizeof line, "    %-12s theta = %.2f rad, y_o = %+.0f mm: %s (slip %.2f mm, %.2f deg%s%s)",
+      std::snprintf(line, sizeof line, "    %-12s theta = %.2f rad, y_o = %+.0f mm: %s (slip %.2f mm, %.2f deg%s%s; tips %.2f mm deep)",
                     g.role.c_str(), g.pose.theta, g.pose.y_o, n.success ? "holds" : "fails", n.max.slip_mm,
-                    n.max.rotation_deg, n.success ? "" : ", in ", n.success ? "" : n.failed_phase.c_str());
+                    n.max.rotation_deg, n.success ? "" : ", in ", n.success ? "" : n.failed_phase.c_str(),
+                    n.penetration_mm);
       o << line;
       if (!g.perturbed.empty()) {
         std::snprintf(line, sizeof line, "; perturbed %d/%zu hold (sim. robustness %.2f, Q_r %.2f)",

@@ -113,14 +113,16 @@ TEST(SimDecomposition, ConcaveSideIsTouchedWhereThePartIsNotWhereItsHullIs) {
   ts.cycles = 1;
   ts.load = 0;
   const GraspPose pose{0.0, 0.0};
-  const Jaw jaw = jaw_of(SimModel(part, f, PhysicsSettings{}), pose, ts.clearance);
+  PhysicsSettings grip_20;  // the figures below are at 20 N per finger
+  grip_20.grip_force = 20.0;
+  const Jaw jaw = jaw_of(SimModel(part, f, grip_20), pose, ts.clearance);
   ASSERT_TRUE(jaw.contacts);
   EXPECT_NEAR(jaw.s2, jaw.s3, 1e-9);
   const double hull_face = 40.0 - com.x();  // x = 40 in O
   EXPECT_NEAR(hull_face - jaw.s2, 2.0, 1e-6);
 
-  const TrialResult pieces = run_trial(SimModel(part, f, PhysicsSettings{}), pose, Vec3::Zero(), ts);
-  const TrialResult hull = run_trial(SimModel(hull_only, f, PhysicsSettings{}), pose, Vec3::Zero(), ts);
+  const TrialResult pieces = run_trial(SimModel(part, f, grip_20), pose, Vec3::Zero(), ts);
+  const TrialResult hull = run_trial(SimModel(hull_only, f, grip_20), pose, Vec3::Zero(), ts);
   std::printf("finger 2 apex: pieces %.4f, hull %.4f, contact s2 %.4f, hull face %.4f (mm)\n", pieces.apex_s[1],
               hull.apex_s[1], jaw.s2, hull_face);
   EXPECT_NEAR(pieces.apex_s[1], jaw.s2, 0.15);        // on the V, within MuJoCo's contact softness

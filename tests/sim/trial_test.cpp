@@ -23,6 +23,14 @@ FingerSpec fingers_15() {
   return f;
 }
 
+// The hand calculations below are made at 20 N per finger (the default is the Franka Hand's
+// 70 N).
+PhysicsSettings at_20_newtons() {
+  PhysicsSettings ph;
+  ph.grip_force = 20.0;
+  return ph;
+}
+
 // 40 × 30 × 20 mm, grasped along x through its middle, 5 mm below the top.
 SimPart box_part(double mass_g, double mu) {
   return sim_part_of("box", box_mesh(40, 30, 20), mass_g, mu, 15.0, fingers_15());
@@ -49,7 +57,7 @@ TEST(SimTrial, BoxSquareGraspHolds) {
   FingerSpec f;
   f.d_f = 25.0;
   const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
-  const SimModel model(part, f, PhysicsSettings{});
+  const SimModel model(part, f, at_20_newtons());
   const Jaw jaw = jaw_of(model, {0.0, 0.0}, 5.0);
   ASSERT_TRUE(jaw.contacts);
   const LoadPoint lp = farthest_point(part.mesh_O, {Vec3(jaw.s1, 0, 0), Vec3(jaw.s2, 12.5, 0), Vec3(jaw.s3, -12.5, 0)});
@@ -71,7 +79,7 @@ TEST(SimTrial, BoxSquareGraspHolds) {
 // the weight, 1.96 N, so the box slides down as soon as the hand lifts.
 TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
   const SimPart part = box_part(200, 0.02);
-  const SimModel model(part, fingers_15(), PhysicsSettings{});
+  const SimModel model(part, fingers_15(), at_20_newtons());
   TrialSettings ts;
   ts.cycles = 1;
   ts.load = 0;  // the weight alone
@@ -82,7 +90,7 @@ TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
   EXPECT_EQ(r.tip_contacts, 3);  // it was gripped, and slipped
 
   // The same box at µ = 0.1 (4 N of friction) holds it: the slip above is the friction's doing.
-  const SimModel grippy(box_part(200, 0.1), fingers_15(), PhysicsSettings{});
+  const SimModel grippy(box_part(200, 0.1), fingers_15(), at_20_newtons());
   const TrialResult ok = timed("box at mu 0.1", grippy, {0.0, 0.0}, Vec3(20, 15, 10), ts);
   EXPECT_TRUE(ok.success) << ok.failed_phase;
 }
@@ -95,7 +103,7 @@ TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
 TEST(SimTrial, LoadFarOutsideTheGraspTriangleRotatesThePart) {
   FingerSpec f = fingers_15();
   const SimPart part = sim_part_of("bar", box_mesh(20, 200, 20), 50, 0.6, 15.0, f);
-  const SimModel model(part, f, PhysicsSettings{});
+  const SimModel model(part, f, at_20_newtons());
   TrialSettings ts;
   ts.cycles = 1;
   const GraspPose pose{0.0, -80.0};
@@ -115,6 +123,83 @@ TEST(SimTrial, LoadFarOutsideTheGraspTriangleRotatesThePart) {
   TrialSettings no_load = ts;
   no_load.load = 0;
   EXPECT_TRUE(timed("bar, no load", model, pose, lp.p_O, no_load).success);
+}
+
+// More grip force must not lose a part: the box of BoxSquareGraspHolds from 20 N to the
+// Franka Hand's 140 N peak holds at every force, slips no more as the force rises, and its
+// tips sink in more but boundedly (MuJoCo's soft contacts: 0.07 mm at 20 N, 0.3 mm at 140 N,
+// less than proportional). Before the closing speed was a setting of its own, a 70 N grip
+// closed 3.5 times faster than a 20 N one and knocked parts about on the table
+// (docs/validation.md "Grip force"). At 8 N the friction at finger 2's tips resists
+// µ·4 N·12.5 mm·2 = 60 N·mm about the gripping axis, less than the load's 75 N·mm: the box
+// holds through the cycle and turns under the load.
+TEST(SimTrial, BoxHoldsAtEveryGripForceWithBoundedTipDepth) {
+  FingerSpec f;
+  f.d_f = 25.0;
+  const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
+  TrialSettings ts;
+  ts.cycles = 1;
+  const Vec3 corner(20, 15, 10);
+  double last_depth = 0.0, last_slip = 1e9, last_force = 0.0;
+  for (double force : {20.0, 40.0, 70.0, 140.0}) {
+    PhysicsSettings ph;
+    ph.grip_force = force;
+    const SimModel model(part, f, ph);
+    const Jaw jaw = jaw_of(model, {0.0, 0.0}, ts.clearance);
+    char what[32];
+    std::snprintf(what, sizeof what, "box at %.0f N", force);
+    const TrialResult r = timed(what, model, {0.0, 0.0}, corner, ts);
+    std::printf("  tips %.4f mm deep, apexes %.4f / %.4f mm from the planned contacts, grip moved %.4f mm, %.4f deg\n",
+                r.penetration_mm, r.apex_s[0] - jaw.s1, r.apex_s[1] - jaw.s2, r.grip_shift_mm, r.grip_turn_deg);
+    EXPECT_TRUE(r.success) << force << " N: " << r.failed_phase;
+    EXPECT_EQ(r.tip_contacts, 3) << force << " N";
+    EXPECT_FALSE(r.plate_contact) << force << " N";
+    EXPECT_GT(r.penetration_mm, last_depth) << force << " N";
+    EXPECT_LT(r.penetration_mm, 0.4) << force << " N";  // below the tip radius and solimp's width
+    if (last_force > 0) EXPECT_LT(r.penetration_mm / force, last_depth / last_force) << force << " N";
+    EXPECT_LE(r.max.slip_mm, last_slip + 0.01) << force << " N";
+    last_depth = r.penetration_mm;
+    last_slip = r.max.slip_mm;
+    last_force = force;
+  }
+  PhysicsSettings weak;
+  weak.grip_force = 8.0;
+  const TrialResult r = timed("box at 8 N", SimModel(part, f, weak), {0.0, 0.0}, corner, ts);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.failed_phase, "load");
+  ASSERT_EQ(r.cycles.size(), 1u);
+  EXPECT_LT(r.cycles[0].slip_mm, ts.slip_limit);
+  EXPECT_GT(r.load.rotation_deg, ts.rotation_limit);
+}
+
+// The fingers open symmetrically about the jaw's centre, as the Franka Hand's coupled fingers
+// do, so both tips reach their contacts at the same moment. The part: the 40 × 30 × 20 mm box
+// with a 2 mm bump on its +x face between finger 2's tips (|y| ≤ 5 mm, lower than the tips'
+// 3 mm depth, so it never touches the finger). Opened to the band's extent on each side
+// instead, finger 2 would start 2 mm farther out than finger 1, finger 1 would push the box
+// across the table for 2 mm / (2 × 50 mm/s) = 20 ms, about 1 mm, until finger 2 came.
+TEST(SimTrial, FingersOpenSymmetricallySoTheGripDoesNotPushThePart) {
+  FingerSpec f;
+  f.d_f = 25.0;
+  const std::vector<Vec2> outline{{-20, -15}, {20, -15}, {20, -5}, {22, -5}, {22, 5}, {20, 5}, {20, 15}, {-20, 15}};
+  const SimPart part = sim_part_of("bumped box", test::extrude_polygon(outline, 0, 20), 100, 0.6, 15.0, f);
+  const SimModel model(part, f, PhysicsSettings{});
+  TrialSettings ts;
+  const Jaw jaw = jaw_of(model, {0.0, 0.0}, ts.clearance);
+  ASSERT_TRUE(jaw.contacts);
+  EXPECT_NEAR(jaw.s2 - jaw.s1, 40.0, 1e-9);
+  EXPECT_NEAR(jaw.centre, 0.5 * (jaw.s1 + jaw.s2), 1e-12);
+  EXPECT_NEAR(jaw.centre - jaw.open1, jaw.open2 - jaw.centre, 1e-12);
+  EXPECT_NEAR(jaw.open2 - jaw.s2, 2.0 + ts.clearance, 1e-9);  // the bump's 2 mm, then the clearance
+  ts.cycles = 1;
+  ts.load = 0;
+  const TrialResult r = timed("bumped box", model, {0.0, 0.0}, Vec3::Zero(), ts);
+  std::printf("  the grip moved the box %.4f mm and turned it %.4f deg\n", r.grip_shift_mm, r.grip_turn_deg);
+  EXPECT_TRUE(r.success) << r.failed_phase;
+  EXPECT_EQ(r.tip_contacts, 3);
+  EXPECT_FALSE(r.plate_contact);
+  EXPECT_LT(r.grip_shift_mm, 0.1);
+  EXPECT_LT(r.grip_turn_deg, 0.1);
 }
 
 TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {

@@ -54,7 +54,11 @@ struct TrialResult {
   int tip_contacts = 0;          // finger–part contacts when the first grip settled
   std::array<double, 2> apex_s{};  // then: each finger's apex along x_g in the part's frame O (mm),
                                    // to compare with the planned s_1 and max(s_2, s_3)
+  double grip_shift_mm = 0.0;    // how far the first close moved the part on the table (its COM,
+  double grip_turn_deg = 0.0;    // horizontally) and turned it: the tips squeeze it into balance
   bool plate_contact = false;    // a finger's base plate touched the part while holding
+  double penetration_mm = 0.0;   // deepest finger–part contact while holding (MuJoCo's soft
+                                 // contacts let a tip sink in; it grows with the grip force)
   double simulated_s = 0.0;      // simulated time
   long steps = 0;
 };
