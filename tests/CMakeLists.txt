@@ -1,15 +1,26 @@
 include(GoogleTest)
 
 # One test executable per module: every tests/<module>/*_test.cpp is part of it.
+#   fingerforge_test_module(NAME [FIRST gtest-filter] libraries...)
+# FIRST names the module's long tests (a gtest filter): ctest starts them before the others
+# (COST), so that on a fresh machine, with no timings from an earlier run, the longest tests
+# do not start last and run alone while the other core idles.
 function(fingerforge_test_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 _ff "" "FIRST" "")
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   if(NOT _srcs)
     return()
   endif()
   add_executable(${name}_tests ${_srcs})
-  target_link_libraries(${name}_tests PRIVATE ${ARGN} fingerforge_test_support GTest::gtest_main fingerforge_warnings)
+  target_link_libraries(${name}_tests PRIVATE ${_ff_UNPARSED_ARGUMENTS} fingerforge_test_support GTest::gtest_main
+                                              fingerforge_warnings)
   target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
-  gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
+  if(_ff_FIRST)
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${_ff_FIRST}" PROPERTIES COST 1000)
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_ff_FIRST}")
+  else()
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # ../shared beside the checkout holds the third-party corpus; tests skip when absent.

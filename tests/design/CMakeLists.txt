@@ -1,1 +1,1 @@
-fingerforge_test_module(design fingerforge_design)
+fingerforge_test_module(design FIRST "DesignRun.ResumesAfterKill9WithIdenticalResults:DesignRun.SameResultsOnOneAndTwoThreads" fingerforge_design)

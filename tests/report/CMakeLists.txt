@@ -1,6 +1,6 @@
 # The report (issue 5 items 5–6). The demo run the tests look at is made once per build of
 # the executable, in this build folder (report_fixture.hpp).
-fingerforge_test_module(report fingerforge_report fingerforge_design nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+fingerforge_test_module(report FIRST "ReportCli.*" fingerforge_report fingerforge_design nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 set(_report_demo ${CMAKE_CURRENT_BINARY_DIR}/demo)
 target_compile_definitions(report_tests PRIVATE
   FINGERFORGE_EXE_DEFAULT="$<TARGET_FILE:fingerforge_cli>"
