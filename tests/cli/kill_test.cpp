@@ -66,7 +66,7 @@ class Interrupted : public ::testing::Test {
     write_stl_binary(test::extrude_polygon(test::ellipse_polygon(40, 25, 240), 0, 20), dir_ / "parts/a.stl");
     write_stl_binary(test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 15), dir_ / "parts/b.stl");
     test::write_text(dir_ / "job.yaml",
-                     "grasp_space: {theta: {from: 0, to: 6.28, step: 0.02}}\nfinger: {d_f: [5, 11, 17, 25]}\n"
+                     "grasp_space: {theta: {from: 0, to: 6.28, step: 0.05}}\nfinger: {d_f: [5, 11, 17, 25]}\n"
                      "parts:\n  - {name: a, file: parts/a.stl, mass: 100}\n  - {name: b, file: parts/b.stl, mass: 80}\n");
   }
   test::TempDir dir_{"ff-kill"};
@@ -82,17 +82,23 @@ TEST_F(Interrupted, TwentyKillsThenIdenticalResults) {
   const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path out = dir_ / "killed";
   std::mt19937_64 rng(20261213);
-  std::uniform_real_distribution<double> when(0.0, full_s);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Kill moments are drawn over [0, span). A resumed run is shorter than a fresh one, and a
+  // loaded machine makes every run slower or faster than the timed one, so each run that
+  // finishes before its moment shrinks the span (once, with the span fixed at the fresh
+  // run's length, 49 of 60 runs finished first on a loaded machine).
+  double span = full_s;
   int kills = 0, finished_early = 0;
-  for (int i = 0; kills < 20 && i < 60; ++i) {
+  for (int i = 0; kills < 20 && i < 100; ++i) {
     const pid_t pid = spawn({"design", job, "--out", out.string(), "--threads", "2"});
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(when(rng)));
+    std::this_thread::sleep_for(std::chrono::duration<double>(unit(rng) * span));
     int st = 0;
     if (waitpid(pid, &st, WNOHANG) == pid) {
       // It finished before its kill moment (resumed runs are shorter): start afresh so
       // that the next moments fall inside a run again.
       ++finished_early;
+      span *= 0.8;
       fs::remove_all(out);
     } else {
       kill(pid, SIGKILL);
@@ -101,6 +107,7 @@ TEST_F(Interrupted, TwentyKillsThenIdenticalResults) {
         // It finished between the check above and the kill: as finishing early.
         ASSERT_EQ(WEXITSTATUS(st), 0);
         ++finished_early;
+        span *= 0.8;
         fs::remove_all(out);
       } else {
         ASSERT_TRUE(WIFSIGNALED(st));
@@ -117,8 +124,8 @@ TEST_F(Interrupted, TwentyKillsThenIdenticalResults) {
   ASSERT_EQ(last.exit_code, 0) << last.err;
   EXPECT_EQ(results_of(out), results_of(fresh));
   EXPECT_EQ(store_rows(out / "fingerforge.db"), store_rows(fresh / "fingerforge.db"));
-  std::printf("[ kill test ] %d kills, %d runs finished before their kill moment, full run %.2f s\n", kills,
-              finished_early, full_s);
+  std::printf("[ kill test ] %d kills, %d runs finished before their kill moment, full run %.2f s, last span %.2f s\n",
+              kills, finished_early, full_s, span);
 }
 
 TEST_F(Interrupted, TwoRunsOnOneStoreAtOnce) {
