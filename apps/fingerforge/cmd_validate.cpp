@@ -25,7 +25,7 @@ struct ValidateArgs {
   int threads = 0;
   int samples = -1;
   int cycles = 5;
-  double grip_force = 70.0;
+  double grip_force = 20.0;
   double closing_speed = 50.0;
   double load = 5.0;
   double timestep = 5e-4;
@@ -49,10 +49,10 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
   cmd->add_option("--samples", a->samples, "perturbed poses per grasp (default: the run's Q_r k)");
   cmd->add_option("--cycles", a->cycles, "pick-and-place cycles per trial (default 5)");
-  cmd->add_option("--grip-force", a->grip_force, "grip force per finger, N (default 70, the Franka Hand's continuous force)");
+  cmd->add_option("--grip-force", a->grip_force, "grip force per finger, N (default 20; the Franka Hand holds up to 70)");
   cmd->add_option("--closing-speed", a->closing_speed, "speed the fingers close at, mm/s (default 50), whatever the grip force");
   cmd->add_option("--load", a->load, "extra load along -z at the farthest point, N (default 5; 0: none)");
-  cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.0005; the contacts' time constant is 2 timesteps)");
+  cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.0005; the contacts' time constant is 2 ms, or 2 timesteps if more)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
@@ -74,7 +74,7 @@ void add_validate_command(CLI::App& app) {
     o.settings.physics.grip_force = a->grip_force;
     o.settings.physics.closing_speed = a->closing_speed;
     o.settings.physics.timestep = a->timestep;
-    o.settings.physics.contact_time_constant = 2 * a->timestep;
+    if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
     ProgressBar bar;
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };

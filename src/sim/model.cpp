@@ -88,6 +88,7 @@ void PhysicsSettings::validate(const std::string& field) const {
   positive(grip_force, "grip_force", "N");
   positive(finger_mass, "finger_mass", "g");
   positive(closing_speed, "closing_speed", "mm/s");
+  if (finger_damping) positive(*finger_damping, "finger_damping", "N·s/m");
   positive(finger_servo_gain, "finger_servo_gain", "N/m");
   positive(hand_mass, "hand_mass", "g");
   positive(timestep, "timestep", "s");
@@ -213,7 +214,7 @@ std::string model_mjcf(const SimPart& part, const FingerSpec& f, const PhysicsSe
   for (int finger = 1; finger <= 2; ++finger) {
     x << "      <body name=\"finger" << finger << "\"" << (finger == 2 ? " quat=\"0 0 0 1\"" : "") << ">\n"
       << "        <joint name=\"finger" << finger << "\" type=\"slide\" axis=\"1 0 0\" limited=\"false\" damping=\""
-      << num(ph.finger_damping()) << "\"/>\n"
+      << num(ph.damping()) << "\"/>\n"
       << "        <inertial pos=\"" << vec(plate_x * kM, 0, inertial_z * kM) << "\" mass=\"" << num(m_f)
       << "\" diaginertia=\"" << vec(m_f / 12 * (Ly * Ly + Lz * Lz), m_f / 12 * (Lx * Lx + Lz * Lz),
                                     m_f / 12 * (Lx * Lx + Ly * Ly))

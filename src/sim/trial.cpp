@@ -192,7 +192,7 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
   // Finger servo targets: finger 1's apex sits at x_H = q1, finger 2's at x_H = −q2.
   const double q_open[2] = {(jaw.open1 - jaw.centre) * kM, (jaw.centre - jaw.open2) * kM};
   const double q_closed[2] = {(jaw.open2 - jaw.centre) * kM, (jaw.centre - jaw.open1) * kM};
-  const double close_speed = ph.closing_speed * kM;  // m/s
+  const double close_speed = ph.approach_speed();  // m/s
   const double travel = std::max(jaw.contacts ? jaw.s1 - jaw.open1 : jaw.centre - jaw.open1,
                                  jaw.contacts ? jaw.open2 - std::max(jaw.s2, jaw.s3) : jaw.open2 - jaw.centre);
   const double close_time = 1.2 * travel * kM / close_speed + ts.settle_time;

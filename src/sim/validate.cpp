@@ -134,6 +134,7 @@ json settings_json(const ValidationSettings& s) {
            {{"grip_force", p.grip_force},
             {"finger_mass", p.finger_mass},
             {"closing_speed", p.closing_speed},
+            {"finger_damping", p.damping()},
             {"finger_servo_gain", p.finger_servo_gain},
             {"hand_mass", p.hand_mass},
             {"timestep", p.timestep},

@@ -23,8 +23,8 @@ FingerSpec fingers_15() {
   return f;
 }
 
-// The hand calculations below are made at 20 N per finger (the default is the Franka Hand's
-// 70 N).
+// The hand calculations below are made at 20 N per finger: the default, set here so that they
+// stay true if the default changes.
 PhysicsSettings at_20_newtons() {
   PhysicsSettings ph;
   ph.grip_force = 20.0;
@@ -230,6 +230,24 @@ TEST(SimTrial, SettingsAreCheckedAndNamed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sim.physics.contact_time_constant"), std::string::npos) << e.what();
   }
+  // The closing speed decides each finger joint's damping unless the damping is given.
+  PhysicsSettings speed;
+  EXPECT_DOUBLE_EQ(speed.damping(), 400.0);  // 20 N at 50 mm/s
+  EXPECT_DOUBLE_EQ(speed.approach_speed(), 0.05);
+  speed.grip_force = 70.0;
+  EXPECT_DOUBLE_EQ(speed.approach_speed(), 0.05);  // the same speed at any force
+  speed.finger_damping = 700.0;
+  EXPECT_DOUBLE_EQ(speed.approach_speed(), 0.1);
+  speed.finger_damping = -1.0;
+  try {
+    speed.validate("sim.physics");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.physics.finger_damping"), std::string::npos) << e.what();
+  }
+  speed.finger_damping.reset();
+  speed.closing_speed = 0.0;
+  EXPECT_THROW(speed.validate("sim.physics"), InputError);
 }
 
 }  // namespace

@@ -34,23 +34,27 @@ namespace fingerforge::sim {
 
 // Physics settings (docs/validation.md "Settings"; validate() names the field and value).
 struct PhysicsSettings {
-  // N per finger (finger 2's two tips share it): the Franka Hand's rated continuous force, the
-  // gripper of the paper's §6.6 (docs/validation.md "Grip force" has the demo at 20 N too).
-  double grip_force = 70.0;
+  // N per finger (finger 2's two tips share it). The Franka Hand of the paper's §6.6 holds up to
+  // 70 N continuously (docs/validation.md "Grip force" has the demo at both).
+  double grip_force = 20.0;
   double finger_mass = 50.0;         // g per finger
   // mm/s: the fingers close at this speed whatever the grip force, as a gripper's grasp command
-  // takes a speed and a force. Each finger joint's damping is grip_force / closing_speed (400 N·s/m
-  // at 20 N); a damping fixed in N·s/m made a 70 N grip close 3.5 times faster and knock the part
-  // about on the table before it was held (docs/validation.md "Grip force").
+  // takes a speed and a force: each finger joint's damping is grip_force / closing_speed
+  // (400 N·s/m at 20 N). A damping fixed in N·s/m made a 70 N grip close 3.5 times faster and
+  // knock the part about on the table before it was held (docs/validation.md "Grip force").
   double closing_speed = 50.0;
-  [[nodiscard]] double finger_damping() const { return grip_force / (closing_speed * 1e-3); }  // N·s/m
+  std::optional<double> finger_damping;  // N·s/m on each finger joint; set, it overrides closing_speed
+  [[nodiscard]] double damping() const { return finger_damping.value_or(grip_force / (closing_speed * 1e-3)); }
+  [[nodiscard]] double approach_speed() const { return grip_force / damping(); }  // m/s, before contact
   double finger_servo_gain = 1e5;    // N/m, the position servo (its force is limited to grip_force)
   double hand_mass = 730.0;          // g (the Franka Hand)
-  // s. Half a millisecond, with contacts of 1 ms: at 1 ms and 2 ms a 70 N grip pressed the tips
-  // 0.2 mm into a box and the light fingers' settling turned it 0.6° in the grip; now 0.07 mm
-  // and 0.0002° (docs/validation.md "Grip force").
+  // s. At 1 ms the light fingers' settling under a 70 N grip turned a box 0.6° in the grip; at
+  // 0.5 ms 0.0004° (docs/validation.md "Grip force").
   double timestep = 5e-4;
-  double contact_time_constant = 1e-3;  // s, MuJoCo solref[0] (≥ 2 timesteps)
+  // s, MuJoCo solref[0] (≥ 2 timesteps). The contacts' softness stands for the tips' anti-slip
+  // tape: at 20 N a tip sinks 0.07 mm, of the order of SPEC's τ = 0.1 mm by which finger 2's two
+  // tips may differ, so that both touch (1 ms: 0.02 mm, and one of them stood off).
+  double contact_time_constant = 2e-3;
   double contact_damping_ratio = 1.0;   // MuJoCo solref[1]
   double contact_dmin = 0.95, contact_dmax = 0.99;  // MuJoCo solimp[0..1]
   double contact_width = 0.5;        // mm, MuJoCo solimp[2]
