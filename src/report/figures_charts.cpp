@@ -2,6 +2,7 @@
 // pose grid, the measures of the best grasps, and the weight sensitivity.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "canvas.hpp"
 #include "fingerforge/report/figure.hpp"
@@ -11,6 +12,30 @@ namespace fingerforge::report {
 using namespace draw;
 
 namespace {
+
+struct Point {
+  double x, y;
+};
+
+// Strokes a line through at(0) … at(n − 1), broken where at(i) gives no point.
+template <class At>
+void broken_line(cairo_t* cr, std::size_t n, At&& at) {
+  bool pen = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<Point> p = at(i);
+    if (!p) {
+      pen = false;
+      continue;
+    }
+    if (pen) {
+      cairo_line_to(cr, p->x, p->y);
+    } else {
+      cairo_move_to(cr, p->x, p->y);
+    }
+    pen = true;
+  }
+  cairo_stroke(cr);
+}
 
 std::string mm_text(double v) { return fmt("%g", v) + " mm"; }
 
@@ -144,22 +169,11 @@ Figure fs_figure(const ReportData& d) {
       set(cr, c);
       cairo_set_line_width(cr, 1.4);
       dashes(cr, part_dash(pi));
-      bool pen = false;
-      for (std::size_t di = 0; di < nd; ++di) {
+      broken_line(cr, nd, [&](std::size_t di) -> std::optional<Point> {
         const auto& b = d.designs[di].parts[pi].best;
-        if (!b) {
-          pen = false;
-          continue;
-        }
-        const double x = ax.x(d.designs[di].d_f), y = ax.y(b->q_net);
-        if (pen) {
-          cairo_line_to(cr, x, y);
-        } else {
-          cairo_move_to(cr, x, y);
-        }
-        pen = true;
-      }
-      cairo_stroke(cr);
+        if (!b) return std::nullopt;
+        return Point{ax.x(d.designs[di].d_f), ax.y(b->q_net)};
+      });
       dashes(cr, 0);
       for (std::size_t di = 0; di < nd; ++di) {
         const auto& b = d.designs[di].parts[pi].best;
@@ -169,21 +183,10 @@ Figure fs_figure(const ReportData& d) {
     // FS: the thick black line, only where the design is feasible for the set.
     set(cr, kBlack);
     cairo_set_line_width(cr, 2.6);
-    bool pen = false;
-    for (std::size_t di = 0; di < nd; ++di) {
-      if (!d.designs[di].fs) {
-        pen = false;
-        continue;
-      }
-      const double x = ax.x(d.designs[di].d_f), y = ax.y(*d.designs[di].fs);
-      if (pen) {
-        cairo_line_to(cr, x, y);
-      } else {
-        cairo_move_to(cr, x, y);
-      }
-      pen = true;
-    }
-    cairo_stroke(cr);
+    broken_line(cr, nd, [&](std::size_t di) -> std::optional<Point> {
+      if (!d.designs[di].fs) return std::nullopt;
+      return Point{ax.x(d.designs[di].d_f), ax.y(*d.designs[di].fs)};
+    });
     for (std::size_t di = 0; di < nd; ++di) {
       if (d.designs[di].fs) marker(cr, Marker::circle, ax.x(d.designs[di].d_f), ax.y(*d.designs[di].fs), 3.6, kBlack, kBlack);
     }

@@ -27,38 +27,35 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-// Escaped, with "x_{ab}" as x<sub>ab</sub>.
-std::string rich(const std::string& s) {
+// s with every "_{…}" replaced by sub(what is inside the braces) and every other character c
+// by ch(c).
+template <class Sub, class Char>
+std::string map_subscripts(const std::string& s, Sub&& sub, Char&& ch) {
   std::string o;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s[i] == '_' && i + 1 < s.size() && s[i + 1] == '{') {
       const std::size_t close = s.find('}', i + 2);
       if (close != std::string::npos) {
-        o += "<sub>" + esc(s.substr(i + 2, close - i - 2)) + "</sub>";
+        o += sub(s.substr(i + 2, close - i - 2));
         i = close;
         continue;
       }
     }
-    o += esc(std::string(1, s[i]));
+    o += ch(s[i]);
   }
   return o;
 }
 
+// Escaped, with "x_{ab}" as x<sub>ab</sub>.
+std::string rich(const std::string& s) {
+  return map_subscripts(
+      s, [](const std::string& in) { return "<sub>" + esc(in) + "</sub>"; },
+      [](char c) { return esc(std::string(1, c)); });
+}
+
 // Plain text for attributes: "x_{ab}" as "x_ab".
 std::string plain(const std::string& s) {
-  std::string o;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '_' && i + 1 < s.size() && s[i + 1] == '{') {
-      const std::size_t close = s.find('}', i + 2);
-      if (close != std::string::npos) {
-        o += "_" + s.substr(i + 2, close - i - 2);
-        i = close;
-        continue;
-      }
-    }
-    o += s[i];
-  }
-  return esc(o);
+  return esc(map_subscripts(s, [](const std::string& in) { return "_" + in; }, [](char c) { return std::string(1, c); }));
 }
 
 std::string num(const char* f, double v) {
@@ -241,6 +238,14 @@ std::string validation_html(const json& v) {
 
 }  // namespace
 
+// The opening of design di's table row: its class (chosen, infeasible) and its d_f cell.
+std::string design_row(const ReportData& d, std::size_t di) {
+  const DesignRecord& ds = d.designs[di];
+  const bool chosen = d.chosen && *d.chosen == di;
+  return std::string("<tr") + (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") +
+         "><td>" + g(ds.d_f) + "</td>";
+}
+
 std::string report_html(const ReportData& d, const std::vector<Figure>& figures, const std::vector<std::string>& png) {
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < figures.size(); ++i) index.emplace(figures[i].name, i);
@@ -355,15 +360,13 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   h << "<th>FS</th><th class=\"l\">note</th></tr>\n";
   for (std::size_t di = 0; di < nd; ++di) {
     const DesignRecord& ds = d.designs[di];
-    const bool chosen = d.chosen && *d.chosen == di;
-    h << "<tr" << (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") << "><td>"
-      << g(ds.d_f) << "</td>";
+    h << design_row(d, di);
     for (std::size_t pi = 0; pi < np; ++pi) {
       const auto& b = ds.parts[pi].best;
       h << (b ? "<td>" + num("%.3f", b->q_net) : std::string("<td class=\"zero\">none")) << "</td>";
     }
     h << "<td>" << (ds.fs ? num("%.4f", *ds.fs) : std::string("–")) << "</td><td class=\"l\">"
-      << (chosen ? std::string("chosen") : ds.feasible_for_set ? std::string() : "infeasible: " + esc(ds.why_infeasible))
+      << (d.chosen && *d.chosen == di ? std::string("chosen") : ds.feasible_for_set ? std::string() : "infeasible: " + esc(ds.why_infeasible))
       << "</td></tr>\n";
   }
   h << "</table>\n</section>\n";
@@ -514,9 +517,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   h << "<th>feasible for the set</th></tr>\n";
   for (std::size_t di = 0; di < nd; ++di) {
     const DesignRecord& ds = d.designs[di];
-    const bool chosen = d.chosen && *d.chosen == di;
-    h << "<tr" << (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") << "><td>"
-      << g(ds.d_f) << "</td>";
+    h << design_row(d, di);
     for (std::size_t pi = 0; pi < np; ++pi) {
       const PartDesignRecord& pr = ds.parts[pi];
       std::string tip;
