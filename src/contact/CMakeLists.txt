@@ -3,5 +3,6 @@ fingerforge_module(contact
   section.cpp
   ray_mesh.cpp
   point_band.cpp
+  finger_sweep.cpp
 )
 target_link_libraries(fingerforge_contact PUBLIC fingerforge_part fingerforge_core)
