@@ -34,7 +34,7 @@ CREATE TABLE IF NOT EXISTS parts(
 CREATE TABLE IF NOT EXISTS poses(
   part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
   check_id INTEGER NOT NULL, s1 REAL, s2 REAL, s3 REAL, f1 INTEGER, f2 INTEGER, f3 INTEGER, h REAL,
-  q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, contacts BLOB,
+  q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, contacts BLOB, finger INTEGER,
   PRIMARY KEY(part_id, d_q, theta_q, y_q)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS runs(
   id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
@@ -52,6 +52,13 @@ const char* kMigrate1To2 = R"sql(
 CREATE TABLE IF NOT EXISTS attachments(
   run_id INTEGER NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY(run_id, name));
 UPDATE meta SET value='2' WHERE key='schema_version';
+)sql";
+
+// Schema 2 → 3 added the finger of a finger-collision depth (method physical, SPEC §11.2);
+// older rows are the paper's, whose check 3 names no finger, so NULL is their value.
+const char* kMigrate2To3 = R"sql(
+ALTER TABLE poses ADD COLUMN finger INTEGER;
+UPDATE meta SET value='3' WHERE key='schema_version';
 )sql";
 
 class Stmt {
@@ -160,9 +167,10 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
           found = -1;
         }
       }
-      if (found == 1) {
-        im.exec(kMigrate1To2);
-        s->migrated_from_ = 1;
+      if (found == 1 || found == 2) {
+        if (found == 1) im.exec(kMigrate1To2);
+        im.exec(kMigrate2To3);
+        s->migrated_from_ = found;
         found = kSchemaVersion;
       }
       if (found != kSchemaVersion) {
@@ -229,15 +237,16 @@ std::optional<PartRecord> ResultsStore::part(std::int64_t id) const {
   return p;
 }
 
-std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
-  Impl& im = *impl_;
-  Stmt q(im.db,
-         "SELECT d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, contacts "
-         "FROM poses WHERE part_id = ?",
-         im.where);
-  q.bind(1, id);
+namespace {
+constexpr const char* kRowColumns =
+    "SELECT d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, contacts, finger "
+    "FROM poses ";
+}  // namespace
+
+namespace {
+std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
   std::vector<PoseRow> out;
-  while (q.step(im.where)) {
+  while (q.step(where)) {
     PoseRow r;
     r.d_q = q.i64(0);
     r.theta_q = q.i64(1);
@@ -269,9 +278,31 @@ std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
       }
       r.has_contacts = true;
     }
+    if (!q.is_null(18)) r.finger = static_cast<std::uint8_t>(q.i64(18));
     out.push_back(r);
   }
   return out;
+}
+}  // namespace
+
+std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
+  Impl& im = *impl_;
+  Stmt q(im.db, (std::string(kRowColumns) + "WHERE part_id = ?").c_str(), im.where);
+  q.bind(1, id);
+  return read_rows(q, im.where);
+}
+
+std::vector<PoseRow> ResultsStore::rows(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
+  Impl& im = *impl_;
+  Stmt q(im.db,
+         (std::string(kRowColumns) + "WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? ORDER BY theta_q, y_q")
+             .c_str(),
+         im.where);
+  q.bind(1, id);
+  q.bind(2, d_q);
+  q.bind(3, lo);
+  q.bind(4, hi);
+  return read_rows(q, im.where);
 }
 
 std::size_t ResultsStore::row_count(std::int64_t id) const {
@@ -288,7 +319,7 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
   try {
     Stmt ins(im.db,
              "INSERT OR IGNORE INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, "
-             "q_com, q_r, q_v, q_net, v, contacts) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+             "q_com, q_r, q_v, q_net, v, contacts, finger) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
              im.where);
     for (const PoseRow& r : rows) {
       ins.bind(1, id);
@@ -321,6 +352,7 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
         }
         ins.bind_blob(19, v, sizeof v);
       }
+      if (r.finger != 0) ins.bind(20, static_cast<std::int64_t>(r.finger));
       ins.step(im.where);
       ins.reset();
     }

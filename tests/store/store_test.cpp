@@ -110,7 +110,7 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
     (void)ResultsStore::open(dir / "old.db");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 3"), std::string::npos)
         << e.what();
   }
   ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
@@ -156,36 +156,81 @@ TEST(Store, AttachmentsRoundTripPerRun) {
 }
 
 // A schema-1 store (no attachments table) is migrated in place, its runs kept.
-TEST(Store, MigratesSchemaOneInPlace) {
-  test::TempDir dir("ff-store");
-  std::int64_t run_id = 0;
-  {
-    auto s = ResultsStore::open(dir / "v1.db");
-    RunRecord r;
-    r.started = "2026-01-01T00:00:00Z";
-    r.schema_version = 1;
-    run_id = s->begin_run(r);
-    s->finish_run(run_id, "{\"chosen\": null}");
-  }
+// The schema of version 2 (before the poses' finger column), written by hand as that version
+// did; version 1 is the same without the attachments table.
+const char* kSchemaV2 = R"sql(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE parts(
+  id INTEGER PRIMARY KEY, cache_key TEXT UNIQUE NOT NULL, name TEXT NOT NULL, file TEXT NOT NULL,
+  info_json TEXT NOT NULL, warnings_json TEXT NOT NULL, section BLOB);
+CREATE TABLE poses(
+  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
+  check_id INTEGER NOT NULL, s1 REAL, s2 REAL, s3 REAL, f1 INTEGER, f2 INTEGER, f3 INTEGER, h REAL,
+  q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, contacts BLOB,
+  PRIMARY KEY(part_id, d_q, theta_q, y_q)) WITHOUT ROWID;
+CREATE TABLE runs(
+  id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
+  job_path TEXT NOT NULL, settings_json TEXT NOT NULL, seed INTEGER NOT NULL, schema_version INTEGER NOT NULL,
+  result_json TEXT);
+CREATE TABLE run_parts(
+  run_id INTEGER NOT NULL, part_id INTEGER NOT NULL, position INTEGER NOT NULL, PRIMARY KEY(run_id, position));
+CREATE TABLE attachments(
+  run_id INTEGER NOT NULL, name TEXT NOT NULL, data BLOB NOT NULL, PRIMARY KEY(run_id, name));
+INSERT INTO meta VALUES('schema_version', '2');
+INSERT INTO parts VALUES(1, 'k', 'p', 'p.stl', '{}', '[]', NULL);
+INSERT INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h)
+  VALUES(1, 11000000, 0, 0, 3, -1.5, 2, 2, 4, 5, 6, 7.25);
+INSERT INTO runs VALUES(1, '2026-01-01T00:00:00Z', '2026-01-01T00:00:01Z', '0.1.0', 'x', 'j.yaml', '{}', 0, 2,
+  '{"chosen": null}');
+)sql";
+
+void write_old_store(const std::filesystem::path& path, int version) {
   sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((dir / "v1.db").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE attachments; UPDATE meta SET value='1' WHERE key='schema_version'", nullptr,
-                         nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
-  {
-    auto s = ResultsStore::open(dir / "v1.db");
-    EXPECT_EQ(s->migrated_from(), 1);
-    ASSERT_TRUE(s->run(run_id));
-    EXPECT_EQ(s->run(run_id)->result_json, "{\"chosen\": null}");
-    EXPECT_EQ(s->run(run_id)->schema_version, 1);  // the run says which schema wrote it
-    s->put_attachment(run_id, "x", "y");
-    EXPECT_EQ(*s->attachment(run_id, "x"), "y");
-    EXPECT_TRUE(s->integrity_ok());
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, kSchemaV2, nullptr, nullptr, nullptr), SQLITE_OK);
+  if (version == 1) {
+    ASSERT_EQ(sqlite3_exec(db, "DROP TABLE attachments; UPDATE meta SET value='1' WHERE key='schema_version'", nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
   }
-  auto again = ResultsStore::open(dir / "v1.db");
-  EXPECT_EQ(again->migrated_from(), 0);
-  EXPECT_EQ(*again->attachment(run_id, "x"), "y");
+  sqlite3_close(db);
+}
+
+TEST(Store, MigratesSchemaOneAndTwoInPlace) {
+  for (const int version : {1, 2}) {
+    test::TempDir dir("ff-store");
+    const auto path = dir / "old.db";
+    write_old_store(path, version);
+    {
+      auto s = ResultsStore::open(path);
+      EXPECT_EQ(s->migrated_from(), version);
+      ASSERT_TRUE(s->run(1));
+      EXPECT_EQ(s->run(1)->result_json, "{\"chosen\": null}");
+      EXPECT_EQ(s->run(1)->schema_version, 2);  // the run says which schema wrote it
+      // The old row reads back whole, with no finger (the paper's check 3 names none).
+      const auto rows = s->rows(1);
+      ASSERT_EQ(rows.size(), 1u);
+      EXPECT_EQ(rows[0].check, 3);
+      EXPECT_EQ(rows[0].h, 7.25);
+      EXPECT_EQ(rows[0].s[0], -1.5);
+      EXPECT_EQ(rows[0].finger, 0);
+      // New rows keep their finger.
+      PoseRow r;
+      r.d_q = 11000000;
+      r.theta_q = 1;
+      r.check = 6;
+      r.h = 4;
+      r.finger = 2;
+      s->insert(1, {r});
+      EXPECT_EQ(s->rows(1, 11000000, 1, 1).at(0).finger, 2);
+      s->put_attachment(1, "x", "y");
+      EXPECT_EQ(*s->attachment(1, "x"), "y");
+      EXPECT_TRUE(s->integrity_ok());
+    }
+    auto again = ResultsStore::open(path);
+    EXPECT_EQ(again->migrated_from(), 0);
+    EXPECT_EQ(*again->attachment(1, "x"), "y");
+  }
 }
 
 }  // namespace

@@ -16,10 +16,10 @@
 
 namespace fingerforge::store {
 
-// 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). A
-// version-1 store is migrated in place when opened (migrated_from() tells); other versions
-// are refused.
-inline constexpr int kSchemaVersion = 2;
+// 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). 3: + the
+// poses' finger (the finger of a finger-collision depth, SPEC §11.2). A version-1 or -2 store
+// is migrated in place when opened (migrated_from() tells); other versions are refused.
+inline constexpr int kSchemaVersion = 3;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 [[nodiscard]] std::int64_t quantize(double v);
@@ -30,6 +30,7 @@ struct PoseRow {
   std::array<double, 3> s{};
   std::array<std::uint32_t, 3> face{};
   double h = 0.0;
+  std::uint8_t finger = 0;                     // 1 or 2 under method physical (SPEC §11.2), else 0
   double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0, v = 0;
   bool has_contacts = false;
   std::array<Contact, 3> contacts{};           // frame O, inward unit normals
@@ -74,6 +75,9 @@ class ResultsStore {
 
   // All rows stored for a part.
   [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id) const;
+  // The rows of one design of a part with θ (quantised) in [theta_q_lo, theta_q_hi], in key order.
+  [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
+                                          std::int64_t theta_q_hi) const;
   // Inserts in one transaction; rows already present are kept (they are equal).
   void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
   [[nodiscard]] std::size_t row_count(std::int64_t part_id) const;
