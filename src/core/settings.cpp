@@ -33,6 +33,14 @@ void require_non_negative(double v, const std::string& field, const char* what) 
 
 }  // namespace
 
+const char* method_name(Method m) { return m == Method::paper ? "paper" : "physical"; }
+
+std::optional<Method> parse_method(std::string_view name) {
+  if (name == "paper") return Method::paper;
+  if (name == "physical") return Method::physical;
+  return std::nullopt;
+}
+
 void RangeSpec::validate(const std::string& field) const {
   require_finite(from, field + ".from");
   require_finite(to, field + ".to");
@@ -87,12 +95,42 @@ void FingerSettings::validate(const std::string& field) const {
     throw InputError(field + ".d_f: the same spacing is listed twice");
   }
   if (d_f_max) require_positive(*d_f_max, field + ".d_f_max", "a spacing in mm");
+  // Every design must be a finger that can be built (issue 13): refused here, when the job is
+  // read, rather than chosen and then not written.
+  require_positive(shape.tip_radius, field + ".tip_radius", "a radius in mm");
+  require_positive(shape.tip_height, field + ".tip_height", "a height in mm");
+  require_positive(shape.base_length, field + ".base_length", "a length in mm");
+  const double lo = shape.min_d_f(), hi = shape.max_d_f();
+  if (!(hi >= lo)) {
+    throw InputError(field + ".tip_radius: " + num(shape.tip_radius) + " mm tips do not fit two to a finger of " +
+                     field + ".base_length " + num(shape.base_length) + " mm");
+  }
+  for (std::size_t i = 0; i < d_f.size(); ++i) {
+    if (d_f[i] > hi + 1e-9) {
+      throw InputError(field + ".d_f: " + num(d_f[i]) + " mm is wider than the finger can carry: two tips of " +
+                       field + ".tip_radius " + num(shape.tip_radius) + " mm with " + num(kTipEdgeMargin) +
+                       " mm of base beyond each fit on " + field + ".base_length " + num(shape.base_length) +
+                       " mm only up to d_f = " + num(hi) + " mm; raise " + field + ".base_length to at least " +
+                       num(d_f[i] + 2.0 * shape.tip_radius + 2.0 * kTipEdgeMargin) + " mm or leave out the wider spacings");
+    }
+    if (d_f[i] < lo - 1e-9) {
+      throw InputError(field + ".d_f: " + num(d_f[i]) + " mm is too narrow for the finger: two tips of " + field +
+                       ".tip_radius " + num(shape.tip_radius) + " mm need d_f of at least " + num(lo) +
+                       " mm to leave a " + num(kTipGapMin) + " mm gap; lower " + field +
+                       ".tip_radius or leave out the narrower spacings");
+    }
+  }
   require_non_negative(tip_depth, field + ".tip_depth", "a depth in mm");
   require_non_negative(contact_tolerance, field + ".contact_tolerance", "a tolerance in mm");
   require_positive(point_cloud_radius, field + ".point_cloud_radius", "a radius in mm");
 }
 
 void GripperSettings::validate(const std::string& field) const {
+  require_positive(force, field + ".force", "a grip force in N");
+  if (force > 1e4) {
+    throw InputError(field + ".force: " + num(force) + " N per finger is beyond any parallel-jaw gripper; expected "
+                     "at most 10000 N (the Franka Hand holds 70 N)");
+  }
   if (opening_min) require_non_negative(*opening_min, field + ".opening.min", "an opening in mm");
   if (opening_max) require_positive(*opening_max, field + ".opening.max", "an opening in mm");
   if (opening_min && opening_max && *opening_min > *opening_max) {

@@ -53,7 +53,16 @@ class Reader {
     Job job;
     if (!root.IsDefined() || root.IsNull()) fail(root, "job", "the job file is empty; expected a mapping with 'parts'");
     expect_map(root, "job");
-    keys(root, "", {"grasp_space", "finger", "gripper", "quality", "baseline", "tessellation", "parts"});
+    keys(root, "", {"method", "grasp_space", "finger", "gripper", "quality", "baseline", "tessellation", "parts"});
+    if (const YAML::Node m = root["method"]) {
+      const std::string name = text(m, "method");
+      const auto method = parse_method(name);
+      if (!method) {
+        fail(m, "method", "expected 'physical' (the default: the paper's method with the gripper's stroke and the "
+                          "finger collision, SPEC §11) or 'paper' (SPEC §§1–9 exactly), found '" + name + "'");
+      }
+      job.method = *method;
+    }
     if (auto n = root["grasp_space"]) grasp_space(n, job.grasp_space);
     if (auto n = root["finger"]) finger(n, job.finger);
     if (auto n = root["gripper"]) gripper(n, job.gripper);
@@ -252,7 +261,8 @@ class Reader {
   void gripper(const YAML::Node& n, GripperSettings& g) const {
     if (n.IsNull()) return;
     expect_map(n, "gripper");
-    keys(n, "gripper", {"opening"});
+    keys(n, "gripper", {"force", "opening"});
+    if (n["force"]) g.force = number(n["force"], "gripper.force", "N per finger");
     if (const YAML::Node o = n["opening"]) {
       expect_map(o, "gripper.opening");
       keys(o, "gripper.opening", {"min", "max"});
@@ -401,6 +411,7 @@ Job read_job(const fs::path& path) {
 
 std::string default_job_yaml() {
   return R"(# fingerforge design job: every key with its default (SPEC). Units: mm, g, rad.
+method: physical                            # physical (SPEC §11) | paper (SPEC §§1-9 exactly)
 grasp_space:
   depth: 5                                  # mm below the part's top: the contact plane
   theta: {from: 0.0, to: 6.2, step: 0.1}    # rad, 'to' included
@@ -420,7 +431,9 @@ finger:
   flat: {plate_thickness: 6, plate_depth: 12, bolts_lateral: 2, bolts_depth: 1, bolt_pitch_lateral: 20,
          bolt_pitch_depth: 6, bolt_hole_diameter: 3.4, counterbore_diameter: 6.5, counterbore_depth: 3.5}
 gripper:
-  opening: {min: null, max: null}           # mm, jaw opening range; null: no stroke check
+  force: 70                                 # N per finger, the continuous grip force (Franka Hand)
+  opening: {min: null, max: null}           # mm, jaw opening range; null: 0 and 80 under physical
+                                            # (the Franka Hand's stroke), no stroke check under paper
 quality:
   weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
   robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}

@@ -35,7 +35,12 @@ TEST(Job, MinimalJobTakesSpecDefaults) {
   EXPECT_EQ(job.finger.effective_d_f_max(), 33.0);
   EXPECT_EQ(job.finger.tip_depth, 3.0);
   EXPECT_EQ(job.finger.contact_tolerance, 0.1);
-  EXPECT_FALSE(job.gripper.stroke_check());
+  EXPECT_EQ(job.method, Method::physical);
+  EXPECT_EQ(job.gripper.force, 70.0);
+  EXPECT_FALSE(job.gripper.opening_min.has_value());  // unset: the method's default
+  EXPECT_EQ(job.gripper.effective_opening_min(Method::physical), 0.0);
+  EXPECT_EQ(job.gripper.effective_opening_max(Method::physical), 80.0);
+  EXPECT_FALSE(job.gripper.effective_opening_max(Method::paper).has_value());
   EXPECT_EQ(job.quality.robustness.samples, 10);
   EXPECT_EQ(job.quality.robustness.alpha, 0.4);
   EXPECT_EQ(job.quality.seed, 0u);
@@ -55,6 +60,39 @@ TEST(Job, PrintedDefaultsAreAValidCompleteJob) {
   EXPECT_EQ(job.quality.weights.fc, 0.25);
   EXPECT_EQ(job.tessellation.chordal_deflection_mm, 0.05);
   EXPECT_EQ(job.parts[0].load.up, UpAxis::pos_z);
+}
+
+TEST(Job, MethodAndGripperKeys) {
+  const Job paper = parse_job(std::string("method: paper\ngripper: {force: 40, opening: {max: 60}}\n") + kMinimal, "j", "/");
+  EXPECT_EQ(paper.method, Method::paper);
+  EXPECT_EQ(paper.gripper.force, 40.0);
+  EXPECT_EQ(paper.gripper.effective_opening_max(Method::paper), 60.0);
+  EXPECT_FALSE(paper.gripper.effective_opening_min(Method::paper).has_value());
+  EXPECT_EQ(error_of(std::string("method: exact\n") + kMinimal),
+            "job.yaml:1: method: expected 'physical' (the default: the paper's method with the gripper's stroke and "
+            "the finger collision, SPEC §11) or 'paper' (SPEC §§1–9 exactly), found 'exact'");
+  EXPECT_EQ(error_of(std::string("gripper: {force: 0}\n") + kMinimal),
+            "job.yaml:1: gripper.force: expected a grip force in N > 0, found 0");
+  EXPECT_EQ(error_of(std::string("gripper: {force: 1e6}\n") + kMinimal),
+            "job.yaml:1: gripper.force: 1000000 N per finger is beyond any parallel-jaw gripper; expected at most "
+            "10000 N (the Franka Hand holds 70 N)");
+}
+
+// Issue 13 defect 4: a design the finger cannot carry is refused when the job is read, naming
+// finger.d_f, the limit and the key that sets it (today d_f = 60 was chosen, and the fingers
+// were then not written).
+TEST(Job, Defect4_UnbuildableDesignSpaceIsRefusedWhenRead) {
+  EXPECT_EQ(error_of(std::string("finger: {d_f: [20, 60]}\n") + kMinimal),
+            "job.yaml:1: finger.d_f: 60 mm is wider than the finger can carry: two tips of finger.tip_radius 1 mm with "
+            "1 mm of base beyond each fit on finger.base_length 44 mm only up to d_f = 40 mm; raise "
+            "finger.base_length to at least 64 mm or leave out the wider spacings");
+  EXPECT_EQ(error_of(std::string("finger: {d_f: {from: 2, to: 10, step: 2}}\n") + kMinimal),
+            "job.yaml:1: finger.d_f: 2 mm is too narrow for the finger: two tips of finger.tip_radius 1 mm need d_f "
+            "of at least 2.4 mm to leave a 0.4 mm gap; lower finger.tip_radius or leave out the narrower spacings");
+  // The limit follows the shape: a 70 mm plate carries d_f = 60.
+  const Job wide = parse_job(std::string("finger: {d_f: [20, 60], base_length: 70}\n") + kMinimal, "j", "/");
+  EXPECT_EQ(wide.finger.d_f.back(), 60.0);
+  EXPECT_DOUBLE_EQ(wide.finger.shape.max_d_f(), 66.0);
 }
 
 TEST(Job, RangeValuesAreComputedNotAccumulated) {
@@ -77,7 +115,7 @@ TEST(Job, UnknownKeySuggestsTheNearest) {
   EXPECT_EQ(error_of(std::string("qualty: {}\n") + kMinimal),
             "job.yaml:1: qualty: unknown key 'qualty'; did you mean 'quality'?");
   const std::string far = error_of(std::string("zzzzzzzz: 1\n") + kMinimal);
-  EXPECT_NE(far.find("unknown key 'zzzzzzzz'; valid keys here: grasp_space finger"), std::string::npos) << far;
+  EXPECT_NE(far.find("unknown key 'zzzzzzzz'; valid keys here: method grasp_space finger"), std::string::npos) << far;
 }
 
 TEST(Job, WrongTypeNamesTheFieldAndTheValue) {

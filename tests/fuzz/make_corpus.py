@@ -203,6 +203,7 @@ JOB_MIN = """parts:
   - {name: box, file: parts/box.stl, mass: 120}
 """
 JOB_FULL = """# every section, explicit values
+method: paper
 grasp_space:
   depth: 4.5
   theta: {from: 0, to: 3.1, step: 0.2}
@@ -217,6 +218,7 @@ finger:
   mount: flat
   flat: {plate_thickness: 5, bolts_lateral: 3, bolts_depth: 2, bolt_pitch_lateral: 12}
 gripper:
+  force: 40
   opening: {min: 0, max: 80}
 quality:
   weights: {fc: 0.4, com: 0.2, r: 0.2, v: 0.2}
@@ -278,6 +280,9 @@ JOB_BROKEN = {
     "mount.yaml": "finger: {mount: clamp}\n" + JOB_MIN,
     "key_not_scalar.yaml": "? [a, b]\n: 1\n" + JOB_MIN,
     "multi_document.yaml": JOB_MIN + "---\n" + JOB_MIN,
+    "method_unknown.yaml": "method: exact\n" + JOB_MIN,
+    "grip_force_zero.yaml": "gripper: {force: 0}\n" + JOB_MIN,
+    "d_f_too_wide.yaml": "finger: {d_f: [20, 60]}\n" + JOB_MIN,
 }
 
 

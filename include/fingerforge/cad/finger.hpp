@@ -87,8 +87,7 @@ struct FingerGeometry {
 // InputError "finger.mount: …" for an unknown mount.
 [[nodiscard]] FingerGeometry finger_geometry(const FingerShapeSettings& shape);
 
-inline constexpr double kTipEdgeMargin = 1.0;  // mm of base beyond the outer tips' flanks
-inline constexpr double kTipGapMin = 0.4;      // mm between two tips (about one extrusion width)
+// kTipEdgeMargin and kTipGapMin are in fingerforge/core/settings.hpp: the job checks them too.
 inline constexpr double kHandClearance = 2.0;  // mm between the part's top and the mount
 
 // One design to build: the design parameter d_f (SPEC §2), the tip depth h_t (§5.2) and

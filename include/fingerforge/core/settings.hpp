@@ -5,9 +5,22 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fingerforge {
+
+// SPEC §11: `paper` is §§1–9 exactly; `physical` (the job file's default) adds the gripper's
+// stroke and force (§11.1) and the finger collision over the whole plate (§11.2, replacing
+// check 3).
+enum class Method : std::uint8_t { paper = 0, physical = 1 };
+[[nodiscard]] const char* method_name(Method m);                       // "paper" | "physical"
+[[nodiscard]] std::optional<Method> parse_method(std::string_view name);  // nullopt otherwise
+
+// What a printable finger needs around its tips (docs/fingers.md): base beyond the outer tips'
+// flanks, and the least gap between two tips (about one extrusion width).
+inline constexpr double kTipEdgeMargin = 1.0;  // mm
+inline constexpr double kTipGapMin = 0.4;      // mm
 
 // {from a, to b, step h}: the values a + i·h, i = 0 … ⌊(b − a)/h + 1e-9⌋ (SPEC §2),
 // computed, never accumulated.
@@ -42,6 +55,10 @@ struct FingerShapeSettings {
     double bolt_pitch_lateral = 20.0, bolt_pitch_depth = 6.0;
     double bolt_hole_diameter = 3.4, counterbore_diameter = 6.5, counterbore_depth = 3.5;
   } flat;
+  // The tip spacings this shape can carry (issue 13): two tips of tip_radius with
+  // kTipEdgeMargin of base beyond each fit on base_length, and leave kTipGapMin between them.
+  [[nodiscard]] double max_d_f() const { return base_length - 2.0 * tip_radius - 2.0 * kTipEdgeMargin; }
+  [[nodiscard]] double min_d_f() const { return 2.0 * tip_radius + kTipGapMin; }
 };
 
 struct FingerSettings {
@@ -56,10 +73,20 @@ struct FingerSettings {
   void validate(const std::string& field) const;
 };
 
+// The hand (SPEC §4 item 4, §11.1).
 struct GripperSettings {
-  std::optional<double> opening_min;       // mm; the stroke check is off unless given
+  // mm. Under `paper` the stroke check is off unless one is given; under `physical` an unset
+  // bound is the Franka Hand's stroke, 0 … 80 mm.
+  std::optional<double> opening_min;
   std::optional<double> opening_max;
-  [[nodiscard]] bool stroke_check() const { return opening_min.has_value() || opening_max.has_value(); }
+  double force = 70.0;                     // N per finger, the continuous grip force (§11.1)
+  static constexpr double kPhysicalOpeningMin = 0.0, kPhysicalOpeningMax = 80.0;
+  [[nodiscard]] std::optional<double> effective_opening_min(Method m) const {
+    return m == Method::physical ? std::optional<double>(opening_min.value_or(kPhysicalOpeningMin)) : opening_min;
+  }
+  [[nodiscard]] std::optional<double> effective_opening_max(Method m) const {
+    return m == Method::physical ? std::optional<double>(opening_max.value_or(kPhysicalOpeningMax)) : opening_max;
+  }
   void validate(const std::string& field) const;
 };
 

@@ -22,6 +22,7 @@ struct PartSpec {
 
 struct Job {
   std::filesystem::path path;    // the job file ("" for a job built in code)
+  Method method = Method::physical;  // SPEC §11; `paper` is §§1–9 exactly
   GraspSpaceSettings grasp_space;
   FingerSettings finger;
   GripperSettings gripper;

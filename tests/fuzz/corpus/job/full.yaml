@@ -1,4 +1,5 @@
 # every section, explicit values
+method: paper
 grasp_space:
   depth: 4.5
   theta: {from: 0, to: 3.1, step: 0.2}
@@ -13,6 +14,7 @@ finger:
   mount: flat
   flat: {plate_thickness: 5, bolts_lateral: 3, bolts_depth: 2, bolt_pitch_lateral: 12}
 gripper:
+  force: 40
   opening: {min: 0, max: 80}
 quality:
   weights: {fc: 0.4, com: 0.2, r: 0.2, v: 0.2}

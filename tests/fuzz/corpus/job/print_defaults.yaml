@@ -1,4 +1,5 @@
 # fingerforge design job: every key with its default (SPEC). Units: mm, g, rad.
+method: physical                            # physical (SPEC §11) | paper (SPEC §§1-9 exactly)
 grasp_space:
   depth: 5                                  # mm below the part's top: the contact plane
   theta: {from: 0.0, to: 6.2, step: 0.1}    # rad, 'to' included
@@ -18,7 +19,9 @@ finger:
   flat: {plate_thickness: 6, plate_depth: 12, bolts_lateral: 2, bolts_depth: 1, bolt_pitch_lateral: 20,
          bolt_pitch_depth: 6, bolt_hole_diameter: 3.4, counterbore_diameter: 6.5, counterbore_depth: 3.5}
 gripper:
-  opening: {min: null, max: null}           # mm, jaw opening range; null: no stroke check
+  force: 70                                 # N per finger, the continuous grip force (Franka Hand)
+  opening: {min: null, max: null}           # mm, jaw opening range; null: 0 and 80 under physical
+                                            # (the Franka Hand's stroke), no stroke check under paper
 quality:
   weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
   robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}

@@ -1,0 +1,3 @@
+gripper: {force: 0}
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}

@@ -1,0 +1,3 @@
+method: exact
+parts:
+  - {name: box, file: parts/box.stl, mass: 120}
