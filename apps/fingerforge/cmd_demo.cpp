@@ -28,6 +28,9 @@ struct DemoArgs {
 };
 
 #ifdef FINGERFORGE_HAVE_OCCT
+// The demo's gripper, one line (tests drop it to run the job as the paper did: without one).
+constexpr const char* kDemoGripper = "gripper: {opening: {min: 0, max: 150}}   # mm, the jaw opening at the contacts";
+
 // The demo job: SPEC's default spaces over the generated parts. The three parts that
 // stand in for the paper's Table 2 are read as STEP, the two extra ones as STL, so both
 // paths run.
@@ -35,6 +38,9 @@ std::string demo_job_yaml(const std::vector<DemoPartFiles>& files) {
   std::ostringstream y;
   y << "# The fingerforge demo job: SPEC's defaults over the generated demo parts.\n"
     << "# Regenerate the parts with: fingerforge parts --out parts\n"
+    << "# The paper's housing and cover are 104 mm across at their narrowest, wider than the Franka\n"
+    << "# Hand's 80 mm stroke (the physical method's default): the demo names a long-stroke gripper.\n"
+    << kDemoGripper << "\n"
     << "parts:\n";
   for (const DemoPartFiles& f : files) {
     const bool step = f.part.paper_object.has_value();

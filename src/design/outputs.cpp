@@ -44,7 +44,7 @@ std::string csv_text(const std::string& s) {
 
 json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
   const SearchResult& r = run.result;
-  const PoseOutcome& o = r.outcomes[pi][di][k];
+  const PoseOutcome o = r.outcomes.at(pi, di, k);
   const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
   const auto c = pose_contacts(run.parts[pi], t, y, r.designs[di], o);
   json contacts = json::array();
@@ -93,7 +93,7 @@ json result_json(const DesignRun& run) {
       const PartDesignSummary& s = ds.parts[pi];
       json e{{"name", run.parts[pi].spec.name}, {"feasible_count", s.feasible}};
       json rej;
-      for (int c = 1; c <= kNumRejections; ++c) rej[check_name(static_cast<Check>(c))] = s.rejected[c - 1];
+      for (const Check c : method_checks(run.job.method)) rej[check_name(c)] = s.rejected[static_cast<int>(c) - 1];
       e["rejected"] = rej;
       e["best"] = s.best ? grasp_json(run, pi, di, *s.best, s.best_epsilon) : json(nullptr);
       e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt) : json(nullptr);
@@ -149,19 +149,22 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   // Table 4: feasible grasps per design and part, with the rejections by check.
   {
     std::ostringstream f;
-    f << "d_f,part,feasible,no_contact,contact_feasibility,base_collision,stroke,force_closure\n";
+    const std::vector<Check> checks = method_checks(run.job.method);
+    f << "d_f,part,feasible";
+    for (const Check c : checks) f << "," << check_name(c);
+    f << "\n";
     for (const DesignSummary& ds : r.summaries) {
       for (std::size_t pi = 0; pi < np; ++pi) {
         const PartDesignSummary& s = ds.parts[pi];
         f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << "," << s.feasible;
-        for (std::size_t c : s.rejected) f << "," << c;
+        for (const Check c : checks) f << "," << s.rejected[static_cast<int>(c) - 1];
         f << "\n";
       }
     }
     write_text_file(dir / "feasible_counts.csv", f.str());
   }
   auto grasp_row = [&](std::ostringstream& f, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
-    const PoseOutcome& o = r.outcomes[pi][di][k];
+    const PoseOutcome o = r.outcomes.at(pi, di, k);
     const double y = r.grid.y_o_of(k);
     f << num(r.grid.theta_of(k)) << "," << num(y) << "," << num(o.m.q_fc) << "," << num(o.m.q_com) << ","
       << num(o.m.q_r) << "," << num(o.m.q_v) << "," << num(o.m.q_net) << "," << (eps ? num(*eps) : "") << ","
@@ -196,7 +199,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
       f << num(ds.d_f) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.fs) : "");
       for (std::size_t pi = 0; pi < np; ++pi) {
         const auto& b = ds.parts[pi].best;
-        f << "," << (b ? num(r.outcomes[pi][di][*b].m.q_net) : "");
+        f << "," << (b ? num(r.outcomes.at(pi, di, *b).m.q_net) : "");
       }
       f << "\n";
     }
@@ -213,7 +216,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         f << csv_text(run.parts[pi].spec.name) << ",";
         grasp_row(f, pi, di, *s.best, s.best_epsilon);
         const auto c = pose_contacts(run.parts[pi], r.grid.theta_of(*s.best), r.grid.y_o_of(*s.best), r.designs[di],
-                                     r.outcomes[pi][di][*s.best]);
+                                     r.outcomes.at(pi, di, *s.best));
         for (const Contact& x : c) f << "," << num(x.p_O.x()) << "," << num(x.p_O.y()) << "," << num(x.p_O.z());
         f << "\n";
       }
@@ -256,7 +259,7 @@ std::string summary_text(const DesignRun& run) {
   s << buf;
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
     const PartDesignSummary& ps = r.summaries[di].parts[pi];
-    const PoseOutcome& o = r.outcomes[pi][di][*ps.best];
+    const PoseOutcome o = r.outcomes.at(pi, di, *ps.best);
     std::snprintf(buf, sizeof buf,
                   "  %-12s theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); "
                   "%zu feasible grasps\n",

@@ -9,7 +9,9 @@
 #include <atomic>
 #include <tuple>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
@@ -25,6 +27,8 @@ using nlohmann::json;
 
 // Bump when a change to the search changes any stored row, so old rows are not reused.
 inline constexpr int kRowsVersion = 1;
+// Rows per chunk of θ held in memory before they are stored (at most 64 θ per chunk).
+inline constexpr std::size_t kChunkRows = 1 << 16;
 
 namespace {
 
@@ -74,7 +78,11 @@ json job_settings_json(const Job& job) {
                                     {"bolt_hole_diameter", sh.flat.bolt_hole_diameter},
                                     {"counterbore_diameter", sh.flat.counterbore_diameter},
                                     {"counterbore_depth", sh.flat.counterbore_depth}}}};
-  j["gripper"] = {{"opening", {{"min", opt_json(job.gripper.opening_min)}, {"max", opt_json(job.gripper.opening_max)}}}};
+  j["method"] = method_name(job.method);
+  // The opening in force (under physical an unset bound is the Franka Hand's stroke).
+  j["gripper"] = {{"opening", {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
+                               {"max", opt_json(job.gripper.effective_opening_max(job.method))}}},
+                  {"force", job.gripper.force}};
   const QualityWeights& w = job.quality.weights;
   const RobustnessSettings& r = job.quality.robustness;
   j["quality"] = {{"weights", {{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}}},
@@ -134,6 +142,14 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   f.bytes(&job.quality.seed, sizeof job.quality.seed);
   f.f64(p.spec.friction);
   f.str(std::string(grasp::to_string(lp)));
+  if (job.method == Method::physical) {
+    // Only physical rows depend on these, so paper rows keep the keys they always had.
+    f.str("physical");
+    f.f64(job.gripper.effective_opening_min(job.method).value_or(-1));
+    f.f64(job.gripper.effective_opening_max(job.method).value_or(-1));
+    f.f64(job.finger.shape.base_length);
+    f.f64(job.finger.shape.tip_height);
+  }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   // A second, differently seeded pass halves the chance of a collision again.
@@ -142,6 +158,62 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   char hex2[17];
   std::snprintf(hex2, sizeof hex2, "%016llx", static_cast<unsigned long long>(g.h));
   return std::string(hex) + hex2;
+}
+
+namespace {
+
+// Measured (docs/performance.md "Size of a run"): the peak resident memory of a run is a fixed
+// part (the program, its libraries, one chunk of rows: ~75 MB) and a part per pose evaluation
+// (the outcome table's byte and the feasible grasps: 10–13 bytes on real parts), rounded up;
+// the store grows by ~231 bytes per evaluation.
+constexpr double kMemoryBytesFixed = 100e6;
+constexpr double kMemoryBytesPerEvaluation = 16.0;
+constexpr double kStoreBytesPerEvaluation = 240.0;
+
+std::string grouped(std::uint64_t n) {
+  std::string d = std::to_string(n), out;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (i > 0 && (d.size() - i) % 3 == 0) out += ',';
+    out += d[i];
+  }
+  return out;
+}
+
+std::string bytes_text(double b) {
+  char buf[32];
+  if (b >= 1e9) std::snprintf(buf, sizeof buf, "%.1f GB", b / 1e9);
+  else if (b >= 1e6) std::snprintf(buf, sizeof buf, "%.0f MB", b / 1e6);
+  else std::snprintf(buf, sizeof buf, "%.0f kB", std::max(1.0, b / 1e3));
+  return buf;
+}
+
+std::string count_of(std::uint64_t n, const char* one, const char* many) {
+  return grouped(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+RunEstimate estimate_run(const Job& job) {
+  RunEstimate e;
+  e.parts = job.parts.size();
+  e.designs = job.finger.d_f.size();
+  // The ranges' sizes without building them (a range may hold 10^7 values).
+  const auto count = [](const RangeSpec& r) {
+    return static_cast<std::uint64_t>(std::floor((r.to - r.from) / r.step + 1e-9)) + 1;
+  };
+  e.poses = count(job.grasp_space.theta) * count(job.grasp_space.y_o);
+  // In floating point first: parts × designs × poses may overflow 64 bits.
+  const double n = static_cast<double>(e.parts) * static_cast<double>(e.designs) * static_cast<double>(e.poses);
+  e.evaluations = n >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : e.parts * e.designs * e.poses;
+  e.memory_bytes = kMemoryBytesFixed + n * kMemoryBytesPerEvaluation;
+  e.store_bytes = n * kStoreBytesPerEvaluation;
+  return e;
+}
+
+std::string estimate_text(const RunEstimate& e) {
+  return count_of(e.parts, "part", "parts") + " × " + count_of(e.designs, "design", "designs") + " × " +
+         count_of(e.poses, "pose", "poses") + " = " + count_of(e.evaluations, "pose evaluation", "pose evaluations") +
+         " (about " + bytes_text(e.memory_bytes) + " of memory, " + bytes_text(e.store_bytes) + " of store)";
 }
 
 void ensure_output_dir(const fs::path& dir) {
@@ -171,6 +243,7 @@ store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double
   r.s = o.s;
   r.face = o.face;
   r.h = o.h;
+  r.finger = o.finger;
   r.q_fc = o.m.q_fc, r.q_com = o.m.q_com, r.q_r = o.m.q_r, r.q_v = o.m.q_v, r.q_net = o.m.q_net, r.v = o.m.v;
   if (o.check != Check::no_contact) {
     const auto c = pose_contacts(part, theta, y, d_f, o);
@@ -186,20 +259,10 @@ PoseOutcome from_row(const store::PoseRow& r) {
   o.s = r.s;
   o.face = r.face;
   o.h = r.h;
+  o.finger = r.finger;
   o.m = {r.q_fc, r.q_com, r.q_r, r.q_v, r.q_net, r.v};
   return o;
 }
-
-struct RowKey {
-  std::int64_t d, t, y;
-  bool operator==(const RowKey&) const = default;
-};
-struct RowKeyHash {
-  std::size_t operator()(const RowKey& k) const {
-    return static_cast<std::size_t>(mix64(static_cast<std::uint64_t>(k.d) ^ mix64(static_cast<std::uint64_t>(k.t) ^
-                                                                                   mix64(static_cast<std::uint64_t>(k.y)))));
-  }
-};
 
 json part_info_json(const PreparedPart& p) {
   const Part& part = p.part;
@@ -235,6 +298,15 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   run.job = job_in;
   const Job& job = run.job;
   job.validate();
+  // Refused before any work (issue 13): a grid that would outgrow the machine.
+  const RunEstimate estimate = estimate_run(job);
+  if (estimate.evaluations > options.max_evaluations) {
+    throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") +
+                     "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for " +
+                     estimate_text(estimate) + ", more than the limit of " + grouped(options.max_evaluations) +
+                     "; narrow those ranges, or raise the limit with --max-poses " + std::to_string(estimate.evaluations) +
+                     " if the machine has the memory");
+  }
   ensure_output_dir(options.out_dir);
   run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
   auto db = store::ResultsStore::open(run.db_path);
@@ -242,7 +314,9 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
                                                   std::to_string(db->migrated_from()) + " to " +
                                                   std::to_string(store::kSchemaVersion) +
-                                                  " (added the attachments table; its runs and rows are kept)"});
+                                                  (db->migrated_from() == 1 ? " (added the attachments table and the poses' finger column; "
+                                                                              "its runs and rows are kept)"
+                                                                            : " (added the poses' finger column; its runs and rows are kept)")});
   }
 
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
@@ -283,82 +357,96 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   r.designs = job.finger.d_f;
   const PoseGrid& g = r.grid;
   const std::size_t nt = g.theta.size(), ny = g.y_o.size(), nd = r.designs.size();
-  r.outcomes.assign(run.parts.size(), std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(nt * ny)));
+  r.outcomes = OutcomeTable(run.parts.size(), nd, nt, ny);
 
-  // What the store already has, and what is left to compute.
+  // Per part, the grid in chunks of θ: what the store already has is reused, the rest
+  // computed in parallel and stored in one transaction per chunk, so that a run that is
+  // killed loses at most the chunk in flight, and memory holds one chunk's rows, not the
+  // grid's (issue 13): the outcome table keeps a byte per pose and the feasible grasps.
+  const std::size_t chunk = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd * ny), 1, 64);
+  std::unordered_map<std::int64_t, std::size_t> y_index;
+  for (std::size_t yi = 0; yi < ny; ++yi) y_index.emplace(store::quantize(g.y_o[yi]), yi);
   std::vector<std::int64_t> part_ids(run.parts.size());
-  std::vector<std::vector<std::size_t>> todo(run.parts.size());  // θ indices per part
   double store_s = 0.0;
-  std::size_t total_tasks = 0;
-  for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
-    const auto t0 = Clock::now();
-    const PreparedPart& p = run.parts[pi];
-    store::PartRecord pr;
-    pr.cache_key = part_cache_key(p, job, options.lp);
-    pr.name = p.spec.name;
-    pr.file = p.spec.file.string();
-    pr.info_json = part_info_json(p).dump();
-    pr.warnings_json = warnings_json(p.part).dump();
-    for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
-    for (const BandPoint& b : p.band.points) pr.section.insert(pr.section.end(), {b.xy.x(), b.xy.y(), b.xy.x(), b.xy.y()});
-    part_ids[pi] = db->part_id(pr);
-    db->add_run_part(run.run_id, part_ids[pi], static_cast<int>(pi));
-    std::unordered_map<RowKey, store::PoseRow, RowKeyHash> have;
-    for (const store::PoseRow& row : db->rows(part_ids[pi])) have.emplace(RowKey{row.d_q, row.theta_q, row.y_q}, row);
-    store_s += seconds_since(t0);
-    for (std::size_t ti = 0; ti < nt; ++ti) {
-      bool complete = true;
-      for (std::size_t di = 0; di < nd && complete; ++di) {
-        for (std::size_t yi = 0; yi < ny; ++yi) {
-          auto it = have.find(RowKey{store::quantize(r.designs[di]), store::quantize(g.theta[ti]), store::quantize(g.y_o[yi])});
-          if (it == have.end()) {
-            complete = false;
-            break;
-          }
-          r.outcomes[pi][di][ti * ny + yi] = from_row(it->second);
-        }
-      }
-      if (complete) {
-        run.reused_rows += nd * ny;
-      } else {
-        todo[pi].push_back(ti);
-      }
-    }
-    total_tasks += todo[pi].size();
-  }
-
-  // Compute the rest in batches; each batch is stored in one transaction, so a run that
-  // is killed loses at most the batch in flight.
   const auto t_search = Clock::now();
-  double store_insert_s = 0.0;
   tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
   std::atomic<std::size_t> done{0};
-  const std::size_t batch = 64;
+  const std::size_t total_tasks = run.parts.size() * nt;
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
     const PreparedPart& p = run.parts[pi];
-    for (std::size_t b0 = 0; b0 < todo[pi].size(); b0 += batch) {
-      const std::size_t b1 = std::min(todo[pi].size(), b0 + batch);
+    {
+      const auto t0 = Clock::now();
+      store::PartRecord pr;
+      pr.cache_key = part_cache_key(p, job, options.lp);
+      pr.name = p.spec.name;
+      pr.file = p.spec.file.string();
+      pr.info_json = part_info_json(p).dump();
+      pr.warnings_json = warnings_json(p.part).dump();
+      for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
+      for (const BandPoint& b : p.band.points) pr.section.insert(pr.section.end(), {b.xy.x(), b.xy.y(), b.xy.x(), b.xy.y()});
+      part_ids[pi] = db->part_id(pr);
+      db->add_run_part(run.run_id, part_ids[pi], static_cast<int>(pi));
+      store_s += seconds_since(t0);
+    }
+    for (std::size_t c0 = 0; c0 < nt; c0 += chunk) {
+      const std::size_t c1 = std::min(nt, c0 + chunk), nc = c1 - c0;
+      // What the store has for these θ: slot (θ − c0, design, y_o).
+      const auto t_read = Clock::now();
+      std::unordered_map<std::int64_t, std::size_t> t_index;
+      for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(store::quantize(g.theta[ti]), ti - c0);
+      std::vector<store::PoseRow> stored;
+      std::vector<std::int32_t> slot(nc * nd * ny, -1);
+      for (std::size_t di = 0; di < nd; ++di) {
+        for (store::PoseRow& row : db->rows(part_ids[pi], store::quantize(r.designs[di]), store::quantize(g.theta[c0]),
+                                            store::quantize(g.theta[c1 - 1]))) {
+          const auto t = t_index.find(row.theta_q);
+          const auto y = y_index.find(row.y_q);
+          if (t == t_index.end() || y == y_index.end()) continue;  // another grid's row
+          slot[(t->second * nd + di) * ny + y->second] = static_cast<std::int32_t>(stored.size());
+          stored.push_back(std::move(row));
+        }
+      }
+      std::vector<std::size_t> todo;
+      std::vector<PoseOutcome> line(ny);
+      for (std::size_t ti = c0; ti < c1; ++ti) {
+        const std::int32_t* s = slot.data() + (ti - c0) * nd * ny;
+        if (std::find(s, s + nd * ny, -1) != s + nd * ny) {
+          todo.push_back(ti);
+          continue;
+        }
+        for (std::size_t di = 0; di < nd; ++di) {
+          for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = from_row(stored[static_cast<std::size_t>(s[di * ny + yi])]);
+          r.outcomes.set_row(pi, di, ti, line.data());
+        }
+        run.reused_rows += nd * ny;
+        if (options.progress) options.progress("search", ++done, total_tasks);
+      }
+      stored = {};
+      store_s += seconds_since(t_read);
+      if (todo.empty()) continue;
+      // The rest, in parallel; each θ's rows go into its own slot.
+      std::vector<std::vector<store::PoseRow>> computed(todo.size());
       arena.execute([&] {
-        tbb::parallel_for(b0, b1, [&](std::size_t k) {
-          const std::size_t ti = todo[pi][k];
+        tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+          const std::size_t ti = todo[k];
           std::vector<std::vector<PoseOutcome>> slab;
           evaluate_theta(p, job, g, ti, tws.local(), slab);
+          computed[k].reserve(nd * ny);
           for (std::size_t di = 0; di < nd; ++di) {
-            std::copy(slab[di].begin(), slab[di].end(), r.outcomes[pi][di].begin() + static_cast<long>(ti * ny));
+            r.outcomes.set_row(pi, di, ti, slab[di].data());
+            for (std::size_t yi = 0; yi < ny; ++yi) {
+              computed[k].push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
+            }
           }
           if (options.progress) options.progress("search", ++done, total_tasks);
         });
       });
       const auto t0 = Clock::now();
       std::vector<store::PoseRow> rows;
-      rows.reserve((b1 - b0) * nd * ny);
-      for (std::size_t k = b0; k < b1; ++k) {
-        const std::size_t ti = todo[pi][k];
-        for (std::size_t di = 0; di < nd; ++di) {
-          for (std::size_t yi = 0; yi < ny; ++yi) {
-            rows.push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], r.outcomes[pi][di][ti * ny + yi]));
-          }
-        }
+      rows.reserve(todo.size() * nd * ny);
+      for (auto& v : computed) {
+        rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+        v = {};
       }
       // In key order, so that the B-tree only appends.
       std::sort(rows.begin(), rows.end(), [](const store::PoseRow& a, const store::PoseRow& b) {
@@ -367,7 +455,6 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
       db->insert(part_ids[pi], rows);
       run.computed_rows += rows.size();
       store_s += seconds_since(t0);
-      store_insert_s += seconds_since(t0);
     }
   }
   arena.execute([&] { summarize(run.parts, job, r, options.lp); });
@@ -377,7 +464,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   }
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;
-  run.times.search_s = seconds_since(t_search) - store_insert_s;
+  run.times.search_s = seconds_since(t_search) - store_s;
   r.stats.search_s = run.times.search_s;
 
   const auto t_out = Clock::now();

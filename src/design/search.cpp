@@ -43,11 +43,52 @@ const char* check_name(Check c) {
     case Check::base_collision: return "base_collision";
     case Check::stroke: return "stroke";
     case Check::force_closure: return "force_closure";
+    case Check::finger_collision: return "finger_collision";
   }
   return "?";
 }
 
+std::vector<Check> method_checks(Method m) {
+  if (m == Method::paper) {
+    return {Check::no_contact, Check::contact_feasibility, Check::base_collision, Check::stroke, Check::force_closure};
+  }
+  return {Check::no_contact, Check::contact_feasibility, Check::finger_collision, Check::stroke, Check::force_closure};
+}
+
 PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
+
+OutcomeTable::OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os)
+    : np_(parts), nd_(designs), nt_(thetas), ny_(y_os),
+      checks_(parts * designs * thetas * y_os, static_cast<std::uint8_t>(Check::no_contact)),
+      feasible_(parts * designs * thetas) {}
+
+void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t theta, const PoseOutcome* row) {
+  std::uint8_t* c = checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
+  auto& f = feasible_[(part * nd_ + design) * nt_ + theta];
+  f.clear();
+  for (std::size_t y = 0; y < ny_; ++y) {
+    c[y] = static_cast<std::uint8_t>(row[y].check);
+    if (row[y].feasible()) f.emplace_back(static_cast<std::uint32_t>(y), row[y]);
+  }
+  f.shrink_to_fit();
+}
+
+PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t pose) const {
+  PoseOutcome o;
+  o.check = check(part, design, pose);
+  if (o.check != Check::feasible) return o;
+  const auto& f = feasible_[(part * nd_ + design) * nt_ + pose / ny_];
+  const auto y = static_cast<std::uint32_t>(pose % ny_);
+  const auto it = std::lower_bound(f.begin(), f.end(), y, [](const auto& e, std::uint32_t v) { return e.first < v; });
+  FF_ASSERT(it != f.end() && it->first == y, "a feasible pose has its outcome");
+  return it->second;
+}
+
+std::size_t OutcomeTable::bytes() const {
+  std::size_t b = checks_.capacity() + feasible_.capacity() * sizeof(feasible_[0]);
+  for (const auto& f : feasible_) b += f.capacity() * sizeof(f[0]);
+  return b;
+}
 
 PreparedPart& PreparedPart::operator=(PreparedPart&& o) noexcept {
   spec = std::move(o.spec);
@@ -56,6 +97,7 @@ PreparedPart& PreparedPart::operator=(PreparedPart&& o) noexcept {
   section = std::move(o.section);
   section_index = SectionIndex(section);  // rebuilt: it points into this part's section
   band = std::move(o.band);
+  sweep = std::move(o.sweep);
   part_key = o.part_key;
   quality = o.quality;
   model = std::move(o.model);
@@ -70,6 +112,7 @@ PreparedPart& PreparedPart::operator=(const PreparedPart& o) {
   section = o.section;
   section_index = SectionIndex(section);
   band = o.band;
+  sweep = o.sweep;
   part_key = o.part_key;
   quality = o.quality;
   model = o.model;
@@ -96,6 +139,12 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
   } else {
     p.section = cross_section(p.part.mesh_O, p.z_c);
     p.section_index = SectionIndex(p.section);
+  }
+  if (job.method == Method::physical) {
+    // §11.2: the plates reach from the tips' bottom edge up past the part's top.
+    const double z_lo = p.z_c - job.finger.shape.tip_height / 2.0;
+    p.sweep = p.part.is_point_cloud ? SweepIndex(p.part.cloud_O, z_lo, p.part.z_top)
+                                    : SweepIndex(p.part.mesh_O, z_lo, p.part.z_top);
   }
   p.part_key = fnv1a64(spec.name);
   const Vec3 e = p.part.bbox_O.extents();
@@ -181,7 +230,13 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
   const FingerSettings& fs = job.finger;
   const QualityWeights& w = job.quality.weights;
-  const GripperSettings& grip = job.gripper;
+  const std::optional<double> open_min = job.gripper.effective_opening_min(job.method);
+  const std::optional<double> open_max = job.gripper.effective_opening_max(job.method);
+  const bool physical = job.method == Method::physical;
+  // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
+  std::optional<OrientedSweep> sweep;
+  std::vector<std::optional<SweepExtent>> plate(physical ? grid.y_o.size() : 0);
+  const double half_plate = fs.shape.base_length / 2.0;
   std::unordered_map<double, LineHits> cache;
   cache.reserve(grid.y_o.size() * (1 + 2 * fs.d_f.size()));
   auto hits = [&](double l) -> const LineHits& {
@@ -215,18 +270,32 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
         o.check = Check::contact_feasibility;
         continue;
       }
-      // 3. Finger-base collision (§5.2), exact on the section.
       const double s_tips = std::max(h2.s, h3.s);
-      const std::optional<double> sup = os.max_s_in_open_strip(y - d_f / 2, y + d_f / 2);
-      o.h = sup ? *sup - s_tips : 0.0;
-      if (!(o.h <= fs.tip_depth + kLengthSlack)) {
-        o.check = Check::base_collision;
-        continue;
+      if (!physical) {
+        // 3. Finger-base collision (§5.2), exact on the section.
+        const std::optional<double> sup = os.max_s_in_open_strip(y - d_f / 2, y + d_f / 2);
+        o.h = sup ? *sup - s_tips : 0.0;
+        if (!(o.h <= fs.tip_depth + kLengthSlack)) {
+          o.check = Check::base_collision;
+          continue;
+        }
+      } else {
+        // 3'. Finger collision over both plates, swept along the closing direction (§11.2).
+        if (!sweep) sweep.emplace(part.sweep, theta);
+        if (!plate[yi]) plate[yi] = sweep->extent(y - half_plate, y + half_plate);
+        const SweepExtent& e = *plate[yi];
+        const double h_1 = e.any ? h1.s - e.min_s : 0.0;  // u_1 = −x_g, a_1 = −s_1
+        const double h_2 = e.any ? e.max_s - s_tips : 0.0;  // u_2 = +x_g, a_2 = max(s_2, s_3)
+        o.finger = h_2 > h_1 ? 2 : 1;
+        o.h = std::max(h_1, h_2);
+        if (!(o.h <= fs.tip_depth + kLengthSlack)) {
+          o.check = Check::finger_collision;
+          continue;
+        }
       }
-      // 4. Gripper stroke (only when the job names the opening range).
+      // 4. Gripper stroke (when the job names the opening range; always under physical).
       const double opening = s_tips - h1.s;
-      if ((grip.opening_min && opening < *grip.opening_min - kLengthSlack) ||
-          (grip.opening_max && opening > *grip.opening_max + kLengthSlack)) {
+      if ((open_min && opening < *open_min - kLengthSlack) || (open_max && opening > *open_max + kLengthSlack)) {
         o.check = Check::stroke;
         continue;
       }
@@ -298,6 +367,27 @@ double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, g
   return qr.epsilon ? qr.epsilon->epsilon : 0.0;
 }
 
+// The check that rules a part out (issue 13): the last one, in the method's order, that
+// rejected any pose — it rejected every pose that passed all the checks before it.
+std::string decisive_rejection(const PartDesignSummary& s, Method method, std::size_t poses) {
+  const std::vector<Check> order = method_checks(method);
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (s.rejected[static_cast<int>(order[i]) - 1] > 0) last = i;
+  }
+  const std::size_t n = s.rejected[static_cast<int>(order[last]) - 1];
+  std::string t = std::string(check_name(order[last])) + " rejects ";
+  t += n == 1 ? std::string("the 1 pose") : "all " + std::to_string(n) + " poses";
+  if (last > 0) {
+    t += n == 1 ? " that passes" : " that pass";
+    t += last == 1 ? " " + std::string(check_name(order[0])) : " the checks before it";
+    t += " (of " + std::to_string(poses) + ")";
+  } else if (n != poses) {
+    t += " (of " + std::to_string(poses) + ")";
+  }
+  return t;
+}
+
 std::string join_parts(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "; " : "") + v[i];
@@ -318,28 +408,30 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
     double sum = 0.0;
     for (std::size_t pi = 0; pi < parts.size(); ++pi) {
       PartDesignSummary& s = ds.parts[pi];
-      const auto& outs = r.outcomes[pi][di];
-      for (std::size_t k = 0; k < outs.size(); ++k) {
-        const PoseOutcome& o = outs[k];
-        if (!o.feasible()) {
-          ++s.rejected[static_cast<int>(o.check) - 1];
-          continue;
-        }
+      const std::size_t n = r.outcomes.poses();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Check c = r.outcomes.check(pi, di, k);
+        if (c != Check::feasible) ++s.rejected[static_cast<int>(c) - 1];
+      }
+      Measures best_m, worst_m;
+      r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
         ++s.feasible;
         const double t = g.theta_of(k), y = g.y_o_of(k);
-        if (!s.best || ranks_above(o.m, t, y, outs[*s.best].m, g.theta_of(*s.best), g.y_o_of(*s.best))) s.best = k;
-        if (!s.worst || ranks_below(o.m, t, y, outs[*s.worst].m, g.theta_of(*s.worst), g.y_o_of(*s.worst))) {
-          s.worst = k;
+        if (!s.best || ranks_above(o.m, t, y, best_m, g.theta_of(*s.best), g.y_o_of(*s.best))) {
+          s.best = k;
+          best_m = o.m;
         }
-      }
+        if (!s.worst || ranks_below(o.m, t, y, worst_m, g.theta_of(*s.worst), g.y_o_of(*s.worst))) {
+          s.worst = k;
+          worst_m = o.m;
+        }
+      });
       if (s.best) {
-        sum += outs[*s.best].m.q_net;
+        sum += best_m.q_net;
       } else {
         all = false;
-        const auto most = std::max_element(s.rejected.begin(), s.rejected.end()) - s.rejected.begin();
-        why.push_back("part '" + parts[pi].spec.name + "' has no feasible grasp (most poses fail " +
-                      check_name(static_cast<Check>(most + 1)) + ": " + std::to_string(s.rejected[most]) + " of " +
-                      std::to_string(outs.size()) + ")");
+        why.push_back("part '" + parts[pi].spec.name + "' has no feasible grasp: " +
+                      decisive_rejection(s, job.method, n));
       }
     }
     ds.feasible_for_set = all && !parts.empty();
@@ -360,7 +452,7 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
       PartDesignSummary& s = r.summaries[di].parts[pi];
       const std::size_t k = *s.best;
       s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), r.designs[di],
-                                                           r.outcomes[pi][di][k]),
+                                                           r.outcomes.at(pi, di, k)),
                                   tws.local());
     });
   }
@@ -390,34 +482,40 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
   double sum_q = 0, sum_e = 0;
   std::size_t n_q = 0, n_e = 0;
   for (std::size_t pi = 0; pi < parts.size(); ++pi) {
-    const auto& outs = r.outcomes[pi][dc];
-    std::vector<std::size_t> feas;
-    for (std::size_t k = 0; k < outs.size(); ++k) {
-      if (outs[k].feasible()) feas.push_back(k);
-    }
+    // The chosen design's feasible grasps of this part (index i into these vectors).
+    std::vector<std::size_t> pose;
+    std::vector<PoseOutcome> outs;
+    r.outcomes.for_each_feasible(pi, dc, [&](std::size_t k, const PoseOutcome& o) {
+      pose.push_back(k);
+      outs.push_back(o);
+    });
     std::vector<double> eps(outs.size(), 0.0);
     // ε for every feasible grasp of the chosen design, in parallel (deterministic per slot);
     // the best grasp's is known already.
     const PartDesignSummary& cs = r.summaries[dc].parts[pi];
     tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
-    tbb::parallel_for(std::size_t{0}, feas.size(), [&](std::size_t i) {
-      const std::size_t k = feas[i];
+    tbb::parallel_for(std::size_t{0}, outs.size(), [&](std::size_t i) {
+      const std::size_t k = pose[i];
       if (cs.best && k == *cs.best && cs.best_epsilon) {
-        eps[k] = *cs.best_epsilon;
+        eps[i] = *cs.best_epsilon;
         return;
       }
-      eps[k] = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), d_f, outs[k]), tws.local());
+      eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), d_f, outs[i]), tws.local());
     });
-    auto by_q = feas, by_e = feas;
+    std::vector<std::size_t> by_q(outs.size());
+    std::iota(by_q.begin(), by_q.end(), std::size_t{0});
+    auto by_e = by_q;
     std::sort(by_q.begin(), by_q.end(), [&](std::size_t a, std::size_t b) {
-      return ranks_above(outs[a].m, g.theta_of(a), g.y_o_of(a), outs[b].m, g.theta_of(b), g.y_o_of(b));
+      return ranks_above(outs[a].m, g.theta_of(pose[a]), g.y_o_of(pose[a]), outs[b].m, g.theta_of(pose[b]),
+                         g.y_o_of(pose[b]));
     });
     std::sort(by_e.begin(), by_e.end(), [&](std::size_t a, std::size_t b) {
-      return eps_above(eps[a], g.theta_of(a), g.y_o_of(a), eps[b], g.theta_of(b), g.y_o_of(b));
+      return eps_above(eps[a], g.theta_of(pose[a]), g.y_o_of(pose[a]), eps[b], g.theta_of(pose[b]), g.y_o_of(pose[b]));
     });
     PartComparison pc;
-    auto row = [&](std::size_t k) {
-      return RankedGrasp{k, g.theta_of(k), g.y_o_of(k), outs[k].m.q_net, eps[k],
+    auto row = [&](std::size_t i) {
+      const std::size_t k = pose[i];
+      return RankedGrasp{k, g.theta_of(k), g.y_o_of(k), outs[i].m.q_net, eps[i],
                          grasp::weight_moment(parts[pi].spec.mass_g, g.y_o_of(k), job.quality.gravity)};
     };
     for (std::size_t i = 0; i < std::min<std::size_t>(3, by_q.size()); ++i) {
@@ -442,7 +540,7 @@ SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job, 
   r.grid = make_grid(job.grasp_space);
   r.designs = job.finger.d_f;
   const std::size_t nt = r.grid.theta.size(), ny = r.grid.y_o.size(), nd = r.designs.size();
-  r.outcomes.assign(parts.size(), std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(nt * ny)));
+  r.outcomes = OutcomeTable(parts.size(), nd, nt, ny);
   const std::size_t tasks = parts.size() * nt;
   std::atomic<std::size_t> done{0};
   tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
@@ -454,9 +552,7 @@ SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job, 
       for (std::size_t task = br.begin(); task != br.end(); ++task) {
         const std::size_t pi = task / nt, ti = task % nt;
         evaluate_theta(parts[pi], job, r.grid, ti, ws, slab);
-        for (std::size_t di = 0; di < nd; ++di) {
-          std::copy(slab[di].begin(), slab[di].end(), r.outcomes[pi][di].begin() + static_cast<long>(ti * ny));
-        }
+        for (std::size_t di = 0; di < nd; ++di) r.outcomes.set_row(pi, di, ti, slab[di].data());
         const std::size_t n = ++done;
         if (options.progress) options.progress(n, tasks);
       }

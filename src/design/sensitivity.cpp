@@ -34,19 +34,17 @@ std::string num(double v) {
 // The best feasible pose of one part and design under `w`; SPEC §7's order.
 std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi, std::size_t di,
                                            const QualityWeights& w) {
-  const auto& outs = r.outcomes[pi][di];
   std::optional<SensitivityGrasp> best;
   Measures best_m;
-  for (std::size_t k = 0; k < outs.size(); ++k) {
-    if (!outs[k].feasible()) continue;
-    Measures m = outs[k].m;
+  r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
+    Measures m = o.m;
     m.q_net = q_net_under(m, w);
     const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
     if (!best || ranks_above(m, t, y, best_m, best->theta, best->y_o)) {
       best = SensitivityGrasp{k, t, y, m.q_net};
       best_m = m;
     }
-  }
+  });
   return best;
 }
 
@@ -72,7 +70,7 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
   s.step = step;
   s.base = base;
   const std::size_t nd = r.designs.size();
-  const std::size_t np = r.outcomes.size();
+  const std::size_t np = r.outcomes.parts();
   FF_ASSERT(r.summaries.size() == nd, "weight_sensitivity needs the summaries (run_search or summarize)");
   for (int wi = 0; wi < kNumWeights; ++wi) {
     for (const double delta : {-step, step}) {

@@ -22,6 +22,7 @@ const char* check_label(int check) {
     case 3: return "finger-base collision";
     case 4: return "gripper stroke";
     case 5: return "no force closure";
+    case 6: return "finger collision";
     default: return "?";
   }
 }
@@ -30,7 +31,8 @@ namespace {
 
 // The JSON key of each rejection in result.json, by check id.
 constexpr const char* kCheckKeys[kNumChecks] = {"feasible",       "no_contact", "contact_feasibility",
-                                               "base_collision", "stroke",     "force_closure"};
+                                               "base_collision", "stroke",     "force_closure",
+                                               "finger_collision"};
 
 Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
 
@@ -148,6 +150,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
     d.y_o = range_values(settings.at("grasp_space").at("y_o"));
     d.weights = weights(settings.at("quality").at("weights"));
     d.gravity = settings.at("quality").value("gravity", 9.81);
+    if (settings.value("method", std::string("paper")) == "physical") d.checks = {1, 2, 6, 4, 5};
     const json& finger = settings.at("finger");
     d.finger.tip_depth = finger.at("tip_depth").get<double>();
     // The printable finger's shape (finger.shape, docs/fingers.md) when the run stored it.

@@ -62,6 +62,7 @@ CellStyle reject_style(int check) {
     case 2: return {{0.87, 0.87, 0.87}, {0.87, 0.87, 0.87}, Hatch::none};             // contact feasibility
     case 3: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};         // base collision
     case 4: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::horizontal};       // stroke
+    case 6: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};         // finger collision (its place)
     default: return {{0.70, 0.70, 0.70}, {0.25, 0.25, 0.25}, Hatch::cross};           // force closure
   }
 }
@@ -325,7 +326,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     }
     cairo_save(cr);
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-    for (int check = 1; check < kNumChecks; ++check) {
+    for (const int check : d.checks) {
       if (!count[check]) continue;
       runs([check](const PoseCell& c) { return c.present && c.check == check; });
       const CellStyle s = reject_style(check);
@@ -401,7 +402,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     set(cr, kText);
     text(cr, lx, ly - 2, "rejected by", 9.5, Align::left, VAlign::baseline, true);
     ly += 12;
-    for (int c = 1; c < kNumChecks; ++c) swatch(reject_style(c), std::string(check_label(c)) + " (" + std::to_string(count[c]) + ")");
+    for (const int c : d.checks) swatch(reject_style(c), std::string(check_label(c)) + " (" + std::to_string(count[c]) + ")");
     if (missing) swatch({kWhite, {0.55, 0.55, 0.55}, Hatch::dots}, "not in the store (" + std::to_string(missing) + ")");
     ly += 4;
     set(cr, kBlack);

@@ -96,18 +96,19 @@ TEST_F(BadInput, OpenMeshWithoutCom) {
 
 TEST_F(BadInput, MetresDeclaredAsMmWarnsAndRunsOn) {
   write_stl_binary(test::extrude_polygon(test::rectangle_polygon(0.06, 0.04), 0, 0.015), dir_ / "parts/m.stl");
-  // Read as mm the part is 0.06 mm across; a job scaled to that size still runs.
+  // Read as mm the part is 0.06 mm across: loading it warns and goes on.
+  const auto r = test::run_fingerforge("inspect '" + (dir_ / "parts/m.stl").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find("the part is 0.06 mm across read in mm, implausibly small; it is likely in m (60 mm "
+                                 "across): give units m"),
+            std::string::npos)
+      << r.out << r.err;
+  // A job scaled to that size asks for a finger no one can print (issue 13): refused.
   const fs::path p = dir_ / "metres.yaml";
   test::write_text(p, "grasp_space: {depth: 0.005, y_o: {from: -0.01, to: 0.01, step: 0.001}}\n"
                       "finger: {d_f: [0.011], tip_depth: 0.003, contact_tolerance: 0.0001}\n"
                       "parts:\n  - {name: p, file: parts/m.stl, mass: 100}\n");
-  const auto ok = design(p.string());
-  ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_NE(ok.err.find("the part is 0.06 mm across read in mm, implausibly small; it is likely in m (60 mm across): "
-                        "give units m"),
-            std::string::npos)
-      << ok.err;
-  EXPECT_NE(ok.out.find("chosen design"), std::string::npos) << ok.out;
+  expect_error(design(p.string()), "metres.yaml:2: finger.d_f: 0.011 mm is too narrow for the finger");
 }
 
 TEST_F(BadInput, ContactDepthOutsideThePart) {
@@ -157,25 +158,27 @@ TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
   sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   expect_error(design(job("parts/rect.stl")),
-               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 2");
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 3");
 }
 
-// A store of the previous schema (1: no attachments) is migrated with a warning and the run
-// finishes, reusing its rows.
+// A store of an earlier schema (1: no attachments, no poses' finger column) is migrated with a
+// warning and the run finishes, reusing its rows.
 TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   const auto first = design(job("parts/rect.stl"));
   ASSERT_EQ(first.exit_code, 0) << first.err;
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path("out/fingerforge.db").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE attachments; UPDATE meta SET value='1' WHERE key='schema_version'", nullptr,
-                         nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db,
+                         "ALTER TABLE poses DROP COLUMN finger; DROP TABLE attachments; "
+                         "UPDATE meta SET value='1' WHERE key='schema_version'",
+                         nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
   const auto r = design(job("parts/rect.stl"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") +
-                       ": results store migrated from schema version 1 to 2 (added the attachments table; its runs "
-                       "and rows are kept)"),
+                       ": results store migrated from schema version 1 to 3 (added the attachments table and the "
+                       "poses' finger column; its runs and rows are kept)"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;

@@ -58,8 +58,8 @@ TEST(DesignRun, AddingAPartComputesOnlyThatPart) {
   for (std::size_t p = 0; p < 2; ++p) {
     for (std::size_t d = 0; d < 4; ++d) {
       for (std::size_t k = 0; k < a.result.grid.size(); ++k) {
-        ASSERT_EQ(a.result.outcomes[p][d][k].m.q_net, b.result.outcomes[p][d][k].m.q_net);
-        ASSERT_EQ(a.result.outcomes[p][d][k].check, b.result.outcomes[p][d][k].check);
+        ASSERT_EQ(a.result.outcomes.at(p, d, k).m.q_net, b.result.outcomes.at(p, d, k).m.q_net);
+        ASSERT_EQ(a.result.outcomes.at(p, d, k).check, b.result.outcomes.at(p, d, k).check);
       }
     }
   }
@@ -188,7 +188,9 @@ TEST(DemoCli, DemoJobRunsEndToEnd) {
     for (const auto& p : d["parts"]) {
       EXPECT_TRUE(p["feasible_count"].is_number_integer());
       std::size_t total = p["feasible_count"].get<std::size_t>();
-      for (const char* k : {"no_contact", "contact_feasibility", "base_collision", "stroke", "force_closure"}) {
+      // The default method's checks: the finger collision in place of the paper's check 3.
+      ASSERT_EQ(p["rejected"].size(), 5u);
+      for (const char* k : {"no_contact", "contact_feasibility", "finger_collision", "stroke", "force_closure"}) {
         total += p["rejected"][k].get<std::size_t>();
       }
       EXPECT_EQ(total, 63u * 21u);

@@ -51,6 +51,7 @@ TEST(PointCloud, SortedAndScannedQueriesAgreeBitwise) {
 
 TEST(PointCloud, BoxCloudGraspsLikeTheBoxMesh) {
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = {22};
   job.grasp_space.depth = 2;
   PartSpec spec;
@@ -73,14 +74,14 @@ TEST(PointCloud, BoxCloudGraspsLikeTheBoxMesh) {
   // At θ = 0 both tips are on the +x wall when |y_o| + 11 ≤ 20: 19 poses, for both.
   std::size_t cloud_at_zero = 0, mesh_at_zero = 0;
   for (std::size_t yi = 0; yi < rc.grid.y_o.size(); ++yi) {
-    cloud_at_zero += rc.outcomes[0][0][yi].feasible() ? 1 : 0;
-    mesh_at_zero += rm.outcomes[0][0][yi].feasible() ? 1 : 0;
+    cloud_at_zero += rc.outcomes.at(0, 0, yi).feasible() ? 1 : 0;
+    mesh_at_zero += rm.outcomes.at(0, 0, yi).feasible() ? 1 : 0;
   }
   EXPECT_EQ(mesh_at_zero, 19u);
   EXPECT_EQ(cloud_at_zero, 19u);
   // The same contacts (the walls are sampled on the lines' planes) and measures.
-  const PoseOutcome& a = rc.outcomes[0][0][10];  // θ = 0, y_o = 0
-  const PoseOutcome& b = rm.outcomes[0][0][10];
+  const PoseOutcome& a = rc.outcomes.at(0, 0, 10);  // θ = 0, y_o = 0
+  const PoseOutcome& b = rm.outcomes.at(0, 0, 10);
   ASSERT_TRUE(a.feasible());
   ASSERT_TRUE(b.feasible());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.s[i], b.s[i], 1e-9);

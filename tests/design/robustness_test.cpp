@@ -537,6 +537,7 @@ SlowTally against_slow_reference(const PreparedPart& p, const Job& job, const Po
 
 TEST(Robustness, SliverSpikesAndVertexContactsMatchHandAndSlowReference) {
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = {5, 8, 15};
   const TriangleMesh mesh = extrude_simple(sliver_polygon(), -10, 10);
   // The sliver faces survive loading: nothing is welded or dropped.
@@ -613,6 +614,7 @@ TEST(Robustness, ContactPlaneThroughARingOfVertices) {
   // from other triangles); and the slow reference agrees with its barycentric bounds widened
   // everywhere.
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = {5, 8, 15};
   const PreparedPart plain = prepared("sliver", extrude_simple(sliver_polygon(), -10, 10), job, Vec3::Zero());
   const PreparedPart ring = prepared("sliver", extrude_simple(sliver_polygon(), -10, 10, {5.0}), job, Vec3::Zero());
@@ -687,7 +689,7 @@ void expect_box_closed_form(const PreparedPart& p, const Job& job, const SearchR
     std::size_t want_feasible = 0, corner_hits = 0, corner_misses = 0;
     for (std::size_t yi = 0; yi < ny; ++yi) {
       const double y = g.y_o[yi];
-      const PoseOutcome& o = r.outcomes[0][di][yi];
+      const PoseOutcome& o = r.outcomes.at(0, di, yi);
       const std::string where = what + " d_f " + std::to_string(d_f) + " y_o " + std::to_string(y);
       expect_finite(o, where);
       const bool touches = std::abs(y) + d_f / 2 <= b;
@@ -722,14 +724,14 @@ void expect_box_closed_form(const PreparedPart& p, const Job& job, const SearchR
     ASSERT_TRUE(s.best.has_value()) << what;
     EXPECT_EQ(g.theta_of(*s.best), 0.0) << what << " d_f " << d_f;
     EXPECT_EQ(g.y_o_of(*s.best), 0.0) << what << " d_f " << d_f;
-    const Measures& m = r.outcomes[0][di][*s.best].m;
+    const Measures& m = r.outcomes.at(0, di, *s.best).m;
     EXPECT_NEAR(m.q_net, 17.0 / 24.0, 1e-9) << what;
     EXPECT_NEAR(r.summaries[di].fs, 17.0 / 24.0, 1e-9) << what;
     // Every other feasible grasp has both tips on one face within τ/d_f rad of its normal,
     // or the tips on two faces either side of a corner (their s equal within τ by chance):
     // no frictionless equilibrium there, and a lower Q_net.
     for (std::size_t k = ny; k < g.size(); ++k) {
-      const PoseOutcome& o = r.outcomes[0][di][k];
+      const PoseOutcome& o = r.outcomes.at(0, di, k);
       if (!o.feasible()) continue;
       const std::string where = what + " d_f " + std::to_string(d_f) + " theta " + std::to_string(g.theta_of(k)) +
                                 " y_o " + std::to_string(g.y_o_of(k));
@@ -752,6 +754,7 @@ TEST(Robustness, TinyAndHugeBoxesMatchTheClosedFormAndEachOther) {
   // 60 × 36 × 18 mm, and the same box at 1/60 (1 mm long) and 100/3 (2 m long), every
   // length setting scaled with it; d_f = 26 puts a tip exactly on the box's corner at y_o = ±5.
   Job base;
+  base.method = Method::paper;  // SPEC §§1–9
   base.finger.d_f = {5, 11, 26};
   const double scales[] = {1.0, 1.0 / 60.0, 100.0 / 3.0};
   std::vector<Job> jobs;
@@ -794,6 +797,7 @@ TEST(Robustness, TwoMetreBoxWithDefaultSettings) {
   // A 2000 × 1200 × 600 mm box with the default job (d_f 5 … 33 mm, y_o ±10 mm, depth 5 mm)
   // except the weights: the closed form above, for designs 60 to 400 times smaller than it.
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.quality.weights = {0.5, 0.5, 0, 0};
   const PreparedPart p = prepared("big", test::box_mesh(2000, 1200, 600, Vec3(-1000, 250, 40)), job);
   SearchOptions one;
@@ -810,6 +814,7 @@ TEST(Robustness, ScaledRandomPartsAgree) {
   std::mt19937_64 rng(7001);
   for (int i = 0; i < 2; ++i) {
     Job job;
+    job.method = Method::paper;  // SPEC §§1–9
     job.finger.d_f = {5, 13};
     job.finger.contact_tolerance = 1.0;
     const TriangleMesh mesh = extrude_simple(random_polygon(rng, false), 0, 25);
@@ -852,6 +857,7 @@ TEST(Robustness, PartsFarFromTheFileOriginGiveTheSameResults) {
   // the same (θ, y_o).
   std::mt19937_64 rng(9002);
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = {5, 11, 21};
   job.finger.contact_tolerance = 0.5;
   const std::vector<std::pair<std::string, TriangleMesh>> meshes = {
@@ -913,6 +919,7 @@ TEST(Robustness, TurningAPartByWholeThetaStepsShiftsItsPoseGrid) {
   int parts = 0;
   for (int i = 0; i < 18; ++i) {
     Job job;
+    job.method = Method::paper;  // SPEC §§1–9
     job.finger.d_f = {5, 9, 15};
     job.finger.contact_tolerance = taus[i % 3];
     job.quality.weights = {0.5, 0.5, 0, 0};

@@ -12,6 +12,7 @@ namespace {
 
 Job job_with(std::vector<double> d_f, double mu = 0.6) {
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = std::move(d_f);
   (void)mu;
   return job;
@@ -38,10 +39,10 @@ TEST(Search, DiscMeasuresHardlyDependOnTheta) {
   job.grasp_space.y_o = {0, 0, 1};
   const PreparedPart disc = prism_part("disc", test::extrude_polygon(test::ellipse_polygon(40, 40, 720), 0, 20), job);
   const SearchResult r = run_search({disc}, job);
-  const auto& outs = r.outcomes[0][0];
-  ASSERT_EQ(outs.size(), 63u);
+  ASSERT_EQ(r.outcomes.poses(), 63u);
   double lo_fc = 1, hi_fc = 0, lo_com = 1, hi_com = 0;
-  for (const PoseOutcome& o : outs) {
+  for (std::size_t k = 0; k < r.outcomes.poses(); ++k) {
+    const PoseOutcome o = r.outcomes.at(0, 0, k);
     ASSERT_TRUE(o.feasible()) << check_name(o.check);
     lo_fc = std::min(lo_fc, o.m.q_fc), hi_fc = std::max(hi_fc, o.m.q_fc);
     lo_com = std::min(lo_com, o.m.q_com), hi_com = std::max(hi_com, o.m.q_com);
@@ -78,7 +79,7 @@ TEST(Search, RectangleTipsTouchTogetherOnlyOnSquareFlatsOrLowCorners) {
     const double d_f = r.designs[di];
     std::size_t at_zero = 0;
     for (std::size_t k = 0; k < g.size(); ++k) {
-      const PoseOutcome& o = r.outcomes[0][di][k];
+      const PoseOutcome& o = r.outcomes.at(0, di, k);
       // Everything the fast path passes to force closure, the slow path passes too, and
       // the other way round.
       const Check slow = slow_checks(rect, job, g.theta_of(k), g.y_o_of(k), d_f);
@@ -113,6 +114,7 @@ TEST(Search, EllipseIsRobustAcrossItsMinorAxisNotItsMajor) {
 
 TEST(Search, FeasibleCountsFallWithDf) {
   Job job;  // the default design space 5 … 33
+  job.method = Method::paper;  // SPEC §§1–9
   const PreparedPart e = prism_part("e", test::extrude_polygon(test::ellipse_polygon(45, 30, 400), 0, 20), job);
   const SearchResult r = run_search({e}, job);
   const std::size_t first = feasible_count(r, 0, 0), last = feasible_count(r, 0, r.designs.size() - 1);
@@ -125,6 +127,7 @@ TEST(Search, FeasibleCountsFallWithDf) {
 
 TEST(Search, ASmallPartCapsTheDesign) {
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   const PreparedPart big = prism_part("big", test::extrude_polygon(test::ellipse_polygon(50, 35, 400), 0, 25), job);
   const PreparedPart small = prism_part("small", test::extrude_polygon(test::ellipse_polygon(9, 6, 200), 0, 10), job);
   const SearchResult alone = run_search({big}, job);
@@ -143,13 +146,14 @@ TEST(Search, ASmallPartCapsTheDesign) {
   EXPECT_NE(over.why_infeasible.find("part 'small' has no feasible grasp"), std::string::npos) << over.why_infeasible;
   // FS is the mean of the per-part best Q_net.
   const DesignSummary& c = both.summaries[*both.chosen];
-  const double mean = (both.outcomes[0][*both.chosen][*c.parts[0].best].m.q_net +
-                       both.outcomes[1][*both.chosen][*c.parts[1].best].m.q_net) / 2;
+  const double mean = (both.outcomes.at(0, *both.chosen, *c.parts[0].best).m.q_net +
+                       both.outcomes.at(1, *both.chosen, *c.parts[1].best).m.q_net) / 2;
   EXPECT_DOUBLE_EQ(c.fs, mean);
 }
 
 TEST(Search, IdenticalOnOneAndTwoThreads) {
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.finger.d_f = {7, 13, 21};
   const PreparedPart a = prism_part("a", test::extrude_polygon(test::ellipse_polygon(40, 25, 300), 0, 20), job);
   const PreparedPart b = prism_part("b", test::extrude_polygon(test::rectangle_polygon(50, 30), 0, 15), job);
@@ -161,8 +165,8 @@ TEST(Search, IdenticalOnOneAndTwoThreads) {
   for (std::size_t p = 0; p < 2; ++p) {
     for (std::size_t d = 0; d < 3; ++d) {
       for (std::size_t k = 0; k < r1.grid.size(); ++k) {
-        const PoseOutcome& x = r1.outcomes[p][d][k];
-        const PoseOutcome& y = r2.outcomes[p][d][k];
+        const PoseOutcome& x = r1.outcomes.at(p, d, k);
+        const PoseOutcome& y = r2.outcomes.at(p, d, k);
         ASSERT_EQ(x.check, y.check);
         ASSERT_EQ(x.s, y.s);
         ASSERT_EQ(x.m.q_net, y.m.q_net);

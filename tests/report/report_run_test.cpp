@@ -24,8 +24,10 @@ Job small_job(const fs::path& dir, std::vector<double> d_f) {
   write_stl_binary(test::extrude_polygon(test::rectangle_polygon(70, 50), 0, 12), dir / "parts" / "plate.stl");
   write_stl_binary(test::extrude_polygon(test::ellipse_polygon(18, 14, 120), 0, 10), dir / "parts" / "puck.stl");
   Job job;
+  job.method = Method::paper;  // SPEC §§1–9
   job.path = dir / "job.yaml";
   job.finger.d_f = std::move(d_f);
+  job.finger.shape.base_length = 70;  // a finger that carries d_f = 60
   job.grasp_space.theta = {0.0, 6.2, 0.2};
   job.grasp_space.y_o = {-6, 6, 2};
   for (const char* n : {"plate", "puck"}) {
@@ -111,7 +113,7 @@ TEST(ReportRun, LoadsWhatTheRunStored) {
       EXPECT_EQ(r.feasible, s.feasible);
       ASSERT_EQ(r.best.has_value(), s.best.has_value());
       if (!s.best) continue;
-      const PoseOutcome& o = run.result.outcomes[pi][di][*s.best];
+      const PoseOutcome& o = run.result.outcomes.at(pi, di, *s.best);
       EXPECT_EQ(r.best->q_net, o.m.q_net);
       EXPECT_EQ(r.best->theta, run.result.grid.theta_of(*s.best));
       // The map's cell of the best grasp holds the same Q_net and is feasible.

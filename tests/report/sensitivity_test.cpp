@@ -24,8 +24,9 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
   r.grid.y_o = {-2, -1, 0, 1, 2};
   for (std::size_t i = 0; i < nd; ++i) r.designs.push_back(5.0 + 2.0 * static_cast<double>(i));
   std::uniform_real_distribution<double> u(0, 1);
-  r.outcomes.assign(np, std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(r.grid.size())));
-  for (auto& part : r.outcomes) {
+  std::vector<std::vector<std::vector<PoseOutcome>>> dense(
+      np, std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(r.grid.size())));
+  for (auto& part : dense) {
     for (auto& design : part) {
       for (PoseOutcome& o : design) {
         if (u(rng) < 0.35) {
@@ -43,6 +44,13 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
       }
     }
   }
+  const std::size_t nt = r.grid.theta.size(), ny = r.grid.y_o.size();
+  r.outcomes = OutcomeTable(np, nd, nt, ny);
+  for (std::size_t pi = 0; pi < np; ++pi) {
+    for (std::size_t di = 0; di < nd; ++di) {
+      for (std::size_t ti = 0; ti < nt; ++ti) r.outcomes.set_row(pi, di, ti, dense[pi][di].data() + ti * ny);
+    }
+  }
   r.summaries.resize(nd);
   for (std::size_t di = 0; di < nd; ++di) {
     DesignSummary& ds = r.summaries[di];
@@ -51,7 +59,7 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
     bool all = true;
     double sum = 0;
     for (std::size_t pi = 0; pi < np; ++pi) {
-      const auto& outs = r.outcomes[pi][di];
+      const auto& outs = dense[pi][di];
       for (std::size_t k = 0; k < outs.size(); ++k) {
         if (!outs[k].feasible()) continue;
         auto& best = ds.parts[pi].best;
@@ -76,11 +84,11 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
 std::optional<std::size_t> slow_best(const SearchResult& r, std::size_t pi, std::size_t di, const QualityWeights& w) {
   std::vector<std::size_t> k;
   for (std::size_t i = 0; i < r.grid.size(); ++i) {
-    if (r.outcomes[pi][di][i].feasible()) k.push_back(i);
+    if (r.outcomes.feasible(pi, di, i)) k.push_back(i);
   }
   if (k.empty()) return std::nullopt;
   auto key = [&](std::size_t i) {
-    const Measures& m = r.outcomes[pi][di][i].m;
+    const Measures m = r.outcomes.at(pi, di, i).m;
     const double y = r.grid.y_o_of(i);
     return std::make_tuple(-std::llround(q_net_under(m, w) * 1e9), -std::llround(m.q_fc * 1e9), std::abs(y),
                            r.grid.theta_of(i), y);
@@ -183,15 +191,15 @@ TEST(Sensitivity, MatchesASlowRecomputationOnRandomOutcomes) {
       for (std::size_t di = 0; di < r.designs.size(); ++di) {
         double sum = 0;
         bool all = true;
-        for (std::size_t pi = 0; pi < r.outcomes.size(); ++pi) {
+        for (std::size_t pi = 0; pi < r.outcomes.parts(); ++pi) {
           const auto b = slow_best(r, pi, di, v.weights);
           if (!b) {
             all = false;
             break;
           }
-          sum += q_net_under(r.outcomes[pi][di][*b].m, v.weights);
+          sum += q_net_under(r.outcomes.at(pi, di, *b).m, v.weights);
         }
-        if (all) fs[di] = sum / static_cast<double>(r.outcomes.size());
+        if (all) fs[di] = sum / static_cast<double>(r.outcomes.parts());
         // Max FS to 9 decimals, ties to the smaller d_f (designs ascend here).
         if (fs[di] && (!chosen || std::llround(*fs[di] * 1e9) > std::llround(*fs[*chosen] * 1e9))) chosen = di;
       }
@@ -206,7 +214,7 @@ TEST(Sensitivity, MatchesASlowRecomputationOnRandomOutcomes) {
         EXPECT_TRUE(v.best.empty());
         continue;
       }
-      for (std::size_t pi = 0; pi < r.outcomes.size(); ++pi) {
+      for (std::size_t pi = 0; pi < r.outcomes.parts(); ++pi) {
         EXPECT_EQ(v.best[pi].pose, *slow_best(r, pi, *chosen, v.weights)) << trial;
         EXPECT_EQ(v.best_moved[pi], v.best[pi].pose != *r.summaries[*chosen].parts[pi].best);
       }

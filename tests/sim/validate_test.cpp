@@ -31,7 +31,8 @@ class SimDemo : public ::testing::Test {
     dir_ = new test::TempDir("sim-demo");
     const auto files = write_demo_parts(dir_->path() / "parts", DemoPartOptions{});
     std::ostringstream y;
-    y << "parts:\n";
+    // The demo's long-stroke gripper (docs/demo-parts.md): the housing and cover are wider than 80 mm.
+    y << "gripper: {opening: {min: 0, max: 150}}\nparts:\n";
     for (const DemoPartFiles& f : files) {
       y << "  - name: " << f.part.name << "\n    file: parts/" << f.stl.filename().string() << "\n    units: mm\n"
         << "    mass: " << f.mass_g << "\n    friction: " << f.part.friction << "\n";
@@ -77,7 +78,7 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
     ASSERT_EQ(p.grasps.size(), 1u);
     const GraspValidation& g = p.grasps[0];
     EXPECT_EQ(g.role, "chosen");
-    const PoseOutcome& best = run_->result.outcomes[j][*run_->result.chosen][*run_->result.summaries[*run_->result.chosen].parts[j].best];
+    const PoseOutcome& best = run_->result.outcomes.at(j, *run_->result.chosen, *run_->result.summaries[*run_->result.chosen].parts[j].best);
     EXPECT_DOUBLE_EQ(g.q_net, best.m.q_net);
     EXPECT_DOUBLE_EQ(g.q_r, best.m.q_r);
     EXPECT_EQ(g.nominal.tip_contacts, 3) << p.name << ": the fingers close on the part's three contacts";

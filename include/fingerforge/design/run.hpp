@@ -15,12 +15,29 @@
 
 namespace fingerforge {
 
+// The size of a run, known from the job alone (issue 13): what it will compute and hold.
+struct RunEstimate {
+  std::uint64_t parts = 0, designs = 0, poses = 0;  // poses per (part, design)
+  std::uint64_t evaluations = 0;                     // parts × designs × poses
+  double memory_bytes = 0.0;                         // peak, measured per evaluation (docs/performance.md)
+  double store_bytes = 0.0;                          // added to the results store
+};
+[[nodiscard]] RunEstimate estimate_run(const Job& job);
+// "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 14 MB of store)"
+[[nodiscard]] std::string estimate_text(const RunEstimate& e);
+// The default limit on a run's pose evaluations: a run at the limit needs about 420 MB of
+// memory, 4.8 GB of store and a quarter of an hour on 2 cores (docs/performance.md).
+inline constexpr std::uint64_t kDefaultMaxEvaluations = 20'000'000;
+
 struct DesignRunOptions {
   std::filesystem::path out_dir = "out";
   std::optional<std::filesystem::path> db;   // default out_dir/fingerforge.db
   grasp::LpBackend lp = grasp::LpBackend::in_house;
   int threads = 0;                           // 0: all cores
   bool write_outputs = true;                 // result.json and the CSV tables
+  // Refuse a job of more pose evaluations than this before any work (InputError naming the
+  // keys that size it and the estimate); `--max-poses` raises it.
+  std::uint64_t max_evaluations = kDefaultMaxEvaluations;
   // (stage, done, total): stage "load", "search"; called from worker threads.
   std::function<void(const char*, std::size_t, std::size_t)> progress;
 };

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/contact/finger_sweep.hpp"
 #include "fingerforge/contact/point_band.hpp"
 #include "fingerforge/contact/section.hpp"
 #include "fingerforge/design/job.hpp"
@@ -17,7 +18,8 @@
 
 namespace fingerforge {
 
-// The outcome of SPEC §4's checks, in their order; the first that fails rejects.
+// The outcome of SPEC §4's checks; the first that fails rejects. `paper` applies 1, 2, 3, 4,
+// 5; `physical` replaces the finger-base check 3 by the finger collision of §11.2.
 enum class Check : std::uint8_t {
   feasible = 0,
   no_contact = 1,
@@ -25,9 +27,12 @@ enum class Check : std::uint8_t {
   base_collision = 3,
   stroke = 4,
   force_closure = 5,
+  finger_collision = 6,
 };
-inline constexpr int kNumRejections = 5;
+inline constexpr int kNumRejections = 6;       // the size of a rejection count array (Check − 1)
 [[nodiscard]] const char* check_name(Check c);  // "feasible", "no_contact", …
+// The rejections a method can record, in the order its checks run.
+[[nodiscard]] std::vector<Check> method_checks(Method m);
 
 // The discrete pose space, θ-major: pose index = θ index × |y_o| + y_o index.
 struct PoseGrid {
@@ -54,6 +59,7 @@ struct PreparedPart {
   Section section;                  // meshes: the exact cross-section at z_c
   SectionIndex section_index;       // over `section`: single queries at arbitrary θ (Q_r)
   PointBand band;                   // point clouds: the points within r_pc of the plane
+  SweepIndex sweep;                 // physical: the part over the fingers' height band (§11.2)
   [[nodiscard]] bool is_cloud() const { return part.is_point_cloud; }
   // Outward normal of a hit face (mesh) or point (cloud).
   [[nodiscard]] Vec3 n_out(std::uint32_t id) const;
@@ -77,7 +83,10 @@ struct PoseOutcome {
   Check check = Check::no_contact;
   std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
   std::array<std::uint32_t, 3> face{};       // the hit faces (meshes) or points (clouds)
-  double h = 0.0;                            // finger-base depth (valid from check 3 on)
+  // paper: the finger-base depth of check 3; physical: the larger finger-collision depth h_j of
+  // §11.2 (valid from check 3 on). `finger` is the j of that h_j (1 or 2; 0 under paper).
+  double h = 0.0;
+  std::uint8_t finger = 0;
   Measures m;                                // valid when feasible
   [[nodiscard]] bool feasible() const { return check == Check::feasible; }
 };
@@ -153,11 +162,51 @@ struct SearchStats {
   std::uint64_t line_queries = 0;
 };
 
+// Every (part, design, pose) outcome of a run, compactly (issue 13: memory must not grow with
+// the whole outcome of every pose): one byte per pose for its check, and the whole outcome of
+// the feasible poses only. A rejected pose's contacts and depths are in the results store.
+class OutcomeTable {
+ public:
+  OutcomeTable() = default;
+  OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os);
+
+  [[nodiscard]] std::size_t parts() const { return np_; }
+  [[nodiscard]] std::size_t designs() const { return nd_; }
+  [[nodiscard]] std::size_t poses() const { return nt_ * ny_; }
+
+  // One θ's row of one (part, design): `row` holds the y_o count outcomes. Rows of distinct
+  // (part, design, θ) may be set from different threads at once.
+  void set_row(std::size_t part, std::size_t design, std::size_t theta, const PoseOutcome* row);
+
+  [[nodiscard]] Check check(std::size_t part, std::size_t design, std::size_t pose) const {
+    return static_cast<Check>(checks_[(part * nd_ + design) * nt_ * ny_ + pose]);
+  }
+  [[nodiscard]] bool feasible(std::size_t part, std::size_t design, std::size_t pose) const {
+    return check(part, design, pose) == Check::feasible;
+  }
+  // The whole outcome of a feasible pose; of a rejected one, only its check.
+  [[nodiscard]] PoseOutcome at(std::size_t part, std::size_t design, std::size_t pose) const;
+  // f(pose, outcome) for each feasible pose of (part, design), in pose order.
+  template <class F>
+  void for_each_feasible(std::size_t part, std::size_t design, F&& f) const {
+    const std::size_t base = (part * nd_ + design) * nt_;
+    for (std::size_t t = 0; t < nt_; ++t) {
+      for (const auto& [y, o] : feasible_[base + t]) f(t * ny_ + y, o);
+    }
+  }
+  // The bytes held (for the run's memory figures).
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  std::size_t np_ = 0, nd_ = 0, nt_ = 0, ny_ = 0;
+  std::vector<std::uint8_t> checks_;                                        // [part][design][pose]
+  std::vector<std::vector<std::pair<std::uint32_t, PoseOutcome>>> feasible_;  // [part][design][θ]: (y_o index, outcome)
+};
+
 struct SearchResult {
   PoseGrid grid;
   std::vector<double> designs;                              // d_f, in job order
-  // outcomes[part][design][pose]
-  std::vector<std::vector<std::vector<PoseOutcome>>> outcomes;
+  OutcomeTable outcomes;
   std::vector<DesignSummary> summaries;                     // per design
   std::optional<std::size_t> chosen;                        // design index
   std::string why_none;

@@ -16,8 +16,9 @@
 
 namespace fingerforge::report {
 
-// The store's check ids (PoseRow::check), in SPEC §4's order.
-inline constexpr int kNumChecks = 6;  // 0 feasible, 1 … 5 the rejections
+// The store's check ids (PoseRow::check): 0 feasible, 1 … 5 SPEC §4's checks, 6 the finger
+// collision of SPEC §11.2 (method physical, in place of 3).
+inline constexpr int kNumChecks = 7;
 [[nodiscard]] const char* check_label(int check);  // "feasible", "no contact", "contact feasibility", …
 
 struct GraspRecord {
@@ -145,6 +146,9 @@ struct ReportData {
   double gravity = 9.81;
   // Every job setting but the parts, flattened: ("quality.weights.fc", "0.25").
   std::vector<std::pair<std::string, std::string>> settings;
+  // The check ids the run's method applies, in their order (settings.method; a run stored
+  // before the key existed is the paper's).
+  std::vector<int> checks{1, 2, 3, 4, 5};
   [[nodiscard]] std::size_t pose_count() const { return theta.size() * y_o.size(); }
 };
 

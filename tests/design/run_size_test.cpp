@@ -1,0 +1,104 @@
+// Issue 13 defect 5: the size of a run is estimated from the job and a job over the limit is
+// refused before any work.
+#include <gtest/gtest.h>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/run.hpp"
+#include "fingerforge/design/search.hpp"
+
+#include <cstdio>
+#include "support/support.hpp"
+
+namespace fingerforge {
+namespace {
+
+Job job_of(int parts) {
+  Job job;
+  for (int i = 0; i < parts; ++i) {
+    PartSpec p;
+    p.name = "p" + std::to_string(i);
+    p.file = "/nonexistent/p" + std::to_string(i) + ".stl";
+    p.mass_g = 100;
+    job.parts.push_back(p);
+  }
+  return job;
+}
+
+TEST(RunSize, EstimateCountsPartsDesignsAndPoses) {
+  const Job job = job_of(3);
+  const RunEstimate e = estimate_run(job);
+  EXPECT_EQ(e.parts, 3u);
+  EXPECT_EQ(e.designs, 15u);
+  EXPECT_EQ(e.poses, 63u * 21u);
+  EXPECT_EQ(e.evaluations, 3u * 15u * 1323u);
+  EXPECT_DOUBLE_EQ(e.memory_bytes, 100e6 + 59535.0 * 16.0);
+  EXPECT_EQ(estimate_text(e),
+            "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 14 MB of store)");
+  Job one = job_of(1);
+  one.finger.d_f = {11};
+  one.grasp_space.theta = {0, 0, 1};
+  one.grasp_space.y_o = {0, 0, 1};
+  EXPECT_EQ(estimate_text(estimate_run(one)),
+            "1 part × 1 design × 1 pose = 1 pose evaluation (about 100 MB of memory, 1 kB of store)");
+}
+
+// A 10^8-pose job (1 part, 1 design, 10^4 × 10^4 poses) is refused before any work: no output
+// folder, no store.
+TEST(RunSize, Defect5_HugeGridIsRefusedBeforeAnyWork) {
+  Job job = job_of(1);
+  job.finger.d_f = {11};
+  job.grasp_space.theta = {0, 9999, 1};
+  job.grasp_space.y_o = {0, 9999, 1};
+  const RunEstimate e = estimate_run(job);
+  ASSERT_EQ(e.evaluations, 100'000'000u);
+  test::TempDir dir("ff-size");
+  DesignRunOptions opt;
+  opt.out_dir = dir / "out";
+  try {
+    (void)run_design(job, opt);
+    FAIL() << "a 10^8-pose job ran";
+  } catch (const InputError& err) {
+    EXPECT_EQ(std::string(err.what()),
+              "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for 1 part × 1 design × "
+              "100,000,000 poses = 100,000,000 pose evaluations (about 1.7 GB of memory, 24.0 GB of store), more than "
+              "the limit of 20,000,000; narrow those ranges, or raise the limit with --max-poses 100000000 if the "
+              "machine has the memory");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  // Raised, the same job gets past the guard and fails on what comes next: its part file.
+  opt.max_evaluations = 100'000'000;
+  try {
+    (void)run_design(job, opt);
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("p0.stl"), std::string::npos) << err.what();
+  }
+}
+
+// Memory follows the feasible grasps, not the grid: the outcome table holds one byte per pose
+// and the whole outcome of the feasible poses only (before issue 13, 112 bytes per pose).
+TEST(RunSize, Defect5_OutcomeTableHoldsAByteAPosePlusTheFeasibleGrasps) {
+  Job job;
+  job.finger.d_f = {7, 11, 21};
+  RawGeometry raw;
+  raw.mesh = test::box_mesh(60, 40, 20);
+  PartSpec spec;
+  spec.name = "box";
+  spec.file = "box.stl";
+  spec.mass_g = 100;
+  const PreparedPart p = prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+  const SearchResult r = run_search({p}, job);
+  std::size_t feasible = 0;
+  for (const DesignSummary& d : r.summaries) feasible += d.parts[0].feasible;
+  ASSERT_GT(feasible, 0u);
+  const std::size_t poses = 3 * r.grid.size();
+  const std::size_t rows = 3 * r.grid.theta.size();
+  const std::size_t bound = poses + rows * 3 * sizeof(void*) + feasible * (sizeof(PoseOutcome) + 8);
+  EXPECT_LE(r.outcomes.bytes(), bound);
+  EXPECT_GE(r.outcomes.bytes(), poses + feasible * sizeof(PoseOutcome));
+  std::printf("[run size] %zu poses, %zu feasible: %zu bytes held (%zu as whole outcomes)\n", poses, feasible,
+              r.outcomes.bytes(), poses * sizeof(PoseOutcome));
+}
+
+}  // namespace
+}  // namespace fingerforge
