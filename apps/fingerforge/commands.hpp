@@ -7,6 +7,12 @@ class App;
 
 namespace fingerforge::cli {
 
+// The exit statuses.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;         // a bug: an unexpected exception
+inline constexpr int kExitBadInput = 2;         // bad input, a bad option or command
+
+
 void add_inspect_command(CLI::App& app);
 void add_parts_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
