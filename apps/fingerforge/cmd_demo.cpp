@@ -90,6 +90,7 @@ void run_demo(const DemoArgs& a) {
   } else {
     std::fprintf(stderr, "warning: %s\n", report_line.c_str());
   }
+  if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
 #else
   (void)a;
   throw InputError("demo: this fingerforge was built without OpenCASCADE, which generates the demo parts; "

@@ -119,6 +119,7 @@ void add_design_command(CLI::App& app) {
                   static_cast<unsigned long long>(run.computed_rows), static_cast<unsigned long long>(run.reused_rows),
                   run.times.total_s);
     }
+    if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
   });
 }
 

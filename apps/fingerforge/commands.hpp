@@ -7,11 +7,17 @@ class App;
 
 namespace fingerforge::cli {
 
-// The exit statuses.
+// The exit statuses (README "Commands", docs/design.md).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;         // a bug: an unexpected exception
 inline constexpr int kExitBadInput = 2;         // bad input, a bad option or command
+inline constexpr int kExitNoFeasibleDesign = 3; // design ran, but no fingertip design grasps every part
 
+// Thrown by a command that finished (and printed everything) but must end with a status
+// other than 0; main returns it.
+struct ExitStatus {
+  int status = kExitOk;
+};
 
 void add_inspect_command(CLI::App& app);
 void add_parts_command(CLI::App& app);

@@ -1,6 +1,7 @@
 // fingerforge: three-contact fingertip design for parallel-jaw grippers.
 //
-// Exit status: 0 done; 1 an internal error; 2 bad input or a bad command line.
+// Exit status (README "Commands"): 0 done; 1 an internal error; 2 bad input or a bad
+// command line; 3 a design run that found no feasible design (after its summary).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -114,6 +115,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fingerforge: error: %s%s (see fingerforge %s--help)\n", where.empty() ? "" : (where + ": ").c_str(),
                  parse_error_text(cmd, e).c_str(), where.empty() ? "" : (where + " ").c_str());
     return fingerforge::cli::kExitBadInput;
+  } catch (const fingerforge::cli::ExitStatus& e) {
+    return e.status;
   } catch (const fingerforge::InputError& e) {
     std::fprintf(stderr, "fingerforge: error: %s\n", e.what());
     return fingerforge::cli::kExitBadInput;

@@ -18,6 +18,51 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// A folder with parts/rect.stl (60 × 40 × 15 mm) and a one-part job over it.
+class Outputs : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    fs::create_directories(dir_.path() / "parts");
+    write_stl_binary(test::extrude_polygon(test::rectangle_polygon(60, 40), 0, 15), dir_ / "parts/rect.stl");
+  }
+  fs::path job(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    test::write_text(p, text);
+    return p;
+  }
+  fs::path rect_job(const std::string& name, const std::string& d_f, const std::string& extra = "") {
+    return job(name, extra + "finger: {d_f: " + d_f + "}\nparts:\n  - {name: rect, file: parts/rect.stl, mass: 100}\n");
+  }
+  static double chosen_d_f(const fs::path& out) {
+    const json j = json::parse(test::read_text(out / "result.json"));
+    return j.at("chosen").at("d_f").get<double>();
+  }
+  test::TempDir dir_{"ff-outputs"};
+};
+
+// --- Defect 4: no feasible design is its own exit status, after the summary.
+
+TEST_F(Outputs, Defect4_NoFeasibleDesignExitsWithStatus3AfterItsSummary) {
+  fs::create_directories(dir_.path() / "parts");
+  write_stl_binary(test::box_mesh(8, 8, 8, Vec3(-4, -4, 0)), dir_ / "parts/tiny.stl");
+  const fs::path j = job("tiny.yaml", "grasp_space: {depth: 4}\nfinger: {d_f: [30]}\n"
+                                      "parts:\n  - {name: tiny, file: parts/tiny.stl, mass: 5}\n");
+  const auto r = test::run_fingerforge("design " + q(j) + " --out " + q(dir_ / "o"));
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("no fingertip design grasps every part: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("results in "), std::string::npos) << "the closing line is printed before the exit: " << r.out;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+  const json res = json::parse(test::read_text(dir_ / "o" / "result.json"));
+  EXPECT_TRUE(res.at("chosen").is_null());
+  // A feasible run still exits 0.
+  const auto ok = test::run_fingerforge("design " + q(rect_job("ok.yaml", "[11]")) + " --out " + q(dir_ / "ok") +
+                                        " --no-fingers --no-report");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 // --- Defect 5: every command-line error as "fingerforge: error: …" with status 2.
 
 TEST(CommandLine, Defect5_OptionErrorsPrintTheDocumentedFormAndExit2) {
