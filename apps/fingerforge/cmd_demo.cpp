@@ -7,6 +7,7 @@
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 #include "progress.hpp"
+#include "run_text.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT
 #include "fingerforge/cad/demo_parts.hpp"
@@ -68,6 +69,8 @@ void run_demo(const DemoArgs& a) {
   opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
   const DesignRun run = run_design(job, opt);
   bar.finish();
+  for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+  print_part_warnings(run);
   std::printf("%s", summary_text(run).c_str());
   std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(), job_path.string().c_str(),
               run.times.total_s);

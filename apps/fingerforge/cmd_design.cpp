@@ -7,6 +7,7 @@
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 #include "progress.hpp"
+#include "run_text.hpp"
 
 #ifdef FINGERFORGE_HAVE_SIM
 #include "fingerforge/sim/validate.hpp"
@@ -75,11 +76,7 @@ void add_design_command(CLI::App& app) {
     const DesignRun run = run_design(job, opt);
     bar.finish();
     for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-    if (!a->quiet) {
-      for (const PreparedPart& p : run.parts) {
-        for (const Warning& w : p.part.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-      }
-    }
+    if (!a->quiet) print_part_warnings(run);
     std::printf("%s", summary_text(run).c_str());
     if (!a->no_fingers) {
       std::string line;

@@ -93,5 +93,21 @@ TEST(CommandLine, Defect5_OptionErrorsPrintTheDocumentedFormAndExit2) {
   }
 }
 
+// --- Defect 6: a part's load warnings name the part.
+
+TEST_F(Outputs, Defect6_LoadWarningsNameTheirPart) {
+  TriangleMesh m = test::box_mesh(60, 40, 15, Vec3(-30, -20, 0));
+  m.triangles.push_back(m.triangles[0]);
+  m.triangles.push_back(m.triangles[5]);
+  write_stl_binary(m, dir_ / "parts/housing.stl");
+  const fs::path j = job("dup.yaml", "finger: {d_f: [11]}\nparts:\n  - {name: housing, file: parts/housing.stl, mass: 80}\n"
+                                     "  - {name: rect, file: parts/rect.stl, mass: 100}\n");
+  const auto r = test::run_fingerforge("design " + q(j) + " --out " + q(dir_ / "o") + " --no-fingers --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: housing: dropped 2 duplicate faces"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("warning: dropped"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("rect:"), std::string::npos) << "rect has no warnings: " << r.err;
+}
+
 }  // namespace
 }  // namespace fingerforge
