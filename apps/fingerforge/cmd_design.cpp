@@ -1,5 +1,6 @@
 // fingerforge design JOB.yaml: the design search end to end (issue 4).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -63,6 +64,7 @@ void add_design_command(CLI::App& app) {
       std::cout << default_job_yaml();
       return;
     }
+    const auto t_start = std::chrono::steady_clock::now();
     if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     const Job job = read_job(a->job);
@@ -78,17 +80,21 @@ void add_design_command(CLI::App& app) {
     for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
     if (!a->quiet) print_part_warnings(run);
     std::printf("%s", summary_text(run).c_str());
-    if (!a->no_fingers) {
+    StageSeconds extra;
+    if (!a->no_fingers && run.result.chosen) {
+      const auto t0 = std::chrono::steady_clock::now();
       std::string line;
       const bool ok = write_chosen_fingers(run, std::filesystem::path(a->out) / "fingers", line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok && !line.empty()) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      extra.fingers = seconds_since(t0);
     }
     if (a->validate) {
 #ifdef FINGERFORGE_HAVE_SIM
       if (!run.result.chosen) {
         std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
       } else {
+        const auto t0 = std::chrono::steady_clock::now();
         sim::ValidationOptions o;
         o.threads = a->threads;
         o.db = run.db_path;
@@ -98,6 +104,7 @@ void add_design_command(CLI::App& app) {
         const sim::ValidationResult v = sim::validate_run(a->out, o);
         vbar.finish();
         if (!a->quiet) std::printf("%s", sim::validation_summary_text(v).c_str());
+        extra.validation = seconds_since(t0);
       }
 #else
       throw InputError("--validate: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
@@ -105,16 +112,18 @@ void add_design_command(CLI::App& app) {
 #endif
     }
     if (!a->no_report) {
+      const auto t0 = std::chrono::steady_clock::now();
       std::string line;
       const bool ok = write_run_report(run.db_path, run.run_id, a->out, line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
       if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      extra.report = seconds_since(t0);
     }
     if (!a->quiet) {
-      std::printf("results in %s (run %lld in %s; %llu rows computed, %llu reused; %.2f s)\n", a->out.c_str(),
+      std::printf("results in %s (run %lld in %s; %s computed, %llu reused) in %s\n", a->out.c_str(),
                   static_cast<long long>(run.run_id), run.db_path.string().c_str(),
-                  static_cast<unsigned long long>(run.computed_rows), static_cast<unsigned long long>(run.reused_rows),
-                  run.times.total_s);
+                  plural(run.computed_rows, "row", "rows").c_str(), static_cast<unsigned long long>(run.reused_rows),
+                  stage_times_text(seconds_since(t_start), run.times, extra).c_str());
     }
     if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
   });

@@ -1,4 +1,5 @@
 // result.json, the CSV tables mirroring the paper, and the closing summary (issue 4 item 7).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -242,6 +243,21 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   }
 }
 
+namespace {
+
+std::string count(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// Characters, not bytes, so that a name in UTF-8 lines up too.
+std::size_t text_width(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
 std::string summary_text(const DesignRun& run) {
   const SearchResult& r = run.result;
   std::ostringstream s;
@@ -251,18 +267,21 @@ std::string summary_text(const DesignRun& run) {
     return s.str();
   }
   const std::size_t di = *r.chosen;
-  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%zu parts, %zu designs, %zu poses each)\n",
-                r.designs[di], r.summaries[di].fs, run.parts.size(), r.designs.size(), r.grid.size());
+  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%s, %s, %s each)\n",
+                r.designs[di], r.summaries[di].fs, count(run.parts.size(), "part", "parts").c_str(),
+                count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
+  std::size_t width = 12;
+  for (const PreparedPart& p : run.parts) width = std::max(width, text_width(p.spec.name));
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
     const PartDesignSummary& ps = r.summaries[di].parts[pi];
     const PoseOutcome& o = r.outcomes[pi][di][*ps.best];
     std::snprintf(buf, sizeof buf,
-                  "  %-12s theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); "
-                  "%zu feasible grasps\n",
-                  run.parts[pi].spec.name.c_str(), r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net,
-                  o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v, ps.feasible);
-    s << buf;
+                  "theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); %s\n",
+                  r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
+                  count(ps.feasible, "feasible grasp", "feasible grasps").c_str());
+    const std::string& name = run.parts[pi].spec.name;
+    s << "  " << name << std::string(width - text_width(name) + 1, ' ') << buf;
   }
   return s.str();
 }

@@ -6,10 +6,12 @@
 
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
+#include "run_text.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -107,6 +109,58 @@ TEST_F(Outputs, Defect6_LoadWarningsNameTheirPart) {
   EXPECT_NE(r.err.find("warning: housing: dropped 2 duplicate faces"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("warning: dropped"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("rect:"), std::string::npos) << "rect has no warnings: " << r.err;
+}
+
+// --- Defect 7: the summary's columns line up for long names, counts are in English, and the
+// closing line gives the whole time and each stage's.
+
+TEST_F(Outputs, Defect7_SummaryAlignsLongNamesAndCountsInEnglish) {
+  const std::string long_name = "gearbox_housing_left_rev_b_v12";  // 30 characters
+  ASSERT_EQ(long_name.size(), 30u);
+  fs::copy_file(dir_ / "parts/rect.stl", dir_ / "parts/long.stl");
+  // One pose (θ = 0, y_o = 0), one design: feasible on the rectangle (|y_o| + d_f/2 ≤ 20 mm).
+  const std::string grid = "grasp_space: {theta: {from: 0, to: 0, step: 0.1}, y_o: {from: 0, to: 0, step: 1}}\n";
+  const fs::path two = job("two.yaml", grid + "finger: {d_f: [11]}\nparts:\n  - {name: " + long_name +
+                                           ", file: parts/long.stl, mass: 100}\n  - {name: box, file: parts/rect.stl, mass: 100}\n");
+  const auto r = test::run_fingerforge("design " + q(two) + " --out " + q(dir_ / "o2") + " --no-fingers");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(2 parts, 1 design, 1 pose each)\n"), std::string::npos) << r.out;
+  std::istringstream in(r.out);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("theta = ") != std::string::npos) rows.push_back(line);
+  }
+  ASSERT_EQ(rows.size(), 2u) << r.out;
+  EXPECT_EQ(rows[0].rfind("  " + long_name + " theta = ", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[1].rfind("  box" + std::string(28, ' ') + "theta = ", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[0].find("theta = "), rows[1].find("theta = "));
+  EXPECT_EQ(rows[0].find(": Q_net"), rows[1].find(": Q_net"));
+  for (const std::string& row : rows) {
+    EXPECT_EQ(row.substr(row.size() - std::string("; 1 feasible grasp").size()), "; 1 feasible grasp") << row;
+  }
+  // The closing line: the whole wall time, then every stage's.
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("results in .* \\(run 1 in .*; 2 rows computed, 0 reused\\) in (\\d+\\.\\d\\d) s \\(load "
+                        "\\d+\\.\\d\\d s, search \\d+\\.\\d\\d s, store \\d+\\.\\d\\d s, outputs \\d+\\.\\d\\d s, "
+                        "report \\d+\\.\\d\\d s\\)\n")))
+      << r.out;
+  // One part: singular.
+  const fs::path one = job("one.yaml", grid + "finger: {d_f: [11]}\nparts:\n  - {name: box, file: parts/rect.stl, mass: 100}\n");
+  const auto r1 = test::run_fingerforge("design " + q(one) + " --out " + q(dir_ / "o1") + " --no-fingers --no-report");
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  EXPECT_NE(r1.out.find("(1 part, 1 design, 1 pose each)\n"), std::string::npos) << r1.out;
+  EXPECT_NE(r1.out.find("; 1 row computed, 0 reused) in "), std::string::npos) << r1.out;
+}
+
+TEST(RunText, Defect7_StageTimesGiveTheWholeAndEachStage) {
+  StageTimes t;
+  t.load_s = 0.1, t.search_s = 0.09, t.store_s = 0.2, t.output_s = 0.05;
+  cli::StageSeconds extra;
+  extra.fingers = 1.2;
+  extra.report = 0.7;
+  EXPECT_EQ(cli::stage_times_text(2.314, t, extra),
+            "2.31 s (load 0.10 s, search 0.09 s, store 0.20 s, outputs 0.05 s, fingers 1.20 s, report 0.70 s)");
+  EXPECT_EQ(cli::stage_times_text(0.5, t, {}), "0.50 s (load 0.10 s, search 0.09 s, store 0.20 s, outputs 0.05 s)");
 }
 
 }  // namespace

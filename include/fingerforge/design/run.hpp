@@ -55,7 +55,8 @@ void write_tables(const DesignRun& run, const std::filesystem::path& out_dir);
 [[nodiscard]] nlohmann::json job_settings_json(const Job& job);
 // Writes the whole file or throws InputError naming it.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
-// The closing summary: chosen d_f, FS, each part's grasp (or why none).
+// The closing summary: chosen d_f, FS, each part's grasp (or why none); the part names in a
+// column as wide as the longest.
 [[nodiscard]] std::string summary_text(const DesignRun& run);
 
 // Creates out_dir (and parents); InputError naming the path when it cannot, e.g. when a
