@@ -44,7 +44,8 @@ void add_validate_command(CLI::App& app) {
       "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part, "
                   "pick-and-place and an offset load, nominal and perturbed as for Q_r (writes validation.json)");
   cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)")->required();
-  cmd->add_option("--db", a->db, "results store (default: the run's, else RESULT_DIR/fingerforge.db)");
+  cmd->add_option("--db", a->db, "results store (default: result.json's provenance.db, found from RESULT_DIR; it must be inside RESULT_DIR "
+                  "unless named here)");
   cmd->add_option("--run", a->run, "run id in the store (default: result.json's)");
   cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
   cmd->add_option("--samples", a->samples, "perturbed poses per grasp (default: the run's Q_r k)");

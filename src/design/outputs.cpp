@@ -60,6 +60,22 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
 
 }  // namespace
 
+StoreRecord store_record(const fs::path& db, const fs::path& out_dir) {
+  std::error_code ec;
+  fs::path abs = fs::weakly_canonical(fs::absolute(db), ec);
+  if (ec) abs = fs::absolute(db).lexically_normal();
+  StoreRecord r;
+  r.db_absolute = abs.string();
+  r.db = r.db_absolute;
+  if (!out_dir.empty()) {
+    fs::path dir = fs::weakly_canonical(fs::absolute(out_dir), ec);
+    if (ec) dir = fs::absolute(out_dir).lexically_normal();
+    const fs::path rel = abs.lexically_relative(dir);
+    if (!rel.empty() && *rel.begin() != ".." && rel.is_relative()) r.db = rel.generic_string();
+  }
+  return r;
+}
+
 json result_json(const DesignRun& run) {
   const SearchResult& r = run.result;
   json j;
@@ -137,10 +153,11 @@ json result_json(const DesignRun& run) {
   }
   j["grid"] = {{"theta", r.grid.theta.size()}, {"y_o", r.grid.y_o.size()}, {"designs", r.designs.size()}};
   j["settings"] = job_settings_json(run.job);
-  j["provenance"] = {{"version", kVersion},       {"git_revision", kGitRevision}, {"run_id", run.run_id},
-                     {"started", run.started},     {"seed", run.job.quality.seed},
-                     {"db", run.db_path.string()}, {"computed_rows", run.computed_rows},
-                     {"reused_rows", run.reused_rows}};
+  const StoreRecord db = store_record(run.db_path, run.out_dir);
+  j["provenance"] = {{"version", kVersion},     {"git_revision", kGitRevision}, {"run_id", run.run_id},
+                     {"started", run.started},   {"seed", run.job.quality.seed},
+                     {"db", db.db},              {"db_absolute", db.db_absolute},
+                     {"computed_rows", run.computed_rows}, {"reused_rows", run.reused_rows}};
   return j;
 }
 

@@ -237,6 +237,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   job.validate();
   ensure_output_dir(options.out_dir);
   run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
+  run.out_dir = options.out_dir;
   auto db = store::ResultsStore::open(run.db_path);
   if (db->migrated_from() != 0) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +

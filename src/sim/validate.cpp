@@ -117,7 +117,89 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+bool inside_folder(const fs::path& path, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir), ec);
+  const fs::path rel = p.lexically_relative(d);
+  return !rel.empty() && rel.is_relative() && *rel.begin() != "..";
+}
+
 }  // namespace
+
+fs::path find_run_store(const fs::path& result_dir, const json& provenance, const std::optional<fs::path>& db) {
+  if (db) {
+    if (!fs::exists(*db)) throw InputError(db->string() + ": no results store there (--db)");
+    return *db;
+  }
+  const std::string where = (result_dir / "result.json").string();
+  const std::string recorded = provenance.is_object() ? provenance.value("db", std::string()) : std::string();
+  const std::string recorded_abs =
+      provenance.is_object() ? provenance.value("db_absolute", std::string()) : std::string();
+  std::vector<fs::path> candidates;
+  if (!recorded_abs.empty()) {
+    // provenance.db is relative to result.json's folder when the store was inside it.
+    if (!recorded.empty()) candidates.push_back(fs::path(recorded).is_relative() ? result_dir / recorded : fs::path(recorded));
+    candidates.push_back(recorded_abs);
+  } else {
+    // Written before provenance.db_absolute: provenance.db was relative to the folder the
+    // design ran in, unknown here. The store is then the one beside result.json.
+    candidates.push_back(result_dir / "fingerforge.db");
+    if (!recorded.empty() && fs::path(recorded).is_absolute()) candidates.push_back(recorded);
+  }
+  std::error_code ec;
+  for (const fs::path& c : candidates) {
+    if (!fs::is_regular_file(c, ec)) continue;
+    if (!inside_folder(c, result_dir)) {
+      throw InputError(where + ": its results store " + c.string() + " is outside the result folder " +
+                       result_dir.string() + " (a copied or moved folder, or a design run with --db); validating "
+                       "would add to that store, so name it with --db to use it, or copy the store into the folder");
+    }
+    return c;
+  }
+  std::string looked;
+  for (const fs::path& c : candidates) looked += (looked.empty() ? "" : ", ") + c.string();
+  throw InputError(where + ": no results store for its run (looked for " + looked + "); name it with --db");
+}
+
+void check_store_holds_run(const store::ResultsStore& store, std::int64_t run_id, const fs::path& result_dir,
+                           const json& settings, const json& parts) {
+  const std::string both = " (result folder " + result_dir.string() + ", results store " + store.path().string() + ")";
+  const auto run = store.run(run_id);
+  if (!run) {
+    throw InputError(store.path().string() + ": has no run " + std::to_string(run_id) + ", which " +
+                     (result_dir / "result.json").string() + " names: the store is not this run's" + both +
+                     "; name the run's store with --db");
+  }
+  json stored;
+  try {
+    stored = json::parse(run->settings_json);
+  } catch (const json::exception&) {
+    stored = nullptr;
+  }
+  if (stored != settings) {
+    throw InputError("run " + std::to_string(run_id) + " in " + store.path().string() +
+                     " is not the run in " + result_dir.string() + ": its job settings differ from result.json's" +
+                     both + "; name the run's store with --db");
+  }
+  std::vector<std::string> names;
+  for (const std::int64_t id : store.run_parts(run_id)) {
+    const auto p = store.part(id);
+    names.push_back(p ? p->name : std::string("?"));
+  }
+  std::vector<std::string> expected;
+  for (const json& p : parts) expected.push_back(p.value("name", std::string()));
+  if (names != expected) {
+    const auto list = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (const std::string& n : v) s += (s.empty() ? "" : ", ") + n;
+      return "[" + s + "]";
+    };
+    throw InputError("run " + std::to_string(run_id) + " in " + store.path().string() + " is not the run in " +
+                     result_dir.string() + ": its parts are " + list(names) + ", result.json's " + list(expected) +
+                     both + "; name the run's store with --db");
+  }
+}
 
 void ValidationSettings::validate(const std::string& f) const {
   physics.validate(f + ".physics");
@@ -193,20 +275,9 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   ValidationResult out;
   out.d_f = d_f;
   out.run_id = options.run_id.value_or(field(prov, "run_id", where + ": provenance").get<std::int64_t>());
-  if (options.db) {
-    out.db = *options.db;
-  } else {
-    const fs::path recorded = prov.value("db", std::string(""));
-    out.db = !recorded.empty() && fs::exists(recorded) ? recorded : result_dir / "fingerforge.db";
-  }
-  if (!fs::exists(out.db)) {
-    throw InputError(out.db.string() + ": no results store (expected the fingerforge.db of the run in " +
-                     result_dir.string() + "; name it with --db)");
-  }
+  out.db = find_run_store(result_dir, prov, options.db);
   auto store = store::ResultsStore::open(out.db);
-  if (!store->run(out.run_id)) {
-    throw InputError(out.db.string() + ": has no run " + std::to_string(out.run_id));
-  }
+  check_store_holds_run(*store, out.run_id, result_dir, settings, field(result, "parts", where));
   const std::vector<std::int64_t> part_ids = store->run_parts(out.run_id);
 
   const json& quality = field(settings, "quality", where + ": settings");

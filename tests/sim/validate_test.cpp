@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
@@ -157,6 +158,100 @@ TEST_F(SimDemo, MissingStoreAndUnchosenRunsAreNamed) {
   EXPECT_NE(c.err.find("result.json"), std::string::npos) << c.err;
 }
 #endif
+
+// --- Issue 13, defect 1: validate finds the run's own store from any working folder, checks
+// that it is that run's, and does not write into another folder's store unasked.
+
+// Two design runs of different boxes, each from its own working folder with `--out out` (a
+// relative store path, as a designer types it): A/out and B/out, each with run 1.
+class StoreLookup : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const auto& [name, size] : {std::pair{"A", 40.0}, std::pair{"B", 50.0}}) {
+      const std::filesystem::path d = dir_.path() / name;
+      std::filesystem::create_directories(d);
+      write_stl_binary(test::box_mesh(size, 30, 20), d / "box.stl");
+      test::write_text(d / "job.yaml", "finger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
+                                       "y_o: {from: -4, to: 4, step: 4}}\nparts:\n  - name: box_" +
+                                           std::string(name) + "\n    file: box.stl\n    mass: 100\n");
+      const auto c = test::run_fingerforge_in(d, "design '" + (d / "job.yaml").string() +
+                                                    "' --out out --no-fingers --no-report --threads 2");
+      ASSERT_EQ(c.exit_code, 0) << c.err;
+    }
+  }
+  std::filesystem::path a() const { return dir_.path() / "A" / "out"; }
+  std::filesystem::path b() const { return dir_.path() / "B" / "out"; }
+  static std::string validate(const std::filesystem::path& result_dir, const std::string& more = "") {
+    return "validate '" + result_dir.string() + "' --chosen-only --samples 0 --cycles 1 --load 0 --threads 2 " + more;
+  }
+  static bool has_validation(const std::filesystem::path& db) {
+    return store::ResultsStore::open(db)->attachment(1, kValidationFile).has_value();
+  }
+  test::TempDir dir_{"sim-store"};
+};
+
+TEST_F(StoreLookup, Defect1_ValidateFromAnotherFolderUsesTheRunsOwnStore) {
+  const nlohmann::json prov = nlohmann::json::parse(test::read_text(a() / "result.json")).at("provenance");
+  EXPECT_EQ(prov.at("db"), "fingerforge.db");  // relative to result.json's folder
+  EXPECT_EQ(std::filesystem::path(prov.at("db_absolute").get<std::string>()),
+            std::filesystem::weakly_canonical(a() / "fingerforge.db"));
+  // From B's folder, where out/fingerforge.db is B's store with a run 1 of its own.
+  const auto c = test::run_fingerforge_in(dir_.path() / "B", validate(a()));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("  box_A ("), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("stored with run 1 in " + (a() / "fingerforge.db").string() + "\n"), std::string::npos) << c.out;
+  EXPECT_TRUE(has_validation(a() / "fingerforge.db"));
+  EXPECT_FALSE(has_validation(b() / "fingerforge.db")) << "the validation of A went into B's store";
+}
+
+TEST_F(StoreLookup, Defect1_AStoreOfAnotherRunIsRefusedNamingBoth) {
+  const auto c = test::run_fingerforge(validate(a(), "--db '" + (b() / "fingerforge.db").string() + "'"));
+  EXPECT_EQ(c.exit_code, 2) << c.out << c.err;
+  EXPECT_NE(c.err.find("fingerforge: error: run 1 in " + (b() / "fingerforge.db").string() + " is not the run in " +
+                       a().string() + ": its job settings differ from result.json's (result folder " + a().string() +
+                       ", results store " + (b() / "fingerforge.db").string() + "); name the run's store with --db\n"),
+            std::string::npos)
+      << c.err;
+  EXPECT_FALSE(has_validation(b() / "fingerforge.db"));
+  // A run id the store does not have.
+  const auto r = test::run_fingerforge(validate(a(), "--run 7"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((a() / "fingerforge.db").string() + ": has no run 7, which " + (a() / "result.json").string() +
+                       " names"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST_F(StoreLookup, Defect1_ACopiedFolderDoesNotWriteIntoTheOriginalsStore) {
+  namespace fs = std::filesystem;
+  // Copied with its store: the copy's own store is found and written.
+  const fs::path with = dir_.path() / "copy-with-store";
+  fs::copy(a(), with, fs::copy_options::recursive);
+  const auto c = test::run_fingerforge(validate(with));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("stored with run 1 in " + (with / "fingerforge.db").string() + "\n"), std::string::npos) << c.out;
+  EXPECT_TRUE(has_validation(with / "fingerforge.db"));
+  EXPECT_FALSE(has_validation(a() / "fingerforge.db"));
+  // Copied without it: result.json's absolute path leads to the original's store, which is
+  // not written without --db.
+  const fs::path without = dir_.path() / "copy-without-store";
+  fs::create_directories(without);
+  fs::copy_file(a() / "result.json", without / "result.json");
+  const auto r = test::run_fingerforge(validate(without));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("fingerforge: error: " + (without / "result.json").string() + ": its results store " +
+                       fs::weakly_canonical(a() / "fingerforge.db").string() + " is outside the result folder " +
+                       without.string() + " (a copied or moved folder, or a design run with --db); validating would "
+                       "add to that store, so name it with --db to use it, or copy the store into the folder\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(has_validation(a() / "fingerforge.db"));
+  EXPECT_FALSE(fs::exists(without / kValidationFile));
+  // Named with --db, it is used.
+  const auto e = test::run_fingerforge(validate(without, "--db '" + (a() / "fingerforge.db").string() + "'"));
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_TRUE(has_validation(a() / "fingerforge.db"));
+}
 
 }  // namespace
 }  // namespace fingerforge::sim

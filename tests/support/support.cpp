@@ -156,12 +156,16 @@ static std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-CommandResult run_fingerforge(const std::string& args) {
+std::string fingerforge_exe() {
   const char* exe = std::getenv("FINGERFORGE_EXE");
   if (exe == nullptr || *exe == '\0') exe = FINGERFORGE_EXE_DEFAULT;
+  return exe;
+}
+
+CommandResult run_command(const std::string& command) {
   TempDir tmp("ff-run");
-  const std::string cmd = std::string("'") + exe + "' " + args + " > '" + (tmp / "out").string() + "' 2> '" +
-                          (tmp / "err").string() + "' < /dev/null";
+  const std::string cmd = "( " + command + " ) > '" + (tmp / "out").string() + "' 2> '" + (tmp / "err").string() +
+                          "' < /dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   if (WIFEXITED(status)) {
@@ -176,6 +180,12 @@ CommandResult run_fingerforge(const std::string& args) {
   r.out = slurp(tmp / "out");
   r.err = slurp(tmp / "err");
   return r;
+}
+
+CommandResult run_fingerforge(const std::string& args) { return run_command("'" + fingerforge_exe() + "' " + args); }
+
+CommandResult run_fingerforge_in(const std::filesystem::path& dir, const std::string& args) {
+  return run_command("cd '" + dir.string() + "' && '" + fingerforge_exe() + "' " + args);
 }
 
 }  // namespace fingerforge::test

@@ -59,5 +59,11 @@ struct CommandResult {
 // Runs the fingerforge executable (FINGERFORGE_EXE, else the one built here) with the given argument string
 // (passed through /bin/sh), capturing stdout and stderr.
 CommandResult run_fingerforge(const std::string& args);
+// The same, run from the working folder `dir`.
+CommandResult run_fingerforge_in(const std::filesystem::path& dir, const std::string& args);
+// A shell command (through /bin/sh), capturing stdout and stderr.
+CommandResult run_command(const std::string& command);
+// The fingerforge executable run by the two above.
+std::string fingerforge_exe();
 
 }  // namespace fingerforge::test

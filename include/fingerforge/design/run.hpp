@@ -35,6 +35,7 @@ struct DesignRun {
   SearchResult result;
   std::int64_t run_id = 0;
   std::filesystem::path db_path;
+  std::filesystem::path out_dir;             // where result.json and the tables were written
   std::string started;                       // ISO 8601 UTC
   std::uint64_t computed_rows = 0;           // (part, design, pose) evaluated this run
   std::uint64_t reused_rows = 0;             // taken from the store
@@ -58,6 +59,16 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
 // The closing summary: chosen d_f, FS, each part's grasp (or why none); the part names in a
 // column as wide as the longest.
 [[nodiscard]] std::string summary_text(const DesignRun& run);
+
+// How result.json records its results store (provenance.db, provenance.db_absolute;
+// docs/result-json.md): `db` relative to result.json's folder when the store is inside it
+// (e.g. "fingerforge.db"), else absolute; `db_absolute` always absolute. `validate` resolves
+// `db` against the result folder, so a run's store is found from any working folder.
+struct StoreRecord {
+  std::string db;
+  std::string db_absolute;
+};
+[[nodiscard]] StoreRecord store_record(const std::filesystem::path& db, const std::filesystem::path& out_dir);
 
 // Creates out_dir (and parents); InputError naming the path when it cannot, e.g. when a
 // parent is a regular file.

@@ -19,6 +19,10 @@
 #include "fingerforge/sim/model.hpp"
 #include "fingerforge/sim/trial.hpp"
 
+namespace fingerforge::store {
+class ResultsStore;
+}
+
 namespace fingerforge::sim {
 
 inline constexpr int kValidationSchema = 1;
@@ -38,7 +42,7 @@ struct ValidationSettings {
 struct ValidationOptions {
   ValidationSettings settings;
   int threads = 0;                                // 0: all cores
-  std::optional<std::filesystem::path> db;        // default: result.json's provenance.db, else RESULT_DIR/fingerforge.db
+  std::optional<std::filesystem::path> db;        // default: find_run_store (result.json's provenance.db)
   std::optional<std::int64_t> run_id;             // default: result.json's provenance.run_id
   bool write_file = true;                         // RESULT_DIR/validation.json
   bool store = true;                              // the run's attachment "validation.json"
@@ -92,6 +96,21 @@ struct ValidationResult {
 // run, settings and seed give the same validation.json on any thread count.
 [[nodiscard]] ValidationResult validate_run(const std::filesystem::path& result_dir,
                                             const ValidationOptions& options = {});
+
+// The results store of the run in `result_dir` (docs/validation.md "Which store"): `db` when
+// given; else result.json's provenance.db resolved against result_dir (not the working
+// folder), then provenance.db_absolute; for a result.json written before db_absolute,
+// result_dir/fingerforge.db. InputError when none exists, or when the store found is
+// outside result_dir (a copied folder whose absolute path leads to the original's store):
+// writing there takes an explicit `db`.
+[[nodiscard]] std::filesystem::path find_run_store(const std::filesystem::path& result_dir,
+                                                   const nlohmann::json& provenance,
+                                                   const std::optional<std::filesystem::path>& db);
+// InputError naming the result folder and the store unless the store has run `run_id` with
+// result.json's `settings` (equal as JSON) and its `parts` by name, in order.
+void check_store_holds_run(const store::ResultsStore& store, std::int64_t run_id,
+                           const std::filesystem::path& result_dir, const nlohmann::json& settings,
+                           const nlohmann::json& parts);
 
 // One line per part and grasp: success, slip, simulated robustness, run time.
 [[nodiscard]] std::string validation_summary_text(const ValidationResult& result);
