@@ -55,7 +55,7 @@ void add_design_command(CLI::App& app) {
   cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
-  cmd->add_flag("--quiet", a->quiet, "print only the result line");
+  cmd->add_flag("--quiet", a->quiet, "no progress bar, load warnings or notes: the summary and what failed");
   cmd->add_flag("--validate", a->validate,
                 "then try the chosen, best-ε and worst grasps in MuJoCo, as `fingerforge validate OUT` does "
                 "(docs/validation.md)");
@@ -73,7 +73,7 @@ void add_design_command(CLI::App& app) {
     if (!a->db.empty()) opt.db = a->db;
     opt.lp = lp_backend_arg(a->lp);
     opt.threads = a->threads;
-    ProgressBar bar;
+    ProgressBar bar(a->quiet);
     opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
     const DesignRun run = run_design(job, opt);
     bar.finish();
@@ -99,7 +99,7 @@ void add_design_command(CLI::App& app) {
         o.threads = a->threads;
         o.db = run.db_path;
         o.run_id = run.run_id;
-        ProgressBar vbar;
+        ProgressBar vbar(a->quiet);
         o.progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
         const sim::ValidationResult v = sim::validate_run(a->out, o);
         vbar.finish();

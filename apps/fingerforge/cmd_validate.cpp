@@ -33,6 +33,7 @@ struct ValidateArgs {
   double rotation_limit = 2.0;
   bool chosen_only = false;
   bool no_report = false;
+  bool quiet = false;
   std::string write_mjcf;
 };
 
@@ -58,6 +59,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
+  cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
   cmd->callback([a] {
 #ifdef FINGERFORGE_HAVE_SIM
@@ -77,17 +79,17 @@ void add_validate_command(CLI::App& app) {
     o.settings.physics.timestep = a->timestep;
     if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
-    ProgressBar bar;
+    ProgressBar bar(a->quiet);
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };
     const sim::ValidationResult r = sim::validate_run(a->dir, o);
     bar.finish();
-    std::printf("%s", sim::validation_summary_text(r).c_str());
+    if (!a->quiet) std::printf("%s", sim::validation_summary_text(r).c_str());
     std::printf("stored with run %lld in %s\n", static_cast<long long>(r.run_id), r.db.string().c_str());
     const std::filesystem::path dir = a->dir;
     if (!a->no_report && std::filesystem::exists(dir / "report.html")) {
       std::string line;
       if (write_run_report(r.db, r.run_id, dir, line)) {
-        std::printf("%s\n", line.c_str());
+        if (!a->quiet) std::printf("%s\n", line.c_str());
       } else {
         std::fprintf(stderr, "warning: %s\n", line.c_str());
       }

@@ -11,6 +11,7 @@
 
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
+#include "progress.hpp"
 #include "run_text.hpp"
 #include "support/support.hpp"
 
@@ -43,6 +44,46 @@ class Outputs : public ::testing::Test {
   }
   test::TempDir dir_{"ff-outputs"};
 };
+
+// --- Defect 3: the progress bar's estimate of the time left.
+
+TEST(Progress, Defect3_EtaIsFormattedFromElapsedDoneAndTotal) {
+  using cli::format_eta;
+  EXPECT_EQ(format_eta(10.0, 1, 10), "eta 1m30s");   // 10 s a step, 9 left
+  EXPECT_EQ(format_eta(83.0, 50, 100), "eta 1m23s");
+  EXPECT_EQ(format_eta(3.0, 3, 10), "eta 7s");
+  EXPECT_EQ(format_eta(0.2, 1, 2), "eta 1s");        // rounded up: 0 s only at the end
+  EXPECT_EQ(format_eta(65.0, 1, 2), "eta 1m05s");
+  EXPECT_EQ(format_eta(3600.0, 1, 3), "eta 2h00m");
+  EXPECT_EQ(format_eta(7385.0, 1, 2), "eta 2h03m");
+  EXPECT_EQ(format_eta(1e9, 1, 2), "eta 99h59m");
+  EXPECT_EQ(format_eta(5.0, 0, 10), "eta --");       // no pace yet
+  EXPECT_EQ(format_eta(5.0, 10, 10), "");
+}
+
+// On a terminal (a pseudo-terminal from util-linux `script`) design draws the bar with an
+// estimate; with --quiet, or when stderr is not a terminal, nothing.
+TEST_F(Outputs, Defect3_DesignShowsProgressWithEtaOnATerminalOnly) {
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "util-linux script is not installed";
+  // A finer θ grid, so that the search lasts long enough for a redraw after the first.
+  const fs::path j = rect_job("fine.yaml", "[11, 17, 25]", "grasp_space: {theta: {from: 0, to: 6.28, step: 0.005}}\n");
+  const auto tty = [&](const std::string& more) {
+    return test::run_command("script -q -e -c \"'" + test::fingerforge_exe() + "' design " + q(j) + " --out " +
+                             q(dir_ / "o") + " --no-fingers --no-report --threads 1" + more + "\" /dev/null");
+  };
+  const auto r = tty("");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("search  ["), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\(\\d+/\\d+\\) eta \\d+(h\\d\\dm|m\\d\\ds|s)"))) << r.out;
+  const auto quiet = tty(" --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.out << quiet.err;
+  EXPECT_EQ(quiet.out.find(") eta "), std::string::npos) << quiet.out;
+  EXPECT_EQ(quiet.out.find("search  ["), std::string::npos) << quiet.out;
+  const auto pipe = test::run_fingerforge("design " + q(j) + " --out " + q(dir_ / "o") + " --no-fingers --no-report");
+  ASSERT_EQ(pipe.exit_code, 0) << pipe.err;
+  EXPECT_EQ(pipe.err.find(") eta "), std::string::npos) << pipe.err;
+  EXPECT_EQ(pipe.err.find("search  ["), std::string::npos) << pipe.err;
+}
 
 // --- Defect 4: no feasible design is its own exit status, after the summary.
 
