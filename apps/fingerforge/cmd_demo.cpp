@@ -72,6 +72,10 @@ void run_demo(const DemoArgs& a) {
   for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
   print_part_warnings(run);
   std::printf("%s", summary_text(run).c_str());
+  RunOutputs writes;
+  writes.fingers = run.result.chosen.has_value();
+  writes.report = true;
+  note_removed(remove_previous_outputs(out, writes), false);
   std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(), job_path.string().c_str(),
               run.times.total_s);
   if (run.result.chosen) {
@@ -81,8 +85,10 @@ void run_demo(const DemoArgs& a) {
     std::string line;
     if (write_chosen_fingers(run, out / "fingers", line)) {
       std::printf("%s\n", line.c_str());
-    } else if (!line.empty()) {
+    } else {
       std::fprintf(stderr, "warning: %s\n", line.c_str());
+      writes.fingers = false;
+      note_removed(remove_previous_outputs(out, writes), false);
     }
   } else {
     std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
@@ -92,6 +98,8 @@ void run_demo(const DemoArgs& a) {
     std::printf("%s\n", report_line.c_str());
   } else {
     std::fprintf(stderr, "warning: %s\n", report_line.c_str());
+    writes.report = false;
+    note_removed(remove_previous_outputs(out, writes), false);
   }
   if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
 #else

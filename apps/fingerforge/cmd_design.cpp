@@ -80,21 +80,36 @@ void add_design_command(CLI::App& app) {
     for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
     if (!a->quiet) print_part_warnings(run);
     std::printf("%s", summary_text(run).c_str());
+    const std::filesystem::path out = a->out;
+    const bool chosen = run.result.chosen.has_value();
+    // What this run writes; the rest of an earlier run's outputs in OUT goes now.
+    RunOutputs writes;
+    writes.fingers = chosen && !a->no_fingers;
+    writes.report = !a->no_report;
+    writes.validation = chosen && a->validate;
+    note_removed(remove_previous_outputs(out, writes), a->quiet);
     StageSeconds extra;
-    if (!a->no_fingers && run.result.chosen) {
+    if (writes.fingers) {
       const auto t0 = std::chrono::steady_clock::now();
       std::string line;
-      const bool ok = write_chosen_fingers(run, std::filesystem::path(a->out) / "fingers", line);
+      const bool ok = write_chosen_fingers(run, out / "fingers", line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      if (!ok) {
+        std::fprintf(stderr, "warning: %s\n", line.c_str());
+        writes.fingers = false;
+        note_removed(remove_previous_outputs(out, writes), a->quiet);
+      }
       extra.fingers = seconds_since(t0);
     }
     if (a->validate) {
 #ifdef FINGERFORGE_HAVE_SIM
-      if (!run.result.chosen) {
+      if (!chosen) {
         std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
       } else {
         const auto t0 = std::chrono::steady_clock::now();
+        // An earlier run's validation.json must not outlive a validation that fails.
+        std::error_code ec;
+        std::filesystem::remove(out / sim::kValidationFile, ec);
         sim::ValidationOptions o;
         o.threads = a->threads;
         o.db = run.db_path;
@@ -111,12 +126,16 @@ void add_design_command(CLI::App& app) {
                        "libcgal-dev and rebuild (the design results are in " + a->out + ")");
 #endif
     }
-    if (!a->no_report) {
+    if (writes.report) {
       const auto t0 = std::chrono::steady_clock::now();
       std::string line;
       const bool ok = write_run_report(run.db_path, run.run_id, a->out, line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      if (!ok) {
+        std::fprintf(stderr, "warning: %s\n", line.c_str());
+        writes.report = false;
+        note_removed(remove_previous_outputs(out, writes), a->quiet);
+      }
       extra.report = seconds_since(t0);
     }
     if (!a->quiet) {
@@ -125,7 +144,7 @@ void add_design_command(CLI::App& app) {
                   plural(run.computed_rows, "row", "rows").c_str(), static_cast<unsigned long long>(run.reused_rows),
                   stage_times_text(seconds_since(t_start), run.times, extra).c_str());
     }
-    if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
+    if (!chosen) throw ExitStatus{kExitNoFeasibleDesign};
   });
 }
 

@@ -1,10 +1,11 @@
 #pragma once
-// What `design` and `demo` print around a run: the parts' load warnings and the closing
-// line's times.
+// What `design` and `demo` print around a run: the parts' load warnings, the note about an
+// earlier run's outputs removed, and the closing line's times.
 #include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fingerforge/design/run.hpp"
 
@@ -51,6 +52,10 @@ inline void print_part_warnings(const DesignRun& run) {
       std::fprintf(stderr, "warning: %s: %s\n", p.spec.name.c_str(), w.message.c_str());
     }
   }
+}
+
+inline void note_removed(const std::vector<std::string>& removed, bool quiet) {
+  if (!quiet && !removed.empty()) std::fprintf(stderr, "%s\n", removed_outputs_line(removed).c_str());
 }
 
 }  // namespace fingerforge::cli

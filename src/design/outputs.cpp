@@ -266,6 +266,19 @@ std::string count(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
+// The figure files `fingerforge report` writes into figures/ (src/report/report.cpp, which
+// removes its own stale ones the same way).
+bool report_figure_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  const std::string ext = p.extension().string();
+  if (n == "figures.pdf") return true;
+  if (ext != ".svg" && ext != ".png") return false;
+  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
+    if (n.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 // Characters, not bytes, so that a name in UTF-8 lines up too.
 std::size_t text_width(const std::string& s) {
   std::size_t n = 0;
@@ -273,7 +286,61 @@ std::size_t text_width(const std::string& s) {
   return n;
 }
 
+bool finger_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  if (n == "preview.png" || n == "fingers.json") return true;
+  for (const char* stem : {"finger1", "finger2"}) {
+    for (const char* ext : {".step", ".stl", ".3mf"}) {
+      if (n == std::string(stem) + ext) return true;
+    }
+  }
+  return false;
+}
+
+// Removes dir's files that `ours` accepts, then dir itself if that left it empty: true when
+// anything was removed.
+bool remove_our_files(const fs::path& dir, bool (*ours)(const fs::path&)) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  bool removed = false;
+  std::vector<fs::path> victims;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file(ec) && ours(e.path())) victims.push_back(e.path());
+  }
+  for (const fs::path& p : victims) removed |= fs::remove(p, ec);
+  if (fs::is_empty(dir, ec) && !ec) removed |= fs::remove(dir, ec);
+  return removed;
+}
+
+bool remove_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && fs::remove(p, ec);
+}
+
 }  // namespace
+
+std::vector<std::string> remove_previous_outputs(const fs::path& out_dir, const RunOutputs& writes) {
+  std::vector<std::string> removed;
+  if (!writes.fingers && remove_our_files(out_dir / "fingers", finger_file)) removed.push_back("fingers/");
+  if (!writes.report) {
+    if (remove_file(out_dir / "report.html")) removed.push_back("report.html");
+    if (remove_our_files(out_dir / "figures", report_figure_file)) removed.push_back("figures/");
+  }
+  if (!writes.validation && remove_file(out_dir / "validation.json")) removed.push_back("validation.json");
+  return removed;
+}
+
+std::string removed_outputs_line(const std::vector<std::string>& removed) {
+  if (removed.empty()) return "";
+  std::string list;
+  for (std::size_t i = 0; i < removed.size(); ++i) {
+    if (i > 0) list += i + 1 == removed.size() ? " and " : ", ";
+    list += removed[i];
+  }
+  const char* why = removed.size() == 1 ? "this run does not write it" : removed.size() == 2 ? "this run writes neither"
+                                                                                            : "this run writes none of them";
+  return "removed the previous run's " + list + " (" + why + ")";
+}
 
 std::string summary_text(const DesignRun& run) {
   const SearchResult& r = run.result;

@@ -45,6 +45,81 @@ class Outputs : public ::testing::Test {
   test::TempDir dir_{"ff-outputs"};
 };
 
+// --- Defect 2: a rerun into the same folder leaves nothing of the previous run's outputs.
+
+TEST_F(Outputs, Defect2_RerunWithoutFingersAndReportRemovesThePreviousRunsFingersAndReport) {
+  const fs::path t2 = dir_ / "t2";
+  const auto first = test::run_fingerforge("design " + q(rect_job("j17.yaml", "[17]")) + " --out " + q(t2));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_EQ(chosen_d_f(t2), 17.0);
+  if (!fs::exists(t2 / "fingers" / "finger2.stl")) GTEST_SKIP() << "built without OpenCASCADE: no finger files";
+  ASSERT_TRUE(fs::exists(t2 / "report.html"));
+  ASSERT_TRUE(fs::is_directory(t2 / "figures"));
+  // A validation of the d_f = 17 run, and the user's own files.
+  test::write_text(t2 / "validation.json", "{\"d_f\": 17}\n");
+  test::write_text(t2 / "notes.txt", "my notes\n");
+  test::write_text(t2 / "fingers" / "print-settings.txt", "0.2 mm layers\n");
+
+  const auto r = test::run_fingerforge("design " + q(rect_job("j13.yaml", "[13]")) + " --out " + q(t2) +
+                                       " --no-fingers --no-report");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(chosen_d_f(t2), 13.0);
+  for (const char* f : {"finger1.step", "finger1.stl", "finger1.3mf", "finger2.step", "finger2.stl", "finger2.3mf",
+                        "preview.png", "fingers.json"}) {
+    EXPECT_FALSE(fs::exists(t2 / "fingers" / f)) << "fingers/" << f << " of the d_f = 17 run is still there";
+  }
+  EXPECT_FALSE(fs::exists(t2 / "report.html"));
+  EXPECT_FALSE(fs::exists(t2 / "figures")) << "the old report's figures folder is still there";
+  EXPECT_FALSE(fs::exists(t2 / "validation.json"));
+  // What fingerforge did not write stays, and so does the store with both runs.
+  EXPECT_EQ(test::read_text(t2 / "notes.txt"), "my notes\n");
+  EXPECT_EQ(test::read_text(t2 / "fingers" / "print-settings.txt"), "0.2 mm layers\n");
+  EXPECT_TRUE(fs::exists(t2 / "fingerforge.db"));
+  EXPECT_NE(r.out.find("(run 2 in "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("removed the previous run's fingers/, report.html, figures/ and validation.json (this run "
+                       "writes none of them)\n"),
+            std::string::npos)
+      << r.err;
+  // Nothing left to remove: nothing said.
+  const auto again = test::run_fingerforge("design " + q(dir_ / "j13.yaml") + " --out " + q(t2) +
+                                           " --no-fingers --no-report");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.err.find("removed"), std::string::npos) << again.err;
+}
+
+TEST(OutputsLibrary, Defect2_RemovePreviousOutputsTouchesOnlyWhatFingerforgeWrites) {
+  test::TempDir dir("ff-outputs");
+  const fs::path& d = dir.path();
+  fs::create_directories(d / "fingers");
+  fs::create_directories(d / "figures");
+  for (const char* f : {"fingers/finger1.stl", "fingers/finger2.3mf", "fingers/preview.png", "fingers/mine.stl",
+                        "report.html", "figures/map_rect_df13.png", "figures/figures.pdf", "figures/logo.png",
+                        "validation.json", "fingerforge.db", "result.json", "notes.txt"}) {
+    test::write_text(d / f, "x");
+  }
+  // This run writes its fingers: they stay; the report and validation.json go.
+  RunOutputs w;
+  w.fingers = true;
+  EXPECT_EQ(remove_previous_outputs(d, w), (std::vector<std::string>{"report.html", "figures/", "validation.json"}));
+  EXPECT_TRUE(fs::exists(d / "fingers/finger1.stl"));
+  EXPECT_FALSE(fs::exists(d / "report.html"));
+  EXPECT_FALSE(fs::exists(d / "figures/map_rect_df13.png"));
+  EXPECT_FALSE(fs::exists(d / "figures/figures.pdf"));
+  EXPECT_TRUE(fs::exists(d / "figures/logo.png")) << "a user's file in figures/ was removed";
+  w.fingers = false;
+  EXPECT_EQ(remove_previous_outputs(d, w), std::vector<std::string>{"fingers/"});
+  EXPECT_FALSE(fs::exists(d / "fingers/finger1.stl"));
+  EXPECT_FALSE(fs::exists(d / "fingers/preview.png"));
+  EXPECT_TRUE(fs::exists(d / "fingers/mine.stl"));
+  for (const char* f : {"fingerforge.db", "result.json", "notes.txt"}) EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_TRUE(remove_previous_outputs(d, w).empty());
+  EXPECT_EQ(removed_outputs_line({"fingers/", "report.html"}),
+            "removed the previous run's fingers/ and report.html (this run writes neither)");
+  EXPECT_EQ(removed_outputs_line({"validation.json"}),
+            "removed the previous run's validation.json (this run does not write it)");
+  EXPECT_EQ(removed_outputs_line({}), "");
+}
+
 // --- Defect 3: the progress bar's estimate of the time left.
 
 TEST(Progress, Defect3_EtaIsFormattedFromElapsedDoneAndTotal) {

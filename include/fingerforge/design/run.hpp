@@ -70,6 +70,27 @@ struct StoreRecord {
 };
 [[nodiscard]] StoreRecord store_record(const std::filesystem::path& db, const std::filesystem::path& out_dir);
 
+// What a command writes into a run's output folder besides result.json and the CSV tables
+// (which every design run rewrites): the finger files (fingers/), the report (report.html
+// and figures/), validation.json.
+struct RunOutputs {
+  bool fingers = false;
+  bool report = false;
+  bool validation = false;
+};
+// Removes from out_dir the outputs of an earlier run that this one will not rewrite, so that
+// every output there belongs to the run result.json describes. Only the names fingerforge
+// writes are touched (finger1/2.step|stl|3mf, preview.png and fingers.json in fingers/;
+// report.html; the report's figure files in figures/; validation.json); a folder is removed
+// only when that leaves it empty, so a user's files and the results store (which keeps
+// earlier runs on purpose) stay. Returns what was removed ("fingers/", "report.html",
+// "figures/", "validation.json"), in that order.
+[[nodiscard]] std::vector<std::string> remove_previous_outputs(const std::filesystem::path& out_dir,
+                                                               const RunOutputs& this_run_writes);
+// One line for stderr: "removed the previous run's fingers/ and report.html (this run
+// writes neither)"; "" for none.
+[[nodiscard]] std::string removed_outputs_line(const std::vector<std::string>& removed);
+
 // Creates out_dir (and parents); InputError naming the path when it cannot, e.g. when a
 // parent is a regular file.
 void ensure_output_dir(const std::filesystem::path& out_dir);
