@@ -91,8 +91,9 @@ struct ValidationResult {
 };
 
 // Validates the run whose result.json is in `result_dir`. InputError when the run has no
-// chosen design, its store or run cannot be found, or a part file changed since the run
-// (its volume or box differs). Point-cloud parts are skipped with a message. The same
+// chosen design, its store cannot be found (find_run_store) or is not this run's
+// (check_store_holds_run), or a part file changed since the run (its volume or box
+// differs). Point-cloud parts are skipped with a message. The same
 // run, settings and seed give the same validation.json on any thread count.
 [[nodiscard]] ValidationResult validate_run(const std::filesystem::path& result_dir,
                                             const ValidationOptions& options = {});
