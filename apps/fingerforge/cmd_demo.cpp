@@ -7,6 +7,7 @@
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 #include "progress.hpp"
+#include "run_text.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT
 #include "fingerforge/cad/demo_parts.hpp"
@@ -74,7 +75,13 @@ void run_demo(const DemoArgs& a) {
   opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
   const DesignRun run = run_design(job, opt);
   bar.finish();
+  for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+  print_part_warnings(run);
   std::printf("%s", summary_text(run).c_str());
+  RunOutputs writes;
+  writes.fingers = run.result.chosen.has_value();
+  writes.report = true;
+  note_removed(remove_previous_outputs(out, writes), false);
   std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(), job_path.string().c_str(),
               run.times.total_s);
   if (run.result.chosen) {
@@ -84,8 +91,10 @@ void run_demo(const DemoArgs& a) {
     std::string line;
     if (write_chosen_fingers(run, out / "fingers", line)) {
       std::printf("%s\n", line.c_str());
-    } else if (!line.empty()) {
+    } else {
       std::fprintf(stderr, "warning: %s\n", line.c_str());
+      writes.fingers = false;
+      note_removed(remove_previous_outputs(out, writes), false);
     }
   } else {
     std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
@@ -95,7 +104,10 @@ void run_demo(const DemoArgs& a) {
     std::printf("%s\n", report_line.c_str());
   } else {
     std::fprintf(stderr, "warning: %s\n", report_line.c_str());
+    writes.report = false;
+    note_removed(remove_previous_outputs(out, writes), false);
   }
+  if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
 #else
   (void)a;
   throw InputError("demo: this fingerforge was built without OpenCASCADE, which generates the demo parts; "

@@ -1,5 +1,6 @@
 // fingerforge design JOB.yaml: the design search end to end (issue 4).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -7,6 +8,7 @@
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 #include "progress.hpp"
+#include "run_text.hpp"
 
 #ifdef FINGERFORGE_HAVE_SIM
 #include "fingerforge/sim/validate.hpp"
@@ -27,6 +29,7 @@ struct DesignArgs {
   bool no_fingers = false;
   bool quiet = false;
   bool validate = false;
+  std::uint64_t max_poses = kDefaultMaxEvaluations;
 };
 
 }  // namespace
@@ -53,7 +56,9 @@ void add_design_command(CLI::App& app) {
   cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
-  cmd->add_flag("--quiet", a->quiet, "print only the result line");
+  cmd->add_flag("--quiet", a->quiet, "no progress bar, load warnings or notes: the summary and what failed");
+  cmd->add_option("--max-poses", a->max_poses,
+                  "refuse a job of more pose evaluations (parts × designs × poses) than this (default 20000000)");
   cmd->add_flag("--validate", a->validate,
                 "then try the chosen, best-ε and worst grasps in MuJoCo, as `fingerforge validate OUT` does "
                 "(docs/validation.md)");
@@ -62,6 +67,7 @@ void add_design_command(CLI::App& app) {
       std::cout << default_job_yaml();
       return;
     }
+    const auto t_start = std::chrono::steady_clock::now();
     if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     const Job job = read_job(a->job);
@@ -70,55 +76,81 @@ void add_design_command(CLI::App& app) {
     if (!a->db.empty()) opt.db = a->db;
     opt.lp = lp_backend_arg(a->lp);
     opt.threads = a->threads;
-    ProgressBar bar;
+    opt.max_evaluations = a->max_poses;
+    // The run's size before any work (issue 13); run_design refuses it above the limit.
+    if (!a->quiet) std::fprintf(stderr, "design: %s\n", estimate_text(estimate_run(job)).c_str());
+    ProgressBar bar(a->quiet);
     opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
     const DesignRun run = run_design(job, opt);
     bar.finish();
     for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-    if (!a->quiet) {
-      for (const PreparedPart& p : run.parts) {
-        for (const Warning& w : p.part.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-      }
-    }
+    if (!a->quiet) print_part_warnings(run);
     std::printf("%s", summary_text(run).c_str());
-    if (!a->no_fingers) {
+    const std::filesystem::path out = a->out;
+    const bool chosen = run.result.chosen.has_value();
+    // What this run writes; the rest of an earlier run's outputs in OUT goes now.
+    RunOutputs writes;
+    writes.fingers = chosen && !a->no_fingers;
+    writes.report = !a->no_report;
+    writes.validation = chosen && a->validate;
+    note_removed(remove_previous_outputs(out, writes), a->quiet);
+    StageSeconds extra;
+    if (writes.fingers) {
+      const auto t0 = std::chrono::steady_clock::now();
       std::string line;
-      const bool ok = write_chosen_fingers(run, std::filesystem::path(a->out) / "fingers", line);
+      const bool ok = write_chosen_fingers(run, out / "fingers", line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok && !line.empty()) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      if (!ok) {
+        std::fprintf(stderr, "warning: %s\n", line.c_str());
+        writes.fingers = false;
+        note_removed(remove_previous_outputs(out, writes), a->quiet);
+      }
+      extra.fingers = seconds_since(t0);
     }
     if (a->validate) {
 #ifdef FINGERFORGE_HAVE_SIM
-      if (!run.result.chosen) {
+      if (!chosen) {
         std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
       } else {
+        const auto t0 = std::chrono::steady_clock::now();
+        // An earlier run's validation.json must not outlive a validation that fails.
+        std::error_code ec;
+        std::filesystem::remove(out / sim::kValidationFile, ec);
         sim::ValidationOptions o;
         o.threads = a->threads;
         o.db = run.db_path;
         o.run_id = run.run_id;
-        ProgressBar vbar;
+        ProgressBar vbar(a->quiet);
         o.progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
         const sim::ValidationResult v = sim::validate_run(a->out, o);
         vbar.finish();
         if (!a->quiet) std::printf("%s", sim::validation_summary_text(v).c_str());
+        extra.validation = seconds_since(t0);
       }
 #else
       throw InputError("--validate: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
                        "libcgal-dev and rebuild (the design results are in " + a->out + ")");
 #endif
     }
-    if (!a->no_report) {
+    if (writes.report) {
+      const auto t0 = std::chrono::steady_clock::now();
       std::string line;
       const bool ok = write_run_report(run.db_path, run.run_id, a->out, line);
       if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok) std::fprintf(stderr, "warning: %s\n", line.c_str());
+      if (!ok) {
+        std::fprintf(stderr, "warning: %s\n", line.c_str());
+        writes.report = false;
+        note_removed(remove_previous_outputs(out, writes), a->quiet);
+      }
+      extra.report = seconds_since(t0);
     }
     if (!a->quiet) {
-      std::printf("results in %s (run %lld in %s; %llu rows computed, %llu reused; %.2f s)\n", a->out.c_str(),
+      std::printf("results in %s (run %lld in %s; %s computed, %llu reused) in %s\n", a->out.c_str(),
                   static_cast<long long>(run.run_id), run.db_path.string().c_str(),
-                  static_cast<unsigned long long>(run.computed_rows), static_cast<unsigned long long>(run.reused_rows),
-                  run.times.total_s);
+                  plural(run.computed_rows, "row", "rows").c_str(), static_cast<unsigned long long>(run.reused_rows),
+                  stage_times_text(seconds_since(t_start), run.times, extra).c_str());
     }
+    if (!chosen) throw ExitStatus{kExitNoFeasibleDesign};
   });
 }
 

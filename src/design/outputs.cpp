@@ -1,4 +1,5 @@
 // result.json, the CSV tables mirroring the paper, and the closing summary (issue 4 item 7).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -58,6 +59,22 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
 }
 
 }  // namespace
+
+StoreRecord store_record(const fs::path& db, const fs::path& out_dir) {
+  std::error_code ec;
+  fs::path abs = fs::weakly_canonical(fs::absolute(db), ec);
+  if (ec) abs = fs::absolute(db).lexically_normal();
+  StoreRecord r;
+  r.db_absolute = abs.string();
+  r.db = r.db_absolute;
+  if (!out_dir.empty()) {
+    fs::path dir = fs::weakly_canonical(fs::absolute(out_dir), ec);
+    if (ec) dir = fs::absolute(out_dir).lexically_normal();
+    const fs::path rel = abs.lexically_relative(dir);
+    if (!rel.empty() && *rel.begin() != ".." && rel.is_relative()) r.db = rel.generic_string();
+  }
+  return r;
+}
 
 json result_json(const DesignRun& run) {
   const SearchResult& r = run.result;
@@ -136,10 +153,11 @@ json result_json(const DesignRun& run) {
   }
   j["grid"] = {{"theta", r.grid.theta.size()}, {"y_o", r.grid.y_o.size()}, {"designs", r.designs.size()}};
   j["settings"] = job_settings_json(run.job);
-  j["provenance"] = {{"version", kVersion},       {"git_revision", kGitRevision}, {"run_id", run.run_id},
-                     {"started", run.started},     {"seed", run.job.quality.seed},
-                     {"db", run.db_path.string()}, {"computed_rows", run.computed_rows},
-                     {"reused_rows", run.reused_rows}};
+  const StoreRecord db = store_record(run.db_path, run.out_dir);
+  j["provenance"] = {{"version", kVersion},     {"git_revision", kGitRevision}, {"run_id", run.run_id},
+                     {"started", run.started},   {"seed", run.job.quality.seed},
+                     {"db", db.db},              {"db_absolute", db.db_absolute},
+                     {"computed_rows", run.computed_rows}, {"reused_rows", run.reused_rows}};
   return j;
 }
 
@@ -245,6 +263,88 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   }
 }
 
+namespace {
+
+std::string count(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// The figure files `fingerforge report` writes into figures/ (src/report/report.cpp, which
+// removes its own stale ones the same way).
+bool report_figure_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  const std::string ext = p.extension().string();
+  if (n == "figures.pdf") return true;
+  if (ext != ".svg" && ext != ".png") return false;
+  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
+    if (n.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+// Characters, not bytes, so that a name in UTF-8 lines up too.
+std::size_t text_width(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+bool finger_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  if (n == "preview.png" || n == "fingers.json") return true;
+  for (const char* stem : {"finger1", "finger2"}) {
+    for (const char* ext : {".step", ".stl", ".3mf"}) {
+      if (n == std::string(stem) + ext) return true;
+    }
+  }
+  return false;
+}
+
+// Removes dir's files that `ours` accepts, then dir itself if that left it empty: true when
+// anything was removed.
+bool remove_our_files(const fs::path& dir, bool (*ours)(const fs::path&)) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  bool removed = false;
+  std::vector<fs::path> victims;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file(ec) && ours(e.path())) victims.push_back(e.path());
+  }
+  for (const fs::path& p : victims) removed |= fs::remove(p, ec);
+  if (fs::is_empty(dir, ec) && !ec) removed |= fs::remove(dir, ec);
+  return removed;
+}
+
+bool remove_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && fs::remove(p, ec);
+}
+
+}  // namespace
+
+std::vector<std::string> remove_previous_outputs(const fs::path& out_dir, const RunOutputs& writes) {
+  std::vector<std::string> removed;
+  if (!writes.fingers && remove_our_files(out_dir / "fingers", finger_file)) removed.push_back("fingers/");
+  if (!writes.report) {
+    if (remove_file(out_dir / "report.html")) removed.push_back("report.html");
+    if (remove_our_files(out_dir / "figures", report_figure_file)) removed.push_back("figures/");
+  }
+  if (!writes.validation && remove_file(out_dir / "validation.json")) removed.push_back("validation.json");
+  return removed;
+}
+
+std::string removed_outputs_line(const std::vector<std::string>& removed) {
+  if (removed.empty()) return "";
+  std::string list;
+  for (std::size_t i = 0; i < removed.size(); ++i) {
+    if (i > 0) list += i + 1 == removed.size() ? " and " : ", ";
+    list += removed[i];
+  }
+  const char* why = removed.size() == 1 ? "this run does not write it" : removed.size() == 2 ? "this run writes neither"
+                                                                                            : "this run writes none of them";
+  return "removed the previous run's " + list + " (" + why + ")";
+}
+
 std::string summary_text(const DesignRun& run) {
   const SearchResult& r = run.result;
   std::ostringstream s;
@@ -254,18 +354,21 @@ std::string summary_text(const DesignRun& run) {
     return s.str();
   }
   const std::size_t di = *r.chosen;
-  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%zu parts, %zu designs, %zu poses each)\n",
-                r.designs[di], r.summaries[di].fs, run.parts.size(), r.designs.size(), r.grid.size());
+  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%s, %s, %s each)\n",
+                r.designs[di], r.summaries[di].fs, count(run.parts.size(), "part", "parts").c_str(),
+                count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
+  std::size_t width = 12;
+  for (const PreparedPart& p : run.parts) width = std::max(width, text_width(p.spec.name));
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
     const PartDesignSummary& ps = r.summaries[di].parts[pi];
     const PoseOutcome o = r.outcomes.at(pi, di, *ps.best);
     std::snprintf(buf, sizeof buf,
-                  "  %-12s theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); "
-                  "%zu feasible grasps\n",
-                  run.parts[pi].spec.name.c_str(), r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net,
-                  o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v, ps.feasible);
-    s << buf;
+                  "theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); %s\n",
+                  r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
+                  count(ps.feasible, "feasible grasp", "feasible grasps").c_str());
+    const std::string& name = run.parts[pi].spec.name;
+    s << "  " << name << std::string(width - text_width(name) + 1, ' ') << buf;
   }
   return s.str();
 }

@@ -230,11 +230,13 @@ TEST(DesignCli, JobOverThreeCorpusParts) {
       << "', up: +y, mass: 190}\n";
   test::write_text(dir / "job.yaml", job.str());
   const auto r = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" + dir.path().string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Either a chosen design (status 0) or the reason there is none (status 3): the 104 mm
+  // block is wider than the default Franka stroke.
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
   const json j = json::parse(slurp(dir / "result.json"));
   ASSERT_EQ(j["parts"].size(), 3u);
   EXPECT_NEAR(j["parts"][0]["bbox"]["extents"][2].get<double>(), 206, 2);
-  // Either a chosen design or the reason there is none.
+  EXPECT_EQ(j["chosen"].is_null(), r.exit_code == 3);
   EXPECT_TRUE(!j["chosen"].is_null() || j["why_none"].is_string());
 }
 

@@ -156,7 +156,9 @@ TEST(SimTrial, BoxHoldsAtEveryGripForceWithBoundedTipDepth) {
     EXPECT_FALSE(r.plate_contact) << force << " N";
     EXPECT_GT(r.penetration_mm, last_depth) << force << " N";
     EXPECT_LT(r.penetration_mm, 0.4) << force << " N";  // below the tip radius and solimp's width
-    if (last_force > 0) EXPECT_LT(r.penetration_mm / force, last_depth / last_force) << force << " N";
+    if (last_force > 0) {
+      EXPECT_LT(r.penetration_mm / force, last_depth / last_force) << force << " N";
+    }
     EXPECT_LE(r.max.slip_mm, last_slip + 0.01) << force << " N";
     last_depth = r.penetration_mm;
     last_slip = r.max.slip_mm;

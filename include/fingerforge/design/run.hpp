@@ -52,6 +52,7 @@ struct DesignRun {
   SearchResult result;
   std::int64_t run_id = 0;
   std::filesystem::path db_path;
+  std::filesystem::path out_dir;             // where result.json and the tables were written
   std::string started;                       // ISO 8601 UTC
   std::uint64_t computed_rows = 0;           // (part, design, pose) evaluated this run
   std::uint64_t reused_rows = 0;             // taken from the store
@@ -72,8 +73,40 @@ void write_tables(const DesignRun& run, const std::filesystem::path& out_dir);
 [[nodiscard]] nlohmann::json job_settings_json(const Job& job);
 // Writes the whole file or throws InputError naming it.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
-// The closing summary: chosen d_f, FS, each part's grasp (or why none).
+// The closing summary: chosen d_f, FS, each part's grasp (or why none); the part names in a
+// column as wide as the longest.
 [[nodiscard]] std::string summary_text(const DesignRun& run);
+
+// How result.json records its results store (provenance.db, provenance.db_absolute;
+// docs/result-json.md): `db` relative to result.json's folder when the store is inside it
+// (e.g. "fingerforge.db"), else absolute; `db_absolute` always absolute. `validate` resolves
+// `db` against the result folder, so a run's store is found from any working folder.
+struct StoreRecord {
+  std::string db;
+  std::string db_absolute;
+};
+[[nodiscard]] StoreRecord store_record(const std::filesystem::path& db, const std::filesystem::path& out_dir);
+
+// What a command writes into a run's output folder besides result.json and the CSV tables
+// (which every design run rewrites): the finger files (fingers/), the report (report.html
+// and figures/), validation.json.
+struct RunOutputs {
+  bool fingers = false;
+  bool report = false;
+  bool validation = false;
+};
+// Removes from out_dir the outputs of an earlier run that this one will not rewrite, so that
+// every output there belongs to the run result.json describes. Only the names fingerforge
+// writes are touched (finger1/2.step|stl|3mf, preview.png and fingers.json in fingers/;
+// report.html; the report's figure files in figures/; validation.json); a folder is removed
+// only when that leaves it empty, so a user's files and the results store (which keeps
+// earlier runs on purpose) stay. Returns what was removed ("fingers/", "report.html",
+// "figures/", "validation.json"), in that order.
+[[nodiscard]] std::vector<std::string> remove_previous_outputs(const std::filesystem::path& out_dir,
+                                                               const RunOutputs& this_run_writes);
+// One line for stderr: "removed the previous run's fingers/ and report.html (this run
+// writes neither)"; "" for none.
+[[nodiscard]] std::string removed_outputs_line(const std::vector<std::string>& removed);
 
 // Creates out_dir (and parents); InputError naming the path when it cannot, e.g. when a
 // parent is a regular file.
