@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/cad_import.hpp"
 
 namespace fingerforge {
@@ -164,10 +165,6 @@ std::string format_g(double v) {
   ss.precision(3);
   ss << v;
   return ss.str();
-}
-
-std::string plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
 // The bodies to mesh: the file's solids, or, when it has none, its faces sewn into

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <set>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
 
@@ -75,7 +76,7 @@ RawGeometry parse_obj(std::string_view data, const std::string& source) {
           const std::int64_t resolved = idx > 0 ? idx - 1 : nv + idx;
           if (resolved < 0 || resolved >= nv) {
             fail(source, "line " + num(ln) + ": vertex index " + std::to_string(idx) + " is out of range (" +
-                             num(static_cast<std::uint64_t>(nv)) + " vertices defined so far)");
+                             plural(static_cast<std::uint64_t>(nv), "vertex", "vertices") + " defined so far)");
           }
           polygon.push_back(static_cast<std::uint32_t>(resolved));
         }
@@ -85,7 +86,7 @@ RawGeometry parse_obj(std::string_view data, const std::string& source) {
       }
     }
     if (g.mesh.triangles.empty()) {
-      fail(source, "no triangles: the OBJ has " + num(g.mesh.vertices.size()) + " vertices but no faces ('f' lines)");
+      fail(source, "no triangles: the OBJ has " + plural(g.mesh.vertices.size(), "vertex", "vertices") + " but no faces ('f' lines)");
     }
     if (!unknown.empty()) {
       std::string list;

@@ -5,6 +5,7 @@
 // header before anything is allocated.
 #include <cstdint>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
 
@@ -68,7 +69,7 @@ class OffParser {
     const std::size_t counts_line = ln_;
     const std::size_t given = tok_.size() - first;
     if (given < 2 || given > 3) {
-      fail(source_, "line " + num(ln_) + ": expected the counts 'nv nf ne', found " + num(given) + " values");
+      fail(source_, "line " + num(ln_) + ": expected the counts 'nv nf ne', found " + plural(given, "value"));
     }
     std::uint64_t nv = 0;
     std::uint64_t nf = 0;
@@ -79,9 +80,9 @@ class OffParser {
     }
     const std::uint64_t left = lines_.remaining();
     if (nv > left || nf > left || nv * kMinVertexBytes + nf * kMinFaceBytes > left + 1) {
-      fail(source_, "line " + num(counts_line) + ": header says " + num(nv) + " vertices and " + num(nf) +
-                        " faces, which need at least " + num(nv * kMinVertexBytes + nf * kMinFaceBytes - 1) +
-                        " bytes, but only " + num(left) + " bytes follow");
+      fail(source_, "line " + num(counts_line) + ": header says " + plural(nv, "vertex", "vertices") + " and " +
+                        plural(nf, "face") + ", which need at least " + plural(nv * kMinVertexBytes + nf * kMinFaceBytes - 1, "byte") +
+                        ", but only " + plural(left, "byte") + (left == 1 ? " follows" : " follow"));
     }
     detail::check_vertex_count(nv, source_);
     const std::size_t columns = 3 + (variant.normals ? 3 : 0) + (variant.colours ? 3 : 0) + (variant.texture ? 2 : 0);
@@ -90,9 +91,9 @@ class OffParser {
     g.mesh.vertices.reserve(nv);
     g.mesh.triangles.reserve(nf);
     for (std::uint64_t i = 0; i < nv; ++i) {
-      if (!next_line()) ended("vertices", i, nv, counts_line);
+      if (!next_line()) ended("vertex", "vertices", i, nv, counts_line);
       if (tok_.size() < columns) {
-        fail(source_, "line " + num(ln_) + ": vertex " + num(i) + " has " + num(tok_.size()) + " values, expected " +
+        fail(source_, "line " + num(ln_) + ": vertex " + num(i) + " has " + plural(tok_.size(), "value") + ", expected " +
                           num(columns) + " for this OFF variant");
       }
       Vec3 p;
@@ -111,17 +112,17 @@ class OffParser {
     }
     std::vector<std::uint32_t> polygon;
     for (std::uint64_t i = 0; i < nf; ++i) {
-      if (!next_line()) ended("faces", i, nf, counts_line);
+      if (!next_line()) ended("face", "faces", i, nf, counts_line);
       std::uint64_t k = 0;
       if (!detail::parse_uint64(tok_[0], k)) {
         fail(source_,
              "line " + num(ln_) + ": expected the corner count of face " + num(i) + ", found " + quote(tok_[0]));
       }
       if (k < 3)
-        fail(source_, "line " + num(ln_) + ": face " + num(i) + " has " + num(k) + " corners, at least 3 needed");
+        fail(source_, "line " + num(ln_) + ": face " + num(i) + " has " + plural(k, "corner") + ", at least 3 needed");
       if (k > tok_.size() - 1) {
-        fail(source_, "line " + num(ln_) + ": face " + num(i) + " says " + num(k) + " corners but the line has " +
-                          num(tok_.size() - 1) + " values");
+        fail(source_, "line " + num(ln_) + ": face " + num(i) + " says " + plural(k, "corner") + " but the line has " +
+                          plural(tok_.size() - 1, "value"));
       }
       polygon.clear();
       for (std::size_t j = 1; j <= k; ++j) {
@@ -131,7 +132,7 @@ class OffParser {
         }
         if (idx >= nv) {
           fail(source_, "line " + num(ln_) + ": vertex index " + num(idx) + " of face " + num(i) +
-                            " is out of range (the file has " + num(nv) + " vertices, indices 0 to " +
+                            " is out of range (the file has " + plural(nv, "vertex", "vertices") + ", indices 0 to " +
                             (nv == 0 ? std::string("none") : num(nv - 1)) + ")");
         }
         polygon.push_back(static_cast<std::uint32_t>(idx));
@@ -156,8 +157,9 @@ class OffParser {
     return false;
   }
 
-  [[noreturn]] void ended(const char* what, std::uint64_t read, std::uint64_t expected, std::size_t counts_line) {
-    fail(source_, "the file ends after " + num(read) + " of the " + num(expected) + " " + what + " its header (line " +
+  [[noreturn]] void ended(const char* one, const char* many, std::uint64_t read, std::uint64_t expected,
+                          std::size_t counts_line) {
+    fail(source_, "the file ends after " + num(read) + " of the " + plural(expected, one, many) + " its header (line " +
                       num(counts_line) + ") announces");
   }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/text.hpp"
 
 namespace fingerforge {
 
@@ -49,9 +50,10 @@ void check_plausible_size(const Part& part, const std::string& src, bool units_f
 
 std::string open_mesh_message(const std::string& src, const ValidationReport& v) {
   std::ostringstream ss;
-  ss << src << ": the mesh is not closed and consistently oriented (" << v.boundary_edges << " open boundary edges, "
-     << v.nonmanifold_edges << " non-manifold edges, " << v.inconsistent_edges << " inconsistently wound edges; "
-     << v.unbalanced_edges << " edges in all not matched by an opposite edge), so its volume and centre of mass "
+  ss << src << ": the mesh is not closed and consistently oriented (" << plural(v.boundary_edges, "open boundary edge")
+     << ", " << plural(v.nonmanifold_edges, "non-manifold edge") << ", "
+     << plural(v.inconsistent_edges, "inconsistently wound edge") << "; " << plural(v.unbalanced_edges, "edge")
+     << " in all not matched by an opposite edge), so its volume and centre of mass "
      << "cannot be trusted; repair the file (close the holes, make the winding consistent) or give the part's "
      << "com (in the file's frame and units)";
   return ss.str();
@@ -149,8 +151,10 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     part.validation = clean_mesh(mesh, options.clean, part.warnings);
     const ValidationReport& v = part.validation;
     if (mesh.triangles.empty()) {
-      throw InputError(src + ": no usable triangles: all " + std::to_string(v.input_triangles) +
-                       " faces are degenerate (zero area) or duplicates");
+      throw InputError(src + ": no usable triangles: " +
+                       (v.input_triangles == 1 ? std::string("its 1 face is degenerate (zero area)")
+                                               : "all " + plural(v.input_triangles, "face") +
+                                                     " are degenerate (zero area) or duplicates"));
     }
     MassProperties mp = mass_properties(mesh);
     if (options.com_file) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
 
@@ -87,7 +88,7 @@ Header parse_header(std::string_view data, const std::string& source) {
   // last one directly, so a lone '\r' cannot count as a line end here.
   for (;;) {
     if (pos >= data.size())
-      fail(source, "missing 'end_header': the header is not terminated (" + num(ln) + " lines read)");
+      fail(source, "missing 'end_header': the header is not terminated (" + plural(ln, "line") + " read)");
     const std::size_t nl = data.find('\n', pos);
     const std::size_t end = nl == std::string_view::npos ? data.size() : nl;
     std::string_view line = data.substr(pos, end - pos);
@@ -337,9 +338,10 @@ class PlyParser {
       if (e.properties.empty() || e.count == 0) continue;  // nothing stored
       const std::uint64_t min = Body::min_bytes(e);
       if (min > 0 && e.count > (body.remaining() + Body::kSlack) / min) {
-        fail(source_, "header line " + num(e.header_line) + " says " + num(e.count) + " '" + e.name +
-                          "' elements, which need at least " + num(min) + " bytes each, but only " +
-                          num(body.remaining()) + " bytes of data follow " + body.where());
+        fail(source_, "header line " + num(e.header_line) + " says " + num(e.count) + " '" + e.name + "' " +
+                          (e.count == 1 ? "element, which needs" : "elements, which need") + " at least " +
+                          plural(min, "byte") + " each, but only " + plural(body.remaining(), "byte") +
+                          " of data " + (body.remaining() == 1 ? "follows " : "follow ") + body.where());
       }
       if (&e == vertex_) {
         detail::check_vertex_count(e.count, source_);
@@ -427,14 +429,14 @@ class PlyParser {
       }
       const std::uint64_t k = list_count(prop, body, e.name);
       if (k < 3)
-        fail(source_, "face " + num(i) + " (counting from 0) " + body.where() + " has " + num(k) +
-                          " corners, at least 3 needed");
+        fail(source_, "face " + num(i) + " (counting from 0) " + body.where() + " has " + plural(k, "corner") +
+                          ", at least 3 needed");
       polygon_.clear();
       for (std::uint64_t j = 0; j < k; ++j) {
         const double v = body.scalar(prop.type, What{{"a vertex index of face"}, i});
         if (!(v >= 0) || v != std::floor(v) || v >= static_cast<double>(nv_)) {
           fail(source_, "face " + num(i) + " (counting from 0) " + body.where() + ": vertex index " +
-                            std::to_string(v) + " is out of range (the file has " + num(nv_) + " vertices)");
+                            std::to_string(v) + " is out of range (the file has " + plural(nv_, "vertex", "vertices") + ")");
         }
         polygon_.push_back(static_cast<std::uint32_t>(v));
       }

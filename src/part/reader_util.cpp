@@ -4,6 +4,8 @@
 #include <cmath>
 #include <system_error>
 
+#include "fingerforge/core/text.hpp"
+
 namespace fingerforge::detail {
 
 void fail(const std::string& source, const std::string& what) { throw InputError(source + ": " + what); }
@@ -198,7 +200,7 @@ void TokenReader::skip_rest_of_line() {
 void ByteCursor::need(std::size_t n, std::string_view what) const {
   if (n > remaining()) {
     fail(source_, "truncated: " + std::string(what) + " needs " + num(n) + " bytes at byte offset " + num(pos_) +
-                      " but only " + num(remaining()) + " remain (the file has " + num(data_.size()) + " bytes)");
+                      " but only " + num(remaining()) + " remain (the file has " + plural(data_.size(), "byte") + ")");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
 
@@ -59,12 +60,12 @@ void finish(RawGeometry& g, const std::string& source) {
 RawGeometry parse_binary(std::string_view data, const std::string& source, bool solid_prefix) {
   const std::string note = solid_prefix ? " (its header begins with 'solid' but the data is not ASCII STL)" : "";
   if (data.size() < kHeaderBytes) {
-    fail(source, "truncated: " + num(data.size()) + " bytes is shorter than the 84-byte binary header" + note);
+    fail(source, "truncated: " + plural(data.size(), "byte") + " is shorter than the 84-byte binary header" + note);
   }
   const std::uint64_t n = triangle_count_field(data);
   const std::uint64_t expected = kHeaderBytes + kTriangleBytes * n;
   if (expected > data.size()) {
-    fail(source, "truncated binary STL: header says " + num(n) + " triangles (needs " + num(expected) +
+    fail(source, "truncated binary STL: header says " + plural(n, "triangle") + " (needs " + num(expected) +
                      " bytes) but the file has " + num(data.size()) + " bytes" + note);
   }
   if (expected < data.size()) {
@@ -152,8 +153,8 @@ class AsciiParser {
     for (int v = 0; v < 3; ++v) {
       t = tok_.next();
       if (detail::iequals(t, "endloop")) {
-        fail(source_, "line " + num(tok_.line()) + ": facet " + num(index) + " has " + num(static_cast<unsigned>(v)) +
-                          " vertices, expected 3");
+        fail(source_, "line " + num(tok_.line()) + ": facet " + num(index) + " has " +
+                          plural(static_cast<unsigned>(v), "vertex", "vertices") + ", expected 3");
       }
       if (!detail::iequals(t, "vertex")) expected("'vertex'", t);
       Vec3 p;

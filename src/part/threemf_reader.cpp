@@ -13,6 +13,7 @@
 
 #include <Model/COM/NMR_DLLInterfaces.h>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
 
@@ -319,8 +320,8 @@ class Reader3mf {
       for (int k = 0; k < 3; ++k) {
         const DWORD idx = t[i].m_nIndices[k];
         if (idx >= nv) {
-          fail(source_, "triangle " + num(i) + " refers to vertex " + num(idx) + " of a mesh object with " + num(nv) +
-                            " vertices");
+          fail(source_, "triangle " + num(i) + " refers to vertex " + num(idx) + " of a mesh object with " +
+                            plural(nv, "vertex", "vertices"));
         }
         tri[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(base + idx);
       }

@@ -8,6 +8,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/part/mass_properties.hpp"
 
 namespace fingerforge {
@@ -91,10 +92,6 @@ std::vector<std::uint32_t> weld(std::vector<Vec3>& vertices, double tol) {
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
-}
-
-std::string count_sentence(std::size_t n, const char* what) {
-  return std::to_string(n) + " " + what;
 }
 
 }  // namespace
@@ -289,18 +286,18 @@ ValidationReport clean_mesh(TriangleMesh& mesh, const CleanOptions& options, War
   }
 
   if (r.degenerate_faces > 0) {
-    warnings.push_back({"degenerate_faces", "dropped " + count_sentence(r.degenerate_faces, "degenerate faces") +
+    warnings.push_back({"degenerate_faces", "dropped " + plural(r.degenerate_faces, "degenerate face") +
                                                 " (repeated vertex or zero area)"});
   }
   if (r.duplicate_faces > 0) {
-    warnings.push_back({"duplicate_faces", "dropped " + count_sentence(r.duplicate_faces, "duplicate faces") +
+    warnings.push_back({"duplicate_faces", "dropped " + plural(r.duplicate_faces, "duplicate face") +
                                                " (the same three vertices as another face)"});
   }
   if (r.inverted_fixed) {
     warnings.push_back({"inverted", "every face was inverted (negative volume); the winding was reversed"});
   }
   if (r.nonmanifold_edges > 0) {
-    warnings.push_back({"nonmanifold_edges", count_sentence(r.nonmanifold_edges, "non-manifold edges") +
+    warnings.push_back({"nonmanifold_edges", plural(r.nonmanifold_edges, "non-manifold edge") +
                                                  " (used by more than two faces)"});
   }
   return r;

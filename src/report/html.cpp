@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/report/report.hpp"
 
 namespace fingerforge::report {
@@ -192,7 +193,8 @@ std::string validation_html(const json& v) {
     << "triangle for " << (val(ts.at("load_time"), "%g")) << " s; grip " << (val(ps.at("grip_force"), "%g"))
     << " N per finger. It holds when the part never moves more than " << (val(ts.at("slip_limit"), "%g"))
     << " mm or " << (val(ts.at("rotation_limit"), "%g")) << "° in the hand. Simulated robustness: the share of "
-    << k << " poses perturbed as for Q<sub>r</sub> (the same draws) that hold.</p>\n";
+    << plural(static_cast<std::size_t>(std::max(k, 0)), "pose") << " perturbed as for Q<sub>r</sub> (the same draws) that "
+    << (k == 1 ? "holds" : "hold") << ".</p>\n";
   o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
     << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
     << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th></tr></thead>\n<tbody>\n";
@@ -268,7 +270,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
     << "<title>fingerforge report: "
-    << (d.chosen ? "d_f = " + g(d.designs[*d.chosen].d_f) + " mm for " + std::to_string(np) + " parts"
+    << (d.chosen ? "d_f = " + g(d.designs[*d.chosen].d_f) + " mm for " + plural(np, "part")
                  : std::string("no feasible design"))
     << "</title>\n<style>" << kStyle << "</style>\n<script>" << kPrintScript << "</script>\n</head>\n<body>\n";
 
@@ -277,8 +279,9 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   if (d.chosen) {
     const DesignRecord& c = d.designs[*d.chosen];
     h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
-      << num("%.4f", *c.fs) << "</b>, grasping all " << std::to_string(np) << " parts; " << std::to_string(n_feasible_designs)
-      << " of " << std::to_string(nd) << " designs grasp every part.</p>\n";
+      << num("%.4f", *c.fs) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
+      << "; " << std::to_string(n_feasible_designs) << " of " << plural(nd, "design")
+      << (n_feasible_designs == 1 ? " grasps" : " grasp") << " every part.</p>\n";
   } else {
     h << "<p class=\"verdict none\">No fingertip design grasps every part. " << esc(d.why_none) << "</p>\n";
   }
@@ -287,7 +290,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     h << "<p class=\"provenance\">fingerforge " << esc(r.version) << " · git " << esc(r.git_revision) << " · run "
       << std::to_string(r.id) << " · started " << esc(r.started) << " · finished " << esc(r.finished) << " · seed "
       << std::to_string(r.seed) << " · job " << esc(r.job_path.empty() ? std::string("(built in code)") : r.job_path)
-      << " · store " << esc(d.db_path) << " · " << std::to_string(d.computed_rows) << " rows computed, "
+      << " · store " << esc(d.db_path) << " · " << plural(d.computed_rows, "row") << " computed, "
       << std::to_string(d.reused_rows) << " reused</p>\n";
   }
   h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
@@ -529,7 +532,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     }
     h << "<td>" << (ds.feasible_for_set ? "yes" : "no") << "</td></tr>\n";
   }
-  h << "</table>\n<p class=\"note\">Out of " << std::to_string(d.pose_count()) << " poses per part and design ("
+  h << "</table>\n<p class=\"note\">Out of " << plural(d.pose_count(), "pose") << " per part and design ("
     << std::to_string(d.theta.size()) << " θ × " << std::to_string(d.y_o.size())
     << " y<sub>o</sub>). Why the others were rejected, in the order of the checks:</p>\n";
   h << "<table>\n<tr><th class=\"l\">part</th><th>d<sub>f</sub> (mm)</th>";
@@ -555,7 +558,8 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     std::size_t with = 0;
     for (const DesignRecord& ds : d.designs) with += ds.parts[pi].best ? 1 : 0;
     h << "<details id=\"part-" << esc(file_stem(d.parts[pi].name)) << "\"><summary>" << esc(d.parts[pi].name) << ": "
-      << std::to_string(with) << " of " << std::to_string(nd) << " designs have a feasible grasp</summary>\n";
+      << std::to_string(with) << " of " << plural(nd, "design") << (with == 1 ? " has" : " have")
+      << " a feasible grasp</summary>\n";
     for (std::size_t di = 0; di < nd; ++di) {
       const std::string stem = file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[di].d_f);
       h << "<h3>" << esc(d.parts[pi].name) << ", d<sub>f</sub> = " << g(d.designs[di].d_f) << " mm"

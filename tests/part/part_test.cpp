@@ -61,6 +61,25 @@ TEST(PartUnits, ImplausiblyLargeNamesTheLikelyUnit) {
   EXPECT_NE(w->message.find("likely in mm (120 mm across)"), std::string::npos) << w->message;
 }
 
+TEST(PartMessages, CountsInCorrectEnglish) {
+  TriangleMesh m = box_mesh(30, 20, 10);
+  m.triangles.push_back({0, 0, 1});  // one repeated-vertex face
+  const Part p = part_of(m);
+  const Warning* w = find_warning(p, "degenerate_faces");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->message, "dropped 1 degenerate face (repeated vertex or zero area)");
+  // A file of one zero-area face: "its 1 face is degenerate", not "all 1 faces are".
+  TriangleMesh one;
+  one.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  one.triangles = {{0, 1, 2}};
+  try {
+    (void)part_of(one);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "p.stl: no usable triangles: its 1 face is degenerate (zero area)");
+  }
+}
+
 TEST(PartUnits, FileUnitsWinOverTheCallersAndSaySo) {
   LoadOptions opt;
   opt.units = LengthUnit::in;

@@ -555,7 +555,7 @@ TEST(ReaderPly, BodyErrors) {
   PlyElement short_face{"face", {{"int", "vertex_indices", "uchar"}}, {{{0, 1, 2}}}};
   std::string text = make_ply("ascii", {vertex, short_face});
   text.resize(text.size() - 6);  // "3 0 1 2 \n" → "3 0 "
-  EXPECT_ERROR(parse_ply(text, "t.ply"), "t.ply: header line 8 says 1 'face' elements, which need at least 8 bytes");
+  EXPECT_ERROR(parse_ply(text, "t.ply"), "t.ply: header line 8 says 1 'face' element, which needs at least 8 bytes");
   text = make_ply("ascii", {vertex, face});
   text.resize(text.size() - 4);
   EXPECT_ERROR(parse_ply(text, "t.ply"),
@@ -624,7 +624,7 @@ TEST(ReaderOff, Errors) {
   EXPECT_ERROR(parse_off("OFF\n3 1 0\n" + v3 + "2 0 1\n# padding\n", "r.off"),
                "line 6: face 0 has 2 corners, at least 3 needed");
   EXPECT_ERROR(parse_off("OFF\n3 1 0\n" + v3 + "2 0 1\n", "r.off"),
-               "r.off: line 2: header says 3 vertices and 1 faces, which need at least 25 bytes, "
+               "r.off: line 2: header says 3 vertices and 1 face, which need at least 25 bytes, "
                "but only 24 bytes follow");
   EXPECT_ERROR(parse_off("OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "n.off"),
                "n.off: line 4: vertex coordinate 'nan' is not finite");
@@ -641,7 +641,7 @@ TEST(ReaderOff, Errors) {
   EXPECT_ERROR(parse_off("PLY\n3 1 0\n", "k.off"), "k.off: line 1: not an OFF file: expected 'OFF'");
   EXPECT_ERROR(parse_off("OFF BINARY\n", "b.off"), "binary OFF is not supported");
   EXPECT_ERROR(parse_off("4OFF\n3 1 0\n", "d.off"), "4-dimensional and n-dimensional OFF are not supported");
-  EXPECT_ERROR(parse_off("OFF\n3\n", "c.off"), "line 2: expected the counts 'nv nf ne', found 1 values");
+  EXPECT_ERROR(parse_off("OFF\n3\n", "c.off"), "line 2: expected the counts 'nv nf ne', found 1 value");
   EXPECT_ERROR(parse_off("OFF\n3 -1 0\n", "c.off"), "expected the counts 'nv nf ne' as non-negative integers");
   EXPECT_ERROR(parse_off("OFF\n3 0 0\n" + v3, "z.off"), "z.off: no triangles");
   EXPECT_ERROR(parse_off("", "e.off"), "e.off: the file is empty");
