@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "canvas.hpp"
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/report/figure.hpp"
 
 namespace fingerforge::report {
@@ -472,8 +473,18 @@ Figure grasp_figure(const ReportData& d, std::size_t pi, std::size_t di) {
   const double left = 62, top = 62, gap = 84;
   Figure f;
   f.name = "grasp_" + file_stem(part.name) + "_df" + d_f_stem(ds.d_f);
-  f.caption = part.name + " on d_{f} = " + d_f_text(ds.d_f) + ": the best and the worst feasible grasp (" +
-              std::to_string(pr.feasible) + " feasible of " + std::to_string(d.pose_count()) + " poses).";
+  const std::string on = part.name + " on d_{f} = " + d_f_text(ds.d_f);
+  if (pr.feasible == 0) {
+    // Both panels are empty: the title says so instead of naming a best and a worst grasp.
+    const std::string none = on + ": no feasible grasp (0 of " + plural(d.pose_count(), "pose") + ")";
+    f.caption = none + ".";
+    f.title = none;
+  } else {
+    f.caption = on + ": the best and the worst feasible grasp (" + std::to_string(pr.feasible) + " feasible of " +
+                std::to_string(d.pose_count()) + " poses).";
+    f.title = on + ": " + plural(pr.feasible, "feasible grasp") + " of " + std::to_string(d.pose_count());
+  }
+  if (d.chosen && *d.chosen == di) f.title += " (chosen design)";
   f.width = left + 2 * st.box + gap + 28;
   f.height = top + st.box + kTextGap + 3.1 * st.font + 18 + 40;
   for (int k = 0; k < 2; ++k) {
@@ -490,14 +501,11 @@ Figure grasp_figure(const ReportData& d, std::size_t pi, std::size_t di) {
   }
   const double W = f.width, H = f.height;
   const std::vector<GraspPanel> panels = f.panels;
-  f.draw = [&d, pi, di, L, panels, st, W, H](cairo_t* cr) {
+  f.draw = [&d, pi, di, L, panels, st, W, H, title_line = f.title](cairo_t* cr) {
     const PartData& part = d.parts[pi];
     const DesignRecord& ds = d.designs[di];
     const PartDesignRecord& pr = ds.parts[pi];
-    title(cr, 16, 12,
-          part.name + " on d_{f} = " + d_f_text(ds.d_f) + ": " + std::to_string(pr.feasible) +
-              (pr.feasible == 1 ? " feasible grasp of " : " feasible grasps of ") +
-              std::to_string(d.pose_count()) + (d.chosen && *d.chosen == di ? " (chosen design)" : ""));
+    title(cr, 16, 12, title_line);
     for (const GraspPanel& P : panels) {
       const auto& g = P.worst ? pr.worst : pr.best;
       const std::string heading =
@@ -520,6 +528,7 @@ Figure chosen_grasp_figure(const ReportData& d, std::size_t pi) {
   Figure f;
   f.name = "chosen_" + file_stem(part.name);
   f.caption = part.name + ": the best grasp on the chosen design, d_{f} = " + d_f_text(ds.d_f) + ".";
+  f.title = part.name + ": best grasp on the chosen design, d_{f} = " + d_f_text(ds.d_f);
   f.width = left + st.box + 40;
   f.height = top + st.box + kTextGap + 3.1 * st.font + 18 + 62;
   GraspPanel P;
@@ -532,11 +541,11 @@ Figure chosen_grasp_figure(const ReportData& d, std::size_t pi) {
   P.has_grasp = ds.parts[pi].best.has_value();
   f.panels.push_back(P);
   const double W = f.width, H = f.height;
-  f.draw = [&d, pi, di, L, P, st, W, H](cairo_t* cr) {
+  f.draw = [&d, pi, di, L, P, st, W, H, title_line = f.title](cairo_t* cr) {
     const PartData& part = d.parts[pi];
     const DesignRecord& ds = d.designs[di];
     const auto& g = ds.parts[pi].best;
-    title(cr, 16, 12, part.name + ": best grasp on the chosen design, d_{f} = " + d_f_text(ds.d_f));
+    title(cr, 16, 12, title_line);
     draw_panel(cr, d, pi, di, g ? &*g : nullptr, *L, P, "Best grasp", kBest, st);
     legend(cr, 16, H - 48, W - 32, part.friction);
   };

@@ -50,6 +50,7 @@ struct GraspPanel {
 struct Figure {
   std::string name;        // file stem in figures/, e.g. "grasp_housing_df31"
   std::string caption;     // one sentence: what it shows (alt text and caption in report.html)
+  std::string title;       // the title line drawn at its top (grasp, chosen and map figures)
   double width = 0, height = 0;  // pt
   std::function<void(cairo_t*)> draw;
   std::vector<GraspPanel> panels;  // grasp figures only
