@@ -265,73 +265,149 @@ Figure fs_figure(const ReportData& d) {
 }
 
 // ---------------------------------------------------------------------------------------
+namespace {
+
+// The pose map's plot area (pt) before downsampling: at most this wide and tall.
+constexpr double kMapWidth = 560, kMapHeight = 250;
+
+// Poses per drawn cell along one axis of n poses over `span` pt: 1 while each gets 2 pt,
+// else the fewest that keep the drawn cells at 2 pt or more (so a 1000-step θ range is
+// drawn as 250 cells of 4 poses, and the figure stays under 2000 px wide).
+std::size_t map_poses_per_cell(std::size_t n, double span) {
+  const auto most = static_cast<std::size_t>(span / 2.0);
+  if (n <= most) return 1;
+  return (n + most - 1) / most;
+}
+
+// The grid of drawn cells (θ-major like the poses): each cell shows its best feasible pose
+// (highest Q_net), else the check that rejected most of its poses (ties: the earlier
+// check), else (no pose of it in the store) it is missing.
+std::vector<PoseCell> downsample(const std::vector<PoseCell>& poses, std::size_t nt, std::size_t ny, std::size_t bt,
+                                 std::size_t by) {
+  const std::size_t mt = (nt + bt - 1) / bt, my = (ny + by - 1) / by;
+  std::vector<PoseCell> cells(mt * my);
+  for (std::size_t ti = 0; ti < mt; ++ti) {
+    for (std::size_t yi = 0; yi < my; ++yi) {
+      PoseCell best;
+      std::array<std::size_t, kNumChecks> rejected{};
+      bool feasible = false, any = false;
+      for (std::size_t t = ti * bt; t < std::min((ti + 1) * bt, nt); ++t) {
+        for (std::size_t y = yi * by; y < std::min((yi + 1) * by, ny); ++y) {
+          const std::size_t k = t * ny + y;
+          if (k >= poses.size() || !poses[k].present) continue;
+          const PoseCell& c = poses[k];
+          any = true;
+          if (c.check == 0) {
+            if (!feasible || c.q_net > best.q_net) best = c;
+            feasible = true;
+          } else {
+            ++rejected[std::min<int>(c.check, kNumChecks - 1)];
+          }
+        }
+      }
+      if (any && !feasible) {
+        best.present = true;
+        best.check = 1;
+        for (int c = 2; c < kNumChecks; ++c) {
+          if (rejected[c] > rejected[best.check]) best.check = static_cast<std::uint8_t>(c);
+        }
+      }
+      cells[ti * my + yi] = best;
+    }
+  }
+  return cells;
+}
+
+}  // namespace
+
 Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
   const PartData& part = d.parts[pi];
   const DesignRecord& ds = d.designs[di];
+  const PartDesignRecord& pr = ds.parts[pi];
   const std::size_t nt = d.theta.size(), ny = d.y_o.size();
-  const double cw = std::clamp(560.0 / std::max<std::size_t>(1, nt), 2.0, 12.0);
-  const double ch = std::clamp(250.0 / std::max<std::size_t>(1, ny), 2.0, 14.0);
+  // A grid too fine for 2 pt per pose is drawn downsampled: bt × by poses per drawn cell.
+  const std::size_t bt = map_poses_per_cell(nt, kMapWidth), by = map_poses_per_cell(ny, kMapHeight);
+  const std::size_t mt = (nt + bt - 1) / bt, my = (ny + by - 1) / by;  // drawn cells along θ and y_o
+  // cw, ch: pt per pose (a drawn cell is bt·cw × by·ch).
+  const double cw = std::clamp(kMapWidth / std::max<std::size_t>(1, mt), 2.0, 12.0) / static_cast<double>(bt);
+  const double ch = std::clamp(kMapHeight / std::max<std::size_t>(1, my), 2.0, 14.0) / static_cast<double>(by);
   const double pu = 64, pv = 44, pw = cw * static_cast<double>(nt), ph = ch * static_cast<double>(ny);
   Figure f;
   f.name = "map_" + file_stem(part.name) + "_df" + d_f_stem(ds.d_f);
   f.caption = part.name + " on d_{f} = " + mm_text(ds.d_f) + ": every pose (θ, y_{o}) coloured by Q_{net}, rejected poses "
               "by the check that rejected them; the best grasp is ringed.";
+  f.title = part.name + " on d_{f} = " + mm_text(ds.d_f) + ": Q_{net} over the pose grid (" + std::to_string(pr.feasible) +
+            " feasible of " + std::to_string(d.pose_count()) + ")";
+  if (bt > 1 || by > 1) {
+    f.caption += " Drawn downsampled, " + std::to_string(bt) + " θ × " + std::to_string(by) +
+                 " y_{o} poses per cell: a cell shows its best feasible pose, else its most common rejection.";
+  }
   f.width = pu + pw + 230;
   f.height = pv + ph + 62;
-  f.draw = [&d, pi, di, cw, ch, pu, pv, pw, ph](cairo_t* cr) {
+  f.draw = [&d, pi, di, cw, ch, pu, pv, pw, ph, bt, by, mt, my, title_line = f.title](cairo_t* cr) {
     const PartData& part = d.parts[pi];
     const DesignRecord& ds = d.designs[di];
     const PartDesignRecord& pr = ds.parts[pi];
     const std::size_t nt = d.theta.size(), ny = d.y_o.size();
-    title(cr, 16, 12,
-          part.name + " on d_{f} = " + mm_text(ds.d_f) + ": Q_{net} over the pose grid (" + std::to_string(pr.feasible) +
-              " feasible of " + std::to_string(d.pose_count()) + ")");
+    title(cr, 16, 12, title_line);
     const double dt = nt > 1 ? d.theta[1] - d.theta[0] : 0.1;
     const double dy = ny > 1 ? d.y_o[1] - d.y_o[0] : 1.0;
     const double t0 = nt ? d.theta.front() - dt / 2 : 0, t1 = nt ? d.theta.back() + dt / 2 : 1;
     const double y0 = ny ? d.y_o.front() - dy / 2 : 0, y1 = ny ? d.y_o.back() + dy / 2 : 1;
     Axes ax = make_axes(pu, pv, pw, ph, t0, t1, y0, y1, 8, 5);
-    const auto& cells = part.poses[di];
-    std::array<std::size_t, kNumChecks> count{};
-    std::size_t missing = 0;
+    const auto& poses = part.poses[di];
+    const std::vector<PoseCell> cells = bt == 1 && by == 1 ? poses : downsample(poses, nt, ny, bt, by);
+    // The poses a drawn cell (ti, yi) covers: θ [tb(ti), tb(ti + 1)), y_o [yb(yi), yb(yi + 1)).
+    auto tb = [&](std::size_t ti) { return static_cast<double>(std::min(ti * bt, nt)); };
+    auto yb = [&](std::size_t yi) { return static_cast<double>(std::min(yi * by, ny)); };
+    std::array<std::size_t, kNumChecks> count{}, drawn{};
+    std::size_t missing = 0, drawn_missing = 0;
     // One path per kind of cell, filled (and hatched) once: a grid has thousands of cells.
     // No antialiasing inside the grid, so that neighbouring cells meet without seams.
     auto cell = [&](std::size_t k) {
-      const std::size_t ti = k / ny, yi = k % ny;
-      cairo_rectangle(cr, pu + cw * static_cast<double>(ti), pv + ph - ch * static_cast<double>(yi + 1), cw, ch);
+      const std::size_t ti = k / my, yi = k % my;
+      cairo_rectangle(cr, pu + cw * tb(ti), pv + ph - ch * yb(yi + 1), cw * (tb(ti + 1) - tb(ti)),
+                      ch * (yb(yi + 1) - yb(yi)));
     };
     // The cells of one kind as rectangles merged along θ, row by row (a smaller SVG).
     auto runs = [&](auto&& is_kind) {
-      for (std::size_t yi = 0; yi < ny; ++yi) {
-        for (std::size_t ti = 0; ti < nt;) {
-          if (!is_kind(cells[ti * ny + yi])) {
+      for (std::size_t yi = 0; yi < my; ++yi) {
+        for (std::size_t ti = 0; ti < mt;) {
+          if (!is_kind(cells[ti * my + yi])) {
             ++ti;
             continue;
           }
           std::size_t te = ti;
-          while (te < nt && is_kind(cells[te * ny + yi])) ++te;
-          cairo_rectangle(cr, pu + cw * static_cast<double>(ti), pv + ph - ch * static_cast<double>(yi + 1),
-                          cw * static_cast<double>(te - ti), ch);
+          while (te < mt && is_kind(cells[te * my + yi])) ++te;
+          cairo_rectangle(cr, pu + cw * tb(ti), pv + ph - ch * yb(yi + 1), cw * (tb(te) - tb(ti)),
+                          ch * (yb(yi + 1) - yb(yi)));
           ti = te;
         }
       }
     };
-    for (const PoseCell& c : cells) {
+    for (const PoseCell& c : poses) {
       if (!c.present) {
         ++missing;
       } else {
         ++count[std::min<int>(c.check, kNumChecks - 1)];
       }
     }
+    for (const PoseCell& c : cells) {
+      if (!c.present) {
+        ++drawn_missing;
+      } else {
+        ++drawn[std::min<int>(c.check, kNumChecks - 1)];
+      }
+    }
     cairo_save(cr);
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
     for (int check = 1; check < kNumChecks; ++check) {
-      if (!count[check]) continue;
+      if (!drawn[check]) continue;
       runs([check](const PoseCell& c) { return c.present && c.check == check; });
       const CellStyle s = reject_style(check);
       fill_hatched(cr, s.fill, s.ink, s.hatch, 4);
     }
-    if (missing) {
+    if (drawn_missing) {
       runs([](const PoseCell& c) { return !c.present; });
       fill_hatched(cr, kWhite, {0.55, 0.55, 0.55}, Hatch::dots, 3);
     }
@@ -342,14 +418,16 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
       cairo_fill(cr);
     }
     cairo_restore(cr);
-    // Feasible cells outlined, so that they read apart from the greys in greyscale too.
+    // Feasible cells outlined, so that they read apart from the greys in greyscale too;
+    // not where a cell is under 4 pt, which its outline would fill black.
     set(cr, kBlack);
     cairo_set_line_width(cr, 0.6);
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (!cells[k].present || cells[k].check != 0) continue;
-      const std::size_t ti = k / ny, yi = k % ny;
-      cairo_rectangle(cr, pu + cw * static_cast<double>(ti) + 0.3, pv + ph - ch * static_cast<double>(yi + 1) + 0.3,
-                      cw - 0.6, ch - 0.6);
+      const std::size_t ti = k / my, yi = k % my;
+      const double w = cw * (tb(ti + 1) - tb(ti)), h = ch * (yb(yi + 1) - yb(yi));
+      if ((bt > 1 || by > 1) && (w < 4 || h < 4)) continue;
+      cairo_rectangle(cr, pu + cw * tb(ti) + 0.3, pv + ph - ch * yb(yi + 1) + 0.3, w - 0.6, h - 0.6);
     }
     cairo_stroke(cr);
     draw_axes(cr, ax, "gripper angle θ (rad)", "axis offset y_{o} (mm)", false, 10);
@@ -357,7 +435,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     auto cell_centre = [&](double theta, double y) {
       return Vec2(ax.x(theta), ax.y(y));
     };
-    const double rr = std::max(cw, ch) * 0.95 + 2;
+    const double rr = std::max(cw * static_cast<double>(bt), ch * static_cast<double>(by)) * 0.95 + 2;
     if (pr.worst) {
       const Vec2 c = cell_centre(pr.worst->theta, pr.worst->y_o);
       set(cr, kWhite);
