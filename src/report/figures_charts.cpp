@@ -502,6 +502,24 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
 }
 
 // ---------------------------------------------------------------------------------------
+namespace {
+
+constexpr double kMeasureFont = 7.5;  // pt, the value over each bar
+constexpr double kQnetLine = 2.2;     // pt, the Q_net bar's width
+constexpr double kQnetHalo = 4.5;     // pt, the width of its white edge
+
+}  // namespace
+
+MeasureLabel measure_label(double bar_top, double q_net_y) {
+  // Digits stand 0.73 em tall in DejaVu Sans; the box pads them by 1.2 pt.
+  const double asc = 0.73 * kMeasureFont + 1.2, desc = 1.2;
+  // The box may cover the bar's white edge (white on white), never the black bar itself.
+  double base = bar_top - 3;
+  const double line_top = q_net_y - kQnetLine / 2, line_bottom = q_net_y + kQnetLine / 2;
+  if (base + desc > line_top && base - asc < line_bottom) base = line_top - desc - 0.3;
+  return {base, base - asc, base + desc};
+}
+
 Figure measures_figure(const ReportData& d) {
   Figure f;
   f.name = "measures";
@@ -542,21 +560,33 @@ Figure measures_figure(const ReportData& d) {
         set(cr, kBlack);
         cairo_set_line_width(cr, 0.6);
         cairo_stroke(cr);
-        set(cr, kText);
-        text(cr, x + 11, y - 3, fmt("%.2f", vals[k]), 7.5, Align::center, VAlign::baseline);
       }
       // Q_net: a bar across the group.
       const double y = ax.y(b->q_net);
       set(cr, kWhite);
-      cairo_set_line_width(cr, 4.5);
+      cairo_set_line_width(cr, kQnetHalo);
       cairo_move_to(cr, gx - 3, y);
       cairo_line_to(cr, gx + 91, y);
       cairo_stroke(cr);
       set(cr, kBlack);
-      cairo_set_line_width(cr, 2.2);
+      cairo_set_line_width(cr, kQnetLine);
       cairo_move_to(cr, gx - 3, y);
       cairo_line_to(cr, gx + 91, y);
       cairo_stroke(cr);
+      // The values last, each on a white box so that no grid line runs through it: above its
+      // bar, or just above the Q_net bar where that would cross it (issue 13: a measure
+      // slightly below Q_net had its value hidden under the bar).
+      for (int k = 0; k < 4; ++k) {
+        const double x = gx + 22 * k;
+        const MeasureLabel l = measure_label(ax.y(vals[k]), y);
+        const std::string s = fmt("%.2f", vals[k]);
+        const double w = text_width(cr, s, kMeasureFont);
+        set(cr, kWhite, 0.85);
+        cairo_rectangle(cr, x + 11 - w / 2 - 1.5, l.top, w + 3, l.bottom - l.top);
+        cairo_fill(cr);
+        set(cr, kText);
+        text(cr, x + 11, l.baseline, s, kMeasureFont, Align::center, VAlign::baseline);
+      }
       set(cr, kText);
       text(cr, gx + 44, pv + ph + 30, "Q_{net} " + fmt("%.3f", b->q_net), 9, Align::center, VAlign::middle);
     }

@@ -152,5 +152,23 @@ TEST(ReportUsability, DefaultGridIsNotDownsampled) {
   EXPECT_EQ(png_width(report::render_png(f)), 1708u);
 }
 
+// measures.png: a value never sits under the Q_net bar (2.2 pt of black at q_net_y) nor on its
+// own bar; a measure just below Q_net had its value hidden under the bar before.
+TEST(ReportUsability, MeasureValuesStayOffTheQnetBar) {
+  const double q = 150;  // the Q_net bar's y (pt)
+  for (double top = q - 30; top <= q + 30; top += 0.05) {
+    const report::MeasureLabel l = report::measure_label(top, q);
+    EXPECT_TRUE(l.bottom <= q - 1.1 || l.top >= q + 1.1) << "bar top " << top << ": box " << l.top << "–" << l.bottom;
+    EXPECT_LE(l.bottom, top) << "bar top " << top;  // not on its own bar
+    EXPECT_LT(l.top, l.baseline);
+    EXPECT_GT(l.bottom, l.baseline);
+  }
+  // Far from the bar the value stays 3 pt above its bar; just below Q_net it moves above the bar.
+  EXPECT_EQ(report::measure_label(100, q).baseline, 97);
+  EXPECT_EQ(report::measure_label(q + 3, q).baseline, q - 1.1 - 1.2 - 0.3);
+  // The demo's cover: Q_com 0.80 under Q_net 0.849, 11.8 pt apart, keeps its place.
+  EXPECT_DOUBLE_EQ(report::measure_label(q + 11.8, q).baseline, q + 8.8);
+}
+
 }  // namespace
 }  // namespace fingerforge

@@ -85,6 +85,13 @@ inline constexpr double kPngScale = 2.0;  // PNG pixels per point
 [[nodiscard]] Figure map_figure(const ReportData& d, std::size_t part, std::size_t design);
 // The four measures and Q_net of each part's best grasp on the chosen design.
 [[nodiscard]] Figure measures_figure(const ReportData& d);
+// Where measures_figure writes a bar's value (pt, y down): above the bar whose top is at
+// `bar_top`, or just above the Q_net bar at `q_net_y` when it would cross that bar; `top`
+// and `bottom` bound its white box.
+struct MeasureLabel {
+  double baseline = 0, top = 0, bottom = 0;
+};
+[[nodiscard]] MeasureLabel measure_label(double bar_top, double q_net_y);
 // FS of every design under the search's weights and under each weight moved by ±0.1,
 // each row's chosen design marked.
 [[nodiscard]] Figure sensitivity_figure(const ReportData& d);
