@@ -2,7 +2,10 @@
 #include "fingerforge/part/part.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/text.hpp"
@@ -14,36 +17,97 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string fmt_mm(double v) {
-  std::ostringstream ss;
-  ss.precision(v < 10 ? 3 : 4);
-  ss << v;
-  return ss.str();
+  char b[64];
+  if (v >= 1e4 && v < 1e15) {
+    std::snprintf(b, sizeof b, "%.0f", v);  // 120000, not 1.2e+05
+  } else {
+    std::snprintf(b, sizeof b, v < 10 ? "%.3g" : "%.4g", v);
+  }
+  return b;
 }
 
-// Plausible parts are 1 mm to 5 m across (issue 2 item 6). Outside that, name the unit
-// that would bring the size closest to 100 mm.
-void check_plausible_size(const Part& part, const std::string& src, bool units_from_file, Warnings& warnings) {
-  const double across = part.bbox_O.extents().maxCoeff();
-  if (across >= 1.0 && across <= 5000.0) return;
-  const double in_file_units = across / part.mm_per_file_unit;
-  LengthUnit best = part.units;
-  double best_score = 1e300;
+const char* unit_words(LengthUnit u) {
+  switch (u) {
+    case LengthUnit::mm: return "millimetres";
+    case LengthUnit::cm: return "centimetres";
+    case LengthUnit::m: return "metres";
+    case LengthUnit::in: return "inches";
+  }
+  return "?";
+}
+
+bool plausible(double across_mm) { return across_mm >= kMinPlausibleMm && across_mm <= kMaxPlausibleMm; }
+
+// Another reading of the file: the unit it would be in (a file without units of its own)
+// or the scale that would undo a wrong declared unit, and the factor it puts on every size.
+struct Reading {
+  LengthUnit unit = LengthUnit::mm;
+  double factor = 1.0;
+};
+
+// The readings other than the current one. A file with its own units was converted to mm,
+// so its readings are the factors between the units (a metre file labelled mm: 1000).
+std::vector<Reading> other_readings(const Part& part) {
+  std::vector<Reading> r;
   for (LengthUnit u : {LengthUnit::mm, LengthUnit::cm, LengthUnit::m, LengthUnit::in}) {
     if (u == part.units) continue;
-    const double size = in_file_units * mm_per_unit(u);
-    if (size < 1.0 || size > 5000.0) continue;
+    r.push_back({u, mm_per_unit(u) / part.mm_per_file_unit});
+    if (part.units_from_file && u != LengthUnit::in) r.push_back({u, 1.0 / mm_per_unit(u)});  // not 1/25.4
+  }
+  return r;
+}
+
+// The reading that brings the part closest to 100 mm across, among those that make it
+// plausibly sized and for which `ok(factor)` holds.
+template <class Ok>
+std::optional<Reading> likely_reading(const Part& part, Ok&& ok) {
+  const double across = part.bbox_O.extents().maxCoeff();
+  std::optional<Reading> best;
+  double best_score = 1e300;
+  for (const Reading& r : other_readings(part)) {
+    const double size = across * r.factor;
+    if (!plausible(size) || !ok(r.factor)) continue;
     const double score = std::abs(std::log10(size / 100.0));
     if (score < best_score) {
       best_score = score;
-      best = u;
+      best = r;
     }
   }
-  std::string msg = src + ": the part is " + fmt_mm(across) + " mm across read in " + unit_name(part.units) +
-                    (across < 1.0 ? ", implausibly small" : ", implausibly large");
-  if (best != part.units) {
-    msg += "; it is likely in " + std::string(unit_name(best)) + " (" +
-           fmt_mm(in_file_units * mm_per_unit(best)) + " mm across)";
-    msg += units_from_file ? ": the file's declared unit may be wrong" : ": give units " + std::string(unit_name(best));
+  return best;
+}
+
+std::string factor_text(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", f);
+  return b;
+}
+
+// What to do for the reading r, then what the part would be: "if the file is in metres,
+// set units: m (it would be 60 mm)".
+std::string reading_advice(const Part& part, const Reading& r, const std::string& would_be) {
+  if (part.units_from_file) {
+    return "if the file's declared unit is wrong, set scale: " + factor_text(r.factor * part.scale) + " (" + would_be +
+           ")";
+  }
+  return "if the file is in " + std::string(unit_words(r.unit)) + ", set units: " + unit_name(r.unit) + " (" +
+         would_be + ")";
+}
+
+// Plausible parts are kMinPlausibleMm to kMaxPlausibleMm across (issue 2 item 6, issue 13).
+// Outside that, name the reading that would bring the size closest to 100 mm.
+void check_plausible_size(const Part& part, const std::string& src, Warnings& warnings) {
+  const double across = part.bbox_O.extents().maxCoeff();
+  if (plausible(across)) return;
+  std::string msg = src + ": the part is " + fmt_mm(across) + " mm across";
+  if (part.units_from_file) msg += " in the units the file declares";
+  if (part.scale != 1.0) msg += " (scale " + factor_text(part.scale) + ")";
+  const auto r = likely_reading(part, [](double) { return true; });
+  if (r) {
+    msg += "; " + reading_advice(part, *r, "it would be " + fmt_mm(across * r->factor) + " mm");
+  } else {
+    msg += std::string(across < kMinPlausibleMm ? ", implausibly small" : ", implausibly large") +
+           " in any unit (parts are " + fmt_mm(kMinPlausibleMm) + " mm to " + fmt_mm(kMaxPlausibleMm / 1000) +
+           " m across): check the file, its units and its scale";
   }
   warnings.push_back({"units", msg});
 }
@@ -71,6 +135,7 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
   part.warnings = std::move(raw.warnings);
 
   // Units: CAD files and 3MF carry their own; the mesh formats take the caller's.
+  part.units_from_file = raw.units_in_mm;
   if (raw.units_in_mm) {
     part.units = LengthUnit::mm;
     part.mm_per_file_unit = 1.0;
@@ -83,7 +148,13 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     part.units = options.units;
     part.mm_per_file_unit = mm_per_unit(options.units);
   }
-  const double s = part.mm_per_file_unit;
+  if (!std::isfinite(options.scale) || !(options.scale > 0)) {
+    std::ostringstream ss;
+    ss << src << ": scale: expected a finite factor > 0, found " << options.scale;
+    throw InputError(ss.str());
+  }
+  part.scale = options.scale;
+  const double s = part.mm_per_file_unit * options.scale;
   part.R_OF = rotation_from_degrees(options.rotate_deg) * up_rotation(options.up);
   const Mat3& R = part.R_OF;
 
@@ -96,7 +167,7 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     if (c * s <= kMaxCoordinateMm) return;
     std::ostringstream ss;
     ss << src << ": " << what << " has the coordinate " << c << " (file units), which read in " << unit_name(part.units)
-       << " is ";
+       << (part.scale != 1.0 ? " and scaled by " + factor_text(part.scale) : std::string()) << " is ";
     if (std::isfinite(c * s)) {
       ss << c * s << " mm";
     } else {
@@ -190,8 +261,16 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
   }
   part.com_file_mm = R.transpose() * com_rot;
   part.z_top = part.bbox_O.max.z();
-  check_plausible_size(part, src, raw.units_in_mm, part.warnings);
+  check_plausible_size(part, src, part.warnings);
   return part;
+}
+
+std::string likely_unit_hint(const Part& part, double needed_height_mm) {
+  const double height = part.bbox_O.extents().z();
+  if (!(height > 0) || !std::isfinite(needed_height_mm)) return "";
+  const auto r = likely_reading(part, [&](double f) { return height * f > needed_height_mm; });
+  if (!r) return "";
+  return reading_advice(part, *r, "the part would be " + fmt_mm(height * r->factor) + " mm tall");
 }
 
 Part load_part(const fs::path& path, const LoadOptions& options) {

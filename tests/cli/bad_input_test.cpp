@@ -103,8 +103,8 @@ TEST_F(BadInput, MetresDeclaredAsMmWarnsAndRunsOn) {
                       "parts:\n  - {name: p, file: parts/m.stl, mass: 100}\n");
   const auto ok = design(p.string());
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_NE(ok.err.find("the part is 0.06 mm across read in mm, implausibly small; it is likely in m (60 mm across): "
-                        "give units m"),
+  EXPECT_NE(ok.err.find("warning: " + path("parts/m.stl") +
+                        ": the part is 0.06 mm across; if the file is in metres, set units: m (it would be 60 mm)\n"),
             std::string::npos)
       << ok.err;
   EXPECT_NE(ok.out.find("chosen design"), std::string::npos) << ok.out;

@@ -762,7 +762,14 @@ TEST(Robustness, TinyAndHugeBoxesMatchTheClosedFormAndEachOther) {
     job.quality.weights = {0.5, 0.5, 0, 0};
     const TriangleMesh box = test::box_mesh(60 * s, 36 * s, 18 * s, Vec3(7, -3, 2) * s);
     parts.push_back(prepared("box", box, job));
-    EXPECT_TRUE(parts.back().part.warnings.empty()) << s;  // 1 mm and 2 m are plausible sizes
+    // 2 m is a plausible size; 1 mm is under the 1.5 mm of issue 13, so it warns (units) and
+    // nothing else.
+    if (s < 1) {
+      ASSERT_EQ(parts.back().part.warnings.size(), 1u) << s;
+      EXPECT_EQ(parts.back().part.warnings[0].code, "units");
+    } else {
+      EXPECT_TRUE(parts.back().part.warnings.empty()) << s;
+    }
     SearchOptions one;
     one.threads = 1;
     const SearchResult r = run_search({parts.back()}, job, one);

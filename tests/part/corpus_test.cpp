@@ -47,8 +47,10 @@ const Expectation kCorpus[] = {
     {"nist-ariac/ariac2021_assembly_pump_collision.stl", LengthUnit::m, 0, 0, 0, {0, 0, 0}, "open boundary edges",
      nullptr},
     {"debian-cgal-data/pinion.off", LengthUnit::mm, 0.821, 2e-3, 0, {1.66, 1.69, 1.77}, nullptr, nullptr},
-    {"debian-cgal-data/joint.off", LengthUnit::mm, 0.3595, 2e-3, 0, {0.75, 1, 0.954}, nullptr, nullptr},
-    {"debian-cgal-data/fandisk.off", LengthUnit::mm, 0.1404, 2e-3, 0, {0.921, 0.511, 1}, nullptr, nullptr},
+    // Normalised meshes 1 unit across: read as mm they are under 1.5 mm, hence the warning
+    // (issue 13); pinion.off, 1.77 across, is not.
+    {"debian-cgal-data/joint.off", LengthUnit::mm, 0.3595, 2e-3, 0, {0.75, 1, 0.954}, nullptr, "units"},
+    {"debian-cgal-data/fandisk.off", LengthUnit::mm, 0.1404, 2e-3, 0, {0.921, 0.511, 1}, nullptr, "units"},
     {"ycb-kwonathan-ycb_urdfs/025_mug.stl", LengthUnit::m, 138.1e3, 2e-3, 0, {117, 93.13, 81.3}, nullptr,
      "degenerate_faces"},
     {"ycb-kwonathan-ycb_urdfs/035_power_drill.stl", LengthUnit::m, 580.9e3, 2e-3, 0, {184.2, 187.5, 57.29}, nullptr,
@@ -104,7 +106,9 @@ TEST_P(Corpus, LoadsWithSaneNumbersOrIsRefusedForItsReason) {
   EXPECT_GT(p.z_top, 0.0);
   EXPECT_LT(p.bbox_O.min.z(), 0.0);
   EXPECT_TRUE(p.validation.volume_trustworthy());
-  EXPECT_FALSE(has_warning(p, "units")) << "units stated as the MANIFEST believes them";
+  if (e.warning_code == nullptr || std::string(e.warning_code) != "units") {
+    EXPECT_FALSE(has_warning(p, "units")) << "units stated as the MANIFEST believes them";
+  }
   if (e.warning_code != nullptr) {
     EXPECT_TRUE(has_warning(p, e.warning_code)) << e.path;
   }
@@ -129,10 +133,32 @@ TEST(CorpusUnits, MetreFileReadAsMmNamesTheLikelyUnit) {
   for (const Warning& w : p.warnings) {
     if (w.code == "units") {
       found = true;
-      EXPECT_NE(w.message.find("likely in m"), std::string::npos) << w.message;
+      EXPECT_NE(w.message.find(": the part is 0.206 mm across; if the file is in metres, set units: m (it would be "
+                               "206 mm)"),
+                std::string::npos)
+          << w.message;
     }
   }
   EXPECT_TRUE(found);
+}
+
+// A normalised mesh given a scale (issue 13): CGAL's fandisk, 1 unit across, at 100 mm per
+// unit is a 100 mm part with 100³ times the volume, and no longer warns.
+TEST(CorpusUnits, NormalisedMeshWithAScale) {
+  const auto dir = test::corpus_dir();
+  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
+  const fs::path file = *dir / "debian-cgal-data/fandisk.off";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  LoadOptions opt;
+  opt.scale = 100;
+  const Part p = load_part(file, opt);
+  EXPECT_NEAR(p.mass.volume, 0.1404e6, 2e-3 * 0.1404e6);
+  const Vec3 want(92.1, 51.1, 100);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.bbox_O.extents()[k], want[k], 0.01 * want[k]);
+  EXPECT_FALSE(has_warning(p, "units"));
+  // Unscaled, the warning names a unit that would fit.
+  const Part raw = load_part(file, LoadOptions{});
+  ASSERT_TRUE(has_warning(raw, "units"));
 }
 
 // Every file in the corpus folder is covered by the table above, so a new file cannot

@@ -1,6 +1,9 @@
 // Units, orientation and framing (issue 2 items 6–8, SPEC §1).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/part/part.hpp"
 #include "support/support.hpp"
@@ -48,8 +51,22 @@ TEST(PartUnits, ImplausiblySmallNamesTheLikelyUnit) {
   const Part p = part_of(box_mesh(0.1, 0.08, 0.03));
   const Warning* w = find_warning(p, "units");
   ASSERT_NE(w, nullptr);
-  EXPECT_NE(w->message.find("likely in m (100 mm across)"), std::string::npos) << w->message;
-  EXPECT_NE(w->message.find("give units m"), std::string::npos) << w->message;
+  EXPECT_EQ(w->message, "p.stl: the part is 0.1 mm across; if the file is in metres, set units: m (it would be 100 mm)");
+  // The issue's example: 0.06 × 0.04 × 0.02.
+  const Part q = part_of(box_mesh(0.06, 0.04, 0.02));
+  ASSERT_NE(find_warning(q, "units"), nullptr);
+  EXPECT_EQ(find_warning(q, "units")->message,
+            "p.stl: the part is 0.06 mm across; if the file is in metres, set units: m (it would be 60 mm)");
+}
+
+// Issue 13: plausible parts are at least 1.5 mm across (1 mm before).
+TEST(PartUnits, UnderOneAndAHalfMillimetresWarns) {
+  const Part small = part_of(box_mesh(1.2, 1.0, 0.5));
+  ASSERT_NE(find_warning(small, "units"), nullptr);
+  EXPECT_EQ(find_warning(small, "units")->message,
+            "p.stl: the part is 1.2 mm across; if the file is in inches, set units: in (it would be 30.48 mm)");
+  EXPECT_EQ(find_warning(part_of(box_mesh(1.6, 1.0, 0.5)), "units"), nullptr);
+  EXPECT_EQ(find_warning(part_of(box_mesh(1.5, 1.0, 0.5)), "units"), nullptr);
 }
 
 TEST(PartUnits, ImplausiblyLargeNamesTheLikelyUnit) {
@@ -58,7 +75,79 @@ TEST(PartUnits, ImplausiblyLargeNamesTheLikelyUnit) {
   const Part p = part_of(box_mesh(120, 40, 20), opt);  // 120 m across: it was mm
   const Warning* w = find_warning(p, "units");
   ASSERT_NE(w, nullptr);
-  EXPECT_NE(w->message.find("likely in mm (120 mm across)"), std::string::npos) << w->message;
+  EXPECT_EQ(w->message,
+            "p.stl: the part is 120000 mm across; if the file is in millimetres, set units: mm (it would be 120 mm)");
+}
+
+// A file with units of its own (STEP, IGES, 3MF): the advice is the scale that undoes a
+// mislabelled unit (bearing.iges declares mm and is in metres).
+TEST(PartUnits, DeclaredUnitsThatLookWrongSuggestAScale) {
+  const Part p = part_of(box_mesh(0.122, 0.101, 0.031), {}, /*units_in_mm=*/true);
+  const Warning* w = find_warning(p, "units");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->message, "p.stl: the part is 0.122 mm across in the units the file declares; if the file's declared "
+                        "unit is wrong, set scale: 1000 (it would be 122 mm)");
+}
+
+TEST(PartUnits, NoUnitFitsSaysSo) {
+  const Part p = part_of(box_mesh(1e-5, 1e-5, 1e-5));
+  const Warning* w = find_warning(p, "units");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->message, "p.stl: the part is 1e-05 mm across, implausibly small in any unit (parts are 1.5 mm to 5 m "
+                        "across): check the file, its units and its scale");
+}
+
+// scale (issue 13): a plain factor after the units, before up/rotation, on the vertices and
+// on a given com alike.
+TEST(PartScale, MultipliesEveryLengthAfterTheUnits) {
+  LoadOptions opt;
+  opt.units = LengthUnit::cm;
+  opt.scale = 4;
+  const Part p = part_of(box_mesh(1, 0.5, 0.25, Vec3(1, 1, 1)), opt);  // 1 × 0.5 × 0.25 cm, times 4
+  EXPECT_EQ(p.scale, 4.0);
+  EXPECT_EQ(p.mm_per_file_unit, 10.0);
+  EXPECT_LT((p.bbox_O.extents() - Vec3(40, 20, 10)).norm(), 1e-12);
+  EXPECT_NEAR(p.mass.volume, 8000.0, 1e-9);
+  EXPECT_LT((p.com_file_mm - Vec3(60, 50, 45)).norm(), 1e-12);
+  EXPECT_EQ(find_warning(p, "units"), nullptr);
+  // A given com is in file units and is scaled with the vertices.
+  opt.com_file = Vec3(1.5, 1.25, 1.125);
+  opt.up = UpAxis::pos_x;
+  const Part q = part_of(box_mesh(1, 0.5, 0.25, Vec3(1, 1, 1)), opt);
+  EXPECT_LT((q.com_file_mm - Vec3(60, 50, 45)).norm(), 1e-12);
+  EXPECT_LT((q.bbox_O.extents() - Vec3(10, 20, 40)).norm(), 1e-12);  // up +x after the scale
+  // A normalised mesh scaled to size loads without a units warning; unscaled it warns.
+  EXPECT_NE(find_warning(part_of(box_mesh(1, 0.5, 0.25)), "units"), nullptr);
+  LoadOptions norm;
+  norm.scale = 64;
+  EXPECT_EQ(find_warning(part_of(box_mesh(1, 0.5, 0.25), norm), "units"), nullptr);
+}
+
+TEST(PartScale, MustBeAFiniteFactorAboveZero) {
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    LoadOptions opt;
+    opt.scale = bad;
+    try {
+      (void)part_of(box_mesh(1, 1, 1), opt);
+      FAIL() << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("p.stl: scale: expected a finite factor > 0, found ", 0), 0u) << e.what();
+    }
+  }
+}
+
+// The hint for a grasp_space.depth error (search.cpp calls it): the unit that would make
+// the part taller than the contact plane is deep, or nothing.
+TEST(PartUnits, LikelyUnitHintForAPartLessTallThanNeeded) {
+  const Part p = part_of(box_mesh(0.06, 0.04, 0.015));
+  EXPECT_EQ(likely_unit_hint(p, 5), "if the file is in metres, set units: m (the part would be 15 mm tall)");
+  EXPECT_EQ(likely_unit_hint(p, 20), "");  // 15 mm in metres is still too short
+  const Part declared = part_of(box_mesh(0.06, 0.04, 0.015), {}, /*units_in_mm=*/true);
+  EXPECT_EQ(likely_unit_hint(declared, 5),
+            "if the file's declared unit is wrong, set scale: 1000 (the part would be 15 mm tall)");
+  LoadOptions in_m;
+  in_m.units = LengthUnit::m;
+  EXPECT_EQ(likely_unit_hint(part_of(box_mesh(0.06, 0.04, 0.015), in_m), 5), "");  // metres already: it is 15 mm
 }
 
 TEST(PartMessages, CountsInCorrectEnglish) {

@@ -32,6 +32,8 @@ enum class UpAxis { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };
 struct LoadOptions {
   LengthUnit units = LengthUnit::mm;        // for formats without units (STL, OBJ, PLY, OFF)
   bool units_given = false;                 // the caller named the units explicitly
+  double scale = 1.0;                       // a plain factor after the units, before up/rotation
+                                            // (normalised meshes); finite and > 0
   UpAxis up = UpAxis::pos_z;
   Vec3 rotate_deg = Vec3::Zero();
   std::optional<Vec3> com_file;             // COM in the file's frame and units
@@ -45,10 +47,12 @@ struct Part {
   bool is_point_cloud = false;
   TriangleMesh mesh_O;                 // frame O, mm
   PointCloud cloud_O;                  // frame O, mm, outward normals (point clouds)
-  double mm_per_file_unit = 1.0;
+  double mm_per_file_unit = 1.0;       // the units' factor (scale not included)
   LengthUnit units = LengthUnit::mm;   // the units applied (file's own for CAD)
+  bool units_from_file = false;        // the file declared its units (CAD, 3MF): `units` is mm
+  double scale = 1.0;                  // the caller's factor after the units
   Mat3 R_OF = Mat3::Identity();        // rotation R·U from file axes to O axes
-  Vec3 com_file_mm = Vec3::Zero();     // COM in the file's axes, mm (after units, before up/rotation)
+  Vec3 com_file_mm = Vec3::Zero();     // COM in the file's axes, mm (after units and scale, before up/rotation)
   bool com_given = false;
   MassProperties mass;                 // volume (mm³), com = 0 in O, inertia per density in O
   Box3 bbox_O;
@@ -71,5 +75,19 @@ inline constexpr double kMaxCoordinateMm = 1e12;
 // The same pipeline on geometry already in memory (tests, generated parts).
 [[nodiscard]] Part make_part(RawGeometry raw, const std::filesystem::path& source, FileFormat format,
                              const LoadOptions& options);
+
+// Plausible parts are kMinPlausibleMm to kMaxPlausibleMm across (largest extent in mm, after
+// units and scale); outside that range make_part warns (code "units") and names the unit
+// that would bring the part closest to 100 mm across, if one does.
+inline constexpr double kMinPlausibleMm = 1.5;
+inline constexpr double kMaxPlausibleMm = 5000.0;
+
+// A hint for an error that says the part is too small for something, e.g. a contact plane
+// `needed_height_mm` below its top when the part is less tall than that: when reading the
+// file in another unit would make the part taller than `needed_height_mm` and plausibly
+// sized, a sentence naming that unit and the height it would give ("if the file is in
+// metres, set units: m (the part would be 15 mm tall)"); for a file that declares its own
+// units, the scale that would do the same. "" when no unit would.
+[[nodiscard]] std::string likely_unit_hint(const Part& part, double needed_height_mm);
 
 }  // namespace fingerforge
