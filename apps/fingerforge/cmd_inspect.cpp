@@ -1,5 +1,6 @@
 // fingerforge inspect FILE: the part model of one file (issue 2 item 10).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@ namespace {
 struct InspectArgs {
   std::string file;
   std::string units;
+  double scale = 1.0;
   std::string up = "+z";
   std::vector<double> rotate_deg;
   std::vector<double> com;
@@ -24,6 +26,12 @@ struct InspectArgs {
   double angular_deflection = 0.1;
   bool json = false;
 };
+
+std::string g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
 Vec3 vec3_arg(const std::vector<double>& v, const char* flag) {
   if (v.size() != 3) throw InputError(std::string(flag) + ": expected three comma-separated numbers");
@@ -34,7 +42,11 @@ void print_text(const Part& p, double density) {
   const auto& v = p.validation;
   std::printf("file        %s (%s%s)\n", p.source.string().c_str(), format_name(p.format),
               p.bodies > 1 ? (", " + std::to_string(p.bodies) + " bodies").c_str() : "");
-  std::printf("units       %s\n", unit_name(p.units));
+  if (p.scale != 1.0) {
+    std::printf("units       %s, scaled by %s\n", unit_name(p.units), g(p.scale).c_str());
+  } else {
+    std::printf("units       %s\n", unit_name(p.units));
+  }
   if (p.is_point_cloud) {
     std::printf("points      %zu (oriented point cloud)\n", p.cloud_O.points.size());
   } else {
@@ -70,6 +82,7 @@ void add_inspect_command(CLI::App& app) {
                                                 "volume, centre of mass, z_top and box in the object frame");
   cmd->add_option("file", args->file, "STL, OBJ, PLY, OFF, 3MF, STEP or IGES file")->required();
   cmd->add_option("--units", args->units, "units of a mesh file without its own: mm (default), cm, m, in");
+  cmd->add_option("--scale", args->scale, "a plain factor after the units, before --up (normalised meshes; default 1)");
   cmd->add_option("--up", args->up, "the file axis that becomes +z: +x, -x, +y, -y, +z (default), -z");
   cmd->add_option("--rotate-deg", args->rotate_deg, "RX,RY,RZ: rotation in degrees after --up (extrinsic X, Y, Z)")
       ->delimiter(',')
@@ -92,6 +105,10 @@ void add_inspect_command(CLI::App& app) {
     if (!args->com.empty()) opt.com_file = vec3_arg(args->com, "--com");
     if (!(args->deflection > 0)) throw InputError("--deflection: expected a positive length in mm");
     if (!(args->angular_deflection > 0)) throw InputError("--angular-deflection: expected a positive angle in rad");
+    if (!std::isfinite(args->scale) || !(args->scale > 0)) {
+      throw InputError("--scale: expected a finite factor > 0, found " + g(args->scale));
+    }
+    opt.scale = args->scale;
     if (args->density < 0) throw InputError("--density: expected a positive density in g/cm³");
     opt.read.chordal_deflection_mm = args->deflection;
     opt.read.angular_deflection_rad = args->angular_deflection;

@@ -9,6 +9,7 @@ nlohmann::json part_to_json(const Part& p, double density) {
   j["file"] = p.source.string();
   j["format"] = format_name(p.format);
   j["units"] = unit_name(p.units);
+  if (p.scale != 1.0) j["scale"] = p.scale;  // only when given: unscaled output as before
   j["bodies"] = p.bodies;
   j["point_cloud"] = p.is_point_cloud;
   const Vec3 e = p.bbox_O.extents();

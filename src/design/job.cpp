@@ -314,7 +314,7 @@ class Reader {
 
   PartSpec part(const YAML::Node& n, const std::string& field, const ReadOptions& tess) const {
     expect_map(n, field);
-    keys(n, field, {"name", "file", "units", "up", "rotate_deg", "mass", "friction", "com"});
+    keys(n, field, {"name", "file", "units", "scale", "up", "rotate_deg", "mass", "friction", "com"});
     PartSpec p;
     if (!n["name"]) fail(n, field + ".name", "missing; every part needs a name");
     p.name = text(n["name"], field + ".name");
@@ -330,6 +330,12 @@ class Reader {
         rethrow_at(n["units"], e);
       }
       p.load.units_given = true;
+    }
+    if (n["scale"]) {
+      p.load.scale = number(n["scale"], field + ".scale", "factor");
+      if (!(p.load.scale > 0)) {
+        fail(n["scale"], field + ".scale", "expected a factor > 0, found " + n["scale"].Scalar());
+      }
     }
     if (n["up"]) {
       try {
@@ -436,6 +442,7 @@ parts:
   - name: housing                           # unique in the job; it keys the Q_r stream
     file: parts/housing.step                # relative to the job file
     units: mm                               # for unitless formats (STL, OBJ, PLY, OFF)
+    scale: 1                                # factor after units, before up (normalised meshes)
     up: +z                                  # the file axis that becomes +z
     rotate_deg: [0, 0, 0]                   # extrinsic X, then Y, then Z, after 'up'
     mass: 300                               # g

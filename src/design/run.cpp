@@ -91,6 +91,7 @@ json job_settings_json(const Job& job) {
            {"up", up_axis_name(p.load.up)}, {"rotate_deg", vec_json(p.load.rotate_deg)},
            {"mass", p.mass_g}, {"friction", p.friction}};
     e["com"] = p.load.com_file ? vec_json(*p.load.com_file) : json(nullptr);
+    if (p.load.scale != 1.0) e["scale"] = p.load.scale;  // only when given, so earlier settings stay as they were
     parts.push_back(e);
   }
   j["parts"] = parts;

@@ -217,6 +217,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
         const json& js = sp->at(pi);
         p.units = js.value("units", "");
         p.up = js.value("up", "");
+        p.scale = js.value("scale", 1.0);  // written only when not 1
         if (const auto r = js.find("rotate_deg"); r != js.end() && r->is_array() && r->size() == 3) p.rotate_deg = vec3(*r);
       }
       const json w = rec->warnings_json.empty() ? json::array() : json::parse(rec->warnings_json);

@@ -326,7 +326,8 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   for (const PartData& p : d.parts) {
     const Vec3 e = p.bbox_max - p.bbox_min;
     h << "<tr><td class=\"l\">" << esc(p.name) << "</td><td class=\"l\">" << esc(p.file) << "</td><td>"
-      << esc(p.units) << ", " << esc(p.up) << ", " << g(p.rotate_deg.x()) << " " << g(p.rotate_deg.y()) << " "
+      << esc(p.units) << (p.scale != 1.0 ? " × " + g(p.scale) : std::string()) << ", " << esc(p.up) << ", "
+      << g(p.rotate_deg.x()) << " " << g(p.rotate_deg.y()) << " "
       << g(p.rotate_deg.z()) << "</td><td>" << num("%.1f", p.mass_g) << "</td><td>" << g(p.friction) << "</td><td>" << num("%.2f", p.volume / 1000) << "</td><td>"
       << num("%.1f", e.x()) << " × " << num("%.1f", e.y()) << " × " << num("%.1f", e.z()) << "</td><td>"
       << num("%.2f", p.z_c) << "</td><td" << (p.warnings.empty() ? "" : " class=\"zero\"") << ">"

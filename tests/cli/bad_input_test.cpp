@@ -181,5 +181,10 @@ TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;
 }
 
+TEST_F(BadInput, ScaleNotPositive) {
+  expect_error(design(job("parts/rect.stl", "", "    scale: 0\n")),
+               "job.yaml:6: parts[0].scale: expected a factor > 0, found 0\n");
+}
+
 }  // namespace
 }  // namespace fingerforge

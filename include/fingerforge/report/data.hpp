@@ -59,6 +59,7 @@ struct PartData {
   std::string name, file;                             // file as the job named it, relative to the job's folder
   double mass_g = 0, friction = 0;
   std::string units, up;                              // as the job loads the file ("mm", "+z")
+  double scale = 1.0;                                 // the job's scale, after the units
   Vec3 rotate_deg = Vec3::Zero();                     // the job's rotate_deg
   double volume = 0, z_top = 0, z_c = 0;              // mm³, mm (frame O)
   Vec3 bbox_min = Vec3::Zero(), bbox_max = Vec3::Zero();

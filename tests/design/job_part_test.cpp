@@ -1,0 +1,87 @@
+// A job's part entries (issue 13 item 3): the scale key.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fingerforge/core/error.hpp"
+#include "fingerforge/design/job.hpp"
+#include "fingerforge/design/run.hpp"
+#include "fingerforge/part/readers.hpp"
+#include "support/support.hpp"
+
+namespace fingerforge {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string part_yaml(const std::string& extra) {
+  return "parts:\n  - name: a\n    file: a.stl\n    mass: 30\n" + extra;
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_job(yaml, "job.yaml", "/jobs");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JobPart, ScaleIsReadAndDefaultsToOne) {
+  EXPECT_EQ(parse_job(part_yaml(""), "job.yaml", "/jobs").parts[0].load.scale, 1.0);
+  EXPECT_EQ(parse_job(part_yaml("    scale: 60\n"), "job.yaml", "/jobs").parts[0].load.scale, 60.0);
+  EXPECT_EQ(parse_job(part_yaml("    scale: 2.5e-2\n"), "job.yaml", "/jobs").parts[0].load.scale, 0.025);
+  // The printed defaults carry it, at its default.
+  EXPECT_EQ(parse_job(default_job_yaml(), "defaults.yaml", "/d").parts[0].load.scale, 1.0);
+  EXPECT_NE(default_job_yaml().find("    scale: 1 "), std::string::npos);
+}
+
+TEST(JobPart, ScaleMustBeAFiniteFactorAboveZero) {
+  EXPECT_EQ(error_of(part_yaml("    scale: 0\n")), "job.yaml:5: parts[0].scale: expected a factor > 0, found 0");
+  EXPECT_EQ(error_of(part_yaml("    scale: -2\n")), "job.yaml:5: parts[0].scale: expected a factor > 0, found -2");
+  EXPECT_EQ(error_of(part_yaml("    scale: .inf\n")), "job.yaml:5: parts[0].scale: expected a number (factor), found '.inf'");
+  EXPECT_EQ(error_of(part_yaml("    scale: big\n")), "job.yaml:5: parts[0].scale: expected a number (factor), found 'big'");
+  EXPECT_EQ(error_of(part_yaml("    scael: 2\n")), "job.yaml:5: parts[0].scael: unknown key 'scael'; did you mean 'scale'?");
+}
+
+// The run's settings name the scale only when it is not 1, so that the settings (and every
+// output that shows them) of a job without it stay byte-identical.
+TEST(JobPart, SettingsJsonNamesTheScaleOnlyWhenGiven) {
+  Job job = parse_job(part_yaml(""), "job.yaml", "/jobs");
+  EXPECT_FALSE(job_settings_json(job).at("parts").at(0).contains("scale"));
+  job.parts[0].load.scale = 60;
+  EXPECT_EQ(job_settings_json(job).at("parts").at(0).at("scale"), 60.0);
+}
+
+// A normalised mesh (a 1-unit plate) run with scale 64 is the 64 mm plate: the same result
+// as the plate written at 64 mm (a power of 2, so the scaled mesh is the same to the bit).
+TEST(JobPart, ScaledPartRunsLikeThePartAtFullSize) {
+  test::TempDir tmp("ff-scale");
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(1, 0.5), 0, 0.25), tmp / "unit.stl");
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(64, 32), 0, 16), tmp / "full.stl");
+  auto job_of = [&](const std::string& file, const std::string& extra) {
+    return parse_job("grasp_space: {theta: {from: 0, to: 3.0, step: 0.5}, y_o: {from: -4, to: 4, step: 4}}\n"
+                     "finger: {d_f: [11, 21]}\nparts:\n  - name: p\n    file: " + file + "\n    mass: 100\n" + extra,
+                     "job.yaml", tmp.path());
+  };
+  DesignRunOptions o;
+  o.threads = 1;
+  o.out_dir = tmp / "scaled";
+  const DesignRun scaled = run_design(job_of("unit.stl", "    scale: 64\n"), o);
+  o.out_dir = tmp / "full";
+  const DesignRun full = run_design(job_of("full.stl", ""), o);
+  ASSERT_EQ(scaled.result.summaries.size(), 2u);
+  for (std::size_t di = 0; di < 2; ++di) {
+    const auto& a = scaled.result.summaries[di].parts[0];
+    const auto& b = full.result.summaries[di].parts[0];
+    EXPECT_EQ(a.feasible, b.feasible) << di;
+    ASSERT_EQ(a.best.has_value(), b.best.has_value());
+    if (!a.best) continue;
+    EXPECT_EQ(*a.best, *b.best);
+    EXPECT_EQ(scaled.result.outcomes[0][di][*a.best].m.q_net, full.result.outcomes[0][di][*b.best].m.q_net);
+  }
+  EXPECT_GT(full.result.summaries[0].parts[0].feasible, 0u);
+}
+
+}  // namespace
+}  // namespace fingerforge
