@@ -27,6 +27,9 @@ struct InspectArgs {
   bool json = false;
 };
 
+// The densest element, osmium, is 22.6 g/cm³: a density above this is a unit slip (kg/m³).
+constexpr double kMaxDensityGPerCm3 = 100;
+
 std::string g(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);
@@ -110,6 +113,11 @@ void add_inspect_command(CLI::App& app) {
     }
     opt.scale = args->scale;
     if (args->density < 0) throw InputError("--density: expected a positive density in g/cm³");
+    if (!(args->density <= kMaxDensityGPerCm3)) {
+      throw InputError("--density: expected at most " + g(kMaxDensityGPerCm3) +
+                       " g/cm³ (osmium, the densest element, is 22.6), found " + g(args->density) +
+                       " g/cm³; a density in kg/m³ is 1000 times its value in g/cm³");
+    }
     opt.read.chordal_deflection_mm = args->deflection;
     opt.read.angular_deflection_rad = args->angular_deflection;
     const Part part = load_part(args->file, opt);

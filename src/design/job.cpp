@@ -348,9 +348,17 @@ class Reader {
     if (!n["mass"]) fail(n, field + ".mass", "missing; give the part's mass in g");
     p.mass_g = number(n["mass"], field + ".mass", "g");
     if (!(p.mass_g > 0)) fail(n["mass"], field + ".mass", "expected a mass > 0 (g), found " + n["mass"].Scalar());
+    if (!(p.mass_g <= kMaxPartMassG)) {
+      fail(n["mass"], field + ".mass",
+           std::string("expected at most ") + kMaxPartMassText + ", found " + n["mass"].Scalar() + " g");
+    }
     if (n["friction"]) p.friction = number(n["friction"], field + ".friction", "coefficient µ");
     if (!(p.friction > 0)) {
       fail(n["friction"], field + ".friction", "expected µ > 0, found " + n["friction"].Scalar());
+    }
+    if (!(p.friction <= kMaxFriction)) {
+      fail(n["friction"], field + ".friction",
+           std::string("expected µ ≤ ") + kMaxFrictionText + ", found " + n["friction"].Scalar());
     }
     if (n["com"] && !n["com"].IsNull()) p.load.com_file = vec3(n["com"], field + ".com", "file units");
     p.load.read = tess;
@@ -371,12 +379,23 @@ void Job::validate() const {
   baseline.validate("baseline");
   if (parts.empty()) throw InputError("parts: a job needs at least one part");
   std::set<std::string> names;
+  auto g = [](double v) {
+    std::ostringstream ss;
+    ss << v;
+    return ss.str();
+  };
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string f = "parts[" + std::to_string(i) + "]";
     if (parts[i].name.empty()) throw InputError(f + ".name: expected a non-empty name");
     if (!names.insert(parts[i].name).second) throw InputError(f + ".name: '" + parts[i].name + "' is not unique");
     if (!(parts[i].mass_g > 0)) throw InputError(f + ".mass: expected a mass > 0 (g)");
+    if (!(parts[i].mass_g <= kMaxPartMassG)) {
+      throw InputError(f + ".mass: expected at most " + kMaxPartMassText + ", found " + g(parts[i].mass_g) + " g");
+    }
     if (!(parts[i].friction > 0)) throw InputError(f + ".friction: expected µ > 0");
+    if (!(parts[i].friction <= kMaxFriction)) {
+      throw InputError(f + ".friction: expected µ ≤ " + kMaxFrictionText + ", found " + g(parts[i].friction));
+    }
   }
 }
 

@@ -181,9 +181,29 @@ TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;
 }
 
+// Physical nonsense is refused with the field, the value and the limit (issue 13 item 4).
+TEST_F(BadInput, MassBeyondTenTonnes) {
+  const fs::path p = dir_ / "heavy.yaml";
+  test::write_text(p, "parts:\n  - name: p\n    file: parts/rect.stl\n    mass: 1e12\n");
+  const auto r = design(p.string());
+  expect_error(r, "heavy.yaml:4: parts[0].mass: expected at most 10000000 g (10 t), found 1e12 g\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "fingerforge.db"));
+}
+
+TEST_F(BadInput, FrictionBeyondTen) {
+  expect_error(design(job("parts/rect.stl", "", "    friction: 1e9\n")),
+               "job.yaml:6: parts[0].friction: expected µ ≤ 10, found 1e9\n");
+}
+
 TEST_F(BadInput, ScaleNotPositive) {
   expect_error(design(job("parts/rect.stl", "", "    scale: 0\n")),
                "job.yaml:6: parts[0].scale: expected a factor > 0, found 0\n");
+}
+
+TEST_F(BadInput, InspectDensityBeyondAnyMaterial) {
+  const auto r = test::run_fingerforge("inspect '" + path("parts/rect.stl") + "' --density 7850");
+  expect_error(r, "--density: expected at most 100 g/cm³ (osmium, the densest element, is 22.6), found 7850 g/cm³; "
+                  "a density in kg/m³ is 1000 times its value in g/cm³");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// A job's part entries (issue 13 item 3): the scale key.
+// A job's part entries (issue 13 items 3–4): the scale key, and masses and friction
+// coefficients beyond physical sense refused with the field, the value and the limit.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +28,15 @@ std::string error_of(const std::string& yaml) {
   return "";
 }
 
+std::string validate_error(const Job& job) {
+  try {
+    job.validate();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(JobPart, ScaleIsReadAndDefaultsToOne) {
   EXPECT_EQ(parse_job(part_yaml(""), "job.yaml", "/jobs").parts[0].load.scale, 1.0);
   EXPECT_EQ(parse_job(part_yaml("    scale: 60\n"), "job.yaml", "/jobs").parts[0].load.scale, 60.0);
@@ -42,6 +52,36 @@ TEST(JobPart, ScaleMustBeAFiniteFactorAboveZero) {
   EXPECT_EQ(error_of(part_yaml("    scale: .inf\n")), "job.yaml:5: parts[0].scale: expected a number (factor), found '.inf'");
   EXPECT_EQ(error_of(part_yaml("    scale: big\n")), "job.yaml:5: parts[0].scale: expected a number (factor), found 'big'");
   EXPECT_EQ(error_of(part_yaml("    scael: 2\n")), "job.yaml:5: parts[0].scael: unknown key 'scael'; did you mean 'scale'?");
+}
+
+TEST(JobPart, MassBeyondTenTonnesIsRefused) {
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 1e12\n"),
+            "job.yaml:4: parts[0].mass: expected at most 10000000 g (10 t), found 1e12 g");
+  // The limit itself is a mass (a 10 t casting); just above it is not.
+  EXPECT_EQ(parse_job("parts:\n  - name: a\n    file: a.stl\n    mass: 1e7\n", "job.yaml", "/j").parts[0].mass_g, 1e7);
+  EXPECT_EQ(error_of("parts:\n  - name: a\n    file: a.stl\n    mass: 10000001\n"),
+            "job.yaml:4: parts[0].mass: expected at most 10000000 g (10 t), found 10000001 g");
+}
+
+TEST(JobPart, FrictionBeyondTenIsRefused) {
+  EXPECT_EQ(error_of(part_yaml("    friction: 1e9\n")), "job.yaml:5: parts[0].friction: expected µ ≤ 10, found 1e9");
+  EXPECT_EQ(error_of(part_yaml("    friction: 60\n")), "job.yaml:5: parts[0].friction: expected µ ≤ 10, found 60");
+  EXPECT_EQ(parse_job(part_yaml("    friction: 10\n"), "job.yaml", "/j").parts[0].friction, 10.0);
+}
+
+TEST(JobPart, ValidateRefusesTheSameLimitsInAJobBuiltInCode) {
+  Job job;
+  PartSpec p;
+  p.name = "a";
+  p.file = "/j/a.stl";
+  p.mass_g = 1e12;
+  job.parts.push_back(p);
+  EXPECT_EQ(validate_error(job), "parts[0].mass: expected at most 10000000 g (10 t), found 1e+12 g");
+  job.parts[0].mass_g = 300;
+  job.parts[0].friction = 1e9;
+  EXPECT_EQ(validate_error(job), "parts[0].friction: expected µ ≤ 10, found 1e+09");
+  job.parts[0].friction = 0.6;
+  EXPECT_EQ(validate_error(job), "");
 }
 
 // The run's settings name the scale only when it is not 1, so that the settings (and every

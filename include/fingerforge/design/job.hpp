@@ -12,12 +12,23 @@
 
 namespace fingerforge {
 
+// The largest physical values a part may have (docs/job-file.md). Beyond them a value is a
+// typo or a unit slip (mg for g, a percentage for µ) and the job is refused, naming the field,
+// the value and the limit.
+// 10 t: far beyond any part a parallel-jaw gripper holds, yet M_G stays finite.
+inline constexpr double kMaxPartMassG = 1e7;
+inline constexpr const char* kMaxPartMassText = "10000000 g (10 t)";
+// Real contact pairs stay below µ ≈ 2 (rubber on rough steel); at µ = 10 the friction cone's
+// half-angle is already 84°, so a larger µ changes no check or measure a gripper could rely on.
+inline constexpr double kMaxFriction = 10;
+inline constexpr const char* kMaxFrictionText = "10";
+
 struct PartSpec {
   std::string name;              // unique in the job; keys the Q_r stream
   std::filesystem::path file;    // resolved against the job file's folder
   LoadOptions load;              // units, up, rotate_deg, com, tessellation
-  double mass_g = 0.0;           // g
-  double friction = 0.6;         // µ > 0
+  double mass_g = 0.0;           // g, 0 < mass ≤ kMaxPartMassG
+  double friction = 0.6;         // 0 < µ ≤ kMaxFriction
 };
 
 struct Job {
@@ -30,7 +41,7 @@ struct Job {
   ReadOptions tessellation;      // CAD import defaults for every part
   std::vector<PartSpec> parts;
 
-  // Every setting, and the parts: unique names, µ > 0, mass > 0.
+  // Every setting, and the parts: unique names, 0 < µ ≤ kMaxFriction, 0 < mass ≤ kMaxPartMassG.
   void validate() const;
 };
 
