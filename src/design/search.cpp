@@ -131,8 +131,10 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
   const double height = p.part.z_top - p.part.bbox_O.min.z();
   p.z_c = p.part.z_top - depth;
   if (!(depth > 0) || !(depth < height)) {
+    // A part that is too small in its units may be in other ones (issue 13): say which.
+    const std::string hint = likely_unit_hint(p.part, depth);
     throw InputError("grasp_space.depth: " + fmt(depth) + " mm is not inside part '" + spec.name + "', which is " +
-                     fmt(height) + " mm tall; the contact plane must cut the part");
+                     fmt(height) + " mm tall; the contact plane must cut the part" + (hint.empty() ? "" : "; " + hint));
   }
   if (p.part.is_point_cloud) {
     p.band = point_band(p.part.cloud_O, p.z_c, job.finger.point_cloud_radius);

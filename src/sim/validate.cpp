@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/text.hpp"
 #include "fingerforge/core/random_stream.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/grasp/epsilon.hpp"
@@ -56,6 +57,7 @@ LoadOptions load_options(const json& spec, const json& settings, const std::stri
   o.up = parse_up_axis(field(spec, "up", where).get<std::string>(), where + ".up");
   const json& r = field(spec, "rotate_deg", where);
   o.rotate_deg = Vec3(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>());
+  o.scale = spec.value("scale", 1.0);  // written into the settings only when it is not 1
   if (spec.contains("com") && !spec.at("com").is_null()) {
     const json& c = spec.at("com");
     o.com_file = Vec3(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
@@ -599,7 +601,7 @@ std::string validation_summary_text(const ValidationResult& r) {
       o << "  " << p.name << ": skipped, " << p.skipped << "\n";
       continue;
     }
-    o << "  " << p.name << " (" << p.prisms << " convex pieces in " << p.slabs << " slabs, model "
+    o << "  " << p.name << " (" << plural(p.prisms, "convex piece") << " in " << plural(p.slabs, "slab") << ", model "
       << fmt("%.2f", p.model_seconds) << " s)\n";
     for (const GraspValidation& g : p.grasps) {
       char line[512];
