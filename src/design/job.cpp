@@ -429,7 +429,9 @@ Job read_job(const fs::path& path) {
   if (!f) throw InputError(path.string() + ": cannot be opened for reading");
   std::ostringstream ss;
   ss << f.rdbuf();
-  Job job = parse_job(ss.str(), path.string(), path.parent_path());
+  // Part files resolve to absolute paths, so that the run's settings name them from any
+  // working folder (validate, report; issue 13 defect 1).
+  Job job = parse_job(ss.str(), path.string(), fs::absolute(path).parent_path().lexically_normal());
   job.path = path;
   return job;
 }

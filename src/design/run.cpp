@@ -348,7 +348,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   rec.started = store::utc_now();
   rec.version = kVersion;
   rec.git_revision = kGitRevision;
-  rec.job_path = job.path.string();
+  rec.job_path = job.path.empty() ? std::string() : fs::absolute(job.path).lexically_normal().string();
   rec.settings_json = job_settings_json(job).dump();
   rec.seed = job.quality.seed;
   run.started = rec.started;

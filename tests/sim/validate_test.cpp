@@ -205,6 +205,25 @@ TEST_F(StoreLookup, Defect1_ValidateFromAnotherFolderUsesTheRunsOwnStore) {
   EXPECT_FALSE(has_validation(b() / "fingerforge.db")) << "the validation of A went into B's store";
 }
 
+// A designer's usual command line: a relative job file and a relative output folder. The run's
+// settings name the part files absolutely, so validate finds both the store and the parts.
+TEST_F(StoreLookup, Defect1_RelativeJobAndOutputValidateFromElsewhere) {
+  const std::filesystem::path c = dir_.path() / "C";
+  std::filesystem::create_directories(c / "parts");
+  write_stl_binary(test::box_mesh(40, 30, 20), c / "parts" / "box.stl");
+  test::write_text(c / "job.yaml", "finger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
+                                   "y_o: {from: -4, to: 4, step: 4}}\nparts:\n  - {name: box_C, file: parts/box.stl, "
+                                   "mass: 100}\n");
+  const auto d = test::run_fingerforge_in(c, "design job.yaml --out out --no-fingers --no-report --threads 2");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const nlohmann::json settings = nlohmann::json::parse(test::read_text(c / "out" / "result.json")).at("settings");
+  EXPECT_TRUE(std::filesystem::path(settings.at("parts").at(0).at("file").get<std::string>()).is_absolute());
+  const auto v = test::run_fingerforge_in(dir_.path(), validate("C/out"));
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find("  box_C ("), std::string::npos) << v.out;
+  EXPECT_TRUE(has_validation(c / "out" / "fingerforge.db"));
+}
+
 TEST_F(StoreLookup, Defect1_AStoreOfAnotherRunIsRefusedNamingBoth) {
   const auto c = test::run_fingerforge(validate(a(), "--db '" + (b() / "fingerforge.db").string() + "'"));
   EXPECT_EQ(c.exit_code, 2) << c.out << c.err;
