@@ -111,6 +111,15 @@ TEST_F(BadInput, MetresDeclaredAsMmWarnsAndRunsOn) {
   expect_error(design(p.string()), "metres.yaml:2: finger.d_f: 0.011 mm is too narrow for the finger");
 }
 
+// The default job on the same part: the contact depth is outside it, and the error says which
+// unit would make it fit (issue 13, usability).
+TEST_F(BadInput, ContactDepthOutsideATinyPartSuggestsTheUnit) {
+  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(0.06, 0.04), 0, 0.015), dir_ / "parts/m.stl");
+  expect_error(design(job("parts/m.stl")),
+               "grasp_space.depth: 5 mm is not inside part 'p', which is 0.015 mm tall; the contact plane must cut the "
+               "part; if the file is in metres, set units: m (the part would be 15 mm tall)");
+}
+
 TEST_F(BadInput, ContactDepthOutsideThePart) {
   expect_error(design(job("parts/rect.stl", "grasp_space: {depth: 15}\n")),
                "grasp_space.depth: 15 mm is not inside part 'p', which is 15 mm tall");
