@@ -37,6 +37,7 @@ parts:
   - name: housing                           # unique in the job; it keys the Q_r stream
     file: parts/housing.step                # relative to the job file
     units: mm                               # for unitless formats (STL, OBJ, PLY, OFF)
+    scale: 1                                # factor after units, before up (normalised meshes)
     up: +z                                  # the file axis that becomes +z
     rotate_deg: [0, 0, 0]                   # extrinsic X, then Y, then Z, after 'up'
     mass: 300                               # g
