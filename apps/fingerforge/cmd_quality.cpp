@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "fingerforge/grasp/quality_input.hpp"
 
@@ -26,12 +27,7 @@ std::string read_source(const std::string& path) {
   if (path == "-") {
     return std::string(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
   }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path + ": cannot open the file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw InputError(path + ": cannot read the file");
-  return ss.str();
+  return read_file(path, "a quality input file (JSON)");
 }
 
 // 15 significant digits: every value here is accurate to ~1e-15 relative at best, and the

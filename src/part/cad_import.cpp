@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/part/cad_import.hpp"
 
@@ -106,14 +107,6 @@ const char* status_name(IFSelect_ReturnStatus s) {
   return "unknown";
 }
 
-void check_file(const fs::path& path) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path.string() + ": no such file");
-  if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
-  if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
-  if (fs::file_size(path, ec) == 0) throw InputError(path.string() + ": the file is empty");
-}
 
 void check_options(const ReadOptions& o, const std::string& source) {
   if (!(std::isfinite(o.chordal_deflection_mm) && o.chordal_deflection_mm > 0.0)) {
@@ -435,7 +428,7 @@ RawGeometry shape_to_geometry(const TopoDS_Shape& shape, const std::string& sour
 template <class Reader>
 RawGeometry read_cad(const fs::path& path, const ReadOptions& options, const char* kind) {
   const std::string source = path.string();
-  check_file(path);
+  require_regular_file(path, "a part file", false);
   check_options(options, source);
   try {
     TopoDS_Shape shape;

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/part/cad_import.hpp"
 #include "fingerforge/part/readers.hpp"
 
@@ -43,28 +44,9 @@ FileFormat format_from_extension(const fs::path& path) {
                    "'; expected one of .stl .obj .ply .off .3mf .step .stp .iges .igs");
 }
 
-std::string read_file_bytes(const fs::path& path) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path.string() + ": no such file");
-  if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
-  if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path.string() + ": cannot be opened for reading");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) throw InputError(path.string() + ": read error");
-  return std::move(ss).str();
-}
+std::string read_file_bytes(const fs::path& path) { return read_file(path, "a part file"); }
 
-static void check_readable_file(const fs::path& path) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path.string() + ": no such file");
-  if (fs::is_directory(status)) throw InputError(path.string() + ": is a directory, expected a part file");
-  if (!fs::is_regular_file(status)) throw InputError(path.string() + ": not a regular file");
-  if (fs::file_size(path, ec) == 0) throw InputError(path.string() + ": the file is empty");
-}
+static void check_readable_file(const fs::path& path) { require_regular_file(path, "a part file", false); }
 
 void validate_tessellation(const ReadOptions& tess) {
   if (!(std::isfinite(tess.chordal_deflection_mm) && tess.chordal_deflection_mm > 0)) {
@@ -122,10 +104,7 @@ void write_stl_binary(const TriangleMesh& mesh, const fs::path& path, std::strin
     }
     out.append(2, '\0');
   }
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
-  f.write(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!f) throw InputError(path.string() + ": write failed");
+  write_file(path, out);
 }
 
 }  // namespace fingerforge

@@ -162,7 +162,7 @@ TEST(QualityCli, MalformedInputNamesTheField) {
 TEST(QualityCli, FileErrorsAndStdin) {
   const auto missing = run_fingerforge("quality /nonexistent/in.json");
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.err.find("/nonexistent/in.json: cannot open"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("/nonexistent/in.json: no such file"), std::string::npos) << missing.err;
   // "-" reads standard input (empty here: run_fingerforge gives /dev/null).
   const auto empty = run_fingerforge("quality -");
   EXPECT_EQ(empty.exit_code, 2);

@@ -39,8 +39,8 @@ struct RawGeometry {
 [[nodiscard]] RawGeometry parse_ply(std::string_view data, const std::string& source);
 [[nodiscard]] RawGeometry parse_off(std::string_view data, const std::string& source);
 
-// Read a whole file into memory; InputError for a missing file, a directory, or an
-// unreadable file, naming the path.
+// A part file's bytes: core's read_file(path, "a part file"), InputError for a missing
+// file, a directory, or an unreadable file, naming the path.
 [[nodiscard]] std::string read_file_bytes(const std::filesystem::path& path);
 
 // 3MF through lib3mf; units from the file's unit attribute, converted to mm.
