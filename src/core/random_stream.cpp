@@ -5,8 +5,8 @@
 namespace fingerforge {
 
 std::uint64_t pose_key(std::uint64_t seed, std::uint64_t part_key, double theta, double y_o) {
-  const auto qt = static_cast<std::uint64_t>(std::llround(theta * 1e6));
-  const auto qy = static_cast<std::uint64_t>(std::llround(y_o * 1e6));
+  const auto qt = static_cast<std::uint64_t>(quantize6(theta));
+  const auto qy = static_cast<std::uint64_t>(quantize6(y_o));
   return mix64(mix64(mix64(mix64(seed ^ kGoldenGamma) ^ part_key) ^ qt) ^ qy);
 }
 

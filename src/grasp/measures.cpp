@@ -54,24 +54,6 @@ double q_v(double v, double v_std) {
   return std::min(1.0, v / v_std);
 }
 
-void QNetWeights::validate() const {
-  const double w[4] = {w1, w2, w3, w4};
-  const double sum = w1 + w2 + w3 + w4;
-  bool ok = std::isfinite(sum) && std::abs(sum - 1.0) <= kWeightSumTolerance;
-  for (double x : w) ok = ok && std::isfinite(x) && x >= 0.0;
-  if (ok) return;
-  std::ostringstream m;
-  m.precision(15);
-  m << "Q_net weights (w1, w2, w3, w4) = (" << w1 << ", " << w2 << ", " << w3 << ", " << w4
-    << ") must each be >= 0 and sum to 1 within 1e-9; their sum is " << sum;
-  throw InputError(m.str());
-}
-
-double q_net(const QNetWeights& weights, double q_fc, double q_com, double q_r, double q_v) {
-  weights.validate();
-  return weights.w1 * q_fc + weights.w2 * q_com + weights.w3 * q_r + weights.w4 * q_v;
-}
-
 double weight_moment(double mass_g, double y_o_mm, double g) { return (mass_g / 1000.0) * g * std::abs(y_o_mm); }
 
 }  // namespace fingerforge::grasp

@@ -13,6 +13,8 @@
 
 #include <Model/COM/NMR_DLLInterfaces.h>
 
+#include "fingerforge/core/io.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "part/reader_util.hpp"
@@ -339,19 +341,8 @@ class Reader3mf {
   std::map<DWORD, Counts> counts_;
 };
 
-// 64-bit FNV-1a, so that the UUIDs lib3mf would otherwise draw at random depend only on
-// the content and the written bytes are reproducible.
-struct Fnv {
-  std::uint64_t h;
-  void add(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 0x100000001b3ull;
-    }
-  }
-};
-
+// The UUIDs lib3mf would otherwise draw at random are two FNV-1a hashes of the content
+// (core/rules.hpp), so that the written bytes are reproducible.
 std::string uuid_from(std::uint64_t hi, std::uint64_t lo) {
   hi = (hi & ~0xF000ull) | 0x5000ull;                  // version 5 (name-based)
   lo = (lo & ~(0xC000ull << 48)) | (0x8000ull << 48);  // RFC 4122 variant
@@ -397,9 +388,9 @@ void write_3mf(const TriangleMesh& mesh, const std::filesystem::path& path, cons
       t[i].m_nIndices[k] = idx;
     }
   }
-  Fnv a{0xcbf29ce484222325ull};
-  Fnv b{0x84222325cbf29ce4ull};
-  for (Fnv* f : {&a, &b}) {
+  Fnv1a64 a;
+  Fnv1a64 b{0x84222325cbf29ce4ull};
+  for (Fnv1a64* f : {&a, &b}) {
     f->add(name.data(), name.size());
     f->add(v.data(), v.size() * sizeof(NMR::MODELMESHVERTEX));
     f->add(t.data(), t.size() * sizeof(NMR::MODELMESHTRIANGLE));
@@ -427,10 +418,7 @@ void write_3mf(const TriangleMesh& mesh, const std::filesystem::path& path, cons
   check(NMR::lib3mf_writer_getstreamsize(writer.get(), &size), writer.get(), target, "to size the 3MF");
   std::vector<BYTE> bytes(size);
   check(NMR::lib3mf_writer_writetobuffer(writer.get(), bytes.data(), size), writer.get(), target, "to write the 3MF");
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) fail(target, "cannot be opened for writing");
-  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!f) fail(target, "write failed");
+  write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace fingerforge

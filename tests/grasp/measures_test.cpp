@@ -123,39 +123,6 @@ TEST(Qv, IsTheClampedRatioToTheStandardGrasp) {
   EXPECT_EQ(q_v(std::nan(""), sg.v_std), 0.0);
 }
 
-TEST(Qnet, DefaultWeightsAreValidAndCombineLinearly) {
-  const QNetWeights w;
-  EXPECT_NO_THROW(w.validate());
-  EXPECT_NEAR(q_net(w, 0.8, 0.4, 1.0, 0.2), 0.6, 1e-15);
-  const QNetWeights w2{0.4, 0.3, 0.2, 0.1};
-  EXPECT_NEAR(q_net(w2, 1.0, 0.5, 0.0, 1.0), 0.4 + 0.15 + 0.1, 1e-15);
-  // Within 1e-9 of 1 is accepted as is (no rescale).
-  const QNetWeights w3{0.25 + 4e-10, 0.25, 0.25, 0.25};
-  EXPECT_NO_THROW(w3.validate());
-  EXPECT_DOUBLE_EQ(q_net(w3, 1.0, 1.0, 1.0, 1.0), 1.0 + 4e-10);
-}
-
-TEST(Qnet, RejectsNegativeWeightsOrABadSumNamingThem) {
-  auto message = [](const QNetWeights& w) -> std::string {
-    try {
-      w.validate();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
-  const std::string neg = message(QNetWeights{0.5, -0.1, 0.3, 0.3});
-  EXPECT_NE(neg.find("weights"), std::string::npos) << neg;
-  EXPECT_NE(neg.find("-0.1"), std::string::npos) << neg;
-  EXPECT_NE(neg.find("sum is 1"), std::string::npos) << neg;
-  const std::string sum = message(QNetWeights{0.25, 0.25, 0.25, 0.3});
-  EXPECT_NE(sum.find("(0.25, 0.25, 0.25, 0.3)"), std::string::npos) << sum;
-  EXPECT_NE(sum.find("sum is 1.05"), std::string::npos) << sum;
-  EXPECT_NE(message(QNetWeights{0.25 + 2e-9, 0.25, 0.25, 0.25}), "");
-  EXPECT_NE(message(QNetWeights{std::nan(""), 0.25, 0.25, 0.25}), "");
-  EXPECT_THROW((void)q_net(QNetWeights{1, 1, 1, 1}, 0, 0, 0, 0), InputError);
-}
-
 TEST(WeightMoment, MatchesTable13) {
   // SPEC §9: 300 g, y_o = −5 mm, g = 9.8 → 14.7 N·mm.
   EXPECT_NEAR(weight_moment(300.0, -5.0, 9.8), 14.7, 1e-12);

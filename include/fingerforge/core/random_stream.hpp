@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fingerforge/core/rules.hpp"  // fnv1a64, quantize6
+
 namespace fingerforge {
 
 inline constexpr std::uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ull;
@@ -18,16 +20,6 @@ inline constexpr std::uint64_t kGoldenGamma = 0x9E3779B97F4A7C15ull;
   x *= 0x94D049BB133111EBull;
   x ^= x >> 31;
   return x;
-}
-
-// 64-bit FNV-1a of the bytes (the part's name in UTF-8).
-[[nodiscard]] constexpr std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ull;
-  }
-  return h;
 }
 
 struct PoseDraw {

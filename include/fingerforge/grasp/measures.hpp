@@ -30,19 +30,7 @@ struct StandardGrasp {
 // Q_v = min(1, v / v_std), v = Π σ_i (SPEC §6).
 [[nodiscard]] double q_v(double v, double v_std);
 
-// Q_net weights (SPEC §6): each ≥ 0, summing to 1 within 1e-9; never rescaled.
-struct QNetWeights {
-  double w1 = 0.25;  // Q_fc
-  double w2 = 0.25;  // Q_com
-  double w3 = 0.25;  // Q_r
-  double w4 = 0.25;  // Q_v
-  // Throws InputError naming the weights, their values and their sum.
-  void validate() const;
-};
-inline constexpr double kWeightSumTolerance = 1e-9;
-
-// Q_net = w1·Q_fc + w2·Q_com + w3·Q_r + w4·Q_v (paper eq. 20). Validates the weights.
-[[nodiscard]] double q_net(const QNetWeights& weights, double q_fc, double q_com, double q_r, double q_v);
+// Q_net (paper eq. 20) is core/rules.hpp `q_net`, with the job's QualityWeights (core/settings.hpp).
 
 // M_G = m·g·|y_o| in N·mm, m in kg (mass_g / 1000), g in m/s², y_o in mm (SPEC §8).
 inline constexpr double kStandardGravity = 9.81;
