@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fingerforge/contact/extreme_hits.hpp"
+
 namespace fingerforge {
 
 PointBand point_band(const PointCloud& cloud, double z_c, double radius) {
@@ -40,23 +42,8 @@ bool near_line(const Projected& p, double dz, double l, double r) {
 
 template <class Visit>
 LineHits select(const Visit& visit) {
-  double smin = INFINITY, smax = -INFINITY;
-  visit([&](double s, double, const BandPoint&) {
-    smin = std::min(smin, s);
-    smax = std::max(smax, s);
-  });
-  LineHits out;
-  if (smin == INFINITY) return out;
-  const BandPoint* bf = nullptr;
-  const BandPoint* bl = nullptr;
-  double df = 0, dl = 0;
-  visit([&](double s, double d, const BandPoint& p) {
-    if (s <= smin + kEdgeTieMm && (bf == nullptr || d < df || (d == df && p.index < bf->index))) bf = &p, df = d;
-    if (s >= smax - kEdgeTieMm && (bl == nullptr || d > dl || (d == dl && p.index < bl->index))) bl = &p, dl = d;
-  });
-  out.first = {true, smin, bf->n_out_O, bf->index};
-  out.last = {true, smax, bl->n_out_O, bl->index};
-  return out;
+  return select_extreme_hits<BandPoint>(
+      visit, [](const BandPoint& p) { return p.index; }, [](const BandPoint& p) { return p.n_out_O; });
 }
 
 }  // namespace

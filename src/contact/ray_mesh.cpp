@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "fingerforge/contact/extreme_hits.hpp"
+
 namespace fingerforge {
 
 Vec3 face_normal(const TriangleMesh& mesh, std::uint32_t face) {
@@ -36,30 +38,11 @@ std::vector<RayHit> line_mesh_hits(const TriangleMesh& mesh, const Vec3& o, cons
 
 LineHits extreme_hits_bruteforce(const TriangleMesh& mesh, const Vec3& o, const Vec3& dir, double eps) {
   const std::vector<RayHit> hits = line_mesh_hits(mesh, o, dir, eps);
-  LineHits out;
-  if (hits.empty()) return out;
-  double smin = INFINITY, smax = -INFINITY;
-  for (const RayHit& h : hits) {
-    smin = std::min(smin, h.s);
-    smax = std::max(smax, h.s);
-  }
-  const RayHit* bf = nullptr;
-  const RayHit* bl = nullptr;
-  double bf_dot = 0, bl_dot = 0;
-  for (const RayHit& h : hits) {
-    const double d = face_normal(mesh, h.face).dot(dir);
-    if (h.s <= smin + kEdgeTieMm && (bf == nullptr || d < bf_dot || (d == bf_dot && h.face < bf->face))) {
-      bf = &h;
-      bf_dot = d;
-    }
-    if (h.s >= smax - kEdgeTieMm && (bl == nullptr || d > bl_dot || (d == bl_dot && h.face < bl->face))) {
-      bl = &h;
-      bl_dot = d;
-    }
-  }
-  out.first = {true, smin, face_normal(mesh, bf->face), bf->face};
-  out.last = {true, smax, face_normal(mesh, bl->face), bl->face};
-  return out;
+  return select_extreme_hits<RayHit>(
+      [&](const auto& emit) {
+        for (const RayHit& h : hits) emit(h.s, face_normal(mesh, h.face).dot(dir), h);
+      },
+      [](const RayHit& h) { return h.face; }, [&](const RayHit& h) { return face_normal(mesh, h.face); });
 }
 
 }  // namespace fingerforge

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fingerforge/contact/extreme_hits.hpp"
 #include "fingerforge/core/error.hpp"
 
 namespace fingerforge {
@@ -98,33 +99,12 @@ bool s_at(const Projected& g, double l, double& out) {
   return true;
 }
 
-// The extreme hits from a visitor that calls back (s, n·x_g, segment) for every hit; it is
-// called twice (extremes, then ties), and the choice among ties does not depend on order.
+// The extreme hits from a visitor that calls back (s, n·x_g, segment) for every hit
+// (contact/extreme_hits.hpp: SPEC §3's rule).
 template <class Visit>
 LineHits select_hits(const Visit& visit) {
-  double smin = INFINITY, smax = -INFINITY;
-  visit([&](double s, double, const SectionSegment&) {
-    smin = std::min(smin, s);
-    smax = std::max(smax, s);
-  });
-  LineHits out;
-  if (smin == INFINITY) return out;
-  const SectionSegment* bf = nullptr;
-  const SectionSegment* bl = nullptr;
-  double bf_dot = 0, bl_dot = 0;
-  visit([&](double s, double d, const SectionSegment& g) {
-    if (s <= smin + kEdgeTieMm && (bf == nullptr || d < bf_dot || (d == bf_dot && g.face < bf->face))) {
-      bf = &g;
-      bf_dot = d;
-    }
-    if (s >= smax - kEdgeTieMm && (bl == nullptr || d > bl_dot || (d == bl_dot && g.face < bl->face))) {
-      bl = &g;
-      bl_dot = d;
-    }
-  });
-  out.first = {true, smin, bf->n_out_O, bf->face};
-  out.last = {true, smax, bl->n_out_O, bl->face};
-  return out;
+  return select_extreme_hits<SectionSegment>(
+      visit, [](const SectionSegment& g) { return g.face; }, [](const SectionSegment& g) { return g.n_out_O; });
 }
 
 }  // namespace
