@@ -12,42 +12,8 @@
 namespace fingerforge {
 namespace {
 
-// The side walls of a w × h × t box centred on the origin, sampled every `step` mm, with
-// outward normals; the top and bottom are left out (no tip line can reach them).
-PointCloud box_walls(double w, double h, double t, double step) {
-  PointCloud c;
-  for (double z = -t / 2; z <= t / 2 + 1e-9; z += step) {
-    for (double x = -w / 2; x <= w / 2 + 1e-9; x += step) {
-      c.points.emplace_back(x, -h / 2, z), c.normals.emplace_back(0, -1, 0);
-      c.points.emplace_back(x, h / 2, z), c.normals.emplace_back(0, 1, 0);
-    }
-    for (double y = -h / 2 + step; y <= h / 2 - step + 1e-9; y += step) {
-      c.points.emplace_back(-w / 2, y, z), c.normals.emplace_back(-1, 0, 0);
-      c.points.emplace_back(w / 2, y, z), c.normals.emplace_back(1, 0, 0);
-    }
-  }
-  return c;
-}
-
-TEST(PointCloud, SortedAndScannedQueriesAgreeBitwise) {
-  const PointCloud c = box_walls(60, 40, 4, 0.2);
-  const PointBand band = point_band(c, 0.1, 0.5);
-  ASSERT_FALSE(band.points.empty());
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> ut(0, 2 * M_PI), ul(-40, 40);
-  int hits = 0;
-  for (int i = 0; i < 400; ++i) {
-    const double th = ut(rng), l = ul(rng);
-    const LineHits a = OrientedBand(band, th).hits(l);
-    const LineHits b = band_hits(band, th, l);
-    ASSERT_EQ(a.first.hit, b.first.hit);
-    if (!a.first.hit) continue;
-    ++hits;
-    EXPECT_EQ(a.first.s, b.first.s);
-    EXPECT_EQ(a.last.face, b.last.face);
-  }
-  EXPECT_GT(hits, 100);
-}
+// The bitwise agreement of the sorted and the scanned band queries is the contact module's
+// typed suite (tests/contact/oriented_query_test.cpp).
 
 TEST(PointCloud, BoxCloudGraspsLikeTheBoxMesh) {
   Job job;
@@ -61,7 +27,7 @@ TEST(PointCloud, BoxCloudGraspsLikeTheBoxMesh) {
   spec.load.com_file = Vec3(0, 0, 0);
   RawGeometry cloud;
   cloud.is_point_cloud = true;
-  cloud.cloud = box_walls(60, 40, 20, 0.25);
+  cloud.cloud = test::box_walls(60, 40, 20, 0.25);
   const PreparedPart pc = prepare_part(spec, make_part(cloud, spec.file, FileFormat::ply, spec.load), job);
   RawGeometry mesh;
   mesh.mesh = test::extrude_polygon(test::rectangle_polygon(60, 40), -10, 10);

@@ -26,6 +26,21 @@ TriangleMesh box_mesh(double a, double b, double c, const Vec3& origin) {
   return m;
 }
 
+PointCloud box_walls(double w, double h, double t, double step) {
+  PointCloud c;
+  for (double z = -t / 2; z <= t / 2 + 1e-9; z += step) {
+    for (double x = -w / 2; x <= w / 2 + 1e-9; x += step) {
+      c.points.emplace_back(x, -h / 2, z), c.normals.emplace_back(0, -1, 0);
+      c.points.emplace_back(x, h / 2, z), c.normals.emplace_back(0, 1, 0);
+    }
+    for (double y = -h / 2 + step; y <= h / 2 - step + 1e-9; y += step) {
+      c.points.emplace_back(-w / 2, y, z), c.normals.emplace_back(-1, 0, 0);
+      c.points.emplace_back(w / 2, y, z), c.normals.emplace_back(1, 0, 0);
+    }
+  }
+  return c;
+}
+
 TriangleMesh prism_mesh(int n, double r, double h, double z0) {
   TriangleMesh m;
   for (int k = 0; k < 2; ++k) {

@@ -20,6 +20,10 @@ std::vector<Vec2> ellipse_polygon(double a, double b, int n);
 // A w (x) × h (y) rectangle centred on the origin, counter-clockwise.
 std::vector<Vec2> rectangle_polygon(double w, double h);
 
+// The side walls of a w × h × t box centred on the origin, sampled every `step` mm, with
+// outward normals; the top and bottom are left out (no tip line can reach them).
+PointCloud box_walls(double w, double h, double t, double step);
+
 // Tetrahedron with the given corners (oriented outward whatever their order).
 TriangleMesh tetra_mesh(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 // Every triangle reversed.
