@@ -63,11 +63,8 @@ const CorpusCad kCorpusCad[] = {
 class CorpusStep : public ::testing::TestWithParam<CorpusCad> {};
 
 TEST_P(CorpusStep, BodiesVolumeAndClosedMesh) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
   const CorpusCad& c = GetParam();
-  const fs::path file = *dir / c.path;
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, c.path);
 
   const RawGeometry g = read_step(file, ReadOptions{});
   EXPECT_TRUE(g.units_in_mm);
@@ -83,20 +80,13 @@ TEST_P(CorpusStep, BodiesVolumeAndClosedMesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Manifest, CorpusStep, ::testing::ValuesIn(kCorpusCad), [](const auto& info) {
-  std::string name = fs::path(info.param.path).stem().string();
-  for (char& ch : name) {
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  }
-  return name;
+  return test::test_name(fs::path(info.param.path).stem().string());
 });
 
 // dm1 declares CENTI-METRE and an INCH conversion unit; its coordinates are inches
 // (the largest z is 3.937007874 = 100 mm / 25.4). The part is 50 × 87 × 100 mm.
 TEST(CorpusStepUnits, Dm1InchesBecomeMillimetres) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
-  const fs::path file = *dir / "stepcode-ap214e3/dm1-id-214.stp";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, "stepcode-ap214e3/dm1-id-214.stp");
   const RawGeometry g = read_step(file, ReadOptions{});
   const Box3 b = bounding_box(g.mesh.vertices);
   EXPECT_NEAR(b.max.z(), 100.0, 1e-3);
@@ -106,10 +96,7 @@ TEST(CorpusStepUnits, Dm1InchesBecomeMillimetres) {
 // An assembly keeps every instance in its placed position: the full load (part model)
 // sees one closed part with 18 bodies.
 TEST(CorpusStepAssembly, As1LoadsAsOnePart) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
-  const fs::path file = *dir / "stepcode-ap214e3/as1-oc-214.stp";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, "stepcode-ap214e3/as1-oc-214.stp");
   const Part p = load_part(file, LoadOptions{});
   EXPECT_EQ(p.bodies, 18u);
   EXPECT_TRUE(p.validation.volume_trustworthy());
@@ -117,10 +104,7 @@ TEST(CorpusStepAssembly, As1LoadsAsOnePart) {
 }
 
 TEST(CorpusIges, BearingIsSewnButStaysOpen) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
-  const fs::path file = *dir / "debian-occt-misc/bearing.iges";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, "debian-occt-misc/bearing.iges");
   const RawGeometry g = read_iges(file, ReadOptions{});
   EXPECT_TRUE(g.units_in_mm);
   EXPECT_EQ(g.bodies, 1u);

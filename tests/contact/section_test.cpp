@@ -48,6 +48,15 @@ struct Stats {
   int lines = 0, hits = 0, vertex_lines = 0;
 };
 
+void expect_same_hits(const LineHits& a, const LineHits& b) {
+  ASSERT_EQ(a.first.hit, b.first.hit);
+  if (!a.first.hit) return;
+  EXPECT_EQ(a.first.s, b.first.s);
+  EXPECT_EQ(a.last.s, b.last.s);
+  EXPECT_EQ(a.first.face, b.first.face);
+  EXPECT_EQ(a.last.face, b.last.face);
+}
+
 void cross_check(const TriangleMesh& mesh, std::mt19937_64& rng, int n_lines, Stats& st) {
   const Box3 box = bounding_box(mesh.vertices);
   std::uniform_real_distribution<double> uz(box.min.z() + 1e-3, box.max.z() - 1e-3);
@@ -75,21 +84,10 @@ void cross_check(const TriangleMesh& mesh, std::mt19937_64& rng, int n_lines, St
       const LineHits fast = os.hits(lateral);
       const LineHits direct = section_hits(sec, theta, lateral);
       const LineHits indexed = SectionIndex(sec).hits(theta, lateral);
-      ASSERT_EQ(indexed.first.hit, direct.first.hit);
-      if (indexed.first.hit) {
-        EXPECT_EQ(indexed.first.s, direct.first.s);
-        EXPECT_EQ(indexed.last.s, direct.last.s);
-        EXPECT_EQ(indexed.first.face, direct.first.face);
-        EXPECT_EQ(indexed.last.face, direct.last.face);
-      }
+      // Bitwise the same as the sorted query: Q_r's perturbed poses and the grid agree.
+      expect_same_hits(indexed, direct);
+      expect_same_hits(direct, fast);
       ASSERT_EQ(direct.first.hit, fast.first.hit);
-      if (direct.first.hit) {
-        // Bitwise the same as the sorted query: Q_r's perturbed poses and the grid agree.
-        EXPECT_EQ(direct.first.s, fast.first.s);
-        EXPECT_EQ(direct.last.s, fast.last.s);
-        EXPECT_EQ(direct.first.face, fast.first.face);
-        EXPECT_EQ(direct.last.face, fast.last.face);
-      }
       // Through a vertex of the section the line meets an edge of the mesh: the reference
       // widens its barycentric bounds so that rounding cannot make it miss both faces.
       const LineHits slow = extreme_hits_bruteforce(mesh, origin, os.x_g(), through_vertex ? 1e-10 : 0.0);
@@ -154,11 +152,7 @@ TEST(Section, BoxHitsAndEdgeRule) {
 TEST(Section, OpenStripSupremum) {
   // An L-shaped plan: 40 × 10 bar plus a 10 × 30 leg; at θ = 0 the strip y ∈ (−5, 25)
   // sees the bar's end at x = 40 for y < 10 and the leg at x = 10 above.
-  TriangleMesh bar = test::box_mesh(40, 10, 10, Vec3(0, 0, -5));
-  TriangleMesh leg = test::box_mesh(10, 20, 10, Vec3(0, 10, -5));
-  const auto off = static_cast<std::uint32_t>(bar.vertices.size());
-  for (const Vec3& v : leg.vertices) bar.vertices.push_back(v);
-  for (Triangle t : leg.triangles) bar.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  const TriangleMesh bar = test::merged(test::box_mesh(40, 10, 10, Vec3(0, 0, -5)), test::box_mesh(10, 20, 10, Vec3(0, 10, -5)));
   const Section sec = cross_section(bar, 0.0);
   const OrientedSection os(sec, 0.0);
   EXPECT_DOUBLE_EQ(*os.max_s_in_open_strip(-5, 25), 40.0);

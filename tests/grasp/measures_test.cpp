@@ -24,24 +24,23 @@ class Table1 : public ::testing::TestWithParam<LpBackend> {};
 void PrintTo(LpBackend b, std::ostream* os) { *os << to_string(b); }
 namespace {
 
-TEST_P(Table1, Object1GivesQfc075AndQcomTwoThirds) {
-  const auto m = measure(table1_object1(), kMu, GetParam());
+// A Table 1 object in force closure with the paper's Q_fc and Q_com (and d* = Q_fc·µ/√2
+// where Q_fc is not clamped at 1).
+void expect_force_closure(const ContactSet& contacts, LpBackend backend, double q_fc, double q_com) {
+  const auto m = measure(contacts, kMu, backend);
   EXPECT_EQ(m.lp.status, LpStatus::optimal);
   EXPECT_EQ(m.svd.rank, 6);
   EXPECT_TRUE(m.lp.force_closure);
-  EXPECT_NEAR(m.q_fc, 0.75, 1e-12);
-  EXPECT_NEAR(m.lp.d, 0.75 * kMu / std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(m.q_com, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(m.q_fc, q_fc, 1e-12);
+  if (q_fc < 1.0) {
+    EXPECT_NEAR(m.lp.d, q_fc * kMu / std::sqrt(2.0), 1e-12);
+  }
+  EXPECT_NEAR(m.q_com, q_com, 1e-12);
 }
 
-TEST_P(Table1, Object2GivesQfc1AndQcom1) {
-  const auto m = measure(table1_object2(), kMu, GetParam());
-  EXPECT_EQ(m.lp.status, LpStatus::optimal);
-  EXPECT_EQ(m.svd.rank, 6);
-  EXPECT_TRUE(m.lp.force_closure);
-  EXPECT_NEAR(m.q_fc, 1.0, 1e-12);
-  EXPECT_NEAR(m.q_com, 1.0, 1e-12);
-}
+TEST_P(Table1, Object1GivesQfc075AndQcomTwoThirds) { expect_force_closure(table1_object1(), GetParam(), 0.75, 2.0 / 3.0); }
+
+TEST_P(Table1, Object2GivesQfc1AndQcom1) { expect_force_closure(table1_object2(), GetParam(), 1.0, 1.0); }
 
 TEST_P(Table1, PrintedObject1IsRankFiveAndNotForceClosure) {
   // The paper prints (3,5,0) twice: G has rank 5, so no force closure whatever d* is (SPEC §9).

@@ -73,11 +73,8 @@ bool has_warning(const Part& p, const std::string& code) {
 class Corpus : public ::testing::TestWithParam<Expectation> {};
 
 TEST_P(Corpus, LoadsWithSaneNumbersOrIsRefusedForItsReason) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
   const Expectation& e = GetParam();
-  const fs::path file = *dir / e.path;
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, e.path);
   const FileFormat fmt = format_from_extension(file);
   if ((fmt == FileFormat::step || fmt == FileFormat::iges) && !cad_import_available()) {
     GTEST_SKIP() << "built without OpenCASCADE";
@@ -115,19 +112,12 @@ TEST_P(Corpus, LoadsWithSaneNumbersOrIsRefusedForItsReason) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Manifest, Corpus, ::testing::ValuesIn(kCorpus), [](const auto& info) {
-  std::string name = fs::path(info.param.path).filename().string();
-  for (char& c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return name;
+  return test::test_name(fs::path(info.param.path).filename().string());
 });
 
 // Metre files read as mm load with a warning that names the likely unit.
 TEST(CorpusUnits, MetreFileReadAsMmNamesTheLikelyUnit) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
-  const fs::path file = *dir / "ycb-kwonathan-ycb_urdfs/036_wood_block.stl";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, "ycb-kwonathan-ycb_urdfs/036_wood_block.stl");
   const Part p = load_part(file, LoadOptions{});
   bool found = false;
   for (const Warning& w : p.warnings) {
@@ -145,10 +135,7 @@ TEST(CorpusUnits, MetreFileReadAsMmNamesTheLikelyUnit) {
 // A normalised mesh given a scale (issue 13): CGAL's fandisk, 1 unit across, at 100 mm per
 // unit is a 100 mm part with 100³ times the volume, and no longer warns.
 TEST(CorpusUnits, NormalisedMeshWithAScale) {
-  const auto dir = test::corpus_dir();
-  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: corpus test skipped";
-  const fs::path file = *dir / "debian-cgal-data/fandisk.off";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not in this corpus";
+  FF_CORPUS_FILE_OR_SKIP(file, "debian-cgal-data/fandisk.off");
   LoadOptions opt;
   opt.scale = 100;
   const Part p = load_part(file, opt);

@@ -35,6 +35,18 @@ using test::write_text;
 // Helpers.
 
 // The InputError message of `f`, or "" (with a test failure) when it does not throw one.
+// What a reader test states of a mesh it read: the counts, then chosen vertices and
+// triangles by index (checked only when the counts are right).
+void expect_mesh(const TriangleMesh& m, std::size_t vertices, std::size_t triangles,
+                 std::initializer_list<std::pair<std::size_t, Vec3>> at,
+                 std::initializer_list<std::pair<std::size_t, Triangle>> faces) {
+  EXPECT_EQ(m.vertices.size(), vertices);
+  EXPECT_EQ(m.triangles.size(), triangles);
+  if (m.vertices.size() != vertices || m.triangles.size() != triangles) return;
+  for (const auto& [i, v] : at) EXPECT_EQ(m.vertices[i], v) << "vertex " << i;
+  for (const auto& [i, t] : faces) EXPECT_EQ(m.triangles[i], t) << "triangle " << i;
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -158,13 +170,8 @@ TEST(ReaderStl, AsciiVariants) {
       " ENDLOOP\r\nENDFACET\r\nendsolid first part\r\n"
       "solid\nfacet\nouter loop\nvertex 1 1 1\nvertex 2 2 2\nvertex 3 3 .5\nendloop\nendfacet\n";
   const RawGeometry g = parse_stl(text, "v.stl");
-  ASSERT_EQ(g.mesh.triangles.size(), 2u);
-  ASSERT_EQ(g.mesh.vertices.size(), 6u);
-  EXPECT_EQ(g.mesh.vertices[0], Vec3(15, 0, 0));
-  EXPECT_EQ(g.mesh.vertices[1], Vec3(0, 2, 0));
-  EXPECT_EQ(g.mesh.vertices[2], Vec3(0, 0, -3.25));
-  EXPECT_EQ(g.mesh.vertices[5], Vec3(3, 3, 0.5));
-  EXPECT_EQ(g.mesh.triangles[1], (Triangle{3, 4, 5}));
+  expect_mesh(g.mesh, 6, 2, {{0, Vec3(15, 0, 0)}, {1, Vec3(0, 2, 0)}, {2, Vec3(0, 0, -3.25)}, {5, Vec3(3, 3, 0.5)}},
+              {{1, Triangle{3, 4, 5}}});
   // NUL padding or a DOS Ctrl-Z after the last 'endsolid' is tolerated.
   const std::string padded = ascii_stl(box_mesh(1, 1, 1)) + std::string(7, '\0') + "\x1a";
   EXPECT_EQ(parse_stl(padded, "p.stl").mesh.triangles.size(), 12u);
@@ -395,14 +402,11 @@ TEST(ReaderPly, AsciiLittleAndBigEndianGiveIdenticalGeometry) {
     got.push_back(parse_ply(make_ply(format, elements), "box.ply"));
     const RawGeometry& g = got.back();
     EXPECT_FALSE(g.is_point_cloud);
+    expect_mesh(g.mesh, 8, 12, {}, {{0, Triangle{0, 2, 3}}, {1, Triangle{0, 3, 1}}, {11, Triangle{1, 7, 5}}});
     ASSERT_EQ(g.mesh.vertices.size(), 8u);
-    ASSERT_EQ(g.mesh.triangles.size(), 12u);
     for (int i = 0; i < 8; ++i) {
       EXPECT_EQ(g.mesh.vertices[static_cast<std::size_t>(i)], Vec3((i & 1) ? 2 : 0, (i & 2) ? 3 : 0, (i & 4) ? 4 : 0));
     }
-    EXPECT_EQ(g.mesh.triangles[0], (Triangle{0, 2, 3}));
-    EXPECT_EQ(g.mesh.triangles[1], (Triangle{0, 3, 1}));
-    EXPECT_EQ(g.mesh.triangles[11], (Triangle{1, 7, 5}));
   }
   EXPECT_EQ(got[0].mesh.triangles, got[1].mesh.triangles);
   EXPECT_EQ(got[0].mesh.vertices, got[1].mesh.vertices);
@@ -584,13 +588,8 @@ TEST(ReaderOff, CommentsAndPolygons) {
       "# last one\r\n"
       "4 1 3 7 5\r\n";
   const RawGeometry g = parse_off(text, "box.off");
-  ASSERT_EQ(g.mesh.vertices.size(), 8u);
-  ASSERT_EQ(g.mesh.triangles.size(), 12u);
-  EXPECT_EQ(g.mesh.vertices[7], Vec3(2, 3, 4));
-  EXPECT_EQ(g.mesh.vertices[4], Vec3(0, 0, 4));
-  EXPECT_EQ(g.mesh.triangles[0], (Triangle{0, 2, 3}));
-  EXPECT_EQ(g.mesh.triangles[1], (Triangle{0, 3, 1}));
-  EXPECT_EQ(g.mesh.triangles[11], (Triangle{1, 7, 5}));
+  expect_mesh(g.mesh, 8, 12, {{7, Vec3(2, 3, 4)}, {4, Vec3(0, 0, 4)}},
+              {{0, Triangle{0, 2, 3}}, {1, Triangle{0, 3, 1}}, {11, Triangle{1, 7, 5}}});
   // A pentagon and a triangle, counts on the keyword line.
   const RawGeometry p = parse_off("OFF 5 2 0\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 1 0\n5 0 1 2 3 4\n3 4 3 2\n", "p.off");
   const std::vector<Triangle> expected{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {4, 3, 2}};

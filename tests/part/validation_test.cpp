@@ -167,11 +167,7 @@ TEST(Validation, OnlyZeroAreaFacesIsAnError) {
 
 TEST(Validation, NonManifoldEdgeLoadsWithAWarning) {
   // Two boxes sharing one edge: closed and oriented, but the edge has four faces.
-  TriangleMesh a = box_mesh(1, 1, 1);
-  const TriangleMesh b = box_mesh(1, 1, 1, Vec3(1, 1, 0));
-  const auto off = static_cast<std::uint32_t>(a.vertices.size());
-  for (const Vec3& v : b.vertices) a.vertices.push_back(v);
-  for (Triangle t : b.triangles) a.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  const TriangleMesh a = test::merged(box_mesh(1, 1, 1), box_mesh(1, 1, 1, Vec3(1, 1, 0)));
   const Part p = part_of(a);
   EXPECT_EQ(p.validation.nonmanifold_edges, 1u);
   EXPECT_EQ(p.validation.shells, 1u);
@@ -181,11 +177,7 @@ TEST(Validation, NonManifoldEdgeLoadsWithAWarning) {
 }
 
 TEST(Validation, TwoSeparateShellsAreOnePart) {
-  TriangleMesh a = box_mesh(1, 1, 1);
-  const TriangleMesh b = box_mesh(2, 2, 2, Vec3(5, 0, 0));
-  const auto off = static_cast<std::uint32_t>(a.vertices.size());
-  for (const Vec3& v : b.vertices) a.vertices.push_back(v);
-  for (Triangle t : b.triangles) a.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  const TriangleMesh a = test::merged(box_mesh(1, 1, 1), box_mesh(2, 2, 2, Vec3(5, 0, 0)));
   const Part p = part_of(a);
   EXPECT_EQ(p.validation.shells, 2u);
   EXPECT_NEAR(p.mass.volume, 9.0, 1e-12);

@@ -1,5 +1,6 @@
 #include "support/support.hpp"
 
+#include <cctype>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -41,34 +42,28 @@ PointCloud box_walls(double w, double h, double t, double step) {
   return c;
 }
 
-TriangleMesh prism_mesh(int n, double r, double h, double z0) {
-  TriangleMesh m;
-  for (int k = 0; k < 2; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const double t = 2.0 * M_PI * i / n;
-      m.vertices.emplace_back(r * std::cos(t), r * std::sin(t), z0 + k * h);
-    }
-  }
-  const auto bottom_c = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.emplace_back(0.0, 0.0, z0);
-  const auto top_c = static_cast<std::uint32_t>(m.vertices.size());
-  m.vertices.emplace_back(0.0, 0.0, z0 + h);
-  const auto un = static_cast<std::uint32_t>(n);
-  for (std::uint32_t i = 0; i < un; ++i) {
-    const std::uint32_t j = (i + 1) % un;
-    m.triangles.push_back({bottom_c, j, i});
-    m.triangles.push_back({top_c, un + i, un + j});
-    m.triangles.push_back({i, j, un + j});
-    m.triangles.push_back({i, un + j, un + i});
-  }
-  return m;
+TriangleMesh merged(TriangleMesh a, const TriangleMesh& b) {
+  const auto off = static_cast<std::uint32_t>(a.vertices.size());
+  for (const Vec3& v : b.vertices) a.vertices.push_back(v);
+  for (Triangle t : b.triangles) a.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  return a;
 }
 
-TriangleMesh extrude_polygon(const std::vector<Vec2>& poly, double z0, double z1) {
+TriangleMesh prism_mesh(int n, double r, double h, double z0) {
+  std::vector<Vec2> ngon;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2.0 * M_PI * i / n;
+    ngon.emplace_back(r * std::cos(t), r * std::sin(t));
+  }
+  return extrude_polygon(ngon, z0, z0 + h, Vec2::Zero());
+}
+
+TriangleMesh extrude_polygon(const std::vector<Vec2>& poly, double z0, double z1, std::optional<Vec2> centre) {
   TriangleMesh m;
   Vec2 c = Vec2::Zero();
   for (const Vec2& p : poly) c += p;
   c /= static_cast<double>(poly.size());
+  if (centre) c = *centre;
   const auto n = static_cast<std::uint32_t>(poly.size());
   for (double z : {z0, z1}) {
     for (const Vec2& p : poly) m.vertices.emplace_back(p.x(), p.y(), z);
@@ -162,6 +157,21 @@ std::optional<fs::path> corpus_dir() {
   fs::path p = fs::path(shared) / "data" / "objects";
   if (!fs::is_directory(p)) return std::nullopt;
   return p;
+}
+
+CorpusFile corpus_file(const std::string& relative) {
+  const auto dir = corpus_dir();
+  if (!dir) return {{}, "../shared/data/objects is not present: corpus test skipped"};
+  const fs::path file = *dir / relative;
+  if (!fs::exists(file)) return {file, file.string() + " is not in this corpus"};
+  return {file, ""};
+}
+
+std::string test_name(std::string text) {
+  for (char& c : text) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return text;
 }
 
 static std::string slurp(const fs::path& p) {

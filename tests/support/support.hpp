@@ -13,8 +13,12 @@ namespace fingerforge::test {
 TriangleMesh box_mesh(double a, double b, double c, const Vec3& origin = Vec3::Zero());
 // Regular n-gon prism of circumradius r, height h, axis along z from z0 to z0+h.
 TriangleMesh prism_mesh(int n, double r, double h, double z0 = 0.0);
-// A polygon (counter-clockwise, star-shaped about its centroid) extruded from z0 to z1.
-TriangleMesh extrude_polygon(const std::vector<Vec2>& polygon, double z0, double z1);
+// A polygon (counter-clockwise, star-shaped about its centroid, or about `centre` when
+// given) extruded from z0 to z1; the caps are fanned from that point.
+TriangleMesh extrude_polygon(const std::vector<Vec2>& polygon, double z0, double z1,
+                             std::optional<Vec2> centre = std::nullopt);
+// The two meshes as one (b's vertices after a's).
+TriangleMesh merged(TriangleMesh a, const TriangleMesh& b);
 // Points of an ellipse with semi-axes a (x) and b (y), counter-clockwise.
 std::vector<Vec2> ellipse_polygon(double a, double b, int n);
 // A w (x) × h (y) rectangle centred on the origin, counter-clockwise.
@@ -53,6 +57,29 @@ std::string run_results(const std::filesystem::path& out_dir);
 // ../shared/data/objects when present (FINGERFORGE_SHARED_DIR, else the folder configured
 // at build time), else nullopt.
 std::optional<std::filesystem::path> corpus_dir();
+
+// A file of the corpus by its path below data/objects: `path` when it is there, else
+// `missing` says why it is not (no corpus, or not this file).
+struct CorpusFile {
+  std::filesystem::path path;
+  std::string missing;
+};
+CorpusFile corpus_file(const std::string& relative);
+
+// A test parameter's name for GoogleTest: every character that is not a letter or a digit
+// becomes '_'.
+std::string test_name(std::string text);
+
+}  // namespace fingerforge::test
+
+// Declares `const std::filesystem::path var`, the corpus file `relative`, or skips the test
+// saying why it is absent.
+#define FF_CORPUS_FILE_OR_SKIP(var, relative)                                  \
+  const ::fingerforge::test::CorpusFile var##_found = ::fingerforge::test::corpus_file(relative); \
+  if (!var##_found.missing.empty()) GTEST_SKIP() << var##_found.missing;       \
+  const std::filesystem::path var = var##_found.path
+
+namespace fingerforge::test {
 
 struct CommandResult {
   int exit_code = -1;     // -1 when killed by a signal
