@@ -59,23 +59,24 @@ const QualityModel& model() {
   return m;
 }
 
-void BM_GraspMatrix(benchmark::State& state) {
+// Times `f(instance)` over the instances in turn.
+template <class F>
+void each_instance(benchmark::State& state, const F& f) {
   const auto& set = instances();
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(grasp_matrix(set[i].contacts));
+    benchmark::DoNotOptimize(f(set[i]));
     i = (i + 1) % set.size();
   }
+}
+
+void BM_GraspMatrix(benchmark::State& state) {
+  each_instance(state, [](const auto& x) { return grasp_matrix(x.contacts); });
 }
 BENCHMARK(BM_GraspMatrix);
 
 void BM_Svd(benchmark::State& state) {
-  const auto& set = instances();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(decompose(set[i].G));
-    i = (i + 1) % set.size();
-  }
+  each_instance(state, [](const auto& x) { return decompose(x.G); });
 }
 BENCHMARK(BM_Svd);
 
@@ -132,37 +133,22 @@ void BM_LpRatio(benchmark::State& state) {
 BENCHMARK(BM_LpRatio)->Unit(benchmark::kMillisecond);
 
 void BM_Qcom(benchmark::State& state) {
-  const auto& set = instances();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(q_com(set[i].svd));
-    i = (i + 1) % set.size();
-  }
+  each_instance(state, [](const auto& x) { return q_com(x.svd); });
 }
 BENCHMARK(BM_Qcom);
 
 void BM_Qv(benchmark::State& state) {
-  const auto& set = instances();
   const double v_std = model().standard_grasp()->v_std;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(q_v(set[i].svd.volume(), v_std));
-    i = (i + 1) % set.size();
-  }
+  each_instance(state, [&](const auto& x) { return q_v(x.svd.volume(), v_std); });
 }
 BENCHMARK(BM_Qv);
 
 void BM_Epsilon(benchmark::State& state) {
-  const auto& set = instances();
   EpsilonOptions eo;
   eo.cone_edges = static_cast<int>(state.range(0));
   eo.torque_scale = model().epsilon_options()->torque_scale;
   EpsilonResult r;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(ferrari_canny(set[i].contacts, kMu, eo, r));
-    i = (i + 1) % set.size();
-  }
+  each_instance(state, [&](const auto& x) { return ferrari_canny(x.contacts, kMu, eo, r); });
 }
 BENCHMARK(BM_Epsilon)->Arg(8)->Unit(benchmark::kMicrosecond);
 
