@@ -44,18 +44,7 @@ RawGeometry parse_obj(std::string_view data, const std::string& source) {
           fail(source,
                "line " + num(ln) + ": a vertex needs 3 coordinates ('v x y z'), found " + num(tokens.size() - 1));
         }
-        Vec3 p;
-        for (int k = 0; k < 3; ++k) {
-          const std::string_view t = tokens[static_cast<std::size_t>(k) + 1];
-          const detail::ParsedDouble d = detail::parse_double(t);
-          if (d.status == detail::NumberStatus::not_finite) {
-            fail(source, "line " + num(ln) + ": vertex coordinate " + quote(t) + " is not finite");
-          }
-          if (d.status != detail::NumberStatus::ok) {
-            fail(source, "line " + num(ln) + ": expected a number (vertex coordinate), found " + quote(t));
-          }
-          p[k] = d.value;
-        }
+        const Vec3 p = detail::parse_vertex_coordinates(std::span(tokens).subspan(1, 3), source, ln);
         detail::check_vertex_count(g.mesh.vertices.size() + 1, source);
         g.mesh.vertices.push_back(p);  // an optional w (or vertex colour) is ignored
       } else if (kw == "f") {

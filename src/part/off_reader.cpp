@@ -96,19 +96,7 @@ class OffParser {
         fail(source_, "line " + num(ln_) + ": vertex " + num(i) + " has " + plural(tok_.size(), "value") + ", expected " +
                           num(columns) + " for this OFF variant");
       }
-      Vec3 p;
-      for (int k = 0; k < 3; ++k) {
-        const std::string_view t = tok_[static_cast<std::size_t>(k)];
-        const detail::ParsedDouble d = detail::parse_double(t);
-        if (d.status == detail::NumberStatus::not_finite) {
-          fail(source_, "line " + num(ln_) + ": vertex coordinate " + quote(t) + " is not finite");
-        }
-        if (d.status != detail::NumberStatus::ok) {
-          fail(source_, "line " + num(ln_) + ": expected a number (vertex coordinate), found " + quote(t));
-        }
-        p[k] = d.value;
-      }
-      g.mesh.vertices.push_back(p);
+      g.mesh.vertices.push_back(detail::parse_vertex_coordinates(std::span(tok_).first(3), source_, ln_));
     }
     std::vector<std::uint32_t> polygon;
     for (std::uint64_t i = 0; i < nf; ++i) {
@@ -172,10 +160,7 @@ class OffParser {
 }  // namespace
 
 RawGeometry parse_off(std::string_view data, const std::string& source) {
-  return detail::guarded(source, data.size(), [&]() -> RawGeometry {
-    if (data.empty()) fail(source, "the file is empty");
-    return OffParser(data, source).run();
-  });
+  return detail::parse_file(data, source, [&] { return OffParser(data, source).run(); });
 }
 
 }  // namespace fingerforge

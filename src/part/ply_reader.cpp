@@ -472,10 +472,7 @@ class PlyParser {
 }  // namespace
 
 RawGeometry parse_ply(std::string_view data, const std::string& source) {
-  return detail::guarded(source, data.size(), [&]() -> RawGeometry {
-    if (data.empty()) fail(source, "the file is empty");
-    return PlyParser(data, source).run();
-  });
+  return detail::parse_file(data, source, [&] { return PlyParser(data, source).run(); });
 }
 
 }  // namespace fingerforge

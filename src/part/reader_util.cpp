@@ -211,4 +211,20 @@ void check_vertex_count(std::uint64_t count, const std::string& source) {
   }
 }
 
+Vec3 parse_vertex_coordinates(std::span<const std::string_view> tokens, const std::string& source, std::size_t line) {
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) {
+    const std::string_view t = tokens[static_cast<std::size_t>(k)];
+    const ParsedDouble d = parse_double(t);
+    if (d.status == NumberStatus::not_finite) {
+      fail(source, "line " + num(line) + ": vertex coordinate " + quote(t) + " is not finite");
+    }
+    if (d.status != NumberStatus::ok) {
+      fail(source, "line " + num(line) + ": expected a number (vertex coordinate), found " + quote(t));
+    }
+    p[k] = d.value;
+  }
+  return p;
+}
+
 }  // namespace fingerforge::detail

@@ -17,6 +17,7 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/part/mesh.hpp"
+#include "fingerforge/part/readers.hpp"
 
 namespace fingerforge::detail {
 
@@ -148,6 +149,11 @@ inline void add_fan(std::vector<Triangle>& out, std::span<const std::uint32_t> p
   for (std::size_t i = 1; i + 1 < polygon.size(); ++i) out.push_back({polygon[0], polygon[i], polygon[i + 1]});
 }
 
+// The three coordinates of a text vertex ("line <line>: vertex coordinate … is not finite",
+// "line <line>: expected a number (vertex coordinate), found …"), as OBJ and OFF write them.
+[[nodiscard]] Vec3 parse_vertex_coordinates(std::span<const std::string_view> tokens, const std::string& source,
+                                            std::size_t line);
+
 // Runs a parser, turning an allocation failure (which validated counts should make
 // impossible, but a real out-of-memory still can) into an InputError naming the source.
 template <class F>
@@ -161,6 +167,16 @@ auto guarded(const std::string& source, std::size_t size, F&& parse) -> decltype
   } catch (const std::length_error&) {
     fail(source, "the mesh is too large to hold in memory");
   }
+}
+
+// guarded() around the parser of a whole text or binary mesh file, refusing an empty one
+// ("the file is empty").
+template <class F>
+RawGeometry parse_file(std::string_view data, const std::string& source, F&& parse) {
+  return guarded(source, data.size(), [&]() -> RawGeometry {
+    if (data.empty()) fail(source, "the file is empty");
+    return parse();
+  });
 }
 
 }  // namespace fingerforge::detail

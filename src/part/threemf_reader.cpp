@@ -186,19 +186,23 @@ class Reader3mf {
       Com object;
       check(NMR::lib3mf_builditem_getobjectresource(item.get(), object.out()), item.get(), source_,
             "to get a build item's object");
-      Affine X;
-      BOOL has_transform = 0;
-      check(NMR::lib3mf_builditem_hasobjecttransform(item.get(), &has_transform), item.get(), source_,
-            "to get a build item's transform");
-      if (has_transform) {
-        NMR::MODELTRANSFORM m{};
-        check(NMR::lib3mf_builditem_getobjecttransform(item.get(), &m), item.get(), source_,
-              "to get a build item's transform");
-        X = Affine::from(m);
-      }
-      items.emplace_back(std::move(object), X);
+      items.emplace_back(std::move(object), transform(item.get(), NMR::lib3mf_builditem_hasobjecttransform,
+                                                      NMR::lib3mf_builditem_getobjecttransform,
+                                                      "to get a build item's transform"));
     }
     return items;
+  }
+
+  // A build item's or a component's transform through lib3mf's pair of calls (has, get);
+  // the identity when it has none.
+  template <class Has, class Get>
+  Affine transform(Handle owner, Has has, Get get, const char* what) {
+    BOOL has_transform = 0;
+    check(has(owner, &has_transform), owner, source_, what);
+    if (!has_transform) return Affine{};
+    NMR::MODELTRANSFORM m{};
+    check(get(owner, &m), owner, source_, what);
+    return Affine::from(m);
   }
 
   enum class Kind { mesh, components, skipped };
@@ -233,16 +237,8 @@ class Reader3mf {
     check(NMR::lib3mf_componentsobject_getcomponent(object, i, c.out()), object, source_, "to get a component");
     Com sub;
     check(NMR::lib3mf_component_getobjectresource(c.get(), sub.out()), c.get(), source_, "to get a component's object");
-    Affine X;
-    BOOL has_transform = 0;
-    check(NMR::lib3mf_component_hastransform(c.get(), &has_transform), c.get(), source_,
-          "to get a component's transform");
-    if (has_transform) {
-      NMR::MODELTRANSFORM m{};
-      check(NMR::lib3mf_component_gettransform(c.get(), &m), c.get(), source_, "to get a component's transform");
-      X = Affine::from(m);
-    }
-    return {std::move(sub), X};
+    return {std::move(sub), transform(c.get(), NMR::lib3mf_component_hastransform, NMR::lib3mf_component_gettransform,
+                                      "to get a component's transform")};
   }
 
   DWORD component_count(Handle object) {
