@@ -40,12 +40,6 @@ bool near_line(const Projected& p, double dz, double l, double r) {
   return dl * dl + dz * dz <= r * r;
 }
 
-template <class Visit>
-LineHits select(const Visit& visit) {
-  return select_extreme_hits<BandPoint>(
-      visit, [](const BandPoint& p) { return p.index; }, [](const BandPoint& p) { return p.n_out_O; });
-}
-
 }  // namespace
 
 OrientedBand::OrientedBand(const PointBand& band, double theta)
@@ -62,7 +56,7 @@ LineHits OrientedBand::hits(double l) const {
   const double r = band_->radius;
   auto lo = std::lower_bound(pts_.begin(), pts_.end(), l - r - 1e-9, [](const P& p, double v) { return p.l < v; });
   auto hi = std::upper_bound(lo, pts_.end(), l + r + 1e-9, [](double v, const P& p) { return v < p.l; });
-  return select([&](const auto& emit) {
+  return select_extreme_hits<BandPoint>([&](const auto& emit) {
     for (auto it = lo; it != hi; ++it) {
       const BandPoint& bp = band_->points[it->k];
       if (near_line({it->l, it->s, it->n_dot_x}, bp.dz, l, r)) emit(it->s, it->n_dot_x, bp);
@@ -79,7 +73,7 @@ std::optional<double> OrientedBand::max_s_in_open_strip(double lo, double hi) co
 
 LineHits band_hits(const PointBand& band, double theta, double l) {
   const double c = std::cos(theta), sn = std::sin(theta);
-  return select([&](const auto& emit) {
+  return select_extreme_hits<BandPoint>([&](const auto& emit) {
     for (const BandPoint& bp : band.points) {
       const Projected p = project(bp, c, sn);
       if (near_line(p, bp.dz, l, band.radius)) emit(p.s, p.n_dot_x, bp);

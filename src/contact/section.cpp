@@ -99,14 +99,6 @@ bool s_at(const Projected& g, double l, double& out) {
   return true;
 }
 
-// The extreme hits from a visitor that calls back (s, n·x_g, segment) for every hit
-// (contact/extreme_hits.hpp: SPEC §3's rule).
-template <class Visit>
-LineHits select_hits(const Visit& visit) {
-  return select_extreme_hits<SectionSegment>(
-      visit, [](const SectionSegment& g) { return g.face; }, [](const SectionSegment& g) { return g.n_out_O; });
-}
-
 }  // namespace
 
 OrientedSection::OrientedSection(const Section& section, double theta)
@@ -128,7 +120,7 @@ LineHits OrientedSection::hits(double l) const {
   // Candidates have l0 in [l − max_len, l].
   auto lo = std::lower_bound(segs_.begin(), segs_.end(), l - max_len_, [](const Seg& s, double v) { return s.l0 < v; });
   auto hi = std::upper_bound(lo, segs_.end(), l, [](double v, const Seg& s) { return v < s.l0; });
-  return select_hits([&](const auto& emit) {
+  return select_extreme_hits<SectionSegment>([&](const auto& emit) {
     for (auto it = lo; it != hi; ++it) {
       const Projected p{it->l0, it->l1, it->s0, it->s1, it->n_dot_x};
       double s;
@@ -139,7 +131,7 @@ LineHits OrientedSection::hits(double l) const {
 
 LineHits section_hits(const Section& section, double theta, double lateral) {
   const double c = std::cos(theta), sn = std::sin(theta);
-  return select_hits([&](const auto& emit) {
+  return select_extreme_hits<SectionSegment>([&](const auto& emit) {
     for (const SectionSegment& g : section.segments) {
       const Projected p = project(g, c, sn);
       double s;
@@ -233,7 +225,7 @@ LineHits SectionIndex::hits(double theta, double l) const {
     }
   };
   // One walk into a small buffer; a line that meets more segments than it holds (a long
-  // wall cut into many pieces along the line) walks again for each of select_hits' passes.
+  // wall cut into many pieces along the line) walks again for each of the rule's two passes.
   struct Hit {
     double s, d;
     const SectionSegment* g;
@@ -246,8 +238,8 @@ LineHits SectionIndex::hits(double theta, double l) const {
     if (n < kBuf) buf[n++] = {s, d, &g};
     else overflow = true;
   });
-  if (overflow) return select_hits(walk);
-  return select_hits([&](const auto& emit) {
+  if (overflow) return select_extreme_hits<SectionSegment>(walk);
+  return select_extreme_hits<SectionSegment>([&](const auto& emit) {
     for (std::size_t i = 0; i < n; ++i) emit(buf[i].s, buf[i].d, *buf[i].g);
   });
 }

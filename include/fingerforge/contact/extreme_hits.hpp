@@ -43,4 +43,12 @@ LineHits select_extreme_hits(const Visit& visit, const Id& id, const Normal& nor
   return out;
 }
 
+// The same for a section's segments and a band's points: their index is hit_index(item)
+// (section.hpp, point_band.hpp) and their normal item.n_out_O.
+template <class Item, class Visit>
+LineHits select_extreme_hits(const Visit& visit) {
+  return select_extreme_hits<Item>(
+      visit, [](const Item& g) { return hit_index(g); }, [](const Item& g) { return g.n_out_O; });
+}
+
 }  // namespace fingerforge

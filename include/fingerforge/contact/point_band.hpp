@@ -25,6 +25,8 @@ struct BandPoint {
   std::uint32_t index = 0;      // into the cloud
 };
 
+[[nodiscard]] inline std::uint32_t hit_index(const BandPoint& p) { return p.index; }
+
 struct PointBand {
   double z_c = 0.0;
   double radius = 0.5;          // r_pc, mm

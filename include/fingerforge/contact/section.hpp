@@ -20,6 +20,9 @@ struct SectionSegment {
   std::uint32_t face = 0;      // triangle index in the mesh
 };
 
+// The index the extreme-hit rule breaks ties by (contact/extreme_hits.hpp).
+[[nodiscard]] inline std::uint32_t hit_index(const SectionSegment& g) { return g.face; }
+
 struct Section {
   double z_c = 0.0;
   std::vector<SectionSegment> segments;  // in face order
