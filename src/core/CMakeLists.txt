@@ -1,5 +1,6 @@
 fingerforge_module(core
   error.cpp
+  outcome.cpp
   random_stream.cpp
   settings.cpp
 )

@@ -110,7 +110,7 @@ json result_json(const DesignRun& run) {
       const PartDesignSummary& s = ds.parts[pi];
       json e{{"name", run.parts[pi].spec.name}, {"feasible_count", s.feasible}};
       json rej;
-      for (const Check c : method_checks(run.job.method)) rej[check_name(c)] = s.rejected[static_cast<int>(c) - 1];
+      for (const Check c : method_checks(run.job.method)) rej[check_name(c)] = at(s.rejected, c);
       e["rejected"] = rej;
       e["best"] = s.best ? grasp_json(run, pi, di, *s.best, s.best_epsilon) : json(nullptr);
       e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt) : json(nullptr);
@@ -158,6 +158,8 @@ json result_json(const DesignRun& run) {
                      {"started", run.started},   {"seed", run.job.quality.seed},
                      {"db", db.db},              {"db_absolute", db.db_absolute},
                      {"computed_rows", run.computed_rows}, {"reused_rows", run.reused_rows}};
+  // Only when there were any, so that a run without keeps the result.json it always had.
+  if (r.stats.lp_numerical_trouble > 0) j["provenance"]["lp_numerical_trouble"] = r.stats.lp_numerical_trouble;
   return j;
 }
 
@@ -175,7 +177,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
       for (std::size_t pi = 0; pi < np; ++pi) {
         const PartDesignSummary& s = ds.parts[pi];
         f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << "," << s.feasible;
-        for (const Check c : checks) f << "," << s.rejected[static_cast<int>(c) - 1];
+        for (const Check c : checks) f << "," << at(s.rejected, c);
         f << "\n";
       }
     }
@@ -269,18 +271,9 @@ std::string count(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-// The figure files `fingerforge report` writes into figures/ (src/report/report.cpp, which
-// removes its own stale ones the same way).
-bool report_figure_file(const fs::path& p) {
-  const std::string n = p.filename().string();
-  const std::string ext = p.extension().string();
-  if (n == "figures.pdf") return true;
-  if (ext != ".svg" && ext != ".png") return false;
-  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
-    if (n.rfind(prefix, 0) == 0) return true;
-  }
-  return false;
-}
+// The figure files `fingerforge report` writes into figures/ (core is_report_figure_file, which
+// the report's own clean-up uses too).
+bool report_figure_file(const fs::path& p) { return is_report_figure_file(p.filename().string()); }
 
 // Characters, not bytes, so that a name in UTF-8 lines up too.
 std::size_t text_width(const std::string& s) {
@@ -345,12 +338,24 @@ std::string removed_outputs_line(const std::vector<std::string>& removed) {
   return "removed the previous run's " + list + " (" + why + ")";
 }
 
+namespace {
+
+// A line only when the LP reported numerical trouble (grasp/lp.hpp): those poses were rejected
+// by force closure, and the run says how many solves it was.
+std::string numerical_trouble_line(const SearchStats& st) {
+  if (st.lp_numerical_trouble == 0) return "";
+  return "note: " + count(st.lp_numerical_trouble, "LP solve", "LP solves") +
+         " ended in numerical trouble; those poses count as rejected by force closure\n";
+}
+
+}  // namespace
+
 std::string summary_text(const DesignRun& run) {
   const SearchResult& r = run.result;
   std::ostringstream s;
   char buf[256];
   if (!r.chosen) {
-    s << "no fingertip design grasps every part: " << r.why_none << "\n";
+    s << "no fingertip design grasps every part: " << r.why_none << "\n" << numerical_trouble_line(r.stats);
     return s.str();
   }
   const std::size_t di = *r.chosen;
@@ -370,6 +375,7 @@ std::string summary_text(const DesignRun& run) {
     const std::string& name = run.parts[pi].spec.name;
     s << "  " << name << std::string(width - text_width(name) + 1, ' ') << buf;
   }
+  s << numerical_trouble_line(r.stats);
   return s.str();
 }
 

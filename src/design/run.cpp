@@ -237,32 +237,16 @@ namespace {
 
 store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double y, const PoseOutcome& o) {
   store::PoseRow r;
+  static_cast<PoseOutcome&>(r) = o;
   r.d_q = store::quantize(d_f);
   r.theta_q = store::quantize(theta);
   r.y_q = store::quantize(y);
-  r.check = static_cast<std::uint8_t>(o.check);
-  r.s = o.s;
-  r.face = o.face;
-  r.h = o.h;
-  r.finger = o.finger;
-  r.q_fc = o.m.q_fc, r.q_com = o.m.q_com, r.q_r = o.m.q_r, r.q_v = o.m.q_v, r.q_net = o.m.q_net, r.v = o.m.v;
   if (o.check != Check::no_contact) {
     const auto c = pose_contacts(part, theta, y, d_f, o);
     for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
   }
   return r;
-}
-
-PoseOutcome from_row(const store::PoseRow& r) {
-  PoseOutcome o;
-  o.check = static_cast<Check>(r.check);
-  o.s = r.s;
-  o.face = r.face;
-  o.h = r.h;
-  o.finger = r.finger;
-  o.m = {r.q_fc, r.q_com, r.q_r, r.q_v, r.q_net, r.v};
-  return o;
 }
 
 json part_info_json(const PreparedPart& p) {
@@ -355,11 +339,9 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   run.run_id = db->begin_run(rec);
 
   SearchResult& r = run.result;
-  r.grid = make_grid(job.grasp_space);
-  r.designs = job.finger.d_f;
+  SearchLoop loop(run.parts, job, options.lp, r);
   const PoseGrid& g = r.grid;
   const std::size_t nt = g.theta.size(), ny = g.y_o.size(), nd = r.designs.size();
-  r.outcomes = OutcomeTable(run.parts.size(), nd, nt, ny);
 
   // Per part, the grid in chunks of θ: what the store already has is reused, the rest
   // computed in parallel and stored in one transaction per chunk, so that a run that is
@@ -371,7 +353,6 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   std::vector<std::int64_t> part_ids(run.parts.size());
   double store_s = 0.0;
   const auto t_search = Clock::now();
-  tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
   std::atomic<std::size_t> done{0};
   const std::size_t total_tasks = run.parts.size() * nt;
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
@@ -417,7 +398,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
           continue;
         }
         for (std::size_t di = 0; di < nd; ++di) {
-          for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = from_row(stored[static_cast<std::size_t>(s[di * ny + yi])]);
+          for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = stored[static_cast<std::size_t>(s[di * ny + yi])];
           r.outcomes.set_row(pi, di, ti, line.data());
         }
         run.reused_rows += nd * ny;
@@ -428,14 +409,13 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
       if (todo.empty()) continue;
       // The rest, in parallel; each θ's rows go into its own slot.
       std::vector<std::vector<store::PoseRow>> computed(todo.size());
+      std::vector<SearchTask> tasks;
+      for (const std::size_t ti : todo) tasks.push_back({pi, ti});
       arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+        loop.run(tasks, [&](std::size_t k, const std::vector<std::vector<PoseOutcome>>& slab) {
           const std::size_t ti = todo[k];
-          std::vector<std::vector<PoseOutcome>> slab;
-          evaluate_theta(p, job, g, ti, tws.local(), slab);
           computed[k].reserve(nd * ny);
           for (std::size_t di = 0; di < nd; ++di) {
-            r.outcomes.set_row(pi, di, ti, slab[di].data());
             for (std::size_t yi = 0; yi < ny; ++yi) {
               computed[k].push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
             }
@@ -460,10 +440,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
     }
   }
   arena.execute([&] { summarize(run.parts, job, r, options.lp); });
-  for (const SearchWorkspace& ws : tws) {
-    r.stats.lp_solves += ws.lp_solves;
-    r.stats.line_queries += ws.line_queries;
-  }
+  loop.add_counts(r.stats);
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;
   run.times.search_s = seconds_since(t_search) - store_s;

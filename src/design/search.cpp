@@ -35,26 +35,6 @@ std::string fmt(double v, int precision = 4) {
 
 }  // namespace
 
-const char* check_name(Check c) {
-  switch (c) {
-    case Check::feasible: return "feasible";
-    case Check::no_contact: return "no_contact";
-    case Check::contact_feasibility: return "contact_feasibility";
-    case Check::base_collision: return "base_collision";
-    case Check::stroke: return "stroke";
-    case Check::force_closure: return "force_closure";
-    case Check::finger_collision: return "finger_collision";
-  }
-  return "?";
-}
-
-std::vector<Check> method_checks(Method m) {
-  if (m == Method::paper) {
-    return {Check::no_contact, Check::contact_feasibility, Check::base_collision, Check::stroke, Check::force_closure};
-  }
-  return {Check::no_contact, Check::contact_feasibility, Check::finger_collision, Check::stroke, Check::force_closure};
-}
-
 PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
 
 OutcomeTable::OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os)
@@ -216,7 +196,9 @@ double robustness(const PreparedPart& part, const Job& job, double theta, double
     req.contacts = contacts_of(part, Vec3(std::cos(th), std::sin(th), 0), Vec3(-std::sin(th), std::cos(th), 0),
                                lateral, h);
     ++ws.lp_solves;
-    if (grasp::evaluate(*part.model, ws.quality, req, qr) != grasp::LpStatus::optimal) continue;
+    const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
+    if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
+    if (st != grasp::LpStatus::optimal) continue;
     if (qr.rank() == 6 && qr.force_closure() && qr.q_fc >= rs.alpha - 1e-9) ++successes;
   }
   return static_cast<double>(successes) / rs.samples;
@@ -239,7 +221,8 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   std::optional<OrientedSweep> sweep;
   std::vector<std::optional<SweepExtent>> plate(physical ? grid.y_o.size() : 0);
   const double half_plate = fs.shape.base_length / 2.0;
-  std::unordered_map<double, LineHits> cache;
+  std::unordered_map<double, LineHits>& cache = ws.line_hits;  // this θ's: cleared, its buckets kept
+  cache.clear();
   cache.reserve(grid.y_o.size() * (1 + 2 * fs.d_f.size()));
   auto hits = [&](double l) -> const LineHits& {
     auto it = cache.find(l);
@@ -307,6 +290,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       req.contacts = contacts_of(part, x_g, y_g, lateral, h);
       ++ws.lp_solves;
       const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
+      if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
       if (st != grasp::LpStatus::optimal || qr.rank() != 6 || !qr.force_closure()) {
         o.check = Check::force_closure;
         continue;
@@ -369,15 +353,11 @@ double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, g
   return qr.epsilon ? qr.epsilon->epsilon : 0.0;
 }
 
-// The check that rules a part out (issue 13): the last one, in the method's order, that
-// rejected any pose — it rejected every pose that passed all the checks before it.
+// Why a part is ruled out, in words: its decisive check (core decisive_check).
 std::string decisive_rejection(const PartDesignSummary& s, Method method, std::size_t poses) {
   const std::vector<Check> order = method_checks(method);
-  std::size_t last = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    if (s.rejected[static_cast<int>(order[i]) - 1] > 0) last = i;
-  }
-  const std::size_t n = s.rejected[static_cast<int>(order[last]) - 1];
+  const std::size_t last = decisive_check(order, s.rejected);
+  const std::size_t n = at(s.rejected, order[last]);
   std::string t = std::string(check_name(order[last])) + " rejects ";
   t += n == 1 ? std::string("the 1 pose") : "all " + std::to_string(n) + " poses";
   if (last > 0) {
@@ -396,9 +376,8 @@ std::string join_parts(const std::vector<std::string>& v) {
   return s;
 }
 
-}  // namespace
-
-void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+// Per design: each part's rejections, best and worst grasp, and the fingertip score FS.
+void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r) {
   const PoseGrid& g = r.grid;
   r.summaries.assign(r.designs.size(), DesignSummary{});
   for (std::size_t di = 0; di < r.designs.size(); ++di) {
@@ -413,7 +392,7 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
       const std::size_t n = r.outcomes.poses();
       for (std::size_t k = 0; k < n; ++k) {
         const Check c = r.outcomes.check(pi, di, k);
-        if (c != Check::feasible) ++s.rejected[static_cast<int>(c) - 1];
+        if (c != Check::feasible) ++at(s.rejected, c);
       }
       Measures best_m, worst_m;
       r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
@@ -440,25 +419,30 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
     ds.fs = ds.feasible_for_set ? sum / static_cast<double>(parts.size()) : 0.0;
     ds.why_infeasible = join_parts(why);
   }
-  // ε of every design's best grasps (Qhull, ~1.4 ms each), in parallel, one slot each.
-  {
-    std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (design, part)
-    for (std::size_t di = 0; di < r.summaries.size(); ++di) {
-      for (std::size_t pi = 0; pi < parts.size(); ++pi) {
-        if (r.summaries[di].parts[pi].best) jobs.emplace_back(di, pi);
-      }
+}
+
+// ε of every design's best grasps (Qhull, ~1.4 ms each), in parallel, one slot each.
+void best_epsilons(const std::vector<PreparedPart>& parts, SearchResult& r, grasp::LpBackend lp) {
+  const PoseGrid& g = r.grid;
+  std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (design, part)
+  for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+    for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+      if (r.summaries[di].parts[pi].best) jobs.emplace_back(di, pi);
     }
-    tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
-    tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
-      const auto [di, pi] = jobs[i];
-      PartDesignSummary& s = r.summaries[di].parts[pi];
-      const std::size_t k = *s.best;
-      s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), r.designs[di],
-                                                           r.outcomes.at(pi, di, k)),
-                                  tws.local());
-    });
   }
-  // The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
+  tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
+  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+    const auto [di, pi] = jobs[i];
+    PartDesignSummary& s = r.summaries[di].parts[pi];
+    const std::size_t k = *s.best;
+    s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), r.designs[di],
+                                                         r.outcomes.at(pi, di, k)),
+                                tws.local());
+  });
+}
+
+// The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
+void choose_design(SearchResult& r) {
   r.chosen.reset();
   for (std::size_t di = 0; di < r.summaries.size(); ++di) {
     const DesignSummary& ds = r.summaries[di];
@@ -476,9 +460,13 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
     for (const DesignSummary& ds : r.summaries) why.push_back("d_f = " + fmt(ds.d_f) + " mm: " + ds.why_infeasible);
     r.why_none = "no design is feasible for every part: " + join_parts(why);
   }
-  // Table 13's comparison on the chosen design.
+}
+
+// Table 13's comparison on the chosen design.
+void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
   r.comparison = Comparison{};
   if (!r.chosen) return;
+  const PoseGrid& g = r.grid;
   const std::size_t dc = *r.chosen;
   const double d_f = r.designs[dc];
   double sum_q = 0, sum_e = 0;
@@ -536,36 +524,71 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
   r.comparison.mean_m_g_epsilon = n_e ? sum_e / static_cast<double>(n_e) : 0.0;
 }
 
+}  // namespace
+
+void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+  summarize_designs(parts, job, r);
+  best_epsilons(parts, r, lp);
+  choose_design(r);
+  compare_chosen(parts, job, r, lp);
+}
+
+struct SearchLoop::Workspaces {
+  explicit Workspaces(grasp::LpBackend lp) : tls([lp] { return SearchWorkspace(lp); }) {}
+  tbb::enumerable_thread_specific<SearchWorkspace> tls;
+};
+
+SearchLoop::SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r)
+    : parts_(parts), job_(job), r_(r), ws_(std::make_unique<Workspaces>(lp)) {
+  r.grid = make_grid(job.grasp_space);
+  r.designs = job.finger.d_f;
+  r.outcomes = OutcomeTable(parts.size(), r.designs.size(), r.grid.theta.size(), r.grid.y_o.size());
+}
+
+SearchLoop::~SearchLoop() = default;
+
+void SearchLoop::run(const std::vector<SearchTask>& tasks, const Sink& sink) {
+  const std::size_t nd = r_.designs.size();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
+    SearchWorkspace& ws = ws_->tls.local();
+    for (std::size_t k = br.begin(); k != br.end(); ++k) {
+      const SearchTask t = tasks[k];
+      evaluate_theta(parts_[t.part], job_, r_.grid, t.theta, ws, ws.slab);
+      for (std::size_t di = 0; di < nd; ++di) r_.outcomes.set_row(t.part, di, t.theta, ws.slab[di].data());
+      if (sink) sink(k, ws.slab);
+    }
+  });
+}
+
+void SearchLoop::add_counts(SearchStats& stats) const {
+  for (const SearchWorkspace& ws : ws_->tls) {
+    stats.lp_solves += ws.lp_solves;
+    stats.line_queries += ws.line_queries;
+    stats.lp_numerical_trouble += ws.lp_numerical_trouble;
+  }
+}
+
 SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job, const SearchOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult r;
-  r.grid = make_grid(job.grasp_space);
-  r.designs = job.finger.d_f;
-  const std::size_t nt = r.grid.theta.size(), ny = r.grid.y_o.size(), nd = r.designs.size();
-  r.outcomes = OutcomeTable(parts.size(), nd, nt, ny);
-  const std::size_t tasks = parts.size() * nt;
+  SearchLoop loop(parts, job, options.lp, r);
+  const std::size_t nt = r.grid.theta.size();
+  std::vector<SearchTask> tasks;
+  tasks.reserve(parts.size() * nt);
+  for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+    for (std::size_t ti = 0; ti < nt; ++ti) tasks.push_back({pi, ti});
+  }
   std::atomic<std::size_t> done{0};
-  tbb::enumerable_thread_specific<SearchWorkspace> tws([&] { return SearchWorkspace(options.lp); });
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& br) {
-      SearchWorkspace& ws = tws.local();
-      std::vector<std::vector<PoseOutcome>> slab;
-      for (std::size_t task = br.begin(); task != br.end(); ++task) {
-        const std::size_t pi = task / nt, ti = task % nt;
-        evaluate_theta(parts[pi], job, r.grid, ti, ws, slab);
-        for (std::size_t di = 0; di < nd; ++di) r.outcomes.set_row(pi, di, ti, slab[di].data());
-        const std::size_t n = ++done;
-        if (options.progress) options.progress(n, tasks);
-      }
+    loop.run(tasks, [&](std::size_t, const std::vector<std::vector<PoseOutcome>>&) {
+      const std::size_t n = ++done;
+      if (options.progress) options.progress(n, tasks.size());
     });
     summarize(parts, job, r, options.lp);
   });
-  for (const SearchWorkspace& ws : tws) {
-    r.stats.lp_solves += ws.lp_solves;
-    r.stats.line_queries += ws.line_queries;
-  }
-  r.stats.poses = static_cast<std::uint64_t>(parts.size() * nd * nt * ny);
+  loop.add_counts(r.stats);
+  r.stats.poses = static_cast<std::uint64_t>(parts.size() * r.designs.size() * r.outcomes.poses());
   r.stats.search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -14,25 +14,7 @@ namespace fingerforge::report {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const char* check_label(int check) {
-  switch (check) {
-    case 0: return "feasible";
-    case 1: return "no contact";
-    case 2: return "contact feasibility";
-    case 3: return "finger-base collision";
-    case 4: return "gripper stroke";
-    case 5: return "no force closure";
-    case 6: return "finger collision";
-    default: return "?";
-  }
-}
-
 namespace {
-
-// The JSON key of each rejection in result.json, by check id.
-constexpr const char* kCheckKeys[kNumChecks] = {"feasible",       "no_contact", "contact_feasibility",
-                                               "base_collision", "stroke",     "force_closure",
-                                               "finger_collision"};
 
 Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
 
@@ -150,7 +132,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
     d.y_o = range_values(settings.at("grasp_space").at("y_o"));
     d.weights = weights(settings.at("quality").at("weights"));
     d.gravity = settings.at("quality").value("gravity", 9.81);
-    if (settings.value("method", std::string("paper")) == "physical") d.checks = {1, 2, 6, 4, 5};
+    if (settings.value("method", std::string("paper")) == "physical") d.checks = method_checks(Method::physical);
     const json& finger = settings.at("finger");
     d.finger.tip_depth = finger.at("tip_depth").get<double>();
     // The printable finger's shape (finger.shape, docs/fingers.md) when the run stored it.
@@ -235,7 +217,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
         PoseCell& cell = p.poses[a->second][b->second * d.y_o.size() + c->second];
         cell.present = true;
         cell.check = row.check;
-        cell.q_net = row.q_net;
+        cell.q_net = row.m.q_net;
       }
       d.parts.push_back(std::move(p));
     }
@@ -250,7 +232,9 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
         PartDesignRecord pr;
         pr.feasible = pj.at("feasible_count").get<std::size_t>();
         const json& rej = pj.at("rejected");
-        for (int c = 1; c < kNumChecks; ++c) pr.rejected[c] = rej.value(kCheckKeys[c], std::size_t{0});
+        for (int c = 1; c < kNumChecks; ++c) {
+          pr.rejected[c] = rej.value(check_name(static_cast<Check>(c)), std::size_t{0});
+        }
         if (!pj.at("best").is_null()) pr.best = grasp(pj.at("best"));
         if (!pj.at("worst").is_null()) pr.worst = grasp(pj.at("worst"));
         dr.parts.push_back(std::move(pr));

@@ -56,16 +56,19 @@ struct CellStyle {
   Rgb ink;
   Hatch hatch;
 };
-CellStyle reject_style(int check) {
+CellStyle reject_style(Check check) {
   switch (check) {
-    case 1: return {kWhite, kWhite, Hatch::none};                                     // no contact
-    case 2: return {{0.87, 0.87, 0.87}, {0.87, 0.87, 0.87}, Hatch::none};             // contact feasibility
-    case 3: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};         // base collision
-    case 4: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::horizontal};       // stroke
-    case 6: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};         // finger collision (its place)
-    default: return {{0.70, 0.70, 0.70}, {0.25, 0.25, 0.25}, Hatch::cross};           // force closure
+    case Check::no_contact: return {kWhite, kWhite, Hatch::none};
+    case Check::contact_feasibility: return {{0.87, 0.87, 0.87}, {0.87, 0.87, 0.87}, Hatch::none};
+    case Check::base_collision: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};
+    case Check::stroke: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::horizontal};
+    case Check::finger_collision: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};  // base collision's place
+    default: return {{0.70, 0.70, 0.70}, {0.25, 0.25, 0.25}, Hatch::cross};  // force closure
   }
 }
+
+// A cell's slot in a count by check (a value beyond the known checks counts as the last).
+std::size_t slot(Check c) { return std::min<std::size_t>(static_cast<std::size_t>(c), kNumChecks - 1); }
 
 void colour_bar(cairo_t* cr, double x, double y, double w, double h, double lo, double hi, const std::string& label) {
   const int n = 64;
@@ -290,7 +293,7 @@ std::vector<PoseCell> downsample(const std::vector<PoseCell>& poses, std::size_t
   for (std::size_t ti = 0; ti < mt; ++ti) {
     for (std::size_t yi = 0; yi < my; ++yi) {
       PoseCell best;
-      std::array<std::size_t, kNumChecks> rejected{};
+      RejectionCounts rejected{};
       bool feasible = false, any = false;
       for (std::size_t t = ti * bt; t < std::min((ti + 1) * bt, nt); ++t) {
         for (std::size_t y = yi * by; y < std::min((yi + 1) * by, ny); ++y) {
@@ -298,19 +301,19 @@ std::vector<PoseCell> downsample(const std::vector<PoseCell>& poses, std::size_t
           if (k >= poses.size() || !poses[k].present) continue;
           const PoseCell& c = poses[k];
           any = true;
-          if (c.check == 0) {
+          if (c.check == Check::feasible) {
             if (!feasible || c.q_net > best.q_net) best = c;
             feasible = true;
           } else {
-            ++rejected[std::min<int>(c.check, kNumChecks - 1)];
+            ++rejected[slot(c.check)];
           }
         }
       }
       if (any && !feasible) {
         best.present = true;
-        best.check = 1;
+        best.check = Check::no_contact;
         for (int c = 2; c < kNumChecks; ++c) {
-          if (rejected[c] > rejected[best.check]) best.check = static_cast<std::uint8_t>(c);
+          if (rejected[c] > at(rejected, best.check)) best.check = static_cast<Check>(c);
         }
       }
       cells[ti * my + yi] = best;
@@ -361,7 +364,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     // The poses a drawn cell (ti, yi) covers: θ [tb(ti), tb(ti + 1)), y_o [yb(yi), yb(yi + 1)).
     auto tb = [&](std::size_t ti) { return static_cast<double>(std::min(ti * bt, nt)); };
     auto yb = [&](std::size_t yi) { return static_cast<double>(std::min(yi * by, ny)); };
-    std::array<std::size_t, kNumChecks> count{}, drawn{};
+    RejectionCounts count{}, drawn{};
     std::size_t missing = 0, drawn_missing = 0;
     // One path per kind of cell, filled (and hatched) once: a grid has thousands of cells.
     // No antialiasing inside the grid, so that neighbouring cells meet without seams.
@@ -390,20 +393,20 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
       if (!c.present) {
         ++missing;
       } else {
-        ++count[std::min<int>(c.check, kNumChecks - 1)];
+        ++count[slot(c.check)];
       }
     }
     for (const PoseCell& c : cells) {
       if (!c.present) {
         ++drawn_missing;
       } else {
-        ++drawn[std::min<int>(c.check, kNumChecks - 1)];
+        ++drawn[slot(c.check)];
       }
     }
     cairo_save(cr);
     cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-    for (const int check : d.checks) {
-      if (!drawn[check]) continue;
+    for (const Check check : d.checks) {
+      if (!at(drawn, check)) continue;
       runs([check](const PoseCell& c) { return c.present && c.check == check; });
       const CellStyle s = reject_style(check);
       fill_hatched(cr, s.fill, s.ink, s.hatch, 4);
@@ -413,7 +416,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
       fill_hatched(cr, kWhite, {0.55, 0.55, 0.55}, Hatch::dots, 3);
     }
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (!cells[k].present || cells[k].check != 0) continue;
+      if (!cells[k].present || cells[k].check != Check::feasible) continue;
       cell(k);
       set(cr, viridis(cells[k].q_net));
       cairo_fill(cr);
@@ -424,7 +427,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     set(cr, kBlack);
     cairo_set_line_width(cr, 0.6);
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (!cells[k].present || cells[k].check != 0) continue;
+      if (!cells[k].present || cells[k].check != Check::feasible) continue;
       const std::size_t ti = k / my, yi = k % my;
       const double w = cw * (tb(ti + 1) - tb(ti)), h = ch * (yb(yi + 1) - yb(yi));
       if ((bt > 1 || by > 1) && (w < 4 || h < 4)) continue;
@@ -480,7 +483,7 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
     set(cr, kText);
     text(cr, lx, ly - 2, "rejected by", 9.5, Align::left, VAlign::baseline, true);
     ly += 12;
-    for (const int c : d.checks) swatch(reject_style(c), std::string(check_label(c)) + " (" + std::to_string(count[c]) + ")");
+    for (const Check c : d.checks) swatch(reject_style(c), std::string(check_label(c)) + " (" + std::to_string(at(count, c)) + ")");
     if (missing) swatch({kWhite, {0.55, 0.55, 0.55}, Hatch::dots}, "not in the store (" + std::to_string(missing) + ")");
     ly += 4;
     set(cr, kBlack);

@@ -392,12 +392,9 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
     const PartDesignRecord& pr = ds.parts[pi];
     // The decisive check (issue 13): the last, in the method's order, that rejected a pose; it
     // rejected every pose that passed the checks before it.
-    std::size_t last = 0;
-    for (std::size_t i = 0; i < d.checks.size(); ++i) {
-      if (pr.rejected[d.checks[i]] > 0) last = i;
-    }
-    const int decisive = d.checks[last];
-    const std::size_t n = pr.rejected[decisive];
+    const std::size_t last = decisive_check(d.checks, pr.rejected);
+    const Check decisive = d.checks[last];
+    const std::size_t n = at(pr.rejected, decisive);
     text(cr, u, ty, "No feasible grasp on this design.", fs, Align::left, VAlign::baseline, true);
     text(cr, u, ty + fs * 1.55,
          std::string("Ruled out by ") + check_label(decisive) + ": " + plural(n, "pose") +

@@ -525,8 +525,8 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     for (std::size_t pi = 0; pi < np; ++pi) {
       const PartDesignRecord& pr = ds.parts[pi];
       std::string tip;
-      for (const int c : d.checks) {
-        tip += std::string(c > 1 ? ", " : "") + check_label(c) + " " + std::to_string(pr.rejected[c]);
+      for (const Check c : d.checks) {
+        tip += std::string(c != Check::no_contact ? ", " : "") + check_label(c) + " " + std::to_string(at(pr.rejected, c));
       }
       h << "<td" << (pr.feasible == 0 ? " class=\"zero\"" : "") << " title=\"rejected: " << esc(tip) << "\">"
         << std::to_string(pr.feasible) << "</td>";
@@ -537,7 +537,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     << std::to_string(d.theta.size()) << " θ × " << std::to_string(d.y_o.size())
     << " y<sub>o</sub>). Why the others were rejected, in the order of the checks:</p>\n";
   h << "<table>\n<tr><th class=\"l\">part</th><th>d<sub>f</sub> (mm)</th>";
-  for (const int c : d.checks) h << "<th>" << esc(check_label(c)) << "</th>";
+  for (const Check c : d.checks) h << "<th>" << esc(check_label(c)) << "</th>";
   h << "<th>feasible</th></tr>\n";
   for (std::size_t pi = 0; pi < np; ++pi) {
     for (std::size_t di = 0; di < nd; ++di) {
@@ -545,7 +545,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
       const PartDesignRecord& pr = d.designs[di].parts[pi];
       h << "<tr" << (d.chosen && *d.chosen == di ? " class=\"chosen\"" : "") << "><td class=\"l\">" << esc(d.parts[pi].name)
         << "</td><td>" << g(d.designs[di].d_f) << "</td>";
-      for (const int c : d.checks) h << "<td>" << std::to_string(pr.rejected[c]) << "</td>";
+      for (const Check c : d.checks) h << "<td>" << std::to_string(at(pr.rejected, c)) << "</td>";
       h << "<td>" << std::to_string(pr.feasible) << "</td></tr>\n";
     }
   }

@@ -34,16 +34,7 @@ void make_dir(const fs::path& dir) {
 }
 
 // Figure files of an earlier report in the same folder that this one does not write.
-bool ours(const fs::path& p) {
-  const std::string n = p.filename().string();
-  const std::string ext = p.extension().string();
-  if (n == "figures.pdf") return true;
-  if (ext != ".svg" && ext != ".png") return false;
-  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
-    if (n.rfind(prefix, 0) == 0) return true;
-  }
-  return false;
-}
+bool ours(const fs::path& p) { return is_report_figure_file(p.filename().string()); }
 
 }  // namespace
 

@@ -385,8 +385,8 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
                          fmt("%g", gv.pose.theta) + ", y_o = " + fmt("%g", gv.pose.y_o) + " for part " + pv.name);
       }
       const store::PoseRow& row = it->second;
-      gv.q_net = row.q_net;
-      gv.q_r = row.q_r;
+      gv.q_net = row.m.q_net;
+      gv.q_r = row.m.q_r;
       grasp::EpsilonResult er;
       if (qmodel.epsilon_options() &&
           grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {

@@ -251,7 +251,7 @@ std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
     r.d_q = q.i64(0);
     r.theta_q = q.i64(1);
     r.y_q = q.i64(2);
-    r.check = static_cast<std::uint8_t>(q.i64(3));
+    r.check = static_cast<Check>(q.i64(3));
     if (!q.is_null(4)) {
       for (int k = 0; k < 3; ++k) {
         r.s[k] = q.f64(4 + k);
@@ -260,12 +260,12 @@ std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
       r.h = q.f64(10);
     }
     if (!q.is_null(11)) {
-      r.q_fc = q.f64(11);
-      r.q_com = q.f64(12);
-      r.q_r = q.f64(13);
-      r.q_v = q.f64(14);
-      r.q_net = q.f64(15);
-      r.v = q.f64(16);
+      r.m.q_fc = q.f64(11);
+      r.m.q_com = q.f64(12);
+      r.m.q_r = q.f64(13);
+      r.m.q_v = q.f64(14);
+      r.m.q_net = q.f64(15);
+      r.m.v = q.f64(16);
     }
     std::size_t n = 0;
     const void* b = q.blob(17, n);
@@ -327,20 +327,20 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
       ins.bind(3, r.theta_q);
       ins.bind(4, r.y_q);
       ins.bind(5, static_cast<std::int64_t>(r.check));
-      if (r.check != 1) {  // rows with contacts
+      if (r.check != Check::no_contact) {  // rows with contacts
         for (int k = 0; k < 3; ++k) {
           ins.bind(6 + k, r.s[k]);
           ins.bind(9 + k, static_cast<std::int64_t>(r.face[k]));
         }
         ins.bind(12, r.h);
       }
-      if (r.check == 0) {  // feasible
-        ins.bind(13, r.q_fc);
-        ins.bind(14, r.q_com);
-        ins.bind(15, r.q_r);
-        ins.bind(16, r.q_v);
-        ins.bind(17, r.q_net);
-        ins.bind(18, r.v);
+      if (r.check == Check::feasible) {
+        ins.bind(13, r.m.q_fc);
+        ins.bind(14, r.m.q_com);
+        ins.bind(15, r.m.q_r);
+        ins.bind(16, r.m.q_v);
+        ins.bind(17, r.m.q_net);
+        ins.bind(18, r.m.v);
       }
       if (r.has_contacts) {
         double v[18];

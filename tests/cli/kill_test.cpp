@@ -38,7 +38,7 @@ std::string store_rows(const fs::path& db_path) {
     });
     s << part->cache_key << " " << rows.size() << "\n";
     for (const auto& r : rows) {
-      s << r.d_q << " " << r.theta_q << " " << r.y_q << " " << int(r.check) << " " << r.q_net << " " << r.s[1] << "\n";
+      s << r.d_q << " " << r.theta_q << " " << r.y_q << " " << int(r.check) << " " << r.m.q_net << " " << r.s[1] << "\n";
     }
   }
   return s.str();

@@ -148,8 +148,8 @@ TEST(FingerCollision, WhyInfeasibleNamesTheDecisiveCheck) {
                      "(of 17)"),
             std::string::npos)
       << why;
-  EXPECT_GT(r.summaries[0].parts[0].rejected[static_cast<int>(Check::no_contact) - 1],
-            r.summaries[0].parts[0].rejected[static_cast<int>(Check::finger_collision) - 1]);
+  EXPECT_GT(r.summaries[0].parts[0].rejected[static_cast<int>(Check::no_contact)],
+            r.summaries[0].parts[0].rejected[static_cast<int>(Check::finger_collision)]);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "fingerforge/contact/ray_mesh.hpp"
 #include "fingerforge/design/search.hpp"
+#include "fingerforge/grasp/lp.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -149,6 +150,53 @@ TEST(Search, ASmallPartCapsTheDesign) {
   const double mean = (both.outcomes.at(0, *both.chosen, *c.parts[0].best).m.q_net +
                        both.outcomes.at(1, *both.chosen, *c.parts[1].best).m.q_net) / 2;
   EXPECT_DOUBLE_EQ(c.fs, mean);
+}
+
+// An LP that always ends in numerical trouble (grasp/lp.hpp promises such statuses are
+// reported): every pose that reaches check 5 is rejected by force closure, and the workspace
+// counts each such solve, Q_r's included.
+class TroubledLp final : public grasp::LpSolver {
+ public:
+  grasp::LpStatus solve(const grasp::ForceClosureLp&, grasp::LpResult& r) override {
+    r = grasp::LpResult{};
+    r.status = grasp::LpStatus::numerical_trouble;
+    return r.status;
+  }
+  [[nodiscard]] grasp::LpBackend backend() const override { return grasp::LpBackend::in_house; }
+};
+
+TEST(Search, NumericalTroubleIsCountedAndRejectsByForceClosure) {
+  Job job = job_with({11});
+  job.grasp_space.theta = {0, 0.2, 0.1};
+  job.grasp_space.y_o = {-2, 2, 1};
+  const PreparedPart disc = prism_part("disc", test::extrude_polygon(test::ellipse_polygon(40, 40, 720), 0, 20), job);
+  const PoseGrid grid = make_grid(job.grasp_space);
+  SearchWorkspace ok;
+  SearchWorkspace troubled(grasp::QualityWorkspace(std::make_unique<TroubledLp>()));
+  std::uint64_t reach_check_5 = 0, feasible = 0;
+  for (std::size_t ti = 0; ti < grid.theta.size(); ++ti) {
+    std::vector<std::vector<PoseOutcome>> good, bad;
+    evaluate_theta(disc, job, grid, ti, ok, good);
+    evaluate_theta(disc, job, grid, ti, troubled, bad);
+    for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
+      const Check g = good[0][yi].check;
+      if (g == Check::feasible || g == Check::force_closure) {
+        ++reach_check_5;
+        feasible += g == Check::feasible;
+        EXPECT_EQ(bad[0][yi].check, Check::force_closure);
+      } else {
+        EXPECT_EQ(bad[0][yi].check, g);  // checks 1–4 do not use the LP
+      }
+    }
+  }
+  ASSERT_GT(feasible, 0u);
+  EXPECT_EQ(ok.lp_numerical_trouble, 0u);
+  EXPECT_EQ(troubled.lp_numerical_trouble, troubled.lp_solves);
+  EXPECT_EQ(troubled.lp_solves, reach_check_5);  // no feasible pose, so no Q_r solves
+  // A whole search sums the workspaces' counts; with a sound LP the count is 0.
+  const SearchResult r = run_search({disc}, job);
+  EXPECT_EQ(r.stats.lp_numerical_trouble, 0u);
+  EXPECT_EQ(r.stats.lp_solves, ok.lp_solves);
 }
 
 TEST(Search, IdenticalOnOneAndTwoThreads) {

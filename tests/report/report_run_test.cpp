@@ -118,7 +118,7 @@ TEST(ReportRun, LoadsWhatTheRunStored) {
       EXPECT_EQ(r.best->theta, run.result.grid.theta_of(*s.best));
       // The map's cell of the best grasp holds the same Q_net and is feasible.
       const report::PoseCell& c = d.parts[pi].poses[di][*s.best];
-      EXPECT_EQ(c.check, 0);
+      EXPECT_EQ(c.check, Check::feasible);
       EXPECT_EQ(c.q_net, o.m.q_net);
     }
   }

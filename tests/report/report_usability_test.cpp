@@ -96,11 +96,11 @@ report::ReportData fine_grid() {
   std::vector<report::PoseCell> cells(d.pose_count());
   for (report::PoseCell& c : cells) {
     c.present = true;
-    c.check = 5;
+    c.check = Check::force_closure;
   }
   const std::size_t ny = d.y_o.size();
-  cells[10 * ny + 20] = {true, 0, 1.0};  // θ index 10, y_o index 20: Q_net 1 (viridis yellow)
-  cells[11 * ny + 21] = {true, 0, 0.2};  // the same drawn cell (4 × 4 poses), a worse grasp
+  cells[10 * ny + 20] = {true, Check::feasible, 1.0};  // θ index 10, y_o index 20: Q_net 1 (viridis yellow)
+  cells[11 * ny + 21] = {true, Check::feasible, 0.2};  // the same drawn cell (4 × 4 poses), a worse grasp
   p.poses.push_back(std::move(cells));
   d.parts.push_back(std::move(p));
   report::DesignRecord ds;
@@ -146,7 +146,7 @@ TEST(ReportUsability, DefaultGridIsNotDownsampled) {
   report::ReportData d = fine_grid();
   d.theta.resize(63);
   d.y_o.resize(21);
-  d.parts[0].poses[0].assign(d.pose_count(), {true, 5, 0});
+  d.parts[0].poses[0].assign(d.pose_count(), {true, Check::force_closure, 0});
   const report::Figure f = report::map_figure(d, 0, 0);
   EXPECT_NEAR(f.width, 64 + 560 + 230, 1e-9);
   EXPECT_EQ(f.caption.find("downsampled"), std::string::npos);

@@ -15,11 +15,11 @@ PoseRow feasible_row(int i) {
   r.d_q = quantize(11);
   r.theta_q = quantize(0.1 * i);
   r.y_q = quantize(-3);
-  r.check = 0;
+  r.check = Check::feasible;
   r.s = {-30.123456789, 29.9, 29.95 + 1e-13 * i};
   r.face = {1, 2, 3};
   r.h = 0.75;
-  r.q_fc = 0.75, r.q_com = 2.0 / 3, r.q_r = 0.9, r.q_v = 0.2389, r.q_net = 0.1 + 1e-15 * i, r.v = 1234.5;
+  r.m = {0.75, 2.0 / 3, 0.9, 0.2389, 0.1 + 1e-15 * i, 1234.5};  // q_fc, q_com, q_r, q_v, q_net, v
   r.has_contacts = true;
   r.contacts[0] = {Vec3(-30, 1, 2), Vec3(1, 0, 0)};
   r.contacts[1] = {Vec3(30, 6.5, 2), Vec3(-1, 0, 0)};
@@ -47,7 +47,7 @@ TEST(Store, RowsRoundTripBitwise) {
   for (int i = 0; i < 50; ++i) rows.push_back(feasible_row(i));
   PoseRow miss;
   miss.theta_q = quantize(7);
-  miss.check = 1;
+  miss.check = Check::no_contact;
   rows.push_back(miss);
   s->insert(id, rows);
   s->insert(id, rows);  // again: kept once
@@ -55,14 +55,14 @@ TEST(Store, RowsRoundTripBitwise) {
   const auto back = s->rows(id);
   ASSERT_EQ(back.size(), 51u);
   for (const PoseRow& r : back) {
-    if (r.check == 1) {
+    if (r.check == Check::no_contact) {
       EXPECT_FALSE(r.has_contacts);
       continue;
     }
     const int i = static_cast<int>(std::llround(r.theta_q / 1e5));
     const PoseRow e = feasible_row(i);
     EXPECT_EQ(r.s, e.s);
-    EXPECT_EQ(r.q_net, e.q_net);
+    EXPECT_EQ(r.m.q_net, e.m.q_net);
     EXPECT_EQ(r.contacts[2].n_O, e.contacts[2].n_O);
     EXPECT_EQ(r.face, e.face);
   }
@@ -210,7 +210,7 @@ TEST(Store, MigratesSchemaOneAndTwoInPlace) {
       // The old row reads back whole, with no finger (the paper's check 3 names none).
       const auto rows = s->rows(1);
       ASSERT_EQ(rows.size(), 1u);
-      EXPECT_EQ(rows[0].check, 3);
+      EXPECT_EQ(rows[0].check, Check::base_collision);
       EXPECT_EQ(rows[0].h, 7.25);
       EXPECT_EQ(rows[0].s[0], -1.5);
       EXPECT_EQ(rows[0].finger, 0);
@@ -218,7 +218,7 @@ TEST(Store, MigratesSchemaOneAndTwoInPlace) {
       PoseRow r;
       r.d_q = 11000000;
       r.theta_q = 1;
-      r.check = 6;
+      r.check = Check::finger_collision;
       r.h = 4;
       r.finger = 2;
       s->insert(1, {r});

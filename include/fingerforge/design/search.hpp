@@ -6,33 +6,20 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "fingerforge/contact/finger_sweep.hpp"
 #include "fingerforge/contact/point_band.hpp"
 #include "fingerforge/contact/section.hpp"
+#include "fingerforge/core/outcome.hpp"
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/grasp/quality.hpp"
 
 namespace fingerforge {
-
-// The outcome of SPEC §4's checks; the first that fails rejects. `paper` applies 1, 2, 3, 4,
-// 5; `physical` replaces the finger-base check 3 by the finger collision of §11.2.
-enum class Check : std::uint8_t {
-  feasible = 0,
-  no_contact = 1,
-  contact_feasibility = 2,
-  base_collision = 3,
-  stroke = 4,
-  force_closure = 5,
-  finger_collision = 6,
-};
-inline constexpr int kNumRejections = 6;       // the size of a rejection count array (Check − 1)
-[[nodiscard]] const char* check_name(Check c);  // "feasible", "no_contact", …
-// The rejections a method can record, in the order its checks run.
-[[nodiscard]] std::vector<Check> method_checks(Method m);
 
 // The discrete pose space, θ-major: pose index = θ index × |y_o| + y_o index.
 struct PoseGrid {
@@ -73,34 +60,24 @@ struct PreparedPart {
 [[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, const Job& job);
 [[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job);
 
-struct Measures {
-  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0;
-  double v = 0;                     // Π σ_i
-};
-
-// One (part, design, pose): what the checks found and, when feasible, the measures.
-struct PoseOutcome {
-  Check check = Check::no_contact;
-  std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
-  std::array<std::uint32_t, 3> face{};       // the hit faces (meshes) or points (clouds)
-  // paper: the finger-base depth of check 3; physical: the larger finger-collision depth h_j of
-  // §11.2 (valid from check 3 on). `finger` is the j of that h_j (1 or 2; 0 under paper).
-  double h = 0.0;
-  std::uint8_t finger = 0;
-  Measures m;                                // valid when feasible
-  [[nodiscard]] bool feasible() const { return check == Check::feasible; }
-};
-
 // The three contacts of a pose with contacts (inward unit normals, frame O).
 [[nodiscard]] grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y_o, double d_f,
                                               const PoseOutcome& outcome);
 
-// Per-thread scratch: the LP solver.
+// Per-thread scratch (the Model/Workspace pattern of CONVENTIONS habit 3): the LP solver and
+// one θ's line hits, kept between calls so that a θ allocates nothing once the first has run;
+// and the counts the run's SearchStats sum.
 struct SearchWorkspace {
   explicit SearchWorkspace(grasp::LpBackend backend = grasp::LpBackend::in_house) : quality(backend) {}
+  explicit SearchWorkspace(grasp::QualityWorkspace q) : quality(std::move(q)) {}
   grasp::QualityWorkspace quality;
+  std::unordered_map<double, LineHits> line_hits;  // lateral offset → hits, for the θ in hand
+  std::vector<std::vector<PoseOutcome>> slab;       // evaluate_theta's out[design][y_o] for the loop
   std::uint64_t lp_solves = 0;
   std::uint64_t line_queries = 0;
+  // LP solves that ended in numerical trouble (grasp/lp.hpp): such a pose is rejected by
+  // force closure, as before, and counted here so that the run can say so.
+  std::uint64_t lp_numerical_trouble = 0;
 };
 
 // Every design for the poses of one θ: out[design][y_o index]. Line hits depend only on
@@ -119,7 +96,7 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& gr
 
 struct PartDesignSummary {
   std::size_t feasible = 0;
-  std::array<std::size_t, kNumRejections> rejected{};  // indexed by Check − 1
+  RejectionCounts rejected{};          // indexed by Check (at(rejected, c))
   std::optional<std::size_t> best;    // pose index
   std::optional<std::size_t> worst;   // lowest Q_net (ties: lower Q_fc, then as best)
   std::optional<double> best_epsilon;
@@ -160,6 +137,7 @@ struct SearchStats {
   std::uint64_t poses = 0;            // (part, design, pose) evaluated
   std::uint64_t lp_solves = 0;
   std::uint64_t line_queries = 0;
+  std::uint64_t lp_numerical_trouble = 0;  // LP solves in numerical trouble (rejected by force closure)
 };
 
 // Every (part, design, pose) outcome of a run, compactly (issue 13: memory must not grow with
@@ -212,6 +190,38 @@ struct SearchResult {
   std::string why_none;
   Comparison comparison;                                    // for the chosen design
   SearchStats stats;
+};
+
+// One (part, θ) of the search: the unit of its parallel loop.
+struct SearchTask {
+  std::size_t part = 0, theta = 0;
+};
+
+// The search loop, shared by run_search and run_design (which reuses stored rows and stores
+// the rest): the outcome table of a result filled by (part, θ) tasks in parallel, one
+// SearchWorkspace per thread.
+class SearchLoop {
+ public:
+  // Sets r's grid, designs and an outcome table for `parts`; both must outlive the loop.
+  SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r);
+  ~SearchLoop();
+  SearchLoop(const SearchLoop&) = delete;
+  SearchLoop& operator=(const SearchLoop&) = delete;
+
+  // slab[design][y_o index] of task k, from the worker thread that evaluated it.
+  using Sink = std::function<void(std::size_t k, const std::vector<std::vector<PoseOutcome>>& slab)>;
+  // Evaluates the tasks in parallel (in the caller's task arena), sets their rows in the
+  // outcome table and then hands each task's slab to `sink` (may be empty).
+  void run(const std::vector<SearchTask>& tasks, const Sink& sink = {});
+  // Adds the workspaces' counts (LP solves, line queries, numerical trouble) to `stats`.
+  void add_counts(SearchStats& stats) const;
+
+ private:
+  struct Workspaces;
+  const std::vector<PreparedPart>& parts_;
+  const Job& job_;
+  SearchResult& r_;
+  std::unique_ptr<Workspaces> ws_;
 };
 
 // Runs the search over prepared parts. `parts` must outlive the result's use of it.

@@ -43,6 +43,8 @@ class QualityModel {
 class QualityWorkspace {
  public:
   explicit QualityWorkspace(LpBackend backend = LpBackend::in_house);
+  // Around a given solver (tests force its statuses with one of their own).
+  explicit QualityWorkspace(std::unique_ptr<LpSolver> lp) : lp_(std::move(lp)) {}
   [[nodiscard]] LpSolver& lp() { return *lp_; }
 
  private:

@@ -11,15 +11,11 @@
 #include <utility>
 #include <vector>
 
+#include "fingerforge/core/outcome.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/store/store.hpp"
 
 namespace fingerforge::report {
-
-// The store's check ids (PoseRow::check): 0 feasible, 1 … 5 SPEC §4's checks, 6 the finger
-// collision of SPEC §11.2 (method physical, in place of 3).
-inline constexpr int kNumChecks = 7;
-[[nodiscard]] const char* check_label(int check);  // "feasible", "no contact", "contact feasibility", …
 
 struct GraspRecord {
   double theta = 0, y_o = 0;                          // rad, mm
@@ -33,7 +29,7 @@ struct GraspRecord {
 
 struct PartDesignRecord {
   std::size_t feasible = 0;
-  std::array<std::size_t, kNumChecks> rejected{};     // indexed by check id (0 unused)
+  RejectionCounts rejected{};                         // indexed by Check (core/outcome.hpp)
   std::optional<GraspRecord> best, worst;
 };
 
@@ -52,7 +48,7 @@ struct WarningRecord {
 // One pose of the map: what the store holds for (part, design, θ, y_o).
 struct PoseCell {
   bool present = false;                               // a row exists in the store
-  std::uint8_t check = 1;
+  Check check = Check::no_contact;
   double q_net = 0;
 };
 
@@ -149,7 +145,7 @@ struct ReportData {
   std::vector<std::pair<std::string, std::string>> settings;
   // The check ids the run's method applies, in their order (settings.method; a run stored
   // before the key existed is the paper's).
-  std::vector<int> checks{1, 2, 3, 4, 5};
+  std::vector<Check> checks = method_checks(Method::paper);
   [[nodiscard]] std::size_t pose_count() const { return theta.size() * y_o.size(); }
 };
 

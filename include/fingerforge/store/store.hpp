@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "fingerforge/core/types.hpp"
+#include "fingerforge/core/outcome.hpp"
 
 namespace fingerforge::store {
 
@@ -24,17 +24,9 @@ inline constexpr int kSchemaVersion = 3;
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 [[nodiscard]] std::int64_t quantize(double v);
 
-struct PoseRow {
-  std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm)
-  std::uint8_t check = 1;                      // fingerforge::Check
-  std::array<double, 3> s{};
-  std::array<std::uint32_t, 3> face{};
-  double h = 0.0;
-  std::uint8_t finger = 0;                     // 1 or 2 under method physical (SPEC §11.2), else 0
-  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0, v = 0;
-  bool has_contacts = false;
-  std::array<Contact, 3> contacts{};           // frame O, inward unit normals
-};
+// One (part, design, pose) row: the core type (core/outcome.hpp), shared with the search and
+// the report.
+using fingerforge::PoseRow;
 
 struct PartRecord {
   std::string cache_key;        // hex

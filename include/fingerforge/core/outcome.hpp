@@ -1,0 +1,79 @@
+#pragma once
+// The words of one pose's result, shared by the search (design), the results store and the
+// report (report ↛ design, so they live here): the checks of SPEC §4 and §11.2, each method's
+// order of them, the rule that names the check ruling a part out, the measures and outcome
+// of one (part, design, pose) and its stored row; and the report's figure file names.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fingerforge/core/settings.hpp"
+#include "fingerforge/core/types.hpp"
+
+namespace fingerforge {
+
+// The outcome of SPEC §4's checks; the first that fails rejects. `paper` applies 1, 2, 3, 4,
+// 5; `physical` replaces the finger-base check 3 by the finger collision of §11.2. The values
+// are stored (the poses' check column): never renumber, only append.
+enum class Check : std::uint8_t {
+  feasible = 0,
+  no_contact = 1,
+  contact_feasibility = 2,
+  base_collision = 3,
+  stroke = 4,
+  force_closure = 5,
+  finger_collision = 6,
+};
+inline constexpr int kNumChecks = 7;  // Check values 0 … kNumChecks − 1
+// result.json's and the CSVs' key: "feasible", "no_contact", "contact_feasibility", …
+[[nodiscard]] const char* check_name(Check c);
+// The report's words: "feasible", "no contact", "contact feasibility", "finger-base collision", …
+[[nodiscard]] const char* check_label(Check c);
+// The rejections a method can record, in the order its checks run.
+[[nodiscard]] std::vector<Check> method_checks(Method m);
+
+// Rejected poses per check, indexed by the Check value (feasible's slot unused).
+using RejectionCounts = std::array<std::size_t, kNumChecks>;
+[[nodiscard]] inline std::size_t& at(RejectionCounts& r, Check c) { return r[static_cast<std::size_t>(c)]; }
+[[nodiscard]] inline std::size_t at(const RejectionCounts& r, Check c) { return r[static_cast<std::size_t>(c)]; }
+
+// The check that rules a part out (issue 13): the last one, in the method's order, that
+// rejected any pose — it rejected every pose that passed all the checks before it. Its
+// position in `order` (0 when none rejected anything).
+[[nodiscard]] std::size_t decisive_check(std::span<const Check> order, const RejectionCounts& rejected);
+
+// The four measures of a feasible grasp (SPEC §6) and their weighted sum.
+struct Measures {
+  double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0;
+  double v = 0;                     // Π σ_i
+};
+
+// One (part, design, pose): what the checks found and, when feasible, the measures.
+struct PoseOutcome {
+  Check check = Check::no_contact;
+  std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
+  std::array<std::uint32_t, 3> face{};       // the hit faces (meshes) or points (clouds)
+  // paper: the finger-base depth of check 3; physical: the larger finger-collision depth h_j of
+  // §11.2 (valid from check 3 on). `finger` is the j of that h_j (1 or 2; 0 under paper).
+  double h = 0.0;
+  std::uint8_t finger = 0;
+  Measures m;                                // valid when feasible
+  [[nodiscard]] bool feasible() const { return check == Check::feasible; }
+};
+
+
+// One pose as the results store holds it: its outcome, its key and its contacts.
+struct PoseRow : PoseOutcome {
+  std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm): store::quantize
+  bool has_contacts = false;                   // every check but no_contact found them
+  std::array<Contact, 3> contacts{};           // frame O, inward unit normals
+};
+
+// The figure files `fingerforge report` writes into figures/ (name prefixes, .svg and .png)
+// and its one PDF: what a later run or report may remove as its own.
+[[nodiscard]] bool is_report_figure_file(const std::string& filename);
+
+}  // namespace fingerforge
