@@ -1,6 +1,7 @@
 fingerforge_module(core
   error.cpp
   io.cpp
+  outcome.cpp
   random_stream.cpp
   settings.cpp
 )
