@@ -248,58 +248,35 @@ std::string design_row(const ReportData& d, std::size_t di) {
          "><td>" + g(ds.d_f) + "</td>";
 }
 
-std::string report_html(const ReportData& d, const std::vector<Figure>& figures, const std::vector<std::string>& png) {
-  std::map<std::string, std::size_t> index;
-  for (std::size_t i = 0; i < figures.size(); ++i) index.emplace(figures[i].name, i);
-  auto fig = [&](const std::string& name) -> std::string {
-    const auto it = index.find(name);
-    if (it == index.end()) return "";
-    const Figure& f = figures[it->second];
+namespace {
+
+// The <figure> of a drawn figure by name (its PNG inline), or "" when the run has none.
+class FigureHtml {
+ public:
+  FigureHtml(const std::vector<Figure>& figures, const std::vector<std::string>& png) : figures_(figures), png_(png) {
+    for (std::size_t i = 0; i < figures.size(); ++i) index_.emplace(figures[i].name, i);
+  }
+  std::string operator()(const std::string& name) const {
+    const auto it = index_.find(name);
+    if (it == index_.end()) return "";
+    const Figure& f = figures_[it->second];
     char size[64];
     std::snprintf(size, sizeof size, " width=\"%d\" height=\"%d\"", static_cast<int>(std::lround(f.width)),
                   static_cast<int>(std::lround(f.height)));
     return "<figure id=\"fig-" + esc(f.name) + "\"><img alt=\"" + plain(f.caption) + "\"" + size +
-           " src=\"data:image/png;base64," + base64(png[it->second]) + "\"><figcaption>" + rich(f.caption) +
+           " src=\"data:image/png;base64," + base64(png_[it->second]) + "\"><figcaption>" + rich(f.caption) +
            " <span class=\"note\">(figures/" + esc(f.name) + ".svg, .png)</span></figcaption></figure>\n";
-  };
-  const std::size_t np = d.parts.size(), nd = d.designs.size();
-  std::size_t n_feasible_designs = 0;
-  for (const DesignRecord& ds : d.designs) n_feasible_designs += ds.feasible_for_set ? 1 : 0;
-
-  Html h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-    << "<title>fingerforge report: "
-    << (d.chosen ? "d_f = " + g(d.designs[*d.chosen].d_f) + " mm for " + plural(np, "part")
-                 : std::string("no feasible design"))
-    << "</title>\n<style>" << kStyle << "</style>\n<script>" << kPrintScript << "</script>\n</head>\n<body>\n";
-
-  // --- Header: the answer, provenance, settings, parts and their warnings.
-  h << "<header>\n<h1>fingerforge design report</h1>\n";
-  if (d.chosen) {
-    const DesignRecord& c = d.designs[*d.chosen];
-    h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
-      << num("%.4f", *c.fs) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
-      << "; " << std::to_string(n_feasible_designs) << " of " << plural(nd, "design")
-      << (n_feasible_designs == 1 ? " grasps" : " grasp") << " every part.</p>\n";
-  } else {
-    h << "<p class=\"verdict none\">No fingertip design grasps every part. " << esc(d.why_none) << "</p>\n";
   }
-  {
-    const store::RunRecord& r = d.run;
-    h << "<p class=\"provenance\">fingerforge " << esc(r.version) << " · git " << esc(r.git_revision) << " · run "
-      << std::to_string(r.id) << " · started " << esc(r.started) << " · finished " << esc(r.finished) << " · seed "
-      << std::to_string(r.seed) << " · job " << esc(r.job_path.empty() ? std::string("(built in code)") : r.job_path)
-      << " · store " << esc(d.db_path) << " · " << plural(d.computed_rows, "row") << " computed, "
-      << std::to_string(d.reused_rows) << " reused</p>\n";
-  }
-  h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
-       "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a>" +
-       std::string(d.validation_json ? "<a href=\"#validation\">Validation</a>" : "") +
-       "<a href=\"#counts\">Feasible counts</a><a "
-       "href=\"#parts\">Every design, per part</a><a href=\"#settings\">Settings</a></nav>\n";
 
-  // The chosen grasps (Table 12).
+ private:
+  const std::vector<Figure>& figures_;
+  const std::vector<std::string>& png_;
+  std::map<std::string, std::size_t> index_;
+};
+
+// The chosen grasps (paper Table 12).
+void chosen_table_html(Html& h, const ReportData& d) {
+  const std::size_t np = d.parts.size();
   if (d.chosen) {
     const DesignRecord& c = d.designs[*d.chosen];
     h << "<h3>Best grasp on each part with the chosen fingertip (paper Table 12)</h3>\n";
@@ -317,8 +294,10 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     }
     h << "</table>\n";
   }
+}
 
-  // Parts and load warnings.
+// Parts and their load warnings.
+void parts_html(Html& h, const ReportData& d) {
   h << "<h3>Parts</h3>\n<table>\n<tr><th class=\"l\">part</th><th class=\"l\">file</th><th>units, up, rotate (°)</th>"
        "<th>mass (g)</th><th>µ</th>"
        "<th>volume (cm³)</th><th>box in O (mm)</th><th>contact plane z<sub>c</sub> (mm)</th><th>warnings</th></tr>\n";
@@ -346,7 +325,10 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     }
     h << "</ul>\n";
   }
-  // --- Settings.
+}
+
+// The job's settings, and the finger the figures draw.
+void settings_html(Html& h, const ReportData& d) {
   h << "<h3 id=\"settings\">Job settings</h3>\n<div class=\"settings\">\n";
   for (const auto& [key, value] : d.settings) {
     const std::string unit = value == "not set" ? std::string() : unit_of(key);
@@ -355,9 +337,47 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   h << "</div>\n<p class=\"note\">Fingers are drawn with tip depth h<sub>t</sub> = " << g(d.finger.tip_depth)
     << " mm, tip radius " << g(d.finger.tip_radius) << " mm, base " << g(d.finger.base_length) << " mm long and "
     << g(d.finger.base_width) << " mm thick (docs/fingers.md).</p>\n";
-  h << "</header>\n";
+}
 
-  // --- Fingertip score (Figs. 19–20, Tables 10–11).
+// The header: the answer, provenance, the page's navigation, the chosen grasps, the parts
+// and the settings.
+void header_html(Html& h, const ReportData& d) {
+  const std::size_t np = d.parts.size(), nd = d.designs.size();
+  std::size_t n_feasible_designs = 0;
+  for (const DesignRecord& ds : d.designs) n_feasible_designs += ds.feasible_for_set ? 1 : 0;
+  h << "<header>\n<h1>fingerforge design report</h1>\n";
+  if (d.chosen) {
+    const DesignRecord& c = d.designs[*d.chosen];
+    h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
+      << num("%.4f", *c.fs) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
+      << "; " << std::to_string(n_feasible_designs) << " of " << plural(nd, "design")
+      << (n_feasible_designs == 1 ? " grasps" : " grasp") << " every part.</p>\n";
+  } else {
+    h << "<p class=\"verdict none\">No fingertip design grasps every part. " << esc(d.why_none) << "</p>\n";
+  }
+  {
+    const store::RunRecord& r = d.run;
+    h << "<p class=\"provenance\">fingerforge " << esc(r.version) << " · git " << esc(r.git_revision) << " · run "
+      << std::to_string(r.id) << " · started " << esc(r.started) << " · finished " << esc(r.finished) << " · seed "
+      << std::to_string(r.seed) << " · job " << esc(r.job_path.empty() ? std::string("(built in code)") : r.job_path)
+      << " · store " << esc(d.db_path) << " · " << plural(d.computed_rows, "row") << " computed, "
+      << std::to_string(d.reused_rows) << " reused</p>\n";
+  }
+  h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
+       "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a>" +
+       std::string(d.validation_json ? "<a href=\"#validation\">Validation</a>" : "") +
+       "<a href=\"#counts\">Feasible counts</a><a "
+       "href=\"#parts\">Every design, per part</a><a href=\"#settings\">Settings</a></nav>\n";
+  chosen_table_html(h, d);
+  parts_html(h, d);
+  settings_html(h, d);
+  h << "</header>\n";
+}
+
+// Fingertip score (paper Figs. 19–20, Tables 10–11).
+void fingertip_score_html(Html& h, const ReportData& d, const FigureHtml& fig) {
+  const std::size_t np = d.parts.size();
+  const std::size_t nd = d.designs.size();
   h << "<section id=\"fs\">\n<h2>Fingertip score against d<sub>f</sub></h2>\n" << fig("fs_vs_df");
   h << "<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>best Q<sub>net</sub></th>";
@@ -374,8 +394,11 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
       << "</td></tr>\n";
   }
   h << "</table>\n</section>\n";
+}
 
-  // --- The chosen design's grasp on every part, with its pose map.
+// The chosen design's grasp on every part, with its pose map, and the printable fingers.
+void chosen_html(Html& h, const ReportData& d, const FigureHtml& fig) {
+  const std::size_t np = d.parts.size();
   h << "<section id=\"chosen\">\n<h2>Grasps on the chosen design</h2>\n";
   if (d.chosen) {
     h << "<p>Each part's best grasp on d<sub>f</sub> = " << g(d.designs[*d.chosen].d_f)
@@ -409,8 +432,11 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
          "<a href=\"#parts\">Every design, per part</a>.</p>\n";
   }
   h << "</section>\n";
+}
 
-  // --- Measures and sensitivity.
+// Measures and weight sensitivity.
+void measures_html(Html& h, const ReportData& d, const FigureHtml& fig) {
+  const std::size_t np = d.parts.size();
   h << "<section id=\"measures\">\n<h2>Measures and weight sensitivity</h2>\n" << fig("measures") << fig("sensitivity");
   if (d.sensitivity) {
     const SensitivityData& s = *d.sensitivity;
@@ -457,8 +483,11 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     h << "<p class=\"note\">This run was stored before fingerforge computed the sensitivity table.</p>\n";
   }
   h << "</section>\n";
+}
 
-  // --- Table 13.
+// Q_net against the ε ranking (paper Table 13).
+void comparison_html(Html& h, const ReportData& d) {
+  const std::size_t np = d.parts.size();
   h << "<section id=\"comparison\">\n<h2>Q<sub>net</sub> against the ε ranking (paper Table 13)</h2>\n";
   if (d.comparison) {
     const ComparisonData& c = *d.comparison;
@@ -503,9 +532,10 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     h << "<p>No chosen design, so no comparison.</p>\n";
   }
   h << "</section>\n";
+}
 
-  // --- Table 4 and the rejections.
-  // --- Validation in physics, when the run was validated (fingerforge validate).
+// Validation in physics, when the run was validated (fingerforge validate).
+void validation_section_html(Html& h, const ReportData& d) {
   if (d.validation_json) {
     try {
       h << validation_html(json::parse(*d.validation_json));
@@ -515,7 +545,12 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
         << esc(e.what()) << "</p>\n</section>\n";
     }
   }
+}
 
+// Feasible grasps per design (paper Table 4) and the rejections.
+void counts_html(Html& h, const ReportData& d) {
+  const std::size_t np = d.parts.size();
+  const std::size_t nd = d.designs.size();
   h << "<section id=\"counts\">\n<h2>Feasible grasps per design (paper Table 4)</h2>\n<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "</th>";
   h << "<th>feasible for the set</th></tr>\n";
@@ -551,8 +586,12 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   }
   h << "</table>\n<p class=\"note\">Rows: the smallest, the chosen and the largest design; every design's counts are in "
        "the tooltips above and in feasible_counts.csv.</p>\n</section>\n";
+}
 
-  // --- Every design, per part.
+// Every design, per part (paper Figs. 16–18).
+void every_design_html(Html& h, const ReportData& d, const FigureHtml& fig) {
+  const std::size_t np = d.parts.size();
+  const std::size_t nd = d.designs.size();
   h << "<section id=\"parts\">\n<h2>Every design, per part (paper Figs. 16–18)</h2>\n<p>For each part and design: the "
        "best and the worst feasible grasp, and the map of every pose. Open a part to see its designs.</p>\n";
   for (std::size_t pi = 0; pi < np; ++pi) {
@@ -570,7 +609,28 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
     h << "</details>\n";
   }
   h << "</section>\n";
+}
 
+}  // namespace
+
+std::string report_html(const ReportData& d, const std::vector<Figure>& figures, const std::vector<std::string>& png) {
+  const FigureHtml fig(figures, png);
+  const std::size_t np = d.parts.size();
+  Html h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+    << "<title>fingerforge report: "
+    << (d.chosen ? "d_f = " + g(d.designs[*d.chosen].d_f) + " mm for " + plural(np, "part")
+                 : std::string("no feasible design"))
+    << "</title>\n<style>" << kStyle << "</style>\n<script>" << kPrintScript << "</script>\n</head>\n<body>\n";
+  header_html(h, d);
+  fingertip_score_html(h, d, fig);
+  chosen_html(h, d, fig);
+  measures_html(h, d, fig);
+  comparison_html(h, d);
+  validation_section_html(h, d);
+  counts_html(h, d);
+  every_design_html(h, d, fig);
   h << "</body>\n</html>\n";
   return h.str();
 }
