@@ -5,25 +5,17 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
-#include <fstream>
 #include <set>
 #include <system_error>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 
 namespace fingerforge::report {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-void write_file(const fs::path& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  f.close();
-  if (!f) throw InputError(path.string() + ": write failed");
-}
 
 void make_dir(const fs::path& dir) {
   std::error_code ec;
