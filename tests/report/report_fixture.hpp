@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 
+#include "fingerforge/design/job.hpp"
+#include "fingerforge/part/readers.hpp"
 #include "support/support.hpp"
 
 #ifndef FINGERFORGE_REPORT_DEMO_DIR
@@ -25,6 +27,30 @@
 #endif
 
 namespace fingerforge::test {
+
+// A 70 × 50 mm plate and an 18 × 14 mm puck (STL files written into dir/parts), 80 g each,
+// on a 32 θ × 7 y_o grid (224 poses), with a finger that carries d_f up to 60 mm: d_f = 45
+// spans more than the puck is wide, so that design has no feasible grasp on it.
+inline Job plate_and_puck(const std::filesystem::path& dir, std::vector<double> d_f, Method method) {
+  std::filesystem::create_directories(dir / "parts");
+  write_stl_binary(extrude_polygon(rectangle_polygon(70, 50), 0, 12), dir / "parts" / "plate.stl");
+  write_stl_binary(extrude_polygon(ellipse_polygon(18, 14, 120), 0, 10), dir / "parts" / "puck.stl");
+  Job job;
+  job.method = method;
+  job.path = dir / "job.yaml";
+  job.finger.d_f = std::move(d_f);
+  job.finger.shape.base_length = 70;
+  job.grasp_space.theta = {0.0, 6.2, 0.2};  // 32 angles
+  job.grasp_space.y_o = {-6, 6, 2};         // 7 offsets: 224 poses
+  for (const char* n : {"plate", "puck"}) {
+    PartSpec p;
+    p.name = n;
+    p.file = dir / "parts" / (std::string(n) + ".stl");
+    p.mass_g = 80;
+    job.parts.push_back(p);
+  }
+  return job;
+}
 
 inline std::string read_bytes(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);

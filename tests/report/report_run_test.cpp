@@ -17,28 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::read_bytes;
 
-// Two plates, one small: d_f = 45 mm spans more than the small plate is wide, so that
-// design has no contact on it and is infeasible for the set.
-Job small_job(const fs::path& dir, std::vector<double> d_f) {
-  fs::create_directories(dir / "parts");
-  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(70, 50), 0, 12), dir / "parts" / "plate.stl");
-  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(18, 14, 120), 0, 10), dir / "parts" / "puck.stl");
-  Job job;
-  job.method = Method::paper;  // SPEC §§1–9
-  job.path = dir / "job.yaml";
-  job.finger.d_f = std::move(d_f);
-  job.finger.shape.base_length = 70;  // a finger that carries d_f = 60
-  job.grasp_space.theta = {0.0, 6.2, 0.2};
-  job.grasp_space.y_o = {-6, 6, 2};
-  for (const char* n : {"plate", "puck"}) {
-    PartSpec p;
-    p.name = n;
-    p.file = dir / "parts" / (std::string(n) + ".stl");
-    p.mass_g = 80;
-    job.parts.push_back(p);
-  }
-  return job;
-}
+// The plate and the puck (report_fixture.hpp), as the paper ran it (method paper).
+Job small_job(const fs::path& dir, std::vector<double> d_f) { return test::plate_and_puck(dir, std::move(d_f), Method::paper); }
 
 DesignRun run_in(const fs::path& dir, const Job& job) {
   DesignRunOptions o;

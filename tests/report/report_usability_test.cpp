@@ -17,27 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::read_bytes;
 
-// A plate and a small puck: d_f = 45 mm spans more than the puck is wide, so that design has
-// no feasible grasp on it.
-Job plate_and_puck(const fs::path& dir, std::vector<double> d_f) {
-  fs::create_directories(dir / "parts");
-  write_stl_binary(test::extrude_polygon(test::rectangle_polygon(70, 50), 0, 12), dir / "parts" / "plate.stl");
-  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(18, 14, 120), 0, 10), dir / "parts" / "puck.stl");
-  Job job;
-  job.path = dir / "job.yaml";
-  job.finger.d_f = std::move(d_f);
-  job.finger.shape.base_length = 70;  // a finger that carries d_f = 45
-  job.grasp_space.theta = {0.0, 6.2, 0.2};  // 32 angles
-  job.grasp_space.y_o = {-6, 6, 2};         // 7 offsets: 224 poses
-  for (const char* n : {"plate", "puck"}) {
-    PartSpec p;
-    p.name = n;
-    p.file = dir / "parts" / (std::string(n) + ".stl");
-    p.mass_g = 80;
-    job.parts.push_back(p);
-  }
-  return job;
-}
+// The plate and the puck (report_fixture.hpp), under the default method.
+Job plate_and_puck(const fs::path& dir, std::vector<double> d_f) { return test::plate_and_puck(dir, std::move(d_f), Method::physical); }
 
 // The width in the PNG's IHDR chunk (bytes 16–19, big-endian).
 std::uint32_t png_width(const std::string& png) {
