@@ -125,21 +125,20 @@ TEST_F(BadInput, ContactDepthOutsideThePart) {
                "grasp_space.depth: 15 mm is not inside part 'p', which is 15 mm tall");
 }
 
-TEST_F(BadInput, WeightsThatDoNotSumToOne) {
-  expect_error(design(job("parts/rect.stl", "quality: {weights: {fc: 0.3, com: 0.3, r: 0.3, v: 0.3}}\n")),
-               "job.yaml:1: quality.weights: the weights fc 0.3, com 0.3, r 0.3, v 0.3 sum to 1.2; they must sum to 1");
-}
-
-TEST_F(BadInput, EmptyOrNegativeStepRange) {
-  expect_error(design(job("parts/rect.stl", "grasp_space: {theta: {from: 0, to: 1, step: 0}}\n")),
-               "grasp_space.theta.step: expected a positive step, found 0");
-  expect_error(design(job("parts/rect.stl", "grasp_space: {theta: {from: 0, to: 1, step: -0.1}}\n")),
-               "grasp_space.theta.step: expected a positive step, found -0.1");
-}
-
-TEST_F(BadInput, FromGreaterThanTo) {
-  expect_error(design(job("parts/rect.stl", "grasp_space: {y_o: {from: 3, to: -3, step: 1}}\n")),
-               "grasp_space.y_o: 'from' (3) is greater than 'to' (-3)");
+// A job key out of its range: the error names the key, the value and the rule.
+TEST_F(BadInput, KeysOutOfRangeAreNamed) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"quality: {weights: {fc: 0.3, com: 0.3, r: 0.3, v: 0.3}}\n",
+       "job.yaml:1: quality.weights: the weights fc 0.3, com 0.3, r 0.3, v 0.3 sum to 1.2; they must sum to 1"},
+      {"grasp_space: {theta: {from: 0, to: 1, step: 0}}\n", "grasp_space.theta.step: expected a positive step, found 0"},
+      {"grasp_space: {theta: {from: 0, to: 1, step: -0.1}}\n",
+       "grasp_space.theta.step: expected a positive step, found -0.1"},
+      {"grasp_space: {y_o: {from: 3, to: -3, step: 1}}\n", "grasp_space.y_o: 'from' (3) is greater than 'to' (-3)"},
+  };
+  for (const auto& [yaml, message] : cases) {
+    SCOPED_TRACE(yaml);
+    expect_error(design(job("parts/rect.stl", yaml)), message);
+  }
 }
 
 TEST_F(BadInput, UnknownKeyWithTheNearestSuggested) {

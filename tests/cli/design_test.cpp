@@ -221,13 +221,11 @@ TEST(DesignCli, JobOverThreeCorpusParts) {
   if (!corpus) GTEST_SKIP() << "../shared/data/objects is not present: corpus job skipped";
   test::TempDir dir("ff-corpus");
   std::ostringstream job;
-  job << "finger: {d_f: [7, 15, 25]}\nparts:\n"
-      << "  - {name: block, file: '" << (*corpus / "ycb-kwonathan-ycb_urdfs/036_wood_block.stl").string()
-      << "', units: m, mass: 400}\n"
-      << "  - {name: can, file: '" << (*corpus / "ycb-eleramp-pybullet-object-models/YcbTomatoSoupCan.obj").string()
-      << "', units: m, mass: 350}\n"
-      << "  - {name: nut, file: '" << (*corpus / "debian-occt-misc/Pump_Nut.step").string()
-      << "', up: +y, mass: 190}\n";
+  job << "finger: {d_f: [7, 15, 25]}\n"
+      << test::corpus_parts_yaml(*corpus, {{"block", "ycb-kwonathan-ycb_urdfs/036_wood_block.stl", "units: m, mass: 400"},
+                                           {"can", "ycb-eleramp-pybullet-object-models/YcbTomatoSoupCan.obj",
+                                            "units: m, mass: 350"},
+                                           {"nut", "debian-occt-misc/Pump_Nut.step", "up: +y, mass: 190"}});
   test::write_text(dir / "job.yaml", job.str());
   const auto r = test::run_fingerforge("design '" + (dir / "job.yaml").string() + "' --out '" + dir.path().string() + "'");
   // Either a chosen design (status 0) or the reason there is none (status 3): the 104 mm

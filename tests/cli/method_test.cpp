@@ -100,12 +100,10 @@ TEST(Method, CorpusJobPaperTablesAreTheOldOnes) {
   if (!corpus) GTEST_SKIP() << "../shared/data/objects is not present: corpus job skipped";
   test::TempDir dir("ff-method-corpus");
   std::ostringstream job;
-  job << "finger: {d_f: [7, 15, 25]}\nparts:\n"
-      << "  - {name: block, file: '" << (*corpus / "ycb-kwonathan-ycb_urdfs/036_wood_block.stl").string()
-      << "', units: m, mass: 400}\n"
-      << "  - {name: crank, file: '" << (*corpus / "debian-occt-misc/CrankArm.step").string() << "', mass: 420}\n"
-      << "  - {name: nut, file: '" << (*corpus / "debian-occt-misc/Pump_Nut.step").string()
-      << "', up: +y, mass: 190}\n";
+  job << "finger: {d_f: [7, 15, 25]}\n"
+      << test::corpus_parts_yaml(*corpus, {{"block", "ycb-kwonathan-ycb_urdfs/036_wood_block.stl", "units: m, mass: 400"},
+                                           {"crank", "debian-occt-misc/CrankArm.step", "mass: 420"},
+                                           {"nut", "debian-occt-misc/Pump_Nut.step", "up: +y, mass: 190"}});
   for (const char* method : {"paper", "physical"}) {
     test::write_text(dir / (std::string(method) + ".yaml"), "method: " + std::string(method) + "\n" + job.str());
     const fs::path out = dir / method;

@@ -167,6 +167,14 @@ CorpusFile corpus_file(const std::string& relative) {
   return {file, ""};
 }
 
+std::string corpus_parts_yaml(const fs::path& corpus, std::initializer_list<std::array<const char*, 3>> parts) {
+  std::string yaml = "parts:\n";
+  for (const auto& [name, file, keys] : parts) {
+    yaml += std::string("  - {name: ") + name + ", file: '" + (corpus / file).string() + "', " + keys + "}\n";
+  }
+  return yaml;
+}
+
 std::string test_name(std::string text) {
   for (char& c : text) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';

@@ -1,7 +1,9 @@
 #pragma once
 // Fixtures shared by the test suites: exact meshes, temporary folders, the corpus in
 // ../shared, and running the fingerforge executable.
+#include <array>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -65,6 +67,11 @@ struct CorpusFile {
   std::string missing;
 };
 CorpusFile corpus_file(const std::string& relative);
+
+// The `parts:` list of a job over corpus files: one line "  - {name: N, file: '<corpus>/F', K}"
+// for each {N, F, K} (K: the part's other keys, e.g. "units: m, mass: 400").
+std::string corpus_parts_yaml(const std::filesystem::path& corpus,
+                              std::initializer_list<std::array<const char*, 3>> parts);
 
 // A test parameter's name for GoogleTest: every character that is not a letter or a digit
 // becomes '_'.
