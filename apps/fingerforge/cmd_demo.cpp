@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
-#include "fingerforge/design/run.hpp"
+#include "fingerforge/pipeline/pipeline.hpp"
 #include "progress.hpp"
 #include "run_text.hpp"
 
@@ -16,9 +16,6 @@
 namespace fingerforge::cli {
 
 grasp::LpBackend lp_backend_arg(const std::string& name);
-bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
-bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line);
 
 namespace {
 
@@ -67,47 +64,41 @@ void run_demo(const DemoArgs& a) {
   const fs::path job_path = out / "demo.yaml";
   write_text_file(job_path, demo_job_yaml(files));
   const Job job = read_job(job_path);
-  DesignRunOptions opt;
-  opt.out_dir = out;
-  opt.threads = a.threads;
-  opt.lp = lp_backend_arg(a.lp);
+  PipelineOptions po;
+  po.design.out_dir = out;
+  po.design.threads = a.threads;
+  po.design.lp = lp_backend_arg(a.lp);
   ProgressBar bar;
-  opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
-  const DesignRun run = run_design(job, opt);
-  bar.finish();
-  for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-  print_part_warnings(run);
-  std::printf("%s", summary_text(run).c_str());
-  RunOutputs writes;
-  writes.fingers = run.result.chosen.has_value();
-  writes.report = true;
-  note_removed(remove_previous_outputs(out, writes), false);
-  std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(), job_path.string().c_str(),
-              run.times.total_s);
-  if (run.result.chosen) {
-    const std::size_t di = *run.result.chosen;
-    std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
-                run.result.designs[di], run.parts.size(), run.result.summaries[di].fs);
-    std::string line;
-    if (write_chosen_fingers(run, out / "fingers", line)) {
-      std::printf("%s\n", line.c_str());
-    } else {
-      std::fprintf(stderr, "warning: %s\n", line.c_str());
-      writes.fingers = false;
-      note_removed(remove_previous_outputs(out, writes), false);
+  po.design.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
+  const PipelineResult res = run_job(job, po, [&](const PipelineEvent& e) {
+    using K = PipelineEvent::Kind;
+    const DesignRun& run = *e.run;
+    switch (e.kind) {
+      case K::designed:
+        bar.finish();
+        for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+        print_part_warnings(run);
+        std::printf("%s", summary_text(run).c_str());
+        break;
+      case K::removed:
+        note_removed(e.removed, false);
+        if (!e.first) break;
+        std::printf("tables and result.json in %s, job in %s (%.2f s)\n", out.string().c_str(),
+                    job_path.string().c_str(), run.times.total_s);
+        if (run.result.chosen) {
+          const std::size_t di = *run.result.chosen;
+          std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
+                      run.result.designs[di], run.parts.size(), run.result.summaries[di].fs);
+        } else {
+          std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
+        }
+        break;
+      case K::fingers:
+      case K::report: print_stage_line(e, false); break;
+      case K::validated: break;  // the demo does not validate
     }
-  } else {
-    std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
-  }
-  std::string report_line;
-  if (write_run_report(run.db_path, run.run_id, out, report_line)) {
-    std::printf("%s\n", report_line.c_str());
-  } else {
-    std::fprintf(stderr, "warning: %s\n", report_line.c_str());
-    writes.report = false;
-    note_removed(remove_previous_outputs(out, writes), false);
-  }
-  if (!run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
+  });
+  if (!res.run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
 #else
   (void)a;
   throw InputError("demo: this fingerforge was built without OpenCASCADE, which generates the demo parts; "

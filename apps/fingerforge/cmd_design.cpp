@@ -6,13 +6,9 @@
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
-#include "fingerforge/design/run.hpp"
+#include "fingerforge/pipeline/pipeline.hpp"
 #include "progress.hpp"
 #include "run_text.hpp"
-
-#ifdef FINGERFORGE_HAVE_SIM
-#include "fingerforge/sim/validate.hpp"
-#endif
 
 namespace fingerforge::cli {
 
@@ -39,10 +35,6 @@ grasp::LpBackend lp_backend_arg(const std::string& name) {
   if (!b) throw InputError("--lp: expected 'in-house' or 'clp', found '" + name + "'");
   return *b;
 }
-
-bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
-bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line);
 
 void add_design_command(CLI::App& app) {
   auto a = std::make_shared<DesignArgs>();
@@ -71,79 +63,46 @@ void add_design_command(CLI::App& app) {
     if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     const Job job = read_job(a->job);
-    DesignRunOptions opt;
+    PipelineOptions po;
+    DesignRunOptions& opt = po.design;
     opt.out_dir = a->out;
     if (!a->db.empty()) opt.db = a->db;
     opt.lp = lp_backend_arg(a->lp);
     opt.threads = a->threads;
     opt.max_evaluations = a->max_poses;
+    po.fingers = !a->no_fingers;
+    po.report = !a->no_report;
+    po.validate = a->validate;
     // The run's size before any work (issue 13); run_design refuses it above the limit.
     if (!a->quiet) std::fprintf(stderr, "design: %s\n", estimate_text(estimate_run(job)).c_str());
-    ProgressBar bar(a->quiet);
+    ProgressBar bar(a->quiet), vbar(a->quiet);
     opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
-    const DesignRun run = run_design(job, opt);
-    bar.finish();
-    for (const Warning& w : run.warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
-    if (!a->quiet) print_part_warnings(run);
-    std::printf("%s", summary_text(run).c_str());
-    const std::filesystem::path out = a->out;
+    po.validation_progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
+    const PipelineResult res = run_job(job, po, [&](const PipelineEvent& e) {
+      using K = PipelineEvent::Kind;
+      switch (e.kind) {
+        case K::designed:
+          bar.finish();
+          for (const Warning& w : e.run->warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+          if (!a->quiet) print_part_warnings(*e.run);
+          std::printf("%s", summary_text(*e.run).c_str());
+          break;
+        case K::removed: note_removed(e.removed, a->quiet); break;
+        case K::validated:
+          if (!e.ok) {
+            std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
+            break;
+          }
+          vbar.finish();
+          if (!a->quiet) std::printf("%s", e.line.c_str());
+          break;
+        case K::fingers:
+        case K::report: print_stage_line(e, a->quiet); break;
+      }
+    });
+    const DesignRun& run = res.run;
     const bool chosen = run.result.chosen.has_value();
-    // What this run writes; the rest of an earlier run's outputs in OUT goes now.
-    RunOutputs writes;
-    writes.fingers = chosen && !a->no_fingers;
-    writes.report = !a->no_report;
-    writes.validation = chosen && a->validate;
-    note_removed(remove_previous_outputs(out, writes), a->quiet);
-    StageSeconds extra;
-    if (writes.fingers) {
-      const auto t0 = std::chrono::steady_clock::now();
-      std::string line;
-      const bool ok = write_chosen_fingers(run, out / "fingers", line);
-      if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok) {
-        std::fprintf(stderr, "warning: %s\n", line.c_str());
-        writes.fingers = false;
-        note_removed(remove_previous_outputs(out, writes), a->quiet);
-      }
-      extra.fingers = seconds_since(t0);
-    }
-    if (a->validate) {
-#ifdef FINGERFORGE_HAVE_SIM
-      if (!chosen) {
-        std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
-      } else {
-        const auto t0 = std::chrono::steady_clock::now();
-        // An earlier run's validation.json must not outlive a validation that fails.
-        std::error_code ec;
-        std::filesystem::remove(out / sim::kValidationFile, ec);
-        sim::ValidationOptions o;
-        o.threads = a->threads;
-        o.db = run.db_path;
-        o.run_id = run.run_id;
-        ProgressBar vbar(a->quiet);
-        o.progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
-        const sim::ValidationResult v = sim::validate_run(a->out, o);
-        vbar.finish();
-        if (!a->quiet) std::printf("%s", sim::validation_summary_text(v).c_str());
-        extra.validation = seconds_since(t0);
-      }
-#else
-      throw InputError("--validate: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
-                       "libcgal-dev and rebuild (the design results are in " + a->out + ")");
-#endif
-    }
-    if (writes.report) {
-      const auto t0 = std::chrono::steady_clock::now();
-      std::string line;
-      const bool ok = write_run_report(run.db_path, run.run_id, a->out, line);
-      if (ok && !a->quiet) std::printf("%s\n", line.c_str());
-      if (!ok) {
-        std::fprintf(stderr, "warning: %s\n", line.c_str());
-        writes.report = false;
-        note_removed(remove_previous_outputs(out, writes), a->quiet);
-      }
-      extra.report = seconds_since(t0);
-    }
+    const StageSeconds extra{res.fingers_s, res.validation_s, res.report_s};
     if (!a->quiet) {
       std::printf("results in %s (run %lld in %s; %s computed, %llu reused) in %s\n", a->out.c_str(),
                   static_cast<long long>(run.run_id), run.db_path.string().c_str(),

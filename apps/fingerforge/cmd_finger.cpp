@@ -15,11 +15,6 @@
 
 namespace fingerforge::cli {
 
-// The chosen design's fingers into out_dir (design and demo): true with `line` naming
-// the folder, or false with `line` saying why not ("" when no design was chosen). An
-// unbuildable design is a note, not an error: the design results stand.
-bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
-
 namespace {
 
 struct FingerArgs {
@@ -57,42 +52,6 @@ void run_finger(const FingerArgs& a) {
 #endif
 
 }  // namespace
-
-bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line) {
-  line.clear();
-  if (!run.result.chosen) return false;
-#ifdef FINGERFORGE_HAVE_OCCT
-  FingerDesign d;
-  d.d_f = run.result.designs[*run.result.chosen];
-  d.tip_depth = run.job.finger.tip_depth;
-  d.grasp_depth = run.job.grasp_space.depth;
-  try {
-    d.geometry = finger_geometry(run.job.finger.shape);
-    const FingerFiles files = write_fingers(d, out_dir);
-    // The preview and the manifest go into the store with the run, so that the report
-    // (drawn from the store alone) shows them and a re-drawn report is the same.
-    {
-      const auto db = store::ResultsStore::open(run.db_path);
-      for (const char* name : {"preview.png", "fingers.json"}) {
-        const std::filesystem::path p = files.dir / name;
-        if (std::filesystem::exists(p)) db->put_attachment(run.run_id, std::string("fingers/") + name, read_file_bytes(p));
-      }
-    }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", d.d_f);
-    line = "fingers for d_f = " + std::string(buf) + " mm (finger1, finger2 as STEP, STL, 3MF; preview.png) in " +
-           files.dir.string();
-    return true;
-  } catch (const InputError& e) {
-    line = std::string("fingers not written: ") + e.what();
-    return false;
-  }
-#else
-  (void)out_dir;
-  line = "fingers not written: this fingerforge was built without OpenCASCADE";
-  return false;
-#endif
-}
 
 void add_finger_command(CLI::App& app) {
   auto a = std::make_shared<FingerArgs>();

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/pipeline/pipeline.hpp"
 #include "fingerforge/report/report.hpp"
 
 namespace fingerforge::cli {
@@ -20,22 +21,10 @@ struct ReportArgs {
 
 }  // namespace
 
-// The report of a run just finished (design, demo): true with `line` naming report.html,
-// false with `line` saying why not.
+// The report of a run just finished (validate): the library's (pipeline.hpp).
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
                       std::string& line) {
-  try {
-    report::ReportOptions o;
-    o.out_dir = out_dir;
-    o.run_id = run_id;
-    const report::ReportFiles files = report::write_report(db, o);
-    line = "report in " + files.html.string() + " (" + std::to_string(files.figures) + " figures in " +
-           (out_dir / "figures").string() + ")";
-    return true;
-  } catch (const InputError& e) {
-    line = std::string("report not written: ") + e.what();
-    return false;
-  }
+  return fingerforge::write_run_report(db, run_id, out_dir, line);
 }
 
 void add_report_command(CLI::App& app) {

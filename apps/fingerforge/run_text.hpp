@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/pipeline/pipeline.hpp"
 
 namespace fingerforge::cli {
 
@@ -56,6 +57,12 @@ inline void print_part_warnings(const DesignRun& run) {
 
 inline void note_removed(const std::vector<std::string>& removed, bool quiet) {
   if (!quiet && !removed.empty()) std::fprintf(stderr, "%s\n", removed_outputs_line(removed).c_str());
+}
+
+// A fingers or report stage's line: on stdout when written (unless quiet), else a warning.
+inline void print_stage_line(const PipelineEvent& e, bool quiet) {
+  if (e.ok && !quiet) std::printf("%s\n", e.line.c_str());
+  if (!e.ok) std::fprintf(stderr, "warning: %s\n", e.line.c_str());
 }
 
 }  // namespace fingerforge::cli

@@ -1,0 +1,64 @@
+#pragma once
+// A design job end to end (issue 14): design → the chosen design's fingers → the MuJoCo
+// validation → the report. The library side of `fingerforge design` and `fingerforge demo`,
+// and the one call a binding makes. Each stage is reported as it ends (`on_event`), so a
+// caller can print or log in step; nothing here prints.
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/design/run.hpp"
+
+namespace fingerforge {
+
+struct PipelineOptions {
+  DesignRunOptions design;     // out_dir, store, LP, threads, limit, load/search progress
+  bool fingers = true;         // the chosen design's finger files (needs OpenCASCADE)
+  bool report = true;          // report.html and figures/
+  // MuJoCo trials of the chosen, best-ε and worst grasps (docs/validation.md); InputError
+  // after the fingers when this fingerforge was built without the sim module.
+  bool validate = false;
+  // (done, total) trials of the validation; called from worker threads; may be empty.
+  std::function<void(std::size_t, std::size_t)> validation_progress;
+};
+
+// One stage's end, in the order they run.
+struct PipelineEvent {
+  enum class Kind {
+    designed,   // the design run is stored and result.json written (`run` is set)
+    removed,    // earlier runs' outputs removed from out_dir (`removed`, possibly empty); first
+                // right after the design, again when fingers or the report fail
+    fingers,    // the fingers: `ok` and `line` (written: the folder; else why not)
+    validated,  // the validation ended: `line` is its summary; `ok` false: nothing to validate
+    report,     // the report: `ok` and `line` (written: where; else why not)
+  };
+  Kind kind = Kind::designed;
+  const DesignRun* run = nullptr;
+  bool ok = true;
+  bool first = false;                 // removed: the one right after the design
+  std::vector<std::string> removed;
+  std::string line;
+};
+
+struct PipelineResult {
+  DesignRun run;
+  RunOutputs written;                 // what the run's folder holds besides result.json and the tables
+  // Each later stage's seconds (unset: not run).
+  std::optional<double> fingers_s, validation_s, report_s;
+};
+
+[[nodiscard]] PipelineResult run_job(const Job& job, const PipelineOptions& options,
+                                     const std::function<void(const PipelineEvent&)>& on_event = {});
+
+// The chosen design's fingers into out_dir, their preview and manifest stored with the run
+// (the report shows them from the store): true with `line` naming the folder, or false with
+// `line` saying why not ("" when no design was chosen). An unbuildable design is a note,
+// not an error: the design results stand.
+bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
+// The run's report into out_dir: true with `line` saying where, or false with why not.
+bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
+                      std::string& line);
+
+}  // namespace fingerforge
