@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/fields_json.hpp"
 
 namespace fingerforge {
 
@@ -53,7 +54,11 @@ class Reader {
     Job job;
     if (!root.IsDefined() || root.IsNull()) fail(root, "job", "the job file is empty; expected a mapping with 'parts'");
     expect_map(root, "job");
-    keys(root, "", {"method", "grasp_space", "finger", "gripper", "quality", "baseline", "tessellation", "parts"});
+    std::vector<std::string> top = {"method"};
+    auto section_key = [&]<class T>(const char* name, T Job::*, const FieldInfo&) { top.push_back(name); };
+    Job::sections(section_key);
+    top.insert(top.end(), {"tessellation", "parts"});
+    keys(root, "", top);
     if (const YAML::Node m = root["method"]) {
       const std::string name = text(m, "method");
       const auto method = parse_method(name);
@@ -63,11 +68,10 @@ class Reader {
       }
       job.method = *method;
     }
-    if (auto n = root["grasp_space"]) grasp_space(n, job.grasp_space);
-    if (auto n = root["finger"]) finger(n, job.finger);
-    if (auto n = root["gripper"]) gripper(n, job.gripper);
-    if (auto n = root["quality"]) quality(n, job.quality);
-    if (auto n = root["baseline"]) baseline(n, job.baseline);
+    auto read_section = [&]<class T>(const char* name, T Job::*m, const FieldInfo& info) {
+      if (const YAML::Node n = root[name]) section(n, name, job.*m, info);
+    };
+    Job::sections(read_section);
     if (auto n = root["tessellation"]) tessellation(n, job.tessellation);
     const YAML::Node parts = root["parts"];
     if (!parts) fail(root, "parts", "missing; a job needs at least one part");
@@ -83,11 +87,10 @@ class Reader {
       job.parts.push_back(std::move(p));
     }
     // Cross-field checks with the field names of the file.
-    validate(root, "grasp_space", [&] { job.grasp_space.validate("grasp_space"); });
-    validate(root, "finger", [&] { job.finger.validate("finger"); });
-    validate(root, "gripper", [&] { job.gripper.validate("gripper"); });
-    validate(root, "quality", [&] { job.quality.validate("quality"); });
-    validate(root, "baseline", [&] { job.baseline.validate("baseline"); });
+    auto validate_section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) {
+      validate(root, name, [&] { (job.*m).validate(name); });
+    };
+    Job::sections(validate_section);
     return job;
   }
 
@@ -201,116 +204,114 @@ class Reader {
     return r;
   }
 
-  void grasp_space(const YAML::Node& n, GraspSpaceSettings& g) const {
-    expect_map(n, "grasp_space");
-    keys(n, "grasp_space", {"depth", "theta", "y_o"});
-    if (n["depth"]) g.depth = number(n["depth"], "grasp_space.depth", "mm");
-    if (n["theta"]) g.theta = range(n["theta"], "grasp_space.theta", "rad");
-    if (n["y_o"]) g.y_o = range(n["y_o"], "grasp_space.y_o", "mm");
+  // A settings struct's mapping, read through its field list (core/fields.hpp): every key
+  // must be one of its fields; a key not given keeps the default.
+  template <Described S>
+  void section(const YAML::Node& n, const std::string& field, S& s, const FieldInfo& info) const {
+    if (info.null_is_default && n.IsNull()) return;
+    expect_map(n, field);
+    keys(n, field, file_keys<S>(""));
+    fill(n, field, s);
   }
 
-  void finger(const YAML::Node& n, FingerSettings& f) const {
-    expect_map(n, "finger");
-    keys(n, "finger", {"d_f", "d_f_max", "tip_depth", "contact_tolerance", "point_cloud_radius", "tip_radius",
-                       "tip_height", "base_length", "base_width", "base_height", "mount", "flat"});
-    FingerShapeSettings& sh = f.shape;
-    if (n["tip_radius"]) sh.tip_radius = number(n["tip_radius"], "finger.tip_radius", "mm");
-    if (n["tip_height"]) sh.tip_height = number(n["tip_height"], "finger.tip_height", "mm");
-    if (n["base_length"]) sh.base_length = number(n["base_length"], "finger.base_length", "mm");
-    if (n["base_width"]) sh.base_width = number(n["base_width"], "finger.base_width", "mm");
-    if (n["base_height"]) sh.base_height = number(n["base_height"], "finger.base_height", "mm");
-    if (n["mount"]) {
-      sh.mount = text(n["mount"], "finger.mount");
-      if (sh.mount != "franka" && sh.mount != "flat") {
-        fail(n["mount"], "finger.mount", "expected 'franka' or 'flat', found '" + sh.mount + "'");
+  // The keys a struct's mapping may hold: its fields' names (a dotted name's mapping once, or,
+  // with `group`, the names inside that mapping), an inline struct's keys in their place.
+  template <Described S>
+  static std::vector<std::string> file_keys(const std::string& group) {
+    std::vector<std::string> out;
+    auto add = [&]<class T>(const char* name, T S::*, const FieldInfo& info) {
+      if constexpr (Described<T>) {
+        if (info.inline_in_file) {
+          for (std::string& k : file_keys<T>(group)) out.push_back(std::move(k));
+          return;
+        }
       }
-    }
-    if (const YAML::Node fl = n["flat"]) {
-      expect_map(fl, "finger.flat");
-      keys(fl, "finger.flat", {"plate_thickness", "plate_depth", "bolts_lateral", "bolts_depth", "bolt_pitch_lateral",
-                               "bolt_pitch_depth", "bolt_hole_diameter", "counterbore_diameter", "counterbore_depth"});
-      auto& F = sh.flat;
-      for (auto [key, ptr] : {std::pair{"plate_thickness", &F.plate_thickness}, std::pair{"plate_depth", &F.plate_depth},
-                              std::pair{"bolt_pitch_lateral", &F.bolt_pitch_lateral},
-                              std::pair{"bolt_pitch_depth", &F.bolt_pitch_depth},
-                              std::pair{"bolt_hole_diameter", &F.bolt_hole_diameter},
-                              std::pair{"counterbore_diameter", &F.counterbore_diameter},
-                              std::pair{"counterbore_depth", &F.counterbore_depth}}) {
-        if (fl[key]) *ptr = number(fl[key], std::string("finger.flat.") + key, "mm");
-      }
-      if (fl["bolts_lateral"]) F.bolts_lateral = static_cast<int>(integer(fl["bolts_lateral"], "finger.flat.bolts_lateral"));
-      if (fl["bolts_depth"]) F.bolts_depth = static_cast<int>(integer(fl["bolts_depth"], "finger.flat.bolts_depth"));
-    }
-    if (const YAML::Node d = n["d_f"]) {
-      f.d_f.clear();
-      if (d.IsSequence()) {
-        if (d.size() == 0) fail(d, "finger.d_f", "the list is empty; expected at least one spacing (mm)");
-        for (std::size_t i = 0; i < d.size(); ++i) f.d_f.push_back(number(d[i], "finger.d_f[" + std::to_string(i) + "]", "mm"));
-      } else if (d.IsMap()) {
-        f.d_f = range(d, "finger.d_f", "mm").values();
-      } else {
-        fail(d, "finger.d_f", "expected a range {from, to, step} or a list of spacings (mm), found " + kind(d));
-      }
-    }
-    if (n["d_f_max"]) f.d_f_max = optional_number(n["d_f_max"], "finger.d_f_max", "mm");
-    if (n["tip_depth"]) f.tip_depth = number(n["tip_depth"], "finger.tip_depth", "mm");
-    if (n["contact_tolerance"]) f.contact_tolerance = number(n["contact_tolerance"], "finger.contact_tolerance", "mm");
-    if (n["point_cloud_radius"]) f.point_cloud_radius = number(n["point_cloud_radius"], "finger.point_cloud_radius", "mm");
+      const auto [g, key] = detail::split_field_name(name);
+      const std::string k = group.empty() ? (g.empty() ? key : g) : (g == group ? key : "");
+      if (!k.empty() && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+    };
+    S::fields(add);
+    return out;
   }
 
-  void gripper(const YAML::Node& n, GripperSettings& g) const {
-    if (n.IsNull()) return;
-    expect_map(n, "gripper");
-    keys(n, "gripper", {"force", "opening"});
-    if (n["force"]) g.force = number(n["force"], "gripper.force", "N per finger");
-    if (const YAML::Node o = n["opening"]) {
-      expect_map(o, "gripper.opening");
-      keys(o, "gripper.opening", {"min", "max"});
-      g.opening_min = optional_number(o["min"], "gripper.opening.min", "mm");
-      g.opening_max = optional_number(o["max"], "gripper.opening.max", "mm");
-    }
-  }
-
-  void quality(const YAML::Node& n, QualitySettings& q) const {
-    expect_map(n, "quality");
-    keys(n, "quality", {"weights", "robustness", "seed", "gravity"});
-    if (const YAML::Node w = n["weights"]) {
-      expect_map(w, "quality.weights");
-      keys(w, "quality.weights", {"fc", "com", "r", "v"});
-      if (w["fc"]) q.weights.fc = number(w["fc"], "quality.weights.fc", "weight");
-      if (w["com"]) q.weights.com = number(w["com"], "quality.weights.com", "weight");
-      if (w["r"]) q.weights.r = number(w["r"], "quality.weights.r", "weight");
-      if (w["v"]) q.weights.v = number(w["v"], "quality.weights.v", "weight");
-    }
-    if (const YAML::Node r = n["robustness"]) {
-      expect_map(r, "quality.robustness");
-      keys(r, "quality.robustness", {"samples", "sigma_theta", "sigma_y", "alpha"});
-      if (r["samples"]) {
-        const long long k = integer(r["samples"], "quality.robustness.samples");
-        if (k < 1 || k > 100000) fail(r["samples"], "quality.robustness.samples", "expected 1 to 100000, found " + std::to_string(k));
-        q.robustness.samples = static_cast<int>(k);
+  template <Described S>
+  void fill(const YAML::Node& n, const std::string& field, S& s) const {
+    std::set<std::string> groups_checked;
+    auto read = [&]<class T>(const char* name, T S::*m, const FieldInfo& info) {
+      if constexpr (Described<T>) {
+        if (info.inline_in_file) {
+          fill(n, field, s.*m);
+          return;
+        }
       }
-      if (r["sigma_theta"]) q.robustness.sigma_theta = number(r["sigma_theta"], "quality.robustness.sigma_theta", "rad");
-      if (r["sigma_y"]) q.robustness.sigma_y = number(r["sigma_y"], "quality.robustness.sigma_y", "mm");
-      if (r["alpha"]) q.robustness.alpha = number(r["alpha"], "quality.robustness.alpha", "threshold");
-    }
-    if (n["seed"]) {
-      const long long s = integer(n["seed"], "quality.seed");
-      if (s < 0) fail(n["seed"], "quality.seed", "expected a whole number ≥ 0, found " + std::to_string(s));
-      q.seed = static_cast<std::uint64_t>(s);
-    }
-    if (n["gravity"]) q.gravity = number(n["gravity"], "quality.gravity", "m/s²");
+      const auto [group, key] = detail::split_field_name(name);
+      if (group.empty()) {
+        if (const YAML::Node x = n[key]) value(x, field + "." + key, s.*m, info);
+        return;
+      }
+      const YAML::Node g = n[group];
+      if (!g) return;
+      const std::string gf = field + "." + group;
+      if (groups_checked.insert(group).second) {
+        expect_map(g, gf);
+        keys(g, gf, file_keys<S>(group));
+      }
+      if (const YAML::Node x = g[key]) value(x, gf + "." + key, s.*m, info);
+    };
+    S::fields(read);
   }
 
-  void baseline(const YAML::Node& n, BaselineSettings& b) const {
-    expect_map(n, "baseline");
-    keys(n, "baseline", {"cone_edges", "torque_scale"});
-    if (n["cone_edges"]) {
-      const long long m = integer(n["cone_edges"], "baseline.cone_edges");
-      if (m < 3 || m > 64) fail(n["cone_edges"], "baseline.cone_edges", "expected 3 to 64, found " + std::to_string(m));
-      b.cone_edges = static_cast<int>(m);
+  void value(const YAML::Node& n, const std::string& field, double& v, const FieldInfo& info) const {
+    v = number(n, field, info.unit);
+  }
+  void value(const YAML::Node& n, const std::string& field, std::optional<double>& v, const FieldInfo& info) const {
+    v = optional_number(n, field, info.unit);
+  }
+  void value(const YAML::Node& n, const std::string& field, int& v, const FieldInfo& info) const {
+    const long long k = integer(n, field);
+    if (k < info.min || k > info.max) {
+      fail(n, field, "expected " + std::to_string(info.min) + " to " + std::to_string(info.max) + ", found " +
+                         std::to_string(k));
     }
-    if (n["torque_scale"]) b.torque_scale = optional_number(n["torque_scale"], "baseline.torque_scale", "mm");
+    v = static_cast<int>(k);
+  }
+  void value(const YAML::Node& n, const std::string& field, std::uint64_t& v, const FieldInfo&) const {
+    const long long k = integer(n, field);
+    if (k < 0) fail(n, field, "expected a whole number ≥ 0, found " + std::to_string(k));
+    v = static_cast<std::uint64_t>(k);
+  }
+  void value(const YAML::Node& n, const std::string& field, std::string& v, const FieldInfo& info) const {
+    v = text(n, field);
+    if (info.choices.empty() || std::find(info.choices.begin(), info.choices.end(), v) != info.choices.end()) return;
+    std::string expected;
+    for (std::size_t i = 0; i < info.choices.size(); ++i) {
+      if (i > 0) expected += i + 1 == info.choices.size() ? " or " : ", ";
+      expected += std::string("'") + info.choices[i] + "'";
+    }
+    fail(n, field, "expected " + expected + ", found '" + v + "'");
+  }
+  void value(const YAML::Node& n, const std::string& field, RangeSpec& v, const FieldInfo& info) const {
+    v = range(n, field, info.unit);
+  }
+  // A list of numbers, or a range {from, to, step} of them.
+  void value(const YAML::Node& n, const std::string& field, std::vector<double>& v, const FieldInfo& info) const {
+    const std::string unit = info.unit;
+    v.clear();
+    if (n.IsSequence()) {
+      if (n.size() == 0) {
+        fail(n, field, "the list is empty; expected at least one " + std::string(info.item) + " (" + unit + ")");
+      }
+      for (std::size_t i = 0; i < n.size(); ++i) v.push_back(number(n[i], field + "[" + std::to_string(i) + "]", info.unit));
+    } else if (n.IsMap()) {
+      v = range(n, field, info.unit).values();
+    } else {
+      fail(n, field, "expected a range {from, to, step} or a list of " + std::string(info.item) + "s (" + unit +
+                         "), found " + kind(n));
+    }
+  }
+  template <Described S>
+  void value(const YAML::Node& n, const std::string& field, S& s, const FieldInfo& info) const {
+    section(n, field, s, info);
   }
 
   void tessellation(const YAML::Node& n, ReadOptions& t) const {
@@ -382,11 +383,8 @@ class Reader {
 }  // namespace
 
 void Job::validate() const {
-  grasp_space.validate("grasp_space");
-  finger.validate("finger");
-  gripper.validate("gripper");
-  quality.validate("quality");
-  baseline.validate("baseline");
+  auto validate_section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) { (this->*m).validate(name); };
+  Job::sections(validate_section);
   if (parts.empty()) throw InputError("parts: a job needs at least one part");
   std::set<std::string> names;
   auto g = [](double v) {

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/fields_json.hpp"
 #include "fingerforge/core/random_stream.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/store/store.hpp"
@@ -60,37 +61,14 @@ json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json job_settings_json(const Job& job) {
   json j;
-  const auto range = [](const RangeSpec& r) { return json{{"from", r.from}, {"to", r.to}, {"step", r.step}}; };
-  j["grasp_space"] = {{"depth", job.grasp_space.depth}, {"theta", range(job.grasp_space.theta)},
-                      {"y_o", range(job.grasp_space.y_o)}};
-  j["finger"] = {{"d_f", job.finger.d_f},
-                 {"d_f_max", job.finger.effective_d_f_max()},
-                 {"tip_depth", job.finger.tip_depth},
-                 {"contact_tolerance", job.finger.contact_tolerance},
-                 {"point_cloud_radius", job.finger.point_cloud_radius}};
-  const FingerShapeSettings& sh = job.finger.shape;
-  j["finger"]["shape"] = {{"tip_radius", sh.tip_radius}, {"tip_height", sh.tip_height}, {"base_length", sh.base_length},
-                          {"base_width", sh.base_width}, {"base_height", sh.base_height}, {"mount", sh.mount},
-                          {"flat", {{"plate_thickness", sh.flat.plate_thickness}, {"plate_depth", sh.flat.plate_depth},
-                                    {"bolts_lateral", sh.flat.bolts_lateral}, {"bolts_depth", sh.flat.bolts_depth},
-                                    {"bolt_pitch_lateral", sh.flat.bolt_pitch_lateral},
-                                    {"bolt_pitch_depth", sh.flat.bolt_pitch_depth},
-                                    {"bolt_hole_diameter", sh.flat.bolt_hole_diameter},
-                                    {"counterbore_diameter", sh.flat.counterbore_diameter},
-                                    {"counterbore_depth", sh.flat.counterbore_depth}}}};
+  auto section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) { j[name] = fields_to_json(job.*m); };
+  Job::sections(section);
+  // The values in force: the standard grasp's spacing, and under physical an unset opening
+  // bound is the Franka Hand's stroke.
+  j["finger"]["d_f_max"] = job.finger.effective_d_f_max();
+  j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
+                             {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
   j["method"] = method_name(job.method);
-  // The opening in force (under physical an unset bound is the Franka Hand's stroke).
-  j["gripper"] = {{"opening", {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
-                               {"max", opt_json(job.gripper.effective_opening_max(job.method))}}},
-                  {"force", job.gripper.force}};
-  const QualityWeights& w = job.quality.weights;
-  const RobustnessSettings& r = job.quality.robustness;
-  j["quality"] = {{"weights", {{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}}},
-                  {"robustness",
-                   {{"samples", r.samples}, {"sigma_theta", r.sigma_theta}, {"sigma_y", r.sigma_y}, {"alpha", r.alpha}}},
-                  {"seed", job.quality.seed},
-                  {"gravity", job.quality.gravity}};
-  j["baseline"] = {{"cone_edges", job.baseline.cone_edges}, {"torque_scale", opt_json(job.baseline.torque_scale)}};
   j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
                        {"angular_deflection", job.tessellation.angular_deflection_rad}};
   json parts = json::array();

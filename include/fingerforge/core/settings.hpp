@@ -1,12 +1,15 @@
 #pragma once
-// The settings of a design job (SPEC §1–§8 defaults), as plain structs with defaults and a
-// validate() that names the field (CONVENTIONS habit 6). A user's value is never clamped
-// or rescaled silently.
+// The settings of a design job (SPEC §1–§8 defaults), as plain structs with defaults, one
+// field list each (fields(), core/fields.hpp: the job file's keys and the run's settings JSON)
+// and a validate() that names the field (CONVENTIONS habit 6). A user's value is never
+// clamped or rescaled silently.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "fingerforge/core/fields.hpp"
 
 namespace fingerforge {
 
@@ -22,12 +25,21 @@ enum class Method : std::uint8_t { paper = 0, physical = 1 };
 inline constexpr double kTipEdgeMargin = 1.0;  // mm
 inline constexpr double kTipGapMin = 0.4;      // mm
 
+// The finger mounts a job may name (finger.mount).
+inline constexpr const char* kFingerMounts[] = {"franka", "flat"};
+
 // {from a, to b, step h}: the values a + i·h, i = 0 … ⌊(b − a)/h + 1e-9⌋ (SPEC §2),
 // computed, never accumulated.
 struct RangeSpec {
   double from = 0.0;
   double to = 0.0;
   double step = 1.0;
+  template <class V>
+  static void fields(V& v) {
+    v("from", &RangeSpec::from, {});
+    v("to", &RangeSpec::to, {});
+    v("step", &RangeSpec::step, {});
+  }
   void validate(const std::string& field) const;
   [[nodiscard]] std::vector<double> values() const;
 };
@@ -36,6 +48,13 @@ struct GraspSpaceSettings {
   double depth = 5.0;                      // δ, mm below z_top (SPEC §1)
   RangeSpec theta{0.0, 6.2, 0.1};          // rad (Table 3)
   RangeSpec y_o{-10.0, 10.0, 1.0};         // mm
+  template <class V>
+  static void fields(V& v) {
+    using S = GraspSpaceSettings;
+    v("depth", &S::depth, {.unit = "mm", .doc = "mm below the part's top: the contact plane"});
+    v("theta", &S::theta, {.unit = "rad", .doc = "rad, 'to' included"});
+    v("y_o", &S::y_o, {.unit = "mm", .doc = "mm, lateral offset of the gripping axis"});
+  }
   void validate(const std::string& field) const;
 };
 
@@ -54,7 +73,31 @@ struct FingerShapeSettings {
     int bolts_lateral = 2, bolts_depth = 1;
     double bolt_pitch_lateral = 20.0, bolt_pitch_depth = 6.0;
     double bolt_hole_diameter = 3.4, counterbore_diameter = 6.5, counterbore_depth = 3.5;
+    template <class V>
+    static void fields(V& v) {
+      using S = Flat;
+      v("plate_thickness", &S::plate_thickness, {.unit = "mm", .doc = "mm, the mounting plate"});
+      v("plate_depth", &S::plate_depth, {.unit = "mm", .doc = "mm, the plate along the approach"});
+      v("bolts_lateral", &S::bolts_lateral, {.doc = "bolts along the tip row"});
+      v("bolts_depth", &S::bolts_depth, {.doc = "bolts along the approach"});
+      v("bolt_pitch_lateral", &S::bolt_pitch_lateral, {.unit = "mm", .doc = "mm between bolts along the tip row"});
+      v("bolt_pitch_depth", &S::bolt_pitch_depth, {.unit = "mm", .doc = "mm between bolts along the approach"});
+      v("bolt_hole_diameter", &S::bolt_hole_diameter, {.unit = "mm", .doc = "mm"});
+      v("counterbore_diameter", &S::counterbore_diameter, {.unit = "mm", .doc = "mm"});
+      v("counterbore_depth", &S::counterbore_depth, {.unit = "mm", .doc = "mm"});
+    }
   } flat;
+  template <class V>
+  static void fields(V& v) {
+    using S = FingerShapeSettings;
+    v("tip_radius", &S::tip_radius, {.unit = "mm", .doc = "mm, printable finger: half-cylinder tips"});
+    v("tip_height", &S::tip_height, {.unit = "mm", .doc = "mm, centred on the contact plane"});
+    v("base_length", &S::base_length, {.unit = "mm", .doc = "mm, along the tip row"});
+    v("base_width", &S::base_width, {.unit = "mm", .doc = "mm, plate behind the base face"});
+    v("base_height", &S::base_height, {.unit = "mm", .doc = "mm, tips' bottom to the mount datum"});
+    v("mount", &S::mount, {.doc = "franka | flat", .choices = kFingerMounts});
+    v("flat", &S::flat, {.doc = "the flat mount's plate and bolts"});
+  }
   // The tip spacings this shape can carry (issue 13): two tips of tip_radius with
   // kTipEdgeMargin of base beyond each fit on base_length, and leave kTipGapMin between them.
   [[nodiscard]] double max_d_f() const { return base_length - 2.0 * tip_radius - 2.0 * kTipEdgeMargin; }
@@ -68,6 +111,16 @@ struct FingerSettings {
   double contact_tolerance = 0.1;          // τ, mm (§5.1)
   double point_cloud_radius = 0.5;         // r_pc, mm (SPEC §3)
   FingerShapeSettings shape;               // the printable finger (issue 6)
+  template <class V>
+  static void fields(V& v) {
+    using S = FingerSettings;
+    v("d_f", &S::d_f, {.unit = "mm", .doc = "mm, tip spacing of finger 2; a range or a list", .item = "spacing"});
+    v("d_f_max", &S::d_f_max, {.unit = "mm", .doc = "mm, the standard grasp's spacing; null: the largest d_f"});
+    v("tip_depth", &S::tip_depth, {.unit = "mm", .doc = "h_t, mm"});
+    v("contact_tolerance", &S::contact_tolerance, {.unit = "mm", .doc = "tau, mm"});
+    v("point_cloud_radius", &S::point_cloud_radius, {.unit = "mm", .doc = "r_pc, mm (point-cloud parts)"});
+    v("shape", &S::shape, {.doc = "the printable finger (docs/fingers.md)", .inline_in_file = true});
+  }
   [[nodiscard]] static std::vector<double> default_d_f();  // 5, 7, …, 33
   [[nodiscard]] double effective_d_f_max() const;
   void validate(const std::string& field) const;
@@ -81,6 +134,13 @@ struct GripperSettings {
   std::optional<double> opening_max;
   double force = 70.0;                     // N per finger, the continuous grip force (§11.1)
   static constexpr double kPhysicalOpeningMin = 0.0, kPhysicalOpeningMax = 80.0;
+  template <class V>
+  static void fields(V& v) {
+    using S = GripperSettings;
+    v("force", &S::force, {.unit = "N per finger", .doc = "N per finger, the continuous grip force"});
+    v("opening.min", &S::opening_min, {.unit = "mm", .doc = "mm; null: 0 under physical, no check under paper"});
+    v("opening.max", &S::opening_max, {.unit = "mm", .doc = "mm; null: 80 under physical, no check under paper"});
+  }
   [[nodiscard]] std::optional<double> effective_opening_min(Method m) const {
     return m == Method::physical ? std::optional<double>(opening_min.value_or(kPhysicalOpeningMin)) : opening_min;
   }
@@ -92,6 +152,14 @@ struct GripperSettings {
 
 struct QualityWeights {
   double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
+  template <class V>
+  static void fields(V& v) {
+    using S = QualityWeights;
+    v("fc", &S::fc, {.unit = "weight", .doc = "of Q_fc"});
+    v("com", &S::com, {.unit = "weight", .doc = "of Q_com"});
+    v("r", &S::r, {.unit = "weight", .doc = "of Q_r"});
+    v("v", &S::v, {.unit = "weight", .doc = "of Q_v"});
+  }
   // ≥ 0 and summing to 1 within 1e-9 (SPEC §6); InputError naming the weights otherwise.
   void validate(const std::string& field) const;
 };
@@ -101,6 +169,14 @@ struct RobustnessSettings {
   double sigma_theta = 0.05;    // rad
   double sigma_y = 0.5;         // mm
   double alpha = 0.4;           // Q_fc threshold
+  template <class V>
+  static void fields(V& v) {
+    using S = RobustnessSettings;
+    v("samples", &S::samples, {.doc = "k, perturbed poses per grasp", .min = 1, .max = 100000});
+    v("sigma_theta", &S::sigma_theta, {.unit = "rad", .doc = "rad"});
+    v("sigma_y", &S::sigma_y, {.unit = "mm", .doc = "mm"});
+    v("alpha", &S::alpha, {.unit = "threshold", .doc = "the Q_fc threshold"});
+  }
   void validate(const std::string& field) const;
 };
 
@@ -109,12 +185,26 @@ struct QualitySettings {
   RobustnessSettings robustness;
   std::uint64_t seed = 0;
   double gravity = 9.81;        // m/s², for M_G (SPEC §8)
+  template <class V>
+  static void fields(V& v) {
+    using S = QualitySettings;
+    v("weights", &S::weights, {.doc = ">= 0, summing to 1"});
+    v("robustness", &S::robustness, {.doc = "Q_r (SPEC §6)"});
+    v("seed", &S::seed, {.doc = "the Q_r stream's seed, a whole number >= 0"});
+    v("gravity", &S::gravity, {.unit = "m/s²", .doc = "m/s^2, for M_G"});
+  }
   void validate(const std::string& field) const;
 };
 
 struct BaselineSettings {
   int cone_edges = 8;                      // m (SPEC §8)
   std::optional<double> torque_scale;      // ρ, mm; default each part's standard-grasp radius
+  template <class V>
+  static void fields(V& v) {
+    using S = BaselineSettings;
+    v("cone_edges", &S::cone_edges, {.doc = "m, friction cone edges", .min = 3, .max = 64});
+    v("torque_scale", &S::torque_scale, {.unit = "mm", .doc = "mm; null: each part's standard-grasp radius"});
+  }
   void validate(const std::string& field) const;
 };
 

@@ -42,6 +42,17 @@ struct Job {
   ReadOptions tessellation;      // CAD import defaults for every part
   std::vector<PartSpec> parts;
 
+  // The job file's settings sections, in file order (method, tessellation and parts aside):
+  // the reader, validate() and the run's settings JSON go through them (core/fields.hpp).
+  template <class V>
+  static void sections(V& v) {
+    v("grasp_space", &Job::grasp_space, {});
+    v("finger", &Job::finger, {});
+    v("gripper", &Job::gripper, {.null_is_default = true});
+    v("quality", &Job::quality, {});
+    v("baseline", &Job::baseline, {});
+  }
+
   // Every setting, and the parts: unique names, 0 < µ ≤ kMaxFriction, 0 < mass ≤ kMaxPartMassG.
   void validate() const;
 };
