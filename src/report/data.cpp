@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/fields_json.hpp"
 #include "fingerforge/core/settings.hpp"
 
 namespace fingerforge::report {
@@ -74,14 +75,6 @@ Weights weights(const json& j) {
   return w;
 }
 
-std::vector<double> range_values(const json& j) {
-  RangeSpec r;
-  r.from = j.at("from").get<double>();
-  r.to = j.at("to").get<double>();
-  r.step = j.at("step").get<double>();
-  return r.values();
-}
-
 // A value as the settings table shows it: numbers with up to 10 significant digits.
 std::string value_text(const json& v) {
   if (v.is_null()) return "not set";
@@ -121,6 +114,185 @@ std::string job_relative(const std::string& file, const std::string& job_path) {
   return rel.generic_string();
 }
 
+// The job settings the report draws with, read through the settings' field lists
+// (core/fields_json.hpp): a key a run stored before it existed reads as its default.
+void read_settings(const json& settings, ReportData& d) {
+  GraspSpaceSettings grasp_space;
+  fields_from_json(settings.at("grasp_space"), grasp_space, "settings.grasp_space");
+  d.theta = grasp_space.theta.values();
+  d.y_o = grasp_space.y_o.values();
+  QualitySettings quality;
+  fields_from_json(settings.at("quality"), quality, "settings.quality");
+  const QualityWeights& w = quality.weights;
+  d.weights = {w.fc, w.com, w.r, w.v};
+  d.gravity = quality.gravity;
+  if (settings.value("method", std::string("paper")) == "physical") d.checks = {1, 2, 6, 4, 5};
+  FingerSettings finger;
+  fields_from_json(settings.at("finger"), finger, "settings.finger");
+  d.finger.tip_depth = finger.tip_depth;
+  d.finger.tip_radius = finger.shape.tip_radius;
+  d.finger.base_length = finger.shape.base_length;
+  d.finger.base_width = finger.shape.base_width;
+  flatten(settings, "", d.settings);
+}
+
+void read_finger_files(const store::ResultsStore& db, std::int64_t run_id, ReportData& d) {
+  // The printable fingers, when the run wrote them.
+  if (const auto png = db.attachment(run_id, "fingers/preview.png")) {
+    FingerFilesRecord f;
+    f.preview_png = *png;
+    if (const auto fj = db.attachment(run_id, "fingers/fingers.json")) {
+      const json m = json::parse(*fj);
+      const json& ds = m.at("design");
+      f.d_f = ds.at("d_f_mm").get<double>();
+      f.tip_depth = ds.at("tip_depth_mm").get<double>();
+      f.mount = ds.value("mount", "");
+      const json& fl = m.at("fingers");
+      for (std::size_t i = 0; i < 2 && i < fl.size(); ++i) f.volume[i] = fl.at(i).at("volume_mm3").get<double>();
+      if (fl.size() == 2) {
+        const json& meas = fl.at(1).at("measured_on_mesh");
+        f.measured_tip_distance = meas.at("tip_distance_mm").get<double>();
+        f.measured_tip_depth = meas.at("tip_depth_mm").get<double>();
+      }
+    }
+    d.finger_files = std::move(f);
+  }
+}
+
+// Parts: the store's records (section, warnings, pose rows) in job order, with the run's numbers.
+void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& r, ReportData& d) {
+  const std::string where = db.path().string();
+  const json& settings = r.at("settings");
+  const std::vector<std::int64_t> ids = db.run_parts(run_id);
+  const json& parts = r.at("parts");
+  if (ids.size() != parts.size()) {
+    throw InputError(where + ": run " + std::to_string(run_id) + " lists " + std::to_string(ids.size()) +
+                     " parts in run_parts but " + std::to_string(parts.size()) + " in its result");
+  }
+  const json& designs = r.at("designs");
+  std::map<std::int64_t, std::size_t> design_of, theta_of, y_of;
+  std::vector<double> d_f;
+  for (const json& dj : designs) d_f.push_back(dj.at("d_f").get<double>());
+  for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(store::quantize(d_f[i]), i);
+  for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(store::quantize(d.theta[i]), i);
+  for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(store::quantize(d.y_o[i]), i);
+  for (std::size_t pi = 0; pi < ids.size(); ++pi) {
+    const auto rec = db.part(ids[pi]);
+    if (!rec) throw InputError(where + ": part " + std::to_string(ids[pi]) + " of run " + std::to_string(run_id) + " is missing");
+    const json& pj = parts.at(pi);
+    PartData p;
+    p.name = rec->name;
+    p.file = job_relative(pj.value("file", rec->file), d.run.job_path);
+    p.mass_g = pj.at("mass").get<double>();
+    p.friction = pj.at("friction").get<double>();
+    p.volume = pj.value("volume", 0.0);
+    p.z_top = pj.at("z_top").get<double>();
+    p.z_c = pj.at("z_c").get<double>();
+    p.bbox_min = vec3(pj.at("bbox").at("min"));
+    p.bbox_max = vec3(pj.at("bbox").at("max"));
+    p.v_std = opt_num(pj, "v_std");
+    if (const auto sp = settings.find("parts"); sp != settings.end() && sp->is_array() && pi < sp->size()) {
+      const json& js = sp->at(pi);
+      p.units = js.value("units", "");
+      p.up = js.value("up", "");
+      p.scale = js.value("scale", 1.0);  // written only when not 1
+      if (const auto r = js.find("rotate_deg"); r != js.end() && r->is_array() && r->size() == 3) p.rotate_deg = vec3(*r);
+    }
+    const json w = rec->warnings_json.empty() ? json::array() : json::parse(rec->warnings_json);
+    for (const json& x : w) p.warnings.push_back({x.value("code", ""), x.value("message", "")});
+    for (std::size_t k = 0; k + 3 < rec->section.size(); k += 4) {
+      p.section.push_back({rec->section[k], rec->section[k + 1], rec->section[k + 2], rec->section[k + 3]});
+    }
+    p.poses.assign(d_f.size(), std::vector<PoseCell>(d.pose_count()));
+    for (const store::PoseRow& row : db.rows(ids[pi])) {
+      const auto a = design_of.find(row.d_q), b = theta_of.find(row.theta_q), c = y_of.find(row.y_q);
+      if (a == design_of.end() || b == theta_of.end() || c == y_of.end()) continue;  // another job's grid
+      PoseCell& cell = p.poses[a->second][b->second * d.y_o.size() + c->second];
+      cell.present = true;
+      cell.check = row.check;
+      cell.q_net = row.q_net;
+    }
+    d.parts.push_back(std::move(p));
+  }
+}
+
+void read_designs(const json& r, ReportData& d) {
+  const json& designs = r.at("designs");
+  for (const json& dj : designs) {
+    DesignRecord dr;
+    dr.d_f = dj.at("d_f").get<double>();
+    dr.feasible_for_set = dj.at("feasible_for_set").get<bool>();
+    dr.fs = opt_num(dj, "fs");
+    if (const auto w = dj.find("why_infeasible"); w != dj.end() && w->is_string()) dr.why_infeasible = *w;
+    for (const json& pj : dj.at("parts")) {
+      PartDesignRecord pr;
+      pr.feasible = pj.at("feasible_count").get<std::size_t>();
+      const json& rej = pj.at("rejected");
+      for (int c = 1; c < kNumChecks; ++c) pr.rejected[c] = rej.value(kCheckKeys[c], std::size_t{0});
+      if (!pj.at("best").is_null()) pr.best = grasp(pj.at("best"));
+      if (!pj.at("worst").is_null()) pr.worst = grasp(pj.at("worst"));
+      dr.parts.push_back(std::move(pr));
+    }
+    d.designs.push_back(std::move(dr));
+  }
+  if (const json& c = r.at("chosen"); !c.is_null()) {
+    const double chosen_d_f = c.at("d_f").get<double>();
+    for (std::size_t i = 0; i < d.designs.size(); ++i) {
+      if (d.designs[i].d_f == chosen_d_f) d.chosen = i;
+    }
+  }
+  if (const auto w = r.find("why_none"); w != r.end() && w->is_string()) d.why_none = *w;
+}
+
+void read_comparison(const json& r, ReportData& d) {
+  if (const auto c = r.find("comparison"); c != r.end() && !c->is_null()) {
+    ComparisonData cd;
+    const auto rows = [](const json& a) {
+      std::vector<RankedRow> v;
+      for (const json& x : a) {
+        v.push_back({x.at("theta").get<double>(), x.at("y_o").get<double>(), x.at("q_net").get<double>(),
+                     x.at("epsilon").get<double>(), x.at("m_g").get<double>()});
+      }
+      return v;
+    };
+    for (const json& pc : c->at("parts")) cd.parts.push_back({rows(pc.at("by_q_net")), rows(pc.at("by_epsilon"))});
+    cd.mean_m_g_q_net = c->at("mean_m_g_q_net").get<double>();
+    cd.mean_m_g_epsilon = c->at("mean_m_g_epsilon").get<double>();
+    d.comparison = std::move(cd);
+  }
+}
+
+void read_sensitivity(const json& r, ReportData& d) {
+  if (const auto s = r.find("sensitivity"); s != r.end() && !s->is_null()) {
+    SensitivityData sd;
+    sd.step = s->at("step").get<double>();
+    sd.base = weights(s->at("base"));
+    for (const json& v : s->at("variants")) {
+      SensitivityVariantRecord vr;
+      vr.weight = v.at("weight").get<std::string>();
+      vr.delta = v.at("delta").get<double>();
+      vr.weights = weights(v.at("weights"));
+      for (const json& f : v.at("fs")) vr.fs.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
+      if (const json& c = v.at("chosen"); !c.is_null()) {
+        const double cd_f = c.at("d_f").get<double>();
+        for (std::size_t i = 0; i < d.designs.size(); ++i) {
+          if (d.designs[i].d_f == cd_f) vr.chosen = i;
+        }
+      }
+      for (const json& pj : v.at("parts")) {
+        vr.parts.push_back({pj.at("theta").get<double>(), pj.at("y_o").get<double>(), pj.at("q_net").get<double>(),
+                            pj.at("moved").get<bool>()});
+      }
+      sd.variants.push_back(std::move(vr));
+    }
+    for (const json& k : s->at("skipped")) {
+      sd.skipped.push_back({k.at("weight").get<std::string>(), k.at("delta").get<double>(),
+                            k.at("reason").get<std::string>()});
+    }
+    d.sensitivity = std::move(sd);
+  }
+}
+
 }  // namespace
 
 ReportData load_report_data(const store::ResultsStore& db, std::optional<std::int64_t> run_id) {
@@ -145,170 +317,17 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
     throw InputError(where + ": run " + std::to_string(*run_id) + ": its stored result is not valid JSON: " + e.what());
   }
   try {
-    const json& settings = r.at("settings");
-    d.theta = range_values(settings.at("grasp_space").at("theta"));
-    d.y_o = range_values(settings.at("grasp_space").at("y_o"));
-    d.weights = weights(settings.at("quality").at("weights"));
-    d.gravity = settings.at("quality").value("gravity", 9.81);
-    if (settings.value("method", std::string("paper")) == "physical") d.checks = {1, 2, 6, 4, 5};
-    const json& finger = settings.at("finger");
-    d.finger.tip_depth = finger.at("tip_depth").get<double>();
-    // The printable finger's shape (finger.shape, docs/fingers.md) when the run stored it.
-    const json& shape = finger.contains("shape") && finger.at("shape").is_object() ? finger.at("shape") : finger;
-    d.finger.tip_radius = shape.value("tip_radius", d.finger.tip_radius);
-    d.finger.base_length = shape.value("base_length", d.finger.base_length);
-    d.finger.base_width = shape.value("base_width", d.finger.base_width);
-    flatten(settings, "", d.settings);
+    read_settings(r.at("settings"), d);
     if (const auto p = r.find("provenance"); p != r.end()) {
       d.computed_rows = p->value("computed_rows", std::uint64_t{0});
       d.reused_rows = p->value("reused_rows", std::uint64_t{0});
     }
-
-    // The printable fingers, when the run wrote them.
-    if (const auto png = db.attachment(*run_id, "fingers/preview.png")) {
-      FingerFilesRecord f;
-      f.preview_png = *png;
-      if (const auto fj = db.attachment(*run_id, "fingers/fingers.json")) {
-        const json m = json::parse(*fj);
-        const json& ds = m.at("design");
-        f.d_f = ds.at("d_f_mm").get<double>();
-        f.tip_depth = ds.at("tip_depth_mm").get<double>();
-        f.mount = ds.value("mount", "");
-        const json& fl = m.at("fingers");
-        for (std::size_t i = 0; i < 2 && i < fl.size(); ++i) f.volume[i] = fl.at(i).at("volume_mm3").get<double>();
-        if (fl.size() == 2) {
-          const json& meas = fl.at(1).at("measured_on_mesh");
-          f.measured_tip_distance = meas.at("tip_distance_mm").get<double>();
-          f.measured_tip_depth = meas.at("tip_depth_mm").get<double>();
-        }
-      }
-      d.finger_files = std::move(f);
-    }
-
+    read_finger_files(db, *run_id, d);
     d.validation_json = db.attachment(*run_id, "validation.json");
-
-    // Parts: the store's records (section, warnings) in job order, with the run's numbers.
-    const std::vector<std::int64_t> ids = db.run_parts(*run_id);
-    const json& parts = r.at("parts");
-    if (ids.size() != parts.size()) {
-      throw InputError(where + ": run " + std::to_string(*run_id) + " lists " + std::to_string(ids.size()) +
-                       " parts in run_parts but " + std::to_string(parts.size()) + " in its result");
-    }
-    const json& designs = r.at("designs");
-    std::map<std::int64_t, std::size_t> design_of, theta_of, y_of;
-    std::vector<double> d_f;
-    for (const json& dj : designs) d_f.push_back(dj.at("d_f").get<double>());
-    for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(store::quantize(d_f[i]), i);
-    for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(store::quantize(d.theta[i]), i);
-    for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(store::quantize(d.y_o[i]), i);
-    for (std::size_t pi = 0; pi < ids.size(); ++pi) {
-      const auto rec = db.part(ids[pi]);
-      if (!rec) throw InputError(where + ": part " + std::to_string(ids[pi]) + " of run " + std::to_string(*run_id) + " is missing");
-      const json& pj = parts.at(pi);
-      PartData p;
-      p.name = rec->name;
-      p.file = job_relative(pj.value("file", rec->file), run->job_path);
-      p.mass_g = pj.at("mass").get<double>();
-      p.friction = pj.at("friction").get<double>();
-      p.volume = pj.value("volume", 0.0);
-      p.z_top = pj.at("z_top").get<double>();
-      p.z_c = pj.at("z_c").get<double>();
-      p.bbox_min = vec3(pj.at("bbox").at("min"));
-      p.bbox_max = vec3(pj.at("bbox").at("max"));
-      p.v_std = opt_num(pj, "v_std");
-      if (const auto sp = settings.find("parts"); sp != settings.end() && sp->is_array() && pi < sp->size()) {
-        const json& js = sp->at(pi);
-        p.units = js.value("units", "");
-        p.up = js.value("up", "");
-        p.scale = js.value("scale", 1.0);  // written only when not 1
-        if (const auto r = js.find("rotate_deg"); r != js.end() && r->is_array() && r->size() == 3) p.rotate_deg = vec3(*r);
-      }
-      const json w = rec->warnings_json.empty() ? json::array() : json::parse(rec->warnings_json);
-      for (const json& x : w) p.warnings.push_back({x.value("code", ""), x.value("message", "")});
-      for (std::size_t k = 0; k + 3 < rec->section.size(); k += 4) {
-        p.section.push_back({rec->section[k], rec->section[k + 1], rec->section[k + 2], rec->section[k + 3]});
-      }
-      p.poses.assign(d_f.size(), std::vector<PoseCell>(d.pose_count()));
-      for (const store::PoseRow& row : db.rows(ids[pi])) {
-        const auto a = design_of.find(row.d_q), b = theta_of.find(row.theta_q), c = y_of.find(row.y_q);
-        if (a == design_of.end() || b == theta_of.end() || c == y_of.end()) continue;  // another job's grid
-        PoseCell& cell = p.poses[a->second][b->second * d.y_o.size() + c->second];
-        cell.present = true;
-        cell.check = row.check;
-        cell.q_net = row.q_net;
-      }
-      d.parts.push_back(std::move(p));
-    }
-
-    for (const json& dj : designs) {
-      DesignRecord dr;
-      dr.d_f = dj.at("d_f").get<double>();
-      dr.feasible_for_set = dj.at("feasible_for_set").get<bool>();
-      dr.fs = opt_num(dj, "fs");
-      if (const auto w = dj.find("why_infeasible"); w != dj.end() && w->is_string()) dr.why_infeasible = *w;
-      for (const json& pj : dj.at("parts")) {
-        PartDesignRecord pr;
-        pr.feasible = pj.at("feasible_count").get<std::size_t>();
-        const json& rej = pj.at("rejected");
-        for (int c = 1; c < kNumChecks; ++c) pr.rejected[c] = rej.value(kCheckKeys[c], std::size_t{0});
-        if (!pj.at("best").is_null()) pr.best = grasp(pj.at("best"));
-        if (!pj.at("worst").is_null()) pr.worst = grasp(pj.at("worst"));
-        dr.parts.push_back(std::move(pr));
-      }
-      d.designs.push_back(std::move(dr));
-    }
-    if (const json& c = r.at("chosen"); !c.is_null()) {
-      const double chosen_d_f = c.at("d_f").get<double>();
-      for (std::size_t i = 0; i < d.designs.size(); ++i) {
-        if (d.designs[i].d_f == chosen_d_f) d.chosen = i;
-      }
-    }
-    if (const auto w = r.find("why_none"); w != r.end() && w->is_string()) d.why_none = *w;
-
-    if (const auto c = r.find("comparison"); c != r.end() && !c->is_null()) {
-      ComparisonData cd;
-      const auto rows = [](const json& a) {
-        std::vector<RankedRow> v;
-        for (const json& x : a) {
-          v.push_back({x.at("theta").get<double>(), x.at("y_o").get<double>(), x.at("q_net").get<double>(),
-                       x.at("epsilon").get<double>(), x.at("m_g").get<double>()});
-        }
-        return v;
-      };
-      for (const json& pc : c->at("parts")) cd.parts.push_back({rows(pc.at("by_q_net")), rows(pc.at("by_epsilon"))});
-      cd.mean_m_g_q_net = c->at("mean_m_g_q_net").get<double>();
-      cd.mean_m_g_epsilon = c->at("mean_m_g_epsilon").get<double>();
-      d.comparison = std::move(cd);
-    }
-
-    if (const auto s = r.find("sensitivity"); s != r.end() && !s->is_null()) {
-      SensitivityData sd;
-      sd.step = s->at("step").get<double>();
-      sd.base = weights(s->at("base"));
-      for (const json& v : s->at("variants")) {
-        SensitivityVariantRecord vr;
-        vr.weight = v.at("weight").get<std::string>();
-        vr.delta = v.at("delta").get<double>();
-        vr.weights = weights(v.at("weights"));
-        for (const json& f : v.at("fs")) vr.fs.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
-        if (const json& c = v.at("chosen"); !c.is_null()) {
-          const double cd_f = c.at("d_f").get<double>();
-          for (std::size_t i = 0; i < d.designs.size(); ++i) {
-            if (d.designs[i].d_f == cd_f) vr.chosen = i;
-          }
-        }
-        for (const json& pj : v.at("parts")) {
-          vr.parts.push_back({pj.at("theta").get<double>(), pj.at("y_o").get<double>(), pj.at("q_net").get<double>(),
-                              pj.at("moved").get<bool>()});
-        }
-        sd.variants.push_back(std::move(vr));
-      }
-      for (const json& k : s->at("skipped")) {
-        sd.skipped.push_back({k.at("weight").get<std::string>(), k.at("delta").get<double>(),
-                              k.at("reason").get<std::string>()});
-      }
-      d.sensitivity = std::move(sd);
-    }
+    read_parts(db, *run_id, r, d);
+    read_designs(r, d);
+    read_comparison(r, d);
+    read_sensitivity(r, d);
   } catch (const json::exception& e) {
     throw InputError(where + ": run " + std::to_string(*run_id) + ": its stored result lacks what the report needs (" +
                      e.what() + "); was it written by another fingerforge version?");
