@@ -8,6 +8,7 @@
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
+#include "support/job_error.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -19,14 +20,7 @@ std::string part_yaml(const std::string& extra) {
   return "parts:\n  - name: a\n    file: a.stl\n    mass: 30\n" + extra;
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    (void)parse_job(yaml, "job.yaml", "/jobs");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& yaml) { return test::job_error(yaml); }
 
 std::string validate_error(const Job& job) {
   try {

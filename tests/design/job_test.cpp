@@ -3,6 +3,7 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/job.hpp"
+#include "support/job_error.hpp"
 
 namespace fingerforge {
 namespace {
@@ -13,14 +14,7 @@ const char* kMinimal = R"(parts:
     mass: 300
 )";
 
-std::string error_of(const std::string& yaml) {
-  try {
-    (void)parse_job(yaml, "job.yaml", "/jobs");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& yaml) { return test::job_error(yaml); }
 
 TEST(Job, MinimalJobTakesSpecDefaults) {
   const Job job = parse_job(kMinimal, "job.yaml", "/jobs");
