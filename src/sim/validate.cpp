@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/fields_json.hpp"
+#include "fingerforge/core/settings.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/core/random_stream.hpp"
 #include "fingerforge/core/version.hpp"
@@ -45,32 +47,62 @@ json read_json_file(const fs::path& path) {
   }
 }
 
+// The readers of result.json: an InputError naming the file, the place and the key, never
+// nlohmann's own message.
 const json& field(const json& j, const char* key, const std::string& where) {
   if (!j.is_object() || !j.contains(key)) throw InputError(where + ": missing key \"" + key + "\"");
-  return j.at(key);
+  return j[key];
+}
+
+const json& item(const json& a, std::size_t i, const std::string& where) {
+  if (!a.is_array() || i >= a.size()) {
+    throw InputError(where + ": missing item " + std::to_string(i) + " (expected a list of at least " +
+                     std::to_string(i + 1) + ")");
+  }
+  return a[i];
+}
+
+double number(const json& j, const char* key, const std::string& where) {
+  const json& v = field(j, key, where);
+  if (!v.is_number()) throw InputError(where + ": \"" + key + "\": expected a number, found " + v.dump());
+  return v.get<double>();
+}
+
+std::string text(const json& j, const char* key, const std::string& where) {
+  const json& v = field(j, key, where);
+  if (!v.is_string()) throw InputError(where + ": \"" + key + "\": expected a text value, found " + v.dump());
+  return v.get<std::string>();
+}
+
+Vec3 vec3(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number()) {
+    throw InputError(where + ": expected [x, y, z], found " + j.dump());
+  }
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+Vec3 vec3(const json& j, const char* key, const std::string& where) {
+  return vec3(field(j, key, where), where + ": \"" + key + "\"");
 }
 
 LoadOptions load_options(const json& spec, const json& settings, const std::string& where) {
   LoadOptions o;
-  o.units = parse_unit(field(spec, "units", where).get<std::string>(), where + ".units");
+  o.units = parse_unit(text(spec, "units", where), where + ".units");
   o.units_given = true;
-  o.up = parse_up_axis(field(spec, "up", where).get<std::string>(), where + ".up");
-  const json& r = field(spec, "rotate_deg", where);
-  o.rotate_deg = Vec3(r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>());
-  o.scale = spec.value("scale", 1.0);  // written into the settings only when it is not 1
-  if (spec.contains("com") && !spec.at("com").is_null()) {
-    const json& c = spec.at("com");
-    o.com_file = Vec3(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
-  }
+  o.up = parse_up_axis(text(spec, "up", where), where + ".up");
+  o.rotate_deg = vec3(spec, "rotate_deg", where);
+  // Written into the settings only when it is not 1.
+  if (spec.contains("scale")) o.scale = number(spec, "scale", where);
+  if (spec.contains("com") && !spec["com"].is_null()) o.com_file = vec3(spec, "com", where);
   if (settings.contains("tessellation")) {
-    const json& t = settings.at("tessellation");
-    o.read.chordal_deflection_mm = t.value("chordal_deflection", o.read.chordal_deflection_mm);
-    o.read.angular_deflection_rad = t.value("angular_deflection", o.read.angular_deflection_rad);
+    const json& t = settings["tessellation"];
+    const std::string tw = where + ": settings.tessellation";
+    if (t.contains("chordal_deflection")) o.read.chordal_deflection_mm = number(t, "chordal_deflection", tw);
+    if (t.contains("angular_deflection")) o.read.angular_deflection_rad = number(t, "angular_deflection", tw);
   }
   return o;
 }
 
-Vec3 vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 json trial_json(const TrialResult& r) {
   json cycles = json::array();
@@ -270,46 +302,53 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     throw InputError(where + ": the run chose no fingertip design (" + result.value("why_none", std::string("")) +
                      "), so there is nothing to validate");
   }
-  const double d_f = field(chosen, "d_f", where + ": chosen").get<double>();
+  const double d_f = number(chosen, "d_f", where + ": chosen");
   const json& settings = field(result, "settings", where);
   const json& prov = field(result, "provenance", where);
 
   ValidationResult out;
   out.d_f = d_f;
-  out.run_id = options.run_id.value_or(field(prov, "run_id", where + ": provenance").get<std::int64_t>());
+  const json& stored_run_id = field(prov, "run_id", where + ": provenance");
+  if (!stored_run_id.is_number_integer()) {
+    throw InputError(where + ": provenance: \"run_id\": expected a whole number, found " + stored_run_id.dump());
+  }
+  out.run_id = options.run_id.value_or(stored_run_id.get<std::int64_t>());
   out.db = find_run_store(result_dir, prov, options.db);
   auto store = store::ResultsStore::open(out.db);
   check_store_holds_run(*store, out.run_id, result_dir, settings, field(result, "parts", where));
   const std::vector<std::int64_t> part_ids = store->run_parts(out.run_id);
 
-  const json& quality = field(settings, "quality", where + ": settings");
-  const json& robust = field(quality, "robustness", where + ": settings.quality");
-  const std::uint64_t seed = quality.at("seed").get<std::uint64_t>();
-  const double sigma_theta = robust.at("sigma_theta").get<double>();
-  const double sigma_y = robust.at("sigma_y").get<double>();
-  out.samples = vs.samples.value_or(robust.at("samples").get<int>());
-  const json& fset = field(settings, "finger", where + ": settings");
-  const json& shape = field(fset, "shape", where + ": settings.finger");
+  // The run's settings, read through their field lists (core/fields_json.hpp).
+  fingerforge::QualitySettings quality;  // the job's, not grasp::QualitySettings
+  fields_from_json(field(settings, "quality", where + ": settings"), quality, where + ": settings.quality");
+  const std::uint64_t seed = quality.seed;
+  const double sigma_theta = quality.robustness.sigma_theta;
+  const double sigma_y = quality.robustness.sigma_y;
+  out.samples = vs.samples.value_or(quality.robustness.samples);
+  FingerSettings finger;
+  fields_from_json(field(settings, "finger", where + ": settings"), finger, where + ": settings.finger");
   FingerSpec fingers;
   fingers.d_f = d_f;
-  fingers.tip_depth = fset.at("tip_depth").get<double>();
-  fingers.tip_radius = shape.at("tip_radius").get<double>();
-  fingers.tip_height = shape.at("tip_height").get<double>();
-  fingers.base_length = shape.at("base_length").get<double>();
-  fingers.base_width = shape.at("base_width").get<double>();
-  fingers.base_height = shape.at("base_height").get<double>();
-  const double d_f_max = fset.at("d_f_max").get<double>();
-  const json& baseline = settings.contains("baseline") ? settings.at("baseline") : json::object();
+  fingers.tip_depth = finger.tip_depth;
+  fingers.tip_radius = finger.shape.tip_radius;
+  fingers.tip_height = finger.shape.tip_height;
+  fingers.base_length = finger.shape.base_length;
+  fingers.base_width = finger.shape.base_width;
+  fingers.base_height = finger.shape.base_height;
+  const double d_f_max = finger.effective_d_f_max();
+  BaselineSettings baseline;
+  if (settings.contains("baseline")) fields_from_json(settings["baseline"], baseline, where + ": settings.baseline");
 
   const json& parts_info = field(result, "parts", where);
   const json& part_specs = field(settings, "parts", where + ": settings");
   const json& designs = field(result, "designs", where);
   std::size_t di = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    if (std::llround(designs[i].at("d_f").get<double>() * 1e6) == std::llround(d_f * 1e6)) di = i;
+    const double design_d_f = number(designs[i], "d_f", where + ": designs[" + std::to_string(i) + "]");
+    if (std::llround(design_d_f * 1e6) == std::llround(d_f * 1e6)) di = i;
   }
   if (di == designs.size()) throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
-  const json& comparison = result.contains("comparison") ? result.at("comparison") : json(nullptr);
+  const json& comparison = result.contains("comparison") ? result["comparison"] : json(nullptr);
   if (part_ids.size() != parts_info.size()) {
     throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has " +
                      std::to_string(part_ids.size()) + " parts, " + where + " has " +
@@ -325,25 +364,26 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     const json& info = parts_info[j];
     const std::string pw = where + ": parts[" + std::to_string(j) + "]";
     PartValidation& pv = out.parts[j];
-    pv.name = info.at("name").get<std::string>();
-    const json& spec = part_specs.at(j);
-    const fs::path file = spec.at("file").get<std::string>();
+    pv.name = text(info, "name", pw);
+    const json& spec = item(part_specs, j, where + ": settings.parts");
+    const fs::path file = text(spec, "file", pw);
     const Part part = load_part(file, load_options(spec, settings, pw));
     if (part.is_point_cloud) {
       pv.skipped = "a point cloud: it has no volume to simulate";
       continue;
     }
-    const double vol = info.at("volume").get<double>();
-    const Vec3 bmin = vec3(info.at("bbox").at("min")), bmax = vec3(info.at("bbox").at("max"));
+    const double vol = number(info, "volume", pw);
+    const json& bbox = field(info, "bbox", pw);
+    const Vec3 bmin = vec3(bbox, "min", pw + ".bbox"), bmax = vec3(bbox, "max", pw + ".bbox");
     if (std::abs(part.mass.volume - vol) > 1e-6 * std::abs(vol) ||
         (part.bbox_O.min - bmin).cwiseAbs().maxCoeff() > 1e-6 || (part.bbox_O.max - bmax).cwiseAbs().maxCoeff() > 1e-6) {
       throw InputError(file.string() + ": part " + pv.name + " changed since run " + std::to_string(out.run_id) +
                        " (volume " + fmt("%.6f", part.mass.volume) + " mm³, the run had " + fmt("%.6f", vol) +
                        "); run the design again");
     }
-    const double mu = info.at("friction").get<double>();
-    sim_parts[j] = make_sim_part(pv.name, part.mesh_O, info.at("mass").get<double>(), mu, part.mass.inertia_per_density,
-                                 part.mass.volume, info.at("z_c").get<double>(), fingers, vs.collision);
+    const double mu = number(info, "friction", pw);
+    sim_parts[j] = make_sim_part(pv.name, part.mesh_O, number(info, "mass", pw), mu, part.mass.inertia_per_density,
+                                 part.mass.volume, number(info, "z_c", pw), fingers, vs.collision);
     pv.collision = sim_parts[j]->collision;
     pv.prisms = pv.collision.prisms.size();
     pv.slabs = pv.collision.slab_bounds.empty() ? 0 : pv.collision.slab_bounds.size() - 1;
@@ -356,29 +396,31 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     }
     grasp::QualitySettings qs;
     qs.mu = mu;
-    const Vec3 ext = vec3(info.at("bbox").at("extents"));
+    const Vec3 ext = vec3(bbox, "extents", pw + ".bbox");
     qs.bbox = Vec2(ext.x(), ext.y());
     qs.d_f_max = d_f_max;
-    qs.cone_edges = baseline.value("cone_edges", 8);
-    if (baseline.contains("torque_scale") && !baseline.at("torque_scale").is_null()) {
-      qs.torque_scale = baseline.at("torque_scale").get<double>();
+    qs.cone_edges = baseline.cone_edges;
+    if (baseline.torque_scale) {
+      qs.torque_scale = *baseline.torque_scale;
     }
     const grasp::QualityModel qmodel(qs);
 
-    const json& dp = designs[di].at("parts").at(j);
+    const std::string dw = where + ": designs[" + std::to_string(di) + "].parts[" + std::to_string(j) + "]";
+    const json& dp = item(field(designs[di], "parts", where + ": designs[" + std::to_string(di) + "]"), j, dw);
     std::vector<std::pair<std::string, json>> wanted;
-    if (!dp.at("best").is_null()) wanted.emplace_back("chosen", dp.at("best"));
+    if (!field(dp, "best", dw).is_null()) wanted.emplace_back("chosen", dp["best"]);
     if (!vs.chosen_only) {
-      if (comparison.is_object() && comparison.contains("parts") && j < comparison.at("parts").size()) {
-        const json& be = comparison.at("parts").at(j).at("by_epsilon");
-        if (!be.empty()) wanted.emplace_back("best_epsilon", be.at(0));
+      if (comparison.is_object() && comparison.contains("parts") && j < comparison["parts"].size()) {
+        const std::string cw = where + ": comparison.parts[" + std::to_string(j) + "]";
+        const json& be = field(comparison["parts"][j], "by_epsilon", cw);
+        if (be.is_array() && !be.empty()) wanted.emplace_back("best_epsilon", be[0]);
       }
-      if (!dp.at("worst").is_null()) wanted.emplace_back("worst", dp.at("worst"));
+      if (!field(dp, "worst", dw).is_null()) wanted.emplace_back("worst", dp["worst"]);
     }
     for (const auto& [role, g] : wanted) {
       GraspValidation gv;
       gv.role = role;
-      gv.pose = {g.at("theta").get<double>(), g.at("y_o").get<double>()};
+      gv.pose = {number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)};
       const auto it = rows.find({store::quantize(gv.pose.theta), store::quantize(gv.pose.y_o)});
       if (it == rows.end() || !it->second.has_contacts) {
         throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
@@ -453,10 +495,16 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   });
   for (std::size_t i = 0; i < tasks.size(); ++i) out.parts[tasks[i].part].grasps[tasks[i].grasp].seconds += task_seconds[i];
   if (options.mjcf_dir) {
-    fs::create_directories(*options.mjcf_dir);
+    std::error_code ec;
+    fs::create_directories(*options.mjcf_dir, ec);
+    if (ec) throw InputError(options.mjcf_dir->string() + ": cannot create the folder for --write-mjcf: " + ec.message());
     for (std::size_t j = 0; j < np; ++j) {
       if (!models[j]) continue;
-      std::ofstream(*options.mjcf_dir / (out.parts[j].name + ".xml"), std::ios::binary) << models[j]->mjcf();
+      const fs::path file = *options.mjcf_dir / (out.parts[j].name + ".xml");
+      std::ofstream f(file, std::ios::binary);
+      f << models[j]->mjcf();
+      f.close();
+      if (!f) throw InputError(file.string() + ": cannot write the MuJoCo model (--write-mjcf)");
     }
   }
 
