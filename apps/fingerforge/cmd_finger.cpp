@@ -23,10 +23,9 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
 namespace {
 
 struct FingerArgs {
-#ifdef FINGERFORGE_HAVE_OCCT
-  FingerDesign design;  // the options write straight into it: one field list, one set of defaults
-#else
   double d_f = 0.0;
+#ifdef FINGERFORGE_HAVE_OCCT
+  FingerSettings finger;  // the options write straight into it: the job's field list and defaults
 #endif
   std::string mount = "franka";
   double grasp_depth = -1.0;
@@ -36,11 +35,12 @@ struct FingerArgs {
 
 #ifdef FINGERFORGE_HAVE_OCCT
 void run_finger(const FingerArgs& a) {
-  FingerDesign d = a.design;
+  if (!parse_mount(a.mount)) throw InputError("--mount: expected 'franka' or 'flat', found '" + a.mount + "'");
+  FingerSettings finger = a.finger;
+  finger.shape.mount = a.mount;
+  FingerDesign d;
+  d.shape = finger_shape(finger, a.d_f);
   if (a.grasp_depth >= 0.0) d.grasp_depth = a.grasp_depth;
-  const auto mount = parse_mount(a.mount);
-  if (!mount) throw InputError("--mount: expected 'franka' or 'flat', found '" + a.mount + "'");
-  d.geometry.mount = *mount;
   FingerWriteOptions opt;
   opt.preview = !a.no_preview;
   const FingerFiles files = write_fingers(d, a.out, opt);
@@ -51,8 +51,9 @@ void run_finger(const FingerArgs& a) {
     if (f.measured.tip_offsets_mm.size() > 1) std::printf(", tip distance %.4f mm", f.measured.tip_distance_mm);
     std::printf(")\n");
   }
-  std::printf("fingers for d_f = %g mm, h_t = %g mm (mount %s, datum %g mm above the contact plane) in %s\n", d.d_f,
-              d.tip_depth, mount_name(d.geometry.mount), d.geometry.datum_height(), files.dir.string().c_str());
+  std::printf("fingers for d_f = %g mm, h_t = %g mm (mount %s, datum %g mm above the contact plane) in %s\n",
+              d.shape.d_f, d.shape.tip_depth, mount_name(d.shape.mount), d.shape.datum_height(),
+              files.dir.string().c_str());
 }
 #endif
 
@@ -63,11 +64,9 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
   if (!run.result.chosen) return false;
 #ifdef FINGERFORGE_HAVE_OCCT
   FingerDesign d;
-  d.d_f = run.result.designs[*run.result.chosen];
-  d.tip_depth = run.job.finger.tip_depth;
   d.grasp_depth = run.job.grasp_space.depth;
   try {
-    d.geometry = finger_geometry(run.job.finger.shape);
+    d.shape = finger_shape(run.job.finger, run.result.designs[*run.result.chosen]);
     const FingerFiles files = write_fingers(d, out_dir);
     // The preview and the manifest go into the store with the run, so that the report
     // (drawn from the store alone) shows them and a re-drawn report is the same.
@@ -79,7 +78,7 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
       }
     }
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", d.d_f);
+    std::snprintf(buf, sizeof buf, "%g", d.shape.d_f);
     line = "fingers for d_f = " + std::string(buf) + " mm (finger1, finger2 as STEP, STL, 3MF; preview.png) in " +
            files.dir.string();
     return true;
@@ -99,11 +98,10 @@ void add_finger_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "finger", "Write the printable finger pair for one design: finger1/finger2 as STEP, STL and 3MF, and a preview");
 #ifdef FINGERFORGE_HAVE_OCCT
-  FingerDesign& d = a->design;
-  FingerGeometry& g = d.geometry;
-  FlatMountSettings& f = g.flat;
-  cmd->add_option("--d-f", d.d_f, "tip distance d_f on finger 2, centre to centre (mm)")->required();
-  cmd->add_option("--tip-depth", d.tip_depth, "h_t: how far the tips stand proud of the base face (mm)")
+  FingerShapeSettings& g = a->finger.shape;
+  FlatMount& f = g.flat;
+  cmd->add_option("--d-f", a->d_f, "tip distance d_f on finger 2, centre to centre (mm)")->required();
+  cmd->add_option("--tip-depth", a->finger.tip_depth, "h_t: how far the tips stand proud of the base face (mm)")
       ->capture_default_str();
   cmd->add_option("--tip-radius", g.tip_radius, "radius of the half-cylinder tips (mm)")->capture_default_str();
   cmd->add_option("--tip-height", g.tip_height, "height of the tips, centred on the contact plane (mm)")

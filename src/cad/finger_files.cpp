@@ -81,10 +81,10 @@ void prepare_out_dir(const fs::path& dir) {
 
 nlohmann::ordered_json settings_json(const FingerDesign& d) {
   using json = nlohmann::ordered_json;
-  const FingerGeometry& g = d.geometry;
+  const FingerShape& g = d.shape;
   json j;
-  j["d_f_mm"] = d.d_f;
-  j["tip_depth_mm"] = d.tip_depth;
+  j["d_f_mm"] = d.shape.d_f;
+  j["tip_depth_mm"] = d.shape.tip_depth;
   j["grasp_depth_mm"] = d.grasp_depth ? json(*d.grasp_depth) : json(nullptr);
   j["tip_radius_mm"] = g.tip_radius;
   j["tip_height_mm"] = g.tip_height;
@@ -93,7 +93,7 @@ nlohmann::ordered_json settings_json(const FingerDesign& d) {
   j["base_height_mm"] = g.base_height;
   j["mount"] = mount_name(g.mount);
   if (g.mount == FingerMount::flat) {
-    const FlatMountSettings& f = g.flat;
+    const FlatMount& f = g.flat;
     j["flat"] = {{"plate_thickness_mm", f.plate_thickness},
                  {"plate_depth_mm", f.plate_depth},
                  {"bolts_lateral", f.bolts_lateral},
@@ -194,7 +194,7 @@ FingerFiles write_fingers(const FingerDesign& design, const fs::path& out_dir, c
     FF_ASSERT(f.solid.valid && f.solid.solids == 1, "a validated finger design is not one valid solid");
     char desc[160];
     std::snprintf(desc, sizeof desc, "fingerforge %s (%s) for d_f = %g mm, h_t = %g mm (mm, frame F)", name.c_str(),
-                  n == 1 ? "one tip" : "two tips", design.d_f, design.tip_depth);
+                  n == 1 ? "one tip" : "two tips", design.shape.d_f, design.shape.tip_depth);
     detail::write_step_reproducible(shape, f.step, {name, desc});
     // The STL and 3MF are what the loader makes of the STEP just written: all three agree.
     RawGeometry raw = read_step(f.step, tess);

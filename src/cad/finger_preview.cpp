@@ -159,8 +159,8 @@ void draw_shaded(cairo_surface_t* surface, const TriangleMesh& m, const View& v,
 // the gripper, y lateral), drawn at `apex_x` facing `dir` (+1: towards +x).
 void draw_section(cairo_t* cr, const FingerDesign& d, const std::vector<double>& offsets, double apex_x, double dir,
                   double ox, double oy, double s, const Rgb& colour) {
-  const FingerGeometry& g = d.geometry;
-  const double r = g.tip_radius, h_t = d.tip_depth;
+  const FingerShape& g = d.shape;
+  const double r = g.tip_radius, h_t = d.shape.tip_depth;
   const auto px = [&](double x) { return ox + x * s; };
   const auto py = [&](double y) { return oy - y * s; };
   set(cr, kTipColour, 1.2);
@@ -221,10 +221,10 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
   cairo_set_source_rgb(cr, 0.97, 0.97, 0.96);
   cairo_paint(cr);
 
-  const FingerGeometry& g = design.geometry;
+  const FingerShape& g = design.shape;
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   text(cr, 24, 36,
-       "fingerforge fingers: d_f = " + num(design.d_f) + " mm, h_t = " + num(design.tip_depth) + " mm, tips r " +
+       "fingerforge fingers: d_f = " + num(design.shape.d_f) + " mm, h_t = " + num(design.shape.tip_depth) + " mm, tips r " +
            num(g.tip_radius) + " mm x " + num(g.tip_height) + " mm, mount: " + mount_name(g.mount),
        22, true);
 
@@ -252,12 +252,12 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     text(cr, panel_w * k + 24, kTitleH + 26, labels[k], 18, true);
     const Vec2 centre = (lo[k] + hi[k]) / 2.0;
-    draw_shaded(surface.get(), meshes[k], v, light, scale, cx, cy, centre, kFingerColour[k], -design.tip_depth,
+    draw_shaded(surface.get(), meshes[k], v, light, scale, cx, cy, centre, kFingerColour[k], -design.shape.tip_depth,
                 static_cast<int>(panel_w * k), static_cast<int>(kTitleH + 36), static_cast<int>(panel_w),
                 static_cast<int>(kPanelH - 36));
     // The contact points: tip apex on the contact plane. Finger 2's y_F is −y_g, so CP2
     // (lateral +d_f/2 in the gripper frame) is at y_F = −d_f/2.
-    const std::vector<double> offsets = tip_offsets(design, k + 1);
+    const std::vector<double> offsets = design.shape.tip_offsets_F(k + 1);
     for (std::size_t i = 0; i < offsets.size(); ++i) {
       const Vec3 p(0.0, offsets[i], 0.0);
       const double sx = cx + (p.dot(v.right) - centre.x()) * scale, sy = cy - (p.dot(v.up) - centre.y()) * scale;
@@ -277,22 +277,22 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
   cairo_fill(cr);
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   text(cr, 24, kPlanTop + 28, "plan at the contact plane (gripper frame, looking down)", 17, true);
-  const double gap = std::max(20.0, 0.6 * design.d_f);  // display opening between the apex lines
-  const double reach = design.tip_depth + g.base_width;
+  const double gap = std::max(20.0, 0.6 * design.shape.d_f);  // display opening between the apex lines
+  const double reach = design.shape.tip_depth + g.base_width;
   const double s = std::min((kHeight - kPlanTop - 70) / g.base_length, (kWidth - 420) / (gap + 2 * reach));
   const double ox = kWidth / 2.0, oy = kPlanTop + 40 + (kHeight - kPlanTop - 40) / 2.0;
   cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
   text(cr, ox, oy + 5, "part", 15, false, 0.5);
   draw_section(cr, design, {0.0}, -gap / 2, +1, ox, oy, s, kFingerColour[0]);
-  const double half = design.d_f / 2;
+  const double half = design.shape.d_f / 2;
   draw_section(cr, design, {-half, half}, gap / 2, -1, ox, oy, s, kFingerColour[1]);
   // d_f beside finger 2, h_t under finger 1's tip.
   const double xd = ox + (gap / 2 + reach) * s + 30;
   dimension(cr, xd, oy - half * s, xd, oy + half * s);
-  text(cr, xd + 12, oy + 6, "d_f = " + num(design.d_f) + " mm", 16, true);
+  text(cr, xd + 12, oy + 6, "d_f = " + num(design.shape.d_f) + " mm", 16, true);
   const double yh = oy + 3.0 * g.tip_radius * s + 18;
-  dimension(cr, ox + (-gap / 2 - design.tip_depth) * s, yh, ox + (-gap / 2) * s, yh);
-  text(cr, ox + (-gap / 2 - design.tip_depth) * s - 8, yh + 5, "h_t = " + num(design.tip_depth) + " mm", 16, true, 1.0);
+  dimension(cr, ox + (-gap / 2 - design.shape.tip_depth) * s, yh, ox + (-gap / 2) * s, yh);
+  text(cr, ox + (-gap / 2 - design.shape.tip_depth) * s - 8, yh + 5, "h_t = " + num(design.shape.tip_depth) + " mm", 16, true, 1.0);
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   text(cr, 24, kHeight - 16,
        "mount datum " + num(g.datum_height()) + " mm above the contact plane; files in frame F (docs/fingers.md)", 14);

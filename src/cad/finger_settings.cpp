@@ -1,5 +1,6 @@
 // The finger settings and their limits (issue 6): what a buildable finger needs, with
 // errors that name the field, the value and the limit. No OpenCASCADE here.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -29,91 +30,55 @@ void require_positive(const std::string& key, double v) {
 
 }  // namespace
 
-const char* mount_name(FingerMount mount) {
-  switch (mount) {
-    case FingerMount::franka:
-      return "franka";
-    case FingerMount::flat:
-      return "flat";
-  }
-  return "?";
-}
-
-std::optional<FingerMount> parse_mount(std::string_view name) {
-  if (name == "franka") return FingerMount::franka;
-  if (name == "flat") return FingerMount::flat;
-  return std::nullopt;
-}
-
-void FlatMountSettings::validate(const std::string& field, double base_length) const {
+void validate_flat_mount(const FlatMount& flat, const std::string& field, double base_length) {
   const std::string f = field + ".";
-  require_positive(f + "plate_thickness", plate_thickness);
-  require_positive(f + "plate_depth", plate_depth);
-  require_positive(f + "bolt_hole_diameter", bolt_hole_diameter);
-  if (bolts_lateral < 1) fail(f + "bolts_lateral", "expected at least 1 hole, found " + std::to_string(bolts_lateral));
-  if (bolts_depth < 1) fail(f + "bolts_depth", "expected at least 1 row, found " + std::to_string(bolts_depth));
-  if (!std::isfinite(counterbore_diameter) || counterbore_diameter < 0.0) {
-    fail(f + "counterbore_diameter", "expected 0 (none) or a diameter in mm, found " + mm(counterbore_diameter));
+  require_positive(f + "plate_thickness", flat.plate_thickness);
+  require_positive(f + "plate_depth", flat.plate_depth);
+  require_positive(f + "bolt_hole_diameter", flat.bolt_hole_diameter);
+  if (flat.bolts_lateral < 1) fail(f + "bolts_lateral", "expected at least 1 hole, found " + std::to_string(flat.bolts_lateral));
+  if (flat.bolts_depth < 1) fail(f + "bolts_depth", "expected at least 1 row, found " + std::to_string(flat.bolts_depth));
+  if (!std::isfinite(flat.counterbore_diameter) || flat.counterbore_diameter < 0.0) {
+    fail(f + "counterbore_diameter", "expected 0 (none) or a diameter in mm, found " + mm(flat.counterbore_diameter));
   }
-  const bool cbore = counterbore_diameter > 0.0;
+  const bool cbore = flat.counterbore_diameter > 0.0;
   if (cbore) {
-    if (counterbore_diameter <= bolt_hole_diameter) {
-      fail(f + "counterbore_diameter", mm(counterbore_diameter) + " must exceed " + f + "bolt_hole_diameter " +
-                                           mm(bolt_hole_diameter) + " (or be 0 for none)");
+    if (flat.counterbore_diameter <= flat.bolt_hole_diameter) {
+      fail(f + "counterbore_diameter", mm(flat.counterbore_diameter) + " must exceed " + f + "bolt_hole_diameter " +
+                                           mm(flat.bolt_hole_diameter) + " (or be 0 for none)");
     }
-    if (!std::isfinite(counterbore_depth) || counterbore_depth <= 0.0 || counterbore_depth >= plate_thickness) {
+    if (!std::isfinite(flat.counterbore_depth) || flat.counterbore_depth <= 0.0 || flat.counterbore_depth >= flat.plate_thickness) {
       fail(f + "counterbore_depth", "expected more than 0 and less than " + f + "plate_thickness " +
-                                        mm(plate_thickness) + ", found " + mm(counterbore_depth));
+                                        mm(flat.plate_thickness) + ", found " + mm(flat.counterbore_depth));
     }
   }
-  const double d = cbore ? counterbore_diameter : bolt_hole_diameter;
+  const double d = cbore ? flat.counterbore_diameter : flat.bolt_hole_diameter;
   const auto check_pitch = [&](const std::string& key, double pitch, int n) {
     if (n < 2) return;
     if (!std::isfinite(pitch) || pitch < d + kBoltWall) {
       fail(key, mm(pitch) + " is too small: holes of " + mm(d) + " need a pitch of at least " + mm(d + kBoltWall));
     }
   };
-  check_pitch(f + "bolt_pitch_lateral", bolt_pitch_lateral, bolts_lateral);
-  check_pitch(f + "bolt_pitch_depth", bolt_pitch_depth, bolts_depth);
-  const double span_lateral = (bolts_lateral - 1) * bolt_pitch_lateral + d + 2 * kBoltWall;
+  check_pitch(f + "bolt_pitch_lateral", flat.bolt_pitch_lateral, flat.bolts_lateral);
+  check_pitch(f + "bolt_pitch_depth", flat.bolt_pitch_depth, flat.bolts_depth);
+  const double span_lateral = (flat.bolts_lateral - 1) * flat.bolt_pitch_lateral + d + 2 * kBoltWall;
   if (span_lateral > base_length + 1e-9) {
-    fail(f + "bolt_pitch_lateral", std::to_string(bolts_lateral) + " holes of " + mm(d) + " at " +
-                                       mm(bolt_pitch_lateral) + " need " + mm(span_lateral) +
+    fail(f + "bolt_pitch_lateral", std::to_string(flat.bolts_lateral) + " holes of " + mm(d) + " at " +
+                                       mm(flat.bolt_pitch_lateral) + " need " + mm(span_lateral) +
                                        " across, but the flange is finger.base_length = " + mm(base_length) + " long");
   }
-  const double span_depth = (bolts_depth - 1) * bolt_pitch_depth + d + 2 * kBoltWall;
-  if (span_depth > plate_depth + 1e-9) {
-    fail(f + "plate_depth", mm(plate_depth) + " is too small for " + std::to_string(bolts_depth) + " row(s) of " +
+  const double span_depth = (flat.bolts_depth - 1) * flat.bolt_pitch_depth + d + 2 * kBoltWall;
+  if (span_depth > flat.plate_depth + 1e-9) {
+    fail(f + "plate_depth", mm(flat.plate_depth) + " is too small for " + std::to_string(flat.bolts_depth) + " row(s) of " +
                                 mm(d) + " holes: it must be at least " + mm(span_depth));
   }
 }
 
-FingerGeometry finger_geometry(const FingerShapeSettings& sh) {
-  FingerGeometry g;
-  g.tip_radius = sh.tip_radius;
-  g.tip_height = sh.tip_height;
-  g.base_length = sh.base_length;
-  g.base_width = sh.base_width;
-  g.base_height = sh.base_height;
-  const auto mount = parse_mount(sh.mount);
-  if (!mount) throw InputError("finger.mount: expected 'franka' or 'flat', found '" + sh.mount + "'");
-  g.mount = *mount;
-  g.flat.plate_thickness = sh.flat.plate_thickness;
-  g.flat.plate_depth = sh.flat.plate_depth;
-  g.flat.bolts_lateral = sh.flat.bolts_lateral;
-  g.flat.bolts_depth = sh.flat.bolts_depth;
-  g.flat.bolt_pitch_lateral = sh.flat.bolt_pitch_lateral;
-  g.flat.bolt_pitch_depth = sh.flat.bolt_pitch_depth;
-  g.flat.bolt_hole_diameter = sh.flat.bolt_hole_diameter;
-  g.flat.counterbore_diameter = sh.flat.counterbore_diameter;
-  g.flat.counterbore_depth = sh.flat.counterbore_depth;
-  return g;
-}
+namespace {
 
-double FingerGeometry::max_d_f() const { return base_length - 2.0 * tip_radius - 2.0 * kTipEdgeMargin; }
-double FingerGeometry::min_d_f() const { return 2.0 * tip_radius + kTipGapMin; }
-
-void FingerGeometry::validate(const std::string& field) const {
+// The base and the mount of a shape (the tips are FingerDesign::validate's).
+void validate_base(const FingerShape& g, const std::string& field) {
+  const double tip_radius = g.tip_radius, tip_height = g.tip_height, base_length = g.base_length;
+  const double base_width = g.base_width, base_height = g.base_height;
   const std::string f = field + ".";
   require_positive(f + "tip_radius", tip_radius);
   require_positive(f + "tip_height", tip_height);
@@ -129,13 +94,43 @@ void FingerGeometry::validate(const std::string& field) const {
     fail(f + "base_height", mm(base_height) + " must exceed " + f + "tip_height = " + mm(tip_height) +
                                 ": the base reaches from the tips' bottom up to the mount");
   }
-  if (mount == FingerMount::flat) flat.validate(f + "flat", base_length);
+  if (g.mount == FingerMount::flat) validate_flat_mount(g.flat, f + "flat", base_length);
 }
+
+// Every tip of the list on the base (kTipEdgeMargin beyond its flanks) and kTipGapMin clear of
+// its neighbours on the same finger. SPEC §2's list passes whenever d_f passes its own checks.
+void validate_tips(const FingerShape& g, const std::string& field) {
+  const std::string f = field + ".";
+  for (int finger = 1; finger <= kFingerCount; ++finger) {
+    std::vector<double> u = g.tip_offsets_F(finger);
+    std::sort(u.begin(), u.end());
+    const std::string which = "finger " + std::to_string(finger) + "'s tip at ";
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      if (!std::isfinite(u[i]) || std::abs(u[i]) + g.tip_radius + kTipEdgeMargin > g.base_length / 2.0 + 1e-9) {
+        fail(f + "base_length", which + mm(u[i]) + " does not fit on a base of " + mm(g.base_length) +
+                                    " with " + mm(kTipEdgeMargin) + " beyond its flanks");
+      }
+      if (i > 0 && u[i] - u[i - 1] - 2.0 * g.tip_radius < kTipGapMin - 1e-9) {
+        fail(f + "tip_radius", which + mm(u[i]) + " leaves less than " + mm(kTipGapMin) + " to its neighbour at " +
+                                   mm(u[i - 1]));
+      }
+    }
+    for (const Tip& t : g.finger_tips(finger)) {
+      if (!std::isfinite(t.depth) || t.depth <= 0.0 || t.depth > g.tip_depth) {
+        fail(f + "tip_depth", which + mm(t.offset) + " stands " + mm(t.depth) +
+                                  " proud of the base face: expected more than 0 and at most h_t = " + mm(g.tip_depth));
+      }
+    }
+  }
+}
+
+}  // namespace
 
 void FingerDesign::validate(const std::string& field) const {
   const std::string f = field + ".";
-  geometry.validate(field);
-  const FingerGeometry& g = geometry;
+  const FingerShape& g = shape;
+  validate_base(g, field);
+  const double tip_depth = g.tip_depth, d_f = g.d_f;
   if (!std::isfinite(tip_depth) || tip_depth <= 0.0) {
     fail(f + "tip_depth",
          "the tip depth h_t must be positive (the tips stand h_t proud of the base face), found " + mm(tip_depth));
@@ -167,12 +162,7 @@ void FingerDesign::validate(const std::string& field) const {
                "base_height must be at least " + mm(*grasp_depth + kHandClearance + drop + g.tip_height / 2.0));
     }
   }
-}
-
-std::vector<double> tip_offsets(const FingerDesign& design, int finger) {
-  if (finger == 1) return {0.0};
-  if (finger == 2) return {-design.d_f / 2.0, design.d_f / 2.0};
-  throw InputError("finger " + std::to_string(finger) + ": expected finger 1 (one tip) or 2 (two tips)");
+  validate_tips(g, field);
 }
 
 }  // namespace fingerforge

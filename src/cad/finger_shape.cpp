@@ -43,10 +43,12 @@ TopoDS_Shape rod(const gp_Pnt& p, const gp_Dir& dir, double d, double length) {
   return BRepPrimAPI_MakeCylinder(gp_Ax2(p, dir), d / 2.0, length).Shape();
 }
 
-// One tip at lateral offset u, from z0 up by `height`. `x_back` is where the section
-// closes inside the base plate (behind the base face x = −h_t).
-TopoDS_Shape make_tip(double u, double r, double h_t, double x_back, double z0, double height) {
-  const gp_Circ circle(gp_Ax2(gp_Pnt(-r, u, z0), gp::DZ(), gp::DX()), r);  // angle 0 at the apex
+// One tip at lateral offset u with its apex line at x = x_apex, standing h_t proud of the base
+// face, from z0 up by `height`. `x_back` is where the section closes inside the base plate
+// (behind the base face).
+TopoDS_Shape make_tip(double u, double x_apex, double r, double h_t, double x_back, double z0, double height) {
+  const gp_Circ circle(gp_Ax2(gp_Pnt(x_apex - r, u, z0), gp::DZ(), gp::DX()), r);  // angle 0 at the apex
+  const double back = x_back - x_apex;  // x_back from the apex
   const auto at = [&](double angle) { return BRepBuilderAPI_MakeVertex(ElCLib::Value(angle, circle)).Vertex(); };
   const TopoDS_Vertex apex = at(0.0);
   BRepBuilderAPI_MakeWire wire;
@@ -60,14 +62,14 @@ TopoDS_Shape make_tip(double u, double r, double h_t, double x_back, double z0, 
     wire.Add(BRepBuilderAPI_MakeEdge(circle, apex, hi).Edge());
     wire.Add(BRepBuilderAPI_MakeEdge(hi, hi_back).Edge());
     wire.Add(BRepBuilderAPI_MakeEdge(hi_back, lo_back).Edge());
-  } else if (x_back <= -2.0 * r) {
+  } else if (back <= -2.0 * r) {
     // The whole circle stands in front of x_back: two half circles through the apex.
     const TopoDS_Vertex back = at(std::numbers::pi);
     wire.Add(BRepBuilderAPI_MakeEdge(circle, back, apex).Edge());
     wire.Add(BRepBuilderAPI_MakeEdge(circle, apex, back).Edge());
   } else {
     // The circle cut by the chord x = x_back.
-    const double a = std::acos(std::clamp((x_back + r) / r, -1.0, 1.0));
+    const double a = std::acos(std::clamp((back + r) / r, -1.0, 1.0));
     const TopoDS_Vertex lo = at(-a), hi = at(a);
     wire.Add(BRepBuilderAPI_MakeEdge(circle, lo, apex).Edge());
     wire.Add(BRepBuilderAPI_MakeEdge(circle, apex, hi).Edge());
@@ -108,9 +110,13 @@ TopoDS_Shape cut_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>&
 }  // namespace
 
 TopoDS_Shape make_finger_shape(const FingerDesign& design, int finger) {
-  const std::vector<double> offsets = tip_offsets(design, finger);
-  const FingerGeometry& g = design.geometry;
-  const double h_t = design.tip_depth;
+  if (finger != 1 && finger != 2) {
+    throw InputError("finger " + std::to_string(finger) + ": expected finger 1 (one tip) or 2 (two tips)");
+  }
+  const FingerShape& g = design.shape;
+  const std::vector<Tip>& tips = g.finger_tips(finger);
+  const std::vector<double> offsets = g.tip_offsets_F(finger);
+  const double h_t = design.shape.tip_depth;
   const double r = g.tip_radius;
   const double x_face = -h_t;  // the base face
   const double x_plate_back = -h_t - g.base_width;
@@ -121,7 +127,10 @@ TopoDS_Shape make_finger_shape(const FingerDesign& design, int finger) {
   try {
     const TopoDS_Shape plate = box(x_plate_back, -half_l, z_bottom, x_face, half_l, z_datum);
     std::vector<TopoDS_Shape> pieces;
-    for (double u : offsets) pieces.push_back(make_tip(u, r, h_t, x_mid, z_bottom, g.tip_height));
+    // The shape's tips, each at its offset in F with its apex tips[i].depth in front of the base face.
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      pieces.push_back(make_tip(offsets[i], tips[i].depth - h_t, r, tips[i].depth, x_mid, z_bottom, g.tip_height));
+    }
 
     std::vector<TopoDS_Shape> holes;
     if (g.mount == FingerMount::franka) {
@@ -137,7 +146,7 @@ TopoDS_Shape make_finger_shape(const FingerDesign& design, int finger) {
         holes.push_back(rod(gp_Pnt(x_start, y, z), gp::DX(), kFrankaScrewHole, x_face + 1.0 - x_start));
       }
     } else {
-      const FlatMountSettings& f = g.flat;
+      const FlatMount& f = g.flat;
       const double x_back = x_plate_back - f.plate_depth;
       const double z_under = z_datum - f.plate_thickness;
       pieces.push_back(box(x_back, -half_l, z_under, x_face, half_l, z_datum));

@@ -1,5 +1,6 @@
 fingerforge_module(core
   error.cpp
+  finger_shape.cpp
   random_stream.cpp
   settings.cpp
 )

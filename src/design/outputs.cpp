@@ -47,7 +47,7 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
   const SearchResult& r = run.result;
   const PoseOutcome o = r.outcomes.at(pi, di, k);
   const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
-  const auto c = pose_contacts(run.parts[pi], t, y, r.designs[di], o);
+  const auto c = pose_contacts(run.parts[pi], GraspPose{t, y}, finger_shape(run.job.finger, r.designs[di]), o);
   json contacts = json::array();
   for (const Contact& x : c) contacts.push_back({{"p", vec(x.p_O)}, {"n", vec(x.n_O)}});
   json j{{"theta", t},          {"y_o", y},           {"q_fc", o.m.q_fc}, {"q_com", o.m.q_com},
@@ -233,8 +233,8 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         const PartDesignSummary& s = r.summaries[di].parts[pi];
         f << csv_text(run.parts[pi].spec.name) << ",";
         grasp_row(f, pi, di, *s.best, s.best_epsilon);
-        const auto c = pose_contacts(run.parts[pi], r.grid.theta_of(*s.best), r.grid.y_o_of(*s.best), r.designs[di],
-                                     r.outcomes.at(pi, di, *s.best));
+        const auto c = pose_contacts(run.parts[pi], GraspPose{r.grid.theta_of(*s.best), r.grid.y_o_of(*s.best)},
+                                     finger_shape(run.job.finger, r.designs[di]), r.outcomes.at(pi, di, *s.best));
         for (const Contact& x : c) f << "," << num(x.p_O.x()) << "," << num(x.p_O.y()) << "," << num(x.p_O.z());
         f << "\n";
       }

@@ -235,9 +235,10 @@ void ensure_output_dir(const fs::path& dir) {
 
 namespace {
 
-store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double y, const PoseOutcome& o) {
+store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double theta, double y,
+                      const PoseOutcome& o) {
   store::PoseRow r;
-  r.d_q = store::quantize(d_f);
+  r.d_q = store::quantize(shape.d_f);
   r.theta_q = store::quantize(theta);
   r.y_q = store::quantize(y);
   r.check = static_cast<std::uint8_t>(o.check);
@@ -247,7 +248,7 @@ store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double
   r.finger = o.finger;
   r.q_fc = o.m.q_fc, r.q_com = o.m.q_com, r.q_r = o.m.q_r, r.q_v = o.m.q_v, r.q_net = o.m.q_net, r.v = o.m.v;
   if (o.check != Check::no_contact) {
-    const auto c = pose_contacts(part, theta, y, d_f, o);
+    const auto c = pose_contacts(part, GraspPose{theta, y}, shape, o);
     for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
   }
@@ -436,8 +437,9 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
           computed[k].reserve(nd * ny);
           for (std::size_t di = 0; di < nd; ++di) {
             r.outcomes.set_row(pi, di, ti, slab[di].data());
+            const FingerShape shape = finger_shape(job.finger, r.designs[di]);
             for (std::size_t yi = 0; yi < ny; ++yi) {
-              computed[k].push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
+              computed[k].push_back(to_row(p, shape, g.theta[ti], g.y_o[yi], slab[di][yi]));
             }
           }
           if (options.progress) options.progress("search", ++done, total_tasks);

@@ -26,6 +26,18 @@ constexpr double kLengthSlack = 1e-9;  // mm, in the accepting direction (SPEC �
 
 std::int64_t r9(double x) { return std::llround(x * 1e9); }
 
+// The lateral offsets of a pose's three tip lines (SPEC §3): finger 1's tip, then finger 2's
+// two (CP1, CP2, CP3). The grasp model takes three contacts; another tip list is an InputError.
+std::array<double, 3> tip_laterals(const GraspPose& pose, const FingerShape& shape) {
+  const std::vector<Tip>& f1 = shape.finger_tips(1);
+  const std::vector<Tip>& f2 = shape.finger_tips(2);
+  if (f1.size() != 1 || f2.size() != 2) {
+    throw InputError("finger: the search takes SPEC §2's three contacts (one tip on finger 1, two on finger 2), found " +
+                     std::to_string(f1.size()) + " and " + std::to_string(f2.size()));
+  }
+  return {pose.lateral(f1[0]), pose.lateral(f2[0]), pose.lateral(f2[1])};
+}
+
 std::string fmt(double v, int precision = 4) {
   std::ostringstream ss;
   ss.precision(precision);
@@ -159,14 +171,12 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
   return p;
 }
 
-grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y_o, double d_f,
+grasp::ContactSet pose_contacts(const PreparedPart& part, const GraspPose& pose, const FingerShape& shape,
                                 const PoseOutcome& o) {
-  const Vec3 x_g(std::cos(theta), std::sin(theta), 0.0);
-  const Vec3 y_g(-std::sin(theta), std::cos(theta), 0.0);
-  const double lateral[3] = {y_o, y_o + d_f / 2, y_o - d_f / 2};
+  const std::array<double, 3> lateral = tip_laterals(pose, shape);
   grasp::ContactSet c;
   for (int i = 0; i < 3; ++i) {
-    c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + o.s[i] * x_g;
+    c[i].p_O = pose.point_at(lateral[i], part.z_c, o.s[i]);
     c[i].n_O = -part.n_out(o.face[i]);
   }
   return c;
@@ -192,19 +202,18 @@ grasp::ContactSet contacts_of(const PreparedPart& part, const Vec3& x_g, const V
 
 }  // namespace
 
-double robustness(const PreparedPart& part, const Job& job, double theta, double y_o, double d_f,
+double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
                   SearchWorkspace& ws) {
   const RobustnessSettings& rs = job.quality.robustness;
-  const std::uint64_t key = pose_key(job.quality.seed, part.part_key, theta, y_o);
+  const std::uint64_t key = pose_key(job.quality.seed, part.part_key, pose.theta, pose.y_o);
   int successes = 0;
   grasp::QualityResult qr;
   for (int j = 0; j < rs.samples; ++j) {
     const PoseDraw d = pose_draw(key, static_cast<std::uint64_t>(j), rs.sigma_theta, rs.sigma_y);
-    const double th = theta + d.d_theta;
-    const double y = y_o + d.d_y;
-    const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
+    const GraspPose g{pose.theta + d.d_theta, pose.y_o + d.d_y};
+    const std::array<double, 3> lateral = tip_laterals(g, shape);
     auto query = [&](double l) {
-      return part.is_cloud() ? band_hits(part.band, th, l) : part.section_index.hits(th, l);
+      return part.is_cloud() ? band_hits(part.band, g.theta, l) : part.section_index.hits(g.theta, l);
     };
     const LineHits a = query(lateral[0]);
     const LineHits b = query(lateral[1]);
@@ -213,8 +222,7 @@ double robustness(const PreparedPart& part, const Job& job, double theta, double
     if (!a.first.hit || !b.last.hit || !c.last.hit) continue;  // checks 2–4 are skipped (SPEC §6)
     const LineHit* h[3] = {&a.first, &b.last, &c.last};
     grasp::QualityRequest req;
-    req.contacts = contacts_of(part, Vec3(std::cos(th), std::sin(th), 0), Vec3(-std::sin(th), std::cos(th), 0),
-                               lateral, h);
+    req.contacts = contacts_of(part, g.x_g(), g.y_g(), lateral.data(), h);
     ++ws.lp_solves;
     if (grasp::evaluate(*part.model, ws.quality, req, qr) != grasp::LpStatus::optimal) continue;
     if (qr.rank() == 6 && qr.force_closure() && qr.q_fc >= rs.alpha - 1e-9) ++successes;
@@ -250,12 +258,13 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   out.resize(fs.d_f.size());
   grasp::QualityResult qr;
   for (std::size_t di = 0; di < fs.d_f.size(); ++di) {
-    const double d_f = fs.d_f[di];
+    const FingerShape shape = finger_shape(fs, fs.d_f[di]);
     out[di].assign(grid.y_o.size(), PoseOutcome{});
     for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
       const double y = grid.y_o[yi];
       PoseOutcome& o = out[di][yi];
-      const double lateral[3] = {y, y + d_f / 2, y - d_f / 2};
+      const GraspPose pose{theta, y};
+      const std::array<double, 3> lateral = tip_laterals(pose, shape);
       // Copies: the cache may rehash while the three are looked up.
       const LineHit h1 = hits(lateral[0]).first;
       const LineHit h2 = hits(lateral[1]).last;
@@ -275,9 +284,11 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       const double s_tips = std::max(h2.s, h3.s);
       if (!physical) {
         // 3. Finger-base collision (§5.2), exact on the section.
-        const std::optional<double> sup = os.max_s_in_open_strip(y - d_f / 2, y + d_f / 2);
+        // The open strip between finger 2's tips.
+        const std::optional<double> sup =
+            os.max_s_in_open_strip(std::min(lateral[1], lateral[2]), std::max(lateral[1], lateral[2]));
         o.h = sup ? *sup - s_tips : 0.0;
-        if (!(o.h <= fs.tip_depth + kLengthSlack)) {
+        if (!(o.h <= shape.tip_depth + kLengthSlack)) {
           o.check = Check::base_collision;
           continue;
         }
@@ -290,7 +301,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
         const double h_2 = e.any ? e.max_s - s_tips : 0.0;  // u_2 = +x_g, a_2 = max(s_2, s_3)
         o.finger = h_2 > h_1 ? 2 : 1;
         o.h = std::max(h_1, h_2);
-        if (!(o.h <= fs.tip_depth + kLengthSlack)) {
+        if (!(o.h <= shape.tip_depth + kLengthSlack)) {
           o.check = Check::finger_collision;
           continue;
         }
@@ -304,7 +315,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       // 5. Force closure (§3.2.2).
       const LineHit* h[3] = {&h1, &h2, &h3};
       grasp::QualityRequest req;
-      req.contacts = contacts_of(part, x_g, y_g, lateral, h);
+      req.contacts = contacts_of(part, x_g, y_g, lateral.data(), h);
       ++ws.lp_solves;
       const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
       if (st != grasp::LpStatus::optimal || qr.rank() != 6 || !qr.force_closure()) {
@@ -316,7 +327,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       o.m.q_com = qr.q_com;
       o.m.q_v = qr.q_v.value_or(0.0);
       o.m.v = qr.v;
-      o.m.q_r = robustness(part, job, theta, y, d_f, ws);
+      o.m.q_r = robustness(part, job, pose, shape, ws);
       o.m.q_net = w.fc * o.m.q_fc + w.com * o.m.q_com + w.r * o.m.q_r + w.v * o.m.q_v;
     }
   }
@@ -333,32 +344,28 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& gr
   }
 }
 
-bool ranks_above(const Measures& a, double ta, double ya, const Measures& b, double tb, double yb) {
+bool ranks_above(const Measures& a, const GraspPose& pa, const Measures& b, const GraspPose& pb) {
   if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) > r9(b.q_net);
   if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) > r9(b.q_fc);
-  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
-  if (ta != tb) return ta < tb;
-  return ya < yb;
+  return precedes(pa, pb);
 }
 
 namespace {
 
 // The worst: lowest Q_net, then lower Q_fc, then the same position rules as the best.
-bool ranks_below(const Measures& a, double ta, double ya, const Measures& b, double tb, double yb) {
+bool ranks_below(const Measures& a, const GraspPose& pa, const Measures& b, const GraspPose& pb) {
   if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) < r9(b.q_net);
   if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) < r9(b.q_fc);
-  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
-  if (ta != tb) return ta < tb;
-  return ya < yb;
+  return precedes(pa, pb);
 }
 
-// ε ranking (SPEC §8): ε rounded to 9 decimals, then smaller |y_o|, θ, signed y_o.
-bool eps_above(double ea, double ta, double ya, double eb, double tb, double yb) {
+// ε ranking (SPEC §8): ε rounded to 9 decimals, then the pose order.
+bool eps_above(double ea, const GraspPose& pa, double eb, const GraspPose& pb) {
   if (r9(ea) != r9(eb)) return r9(ea) > r9(eb);
-  if (std::abs(ya) != std::abs(yb)) return std::abs(ya) < std::abs(yb);
-  if (ta != tb) return ta < tb;
-  return ya < yb;
+  return precedes(pa, pb);
 }
+
+GraspPose pose_of(const PoseGrid& g, std::size_t pose) { return {g.theta_of(pose), g.y_o_of(pose)}; }
 
 double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, grasp::QualityWorkspace& ws) {
   grasp::QualityRequest req;
@@ -418,12 +425,12 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
       Measures best_m, worst_m;
       r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
         ++s.feasible;
-        const double t = g.theta_of(k), y = g.y_o_of(k);
-        if (!s.best || ranks_above(o.m, t, y, best_m, g.theta_of(*s.best), g.y_o_of(*s.best))) {
+        const GraspPose p = pose_of(g, k);
+        if (!s.best || ranks_above(o.m, p, best_m, pose_of(g, *s.best))) {
           s.best = k;
           best_m = o.m;
         }
-        if (!s.worst || ranks_below(o.m, t, y, worst_m, g.theta_of(*s.worst), g.y_o_of(*s.worst))) {
+        if (!s.worst || ranks_below(o.m, p, worst_m, pose_of(g, *s.worst))) {
           s.worst = k;
           worst_m = o.m;
         }
@@ -448,14 +455,15 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
         if (r.summaries[di].parts[pi].best) jobs.emplace_back(di, pi);
       }
     }
+    std::vector<FingerShape> shapes;
+    for (const double d_f : r.designs) shapes.push_back(finger_shape(job.finger, d_f));
     tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
     tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
       const auto [di, pi] = jobs[i];
       PartDesignSummary& s = r.summaries[di].parts[pi];
       const std::size_t k = *s.best;
-      s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), r.designs[di],
-                                                           r.outcomes.at(pi, di, k)),
-                                  tws.local());
+      s.best_epsilon = epsilon_of(
+          parts[pi], pose_contacts(parts[pi], pose_of(g, k), shapes[di], r.outcomes.at(pi, di, k)), tws.local());
     });
   }
   // The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
@@ -480,7 +488,7 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
   r.comparison = Comparison{};
   if (!r.chosen) return;
   const std::size_t dc = *r.chosen;
-  const double d_f = r.designs[dc];
+  const FingerShape shape = finger_shape(job.finger, r.designs[dc]);
   double sum_q = 0, sum_e = 0;
   std::size_t n_q = 0, n_e = 0;
   for (std::size_t pi = 0; pi < parts.size(); ++pi) {
@@ -502,17 +510,16 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
         eps[i] = *cs.best_epsilon;
         return;
       }
-      eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], g.theta_of(k), g.y_o_of(k), d_f, outs[i]), tws.local());
+      eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k), shape, outs[i]), tws.local());
     });
     std::vector<std::size_t> by_q(outs.size());
     std::iota(by_q.begin(), by_q.end(), std::size_t{0});
     auto by_e = by_q;
     std::sort(by_q.begin(), by_q.end(), [&](std::size_t a, std::size_t b) {
-      return ranks_above(outs[a].m, g.theta_of(pose[a]), g.y_o_of(pose[a]), outs[b].m, g.theta_of(pose[b]),
-                         g.y_o_of(pose[b]));
+      return ranks_above(outs[a].m, pose_of(g, pose[a]), outs[b].m, pose_of(g, pose[b]));
     });
     std::sort(by_e.begin(), by_e.end(), [&](std::size_t a, std::size_t b) {
-      return eps_above(eps[a], g.theta_of(pose[a]), g.y_o_of(pose[a]), eps[b], g.theta_of(pose[b]), g.y_o_of(pose[b]));
+      return eps_above(eps[a], pose_of(g, pose[a]), eps[b], pose_of(g, pose[b]));
     });
     PartComparison pc;
     auto row = [&](std::size_t i) {

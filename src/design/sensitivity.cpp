@@ -40,7 +40,7 @@ std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi
     Measures m = o.m;
     m.q_net = q_net_under(m, w);
     const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
-    if (!best || ranks_above(m, t, y, best_m, best->theta, best->y_o)) {
+    if (!best || ranks_above(m, GraspPose{t, y}, best_m, GraspPose{best->theta, best->y_o})) {
       best = SensitivityGrasp{k, t, y, m.q_net};
       best_m = m;
     }

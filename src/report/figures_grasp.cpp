@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "canvas.hpp"
+#include "fingerforge/core/grasp_pose.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/report/figure.hpp"
 
@@ -86,7 +87,7 @@ std::shared_ptr<const Loops> chain(const std::vector<std::array<double, 4>>& seg
 // tips, each a half-cylinder of radius r whose apex line is the contact line, on a stem
 // back to the base face h_t behind the apex (docs/fingers.md).
 std::vector<Vec2> finger_outline(const Vec2& origin, const Vec2& x_f, const Vec2& y_f, std::vector<double> tips,
-                                 const FingerDrawing& g) {
+                                 const FingerShape& g) {
   std::sort(tips.begin(), tips.end());
   const double r = g.tip_radius, ht = g.tip_depth, w = g.base_width;
   const double half = std::max(g.base_length, (tips.back() - tips.front()) + 2 * r + 2) / 2;
@@ -118,15 +119,17 @@ struct GraspGeometry {
   std::vector<Vec2> finger1, finger2;
 };
 
-GraspGeometry geometry(const GraspRecord& g, double d_f, const FingerDrawing& fd) {
+GraspGeometry geometry(const GraspRecord& g, double d_f, const FingerShape& job_finger) {
+  const FingerShape fd = with_three_contacts(job_finger, d_f);
+  const GraspPose pose{g.theta, g.y_o};
   GraspGeometry k;
-  k.x_g = Vec2(std::cos(g.theta), std::sin(g.theta));
-  k.y_g = Vec2(-std::sin(g.theta), std::cos(g.theta));
+  k.x_g = pose.x_g().head<2>();
+  k.y_g = pose.y_g().head<2>();
   const Vec2 axis = g.y_o * k.y_g;
   // Finger 1 closes along +x_g and stops at CP1; finger 2 closes along −x_g and stops
-  // where its first tip touches, the larger of s_2 and s_3.
-  k.finger1 = finger_outline(axis + g.s[0] * k.x_g, k.x_g, k.y_g, {0.0}, fd);
-  k.finger2 = finger_outline(axis + std::max(g.s[1], g.s[2]) * k.x_g, -k.x_g, -k.y_g, {-d_f / 2, d_f / 2}, fd);
+  // where its first tip touches, the larger of s_2 and s_3. Each finger drawn in its frame F.
+  k.finger1 = finger_outline(axis + g.s[0] * k.x_g, k.x_g, k.y_g, fd.tip_offsets_F(1), fd);
+  k.finger2 = finger_outline(axis + std::max(g.s[1], g.s[2]) * k.x_g, -k.x_g, -k.y_g, fd.tip_offsets_F(2), fd);
   return k;
 }
 

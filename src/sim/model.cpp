@@ -43,7 +43,7 @@ void require(bool ok, const std::string& field, const std::string& what) {
 // The tip's cross-section in F (mm): a half-disc of radius r whose apex is at x = 0, on a
 // stem back to the base face at x = −h_t; when h_t ≤ r, the part of the circle in front of
 // the base face (docs/fingers.md "The shape").
-Polygon2 tip_polygon(const FingerSpec& f) {
+Polygon2 tip_polygon(const FingerShape& f) {
   const double r = f.tip_radius, ht = f.tip_depth;
   constexpr int kArc = 16;
   Polygon2 p;
@@ -116,7 +116,7 @@ void CollisionSettings::validate(const std::string& field) const {
 }
 
 SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, double friction,
-                      const Mat3& inertia_per_density, double volume_mm3, double z_c, const FingerSpec& fingers,
+                      const Mat3& inertia_per_density, double volume_mm3, double z_c, const FingerShape& fingers,
                       const CollisionSettings& collision) {
   collision.validate("sim.collision");
   require(mass_g > 0, "part " + name + ": mass", "expected > 0 g, found " + num(mass_g));
@@ -136,7 +136,7 @@ SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, doub
   return p;
 }
 
-std::string model_mjcf(const SimPart& part, const FingerSpec& f, const PhysicsSettings& ph) {
+std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsSettings& ph) {
   ph.validate("sim.physics");
   const double mu = ph.friction.value_or(part.friction);
   std::ostringstream x;
@@ -219,11 +219,12 @@ std::string model_mjcf(const SimPart& part, const FingerSpec& f, const PhysicsSe
       << "\" diaginertia=\"" << vec(m_f / 12 * (Ly * Ly + Lz * Lz), m_f / 12 * (Lx * Lx + Lz * Lz),
                                     m_f / 12 * (Lx * Lx + Ly * Ly))
       << "\"/>\n";
-    const std::vector<double> offsets = finger == 1 ? std::vector<double>{0.0}
-                                                    : std::vector<double>{-f.d_f / 2, f.d_f / 2};
+    // The tips of the shape's list, in the finger's frame (finger 2's body is turned about z).
+    const std::vector<Tip>& tips = f.finger_tips(finger);
+    const std::vector<double> offsets = f.tip_offsets_F(finger);
     for (std::size_t t = 0; t < offsets.size(); ++t) {
       x << "        <geom name=\"tip" << finger << "_" << t << "\" type=\"mesh\" mesh=\"tip\" pos=\""
-        << vec(0, offsets[t] * kM, 0) << "\" contype=\"" << kFingerBit << "\" conaffinity=\"" << kBandBit
+        << vec((tips[t].depth - f.tip_depth) * kM, offsets[t] * kM, 0) << "\" contype=\"" << kFingerBit << "\" conaffinity=\"" << kBandBit
         << "\" friction=\"" << num(mu) << " 0 0\"/>\n";
     }
     x << "        <geom name=\"plate" << finger << "\" type=\"box\" pos=\"" << vec(plate_x * kM, 0, plate_z * kM)
@@ -247,7 +248,7 @@ std::string model_mjcf(const SimPart& part, const FingerSpec& f, const PhysicsSe
   return x.str();
 }
 
-SimModel::SimModel(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics)
+SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics)
     : part_(part), fingers_(fingers), physics_(physics), mjcf_(model_mjcf(part, fingers, physics)),
       impl_(std::make_unique<Impl>()) {
   static std::once_flag handlers;

@@ -2,6 +2,7 @@
 #include "fingerforge/sim/trial.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -81,39 +82,43 @@ double rotation_angle_deg(const Mat3& r) {
 }  // namespace
 
 void TrialSettings::validate(const std::string& field) const {
-  auto nonneg = [&](double v, const char* key, const char* unit) {
-    require(std::isfinite(v) && v >= 0, field + "." + key,
-            std::string("expected a value ≥ 0 (") + unit + "), found " + std::to_string(v));
-  };
-  auto positive = [&](double v, const char* key, const char* unit) {
-    require(std::isfinite(v) && v > 0, field + "." + key,
-            std::string("expected a value > 0 (") + unit + "), found " + std::to_string(v));
+  struct Bound {
+    double value;
+    const char* key;
+    const char* unit;
+    bool zero_allowed;
   };
   require(cycles >= 0, field + ".cycles", "expected ≥ 0, found " + std::to_string(cycles));
-  positive(lift, "lift", "mm");
-  nonneg(carry, "carry", "mm");
-  positive(max_acceleration, "max_acceleration", "m/s²");
-  positive(approach_height, "approach_height", "mm");
-  positive(clearance, "clearance", "mm");
-  positive(settle_time, "settle_time", "s");
-  positive(release_time, "release_time", "s");
-  nonneg(load, "load", "N");
-  nonneg(load_time, "load_time", "s");
-  nonneg(load_ramp, "load_ramp", "s");
-  positive(slip_limit, "slip_limit", "mm");
-  positive(rotation_limit, "rotation_limit", "degrees");
+  for (const Bound& b : {Bound{lift, "lift", "mm", false}, Bound{carry, "carry", "mm", true},
+                         Bound{max_acceleration, "max_acceleration", "m/s²", false},
+                         Bound{approach_height, "approach_height", "mm", false}, Bound{clearance, "clearance", "mm", false},
+                         Bound{settle_time, "settle_time", "s", false}, Bound{release_time, "release_time", "s", false},
+                         Bound{load, "load", "N", true}, Bound{load_time, "load_time", "s", true},
+                         Bound{load_ramp, "load_ramp", "s", true}, Bound{slip_limit, "slip_limit", "mm", false},
+                         Bound{rotation_limit, "rotation_limit", "degrees", false}}) {
+    const bool ok = std::isfinite(b.value) && (b.zero_allowed ? b.value >= 0 : b.value > 0);
+    require(ok, field + "." + b.key,
+            std::string(b.zero_allowed ? "expected a value ≥ 0 (" : "expected a value > 0 (") + b.unit + "), found " +
+                std::to_string(b.value));
+  }
   require(std::isfinite(lost_factor) && lost_factor >= 1, field + ".lost_factor",
           "expected ≥ 1, found " + std::to_string(lost_factor));
 }
 
 Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance) {
   const SimPart& part = model.part();
-  const FingerSpec& f = model.fingers();
-  const Vec2 xg(std::cos(pose.theta), std::sin(pose.theta)), yg(-std::sin(pose.theta), std::cos(pose.theta));
+  const FingerShape& f = model.fingers();
+  const Vec2 xg = pose.x_g().head<2>(), yg = pose.y_g().head<2>();
+  // The tip lines of the shape's list: finger 1 closes along +x_g (first hit), finger 2 along −x_g (last).
+  const std::vector<Tip>& tips1 = f.finger_tips(1);
+  const std::vector<Tip>& tips2 = f.finger_tips(2);
+  require(tips1.size() == 1 && tips2.size() == 2, "sim: finger",
+          "the jaw takes SPEC §2's three contacts (one tip on finger 1, two on finger 2), found " +
+              std::to_string(tips1.size()) + " and " + std::to_string(tips2.size()));
   Jaw jaw;
-  const LineHits h1 = section_hits(part.section, pose.theta, pose.y_o);
-  const LineHits h2 = section_hits(part.section, pose.theta, pose.y_o + f.d_f / 2);
-  const LineHits h3 = section_hits(part.section, pose.theta, pose.y_o - f.d_f / 2);
+  const LineHits h1 = section_hits(part.section, pose.theta, pose.lateral(tips1[0]));
+  const LineHits h2 = section_hits(part.section, pose.theta, pose.lateral(tips2[0]));
+  const LineHits h3 = section_hits(part.section, pose.theta, pose.lateral(tips2[1]));
   jaw.contacts = h1.first.hit && h2.last.hit && h3.last.hit;
   if (h1.first.hit) jaw.s1 = h1.first.s;
   if (h2.last.hit) jaw.s2 = h2.last.s;
@@ -172,34 +177,22 @@ LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& 
   return best;
 }
 
-TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
-                      const TrialSettings& ts) {
-  ts.validate("sim.trial");
-  const SimModel::Impl& im = model.impl();
-  const mjModel* m = im.m;
-  const SimPart& part = model.part();
-  const PhysicsSettings& ph = model.physics();
-  const double dt = m->opt.timestep;
-  const Jaw jaw = jaw_of(model, pose, ts.clearance);
+namespace {
 
-  // The hand frame H in O, then in W (the part starts at O's axes, lifted onto the table).
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const Vec3 xg(c, s, 0), yg(-s, c, 0);
-  const Vec3 part0_W(0, 0, -part.bbox_O.min.z() * kM);
-  const Vec3 grasp_W = part0_W + (pose.y_o * yg + part.z_c * Vec3::UnitZ() + jaw.centre * xg) * kM;
-  const double quat[4] = {std::cos(pose.theta / 2), 0, 0, std::sin(pose.theta / 2)};
-
-  // Finger servo targets: finger 1's apex sits at x_H = q1, finger 2's at x_H = −q2.
-  const double q_open[2] = {(jaw.open1 - jaw.centre) * kM, (jaw.centre - jaw.open2) * kM};
-  const double q_closed[2] = {(jaw.open2 - jaw.centre) * kM, (jaw.centre - jaw.open1) * kM};
-  const double close_speed = ph.approach_speed();  // m/s
-  const double travel = std::max(jaw.contacts ? jaw.s1 - jaw.open1 : jaw.centre - jaw.open1,
-                                 jaw.contacts ? jaw.open2 - std::max(jaw.s2, jaw.s3) : jaw.open2 - jaw.centre);
-  const double close_time = 1.2 * travel * kM / close_speed + ts.settle_time;
-
-  // The schedule.
+// What a trial does before it steps (mm → m): the hand's pose over the grasp, the finger servo
+// targets, and the schedule of phases.
+struct Plan {
+  Vec3 xg = Vec3::Zero();                  // the pose's x_g in O
+  std::array<double, 4> quat{};            // the hand's orientation in W: θ about z
+  std::array<double, 2> q_open{}, q_closed{};  // finger servo targets (m)
   std::vector<Phase> phases;
-  Vec3 at = grasp_W + Vec3(0, 0, ts.approach_height * kM);
+  Vec3 end_W = Vec3::Zero();               // where the last phase leaves the hand
+};
+
+// The schedule: approach, `cycles` pick-and-place cycles, then the load sequence.
+void schedule(const TrialSettings& ts, double close_time, Plan& plan) {
+  std::vector<Phase>& phases = plan.phases;
+  Vec3& at = plan.end_W;
   auto move = [&](const std::string& name, const Vec3& delta_mm, Fingers fingers, Window w, int cycle) {
     Phase p;
     p.name = name;
@@ -238,147 +231,220 @@ TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& 
     const std::size_t i = hold("load", ts.load_ramp + ts.load_time, Fingers::closed, Window::load, -1);
     phases[i].load = true;
   }
+}
 
-  // The state.
-  mjData* d = mj_makeData(m);
-  struct Free {
-    mjData* d;
-    ~Free() { mj_deleteData(d); }
-  } free_data{d};
-  mj_resetData(m, d);
-  for (int i = 0; i < 3; ++i) d->qpos[im.hand_qpos + i] = phases.empty() ? at[i] : phases.front().from[i];
-  for (int i = 0; i < 4; ++i) d->qpos[im.hand_qpos + 3 + i] = quat[i];
-  for (int i = 0; i < 3; ++i) d->mocap_pos[3 * im.target_mocap + i] = d->qpos[im.hand_qpos + i];
-  for (int i = 0; i < 4; ++i) d->mocap_quat[4 * im.target_mocap + i] = quat[i];
-  for (int f = 0; f < 2; ++f) {
-    d->qpos[im.finger_qpos[f]] = q_open[f];
-    d->ctrl[im.finger_actuator[f]] = q_open[f];
+Plan plan_trial(const SimModel& model, const GraspPose& pose, const TrialSettings& ts) {
+  const SimPart& part = model.part();
+  const Jaw jaw = jaw_of(model, pose, ts.clearance);
+  Plan plan;
+  // The hand frame H in O, then in W (the part starts at O's axes, lifted onto the table).
+  plan.xg = pose.x_g();
+  const Vec3 yg = pose.y_g();
+  const Vec3 part0_W(0, 0, -part.bbox_O.min.z() * kM);
+  const Vec3 grasp_W = part0_W + (pose.y_o * yg + part.z_c * Vec3::UnitZ() + jaw.centre * plan.xg) * kM;
+  plan.quat = {std::cos(pose.theta / 2), 0, 0, std::sin(pose.theta / 2)};
+
+  // Finger servo targets: finger 1's apex sits at x_H = q1, finger 2's at x_H = −q2.
+  plan.q_open = {(jaw.open1 - jaw.centre) * kM, (jaw.centre - jaw.open2) * kM};
+  plan.q_closed = {(jaw.open2 - jaw.centre) * kM, (jaw.centre - jaw.open1) * kM};
+  const double close_speed = model.physics().approach_speed();  // m/s
+  const double travel = std::max(jaw.contacts ? jaw.s1 - jaw.open1 : jaw.centre - jaw.open1,
+                                 jaw.contacts ? jaw.open2 - std::max(jaw.s2, jaw.s3) : jaw.open2 - jaw.centre);
+  const double close_time = 1.2 * travel * kM / close_speed + ts.settle_time;
+  plan.end_W = grasp_W + Vec3(0, 0, ts.approach_height * kM);
+  schedule(ts, close_time, plan);
+  return plan;
+}
+
+// One trial's MuJoCo state and what it has measured so far.
+class TrialRun {
+ public:
+  TrialRun(const SimModel& model, const Plan& plan, const Vec3& load_point_O, const TrialSettings& ts)
+      : im_(model.impl()), m_(im_.m), plan_(plan), load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_)) {
+    slip_lost_ = ts.slip_limit * ts.lost_factor;
+    rot_lost_ = ts.rotation_limit * ts.lost_factor;
+    r_.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
   }
-  mj_forward(m, d);
+  ~TrialRun() { mj_deleteData(d_); }
+  TrialRun(const TrialRun&) = delete;
+  TrialRun& operator=(const TrialRun&) = delete;
 
-  TrialResult r;
-  r.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
-  bool measuring = false;
-  Mat3 R_ref = Mat3::Identity();
-  Vec3 p_ref = Vec3::Zero();
-  bool first_reference = true;
-  const double slip_lost = ts.slip_limit * ts.lost_factor, rot_lost = ts.rotation_limit * ts.lost_factor;
+  TrialResult run() {
+    start();
+    bool stop = false;
+    for (const Phase& phase : plan_.phases) {
+      if (stop) break;
+      if (phase.reference_at_end && first_reference_) part_pose_W(R_before_grip_, p_before_grip_);
+      const long n = std::max(1L, std::lround(phase.duration / m_->opt.timestep));
+      for (long k = 0; k < n && !stop; ++k) stop = !step(phase, k, n);
+      if (stop) break;
+      if (phase.reference_at_end) take_reference();
+    }
+    r_.simulated_s = static_cast<double>(r_.steps) * m_->opt.timestep;
+    r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
+    return r_;
+  }
 
-  auto relative = [&](Mat3& R_HP, Vec3& p_HP) {
-    const Mat3 R_WH = mat_of(d->xmat + 9 * im.hand_body);
-    const Mat3 R_WP = mat_of(d->xmat + 9 * im.part_body);
-    const Vec3 p_WH(d->xpos[3 * im.hand_body], d->xpos[3 * im.hand_body + 1], d->xpos[3 * im.hand_body + 2]);
-    const Vec3 p_WP(d->xpos[3 * im.part_body], d->xpos[3 * im.part_body + 1], d->xpos[3 * im.part_body + 2]);
+ private:
+  // The hand above the grasp with the fingers open, at rest.
+  void start() {
+    const mjModel* m = m_;
+    mjData* d = d_;
+    mj_resetData(m, d);
+    const std::vector<Phase>& phases = plan_.phases;
+    for (int i = 0; i < 3; ++i) d->qpos[im_.hand_qpos + i] = phases.empty() ? plan_.end_W[i] : phases.front().from[i];
+    for (int i = 0; i < 4; ++i) d->qpos[im_.hand_qpos + 3 + i] = plan_.quat[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i) d->mocap_pos[3 * im_.target_mocap + i] = d->qpos[im_.hand_qpos + i];
+    for (int i = 0; i < 4; ++i) d->mocap_quat[4 * im_.target_mocap + i] = plan_.quat[static_cast<std::size_t>(i)];
+    for (int f = 0; f < 2; ++f) {
+      d->qpos[im_.finger_qpos[f]] = plan_.q_open[static_cast<std::size_t>(f)];
+      d->ctrl[im_.finger_actuator[f]] = plan_.q_open[static_cast<std::size_t>(f)];
+    }
+    mj_forward(m, d);
+  }
+
+  // Step k + 1 of n of a phase; false once the trial must stop.
+  bool step(const Phase& phase, long k, long n) {
+    mjData* d = d_;
+    const double u = static_cast<double>(k + 1) / static_cast<double>(n);
+    const Vec3 pos = phase.from + (phase.to - phase.from) * bang_bang(u);
+    for (int i = 0; i < 3; ++i) d->mocap_pos[3 * im_.target_mocap + i] = pos[i];
+    for (int f = 0; f < 2; ++f) {
+      const std::size_t fi = static_cast<std::size_t>(f);
+      d->ctrl[im_.finger_actuator[f]] = phase.fingers == Fingers::open ? plan_.q_open[fi] : plan_.q_closed[fi];
+    }
+    mju_zero(d->xfrc_applied + 6 * im_.part_body, 6);
+    if (phase.load) apply_load((k + 1) * m_->opt.timestep);
+    mj_step(m_, d);
+    ++r_.steps;
+    if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_CONTACTFULL].number > 0 ||
+        d->warning[mjWARN_CNSTRFULL].number > 0) {
+      r_.unstable = true;
+      if (r_.failed_phase.empty()) r_.failed_phase = phase.name;
+      return false;
+    }
+    if (measuring_ && phase.window != Window::none) return measure(phase);
+    return true;
+  }
+
+  // The test load at time t into the load phase: ramped, along −z, at the load point.
+  void apply_load(double t) {
+    mjData* d = d_;
+    const int b = im_.part_body;
+    const double F = ts_.load * (ts_.load_ramp > 0 ? std::min(1.0, t / ts_.load_ramp) : 1.0);
+    const Mat3 R_WP = mat_of(d->xmat + 9 * b);
+    const Vec3 com_W(d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]);
+    const Vec3 p_W = Vec3(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]) + R_WP * load_point_O_ * kM;
+    const Vec3 force(0, 0, -F);
+    const Vec3 torque = (p_W - com_W).cross(force);
+    for (int i = 0; i < 3; ++i) {
+      d->xfrc_applied[6 * b + i] = force[i];
+      d->xfrc_applied[6 * b + 3 + i] = torque[i];
+    }
+  }
+
+  // The drift in a measured window since the reference; false once the part is lost.
+  bool measure(const Phase& phase) {
+    Mat3 R;
+    Vec3 p;
+    relative(R, p);
+    const Drift now{(p - p_ref_).norm() / kM, rotation_angle_deg(R_ref_.transpose() * R)};
+    Drift& w = phase.window == Window::cycle ? r_.cycles[static_cast<std::size_t>(phase.cycle)] : r_.load;
+    w.slip_mm = std::max(w.slip_mm, now.slip_mm);
+    w.rotation_deg = std::max(w.rotation_deg, now.rotation_deg);
+    r_.max.slip_mm = std::max(r_.max.slip_mm, now.slip_mm);
+    r_.max.rotation_deg = std::max(r_.max.rotation_deg, now.rotation_deg);
+    if (r_.failed_phase.empty() && (now.slip_mm > ts_.slip_limit || now.rotation_deg > ts_.rotation_limit)) {
+      r_.failed_phase = phase.name;
+    }
+    for_finger_part_contacts([&](const mjContact& con, bool plate) {
+      r_.plate_contact = r_.plate_contact || plate;
+      r_.penetration_mm = std::max(r_.penetration_mm, -con.dist / kM);
+    });
+    if (now.slip_mm > slip_lost_ || now.rotation_deg > rot_lost_) {
+      r_.lost = true;
+      return false;
+    }
+    return true;
+  }
+
+  // The grip has settled: drift is measured from here. The first time, what the grip did.
+  void take_reference() {
+    relative(R_ref_, p_ref_);
+    measuring_ = true;
+    if (!first_reference_) return;
+    r_.tip_contacts = finger_part_contacts(false);
+    Mat3 R_WP;
+    Vec3 p_WP;
+    part_pose_W(R_WP, p_WP);
+    r_.grip_shift_mm = (p_WP - p_before_grip_).head<2>().norm() / kM;
+    r_.grip_turn_deg = rotation_angle_deg(R_before_grip_.transpose() * R_WP);
+    for (int f = 0; f < 2; ++f) {
+      const int b = im_.finger_body[f];
+      const Vec3 apex_W(d_->xpos[3 * b], d_->xpos[3 * b + 1], d_->xpos[3 * b + 2]);
+      r_.apex_s[static_cast<std::size_t>(f)] = (R_WP.transpose() * (apex_W - p_WP)).dot(plan_.xg) / kM;
+    }
+    first_reference_ = false;
+  }
+
+  // The part's pose in the hand frame.
+  void relative(Mat3& R_HP, Vec3& p_HP) const {
+    const mjData* d = d_;
+    const Mat3 R_WH = mat_of(d->xmat + 9 * im_.hand_body);
+    const Mat3 R_WP = mat_of(d->xmat + 9 * im_.part_body);
+    const Vec3 p_WH(d->xpos[3 * im_.hand_body], d->xpos[3 * im_.hand_body + 1], d->xpos[3 * im_.hand_body + 2]);
+    const Vec3 p_WP(d->xpos[3 * im_.part_body], d->xpos[3 * im_.part_body + 1], d->xpos[3 * im_.part_body + 2]);
     R_HP = R_WH.transpose() * R_WP;
     p_HP = R_WH.transpose() * (p_WP - p_WH);
-  };
+  }
+
+  void part_pose_W(Mat3& R, Vec3& p) const {
+    R = mat_of(d_->xmat + 9 * im_.part_body);
+    p = Vec3(d_->xpos[3 * im_.part_body], d_->xpos[3 * im_.part_body + 1], d_->xpos[3 * im_.part_body + 2]);
+  }
+
   // Calls f(contact, is_plate) for every contact between the part and a finger.
-  auto for_finger_part_contacts = [&](auto&& f) {
-    for (int i = 0; i < d->ncon; ++i) {
-      const int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
-      const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-      const bool part_pair = b1 == im.part_body || b2 == im.part_body;
-      const int g = b1 == im.part_body ? g2 : g1;
-      const int b = m->geom_bodyid[g];
-      if (!part_pair || (b != im.finger_body[0] && b != im.finger_body[1])) continue;
-      f(d->contact[i], g == im.plate_geom[0] || g == im.plate_geom[1]);
+  template <class F>
+  void for_finger_part_contacts(F&& f) const {
+    for (int i = 0; i < d_->ncon; ++i) {
+      const int g1 = d_->contact[i].geom1, g2 = d_->contact[i].geom2;
+      const int b1 = m_->geom_bodyid[g1], b2 = m_->geom_bodyid[g2];
+      const bool part_pair = b1 == im_.part_body || b2 == im_.part_body;
+      const int g = b1 == im_.part_body ? g2 : g1;
+      const int b = m_->geom_bodyid[g];
+      if (!part_pair || (b != im_.finger_body[0] && b != im_.finger_body[1])) continue;
+      f(d_->contact[i], g == im_.plate_geom[0] || g == im_.plate_geom[1]);
     }
-  };
-  auto finger_part_contacts = [&](bool plates_only) {
+  }
+
+  int finger_part_contacts(bool plates_only) const {
     int n = 0;
     for_finger_part_contacts([&](const mjContact&, bool plate) { n += plate == plates_only; });
     return n;
-  };
-
-  auto part_pose_W = [&](Mat3& R, Vec3& p) {
-    R = mat_of(d->xmat + 9 * im.part_body);
-    p = Vec3(d->xpos[3 * im.part_body], d->xpos[3 * im.part_body + 1], d->xpos[3 * im.part_body + 2]);
-  };
-  Mat3 R_before_grip = Mat3::Identity();
-  Vec3 p_before_grip = Vec3::Zero();
-
-  bool stop = false;
-  for (const Phase& ph_ : phases) {
-    if (stop) break;
-    if (ph_.reference_at_end && first_reference) part_pose_W(R_before_grip, p_before_grip);
-    const long n = std::max(1L, std::lround(ph_.duration / dt));
-    for (long k = 0; k < n && !stop; ++k) {
-      const double u = static_cast<double>(k + 1) / static_cast<double>(n);
-      const Vec3 pos = ph_.from + (ph_.to - ph_.from) * bang_bang(u);
-      for (int i = 0; i < 3; ++i) d->mocap_pos[3 * im.target_mocap + i] = pos[i];
-      for (int f = 0; f < 2; ++f) {
-        d->ctrl[im.finger_actuator[f]] = ph_.fingers == Fingers::open ? q_open[f] : q_closed[f];
-      }
-      mju_zero(d->xfrc_applied + 6 * im.part_body, 6);
-      if (ph_.load) {
-        const double t = (k + 1) * dt;
-        const double F = ts.load * (ts.load_ramp > 0 ? std::min(1.0, t / ts.load_ramp) : 1.0);
-        const Mat3 R_WP = mat_of(d->xmat + 9 * im.part_body);
-        const Vec3 com_W(d->xipos[3 * im.part_body], d->xipos[3 * im.part_body + 1], d->xipos[3 * im.part_body + 2]);
-        const Vec3 p_W = Vec3(d->xpos[3 * im.part_body], d->xpos[3 * im.part_body + 1], d->xpos[3 * im.part_body + 2]) +
-                         R_WP * load_point_O * kM;
-        const Vec3 force(0, 0, -F);
-        const Vec3 torque = (p_W - com_W).cross(force);
-        for (int i = 0; i < 3; ++i) {
-          d->xfrc_applied[6 * im.part_body + i] = force[i];
-          d->xfrc_applied[6 * im.part_body + 3 + i] = torque[i];
-        }
-      }
-      mj_step(m, d);
-      ++r.steps;
-      if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_CONTACTFULL].number > 0 ||
-          d->warning[mjWARN_CNSTRFULL].number > 0) {
-        r.unstable = true;
-        if (r.failed_phase.empty()) r.failed_phase = ph_.name;
-        stop = true;
-        break;
-      }
-      if (measuring && ph_.window != Window::none) {
-        Mat3 R;
-        Vec3 p;
-        relative(R, p);
-        const Drift now{(p - p_ref).norm() / kM, rotation_angle_deg(R_ref.transpose() * R)};
-        Drift& w = ph_.window == Window::cycle ? r.cycles[static_cast<std::size_t>(ph_.cycle)] : r.load;
-        w.slip_mm = std::max(w.slip_mm, now.slip_mm);
-        w.rotation_deg = std::max(w.rotation_deg, now.rotation_deg);
-        r.max.slip_mm = std::max(r.max.slip_mm, now.slip_mm);
-        r.max.rotation_deg = std::max(r.max.rotation_deg, now.rotation_deg);
-        if (r.failed_phase.empty() && (now.slip_mm > ts.slip_limit || now.rotation_deg > ts.rotation_limit)) {
-          r.failed_phase = ph_.name;
-        }
-        for_finger_part_contacts([&](const mjContact& con, bool plate) {
-          r.plate_contact = r.plate_contact || plate;
-          r.penetration_mm = std::max(r.penetration_mm, -con.dist / kM);
-        });
-        if (now.slip_mm > slip_lost || now.rotation_deg > rot_lost) {
-          r.lost = true;
-          stop = true;
-        }
-      }
-    }
-    if (stop) break;
-    if (ph_.reference_at_end) {
-      relative(R_ref, p_ref);
-      measuring = true;
-      if (first_reference) {
-        r.tip_contacts = finger_part_contacts(false);
-        Mat3 R_WP;
-        Vec3 p_WP;
-        part_pose_W(R_WP, p_WP);
-        r.grip_shift_mm = (p_WP - p_before_grip).head<2>().norm() / kM;
-        r.grip_turn_deg = rotation_angle_deg(R_before_grip.transpose() * R_WP);
-        for (int f = 0; f < 2; ++f) {
-          const int b = im.finger_body[f];
-          const Vec3 apex_W(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-          r.apex_s[f] = (R_WP.transpose() * (apex_W - p_WP)).dot(xg) / kM;
-        }
-        first_reference = false;
-      }
-    }
   }
-  r.simulated_s = static_cast<double>(r.steps) * dt;
-  r.success = r.failed_phase.empty() && !r.unstable && !r.lost;
-  return r;
+
+  const SimModel::Impl& im_;
+  const mjModel* m_;
+  const Plan& plan_;
+  const Vec3& load_point_O_;
+  const TrialSettings& ts_;
+  mjData* d_;
+  TrialResult r_;
+  bool measuring_ = false;
+  bool first_reference_ = true;
+  Mat3 R_ref_ = Mat3::Identity(), R_before_grip_ = Mat3::Identity();
+  Vec3 p_ref_ = Vec3::Zero(), p_before_grip_ = Vec3::Zero();
+  double slip_lost_ = 0.0, rot_lost_ = 0.0;
+};
+
+}  // namespace
+
+TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
+                      const TrialSettings& ts) {
+  ts.validate("sim.trial");
+  const Plan plan = plan_trial(model, pose, ts);
+  TrialRun run(model, plan, load_point_O, ts);
+  return run.run();
 }
 
 }  // namespace fingerforge::sim

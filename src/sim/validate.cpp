@@ -290,14 +290,14 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   out.samples = vs.samples.value_or(robust.at("samples").get<int>());
   const json& fset = field(settings, "finger", where + ": settings");
   const json& shape = field(fset, "shape", where + ": settings.finger");
-  FingerSpec fingers;
-  fingers.d_f = d_f;
+  FingerShape fingers;
   fingers.tip_depth = fset.at("tip_depth").get<double>();
   fingers.tip_radius = shape.at("tip_radius").get<double>();
   fingers.tip_height = shape.at("tip_height").get<double>();
   fingers.base_length = shape.at("base_length").get<double>();
   fingers.base_width = shape.at("base_width").get<double>();
   fingers.base_height = shape.at("base_height").get<double>();
+  fingers = with_three_contacts(fingers, d_f);
   const double d_f_max = fset.at("d_f_max").get<double>();
   const json& baseline = settings.contains("baseline") ? settings.at("baseline") : json::object();
 

@@ -15,6 +15,7 @@
 #include "fingerforge/part/mass_properties.hpp"
 #include "fingerforge/part/part.hpp"
 #include "fingerforge/part/readers.hpp"
+#include "support/files_once.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -24,23 +25,11 @@ namespace fs = std::filesystem;
 using test::check_edges;
 
 // Written once for the whole suite (about a second): the tests below read from here.
-class DemoFiles : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir("ff-demo");
-    files_ = new std::vector<DemoPartFiles>(write_demo_parts(dir_->path(), DemoPartOptions{}));
-  }
-  static void TearDownTestSuite() {
-    delete files_;
-    delete dir_;
-    files_ = nullptr;
-    dir_ = nullptr;
-  }
-  static test::TempDir* dir_;
-  static std::vector<DemoPartFiles>* files_;
+class DemoFiles : public test::FilesOnceTest<DemoFiles, std::vector<DemoPartFiles>> {
+ public:
+  static constexpr const char* kTag = "ff-demo";
+  static std::vector<DemoPartFiles> write(const fs::path& dir) { return write_demo_parts(dir, DemoPartOptions{}); }
 };
-test::TempDir* DemoFiles::dir_ = nullptr;
-std::vector<DemoPartFiles>* DemoFiles::files_ = nullptr;
 
 TEST(DemoCatalogue, NamesAndLookup) {
   const std::vector<std::string> expected = {"housing", "cover", "skew_plate", "clip", "rosette"};

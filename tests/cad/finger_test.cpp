@@ -16,6 +16,7 @@
 #include "fingerforge/part/mass_properties.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/part/validation.hpp"
+#include "support/files_once.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -32,9 +33,9 @@ std::string slurp(const fs::path& p) {
 
 FingerDesign design(double d_f, double h_t = 3.0, FingerMount mount = FingerMount::franka) {
   FingerDesign d;
-  d.d_f = d_f;
-  d.tip_depth = h_t;
-  d.geometry.mount = mount;
+  d.shape.tip_depth = h_t;
+  d.shape.mount = mount;
+  d.shape = with_three_contacts(d.shape, d_f);
   return d;
 }
 
@@ -69,8 +70,8 @@ const Case kCases[] = {
 
 FingerDesign design_of(const Case& c) {
   FingerDesign d = design(c.d_f, c.h_t, c.mount);
-  d.geometry.tip_radius = c.tip_radius;
-  d.geometry.base_width = c.base_width;
+  d.shape.tip_radius = c.tip_radius;
+  d.shape.base_width = c.base_width;
   return d;
 }
 
@@ -82,26 +83,17 @@ std::string name_of(const Case& c) {
 }
 
 // Every case, written once for the suite: the tests below read from here.
-class FingerFilesTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir("ff-finger");
-    files_ = new std::vector<FingerFiles>;
+class FingerFilesTest : public test::FilesOnceTest<FingerFilesTest, std::vector<FingerFiles>> {
+ public:
+  static constexpr const char* kTag = "ff-finger";
+  static std::vector<FingerFiles> write(const fs::path& dir) {
+    std::vector<FingerFiles> files;
     for (std::size_t i = 0; i < std::size(kCases); ++i) {
-      files_->push_back(write_fingers(design_of(kCases[i]), dir_->path() / ("case" + std::to_string(i))));
+      files.push_back(write_fingers(design_of(kCases[i]), dir / ("case" + std::to_string(i))));
     }
+    return files;
   }
-  static void TearDownTestSuite() {
-    delete files_;
-    delete dir_;
-    files_ = nullptr;
-    dir_ = nullptr;
-  }
-  static test::TempDir* dir_;
-  static std::vector<FingerFiles>* files_;
 };
-test::TempDir* FingerFilesTest::dir_ = nullptr;
-std::vector<FingerFiles>* FingerFilesTest::files_ = nullptr;
 
 TEST(FingerSolid, EachSolidPassesBRepCheck) {
   for (const Case& c : kCases) {
@@ -113,8 +105,8 @@ TEST(FingerSolid, EachSolidPassesBRepCheck) {
       EXPECT_GT(s.volume_mm3, 0.0);
       // The tips' apex is the front of the finger, on x_F = 0.
       EXPECT_NEAR(s.bbox_mm.max.x(), 0.0, 1e-6);
-      EXPECT_NEAR(s.bbox_mm.min.z(), -design_of(c).geometry.tip_height / 2, 1e-6);
-      EXPECT_NEAR(s.bbox_mm.max.z(), design_of(c).geometry.datum_height(), 1e-6);
+      EXPECT_NEAR(s.bbox_mm.min.z(), -design_of(c).shape.tip_height / 2, 1e-6);
+      EXPECT_NEAR(s.bbox_mm.max.z(), design_of(c).shape.datum_height(), 1e-6);
     }
   }
 }
@@ -210,18 +202,41 @@ TEST_F(FingerFilesTest, ManifestAndPreview) {
   }
 }
 
-// The issue's note: the volumes and the measured tip distances for d_f = 11 and 33.
-TEST_F(FingerFilesTest, NoteForTheIssue) {
-  for (std::size_t i : {0u, 1u}) {
-    const FingerFiles& files = (*files_)[i];
-    for (const FingerFile& f : files.fingers) {
-      std::printf("[note] d_f = %g mm (franka): finger %d volume %.3f mm3 (mesh %.3f mm3), tips at", kCases[i].d_f,
-                  f.finger, f.solid.volume_mm3, f.mesh_volume_mm3);
-      for (double u : f.measured.tip_offsets_mm) std::printf(" %.6f", u);
-      std::printf(" mm, tip distance %.6f mm, tip depth %.6f mm\n", f.measured.tip_distance_mm,
-                  f.measured.tip_depth_mm);
-    }
+// Finger 1 does not depend on d_f, nor does finger 2's volume (its two tips only move along
+// the plate), and finger 2 has one tip more than finger 1: for r = 1, h_t = 3 a half disc of
+// radius 1 on a 2 × 2 stem, (π/2 + 4) mm² over the 4 mm tip height.
+TEST_F(FingerFilesTest, VolumesDifferByOneTip) {
+  const FingerFiles& d33 = (*files_)[0];
+  const FingerFiles& d11 = (*files_)[1];
+  const double tip = (M_PI / 2 + 4.0) * 4.0;
+  EXPECT_NEAR(d33.fingers[0].solid.volume_mm3, d11.fingers[0].solid.volume_mm3, 1e-6);
+  EXPECT_NEAR(d33.fingers[1].solid.volume_mm3, d11.fingers[1].solid.volume_mm3, 1e-6);
+  for (const FingerFiles* f : {&d33, &d11}) {
+    EXPECT_NEAR(f->fingers[1].solid.volume_mm3 - f->fingers[0].solid.volume_mm3, tip, 1e-6);
+    EXPECT_NEAR(f->fingers[1].measured.tip_distance_mm, f == &d33 ? 33.0 : 11.0, 0.01);
   }
+}
+
+// The solid is built from the shape's tip list: three tips on finger 2 at +10, 0 and −12 mm
+// along y_g stand at y_F = −10, 0 and +12 (finger 2's frame turns y), and add two tips' volume.
+TEST(FingerSolid, TipsComeFromTheShapesList) {
+  FingerDesign d = design(33);
+  d.shape.tips[1] = {Tip{10.0, 3.0}, Tip{0.0, 3.0}, Tip{-12.0, 3.0}};
+  test::TempDir dir("ff-finger-tips");
+  FingerWriteOptions opt;
+  opt.preview = false;
+  const FingerFiles files = write_fingers(d, dir.path(), opt);
+  const FingerMeasurement& m = files.fingers[1].measured;
+  ASSERT_EQ(m.tip_offsets_mm.size(), 3u);
+  EXPECT_NEAR(m.tip_offsets_mm[0], -10.0, 0.01);
+  EXPECT_NEAR(m.tip_offsets_mm[1], 0.0, 0.01);
+  EXPECT_NEAR(m.tip_offsets_mm[2], 12.0, 0.01);
+  EXPECT_NEAR(m.tip_depth_mm, 3.0, 0.01);
+  const double tip = (M_PI / 2 + 4.0) * 4.0;
+  EXPECT_NEAR(files.fingers[1].solid.volume_mm3 - files.fingers[0].solid.volume_mm3, 2 * tip, 1e-6);
+  // A tip off the base is refused, naming it.
+  d.shape.tips[1].push_back(Tip{21.5, 3.0});
+  EXPECT_NE(error_of(d).find("finger 2's tip at -21.5 mm does not fit"), std::string::npos) << error_of(d);
 }
 
 TEST(FingerFiles, SameDesignSameBytes) {
@@ -247,7 +262,7 @@ TEST(FingerFiles, SameDesignSameBytes) {
 }
 
 TEST(FingerSettings, DefaultsAreBuildable) {
-  const FingerGeometry g;
+  const FingerShape g;
   EXPECT_DOUBLE_EQ(g.tip_radius, 1.0);
   EXPECT_DOUBLE_EQ(g.tip_height, 4.0);
   EXPECT_EQ(g.mount, FingerMount::franka);
@@ -259,7 +274,7 @@ TEST(FingerSettings, DefaultsAreBuildable) {
     FingerDesign d = design(d_f);
     d.grasp_depth = 5.0;
     EXPECT_EQ(error_of(d), "") << d_f;
-    d.geometry.mount = FingerMount::flat;
+    d.shape.mount = FingerMount::flat;
     EXPECT_EQ(error_of(d), "") << d_f;
   }
   EXPECT_EQ(parse_mount("franka"), FingerMount::franka);
@@ -287,15 +302,15 @@ TEST(FingerSettings, UnbuildableValuesNameTheValueAndTheLimit) {
   EXPECT_EQ(error_of(design(33, 12, FingerMount::flat)), "");
 
   FingerDesign d = design(33);
-  d.geometry.tip_radius = 0;
+  d.shape.tip_radius = 0;
   EXPECT_EQ(error_of(d), "finger.tip_radius: expected a positive length in mm, found 0 mm");
   d = design(33);
-  d.geometry.tip_radius = 30;
+  d.shape.tip_radius = 30;
   EXPECT_EQ(error_of(d),
             "finger.tip_radius: 30 mm is too large: a tip 60 mm wide plus 1 mm of base each side does not fit on "
             "finger.base_length = 44 mm");
   d = design(33);
-  d.geometry.base_height = 3;
+  d.shape.base_height = 3;
   EXPECT_EQ(error_of(d),
             "finger.base_height: 3 mm must exceed finger.tip_height = 4 mm: the base reaches from the tips' bottom up "
             "to the mount");
@@ -305,26 +320,26 @@ TEST(FingerSettings, UnbuildableValuesNameTheValueAndTheLimit) {
             "finger.base_height: 47 mm puts the mount 45 mm above the contact plane, but the grasps are 50 mm below "
             "the part's top (grasp_space.depth): the mount would hit the part; finger.base_height must be at least "
             "54 mm");
-  d.geometry.base_height = 54;
+  d.shape.base_height = 54;
   EXPECT_EQ(error_of(d), "");
 
   d = design(33, 3, FingerMount::flat);
-  d.geometry.flat.bolts_lateral = 3;
-  d.geometry.flat.bolt_pitch_lateral = 20;
+  d.shape.flat.bolts_lateral = 3;
+  d.shape.flat.bolt_pitch_lateral = 20;
   EXPECT_EQ(error_of(d),
             "finger.flat.bolt_pitch_lateral: 3 holes of 6.5 mm at 20 mm need 48.5 mm across, but the flange is "
             "finger.base_length = 44 mm long");
-  d.geometry.flat.bolt_pitch_lateral = 5;
+  d.shape.flat.bolt_pitch_lateral = 5;
   EXPECT_EQ(error_of(d),
             "finger.flat.bolt_pitch_lateral: 5 mm is too small: holes of 6.5 mm need a pitch of at least 7.5 mm");
   d = design(33, 3, FingerMount::flat);
-  d.geometry.flat.counterbore_diameter = 3;
+  d.shape.flat.counterbore_diameter = 3;
   EXPECT_EQ(error_of(d),
             "finger.flat.counterbore_diameter: 3 mm must exceed finger.flat.bolt_hole_diameter 3.4 mm (or be 0 for "
             "none)");
-  d.geometry.flat.counterbore_diameter = 0;
+  d.shape.flat.counterbore_diameter = 0;
   EXPECT_EQ(error_of(d), "");
-  d.geometry.flat.bolts_depth = 3;
+  d.shape.flat.bolts_depth = 3;
   EXPECT_EQ(error_of(d),
             "finger.flat.plate_depth: 12 mm is too small for 3 row(s) of 3.4 mm holes: it must be at least 17.4 mm");
 
@@ -428,8 +443,8 @@ namespace {
 
 // The job's finger keys (core settings) and the cad defaults are one set of defaults.
 TEST(FingerJobKeys, DefaultsAgreeWithTheCadDefaults) {
-  const FingerGeometry a = finger_geometry(FingerShapeSettings{});
-  const FingerGeometry b;
+  const FingerShape a = finger_shape(FingerSettings{}, 33.0);
+  const FingerShape b;
   EXPECT_EQ(a.tip_radius, b.tip_radius);
   EXPECT_EQ(a.tip_height, b.tip_height);
   EXPECT_EQ(a.base_length, b.base_length);
@@ -440,11 +455,15 @@ TEST(FingerJobKeys, DefaultsAgreeWithTheCadDefaults) {
   EXPECT_EQ(a.flat.bolts_lateral, b.flat.bolts_lateral);
   EXPECT_EQ(a.flat.bolt_hole_diameter, b.flat.bolt_hole_diameter);
   EXPECT_EQ(a.flat.counterbore_depth, b.flat.counterbore_depth);
-  FingerShapeSettings flat;
-  flat.mount = "flat";
-  EXPECT_EQ(finger_geometry(flat).mount, FingerMount::flat);
-  flat.mount = "gecko";
-  EXPECT_THROW((void)finger_geometry(flat), InputError);
+  EXPECT_EQ(a.tip_depth, b.tip_depth);
+  EXPECT_EQ(a.d_f, b.d_f);
+  ASSERT_EQ(a.tips[0].size(), b.tips[0].size());
+  ASSERT_EQ(a.tips[1].size(), b.tips[1].size());
+  FingerSettings flat;
+  flat.shape.mount = "flat";
+  EXPECT_EQ(finger_shape(flat, 33.0).mount, FingerMount::flat);
+  flat.shape.mount = "gecko";
+  EXPECT_THROW((void)finger_shape(flat, 33.0), InputError);
 }
 
 }  // namespace

@@ -87,7 +87,7 @@ TEST(PointCloud, BoxCloudGraspsLikeTheBoxMesh) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.s[i], b.s[i], 1e-9);
   EXPECT_NEAR(a.m.q_fc, b.m.q_fc, 1e-9);
   EXPECT_NEAR(a.m.q_com, b.m.q_com, 1e-9);
-  const auto c = pose_contacts(pc, 0.0, 0.0, 22, a);
+  const auto c = pose_contacts(pc, GraspPose{0.0, 0.0}, with_three_contacts(FingerShape{}, 22), a);
   EXPECT_EQ(c[0].n_O, Vec3(1, 0, 0));
   EXPECT_EQ(c[1].n_O, Vec3(-1, 0, 0));
 }

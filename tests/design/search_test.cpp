@@ -105,8 +105,8 @@ TEST(Search, EllipseIsRobustAcrossItsMinorAxisNotItsMajor) {
   double minor = 0, major = 0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
     job.quality.seed = seed;
-    minor += robustness(e, job, M_PI / 2, 0.0, 10.0, ws);
-    major += robustness(e, job, 0.0, 0.0, 10.0, ws);
+    minor += robustness(e, job, GraspPose{M_PI / 2, 0.0}, with_three_contacts(FingerShape{}, 10.0), ws);
+    major += robustness(e, job, GraspPose{0.0, 0.0}, with_three_contacts(FingerShape{}, 10.0), ws);
   }
   EXPECT_GE(minor / 100, 0.99);
   EXPECT_LE(major / 100, 0.3);

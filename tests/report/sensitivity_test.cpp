@@ -63,8 +63,8 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
       for (std::size_t k = 0; k < outs.size(); ++k) {
         if (!outs[k].feasible()) continue;
         auto& best = ds.parts[pi].best;
-        if (!best || ranks_above(outs[k].m, r.grid.theta_of(k), r.grid.y_o_of(k), outs[*best].m,
-                                 r.grid.theta_of(*best), r.grid.y_o_of(*best))) {
+        if (!best || ranks_above(outs[k].m, GraspPose{r.grid.theta_of(k), r.grid.y_o_of(k)}, outs[*best].m,
+                                 GraspPose{r.grid.theta_of(*best), r.grid.y_o_of(*best)})) {
           best = k;
         }
       }

@@ -95,8 +95,7 @@ TEST(SimDecomposition, SupportPointsKeepTheBoxCorners) {
 // The prongs stand 2 mm proud of the tips, less than h_t = 3 mm, so the base plate stays clear.
 TEST(SimDecomposition, ConcaveSideIsTouchedWhereThePartIsNotWhereItsHullIs) {
   const Polygon2 outline{{0, 0}, {40, 0}, {36, 15}, {40, 30}, {0, 30}};
-  FingerSpec f;
-  f.d_f = 15.0;
+  const FingerShape f = with_three_contacts(FingerShape{}, 15.0);
   const SimPart part = test::sim_part_of("vee", extrude_polygon(outline, 0, 20), 100, 0.6, 15.0, f);
   ASSERT_GE(part.collision.prisms.size(), 2u);
   for (const ConvexPrism& p : part.collision.prisms) EXPECT_TRUE(is_convex_ccw(p.polygon));

@@ -8,7 +8,7 @@ namespace fingerforge::test {
 
 // A mesh in O (its COM at the origin) as the simulator's part, cut at z_c.
 inline sim::SimPart sim_part_of(const std::string& name, TriangleMesh mesh, double mass_g, double mu, double z_c,
-                                const sim::FingerSpec& fingers) {
+                                const FingerShape& fingers) {
   const MassProperties mp = mass_properties(mesh);
   for (Vec3& v : mesh.vertices) v -= mp.com;
   const MassProperties centred = mass_properties(mesh);

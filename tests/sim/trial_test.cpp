@@ -17,11 +17,7 @@ namespace {
 using test::box_mesh;
 using test::sim_part_of;
 
-FingerSpec fingers_15() {
-  FingerSpec f;
-  f.d_f = 15.0;
-  return f;
-}
+FingerShape fingers_15() { return with_three_contacts(FingerShape{}, 15.0); }
 
 // The hand calculations below are made at 20 N per finger: the default, set here so that they
 // stay true if the default changes.
@@ -54,8 +50,7 @@ TrialResult timed(const char* what, const SimModel& m, const GraspPose& pose, co
 // grasp triangle (a corner, 15 mm beside the gripping axis: 75 N·mm against the 150 N·mm that
 // friction at finger 2's tips can resist about it).
 TEST(SimTrial, BoxSquareGraspHolds) {
-  FingerSpec f;
-  f.d_f = 25.0;
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
   const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
   const SimModel model(part, f, at_20_newtons());
   const Jaw jaw = jaw_of(model, {0.0, 0.0}, 5.0);
@@ -101,7 +96,7 @@ TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
 // from the gripping axis, 900 N·mm) exceeds what friction at finger 2's two tips can resist
 // about that axis (µ·10 N·15 mm = 90 N·mm): the bar rotates in the grasp under the load.
 TEST(SimTrial, LoadFarOutsideTheGraspTriangleRotatesThePart) {
-  FingerSpec f = fingers_15();
+  FingerShape f = fingers_15();
   const SimPart part = sim_part_of("bar", box_mesh(20, 200, 20), 50, 0.6, 15.0, f);
   const SimModel model(part, f, at_20_newtons());
   TrialSettings ts;
@@ -134,8 +129,7 @@ TEST(SimTrial, LoadFarOutsideTheGraspTriangleRotatesThePart) {
 // µ·4 N·12.5 mm·2 = 60 N·mm about the gripping axis, less than the load's 75 N·mm: the box
 // holds through the cycle and turns under the load.
 TEST(SimTrial, BoxHoldsAtEveryGripForceWithBoundedTipDepth) {
-  FingerSpec f;
-  f.d_f = 25.0;
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
   const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
   TrialSettings ts;
   ts.cycles = 1;
@@ -181,8 +175,7 @@ TEST(SimTrial, BoxHoldsAtEveryGripForceWithBoundedTipDepth) {
 // instead, finger 2 would start 2 mm farther out than finger 1, finger 1 would push the box
 // across the table for 2 mm / (2 × 50 mm/s) = 20 ms, about 1 mm, until finger 2 came.
 TEST(SimTrial, FingersOpenSymmetricallySoTheGripDoesNotPushThePart) {
-  FingerSpec f;
-  f.d_f = 25.0;
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
   const std::vector<Vec2> outline{{-20, -15}, {20, -15}, {20, -5}, {22, -5}, {22, 5}, {20, 5}, {20, 15}, {-20, 15}};
   const SimPart part = sim_part_of("bumped box", test::extrude_polygon(outline, 0, 20), 100, 0.6, 15.0, f);
   const SimModel model(part, f, PhysicsSettings{});
@@ -218,6 +211,33 @@ TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
   EXPECT_EQ(a.apex_s, b.apex_s);
   EXPECT_GT(a.max.slip_mm, 0.0);
+}
+
+// The fingers' tip geoms and the jaw's tip lines come from the shape's tip list: finger 2's tips
+// moved to +4 and −9 mm along y_g stand at y_F = −4 and +9 mm in its (turned) body (MJCF in m),
+// and on a 40 × 30 box the lines at y_o + 4 and y_o − 9 still meet the x = 20 face.
+TEST(SimModelTips, TipGeomsAndLinesComeFromTheShape) {
+  FingerShape f = with_three_contacts(FingerShape{}, 15.0);
+  f.tips[1] = {Tip{4.0, 3.0}, Tip{-9.0, 3.0}};
+  const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
+  const std::string x = model_mjcf(part, f, PhysicsSettings{});
+  EXPECT_NE(x.find("name=\"tip1_0\" type=\"mesh\" mesh=\"tip\" pos=\"0 0 0\""), std::string::npos) << x;
+  EXPECT_NE(x.find("name=\"tip2_0\" type=\"mesh\" mesh=\"tip\" pos=\"0 -0.004 0\""), std::string::npos) << x;
+  EXPECT_NE(x.find("name=\"tip2_1\" type=\"mesh\" mesh=\"tip\" pos=\"0 0.009 0\""), std::string::npos) << x;
+  EXPECT_EQ(x.find("tip2_2"), std::string::npos);
+  // A tip 1 mm shallower than h_t stands 1 mm back from the apex plane.
+  f.tips[0][0].depth = 2.0;
+  EXPECT_NE(model_mjcf(part, f, PhysicsSettings{}).find("name=\"tip1_0\" type=\"mesh\" mesh=\"tip\" pos=\"-0.001 0 0\""),
+            std::string::npos);
+  f.tips[0][0].depth = 3.0;
+  const SimModel model(part, f, PhysicsSettings{});
+  const Jaw jaw = jaw_of(model, {0.0, 2.0}, 5.0);
+  ASSERT_TRUE(jaw.contacts);
+  EXPECT_NEAR(jaw.s1, -20.0, 1e-9);
+  EXPECT_NEAR(jaw.s2, 20.0, 1e-9);
+  EXPECT_NEAR(jaw.s3, 20.0, 1e-9);
+  // Lines beyond the box's y = ±15 faces miss: finger 2's first tip at y_o + 4 = 16.
+  EXPECT_FALSE(jaw_of(model, {0.0, 12.0}, 5.0).contacts);
 }
 
 TEST(SimTrial, SettingsAreCheckedAndNamed) {

@@ -24,94 +24,42 @@
 #include <string_view>
 #include <vector>
 
-#include "fingerforge/core/settings.hpp"
+#include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/part/mesh.hpp"
 #include "fingerforge/part/readers.hpp"
 
 namespace fingerforge {
 
 // ---------------------------------------------------------------------------------------
-// Settings (job keys finger.*; docs/fingers.md). Plain structs with defaults and a
-// validate() naming the field, the value and the limit (CONVENTIONS habit 6).
+// What to build (docs/fingers.md): the design's FingerShape (fingerforge/core/finger_shape.hpp,
+// built from the job's finger.* keys by finger_shape()), with the checks that it can be printed.
 
-enum class FingerMount {
-  franka,  // the Franka Hand's finger interface (the gripper the paper used)
-  flat,    // a generic flat flange with a settable bolt pattern
-};
-[[nodiscard]] const char* mount_name(FingerMount mount);
-// "franka" or "flat"; nullopt otherwise.
-[[nodiscard]] std::optional<FingerMount> parse_mount(std::string_view name);
-
-// The flat mount: a horizontal flange on top of the finger, its top face the mount
-// datum, reaching `plate_depth` behind the finger's base plate; a rectangular grid of
-// vertical bolt holes through the overhang, counterbored from below (the bolts go up
-// into the gripper jaw).
-struct FlatMountSettings {
-  // Job keys finger.flat.<name>.
-  double plate_thickness = 6.0;       // mm, vertical
-  double plate_depth = 12.0;          // mm, the overhang behind the base plate
-  int bolts_lateral = 2;              // holes across the finger (along y_F)
-  int bolts_depth = 1;                // rows along the closing direction
-  double bolt_pitch_lateral = 20.0;   // mm, centre to centre
-  double bolt_pitch_depth = 6.0;      // mm, centre to centre (when rows > 1)
-  double bolt_hole_diameter = 3.4;    // mm, M3 clearance
-  double counterbore_diameter = 6.5;  // mm, from the flange's underside; 0: none
-  double counterbore_depth = 3.5;     // mm
-  // `base_length` is the finger's (the flange is as long); InputError naming
-  // "<field>.<key>", the value and the limit.
-  void validate(const std::string& field, double base_length) const;
-};
-
-struct FingerGeometry {
-  double tip_radius = 1.0;                  // finger.tip_radius, mm: the half-cylinder's radius
-  double tip_height = 4.0;                  // finger.tip_height, mm: along z, centred on the contact plane
-  double base_length = 44.0;                // finger.base_length, mm: lateral (y_F), along the tip row
-  double base_width = 6.0;                  // finger.base_width, mm: plate thickness behind the base face
-  double base_height = 47.0;                // finger.base_height, mm: from the tips' bottom up to the datum
-  FingerMount mount = FingerMount::franka;  // finger.mount
-  FlatMountSettings flat;                   // finger.flat.*, used when mount is flat
-
-  // The mount datum's height above the contact plane: base_height − tip_height/2. The
-  // default, 45 mm, is the Franka Hand's own fingertip depth (TCP 103.4 mm below the hand
-  // frame, finger joints at 58.4 mm), so the robot's stock TCP stays valid.
-  [[nodiscard]] double datum_height() const { return base_height - tip_height / 2.0; }
-  // The largest d_f whose two tips fit on the base: base_length − 2·tip_radius − 2·kTipEdgeMargin.
-  [[nodiscard]] double max_d_f() const;
-  // The smallest d_f that leaves a printable gap between the tips: 2·tip_radius + kTipGapMin.
-  [[nodiscard]] double min_d_f() const;
-  // InputError "<field>.<key>: …" naming the value and the limit.
-  void validate(const std::string& field) const;
-};
-
-// The job's finger shape (core settings, job keys finger.*) as a FingerGeometry;
-// InputError "finger.mount: …" for an unknown mount.
-[[nodiscard]] FingerGeometry finger_geometry(const FingerShapeSettings& shape);
+// The flat mount's flange: `base_length` is the finger's (the flange is as long); InputError
+// naming "<field>.<key>", the value and the limit.
+void validate_flat_mount(const FlatMount& flat, const std::string& field, double base_length);
 
 // kTipEdgeMargin and kTipGapMin are in fingerforge/core/settings.hpp: the job checks them too.
 inline constexpr double kHandClearance = 2.0;  // mm between the part's top and the mount
 
-// One design to build: the design parameter d_f (SPEC §2), the tip depth h_t (§5.2) and
-// the shape settings.
+// One design to build: its shape (d_f, h_t, the tips, the base and the mount) and, when known,
+// the grasp depth the mount must clear.
 struct FingerDesign {
-  double d_f = 33.0;                  // mm, CP2–CP3 centre to centre on finger 2
-  double tip_depth = 3.0;             // h_t, mm: the tips stand this far proud of the base face
+  FingerShape shape;
   std::optional<double> grasp_depth;  // δ, mm below the part's top (SPEC §1); when given,
                                       // the mount must clear the part's top by kHandClearance
-  FingerGeometry geometry;
 
-  // Every value buildable: d_f inside [min_d_f, max_d_f], h_t > 0, the geometry valid, the
-  // mount above the part's top. InputError "<field>.<key>: …" (field "finger" for the job).
+  // Every value buildable: d_f inside [min_d_f, max_d_f], h_t > 0, every tip on the base and
+  // clear of its neighbours, the mount valid and above the part's top. InputError
+  // "<field>.<key>: …" (field "finger" for the job).
   void validate(const std::string& field = "finger") const;
 };
 
 // ---------------------------------------------------------------------------------------
 // Solids and measurement
 
-// Finger 1 has one tip (CP1), finger 2 has two (CP2, CP3).
-inline constexpr int kFingerCount = 2;
-
-// The lateral offsets (y_F) of a finger's tips: {0} for finger 1, {−d_f/2, +d_f/2} for finger 2.
-[[nodiscard]] std::vector<double> tip_offsets(const FingerDesign& design, int finger);
+// Each finger's solid has a tip for each tip of design.shape's list for that finger
+// (FingerShape::tip_offsets_F: y_F = y_g on finger 1, −y_g on finger 2); SPEC §2's design has
+// one on finger 1 (CP1) and two on finger 2 (CP2, CP3).
 
 // Properties of the exact solid (B-rep) in frame F.
 struct FingerSolidInfo {

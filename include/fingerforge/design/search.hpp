@@ -13,6 +13,8 @@
 #include "fingerforge/contact/finger_sweep.hpp"
 #include "fingerforge/contact/point_band.hpp"
 #include "fingerforge/contact/section.hpp"
+#include "fingerforge/core/finger_shape.hpp"
+#include "fingerforge/core/grasp_pose.hpp"
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/grasp/quality.hpp"
 
@@ -91,9 +93,10 @@ struct PoseOutcome {
   [[nodiscard]] bool feasible() const { return check == Check::feasible; }
 };
 
-// The three contacts of a pose with contacts (inward unit normals, frame O).
-[[nodiscard]] grasp::ContactSet pose_contacts(const PreparedPart& part, double theta, double y_o, double d_f,
-                                              const PoseOutcome& outcome);
+// The three contacts of a pose with contacts (inward unit normals, frame O), on the tip lines
+// of `shape` (finger 1's tip, then finger 2's two: SPEC §2's CP1, CP2, CP3).
+[[nodiscard]] grasp::ContactSet pose_contacts(const PreparedPart& part, const GraspPose& pose,
+                                              const FingerShape& shape, const PoseOutcome& outcome);
 
 // Per-thread scratch: the LP solver.
 struct SearchWorkspace {
@@ -109,13 +112,13 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& gr
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
 
 // Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream.
-[[nodiscard]] double robustness(const PreparedPart& part, const Job& job, double theta, double y_o, double d_f,
-                                SearchWorkspace& ws);
+[[nodiscard]] double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose,
+                                const FingerShape& shape, SearchWorkspace& ws);
 
-// Ranking with SPEC §7's tie rules: Q_net then Q_fc rounded to 9 decimals, then smaller
-// |y_o|, smaller θ, smaller signed y_o. True when pose a ranks above pose b.
-[[nodiscard]] bool ranks_above(const Measures& a, double theta_a, double y_a, const Measures& b, double theta_b,
-                               double y_b);
+// Ranking with SPEC §7's tie rules: Q_net then Q_fc rounded to 9 decimals, then the pose
+// order precedes() (smaller |y_o|, smaller θ, smaller signed y_o). True when a ranks above b.
+[[nodiscard]] bool ranks_above(const Measures& a, const GraspPose& pose_a, const Measures& b,
+                               const GraspPose& pose_b);
 
 struct PartDesignSummary {
   std::size_t feasible = 0;

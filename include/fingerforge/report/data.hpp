@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/store/store.hpp"
 
@@ -109,15 +110,6 @@ struct SensitivityData {
   std::vector<SkippedVariantRecord> skipped;
 };
 
-// The finger as drawn (top view at the contact plane): the job's tip depth and the
-// default printable finger of docs/fingers.md unless the settings name other values.
-struct FingerDrawing {
-  double tip_depth = 3.0;     // h_t, mm
-  double tip_radius = 1.0;    // mm
-  double base_length = 44.0;  // mm, lateral
-  double base_width = 6.0;    // mm, plate thickness behind the base face
-};
-
 // The printable fingers written for the run (issue 6), from the store's attachments
 // "fingers/preview.png" and "fingers/fingers.json"; absent with --no-fingers.
 struct FingerFilesRecord {
@@ -141,7 +133,10 @@ struct ReportData {
   std::optional<ComparisonData> comparison;
   std::optional<SensitivityData> sensitivity;         // absent in runs stored before it existed
   Weights weights;
-  FingerDrawing finger;
+  // The finger as drawn (top view at the contact plane): the job's tip depth and the default
+  // printable finger of docs/fingers.md unless the settings name other values; each design is
+  // drawn with its own tips (with_three_contacts for its d_f).
+  FingerShape finger;
   std::optional<FingerFilesRecord> finger_files;
   std::optional<std::string> validation_json;         // the run's validation.json (fingerforge validate)
   double gravity = 9.81;

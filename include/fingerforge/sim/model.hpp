@@ -13,8 +13,9 @@
 // - fingers 1 and 2: children of the hand on prismatic joints along x_g, each driven by a
 //   position servo whose force is limited to the grip force, so a closed finger pushes
 //   with exactly that force. Their geometry is the printable finger of docs/fingers.md in
-//   its frame F: the half-cylinder tips (apex at x_F = 0, centred on the contact plane),
-//   the base face h_t behind them and the base plate.
+//   its frame F: a half-cylinder tip for each tip of the FingerShape's list (at its lateral
+//   offset, its apex tip.depth in front of the base face, centred on the contact plane), the
+//   base face h_t behind the foremost apex and the base plate.
 //
 // MuJoCo types stay out of this header. Units here are fingerforge's (mm, g, N, s); the
 // model is in SI.
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "fingerforge/contact/section.hpp"
+#include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/part/mesh.hpp"
 #include "fingerforge/sim/decomposition.hpp"
@@ -69,18 +71,6 @@ struct PhysicsSettings {
   void validate(const std::string& field) const;
 };
 
-// The finger pair of one design (docs/fingers.md), mm.
-struct FingerSpec {
-  double d_f = 33.0;          // CP2–CP3
-  double tip_depth = 3.0;     // h_t
-  double tip_radius = 1.0;
-  double tip_height = 4.0;
-  double base_length = 44.0;
-  double base_width = 6.0;
-  double base_height = 47.0;
-  [[nodiscard]] double datum_height() const { return base_height - tip_height / 2.0; }
-};
-
 // What the simulator needs of a part (frame O, mm, g).
 struct SimPart {
   std::string name;
@@ -108,22 +98,22 @@ struct CollisionSettings {
 // `inertia_per_density` (mm⁵) and `volume` (mm³) from the part's mass properties.
 [[nodiscard]] SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, double friction,
                                     const Mat3& inertia_per_density, double volume_mm3, double z_c,
-                                    const FingerSpec& fingers, const CollisionSettings& collision = {});
+                                    const FingerShape& fingers, const CollisionSettings& collision = {});
 
 // The MJCF text of the model (SI units). Exposed for tests and `validate --write-mjcf`.
-[[nodiscard]] std::string model_mjcf(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics);
+[[nodiscard]] std::string model_mjcf(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
 
 // A compiled model: immutable, shared by every trial (each trial has its own MuJoCo data).
 class SimModel {
  public:
   // InputError naming the part when MuJoCo refuses the model (its message included).
-  SimModel(const SimPart& part, const FingerSpec& fingers, const PhysicsSettings& physics);
+  SimModel(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
   ~SimModel();
   SimModel(const SimModel&) = delete;
   SimModel& operator=(const SimModel&) = delete;
 
   [[nodiscard]] const SimPart& part() const { return part_; }
-  [[nodiscard]] const FingerSpec& fingers() const { return fingers_; }
+  [[nodiscard]] const FingerShape& fingers() const { return fingers_; }
   [[nodiscard]] const PhysicsSettings& physics() const { return physics_; }
   [[nodiscard]] std::size_t geoms() const;
   [[nodiscard]] const std::string& mjcf() const { return mjcf_; }
@@ -133,7 +123,7 @@ class SimModel {
 
  private:
   SimPart part_;
-  FingerSpec fingers_;
+  FingerShape fingers_;
   PhysicsSettings physics_;
   std::string mjcf_;
   std::unique_ptr<Impl> impl_;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/core/grasp_pose.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/sim/model.hpp"
 
@@ -30,12 +31,6 @@ struct TrialSettings {
   double rotation_limit = 2.0;      // degrees: largest rotation of the part in the hand frame
   double lost_factor = 10.0;        // a trial stops once a drift exceeds this × its limit
   void validate(const std::string& field) const;
-};
-
-// A top grasp (SPEC §2) on the model's part with its design d_f.
-struct GraspPose {
-  double theta = 0.0;  // rad
-  double y_o = 0.0;    // mm
 };
 
 struct Drift {
@@ -63,7 +58,8 @@ struct TrialResult {
   long steps = 0;
 };
 
-// The jaw of a pose: the tip lines' contacts in the section at z_c (SPEC §3), s along x_g.
+// The jaw of a pose (a top grasp, SPEC §2, on the model's part with its finger shape): the tip
+// lines' contacts in the section at z_c (SPEC §3), s along x_g; finger 1's tip, then finger 2's.
 struct Jaw {
   bool contacts = false;         // all three lines hit the part
   double s1 = 0.0, s2 = 0.0, s3 = 0.0;
