@@ -213,14 +213,15 @@ void ensure_output_dir(const fs::path& dir) {
 
 namespace {
 
-store::PoseRow to_row(const PreparedPart& part, double d_f, double theta, double y, const PoseOutcome& o) {
+store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double theta, double y,
+                      const PoseOutcome& o) {
   store::PoseRow r;
   static_cast<PoseOutcome&>(r) = o;
-  r.d_q = store::quantize(d_f);
+  r.d_q = store::quantize(shape.d_f);
   r.theta_q = store::quantize(theta);
   r.y_q = store::quantize(y);
   if (o.check != Check::no_contact) {
-    const auto c = pose_contacts(part, theta, y, d_f, o);
+    const auto c = pose_contacts(part, GraspPose{theta, y}, shape, o);
     for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
   }
@@ -394,8 +395,9 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
           const std::size_t ti = todo[k];
           computed[k].reserve(nd * ny);
           for (std::size_t di = 0; di < nd; ++di) {
+            const FingerShape shape = finger_shape(job.finger, r.designs[di]);
             for (std::size_t yi = 0; yi < ny; ++yi) {
-              computed[k].push_back(to_row(p, r.designs[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
+              computed[k].push_back(to_row(p, shape, g.theta[ti], g.y_o[yi], slab[di][yi]));
             }
           }
           if (options.progress) options.progress("search", ++done, total_tasks);

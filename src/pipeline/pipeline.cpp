@@ -32,11 +32,9 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
   if (!run.result.chosen) return false;
 #ifdef FINGERFORGE_HAVE_OCCT
   FingerDesign d;
-  d.d_f = run.result.designs[*run.result.chosen];
-  d.tip_depth = run.job.finger.tip_depth;
   d.grasp_depth = run.job.grasp_space.depth;
   try {
-    d.geometry = finger_geometry(run.job.finger.shape);
+    d.shape = finger_shape(run.job.finger, run.result.designs[*run.result.chosen]);
     const FingerFiles files = write_fingers(d, out_dir);
     // The preview and the manifest go into the store with the run, so that the report
     // (drawn from the store alone) shows them and a re-drawn report is the same.
@@ -48,7 +46,7 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
       }
     }
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", d.d_f);
+    std::snprintf(buf, sizeof buf, "%g", d.shape.d_f);
     line = "fingers for d_f = " + std::string(buf) + " mm (finger1, finger2 as STEP, STL, 3MF; preview.png) in " +
            files.dir.string();
     return true;

@@ -327,14 +327,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   out.samples = vs.samples.value_or(quality.robustness.samples);
   FingerSettings finger;
   fields_from_json(field(settings, "finger", where + ": settings"), finger, where + ": settings.finger");
-  FingerSpec fingers;
-  fingers.d_f = d_f;
-  fingers.tip_depth = finger.tip_depth;
-  fingers.tip_radius = finger.shape.tip_radius;
-  fingers.tip_height = finger.shape.tip_height;
-  fingers.base_length = finger.shape.base_length;
-  fingers.base_width = finger.shape.base_width;
-  fingers.base_height = finger.shape.base_height;
+  const FingerShape fingers = finger_shape(finger, d_f);
   const double d_f_max = finger.effective_d_f_max();
   BaselineSettings baseline;
   if (settings.contains("baseline")) fields_from_json(settings["baseline"], baseline, where + ": settings.baseline");
