@@ -17,6 +17,8 @@
 #include <system_error>
 
 #include "cad/demo_shapes.hpp"
+#include "cad/manifest.hpp"
+#include "cad/solid_measure.hpp"
 #include "cad/step_export.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/version.hpp"
@@ -72,21 +74,8 @@ std::string known_names() {
 
 DemoSolidInfo measure(const TopoDS_Shape& shape) {
   DemoSolidInfo info;
-  info.valid = BRepCheck_Analyzer(shape).IsValid();
-  for (TopExp_Explorer e(shape, TopAbs_SOLID); e.More(); e.Next()) ++info.solids;
-  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) ++info.faces;
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(shape, props);
-  info.volume_mm3 = props.Mass();
-  const gp_Pnt c = props.CentreOfMass();
-  info.com_mm = Vec3(c.X(), c.Y(), c.Z());
-  Bnd_Box box;
-  BRepBndLib::AddOptimal(shape, box, /*useTriangulation=*/false, /*useShapeTolerance=*/false);
-  double x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
-  box.Get(x0, y0, z0, x1, y1, z1);
-  info.bbox_mm.min = Vec3(x0, y0, z0);
-  info.bbox_mm.max = Vec3(x1, y1, z1);
-  info.top_z_mm = z1;
+  static_cast<SolidInfo&>(info) = cad_detail::measure_solid(shape);
+  info.top_z_mm = info.bbox_mm.max.z();
   return info;
 }
 
@@ -143,15 +132,11 @@ void write_manifest(const fs::path& path, const std::vector<DemoPartFiles>& file
   m["generator"] = std::string("fingerforge ") + kVersion + " parts (Open CASCADE " + OCC_VERSION_COMPLETE + ")";
   m["material"] = {{"name", "PLA, 3D printed (as the paper's test parts)"},
                    {"density_g_per_cm3", kDemoDensityPla_g_per_cm3}};
-  m["tessellation"] = {{"chordal_deflection_mm", tess.chordal_deflection_mm},
-                       {"angular_deflection_rad", tess.angular_deflection_rad}};
+  m["tessellation"] = cad_detail::tessellation_json(tess);
   m["frame"] = "file frame, +z up, top face flat; origin at a datum of the part, not the centre of mass";
   m["parts"] = std::move(parts);
 
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path.string() + ": cannot be opened for writing");
-  out << m.dump(2) << '\n';
-  if (!out) throw InputError(path.string() + ": write failed");
+  cad_detail::write_manifest(path, m);
 }
 
 }  // namespace

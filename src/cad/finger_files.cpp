@@ -19,6 +19,8 @@
 
 #include "cad/finger_preview.hpp"
 #include "cad/finger_shape.hpp"
+#include "cad/manifest.hpp"
+#include "cad/solid_measure.hpp"
 #include "cad/step_export.hpp"
 #include "fingerforge/cad/finger.hpp"
 #include "fingerforge/core/error.hpp"
@@ -32,22 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-FingerSolidInfo measure(const TopoDS_Shape& shape) {
-  FingerSolidInfo info;
-  info.valid = BRepCheck_Analyzer(shape).IsValid();
-  for (TopExp_Explorer e(shape, TopAbs_SOLID); e.More(); e.Next()) ++info.solids;
-  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) ++info.faces;
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(shape, props);
-  info.volume_mm3 = props.Mass();
-  Bnd_Box box;
-  BRepBndLib::AddOptimal(shape, box, /*useTriangulation=*/false, /*useShapeTolerance=*/false);
-  double x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
-  box.Get(x0, y0, z0, x1, y1, z1);
-  info.bbox_mm.min = Vec3(x0, y0, z0);
-  info.bbox_mm.max = Vec3(x1, y1, z1);
-  return info;
-}
+FingerSolidInfo measure(const TopoDS_Shape& shape) { return cad_detail::measure_solid(shape); }
 
 void check_finger(int finger) {
   if (finger != 1 && finger != 2) {
@@ -146,14 +133,10 @@ void write_manifest(const fs::path& path, const FingerDesign& design, const Fing
       "origin at the middle of the tip row on the contact plane; finger 1: x_F = x_g, y_F = y_g; finger 2: "
       "x_F = -x_g, y_F = -y_g";
   root["design"] = settings_json(design);
-  root["tessellation"] = {{"chordal_deflection_mm", tess.chordal_deflection_mm},
-                          {"angular_deflection_rad", tess.angular_deflection_rad}};
+  root["tessellation"] = cad_detail::tessellation_json(tess);
   root["preview"] = files.preview.empty() ? json(nullptr) : json(files.preview.filename().string());
   root["fingers"] = std::move(fingers);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path.string() + ": cannot be opened for writing");
-  out << root.dump(2) << '\n';
-  if (!out) throw InputError(path.string() + ": write failed");
+  cad_detail::write_manifest(path, root);
 }
 
 }  // namespace

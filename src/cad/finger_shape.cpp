@@ -79,32 +79,29 @@ TopoDS_Shape make_tip(double u, double x_apex, double r, double h_t, double x_ba
   return BRepPrimAPI_MakePrism(face, gp_Vec(0, 0, height)).Shape();
 }
 
-TopoDS_Shape fuse_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>& rest) {
-  if (rest.empty()) return first;
-  TopTools_ListOfShape args, tools;
-  args.Append(first);
-  for (const TopoDS_Shape& s : rest) tools.Append(s);
-  BRepAlgoAPI_Fuse fuse;
-  fuse.SetArguments(args);
-  fuse.SetTools(tools);
-  fuse.SetRunParallel(false);  // same bytes on every run
-  fuse.Build();
-  if (!fuse.IsDone()) throw InputError("the finger's fuse failed");
-  return fuse.Shape();
-}
-
-TopoDS_Shape cut_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>& tools_in) {
+// One Boolean operation (BRepAlgoAPI_Fuse or _Cut) of `first` with every tool at once, in one
+// thread (the same bytes on every run); InputError `failure` when OpenCASCADE fails.
+template <class Op>
+TopoDS_Shape boolean_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>& tools_in, const char* failure) {
   if (tools_in.empty()) return first;
   TopTools_ListOfShape args, tools;
   args.Append(first);
   for (const TopoDS_Shape& s : tools_in) tools.Append(s);
-  BRepAlgoAPI_Cut cut;
-  cut.SetArguments(args);
-  cut.SetTools(tools);
-  cut.SetRunParallel(false);
-  cut.Build();
-  if (!cut.IsDone()) throw InputError("the finger's mount holes could not be cut");
-  return cut.Shape();
+  Op op;
+  op.SetArguments(args);
+  op.SetTools(tools);
+  op.SetRunParallel(false);
+  op.Build();
+  if (!op.IsDone()) throw InputError(failure);
+  return op.Shape();
+}
+
+TopoDS_Shape fuse_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>& rest) {
+  return boolean_all<BRepAlgoAPI_Fuse>(first, rest, "the finger's fuse failed");
+}
+
+TopoDS_Shape cut_all(const TopoDS_Shape& first, const std::vector<TopoDS_Shape>& tools) {
+  return boolean_all<BRepAlgoAPI_Cut>(first, tools, "the finger's mount holes could not be cut");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/cad/solid.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/part/mesh.hpp"
 #include "fingerforge/part/readers.hpp"
@@ -40,14 +41,8 @@ struct DemoPart {
 [[nodiscard]] const DemoPart& demo_part(const std::string& name);
 
 // Properties of the exact solid (B-rep), in the file frame.
-struct DemoSolidInfo {
-  bool valid = false;            // BRepCheck_Analyzer found no defect
-  std::size_t solids = 0;        // always 1 for a demo part
-  std::size_t faces = 0;
-  double volume_mm3 = 0.0;       // BRepGProp
-  Vec3 com_mm = Vec3::Zero();    // BRepGProp, file frame
-  Box3 bbox_mm;                  // tight box of the exact geometry
-  double top_z_mm = 0.0;         // height of the flat top face
+struct DemoSolidInfo : SolidInfo {  // com_mm in the file frame
+  double top_z_mm = 0.0;              // height of the flat top face
 };
 // Builds the solid and measures it. InputError for an unknown name.
 [[nodiscard]] DemoSolidInfo demo_solid_info(const std::string& name);

@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fingerforge/cad/solid.hpp"
 #include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/part/mesh.hpp"
 #include "fingerforge/part/readers.hpp"
@@ -62,13 +63,7 @@ struct FingerDesign {
 // one on finger 1 (CP1) and two on finger 2 (CP2, CP3).
 
 // Properties of the exact solid (B-rep) in frame F.
-struct FingerSolidInfo {
-  bool valid = false;      // BRepCheck_Analyzer found no defect
-  std::size_t solids = 0;  // 1 for a buildable design
-  std::size_t faces = 0;
-  double volume_mm3 = 0.0;  // BRepGProp
-  Box3 bbox_mm;             // tight box of the exact geometry
-};
+using FingerSolidInfo = SolidInfo;  // com_mm in the finger frame F
 // Builds finger 1 or 2 and measures it. InputError for an unbuildable design or a
 // finger number other than 1 or 2.
 [[nodiscard]] FingerSolidInfo finger_solid_info(const FingerDesign& design, int finger);
