@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 
@@ -134,8 +135,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("job", a->job, "job file (default: the demo job)");
   cmd->add_flag("--json", a->json, "print JSON: load_s, search_s, store_s, output_s, total_s, poses, lp_solves, …");
   cmd->add_flag("--scale", a->scale, "also run with theta and y_o steps ten times finer");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
-  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp");
+  add_threads_option(cmd, a->threads);
+  add_lp_option(cmd, a->lp);
   cmd->add_option("--work", a->work, "keep the bench's parts, stores and outputs in this folder");
   cmd->callback([a] { run_bench(*a); });
 }

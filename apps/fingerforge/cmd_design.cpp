@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
 #include "progress.hpp"
@@ -43,8 +44,8 @@ void add_design_command(CLI::App& app) {
   cmd->add_option("job", a->job, "the job file (YAML); see --print-defaults");
   cmd->add_option("--out", a->out, "output folder (default: out)");
   cmd->add_option("--db", a->db, "results store (default: OUT/fingerforge.db)");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
-  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp (the COIN-OR reference)");
+  add_threads_option(cmd, a->threads);
+  add_lp_option(cmd, a->lp);
   cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");

@@ -1,13 +1,17 @@
 // fingerforge finger --d-f 33 --out DIR: the printable finger pair for one design (issue 6).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/fields.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/store/store.hpp"
+#include "options.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT
 #include "fingerforge/cad/finger.hpp"
@@ -22,19 +26,46 @@ struct FingerArgs {
 #ifdef FINGERFORGE_HAVE_OCCT
   FingerSettings finger;  // the options write straight into it: the job's field list and defaults
 #endif
+#ifndef FINGERFORGE_HAVE_OCCT
   std::string mount = "franka";
+#endif
   double grasp_depth = -1.0;
   std::string out = "fingers";
   bool no_preview = false;
 };
 
 #ifdef FINGERFORGE_HAVE_OCCT
+// One option per field of a settings struct with a field list (core/fields.hpp), named as its
+// job key with '-' for '_' and documented by its doc line; a nested struct's fields (the flat
+// mount's) are options of their own names, without the struct's.
+template <class Settings>
+struct ShapeOptions {
+  CLI::App* cmd;
+  Settings& settings;
+  template <class S, class T>
+  void operator()(const char* name, T S::*member, const FieldInfo& info = {}) {
+    static_assert(std::is_same_v<S, Settings>);
+    if constexpr (Described<T>) {
+      ShapeOptions<T> nested{cmd, settings.*member};
+      T::fields(nested);
+    } else {
+      std::string option = std::string("--") + name;
+      std::replace(option.begin(), option.end(), '_', '-');
+      std::string doc = info.doc;
+      if (!info.choices.empty()) {
+        doc = "one of:";
+        for (const char* c : info.choices) doc += std::string(" ") + c;
+      }
+      cmd->add_option(option, settings.*member, doc)->capture_default_str();
+    }
+  }
+};
+
 void run_finger(const FingerArgs& a) {
-  if (!parse_mount(a.mount)) throw InputError("--mount: expected 'franka' or 'flat', found '" + a.mount + "'");
-  FingerSettings finger = a.finger;
-  finger.shape.mount = a.mount;
+  const std::string& mount = a.finger.shape.mount;
+  if (!parse_mount(mount)) throw InputError("--mount: expected 'franka' or 'flat', found '" + mount + "'");
   FingerDesign d;
-  d.shape = finger_shape(finger, a.d_f);
+  d.shape = finger_shape(a.finger, a.d_f);
   if (a.grasp_depth >= 0.0) d.grasp_depth = a.grasp_depth;
   FingerWriteOptions opt;
   opt.preview = !a.no_preview;
@@ -59,34 +90,16 @@ void add_finger_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "finger", "Write the printable finger pair for one design: finger1/finger2 as STEP, STL and 3MF, and a preview");
 #ifdef FINGERFORGE_HAVE_OCCT
-  FingerShapeSettings& g = a->finger.shape;
-  FlatMount& f = g.flat;
   cmd->add_option("--d-f", a->d_f, "tip distance d_f on finger 2, centre to centre (mm)")->required();
   cmd->add_option("--tip-depth", a->finger.tip_depth, "h_t: how far the tips stand proud of the base face (mm)")
       ->capture_default_str();
-  cmd->add_option("--tip-radius", g.tip_radius, "radius of the half-cylinder tips (mm)")->capture_default_str();
-  cmd->add_option("--tip-height", g.tip_height, "height of the tips, centred on the contact plane (mm)")
-      ->capture_default_str();
-  cmd->add_option("--base-length", g.base_length, "lateral length of the finger, along the tip row (mm)")
-      ->capture_default_str();
-  cmd->add_option("--base-width", g.base_width, "thickness of the base plate behind the base face (mm)")
-      ->capture_default_str();
-  cmd->add_option("--base-height", g.base_height, "from the tips' bottom up to the mount datum (mm)")
-      ->capture_default_str();
-  cmd->add_option("--bolts-lateral", f.bolts_lateral, "flat mount: bolt holes across the finger")
-      ->capture_default_str();
-  cmd->add_option("--bolts-depth", f.bolts_depth, "flat mount: rows of bolt holes")->capture_default_str();
-  cmd->add_option("--bolt-pitch-lateral", f.bolt_pitch_lateral, "flat mount: hole pitch across (mm)")
-      ->capture_default_str();
-  cmd->add_option("--bolt-pitch-depth", f.bolt_pitch_depth, "flat mount: row pitch (mm)")->capture_default_str();
-  cmd->add_option("--bolt-hole-diameter", f.bolt_hole_diameter, "flat mount: clearance hole (mm)")
-      ->capture_default_str();
-  cmd->add_option("--counterbore-diameter", f.counterbore_diameter, "flat mount: counterbore, 0 for none (mm)")
-      ->capture_default_str();
+  // finger.shape's keys of the job file, from their field list: a new key is an option too.
+  ShapeOptions<FingerShapeSettings> shape{cmd, a->finger.shape};
+  FingerShapeSettings::fields(shape);
 #else
   cmd->add_option("--d-f", a->d_f, "tip distance d_f on finger 2 (mm)");
+  cmd->add_option("--mount", a->mount, "gripper interface: franka (the Franka Hand) or flat");
 #endif
-  cmd->add_option("--mount", a->mount, "gripper interface: franka (the Franka Hand) or flat")->capture_default_str();
   cmd->add_option("--grasp-depth", a->grasp_depth, "δ below the part's top (mm): check that the mount clears it");
   cmd->add_option("--out", a->out, "output folder (default: fingers)");
   cmd->add_flag("--no-preview", a->no_preview, "do not draw preview.png");
@@ -95,9 +108,7 @@ void add_finger_command(CLI::App& app) {
     run_finger(*a);
 #else
     (void)a;
-    throw InputError(
-        "finger: this fingerforge was built without OpenCASCADE, which builds the finger solids; "
-        "install libocct-*-dev and rebuild");
+    refuse_without_occt("finger", "builds the finger solids");
 #endif
   });
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "fingerforge/core/error.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT
@@ -39,8 +40,7 @@ void run_parts(const PartsArgs& args) {
   std::printf("wrote %zu demo parts to %s\n", files.size(), args.out.c_str());
 #else
   (void)args;
-  throw InputError("parts: this fingerforge was built without OpenCASCADE, which generates the demo parts; "
-                   "install libocct-*-dev and rebuild");
+  refuse_without_occt("parts", "generates the demo parts");
 #endif
 }
 

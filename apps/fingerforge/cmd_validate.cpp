@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "fingerforge/core/error.hpp"
 #include "progress.hpp"
 
@@ -48,7 +49,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--db", a->db, "results store (default: result.json's provenance.db, found from RESULT_DIR; it must be inside RESULT_DIR "
                   "unless named here)");
   cmd->add_option("--run", a->run, "run id in the store (default: result.json's)");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  add_threads_option(cmd, a->threads);
   cmd->add_option("--samples", a->samples, "perturbed poses per grasp (default: the run's Q_r k)");
   cmd->add_option("--cycles", a->cycles, "pick-and-place cycles per trial (default 5)");
   cmd->add_option("--grip-force", a->grip_force, "grip force per finger, N (default 20; the Franka Hand holds up to 70)");
