@@ -50,7 +50,7 @@ const std::vector<Instance>& instances() {
 
 const QualityModel& model() {
   static const QualityModel m = [] {
-    QualitySettings s;
+    QualityModelSettings s;
     s.mu = kMu;
     s.bbox = Vec2(30.0, 30.0);
     s.d_f_max = 33.0;

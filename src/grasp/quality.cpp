@@ -7,7 +7,7 @@
 
 namespace fingerforge::grasp {
 
-void QualitySettings::validate() const {
+void QualityModelSettings::validate() const {
   if (!(std::isfinite(mu) && mu > 0.0)) {
     std::ostringstream m;
     m << "mu: expected a friction coefficient > 0, found " << mu;
@@ -30,7 +30,7 @@ void QualitySettings::validate() const {
   eo.validate();
 }
 
-QualityModel::QualityModel(const QualitySettings& settings) : settings_(settings) {
+QualityModel::QualityModel(const QualityModelSettings& settings) : settings_(settings) {
   settings_.validate();
   if (settings_.bbox && settings_.d_f_max) {
     standard_ = grasp::standard_grasp((*settings_.bbox)(0), (*settings_.bbox)(1), *settings_.d_f_max);

@@ -20,7 +20,7 @@ struct Outcome {
 
 // Evaluates with both solvers and ε, and checks that nothing is NaN or infinite.
 Outcome evaluate_all(const ContactSet& c, double mu, const std::string& what) {
-  QualitySettings s;
+  QualityModelSettings s;
   s.mu = mu;
   s.bbox = Vec2(20.0, 20.0);
   s.d_f_max = 33.0;

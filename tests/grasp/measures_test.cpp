@@ -131,7 +131,7 @@ TEST(WeightMoment, MatchesTable13) {
 }
 
 TEST(Quality, EvaluateReportsEveryMeasureOfTable1Object2) {
-  QualitySettings s;
+  QualityModelSettings s;
   s.mu = kMu;
   s.bbox = Vec2(20.0, 20.0);
   s.d_f_max = 33.0;
@@ -159,7 +159,7 @@ TEST(Quality, EvaluateReportsEveryMeasureOfTable1Object2) {
 }
 
 TEST(Quality, OptionalMeasuresFollowTheSettings) {
-  QualitySettings s;
+  QualityModelSettings s;
   s.mu = kMu;
   QualityModel bare(s);
   EXPECT_FALSE(bare.standard_grasp());
@@ -189,7 +189,7 @@ TEST(Quality, OptionalMeasuresFollowTheSettings) {
 }
 
 TEST(Quality, SettingsValidationNamesTheField) {
-  auto message = [](QualitySettings s) -> std::string {
+  auto message = [](QualityModelSettings s) -> std::string {
     try {
       QualityModel m(s);
     } catch (const InputError& e) {
@@ -197,23 +197,23 @@ TEST(Quality, SettingsValidationNamesTheField) {
     }
     return "";
   };
-  QualitySettings s;
+  QualityModelSettings s;
   s.mu = 0.0;
   EXPECT_EQ(message(s).rfind("mu:", 0), 0u) << message(s);
   s.mu = -0.5;
   EXPECT_EQ(message(s).rfind("mu:", 0), 0u);
   s.mu = std::nan("");
   EXPECT_EQ(message(s).rfind("mu:", 0), 0u);
-  s = QualitySettings{};
+  s = QualityModelSettings{};
   s.bbox = Vec2(10.0, 0.0);
   EXPECT_EQ(message(s).rfind("bbox:", 0), 0u) << message(s);
-  s = QualitySettings{};
+  s = QualityModelSettings{};
   s.d_f_max = -3.0;
   EXPECT_EQ(message(s).rfind("d_f_max:", 0), 0u) << message(s);
-  s = QualitySettings{};
+  s = QualityModelSettings{};
   s.cone_edges = 2;
   EXPECT_EQ(message(s).rfind("cone_edges:", 0), 0u) << message(s);
-  s = QualitySettings{};
+  s = QualityModelSettings{};
   s.torque_scale = 0.0;
   EXPECT_EQ(message(s).rfind("torque_scale:", 0), 0u) << message(s);
 }

@@ -14,7 +14,7 @@
 
 namespace fingerforge::grasp {
 
-struct QualitySettings {
+struct QualityModelSettings {
   double mu = 0.6;                      // Coulomb friction, > 0
   std::optional<Vec2> bbox;             // [L_x, L_y] (mm): the part's horizontal box extents in O
   std::optional<double> d_f_max;        // largest contact spacing of the gripper (mm)
@@ -26,8 +26,8 @@ struct QualitySettings {
 
 class QualityModel {
  public:
-  explicit QualityModel(const QualitySettings& settings);  // validates
-  [[nodiscard]] const QualitySettings& settings() const { return settings_; }
+  explicit QualityModel(const QualityModelSettings& settings);  // validates
+  [[nodiscard]] const QualityModelSettings& settings() const { return settings_; }
   [[nodiscard]] double mu() const { return settings_.mu; }
   // Present when bbox and d_f_max are: Q_v and v_std are reported.
   [[nodiscard]] const std::optional<StandardGrasp>& standard_grasp() const { return standard_; }
@@ -35,7 +35,7 @@ class QualityModel {
   [[nodiscard]] const std::optional<EpsilonOptions>& epsilon_options() const { return epsilon_; }
 
  private:
-  QualitySettings settings_;
+  QualityModelSettings settings_;
   std::optional<StandardGrasp> standard_;
   std::optional<EpsilonOptions> epsilon_;
 };

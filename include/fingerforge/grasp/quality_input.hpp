@@ -12,7 +12,7 @@
 namespace fingerforge::grasp {
 
 struct QualityInput {
-  QualitySettings settings;
+  QualityModelSettings settings;
   ContactSet contacts{};
 };
 
