@@ -5,7 +5,9 @@
 
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
+#include "options.hpp"
 #include "progress.hpp"
 #include "run_text.hpp"
 
@@ -62,7 +64,7 @@ void run_demo(const DemoArgs& a) {
   const auto files = write_demo_parts(out / "parts", DemoPartOptions{});
   std::printf("generated %zu demo parts in %s\n", files.size(), (out / "parts").string().c_str());
   const fs::path job_path = out / "demo.yaml";
-  write_text_file(job_path, demo_job_yaml(files));
+  write_file(job_path, demo_job_yaml(files));
   const Job job = read_job(job_path);
   PipelineOptions po;
   po.design.out_dir = out;
@@ -88,7 +90,7 @@ void run_demo(const DemoArgs& a) {
         if (run.result.chosen) {
           const std::size_t di = *run.result.chosen;
           std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
-                      run.result.designs[di], run.parts.size(), run.result.summaries[di].fs);
+                      run.result.designs[di], run.parts.size(), run.result.summaries[di].score);
         } else {
           std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
         }
@@ -101,8 +103,7 @@ void run_demo(const DemoArgs& a) {
   if (!res.run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};
 #else
   (void)a;
-  throw InputError("demo: this fingerforge was built without OpenCASCADE, which generates the demo parts; "
-                   "install libocct-*-dev and rebuild");
+  refuse_without_occt("demo", "generates the demo parts");
 #endif
 }
 
@@ -112,8 +113,8 @@ void add_demo_command(CLI::App& app) {
   auto a = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand("demo", "Generate the demo parts and run the demo design job on them");
   cmd->add_option("--out", a->out, "output folder (default: demo-out)");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
-  cmd->add_option("--lp", a->lp, "LP solver: in-house (default) or clp");
+  add_threads_option(cmd, a->threads);
+  add_lp_option(cmd, a->lp);
   cmd->callback([a] { run_demo(*a); });
 }
 

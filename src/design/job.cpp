@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/core/fields_json.hpp"
 
 namespace fingerforge {
@@ -420,16 +421,10 @@ Job parse_job(std::string_view yaml, const std::string& source, const fs::path& 
 }
 
 Job read_job(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such job file");
-  if (fs::is_directory(path, ec)) throw InputError(path.string() + ": is a directory, expected a job file (YAML)");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path.string() + ": cannot be opened for reading");
-  std::ostringstream ss;
-  ss << f.rdbuf();
+  const std::string text = read_file(path, "a job file (YAML)");
   // Part files resolve to absolute paths, so that the run's settings name them from any
   // working folder (validate, report; issue 13 defect 1).
-  Job job = parse_job(ss.str(), path.string(), fs::absolute(path).parent_path().lexically_normal());
+  Job job = parse_job(text, path.string(), fs::absolute(path).parent_path().lexically_normal());
   job.path = path;
   return job;
 }

@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "design/part_json.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/design/sensitivity.hpp"
@@ -16,17 +18,9 @@ namespace fingerforge {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-void write_text_file(const fs::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw InputError(path.string() + ": cannot be opened for writing");
-  f.write(text.data(), static_cast<std::streamsize>(text.size()));
-  f.close();
-  if (!f) throw InputError(path.string() + ": write failed");
-}
-
 namespace {
 
-json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+using design_detail::vec_json;
 
 // Numbers in the CSVs: 10 significant digits, the same text for the same value.
 std::string num(double v) {
@@ -49,7 +43,7 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
   const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
   const auto c = pose_contacts(run.parts[pi], GraspPose{t, y}, finger_shape(run.job.finger, r.designs[di]), o);
   json contacts = json::array();
-  for (const Contact& x : c) contacts.push_back({{"p", vec(x.p_O)}, {"n", vec(x.n_O)}});
+  for (const Contact& x : c) contacts.push_back({{"p", vec_json(x.p_O)}, {"n", vec_json(x.n_O)}});
   json j{{"theta", t},          {"y_o", y},           {"q_fc", o.m.q_fc}, {"q_com", o.m.q_com},
          {"q_r", o.m.q_r},      {"q_v", o.m.q_v},     {"q_net", o.m.q_net}, {"v", o.m.v},
          {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
@@ -82,24 +76,11 @@ json result_json(const DesignRun& run) {
   j["version"] = kVersion;
   json parts = json::array();
   for (const PreparedPart& p : run.parts) {
-    const Part& part = p.part;
-    const auto& sg = p.model->standard_grasp();
-    parts.push_back({{"name", p.spec.name},
-                     {"file", p.spec.file.string()},
-                     {"mass", p.spec.mass_g},
-                     {"friction", p.spec.friction},
-                     {"volume", part.mass.volume},
-                     {"com", vec(part.com_file_mm)},
-                     {"z_top", part.z_top},
-                     {"z_c", p.z_c},
-                     {"bbox", {{"min", vec(part.bbox_O.min)}, {"max", vec(part.bbox_O.max)},
-                               {"extents", vec(part.bbox_O.extents())}}},
-                     {"v_std", sg ? json(sg->v_std) : json(nullptr)},
-                     {"warnings", [&] {
-                        json w = json::array();
-                        for (const Warning& x : part.warnings) w.push_back({{"code", x.code}, {"message", x.message}});
-                        return w;
-                      }()}});
+    json e = design_detail::part_numbers_json(p);
+    json w = json::array();
+    for (const Warning& x : p.part.warnings) w.push_back({{"code", x.code}, {"message", x.message}});
+    e["warnings"] = w;
+    parts.push_back(e);
   }
   j["parts"] = parts;
   json designs = json::array();
@@ -117,13 +98,13 @@ json result_json(const DesignRun& run) {
       dp.push_back(e);
     }
     json d{{"d_f", ds.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};
-    d["fs"] = ds.feasible_for_set ? json(ds.fs) : json(nullptr);
+    d["fs"] = ds.feasible_for_set ? json(ds.score) : json(nullptr);
     d["why_infeasible"] = ds.why_infeasible.empty() ? json(nullptr) : json(ds.why_infeasible);
     designs.push_back(d);
   }
   j["designs"] = designs;
   if (r.chosen) {
-    j["chosen"] = {{"d_f", r.designs[*r.chosen]}, {"fs", r.summaries[*r.chosen].fs}};
+    j["chosen"] = {{"d_f", r.designs[*r.chosen]}, {"fs", r.summaries[*r.chosen].score}};
     j["why_none"] = nullptr;
     json cmp = json::array();
     for (std::size_t pi = 0; pi < r.comparison.parts.size(); ++pi) {
@@ -181,7 +162,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         f << "\n";
       }
     }
-    write_text_file(dir / "feasible_counts.csv", f.str());
+    write_file(dir / "feasible_counts.csv", f.str());
   }
   auto grasp_row = [&](std::ostringstream& f, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
     const PoseOutcome o = r.outcomes.at(pi, di, k);
@@ -206,7 +187,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         f << "\n";
       }
     }
-    write_text_file(dir / "best_worst.csv", f.str());
+    write_file(dir / "best_worst.csv", f.str());
   }
   // Tables 10–11: FS per design with each part's best Q_net.
   {
@@ -216,14 +197,14 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
     f << "\n";
     for (std::size_t di = 0; di < r.summaries.size(); ++di) {
       const DesignSummary& ds = r.summaries[di];
-      f << num(ds.d_f) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.fs) : "");
+      f << num(ds.d_f) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.score) : "");
       for (std::size_t pi = 0; pi < np; ++pi) {
         const auto& b = ds.parts[pi].best;
         f << "," << (b ? num(r.outcomes.at(pi, di, *b).m.q_net) : "");
       }
       f << "\n";
     }
-    write_text_file(dir / "fingertip_scores.csv", f.str());
+    write_file(dir / "fingertip_scores.csv", f.str());
   }
   // Table 12: the chosen design's grasps, with their contacts.
   {
@@ -241,7 +222,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         f << "\n";
       }
     }
-    write_text_file(dir / "chosen_grasps.csv", f.str());
+    write_file(dir / "chosen_grasps.csv", f.str());
   }
   // Table 13: Q_net vs ε top three with M_G, and the means.
   {
@@ -261,7 +242,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
       f << "mean,q_net,,,,,," << num(r.comparison.mean_m_g_q_net) << "\n";
       f << "mean,epsilon,,,,,," << num(r.comparison.mean_m_g_epsilon) << "\n";
     }
-    write_text_file(dir / "epsilon_comparison.csv", f.str());
+    write_file(dir / "epsilon_comparison.csv", f.str());
   }
 }
 
@@ -360,7 +341,7 @@ std::string summary_text(const DesignRun& run) {
   }
   const std::size_t di = *r.chosen;
   std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%s, %s, %s each)\n",
-                r.designs[di], r.summaries[di].fs, count(run.parts.size(), "part", "parts").c_str(),
+                r.designs[di], r.summaries[di].score, count(run.parts.size(), "part", "parts").c_str(),
                 count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
   std::size_t width = 12;

@@ -15,9 +15,12 @@
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
+#include "design/part_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/fields_json.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/store/store.hpp"
 
@@ -36,26 +39,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 0x100000001b3ull;
-    }
-  }
-  void f64(double v) { bytes(&v, sizeof v); }
+// The cache key's hash: FNV-1a (core/rules.hpp) over doubles as their bytes and strings with
+// their length first.
+struct Fnv : Fnv1a64 {
+  void bytes(const void* p, std::size_t n) { add(p, n); }
+  void f64(double v) { add(&v, sizeof v); }
   void str(const std::string& s) {
     const std::uint64_t n = s.size();
-    bytes(&n, sizeof n);
-    bytes(s.data(), s.size());
+    add(&n, sizeof n);
+    add(s.data(), s.size());
   }
 };
 
 json opt_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+using design_detail::vec_json;
 
 }  // namespace
 
@@ -217,9 +215,9 @@ store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double
                       const PoseOutcome& o) {
   store::PoseRow r;
   static_cast<PoseOutcome&>(r) = o;
-  r.d_q = store::quantize(shape.d_f);
-  r.theta_q = store::quantize(theta);
-  r.y_q = store::quantize(y);
+  r.d_q = quantize6(shape.d_f);
+  r.theta_q = quantize6(theta);
+  r.y_q = quantize6(y);
   if (o.check != Check::no_contact) {
     const auto c = pose_contacts(part, GraspPose{theta, y}, shape, o);
     for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
@@ -229,21 +227,10 @@ store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double
 }
 
 json part_info_json(const PreparedPart& p) {
-  const Part& part = p.part;
-  const Vec3 e = part.bbox_O.extents();
-  json j{{"name", p.spec.name},
-         {"file", p.spec.file.string()},
-         {"format", format_name(part.format)},
-         {"mass", p.spec.mass_g},
-         {"friction", p.spec.friction},
-         {"volume", part.mass.volume},
-         {"com", vec_json(part.com_file_mm)},
-         {"z_top", part.z_top},
-         {"z_c", p.z_c},
-         {"bbox", {{"min", vec_json(part.bbox_O.min)}, {"max", vec_json(part.bbox_O.max)}, {"extents", vec_json(e)}}},
-         {"triangles", part.mesh_O.triangles.size()}};
+  json j = design_detail::part_numbers_json(p);
+  j["format"] = format_name(p.part.format);
+  j["triangles"] = p.part.mesh_O.triangles.size();
   const auto& sg = p.model->standard_grasp();
-  j["v_std"] = sg ? json(sg->v_std) : json(nullptr);
   j["standard_radius"] = sg ? json(sg->radius) : json(nullptr);
   return j;
 }
@@ -328,7 +315,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   // grid's (issue 13): the outcome table keeps a byte per pose and the feasible grasps.
   const std::size_t chunk = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd * ny), 1, 64);
   std::unordered_map<std::int64_t, std::size_t> y_index;
-  for (std::size_t yi = 0; yi < ny; ++yi) y_index.emplace(store::quantize(g.y_o[yi]), yi);
+  for (std::size_t yi = 0; yi < ny; ++yi) y_index.emplace(quantize6(g.y_o[yi]), yi);
   std::vector<std::int64_t> part_ids(run.parts.size());
   double store_s = 0.0;
   const auto t_search = Clock::now();
@@ -355,12 +342,12 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
       // What the store has for these θ: slot (θ − c0, design, y_o).
       const auto t_read = Clock::now();
       std::unordered_map<std::int64_t, std::size_t> t_index;
-      for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(store::quantize(g.theta[ti]), ti - c0);
+      for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(quantize6(g.theta[ti]), ti - c0);
       std::vector<store::PoseRow> stored;
       std::vector<std::int32_t> slot(nc * nd * ny, -1);
       for (std::size_t di = 0; di < nd; ++di) {
-        for (store::PoseRow& row : db->rows(part_ids[pi], store::quantize(r.designs[di]), store::quantize(g.theta[c0]),
-                                            store::quantize(g.theta[c1 - 1]))) {
+        for (store::PoseRow& row : db->rows(part_ids[pi], quantize6(r.designs[di]), quantize6(g.theta[c0]),
+                                            quantize6(g.theta[c1 - 1]))) {
           const auto t = t_index.find(row.theta_q);
           const auto y = y_index.find(row.y_q);
           if (t == t_index.end() || y == y_index.end()) continue;  // another grid's row
@@ -429,7 +416,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   const auto t_out = Clock::now();
   const json result = result_json(run);
   if (options.write_outputs) {
-    write_text_file(options.out_dir / "result.json", result.dump(2) + "\n");
+    write_file(options.out_dir / "result.json", result.dump(2) + "\n");
     write_tables(run, options.out_dir);
   }
   run.times.output_s = seconds_since(t_out);

@@ -17,6 +17,7 @@
 #include "fingerforge/contact/ray_mesh.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/rules.hpp"
 
 namespace fingerforge {
 
@@ -24,7 +25,6 @@ namespace {
 
 constexpr double kLengthSlack = 1e-9;  // mm, in the accepting direction (SPEC §4)
 
-std::int64_t r9(double x) { return std::llround(x * 1e9); }
 
 // The lateral offsets of a pose's three tip lines (SPEC §3): finger 1's tip, then finger 2's
 // two (CP1, CP2, CP3). The grasp model takes three contacts; another tip list is an InputError.
@@ -220,7 +220,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
                        SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out, const Oriented& os) {
   const double theta = grid.theta[ti];
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
-  const FingerSettings& fs = job.finger;
+  const FingerSettings& finger = job.finger;
   const QualityWeights& w = job.quality.weights;
   const std::optional<double> open_min = job.gripper.effective_opening_min(job.method);
   const std::optional<double> open_max = job.gripper.effective_opening_max(job.method);
@@ -228,20 +228,20 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
   std::optional<OrientedSweep> sweep;
   std::vector<std::optional<SweepExtent>> plate(physical ? grid.y_o.size() : 0);
-  const double half_plate = fs.shape.base_length / 2.0;
+  const double half_plate = finger.shape.base_length / 2.0;
   std::unordered_map<double, LineHits>& cache = ws.line_hits;  // this θ's: cleared, its buckets kept
   cache.clear();
-  cache.reserve(grid.y_o.size() * (1 + 2 * fs.d_f.size()));
+  cache.reserve(grid.y_o.size() * (1 + 2 * finger.d_f.size()));
   auto hits = [&](double l) -> const LineHits& {
     auto it = cache.find(l);
     if (it != cache.end()) return it->second;
     ++ws.line_queries;
     return cache.emplace(l, os.hits(l)).first->second;
   };
-  out.resize(fs.d_f.size());
+  out.resize(finger.d_f.size());
   grasp::QualityResult qr;
-  for (std::size_t di = 0; di < fs.d_f.size(); ++di) {
-    const FingerShape shape = finger_shape(fs, fs.d_f[di]);
+  for (std::size_t di = 0; di < finger.d_f.size(); ++di) {
+    const FingerShape shape = finger_shape(finger, finger.d_f[di]);
     out[di].assign(grid.y_o.size(), PoseOutcome{});
     for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
       const double y = grid.y_o[yi];
@@ -260,7 +260,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       o.s = {h1.s, h2.s, h3.s};
       o.face = {h1.face, h2.face, h3.face};
       // 2. Contact feasibility (§5.1): both tips of finger 2 touch.
-      if (!(std::abs(h2.s - h3.s) <= fs.contact_tolerance + kLengthSlack)) {
+      if (!(std::abs(h2.s - h3.s) <= finger.contact_tolerance + kLengthSlack)) {
         o.check = Check::contact_feasibility;
         continue;
       }
@@ -312,7 +312,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       o.m.q_v = qr.q_v.value_or(0.0);
       o.m.v = qr.v;
       o.m.q_r = robustness(part, job, pose, shape, ws);
-      o.m.q_net = w.fc * o.m.q_fc + w.com * o.m.q_com + w.r * o.m.q_r + w.v * o.m.q_v;
+      o.m.q_net = q_net(w, o.m);
     }
   }
 }
@@ -329,8 +329,8 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& gr
 }
 
 bool ranks_above(const Measures& a, const GraspPose& pa, const Measures& b, const GraspPose& pb) {
-  if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) > r9(b.q_net);
-  if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) > r9(b.q_fc);
+  if (round9(a.q_net) != round9(b.q_net)) return round9(a.q_net) > round9(b.q_net);
+  if (round9(a.q_fc) != round9(b.q_fc)) return round9(a.q_fc) > round9(b.q_fc);
   return precedes(pa, pb);
 }
 
@@ -338,14 +338,14 @@ namespace {
 
 // The worst: lowest Q_net, then lower Q_fc, then the same position rules as the best.
 bool ranks_below(const Measures& a, const GraspPose& pa, const Measures& b, const GraspPose& pb) {
-  if (r9(a.q_net) != r9(b.q_net)) return r9(a.q_net) < r9(b.q_net);
-  if (r9(a.q_fc) != r9(b.q_fc)) return r9(a.q_fc) < r9(b.q_fc);
+  if (round9(a.q_net) != round9(b.q_net)) return round9(a.q_net) < round9(b.q_net);
+  if (round9(a.q_fc) != round9(b.q_fc)) return round9(a.q_fc) < round9(b.q_fc);
   return precedes(pa, pb);
 }
 
 // ε ranking (SPEC §8): ε rounded to 9 decimals, then the pose order.
 bool eps_above(double ea, const GraspPose& pa, double eb, const GraspPose& pb) {
-  if (r9(ea) != r9(eb)) return r9(ea) > r9(eb);
+  if (round9(ea) != round9(eb)) return round9(ea) > round9(eb);
   return precedes(pa, pb);
 }
 
@@ -423,7 +423,7 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
       }
     }
     ds.feasible_for_set = all && !parts.empty();
-    ds.fs = ds.feasible_for_set ? sum / static_cast<double>(parts.size()) : 0.0;
+    ds.score = ds.feasible_for_set ? sum / static_cast<double>(parts.size()) : 0.0;
     ds.why_infeasible = join_parts(why);
   }
 }
@@ -460,7 +460,7 @@ void choose_design(SearchResult& r) {
       continue;
     }
     const DesignSummary& c = r.summaries[*r.chosen];
-    if (r9(ds.fs) > r9(c.fs) || (r9(ds.fs) == r9(c.fs) && ds.d_f < c.d_f)) r.chosen = di;
+    if (round9(ds.score) > round9(c.score) || (round9(ds.score) == round9(c.score) && ds.d_f < c.d_f)) r.chosen = di;
   }
   r.why_none.clear();
   if (!r.chosen) {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/rules.hpp"
 
 namespace fingerforge {
 
@@ -14,7 +15,6 @@ namespace {
 
 constexpr double kSlack = 1e-9;  // the weights' own tolerance (SPEC §6)
 
-std::int64_t r9(double x) { return std::llround(x * 1e9); }
 
 double& weight_ref(QualityWeights& w, int i) {
   switch (i) {
@@ -38,7 +38,7 @@ std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi
   Measures best_m;
   r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
     Measures m = o.m;
-    m.q_net = q_net_under(m, w);
+    m.q_net = q_net(w, m);
     const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
     if (!best || ranks_above(m, GraspPose{t, y}, best_m, GraspPose{best->theta, best->y_o})) {
       best = SensitivityGrasp{k, t, y, m.q_net};
@@ -59,10 +59,6 @@ const char* weight_key(int weight) {
 double weight_value(const QualityWeights& w, int weight) {
   QualityWeights c = w;
   return weight_ref(c, weight);
-}
-
-double q_net_under(const Measures& m, const QualityWeights& w) {
-  return w.fc * m.q_fc + w.com * m.q_com + w.r * m.q_r + w.v * m.q_v;
 }
 
 WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights& base, double step) {
@@ -97,7 +93,7 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
       const double factor = (1.0 - new_w) / others;
       for (int j = 0; j < kNumWeights; ++j) weight_ref(v.weights, j) = j == wi ? new_w : weight_value(base, j) * factor;
 
-      v.fs.assign(nd, std::nullopt);
+      v.score.assign(nd, std::nullopt);
       std::vector<std::vector<std::optional<SensitivityGrasp>>> best(nd);
       for (std::size_t di = 0; di < nd; ++di) {
         best[di].resize(np);
@@ -108,13 +104,13 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
           FF_ASSERT(best[di][pi].has_value(), "a design feasible for the set has a grasp on every part");
           sum += best[di][pi]->q_net;
         }
-        v.fs[di] = sum / static_cast<double>(np);
+        v.score[di] = sum / static_cast<double>(np);
       }
       // SPEC §7: max FS rounded to 9 decimals, ties to the smaller d_f.
       for (std::size_t di = 0; di < nd; ++di) {
-        if (!v.fs[di]) continue;
-        if (!v.chosen || r9(*v.fs[di]) > r9(*v.fs[*v.chosen]) ||
-            (r9(*v.fs[di]) == r9(*v.fs[*v.chosen]) && r.designs[di] < r.designs[*v.chosen])) {
+        if (!v.score[di]) continue;
+        if (!v.chosen || round9(*v.score[di]) > round9(*v.score[*v.chosen]) ||
+            (round9(*v.score[di]) == round9(*v.score[*v.chosen]) && r.designs[di] < r.designs[*v.chosen])) {
           v.chosen = di;
         }
       }
@@ -140,8 +136,8 @@ nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& 
   };
   json variants = json::array();
   for (const WeightVariant& v : s.variants) {
-    json fs = json::array();
-    for (const auto& f : v.fs) fs.push_back(f ? json(*f) : json(nullptr));
+    json scores = json::array();
+    for (const auto& f : v.score) scores.push_back(f ? json(*f) : json(nullptr));
     json parts = json::array();
     for (std::size_t pi = 0; pi < v.best.size(); ++pi) {
       const SensitivityGrasp& g = v.best[pi];
@@ -151,9 +147,9 @@ nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& 
                        {"q_net", g.q_net},
                        {"moved", static_cast<bool>(v.best_moved[pi])}});
     }
-    json e{{"weight", weight_key(v.weight)}, {"delta", v.delta}, {"weights", weights(v.weights)}, {"fs", fs},
+    json e{{"weight", weight_key(v.weight)}, {"delta", v.delta}, {"weights", weights(v.weights)}, {"fs", scores},
            {"parts", parts}};
-    e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen]}, {"fs", *v.fs[*v.chosen]}} : json(nullptr);
+    e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen]}, {"fs", *v.score[*v.chosen]}} : json(nullptr);
     variants.push_back(std::move(e));
   }
   json skipped = json::array();

@@ -192,7 +192,7 @@ Axes make_axes(double u, double v, double w, double h, double x0, double x1, dou
 }
 
 void draw_axes(cairo_t* cr, const Axes& a, const std::string& xlabel, const std::string& ylabel, bool grid,
-               double fs) {
+               double font) {
   cairo_save(cr);
   cairo_set_line_width(cr, 0.6);
   if (grid) {
@@ -222,12 +222,12 @@ void draw_axes(cairo_t* cr, const Axes& a, const std::string& xlabel, const std:
   cairo_stroke(cr);
   set(cr, kText);
   double widest = 0;
-  for (double t : a.xt) text(cr, a.x(t), a.v + a.h + 6, tick_label(t, a.xstep), fs, Align::center, VAlign::top);
+  for (double t : a.xt) text(cr, a.x(t), a.v + a.h + 6, tick_label(t, a.xstep), font, Align::center, VAlign::top);
   for (double t : a.yt) {
-    widest = std::max(widest, text(cr, a.u - 6, a.y(t), tick_label(t, a.ystep), fs, Align::right, VAlign::middle));
+    widest = std::max(widest, text(cr, a.u - 6, a.y(t), tick_label(t, a.ystep), font, Align::right, VAlign::middle));
   }
-  if (!xlabel.empty()) text(cr, a.u + a.w / 2, a.v + a.h + 8 + fs * 2.1, xlabel, fs * 1.08, Align::center, VAlign::top);
-  if (!ylabel.empty()) text_up(cr, a.u - 12 - widest - fs * 0.6, a.v + a.h / 2, ylabel, fs * 1.08);
+  if (!xlabel.empty()) text(cr, a.u + a.w / 2, a.v + a.h + 8 + font * 2.1, xlabel, font * 1.08, Align::center, VAlign::top);
+  if (!ylabel.empty()) text_up(cr, a.u - 12 - widest - font * 0.6, a.v + a.h / 2, ylabel, font * 1.08);
   cairo_restore(cr);
 }
 

@@ -8,6 +8,7 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/fields_json.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/settings.hpp"
 
 namespace fingerforge::report {
@@ -50,10 +51,7 @@ GraspRecord grasp(const json& j) {
 
 Weights weights(const json& j) {
   Weights w;
-  w.fc = j.at("fc").get<double>();
-  w.com = j.at("com").get<double>();
-  w.r = j.at("r").get<double>();
-  w.v = j.at("v").get<double>();
+  fields_from_json(j, w, "weights");
   return w;
 }
 
@@ -105,8 +103,7 @@ void read_settings(const json& settings, ReportData& d) {
   d.y_o = grasp_space.y_o.values();
   QualitySettings quality;
   fields_from_json(settings.at("quality"), quality, "settings.quality");
-  const QualityWeights& w = quality.weights;
-  d.weights = {w.fc, w.com, w.r, w.v};
+  d.weights = quality.weights;
   d.gravity = quality.gravity;
   if (settings.value("method", std::string("paper")) == "physical") d.checks = method_checks(Method::physical);
   FingerSettings finger;
@@ -155,9 +152,9 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
   std::map<std::int64_t, std::size_t> design_of, theta_of, y_of;
   std::vector<double> d_f;
   for (const json& dj : designs) d_f.push_back(dj.at("d_f").get<double>());
-  for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(store::quantize(d_f[i]), i);
-  for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(store::quantize(d.theta[i]), i);
-  for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(store::quantize(d.y_o[i]), i);
+  for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(quantize6(d_f[i]), i);
+  for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(quantize6(d.theta[i]), i);
+  for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(quantize6(d.y_o[i]), i);
   for (std::size_t pi = 0; pi < ids.size(); ++pi) {
     const auto rec = db.part(ids[pi]);
     if (!rec) throw InputError(where + ": part " + std::to_string(ids[pi]) + " of run " + std::to_string(run_id) + " is missing");
@@ -204,7 +201,7 @@ void read_designs(const json& r, ReportData& d) {
     DesignRecord dr;
     dr.d_f = dj.at("d_f").get<double>();
     dr.feasible_for_set = dj.at("feasible_for_set").get<bool>();
-    dr.fs = opt_num(dj, "fs");
+    dr.score = opt_num(dj, "fs");
     if (const auto w = dj.find("why_infeasible"); w != dj.end() && w->is_string()) dr.why_infeasible = *w;
     for (const json& pj : dj.at("parts")) {
       PartDesignRecord pr;
@@ -256,7 +253,7 @@ void read_sensitivity(const json& r, ReportData& d) {
       vr.weight = v.at("weight").get<std::string>();
       vr.delta = v.at("delta").get<double>();
       vr.weights = weights(v.at("weights"));
-      for (const json& f : v.at("fs")) vr.fs.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
+      for (const json& f : v.at("fs")) vr.score.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
       if (const json& c = v.at("chosen"); !c.is_null()) {
         const double cd_f = c.at("d_f").get<double>();
         for (std::size_t i = 0; i < d.designs.size(); ++i) {

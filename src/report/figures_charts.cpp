@@ -113,9 +113,9 @@ Figure fs_figure(const ReportData& d) {
     title(cr, 16, 12, "Fingertip score against the design parameter d_{f} (paper Figs. 19–20)");
     double lo = 1, hi = 0;
     for (const DesignRecord& ds : d.designs) {
-      if (ds.fs) {
-        lo = std::min(lo, *ds.fs);
-        hi = std::max(hi, *ds.fs);
+      if (ds.score) {
+        lo = std::min(lo, *ds.score);
+        hi = std::max(hi, *ds.score);
       }
       for (const PartDesignRecord& p : ds.parts) {
         if (p.best) {
@@ -188,11 +188,11 @@ Figure fs_figure(const ReportData& d) {
     set(cr, kBlack);
     cairo_set_line_width(cr, 2.6);
     broken_line(cr, nd, [&](std::size_t di) -> std::optional<Point> {
-      if (!d.designs[di].fs) return std::nullopt;
-      return Point{ax.x(d.designs[di].d_f), ax.y(*d.designs[di].fs)};
+      if (!d.designs[di].score) return std::nullopt;
+      return Point{ax.x(d.designs[di].d_f), ax.y(*d.designs[di].score)};
     });
     for (std::size_t di = 0; di < nd; ++di) {
-      if (d.designs[di].fs) marker(cr, Marker::circle, ax.x(d.designs[di].d_f), ax.y(*d.designs[di].fs), 3.6, kBlack, kBlack);
+      if (d.designs[di].score) marker(cr, Marker::circle, ax.x(d.designs[di].d_f), ax.y(*d.designs[di].score), 3.6, kBlack, kBlack);
     }
     for (std::size_t di = 0; di < nd; ++di) {
       if (!d.designs[di].feasible_for_set) {
@@ -201,7 +201,7 @@ Figure fs_figure(const ReportData& d) {
     }
     if (d.chosen) {
       const DesignRecord& c = d.designs[*d.chosen];
-      const double x = ax.x(c.d_f), y = ax.y(*c.fs);
+      const double x = ax.x(c.d_f), y = ax.y(*c.score);
       cairo_set_line_width(cr, 2.2);
       set(cr, kBlack);
       cairo_arc(cr, x, y, 8.5, 0, 2 * M_PI);
@@ -257,7 +257,7 @@ Figure fs_figure(const ReportData& d) {
       const DesignRecord& c = d.designs[*d.chosen];
       ly += 26;
       text(cr, lx, ly, "chosen: d_{f} = " + mm_text(c.d_f), 10.5, Align::left, VAlign::middle, true);
-      text(cr, lx, ly + 17, "FS = " + fmt("%.4f", *c.fs), 10.5, Align::left, VAlign::middle, true);
+      text(cr, lx, ly + 17, "FS = " + fmt("%.4f", *c.score), 10.5, Align::left, VAlign::middle, true);
     } else {
       ly += 26;
       text(cr, lx, ly, "no design grasps every part", 10.5, Align::left, VAlign::middle, true);
@@ -639,7 +639,7 @@ Figure sensitivity_figure(const ReportData& d) {
     title(cr, 16, 12, "How the choice moves when one weight changes by ±0.1");
     struct Row {
       std::string label, weights;
-      std::vector<std::optional<double>> fs;
+      std::vector<std::optional<double>> score;
       std::optional<std::size_t> chosen;
       std::size_t moved = 0, parts = 0;
       bool base = false;
@@ -651,7 +651,7 @@ Figure sensitivity_figure(const ReportData& d) {
     Row base;
     base.label = "search weights";
     base.weights = wtext(d.weights);
-    for (const DesignRecord& ds : d.designs) base.fs.push_back(ds.fs);
+    for (const DesignRecord& ds : d.designs) base.score.push_back(ds.score);
     base.chosen = d.chosen;
     base.base = true;
     rows.push_back(base);
@@ -660,7 +660,7 @@ Figure sensitivity_figure(const ReportData& d) {
         Row r;
         r.label = "w_{" + v.weight + "} " + (v.delta < 0 ? "− " : "+ ") + fmt("%g", std::abs(v.delta));
         r.weights = wtext(v.weights);
-        r.fs = v.fs;
+        r.score = v.score;
         r.chosen = v.chosen;
         r.parts = v.parts.size();
         for (const auto& p : v.parts) r.moved += p.moved ? 1 : 0;
@@ -669,7 +669,7 @@ Figure sensitivity_figure(const ReportData& d) {
     }
     double lo = 1, hi = 0;
     for (const Row& r : rows) {
-      for (const auto& x : r.fs) {
+      for (const auto& x : r.score) {
         if (x) {
           lo = std::min(lo, *x);
           hi = std::max(hi, *x);
@@ -698,13 +698,13 @@ Figure sensitivity_figure(const ReportData& d) {
       for (std::size_t di = 0; di < nd; ++di) {
         const double u = pu + cw * static_cast<double>(di);
         cairo_rectangle(cr, u, v, cw, rh);
-        if (di < r.fs.size() && r.fs[di]) {
-          const double t = (*r.fs[di] - lo) / (hi - lo);
+        if (di < r.score.size() && r.score[di]) {
+          const double t = (*r.score[di] - lo) / (hi - lo);
           const Rgb c = viridis(t);
           set(cr, c);
           cairo_fill(cr);
           set(cr, luminance(c) > 0.45 ? kBlack : kWhite);
-          std::string s = fmt("%.3f", *r.fs[di]);
+          std::string s = fmt("%.3f", *r.score[di]);
           if (s.rfind("0.", 0) == 0 && cw < 34) s = s.substr(1);
           text(cr, u + cw / 2, v + rh / 2, s, cw < 34 ? 7.5 : 8.5, Align::center, VAlign::middle);
         } else {

@@ -8,6 +8,7 @@
 
 #include "canvas.hpp"
 #include "fingerforge/core/grasp_pose.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/report/figure.hpp"
 
@@ -27,7 +28,7 @@ struct Loops {
 std::shared_ptr<const Loops> chain(const std::vector<std::array<double, 4>>& segs) {
   auto L = std::make_shared<Loops>();
   using Key = std::pair<long long, long long>;
-  auto key = [](double x, double y) { return Key{std::llround(x * 1e6), std::llround(y * 1e6)}; };
+  auto key = [](double x, double y) { return Key{quantize6(x), quantize6(y)}; };
   std::multimap<Key, std::size_t> at;  // endpoint → segment (either end)
   for (std::size_t i = 0; i < segs.size(); ++i) {
     at.emplace(key(segs[i][0], segs[i][1]), i);
@@ -375,22 +376,22 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
   // The measures under the panel.
   const double ty = v + h + kTextGap;
   set(cr, kText);
-  const double fs = st.font;
+  const double font = st.font;
   if (g) {
     const double opening = std::max(g->s[1], g->s[2]) - g->s[0];
     text(cr, u, ty,
          "θ = " + fmt("%.2f", g->theta) + " rad   y_{o} = " + signed_mm(g->y_o) + " mm   jaw opening " +
              fmt("%.1f", opening) + " mm",
-         fs);
-    text(cr, u, ty + fs * 1.55,
+         font);
+    text(cr, u, ty + font * 1.55,
          "Q_{fc} " + fmt("%.3f", g->q_fc) + "   Q_{com} " + fmt("%.3f", g->q_com) + "   Q_{r} " + fmt("%.2f", g->q_r) +
              "   Q_{v} " + fmt("%.3f", g->q_v),
-         fs);
-    const double wq = text(cr, u, ty + fs * 3.1, "Q_{net} " + fmt("%.3f", g->q_net), fs * 1.1, Align::left,
+         font);
+    const double wq = text(cr, u, ty + font * 3.1, "Q_{net} " + fmt("%.3f", g->q_net), font * 1.1, Align::left,
                            VAlign::baseline, true);
     std::string extra = "   M_{G} " + fmt("%.2f", g->m_g) + " N·mm";
     if (g->epsilon) extra = "   ε " + fmt("%.4f", *g->epsilon) + extra;
-    text(cr, u + wq, ty + fs * 3.1, extra, fs);
+    text(cr, u + wq, ty + font * 3.1, extra, font);
   } else {
     const PartDesignRecord& pr = ds.parts[pi];
     // The decisive check (issue 13): the last, in the method's order, that rejected a pose; it
@@ -398,11 +399,11 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
     const std::size_t last = decisive_check(d.checks, pr.rejected);
     const Check decisive = d.checks[last];
     const std::size_t n = at(pr.rejected, decisive);
-    text(cr, u, ty, "No feasible grasp on this design.", fs, Align::left, VAlign::baseline, true);
-    text(cr, u, ty + fs * 1.55,
+    text(cr, u, ty, "No feasible grasp on this design.", font, Align::left, VAlign::baseline, true);
+    text(cr, u, ty + font * 1.55,
          std::string("Ruled out by ") + check_label(decisive) + ": " + plural(n, "pose") +
              (last > 0 ? " passed the checks before it" : "") + " (of " + std::to_string(d.pose_count()) + ").",
-         fs);
+         font);
   }
 }
 

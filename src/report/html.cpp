@@ -349,7 +349,7 @@ void header_html(Html& h, const ReportData& d) {
   if (d.chosen) {
     const DesignRecord& c = d.designs[*d.chosen];
     h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
-      << num("%.4f", *c.fs) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
+      << num("%.4f", *c.score) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
       << "; " << std::to_string(n_feasible_designs) << " of " << plural(nd, "design")
       << (n_feasible_designs == 1 ? " grasps" : " grasp") << " every part.</p>\n";
   } else {
@@ -389,7 +389,7 @@ void fingertip_score_html(Html& h, const ReportData& d, const FigureHtml& fig) {
       const auto& b = ds.parts[pi].best;
       h << (b ? "<td>" + num("%.3f", b->q_net) : std::string("<td class=\"zero\">none")) << "</td>";
     }
-    h << "<td>" << (ds.fs ? num("%.4f", *ds.fs) : std::string("–")) << "</td><td class=\"l\">"
+    h << "<td>" << (ds.score ? num("%.4f", *ds.score) : std::string("–")) << "</td><td class=\"l\">"
       << (d.chosen && *d.chosen == di ? std::string("chosen") : ds.feasible_for_set ? std::string() : "infeasible: " + esc(ds.why_infeasible))
       << "</td></tr>\n";
   }
@@ -446,7 +446,7 @@ void measures_html(Html& h, const ReportData& d, const FigureHtml& fig) {
     h << "</tr>\n<tr class=\"chosen\"><td class=\"l\">search weights</td><td>" << g(d.weights.fc) << "</td><td>"
       << g(d.weights.com) << "</td><td>" << g(d.weights.r) << "</td><td>" << g(d.weights.v) << "</td><td>"
       << (d.chosen ? g(d.designs[*d.chosen].d_f) : std::string("none")) << "</td><td>"
-      << (d.chosen ? num("%.4f", *d.designs[*d.chosen].fs) : std::string("–")) << "</td>";
+      << (d.chosen ? num("%.4f", *d.designs[*d.chosen].score) : std::string("–")) << "</td>";
     for (std::size_t pi = 0; pi < np; ++pi) {
       const auto* b = d.chosen && d.designs[*d.chosen].parts[pi].best ? &*d.designs[*d.chosen].parts[pi].best : nullptr;
       h << "<td>" << (b ? num("%.1f", b->theta) + ", " + signed_g(b->y_o) : std::string("–")) << "</td>";
@@ -459,7 +459,7 @@ void measures_html(Html& h, const ReportData& d, const FigureHtml& fig) {
         << "</td><td>" << num("%.3f", v.weights.r) << "</td><td>" << num("%.3f", v.weights.v) << "</td><td"
         << (moved_design ? " class=\"moved\"" : "") << ">"
         << (v.chosen ? g(d.designs[*v.chosen].d_f) : std::string("none")) << (moved_design ? " (moved)" : "")
-        << "</td><td>" << (v.chosen && v.fs[*v.chosen] ? num("%.4f", *v.fs[*v.chosen]) : std::string("–")) << "</td>";
+        << "</td><td>" << (v.chosen && v.score[*v.chosen] ? num("%.4f", *v.score[*v.chosen]) : std::string("–")) << "</td>";
       for (std::size_t pi = 0; pi < np; ++pi) {
         if (pi < v.parts.size()) {
           const SensitivityPartRecord& p = v.parts[pi];

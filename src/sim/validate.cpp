@@ -14,10 +14,12 @@
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/core/fields_json.hpp"
+#include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/settings.hpp"
 #include "fingerforge/core/text.hpp"
-#include "fingerforge/core/random_stream.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/grasp/epsilon.hpp"
 #include "fingerforge/grasp/quality.hpp"
@@ -36,12 +38,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 json read_json_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read (expected the result.json of a design run)");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_file(path, "the result.json of a design run");
   try {
-    return json::parse(ss.str());
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(path.string() + ": not valid JSON: " + e.what());
   }
@@ -134,7 +133,7 @@ double sim_score(const GraspValidation& g) {
 // Competition ranks (1 = best; equal values share the better rank), rounded to 9 decimals.
 std::vector<int> ranks(const std::vector<double>& v) {
   std::vector<int> r(v.size(), 1);
-  auto q = [](double x) { return std::llround(x * 1e9); };
+  auto q = [](double x) { return round9(x); };
   for (std::size_t i = 0; i < v.size(); ++i)
     for (std::size_t j = 0; j < v.size(); ++j)
       if (q(v[j]) > q(v[i])) ++r[i];
@@ -319,7 +318,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   const std::vector<std::int64_t> part_ids = store->run_parts(out.run_id);
 
   // The run's settings, read through their field lists (core/fields_json.hpp).
-  fingerforge::QualitySettings quality;  // the job's, not grasp::QualitySettings
+  fingerforge::QualitySettings quality;  // the job's (grasp::QualityModelSettings is the measures' own)
   fields_from_json(field(settings, "quality", where + ": settings"), quality, where + ": settings.quality");
   const std::uint64_t seed = quality.seed;
   const double sigma_theta = quality.robustness.sigma_theta;
@@ -338,7 +337,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   std::size_t di = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const double design_d_f = number(designs[i], "d_f", where + ": designs[" + std::to_string(i) + "]");
-    if (std::llround(design_d_f * 1e6) == std::llround(d_f * 1e6)) di = i;
+    if (quantize6(design_d_f) == quantize6(d_f)) di = i;
   }
   if (di == designs.size()) throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
   const json& comparison = result.contains("comparison") ? result["comparison"] : json(nullptr);
@@ -383,11 +382,11 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
 
     // The store's rows of the chosen design: measures and contacts of any pose.
     std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
-    const std::int64_t dq = store::quantize(d_f);
+    const std::int64_t dq = quantize6(d_f);
     for (store::PoseRow& r : store->rows(part_ids[j])) {
       if (r.d_q == dq) rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
     }
-    grasp::QualitySettings qs;
+    grasp::QualityModelSettings qs;
     qs.mu = mu;
     const Vec3 ext = vec3(bbox, "extents", pw + ".bbox");
     qs.bbox = Vec2(ext.x(), ext.y());
@@ -414,7 +413,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
       GraspValidation gv;
       gv.role = role;
       gv.pose = {number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)};
-      const auto it = rows.find({store::quantize(gv.pose.theta), store::quantize(gv.pose.y_o)});
+      const auto it = rows.find({quantize6(gv.pose.theta), quantize6(gv.pose.y_o)});
       if (it == rows.end() || !it->second.has_contacts) {
         throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
                          fmt("%g", gv.pose.theta) + ", y_o = " + fmt("%g", gv.pose.y_o) + " for part " + pv.name);
@@ -429,8 +428,8 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
       }
       gv.load_point = farthest_point(sim_parts[j]->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
       for (const GraspValidation& earlier : pv.grasps) {
-        if (earlier.same_as.empty() && store::quantize(earlier.pose.theta) == store::quantize(gv.pose.theta) &&
-            store::quantize(earlier.pose.y_o) == store::quantize(gv.pose.y_o)) {
+        if (earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&
+            quantize6(earlier.pose.y_o) == quantize6(gv.pose.y_o)) {
           gv.same_as = earlier.role;
         }
       }
@@ -494,10 +493,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     for (std::size_t j = 0; j < np; ++j) {
       if (!models[j]) continue;
       const fs::path file = *options.mjcf_dir / (out.parts[j].name + ".xml");
-      std::ofstream f(file, std::ios::binary);
-      f << models[j]->mjcf();
-      f.close();
-      if (!f) throw InputError(file.string() + ": cannot write the MuJoCo model (--write-mjcf)");
+      write_file(file, models[j]->mjcf());
     }
   }
 
@@ -554,8 +550,8 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
       Agreement& a = agreement[name];
       for (std::size_t x = 0; x < m.size(); ++x) {
         for (std::size_t y = x + 1; y < m.size(); ++y) {
-          const long dm = std::llround(m[x] * 1e9) - std::llround(m[y] * 1e9);
-          const long ds = std::llround(sim[x] * 1e9) - std::llround(sim[y] * 1e9);
+          const long dm = round9(m[x]) - round9(m[y]);
+          const long ds = round9(sim[x]) - round9(sim[y]);
           if (dm == 0 || ds == 0) {
             ++a.tied;
           } else if ((dm > 0) == (ds > 0)) {
@@ -624,9 +620,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   const std::string text = out.json.dump(2) + "\n";
   if (options.write_file) {
     out.file = result_dir / kValidationFile;
-    std::ofstream f(out.file, std::ios::binary);
-    f << text;
-    if (!f) throw InputError(out.file.string() + ": cannot write");
+    write_file(out.file, text);
   }
   if (options.store) store->put_attachment(out.run_id, kValidationFile, text);
   out.seconds = seconds_since(t_start);

@@ -13,8 +13,6 @@ namespace fingerforge::store {
 
 namespace fs = std::filesystem;
 
-std::int64_t quantize(double v) { return std::llround(v * 1e6); }
-
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};

@@ -726,7 +726,7 @@ void expect_box_closed_form(const PreparedPart& p, const Job& job, const SearchR
     EXPECT_EQ(g.y_o_of(*s.best), 0.0) << what << " d_f " << d_f;
     const Measures& m = r.outcomes.at(0, di, *s.best).m;
     EXPECT_NEAR(m.q_net, 17.0 / 24.0, 1e-9) << what;
-    EXPECT_NEAR(r.summaries[di].fs, 17.0 / 24.0, 1e-9) << what;
+    EXPECT_NEAR(r.summaries[di].score, 17.0 / 24.0, 1e-9) << what;
     // Every other feasible grasp has both tips on one face within τ/d_f rad of its normal,
     // or the tips on two faces either side of a corner (their s equal within τ by chance):
     // no frictionless equilibrium there, and a lower Q_net.

@@ -149,7 +149,7 @@ TEST(Search, ASmallPartCapsTheDesign) {
   const DesignSummary& c = both.summaries[*both.chosen];
   const double mean = (both.outcomes.at(0, *both.chosen, *c.parts[0].best).m.q_net +
                        both.outcomes.at(1, *both.chosen, *c.parts[1].best).m.q_net) / 2;
-  EXPECT_DOUBLE_EQ(c.fs, mean);
+  EXPECT_DOUBLE_EQ(c.score, mean);
 }
 
 // An LP that always ends in numerical trouble (grasp/lp.hpp promises such statuses are

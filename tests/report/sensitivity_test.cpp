@@ -40,7 +40,7 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
         o.m.q_com = q();
         o.m.q_r = std::round(u(rng) * 10) / 10;
         o.m.q_v = q();
-        o.m.q_net = q_net_under(o.m, w);
+        o.m.q_net = q_net(w, o.m);
       }
     }
   }
@@ -75,7 +75,7 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
       }
     }
     ds.feasible_for_set = all;
-    ds.fs = all ? sum / static_cast<double>(np) : 0;
+    ds.score = all ? sum / static_cast<double>(np) : 0;
   }
   return r;
 }
@@ -90,7 +90,7 @@ std::optional<std::size_t> slow_best(const SearchResult& r, std::size_t pi, std:
   auto key = [&](std::size_t i) {
     const Measures m = r.outcomes.at(pi, di, i).m;
     const double y = r.grid.y_o_of(i);
-    return std::make_tuple(-std::llround(q_net_under(m, w) * 1e9), -std::llround(m.q_fc * 1e9), std::abs(y),
+    return std::make_tuple(-std::llround(q_net(w, m) * 1e9), -std::llround(m.q_fc * 1e9), std::abs(y),
                            r.grid.theta_of(i), y);
   };
   return *std::min_element(k.begin(), k.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
@@ -159,15 +159,15 @@ TEST(Sensitivity, StepZeroReproducesTheSearchsChoice) {
     for (std::size_t di = 0; di < r.summaries.size(); ++di) {
       const DesignSummary& ds = r.summaries[di];
       if (!ds.feasible_for_set) continue;
-      if (!r.chosen || std::llround(ds.fs * 1e9) > std::llround(r.summaries[*r.chosen].fs * 1e9)) r.chosen = di;
+      if (!r.chosen || std::llround(ds.score * 1e9) > std::llround(r.summaries[*r.chosen].score * 1e9)) r.chosen = di;
     }
     const WeightSensitivity s = weight_sensitivity(r, w, 0.0);
     for (const WeightVariant& v : s.variants) {
       ASSERT_EQ(v.chosen, r.chosen) << trial;
       for (std::size_t di = 0; di < r.designs.size(); ++di) {
-        EXPECT_EQ(v.fs[di].has_value(), r.summaries[di].feasible_for_set);
-        if (v.fs[di]) {
-          EXPECT_DOUBLE_EQ(*v.fs[di], r.summaries[di].fs);
+        EXPECT_EQ(v.score[di].has_value(), r.summaries[di].feasible_for_set);
+        if (v.score[di]) {
+          EXPECT_DOUBLE_EQ(*v.score[di], r.summaries[di].score);
         }
       }
       if (!v.chosen) continue;
@@ -187,7 +187,7 @@ TEST(Sensitivity, MatchesASlowRecomputationOnRandomOutcomes) {
     const WeightSensitivity s = weight_sensitivity(r, w);
     for (const WeightVariant& v : s.variants) {
       std::optional<std::size_t> chosen;
-      std::vector<std::optional<double>> fs(r.designs.size());
+      std::vector<std::optional<double>> scores(r.designs.size());
       for (std::size_t di = 0; di < r.designs.size(); ++di) {
         double sum = 0;
         bool all = true;
@@ -197,17 +197,17 @@ TEST(Sensitivity, MatchesASlowRecomputationOnRandomOutcomes) {
             all = false;
             break;
           }
-          sum += q_net_under(r.outcomes.at(pi, di, *b).m, v.weights);
+          sum += q_net(v.weights, r.outcomes.at(pi, di, *b).m);
         }
-        if (all) fs[di] = sum / static_cast<double>(r.outcomes.parts());
+        if (all) scores[di] = sum / static_cast<double>(r.outcomes.parts());
         // Max FS to 9 decimals, ties to the smaller d_f (designs ascend here).
-        if (fs[di] && (!chosen || std::llround(*fs[di] * 1e9) > std::llround(*fs[*chosen] * 1e9))) chosen = di;
+        if (scores[di] && (!chosen || std::llround(*scores[di] * 1e9) > std::llround(*scores[*chosen] * 1e9))) chosen = di;
       }
       ASSERT_EQ(v.chosen, chosen) << trial;
-      for (std::size_t di = 0; di < fs.size(); ++di) {
-        ASSERT_EQ(v.fs[di].has_value(), fs[di].has_value());
-        if (fs[di]) {
-          EXPECT_NEAR(*v.fs[di], *fs[di], 1e-15);
+      for (std::size_t di = 0; di < scores.size(); ++di) {
+        ASSERT_EQ(v.score[di].has_value(), scores[di].has_value());
+        if (scores[di]) {
+          EXPECT_NEAR(*v.score[di], *scores[di], 1e-15);
         }
       }
       if (!chosen) {

@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/store/store.hpp"
 #include "support/support.hpp"
 
@@ -12,9 +13,9 @@ namespace {
 
 PoseRow feasible_row(int i) {
   PoseRow r;
-  r.d_q = quantize(11);
-  r.theta_q = quantize(0.1 * i);
-  r.y_q = quantize(-3);
+  r.d_q = quantize6(11);
+  r.theta_q = quantize6(0.1 * i);
+  r.y_q = quantize6(-3);
   r.check = Check::feasible;
   r.s = {-30.123456789, 29.9, 29.95 + 1e-13 * i};
   r.face = {1, 2, 3};
@@ -46,7 +47,7 @@ TEST(Store, RowsRoundTripBitwise) {
   std::vector<PoseRow> rows;
   for (int i = 0; i < 50; ++i) rows.push_back(feasible_row(i));
   PoseRow miss;
-  miss.theta_q = quantize(7);
+  miss.theta_q = quantize6(7);
   miss.check = Check::no_contact;
   rows.push_back(miss);
   s->insert(id, rows);

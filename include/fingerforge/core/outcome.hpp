@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/settings.hpp"
 #include "fingerforge/core/types.hpp"
 
@@ -51,6 +52,11 @@ struct Measures {
   double v = 0;                     // Π σ_i
 };
 
+// Q_net of a pose's four measures under the weights w (core/rules.hpp).
+[[nodiscard]] inline double q_net(const QualityWeights& w, const Measures& m) {
+  return q_net(w, m.q_fc, m.q_com, m.q_r, m.q_v);
+}
+
 // One (part, design, pose): what the checks found and, when feasible, the measures.
 struct PoseOutcome {
   Check check = Check::no_contact;
@@ -67,7 +73,7 @@ struct PoseOutcome {
 
 // One pose as the results store holds it: its outcome, its key and its contacts.
 struct PoseRow : PoseOutcome {
-  std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm): store::quantize
+  std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm): quantize6 (core/rules.hpp)
   bool has_contacts = false;                   // every check but no_contact found them
   std::array<Contact, 3> contacts{};           // frame O, inward unit normals
 };

@@ -71,8 +71,6 @@ struct DesignRun {
 void write_tables(const DesignRun& run, const std::filesystem::path& out_dir);
 // Every setting of the job as JSON (provenance).
 [[nodiscard]] nlohmann::json job_settings_json(const Job& job);
-// Writes the whole file or throws InputError naming it.
-void write_text_file(const std::filesystem::path& path, const std::string& text);
 // The closing summary: chosen d_f, FS, each part's grasp (or why none); the part names in a
 // column as wide as the longest.
 [[nodiscard]] std::string summary_text(const DesignRun& run);

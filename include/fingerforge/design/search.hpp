@@ -53,7 +53,7 @@ struct PreparedPart {
   // Outward normal of a hit face (mesh) or point (cloud).
   [[nodiscard]] Vec3 n_out(std::uint32_t id) const;
   std::uint64_t part_key = 0;       // FNV-1a of the name (SPEC §6)
-  grasp::QualitySettings quality;   // µ, box, d_f,max, ε settings
+  grasp::QualityModelSettings quality;   // µ, box, d_f,max, ε settings
   std::optional<grasp::QualityModel> model;
 };
 
@@ -108,7 +108,7 @@ struct PartDesignSummary {
 struct DesignSummary {
   double d_f = 0.0;
   bool feasible_for_set = false;
-  double fs = 0.0;                    // mean best Q_net (only when feasible for the set)
+  double score = 0.0;                 // FS, the fingertip score: mean best Q_net (only when feasible for the set)
   std::vector<PartDesignSummary> parts;
   std::string why_infeasible;         // names the part(s) and the check that rejected most
 };

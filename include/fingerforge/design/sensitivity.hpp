@@ -23,8 +23,6 @@ inline constexpr int kNumWeights = 4;
 [[nodiscard]] const char* weight_key(int weight);
 [[nodiscard]] double weight_value(const QualityWeights& w, int weight);
 
-// Q_net of a pose's four measures under other weights (the search's own expression).
-[[nodiscard]] double q_net_under(const Measures& m, const QualityWeights& w);
 
 struct SensitivityGrasp {
   std::size_t pose = 0;                 // index into the search's PoseGrid
@@ -38,7 +36,7 @@ struct WeightVariant {
   QualityWeights weights;               // all four after the move and the rescale
   // Per design (job order): FS under these weights, nullopt where the design is not
   // feasible for every part.
-  std::vector<std::optional<double>> fs;
+  std::vector<std::optional<double>> score;  // FS per design
   std::optional<std::size_t> chosen;    // design index
   // Per part: the best grasp on the variant's chosen design (empty when none is chosen).
   std::vector<SensitivityGrasp> best;

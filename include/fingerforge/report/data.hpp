@@ -13,6 +13,7 @@
 
 #include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/core/outcome.hpp"
+#include "fingerforge/core/settings.hpp"
 #include "fingerforge/core/types.hpp"
 #include "fingerforge/store/store.hpp"
 
@@ -37,7 +38,7 @@ struct PartDesignRecord {
 struct DesignRecord {
   double d_f = 0;                                     // mm
   bool feasible_for_set = false;
-  std::optional<double> fs;
+  std::optional<double> score;  // FS, the fingertip score
   std::string why_infeasible;
   std::vector<PartDesignRecord> parts;                // job order
 };
@@ -78,9 +79,7 @@ struct ComparisonData {
   double mean_m_g_q_net = 0, mean_m_g_epsilon = 0;
 };
 
-struct Weights {
-  double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
-};
+using Weights = QualityWeights;  // the job's Q_net weights (core/settings.hpp)
 
 struct SensitivityPartRecord {
   double theta = 0, y_o = 0, q_net = 0;
@@ -90,7 +89,7 @@ struct SensitivityVariantRecord {
   std::string weight;                                 // "fc", "com", "r", "v"
   double delta = 0;
   Weights weights;
-  std::vector<std::optional<double>> fs;              // per design
+  std::vector<std::optional<double>> score;           // FS per design
   std::optional<std::size_t> chosen;                  // design index
   std::vector<SensitivityPartRecord> parts;
 };

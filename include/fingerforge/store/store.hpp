@@ -22,7 +22,6 @@ namespace fingerforge::store {
 inline constexpr int kSchemaVersion = 3;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
-[[nodiscard]] std::int64_t quantize(double v);
 
 // One (part, design, pose) row: the core type (core/outcome.hpp), shared with the search and
 // the report.
