@@ -12,6 +12,9 @@
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/version.hpp"
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/sim/model.hpp"
+#endif
 
 namespace {
 
@@ -75,6 +78,9 @@ std::string parse_error_text(const CLI::App* cmd, const CLI::ParseError& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef FINGERFORGE_HAVE_SIM
+  fingerforge::sim::install_mujoco_error_handler();  // MuJoCo's fatal errors as exceptions (exit status 1)
+#endif
   CLI::App app{"fingerforge: designs three-contact fingertips for a parallel-jaw gripper and plans the grasps "
                "for a set of parts (Hota et al., Robotics 13(5) 74, 2024)."};
   app.set_version_flag("--version", std::string(fingerforge::kVersion) + " (" + fingerforge::kGitRevision + ")");

@@ -81,6 +81,8 @@ std::mutex& compile_mutex() {
 
 }  // namespace
 
+void install_mujoco_error_handler() { mju_user_error = throw_error; }
+
 void PhysicsSettings::validate(const std::string& field) const {
   auto positive = [&](double v, const char* key, const char* unit) {
     require(std::isfinite(v) && v > 0, field + "." + key, std::string("expected a value > 0 (") + unit + "), found " + num(v));
@@ -251,16 +253,22 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
 SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics)
     : part_(part), fingers_(fingers), physics_(physics), mjcf_(model_mjcf(part, fingers, physics)),
       impl_(std::make_unique<Impl>()) {
-  static std::once_flag handlers;
-  std::call_once(handlers, [] {
-    mju_user_warning = quiet_warnings;  // trials read MuJoCo's warning counters instead
-    mju_user_error = throw_error;
+  // MuJoCo's warnings are counted by the trials (mjData::warning); an application that has
+  // not set its own warning handler is spared MuJoCo's default one (stdout and MUJOCO_LOG.TXT).
+  static std::once_flag quiet;
+  std::call_once(quiet, [] {
+    if (mju_user_warning == nullptr) mju_user_warning = quiet_warnings;
   });
   char error[1024] = "";
   {
     // mj_loadXML keeps global state (the last model, for mj_saveLastXML): one at a time.
     std::lock_guard<std::mutex> lock(compile_mutex());
-    auto vfs = std::make_unique<mjVFS>();  // ~2 MB: never on the stack
+    // ~2 MB: never on the stack; its files freed by mj_deleteVFS however this block is left.
+    const auto delete_vfs = [](mjVFS* v) {
+      mj_deleteVFS(v);
+      delete v;
+    };
+    std::unique_ptr<mjVFS, decltype(delete_vfs)> vfs(new mjVFS, delete_vfs);
     mj_defaultVFS(vfs.get());
     const char* name = "fingerforge.xml";
     if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf_.size())) != 0) {
@@ -268,11 +276,10 @@ SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const Physic
     }
     const int slot = mj_findFileVFS(vfs.get(), name);
     std::memcpy(vfs->filedata[slot], mjcf_.data(), mjcf_.size());
-    impl_->m = mj_loadXML(name, vfs.get(), error, sizeof error);
-    mj_deleteVFS(vfs.get());
+    impl_->m.reset(mj_loadXML(name, vfs.get(), error, sizeof error));
   }
   if (!impl_->m) throw InputError("part " + part.name + ": MuJoCo refused the model: " + error);
-  mjModel* m = impl_->m;
+  const mjModel* m = impl_->m.get();
   impl_->part_body = mj_name2id(m, mjOBJ_BODY, "part");
   impl_->hand_body = mj_name2id(m, mjOBJ_BODY, "hand");
   impl_->target_mocap = m->body_mocapid[mj_name2id(m, mjOBJ_BODY, "target")];
@@ -289,9 +296,7 @@ SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const Physic
   }
 }
 
-SimModel::~SimModel() {
-  if (impl_ && impl_->m) mj_deleteModel(impl_->m);
-}
+SimModel::~SimModel() = default;
 
 std::size_t SimModel::geoms() const { return static_cast<std::size_t>(impl_->m->ngeom); }
 

@@ -260,12 +260,12 @@ Plan plan_trial(const SimModel& model, const GraspPose& pose, const TrialSetting
 class TrialRun {
  public:
   TrialRun(const SimModel& model, const Plan& plan, const Vec3& load_point_O, const TrialSettings& ts)
-      : im_(model.impl()), m_(im_.m), plan_(plan), load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_)) {
+      : im_(model.impl()), m_(im_.m.get()), plan_(plan), load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
+    if (!d_) throw InputError("MuJoCo could not allocate the data of a trial");
     slip_lost_ = ts.slip_limit * ts.lost_factor;
     rot_lost_ = ts.rotation_limit * ts.lost_factor;
     r_.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
   }
-  ~TrialRun() { mj_deleteData(d_); }
   TrialRun(const TrialRun&) = delete;
   TrialRun& operator=(const TrialRun&) = delete;
 
@@ -289,7 +289,7 @@ class TrialRun {
   // The hand above the grasp with the fingers open, at rest.
   void start() {
     const mjModel* m = m_;
-    mjData* d = d_;
+    mjData* d = d_.get();
     mj_resetData(m, d);
     const std::vector<Phase>& phases = plan_.phases;
     for (int i = 0; i < 3; ++i) d->qpos[im_.hand_qpos + i] = phases.empty() ? plan_.end_W[i] : phases.front().from[i];
@@ -305,7 +305,7 @@ class TrialRun {
 
   // Step k + 1 of n of a phase; false once the trial must stop.
   bool step(const Phase& phase, long k, long n) {
-    mjData* d = d_;
+    mjData* d = d_.get();
     const double u = static_cast<double>(k + 1) / static_cast<double>(n);
     const Vec3 pos = phase.from + (phase.to - phase.from) * bang_bang(u);
     for (int i = 0; i < 3; ++i) d->mocap_pos[3 * im_.target_mocap + i] = pos[i];
@@ -329,7 +329,7 @@ class TrialRun {
 
   // The test load at time t into the load phase: ramped, along −z, at the load point.
   void apply_load(double t) {
-    mjData* d = d_;
+    mjData* d = d_.get();
     const int b = im_.part_body;
     const double F = ts_.load * (ts_.load_ramp > 0 ? std::min(1.0, t / ts_.load_ramp) : 1.0);
     const Mat3 R_WP = mat_of(d->xmat + 9 * b);
@@ -389,7 +389,7 @@ class TrialRun {
 
   // The part's pose in the hand frame.
   void relative(Mat3& R_HP, Vec3& p_HP) const {
-    const mjData* d = d_;
+    const mjData* d = d_.get();
     const Mat3 R_WH = mat_of(d->xmat + 9 * im_.hand_body);
     const Mat3 R_WP = mat_of(d->xmat + 9 * im_.part_body);
     const Vec3 p_WH(d->xpos[3 * im_.hand_body], d->xpos[3 * im_.hand_body + 1], d->xpos[3 * im_.hand_body + 2]);
@@ -428,7 +428,7 @@ class TrialRun {
   const Plan& plan_;
   const Vec3& load_point_O_;
   const TrialSettings& ts_;
-  mjData* d_;
+  std::unique_ptr<mjData, void (*)(mjData*)> d_;
   TrialResult r_;
   bool measuring_ = false;
   bool first_reference_ = true;

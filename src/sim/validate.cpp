@@ -289,23 +289,39 @@ json settings_json(const ValidationSettings& s) {
           {"chosen_only", s.chosen_only}};
 }
 
-ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& options) {
-  const auto t_start = std::chrono::steady_clock::now();
+namespace {
+
+// What validate_run reads of the run once: result.json, the run's store and settings, and
+// the chosen design.
+struct RunInputs {
+  json result;
+  std::string where;  // result.json's path, for messages
+  const json* settings = nullptr;
+  std::unique_ptr<store::ResultsStore> store;
+  std::vector<std::int64_t> part_ids;
+  std::uint64_t seed = 0;
+  double sigma_theta = 0, sigma_y = 0;
+  FingerShape fingers;
+  double d_f_max = 0;
+  BaselineSettings baseline;
+  std::size_t design = 0;  // the chosen design's index in result.json's designs
+};
+
+RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options, ValidationResult& out) {
   const ValidationSettings& vs = options.settings;
-  vs.validate("sim");
+  RunInputs in;
   const fs::path result_path = result_dir / "result.json";
-  const json result = read_json_file(result_path);
-  const std::string where = result_path.string();
+  in.result = read_json_file(result_path);
+  const json& result = in.result;
+  const std::string& where = in.where = result_path.string();
   const json& chosen = field(result, "chosen", where);
   if (chosen.is_null()) {
     throw InputError(where + ": the run chose no fingertip design (" + result.value("why_none", std::string("")) +
                      "), so there is nothing to validate");
   }
   const double d_f = number(chosen, "d_f", where + ": chosen");
-  const json& settings = field(result, "settings", where);
+  const json& settings = *(in.settings = &field(result, "settings", where));
   const json& prov = field(result, "provenance", where);
-
-  ValidationResult out;
   out.d_f = d_f;
   const json& stored_run_id = field(prov, "run_id", where + ": provenance");
   if (!stored_run_id.is_number_integer()) {
@@ -313,141 +329,163 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   }
   out.run_id = options.run_id.value_or(stored_run_id.get<std::int64_t>());
   out.db = find_run_store(result_dir, prov, options.db);
-  auto store = store::ResultsStore::open(out.db);
-  check_store_holds_run(*store, out.run_id, result_dir, settings, field(result, "parts", where));
-  const std::vector<std::int64_t> part_ids = store->run_parts(out.run_id);
+  in.store = store::ResultsStore::open(out.db);
+  check_store_holds_run(*in.store, out.run_id, result_dir, settings, field(result, "parts", where));
+  in.part_ids = in.store->run_parts(out.run_id);
 
   // The run's settings, read through their field lists (core/fields_json.hpp).
   fingerforge::QualitySettings quality;  // the job's (grasp::QualityModelSettings is the measures' own)
   fields_from_json(field(settings, "quality", where + ": settings"), quality, where + ": settings.quality");
-  const std::uint64_t seed = quality.seed;
-  const double sigma_theta = quality.robustness.sigma_theta;
-  const double sigma_y = quality.robustness.sigma_y;
+  in.seed = quality.seed;
+  in.sigma_theta = quality.robustness.sigma_theta;
+  in.sigma_y = quality.robustness.sigma_y;
   out.samples = vs.samples.value_or(quality.robustness.samples);
   FingerSettings finger;
   fields_from_json(field(settings, "finger", where + ": settings"), finger, where + ": settings.finger");
-  const FingerShape fingers = finger_shape(finger, d_f);
-  const double d_f_max = finger.effective_d_f_max();
-  BaselineSettings baseline;
-  if (settings.contains("baseline")) fields_from_json(settings["baseline"], baseline, where + ": settings.baseline");
+  in.fingers = finger_shape(finger, d_f);
+  in.d_f_max = finger.effective_d_f_max();
+  if (settings.contains("baseline")) fields_from_json(settings["baseline"], in.baseline, where + ": settings.baseline");
 
+  const json& parts_info = field(result, "parts", where);
+  const json& designs = field(result, "designs", where);
+  in.design = designs.size();
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const double design_d_f = number(designs[i], "d_f", where + ": designs[" + std::to_string(i) + "]");
+    if (quantize6(design_d_f) == quantize6(d_f)) in.design = i;
+  }
+  if (in.design == designs.size()) {
+    throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
+  }
+  if (in.part_ids.size() != parts_info.size()) {
+    throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has " +
+                     std::to_string(in.part_ids.size()) + " parts, " + where + " has " +
+                     std::to_string(parts_info.size()));
+  }
+  return in;
+}
+
+// Part j: loaded again and checked against the run, its collision model, and the grasps to
+// try (chosen, best ε, worst) with their perturbed poses; `unique` gets the indices of the
+// grasps that are simulated (a repeated pose is not). Returns the part's SimPart, or none
+// for a part that is skipped.
+std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions& options, std::size_t j,
+                                    ValidationResult& out, std::vector<std::size_t>& unique) {
+  const ValidationSettings& vs = options.settings;
+  const json& result = in.result;
+  const json& settings = *in.settings;
+  const std::string& where = in.where;
   const json& parts_info = field(result, "parts", where);
   const json& part_specs = field(settings, "parts", where + ": settings");
   const json& designs = field(result, "designs", where);
-  std::size_t di = designs.size();
-  for (std::size_t i = 0; i < designs.size(); ++i) {
-    const double design_d_f = number(designs[i], "d_f", where + ": designs[" + std::to_string(i) + "]");
-    if (quantize6(design_d_f) == quantize6(d_f)) di = i;
-  }
-  if (di == designs.size()) throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
   const json& comparison = result.contains("comparison") ? result["comparison"] : json(nullptr);
-  if (part_ids.size() != parts_info.size()) {
-    throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has " +
-                     std::to_string(part_ids.size()) + " parts, " + where + " has " +
-                     std::to_string(parts_info.size()));
+  const std::size_t di = in.design;
+  const double d_f = out.d_f;
+  const FingerShape& fingers = in.fingers;
+  std::optional<SimPart> sim_part;
+  const json& info = parts_info[j];
+  const std::string pw = where + ": parts[" + std::to_string(j) + "]";
+  PartValidation& pv = out.parts[j];
+  pv.name = text(info, "name", pw);
+  const json& spec = item(part_specs, j, where + ": settings.parts");
+  const fs::path file = text(spec, "file", pw);
+  const Part part = load_part(file, load_options(spec, settings, pw));
+  if (part.is_point_cloud) {
+    pv.skipped = "a point cloud: it has no volume to simulate";
+    return sim_part;
   }
-
-  // Parts and their grasps (serial: loading is quick next to the trials).
-  const std::size_t np = parts_info.size();
-  out.parts.resize(np);
-  std::vector<std::optional<SimPart>> sim_parts(np);
-  std::vector<std::vector<std::size_t>> unique(np);  // indices into grasps that are simulated
-  for (std::size_t j = 0; j < np; ++j) {
-    const json& info = parts_info[j];
-    const std::string pw = where + ": parts[" + std::to_string(j) + "]";
-    PartValidation& pv = out.parts[j];
-    pv.name = text(info, "name", pw);
-    const json& spec = item(part_specs, j, where + ": settings.parts");
-    const fs::path file = text(spec, "file", pw);
-    const Part part = load_part(file, load_options(spec, settings, pw));
-    if (part.is_point_cloud) {
-      pv.skipped = "a point cloud: it has no volume to simulate";
-      continue;
-    }
-    const double vol = number(info, "volume", pw);
-    const json& bbox = field(info, "bbox", pw);
-    const Vec3 bmin = vec3(bbox, "min", pw + ".bbox"), bmax = vec3(bbox, "max", pw + ".bbox");
-    if (std::abs(part.mass.volume - vol) > 1e-6 * std::abs(vol) ||
-        (part.bbox_O.min - bmin).cwiseAbs().maxCoeff() > 1e-6 || (part.bbox_O.max - bmax).cwiseAbs().maxCoeff() > 1e-6) {
-      throw InputError(file.string() + ": part " + pv.name + " changed since run " + std::to_string(out.run_id) +
-                       " (volume " + fmt("%.6f", part.mass.volume) + " mm³, the run had " + fmt("%.6f", vol) +
-                       "); run the design again");
-    }
-    const double mu = number(info, "friction", pw);
-    sim_parts[j] = make_sim_part(pv.name, part.mesh_O, number(info, "mass", pw), mu, part.mass.inertia_per_density,
-                                 part.mass.volume, number(info, "z_c", pw), fingers, vs.collision);
-    pv.collision = sim_parts[j]->collision;
-    pv.prisms = pv.collision.prisms.size();
-    pv.slabs = pv.collision.slab_bounds.empty() ? 0 : pv.collision.slab_bounds.size() - 1;
-
-    // The store's rows of the chosen design: measures and contacts of any pose.
-    std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
-    const std::int64_t dq = quantize6(d_f);
-    for (store::PoseRow& r : store->rows(part_ids[j])) {
-      if (r.d_q == dq) rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
-    }
-    grasp::QualityModelSettings qs;
-    qs.mu = mu;
-    const Vec3 ext = vec3(bbox, "extents", pw + ".bbox");
-    qs.bbox = Vec2(ext.x(), ext.y());
-    qs.d_f_max = d_f_max;
-    qs.cone_edges = baseline.cone_edges;
-    if (baseline.torque_scale) {
-      qs.torque_scale = *baseline.torque_scale;
-    }
-    const grasp::QualityModel qmodel(qs);
-
-    const std::string dw = where + ": designs[" + std::to_string(di) + "].parts[" + std::to_string(j) + "]";
-    const json& dp = item(field(designs[di], "parts", where + ": designs[" + std::to_string(di) + "]"), j, dw);
-    std::vector<std::pair<std::string, json>> wanted;
-    if (!field(dp, "best", dw).is_null()) wanted.emplace_back("chosen", dp["best"]);
-    if (!vs.chosen_only) {
-      if (comparison.is_object() && comparison.contains("parts") && j < comparison["parts"].size()) {
-        const std::string cw = where + ": comparison.parts[" + std::to_string(j) + "]";
-        const json& be = field(comparison["parts"][j], "by_epsilon", cw);
-        if (be.is_array() && !be.empty()) wanted.emplace_back("best_epsilon", be[0]);
-      }
-      if (!field(dp, "worst", dw).is_null()) wanted.emplace_back("worst", dp["worst"]);
-    }
-    for (const auto& [role, g] : wanted) {
-      GraspValidation gv;
-      gv.role = role;
-      gv.pose = {number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)};
-      const auto it = rows.find({quantize6(gv.pose.theta), quantize6(gv.pose.y_o)});
-      if (it == rows.end() || !it->second.has_contacts) {
-        throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
-                         fmt("%g", gv.pose.theta) + ", y_o = " + fmt("%g", gv.pose.y_o) + " for part " + pv.name);
-      }
-      const store::PoseRow& row = it->second;
-      gv.q_net = row.m.q_net;
-      gv.q_r = row.m.q_r;
-      grasp::EpsilonResult er;
-      if (qmodel.epsilon_options() &&
-          grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
-        gv.epsilon = er.epsilon;
-      }
-      gv.load_point = farthest_point(sim_parts[j]->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
-      for (const GraspValidation& earlier : pv.grasps) {
-        if (earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&
-            quantize6(earlier.pose.y_o) == quantize6(gv.pose.y_o)) {
-          gv.same_as = earlier.role;
-        }
-      }
-      if (gv.same_as.empty()) unique[j].push_back(pv.grasps.size());
-      const std::uint64_t key = pose_key(seed, fnv1a64(pv.name), gv.pose.theta, gv.pose.y_o);
-      for (int k = 0; k < out.samples; ++k) {
-        const PoseDraw draw = pose_draw(key, static_cast<std::uint64_t>(k), sigma_theta, sigma_y);
-        PerturbedTrial pt;
-        pt.d_theta = draw.d_theta;
-        pt.d_y = draw.d_y;
-        pt.pose = {gv.pose.theta + draw.d_theta, gv.pose.y_o + draw.d_y};
-        gv.perturbed.push_back(pt);
-      }
-      pv.grasps.push_back(std::move(gv));
-    }
+  const double vol = number(info, "volume", pw);
+  const json& bbox = field(info, "bbox", pw);
+  const Vec3 bmin = vec3(bbox, "min", pw + ".bbox"), bmax = vec3(bbox, "max", pw + ".bbox");
+  if (std::abs(part.mass.volume - vol) > 1e-6 * std::abs(vol) ||
+      (part.bbox_O.min - bmin).cwiseAbs().maxCoeff() > 1e-6 || (part.bbox_O.max - bmax).cwiseAbs().maxCoeff() > 1e-6) {
+    throw InputError(file.string() + ": part " + pv.name + " changed since run " + std::to_string(out.run_id) +
+                     " (volume " + fmt("%.6f", part.mass.volume) + " mm³, the run had " + fmt("%.6f", vol) +
+                     "); run the design again");
   }
+  const double mu = number(info, "friction", pw);
+  sim_part = make_sim_part(pv.name, part.mesh_O, number(info, "mass", pw), mu, part.mass.inertia_per_density,
+                               part.mass.volume, number(info, "z_c", pw), fingers, vs.collision);
+  pv.collision = sim_part->collision;
+  pv.prisms = pv.collision.prisms.size();
+  pv.slabs = pv.collision.slab_bounds.empty() ? 0 : pv.collision.slab_bounds.size() - 1;
 
-  // Models, then trials, in parallel; every task writes only its own slot.
+  // The store's rows of the chosen design: measures and contacts of any pose.
+  std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
+  const std::int64_t dq = quantize6(d_f);
+  for (store::PoseRow& r : in.store->rows(in.part_ids[j])) {
+    if (r.d_q == dq) rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
+  }
+  grasp::QualityModelSettings qs;
+  qs.mu = mu;
+  const Vec3 ext = vec3(bbox, "extents", pw + ".bbox");
+  qs.bbox = Vec2(ext.x(), ext.y());
+  qs.d_f_max = in.d_f_max;
+  qs.cone_edges = in.baseline.cone_edges;
+  if (in.baseline.torque_scale) {
+    qs.torque_scale = *in.baseline.torque_scale;
+  }
+  const grasp::QualityModel qmodel(qs);
+
+  const std::string dw = where + ": designs[" + std::to_string(di) + "].parts[" + std::to_string(j) + "]";
+  const json& dp = item(field(designs[di], "parts", where + ": designs[" + std::to_string(di) + "]"), j, dw);
+  std::vector<std::pair<std::string, json>> wanted;
+  if (!field(dp, "best", dw).is_null()) wanted.emplace_back("chosen", dp["best"]);
+  if (!vs.chosen_only) {
+    if (comparison.is_object() && comparison.contains("parts") && j < comparison["parts"].size()) {
+      const std::string cw = where + ": comparison.parts[" + std::to_string(j) + "]";
+      const json& be = field(comparison["parts"][j], "by_epsilon", cw);
+      if (be.is_array() && !be.empty()) wanted.emplace_back("best_epsilon", be[0]);
+    }
+    if (!field(dp, "worst", dw).is_null()) wanted.emplace_back("worst", dp["worst"]);
+  }
+  for (const auto& [role, g] : wanted) {
+    GraspValidation gv;
+    gv.role = role;
+    gv.pose = {number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)};
+    const auto it = rows.find({quantize6(gv.pose.theta), quantize6(gv.pose.y_o)});
+    if (it == rows.end() || !it->second.has_contacts) {
+      throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
+                       fmt("%g", gv.pose.theta) + ", y_o = " + fmt("%g", gv.pose.y_o) + " for part " + pv.name);
+    }
+    const store::PoseRow& row = it->second;
+    gv.q_net = row.m.q_net;
+    gv.q_r = row.m.q_r;
+    grasp::EpsilonResult er;
+    if (qmodel.epsilon_options() &&
+        grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
+      gv.epsilon = er.epsilon;
+    }
+    gv.load_point = farthest_point(sim_part->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
+    for (const GraspValidation& earlier : pv.grasps) {
+      if (earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&
+          quantize6(earlier.pose.y_o) == quantize6(gv.pose.y_o)) {
+        gv.same_as = earlier.role;
+      }
+    }
+    if (gv.same_as.empty()) unique.push_back(pv.grasps.size());
+    const std::uint64_t key = pose_key(in.seed, fnv1a64(pv.name), gv.pose.theta, gv.pose.y_o);
+    for (int k = 0; k < out.samples; ++k) {
+      const PoseDraw draw = pose_draw(key, static_cast<std::uint64_t>(k), in.sigma_theta, in.sigma_y);
+      PerturbedTrial pt;
+      pt.d_theta = draw.d_theta;
+      pt.d_y = draw.d_y;
+      pt.pose = {gv.pose.theta + draw.d_theta, gv.pose.y_o + draw.d_y};
+      gv.perturbed.push_back(pt);
+    }
+    pv.grasps.push_back(std::move(gv));
+  }
+  return sim_part;
+}
+
+// The models, then every trial, in parallel (every task writes only its own slot); the
+// models are returned for the summary (their geoms) and --write-mjcf.
+std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const ValidationOptions& options,
+                                                  const std::vector<std::optional<SimPart>>& sim_parts,
+                                                  const std::vector<std::vector<std::size_t>>& unique,
+                                                  ValidationResult& out) {
+  const ValidationSettings& vs = options.settings;
+  const FingerShape& fingers = in.fingers;
+  const std::size_t np = sim_parts.size();
   struct Task {
     std::size_t part, grasp;
     int trial;  // 0: nominal; k ≥ 1: perturbed draw k − 1
@@ -497,108 +535,132 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     }
   }
 
+  return models;
+}
+
+// Part j's entry of validation.json, with its grasps' ranks over its distinct grasps; the
+// pairs of grasps go into `agreement` and the nominal holds into `held`.
+json part_summary_json(PartValidation& pv, const SimModel* model, const std::optional<SimPart>& sim_part,
+                       std::map<std::string, Agreement>& agreement, std::map<std::string, std::pair<int, int>>& held) {
+  if (model) pv.geoms = model->geoms();
+  for (GraspValidation& g : pv.grasps) {
+    if (!g.same_as.empty()) {
+      for (const GraspValidation& e : pv.grasps) {
+        if (e.role == g.same_as) {
+          g.nominal = e.nominal;
+          g.perturbed = e.perturbed;
+        }
+      }
+    }
+    g.perturbed_successes = 0;
+    for (const PerturbedTrial& pt : g.perturbed) g.perturbed_successes += pt.result.success ? 1 : 0;
+    g.sim_robustness = g.perturbed.empty() ? 0.0 : static_cast<double>(g.perturbed_successes) / g.perturbed.size();
+    auto& h = held[g.role];
+    h.first += g.nominal.success ? 1 : 0;
+    h.second += 1;
+  }
+  json pj{{"name", pv.name}, {"skipped", pv.skipped.empty() ? json(nullptr) : json(pv.skipped)}};
+  if (!pv.skipped.empty()) return pj;
+  pj["collision"] = {{"band", {pv.collision.z_lo, pv.collision.z_hi}},
+                     {"slab_bounds", pv.collision.slab_bounds},
+                     {"slabs", pv.slabs},
+                     {"prisms", pv.prisms},
+                     {"geoms", pv.geoms},
+                     {"fallback_hulls", pv.collision.fallback_hulls},
+                     {"open_chains", pv.collision.open_chains},
+                     {"dropped_slivers", pv.collision.dropped_slivers},
+                     {"hull_points", sim_part->hull_points.size()}};
+  // Ranks over the part's distinct grasps.
+  std::vector<const GraspValidation*> distinct;
+  for (const GraspValidation& g : pv.grasps)
+    if (g.same_as.empty()) distinct.push_back(&g);
+  std::vector<double> qn, qr, eps, sim;
+  for (const GraspValidation* g : distinct) {
+    qn.push_back(g->q_net);
+    qr.push_back(g->q_r);
+    eps.push_back(g->epsilon);
+    sim.push_back(sim_score(*g));
+  }
+  const std::vector<int> rq = ranks(qn), rr = ranks(qr), re = ranks(eps), rs = ranks(sim);
+  auto agree = [&](const char* name, const std::vector<double>& m) {
+    Agreement& a = agreement[name];
+    for (std::size_t x = 0; x < m.size(); ++x) {
+      for (std::size_t y = x + 1; y < m.size(); ++y) {
+        const long dm = round9(m[x]) - round9(m[y]);
+        const long ds = round9(sim[x]) - round9(sim[y]);
+        if (dm == 0 || ds == 0) {
+          ++a.tied;
+        } else if ((dm > 0) == (ds > 0)) {
+          ++a.concordant;
+        } else {
+          ++a.discordant;
+        }
+      }
+    }
+  };
+  agree("q_net", qn);
+  agree("q_r", qr);
+  agree("epsilon", eps);
+  json grasps = json::array();
+  for (const GraspValidation& g : pv.grasps) {
+    json gj{{"role", g.role},
+            {"same_as", g.same_as.empty() ? json(nullptr) : json(g.same_as)},
+            {"theta", g.pose.theta},
+            {"y_o", g.pose.y_o},
+            {"q_net", g.q_net},
+            {"q_r", g.q_r},
+            {"epsilon", g.epsilon},
+            {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
+            {"load_distance", g.load_point.distance},
+            {"nominal", trial_json(g.nominal)},
+            {"perturbed_successes", g.perturbed_successes},
+            {"sim_robustness", g.sim_robustness},
+            {"sim_score", sim_score(g)}};
+    json pert = json::array();
+    for (const PerturbedTrial& pt : g.perturbed) {
+      json tj = trial_json(pt.result);
+      tj["d_theta"] = pt.d_theta;
+      tj["d_y"] = pt.d_y;
+      tj["theta"] = pt.pose.theta;
+      tj["y_o"] = pt.pose.y_o;
+      pert.push_back(tj);
+    }
+    gj["perturbed"] = pert;
+    // The grasp's place among the part's distinct grasps (a repeated pose shares its ranks).
+    std::size_t k = 0;
+    for (std::size_t x = 0; x < distinct.size(); ++x)
+      if (distinct[x]->role == (g.same_as.empty() ? g.role : g.same_as)) k = x;
+    gj["ranks"] = {{"q_net", rq[k]}, {"q_r", rr[k]}, {"epsilon", re[k]}, {"sim", rs[k]}};
+    grasps.push_back(gj);
+  }
+  pj["grasps"] = grasps;
+  return pj;
+}
+
+}  // namespace
+
+ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const ValidationSettings& vs = options.settings;
+  vs.validate("sim");
+  ValidationResult out;
+  const RunInputs in = read_run(result_dir, options, out);
+
+  // Parts and their grasps (serial: loading is quick next to the trials).
+  const std::size_t np = in.part_ids.size();
+  out.parts.resize(np);
+  std::vector<std::optional<SimPart>> sim_parts(np);
+  std::vector<std::vector<std::size_t>> unique(np);  // indices into grasps that are simulated
+  for (std::size_t j = 0; j < np; ++j) sim_parts[j] = prepare_part(in, options, j, out, unique[j]);
+
+  const std::vector<std::unique_ptr<SimModel>> models = run_trials(in, options, sim_parts, unique, out);
+
   // Summaries, in a fixed order.
   std::map<std::string, Agreement> agreement;
   std::map<std::string, std::pair<int, int>> held;  // role → (nominal successes, parts)
   json parts_json = json::array();
   for (std::size_t j = 0; j < np; ++j) {
-    PartValidation& pv = out.parts[j];
-    if (models[j]) pv.geoms = models[j]->geoms();
-    for (GraspValidation& g : pv.grasps) {
-      if (!g.same_as.empty()) {
-        for (const GraspValidation& e : pv.grasps) {
-          if (e.role == g.same_as) {
-            g.nominal = e.nominal;
-            g.perturbed = e.perturbed;
-          }
-        }
-      }
-      g.perturbed_successes = 0;
-      for (const PerturbedTrial& pt : g.perturbed) g.perturbed_successes += pt.result.success ? 1 : 0;
-      g.sim_robustness = g.perturbed.empty() ? 0.0 : static_cast<double>(g.perturbed_successes) / g.perturbed.size();
-      auto& h = held[g.role];
-      h.first += g.nominal.success ? 1 : 0;
-      h.second += 1;
-    }
-    json pj{{"name", pv.name}, {"skipped", pv.skipped.empty() ? json(nullptr) : json(pv.skipped)}};
-    if (!pv.skipped.empty()) {
-      parts_json.push_back(pj);
-      continue;
-    }
-    pj["collision"] = {{"band", {pv.collision.z_lo, pv.collision.z_hi}},
-                       {"slab_bounds", pv.collision.slab_bounds},
-                       {"slabs", pv.slabs},
-                       {"prisms", pv.prisms},
-                       {"geoms", pv.geoms},
-                       {"fallback_hulls", pv.collision.fallback_hulls},
-                       {"open_chains", pv.collision.open_chains},
-                       {"dropped_slivers", pv.collision.dropped_slivers},
-                       {"hull_points", sim_parts[j]->hull_points.size()}};
-    // Ranks over the part's distinct grasps.
-    std::vector<const GraspValidation*> distinct;
-    for (const GraspValidation& g : pv.grasps)
-      if (g.same_as.empty()) distinct.push_back(&g);
-    std::vector<double> qn, qr, eps, sim;
-    for (const GraspValidation* g : distinct) {
-      qn.push_back(g->q_net);
-      qr.push_back(g->q_r);
-      eps.push_back(g->epsilon);
-      sim.push_back(sim_score(*g));
-    }
-    const std::vector<int> rq = ranks(qn), rr = ranks(qr), re = ranks(eps), rs = ranks(sim);
-    auto agree = [&](const char* name, const std::vector<double>& m) {
-      Agreement& a = agreement[name];
-      for (std::size_t x = 0; x < m.size(); ++x) {
-        for (std::size_t y = x + 1; y < m.size(); ++y) {
-          const long dm = round9(m[x]) - round9(m[y]);
-          const long ds = round9(sim[x]) - round9(sim[y]);
-          if (dm == 0 || ds == 0) {
-            ++a.tied;
-          } else if ((dm > 0) == (ds > 0)) {
-            ++a.concordant;
-          } else {
-            ++a.discordant;
-          }
-        }
-      }
-    };
-    agree("q_net", qn);
-    agree("q_r", qr);
-    agree("epsilon", eps);
-    json grasps = json::array();
-    for (const GraspValidation& g : pv.grasps) {
-      json gj{{"role", g.role},
-              {"same_as", g.same_as.empty() ? json(nullptr) : json(g.same_as)},
-              {"theta", g.pose.theta},
-              {"y_o", g.pose.y_o},
-              {"q_net", g.q_net},
-              {"q_r", g.q_r},
-              {"epsilon", g.epsilon},
-              {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
-              {"load_distance", g.load_point.distance},
-              {"nominal", trial_json(g.nominal)},
-              {"perturbed_successes", g.perturbed_successes},
-              {"sim_robustness", g.sim_robustness},
-              {"sim_score", sim_score(g)}};
-      json pert = json::array();
-      for (const PerturbedTrial& pt : g.perturbed) {
-        json tj = trial_json(pt.result);
-        tj["d_theta"] = pt.d_theta;
-        tj["d_y"] = pt.d_y;
-        tj["theta"] = pt.pose.theta;
-        tj["y_o"] = pt.pose.y_o;
-        pert.push_back(tj);
-      }
-      gj["perturbed"] = pert;
-      // The grasp's place among the part's distinct grasps (a repeated pose shares its ranks).
-      std::size_t k = 0;
-      for (std::size_t x = 0; x < distinct.size(); ++x)
-        if (distinct[x]->role == (g.same_as.empty() ? g.role : g.same_as)) k = x;
-      gj["ranks"] = {{"q_net", rq[k]}, {"q_r", rr[k]}, {"epsilon", re[k]}, {"sim", rs[k]}};
-      grasps.push_back(gj);
-    }
-    pj["grasps"] = grasps;
-    parts_json.push_back(pj);
+    parts_json.push_back(part_summary_json(out.parts[j], models[j].get(), sim_parts[j], agreement, held));
   }
   json agree_json = json::object();
   for (const auto& [name, a] : agreement) {
@@ -609,11 +671,11 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   out.json = {{"schema", kValidationSchema},
               {"fingerforge", kVersion},
               {"run_id", out.run_id},
-              {"d_f", d_f},
-              {"seed", seed},
+              {"d_f", out.d_f},
+              {"seed", in.seed},
               {"samples", out.samples},
-              {"sigma_theta", sigma_theta},
-              {"sigma_y", sigma_y},
+              {"sigma_theta", in.sigma_theta},
+              {"sigma_y", in.sigma_y},
               {"settings", settings_json(vs)},
               {"parts", parts_json},
               {"summary", {{"nominal", held_json}, {"agreement", agree_json}}}};
@@ -622,10 +684,11 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
     out.file = result_dir / kValidationFile;
     write_file(out.file, text);
   }
-  if (options.store) store->put_attachment(out.run_id, kValidationFile, text);
+  if (options.store) in.store->put_attachment(out.run_id, kValidationFile, text);
   out.seconds = seconds_since(t_start);
   return out;
 }
+
 
 std::string validation_summary_text(const ValidationResult& r) {
   std::ostringstream o;

@@ -4,6 +4,9 @@
 #include "fingerforge/sim/model.hpp"
 #include "support/support.hpp"
 
+// The sim tests are an application of the sim library: they install MuJoCo's error handler.
+inline const bool kMujocoErrorHandlerInstalled = (fingerforge::sim::install_mujoco_error_handler(), true);
+
 namespace fingerforge::test {
 
 // A mesh in O (its COM at the origin) as the simulator's part, cut at z_c.

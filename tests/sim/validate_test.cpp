@@ -15,6 +15,7 @@
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/report/report.hpp"
 #include "fingerforge/store/store.hpp"
+#include "sim/sim_fixtures.hpp"
 #include "support/support.hpp"
 
 #ifdef FINGERFORGE_HAVE_OCCT

@@ -103,6 +103,15 @@ struct CollisionSettings {
 // The MJCF text of the model (SI units). Exposed for tests and `validate --write-mjcf`.
 [[nodiscard]] std::string model_mjcf(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
 
+// MuJoCo reports a fatal error through the process-global mju_user_error, which by default
+// prints the message and exits the process. This makes such an error a C++ exception
+// (std::runtime_error "MuJoCo: …"), thrown from inside MuJoCo's C code: the handler belongs
+// to the whole process and unwinds through C frames, so the library never installs it; an
+// application that wants it calls this once before it builds a SimModel (fingerforge's main
+// does; so do the sim tests). The library only quiets MuJoCo's warnings when the application
+// has set no handler of its own (the trials read MuJoCo's warning counters).
+void install_mujoco_error_handler();
+
 // A compiled model: immutable, shared by every trial (each trial has its own MuJoCo data).
 class SimModel {
  public:
