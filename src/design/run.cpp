@@ -243,13 +243,10 @@ json warnings_json(const Part& part) {
 
 }  // namespace
 
-DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
-  const auto t_start = Clock::now();
-  DesignRun run;
-  run.job = job_in;
-  const Job& job = run.job;
-  job.validate();
-  // Refused before any work (issue 13): a grid that would outgrow the machine.
+namespace {
+
+// Refused before any work (issue 13): a grid that would outgrow the machine.
+void refuse_oversized(const Job& job, const DesignRunOptions& options) {
   const RunEstimate estimate = estimate_run(job);
   if (estimate.evaluations > options.max_evaluations) {
     throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") +
@@ -258,9 +255,10 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
                      "; narrow those ranges, or raise the limit with --max-poses " + std::to_string(estimate.evaluations) +
                      " if the machine has the memory");
   }
-  ensure_output_dir(options.out_dir);
-  run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
-  run.out_dir = options.out_dir;
+}
+
+// The run's results store, with a warning when it was migrated from an older schema.
+std::unique_ptr<store::ResultsStore> open_store(DesignRun& run) {
   auto db = store::ResultsStore::open(run.db_path);
   if (db->migrated_from() != 0) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
@@ -270,10 +268,13 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
                                                                               "its runs and rows are kept)"
                                                                             : " (added the poses' finger column; its runs and rows are kept)")});
   }
+  return db;
+}
 
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-
-  // Load every part (in parallel; each slot is its own).
+// Every part loaded and prepared (in parallel; each slot is its own); the first error names
+// the part.
+void load_parts(DesignRun& run, const DesignRunOptions& options, tbb::task_arena& arena) {
+  const Job& job = run.job;
   const auto t_load = Clock::now();
   run.parts.resize(job.parts.size());
   std::vector<std::string> errors(job.parts.size());
@@ -292,8 +293,11 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
     if (!e.empty()) throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") + e);
   }
   run.times.load_s = seconds_since(t_load);
+}
 
-  // Provenance first, so that even an interrupted run is recorded.
+// The run's provenance, stored first so that even an interrupted run is recorded.
+void begin_run(DesignRun& run, store::ResultsStore& db) {
+  const Job& job = run.job;
   store::RunRecord rec;
   rec.started = store::utc_now();
   rec.version = kVersion;
@@ -302,112 +306,179 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   rec.settings_json = job_settings_json(job).dump();
   rec.seed = job.quality.seed;
   run.started = rec.started;
-  run.run_id = db->begin_run(rec);
+  run.run_id = db.begin_run(rec);
+}
+
+// The search through the results store. Per part, the grid in chunks of θ: what the store
+// already has is reused, the rest computed in parallel and stored in one transaction per
+// chunk, so that a run that is killed loses at most the chunk in flight, and memory holds one
+// chunk's rows, not the grid's (issue 13): the outcome table keeps a byte per pose and the
+// feasible grasps.
+class StoredSearch {
+ public:
+  StoredSearch(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db, tbb::task_arena& arena)
+      : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(run.result),
+        loop_(run.parts, run.job, options.lp, run.result) {
+    const PoseGrid& g = r_.grid;
+    nd_ = r_.designs.size();
+    ny_ = g.y_o.size();
+    chunk_ = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd_ * ny_), 1, 64);
+    for (std::size_t yi = 0; yi < ny_; ++yi) y_index_.emplace(quantize6(g.y_o[yi]), yi);
+    total_tasks_ = run.parts.size() * g.theta.size();
+  }
+
+  void run() {
+    const std::size_t nt = r_.grid.theta.size();
+    for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) {
+      const std::int64_t part_id = store_part(pi);
+      for (std::size_t c0 = 0; c0 < nt; c0 += chunk_) {
+        const std::vector<std::size_t> todo = reuse_stored(pi, part_id, c0, std::min(nt, c0 + chunk_));
+        if (!todo.empty()) compute_and_store(pi, part_id, todo);
+      }
+    }
+    loop_.add_counts(r_.stats);
+  }
+
+  [[nodiscard]] double store_seconds() const { return store_s_; }
+
+ private:
+  // Part pi's record (its cache key, info, warnings and section), linked to the run.
+  std::int64_t store_part(std::size_t pi) {
+    const PreparedPart& p = run_.parts[pi];
+    const Job& job = job_;
+    const DesignRunOptions& options = options_;
+    const auto t0 = Clock::now();
+    store::PartRecord pr;
+    pr.cache_key = part_cache_key(p, job, options.lp);
+    pr.name = p.spec.name;
+    pr.file = p.spec.file.string();
+    pr.info_json = part_info_json(p).dump();
+    pr.warnings_json = warnings_json(p.part).dump();
+    for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
+    for (const BandPoint& b : p.band.points) pr.section.insert(pr.section.end(), {b.xy.x(), b.xy.y(), b.xy.x(), b.xy.y()});
+    const std::int64_t id = db_.part_id(pr);
+    db_.add_run_part(run_.run_id, id, static_cast<int>(pi));
+    store_s_ += seconds_since(t0);
+    return id;
+  }
+
+  // The θ of [c0, c1) whose rows the store has for every design and y_o go into the outcome
+  // table; the others are returned, to be computed.
+  std::vector<std::size_t> reuse_stored(std::size_t pi, std::int64_t part_id, std::size_t c0, std::size_t c1) {
+    const PoseGrid& g = r_.grid;
+    const std::size_t nd = nd_, ny = ny_, nc = c1 - c0;
+    SearchResult& r = r_;
+    // What the store has for these θ: slot (θ − c0, design, y_o).
+    const auto t_read = Clock::now();
+    std::unordered_map<std::int64_t, std::size_t> t_index;
+    for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(quantize6(g.theta[ti]), ti - c0);
+    std::vector<store::PoseRow> stored;
+    std::vector<std::int32_t> slot(nc * nd * ny, -1);
+    for (std::size_t di = 0; di < nd; ++di) {
+      for (store::PoseRow& row : db_.rows(part_id, quantize6(r.designs[di]), quantize6(g.theta[c0]),
+                                          quantize6(g.theta[c1 - 1]))) {
+        const auto t = t_index.find(row.theta_q);
+        const auto y = y_index_.find(row.y_q);
+        if (t == t_index.end() || y == y_index_.end()) continue;  // another grid's row
+        slot[(t->second * nd + di) * ny + y->second] = static_cast<std::int32_t>(stored.size());
+        stored.push_back(std::move(row));
+      }
+    }
+    std::vector<std::size_t> todo;
+    std::vector<PoseOutcome> line(ny);
+    for (std::size_t ti = c0; ti < c1; ++ti) {
+      const std::int32_t* s = slot.data() + (ti - c0) * nd * ny;
+      if (std::find(s, s + nd * ny, -1) != s + nd * ny) {
+        todo.push_back(ti);
+        continue;
+      }
+      for (std::size_t di = 0; di < nd; ++di) {
+        for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = stored[static_cast<std::size_t>(s[di * ny + yi])];
+        r.outcomes.set_row(pi, di, ti, line.data());
+      }
+      run_.reused_rows += nd * ny;
+      if (options_.progress) options_.progress("search", ++done_, total_tasks_);
+    }
+    stored = {};
+    store_s_ += seconds_since(t_read);
+    return todo;
+  }
+
+  // The θ in todo, in parallel (each θ's rows into its own slot), then stored in key order.
+  void compute_and_store(std::size_t pi, std::int64_t part_id, const std::vector<std::size_t>& todo) {
+    const PoseGrid& g = r_.grid;
+    const std::size_t nd = nd_, ny = ny_;
+    const PreparedPart& p = run_.parts[pi];
+    const Job& job = job_;
+    SearchResult& r = r_;
+    std::vector<std::vector<store::PoseRow>> computed(todo.size());
+    std::vector<SearchTask> tasks;
+    for (const std::size_t ti : todo) tasks.push_back({pi, ti});
+    arena_.execute([&] {
+      loop_.run(tasks, [&](std::size_t k, const std::vector<std::vector<PoseOutcome>>& slab) {
+        const std::size_t ti = todo[k];
+        computed[k].reserve(nd * ny);
+        for (std::size_t di = 0; di < nd; ++di) {
+          const FingerShape shape = finger_shape(job.finger, r.designs[di]);
+          for (std::size_t yi = 0; yi < ny; ++yi) {
+            computed[k].push_back(to_row(p, shape, g.theta[ti], g.y_o[yi], slab[di][yi]));
+          }
+        }
+        if (options_.progress) options_.progress("search", ++done_, total_tasks_);
+      });
+    });
+    const auto t0 = Clock::now();
+    std::vector<store::PoseRow> rows;
+    rows.reserve(todo.size() * nd * ny);
+    for (auto& v : computed) {
+      rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+      v = {};
+    }
+    // In key order, so that the B-tree only appends.
+    std::sort(rows.begin(), rows.end(), [](const store::PoseRow& a, const store::PoseRow& b) {
+      return std::tie(a.d_q, a.theta_q, a.y_q) < std::tie(b.d_q, b.theta_q, b.y_q);
+    });
+    db_.insert(part_id, rows);
+    run_.computed_rows += rows.size();
+    store_s_ += seconds_since(t0);
+  }
+
+  DesignRun& run_;
+  const Job& job_;
+  const DesignRunOptions& options_;
+  store::ResultsStore& db_;
+  tbb::task_arena& arena_;
+  SearchResult& r_;
+  SearchLoop loop_;
+  std::size_t nd_ = 0, ny_ = 0, chunk_ = 1, total_tasks_ = 0;
+  std::unordered_map<std::int64_t, std::size_t> y_index_;
+  std::atomic<std::size_t> done_{0};
+  double store_s_ = 0.0;
+};
+
+}  // namespace
+
+DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
+  const auto t_start = Clock::now();
+  DesignRun run;
+  run.job = job_in;
+  const Job& job = run.job;
+  job.validate();
+  refuse_oversized(job, options);
+  ensure_output_dir(options.out_dir);
+  run.db_path = options.db ? *options.db : options.out_dir / "fingerforge.db";
+  run.out_dir = options.out_dir;
+  const auto db = open_store(run);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  load_parts(run, options, arena);
+  begin_run(run, *db);
 
   SearchResult& r = run.result;
-  SearchLoop loop(run.parts, job, options.lp, r);
-  const PoseGrid& g = r.grid;
-  const std::size_t nt = g.theta.size(), ny = g.y_o.size(), nd = r.designs.size();
-
-  // Per part, the grid in chunks of θ: what the store already has is reused, the rest
-  // computed in parallel and stored in one transaction per chunk, so that a run that is
-  // killed loses at most the chunk in flight, and memory holds one chunk's rows, not the
-  // grid's (issue 13): the outcome table keeps a byte per pose and the feasible grasps.
-  const std::size_t chunk = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd * ny), 1, 64);
-  std::unordered_map<std::int64_t, std::size_t> y_index;
-  for (std::size_t yi = 0; yi < ny; ++yi) y_index.emplace(quantize6(g.y_o[yi]), yi);
-  std::vector<std::int64_t> part_ids(run.parts.size());
-  double store_s = 0.0;
   const auto t_search = Clock::now();
-  std::atomic<std::size_t> done{0};
-  const std::size_t total_tasks = run.parts.size() * nt;
-  for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
-    const PreparedPart& p = run.parts[pi];
-    {
-      const auto t0 = Clock::now();
-      store::PartRecord pr;
-      pr.cache_key = part_cache_key(p, job, options.lp);
-      pr.name = p.spec.name;
-      pr.file = p.spec.file.string();
-      pr.info_json = part_info_json(p).dump();
-      pr.warnings_json = warnings_json(p.part).dump();
-      for (const SectionSegment& s : p.section.segments) pr.section.insert(pr.section.end(), {s.a.x(), s.a.y(), s.b.x(), s.b.y()});
-      for (const BandPoint& b : p.band.points) pr.section.insert(pr.section.end(), {b.xy.x(), b.xy.y(), b.xy.x(), b.xy.y()});
-      part_ids[pi] = db->part_id(pr);
-      db->add_run_part(run.run_id, part_ids[pi], static_cast<int>(pi));
-      store_s += seconds_since(t0);
-    }
-    for (std::size_t c0 = 0; c0 < nt; c0 += chunk) {
-      const std::size_t c1 = std::min(nt, c0 + chunk), nc = c1 - c0;
-      // What the store has for these θ: slot (θ − c0, design, y_o).
-      const auto t_read = Clock::now();
-      std::unordered_map<std::int64_t, std::size_t> t_index;
-      for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(quantize6(g.theta[ti]), ti - c0);
-      std::vector<store::PoseRow> stored;
-      std::vector<std::int32_t> slot(nc * nd * ny, -1);
-      for (std::size_t di = 0; di < nd; ++di) {
-        for (store::PoseRow& row : db->rows(part_ids[pi], quantize6(r.designs[di]), quantize6(g.theta[c0]),
-                                            quantize6(g.theta[c1 - 1]))) {
-          const auto t = t_index.find(row.theta_q);
-          const auto y = y_index.find(row.y_q);
-          if (t == t_index.end() || y == y_index.end()) continue;  // another grid's row
-          slot[(t->second * nd + di) * ny + y->second] = static_cast<std::int32_t>(stored.size());
-          stored.push_back(std::move(row));
-        }
-      }
-      std::vector<std::size_t> todo;
-      std::vector<PoseOutcome> line(ny);
-      for (std::size_t ti = c0; ti < c1; ++ti) {
-        const std::int32_t* s = slot.data() + (ti - c0) * nd * ny;
-        if (std::find(s, s + nd * ny, -1) != s + nd * ny) {
-          todo.push_back(ti);
-          continue;
-        }
-        for (std::size_t di = 0; di < nd; ++di) {
-          for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = stored[static_cast<std::size_t>(s[di * ny + yi])];
-          r.outcomes.set_row(pi, di, ti, line.data());
-        }
-        run.reused_rows += nd * ny;
-        if (options.progress) options.progress("search", ++done, total_tasks);
-      }
-      stored = {};
-      store_s += seconds_since(t_read);
-      if (todo.empty()) continue;
-      // The rest, in parallel; each θ's rows go into its own slot.
-      std::vector<std::vector<store::PoseRow>> computed(todo.size());
-      std::vector<SearchTask> tasks;
-      for (const std::size_t ti : todo) tasks.push_back({pi, ti});
-      arena.execute([&] {
-        loop.run(tasks, [&](std::size_t k, const std::vector<std::vector<PoseOutcome>>& slab) {
-          const std::size_t ti = todo[k];
-          computed[k].reserve(nd * ny);
-          for (std::size_t di = 0; di < nd; ++di) {
-            const FingerShape shape = finger_shape(job.finger, r.designs[di]);
-            for (std::size_t yi = 0; yi < ny; ++yi) {
-              computed[k].push_back(to_row(p, shape, g.theta[ti], g.y_o[yi], slab[di][yi]));
-            }
-          }
-          if (options.progress) options.progress("search", ++done, total_tasks);
-        });
-      });
-      const auto t0 = Clock::now();
-      std::vector<store::PoseRow> rows;
-      rows.reserve(todo.size() * nd * ny);
-      for (auto& v : computed) {
-        rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
-        v = {};
-      }
-      // In key order, so that the B-tree only appends.
-      std::sort(rows.begin(), rows.end(), [](const store::PoseRow& a, const store::PoseRow& b) {
-        return std::tie(a.d_q, a.theta_q, a.y_q) < std::tie(b.d_q, b.theta_q, b.y_q);
-      });
-      db->insert(part_ids[pi], rows);
-      run.computed_rows += rows.size();
-      store_s += seconds_since(t0);
-    }
-  }
+  StoredSearch search(run, options, *db, arena);
+  search.run();
+  const double store_s = search.store_seconds();
   arena.execute([&] { summarize(run.parts, job, r, options.lp); });
-  loop.add_counts(r.stats);
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;
   run.times.search_s = seconds_since(t_search) - store_s;
