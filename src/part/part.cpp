@@ -125,16 +125,11 @@ std::string open_mesh_message(const std::string& src, const ValidationReport& v)
 
 }  // namespace
 
-Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const LoadOptions& options) {
-  const std::string src = source.string();
-  Part part;
-  part.source = source;
-  part.format = format;
-  part.is_point_cloud = raw.is_point_cloud;
-  part.bodies = raw.bodies;
-  part.warnings = std::move(raw.warnings);
+namespace {
 
-  // Units: CAD files and 3MF carry their own; the mesh formats take the caller's.
+// Units (CAD files and 3MF carry their own; the mesh formats take the caller's) and scale.
+void set_units(Part& part, const RawGeometry& raw, FileFormat format, const LoadOptions& options,
+               const std::string& src) {
   part.units_from_file = raw.units_in_mm;
   if (raw.units_in_mm) {
     part.units = LengthUnit::mm;
@@ -154,15 +149,17 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     throw InputError(ss.str());
   }
   part.scale = options.scale;
-  const double s = part.mm_per_file_unit * options.scale;
-  part.R_OF = rotation_from_degrees(options.rotate_deg) * up_rotation(options.up);
-  const Mat3& R = part.R_OF;
+}
 
-  // Coordinates up to kMaxCoordinateMm in mm keep every product of validation and the mass
-  // properties (up to a length to the fifth) finite; beyond it a conversion to mm or those
-  // products overflow (fuzzing found 1e308 read in m). No part is that large or that far
-  // from its file's origin, so the file or its units are wrong.
-  auto check_range = [&](const Vec3& p_file, const std::string& what) {
+// Coordinates up to kMaxCoordinateMm in mm keep every product of validation and the mass
+// properties (up to a length to the fifth) finite; beyond it a conversion to mm or those
+// products overflow (fuzzing found 1e308 read in m). No part is that large or that far from
+// its file's origin, so the file or its units are wrong.
+struct CoordinateCheck {
+  const std::string& src;
+  const Part& part;
+  double s;  // mm per file unit, scale included
+  void operator()(const Vec3& p_file, const std::string& what) const {
     const double c = p_file.cwiseAbs().maxCoeff();
     if (c * s <= kMaxCoordinateMm) return;
     std::ostringstream ss;
@@ -176,89 +173,119 @@ Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const
     ss << "; coordinates are limited to ±" << kMaxCoordinateMm
        << " mm (no part is that large or that far from the file's origin): check the file and its units";
     throw InputError(ss.str());
-  };
-  if (options.com_file) {
-    if (!options.com_file->allFinite()) throw InputError(src + ": the given com has a coordinate that is not finite");
-    check_range(*options.com_file, "the given com");
   }
-
-  auto check_finite = [&](const std::vector<Vec3>& pts, const char* what) {
+  // Every point finite and in range ("<what> <i> has a coordinate that is not finite").
+  void all(const std::vector<Vec3>& pts, const char* what) const {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (!pts[i].allFinite()) {
         throw InputError(src + ": " + what + " " + std::to_string(i) + " has a coordinate that is not finite");
       }
-      check_range(pts[i], what + (" " + std::to_string(i)));
+      (*this)(pts[i], what + (" " + std::to_string(i)));
     }
-  };
+  }
+};
 
-  Vec3 com_rot = Vec3::Zero();  // COM in the rotated (O-aligned) axes, before translation
-  if (raw.is_point_cloud) {
-    if (raw.cloud.points.empty()) throw InputError(src + ": the point cloud has no points");
-    check_finite(raw.cloud.points, "point");
-    if (!options.com_file) {
-      throw InputError(src + ": a point cloud has no volume, so its centre of mass cannot be computed; give the "
-                             "part's com (in the file's frame and units)");
-    }
-    part.cloud_O.points.reserve(raw.cloud.points.size());
-    for (const Vec3& p : raw.cloud.points) part.cloud_O.points.push_back(R * (s * p));
-    for (const Vec3& n : raw.cloud.normals) {
-      // A normal so long or so short that R·n or its squared length would overflow or
-      // underflow is scaled to a largest component of 1 first (the fuzz target's result check:
-      // 1.7e308 gave a NaN normal, 1e-160 one that was not of unit length).
-      const double m = n.cwiseAbs().maxCoeff();
-      const Vec3 rn = m > 0 && (m < 1e-100 || m > 1e100) ? Vec3(R * (n / m)) : Vec3(R * n);
-      const double len = rn.norm();
-      part.cloud_O.normals.push_back(len > 0 ? Vec3(rn / len) : Vec3::Zero());
-    }
+// A point cloud in frame O: its given COM at the origin (a cloud has no volume). Returns
+// the COM in the rotated axes.
+Vec3 place_cloud(Part& part, const RawGeometry& raw, const LoadOptions& options, const std::string& src,
+                 const CoordinateCheck& check_range, double s, const Mat3& R) {
+  Vec3 com_rot = Vec3::Zero();
+  if (raw.cloud.points.empty()) throw InputError(src + ": the point cloud has no points");
+  check_range.all(raw.cloud.points, "point");
+  if (!options.com_file) {
+    throw InputError(src + ": a point cloud has no volume, so its centre of mass cannot be computed; give the "
+                           "part's com (in the file's frame and units)");
+  }
+  part.cloud_O.points.reserve(raw.cloud.points.size());
+  for (const Vec3& p : raw.cloud.points) part.cloud_O.points.push_back(R * (s * p));
+  for (const Vec3& n : raw.cloud.normals) {
+    // A normal so long or so short that R·n or its squared length would overflow or
+    // underflow is scaled to a largest component of 1 first (the fuzz target's result check:
+    // 1.7e308 gave a NaN normal, 1e-160 one that was not of unit length).
+    const double m = n.cwiseAbs().maxCoeff();
+    const Vec3 rn = m > 0 && (m < 1e-100 || m > 1e100) ? Vec3(R * (n / m)) : Vec3(R * n);
+    const double len = rn.norm();
+    part.cloud_O.normals.push_back(len > 0 ? Vec3(rn / len) : Vec3::Zero());
+  }
+  part.com_given = true;
+  com_rot = R * (s * *options.com_file);
+  for (Vec3& p : part.cloud_O.points) p -= com_rot;
+  part.bbox_O = bounding_box(part.cloud_O.points);
+  return com_rot;
+}
+
+// A mesh cleaned and placed in frame O, its COM (computed, or the given one) at the origin,
+// with its mass properties. Returns the COM in the rotated axes.
+Vec3 place_mesh(Part& part, RawGeometry& raw, const LoadOptions& options, const std::string& src,
+                const CoordinateCheck& check_range, double s, const Mat3& R) {
+  Vec3 com_rot = Vec3::Zero();
+  if (raw.mesh.triangles.empty()) throw InputError(src + ": the file has no triangles");
+  check_range.all(raw.mesh.vertices, "vertex");
+  TriangleMesh& mesh = raw.mesh;
+  for (Vec3& p : mesh.vertices) p = R * (s * p);
+  part.validation = clean_mesh(mesh, options.clean, part.warnings);
+  const ValidationReport& v = part.validation;
+  if (mesh.triangles.empty()) {
+    throw InputError(src + ": no usable triangles: " +
+                     (v.input_triangles == 1 ? std::string("its 1 face is degenerate (zero area)")
+                                             : "all " + plural(v.input_triangles, "face") +
+                                                   " are degenerate (zero area) or duplicates"));
+  }
+  MassProperties mp = mass_properties(mesh);
+  if (options.com_file) {
     part.com_given = true;
     com_rot = R * (s * *options.com_file);
-    for (Vec3& p : part.cloud_O.points) p -= com_rot;
-    part.bbox_O = bounding_box(part.cloud_O.points);
+    if (!v.volume_trustworthy()) {
+      part.warnings.push_back({"open_mesh", open_mesh_message(src, v) + " — the given com is used; the volume "
+                                                                        "and inertia reported are not reliable"});
+    }
+    // Inertia about the given COM (parallel axis from the volume's own centre).
+    const Vec3 d = com_rot - mp.com;
+    mp.inertia_per_density += mp.volume * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
   } else {
-    if (raw.mesh.triangles.empty()) throw InputError(src + ": the file has no triangles");
-    check_finite(raw.mesh.vertices, "vertex");
-    TriangleMesh& mesh = raw.mesh;
-    for (Vec3& p : mesh.vertices) p = R * (s * p);
-    part.validation = clean_mesh(mesh, options.clean, part.warnings);
-    const ValidationReport& v = part.validation;
-    if (mesh.triangles.empty()) {
-      throw InputError(src + ": no usable triangles: " +
-                       (v.input_triangles == 1 ? std::string("its 1 face is degenerate (zero area)")
-                                               : "all " + plural(v.input_triangles, "face") +
-                                                     " are degenerate (zero area) or duplicates"));
+    if (!v.volume_trustworthy()) {
+      // What the importer said about how the surface was made (e.g. sewn from surfaces)
+      // explains the refusal, so it goes with it.
+      std::string msg = open_mesh_message(src, v);
+      for (const Warning& w : part.warnings) {
+        if (w.code == "sewn") msg += "; " + w.message;
+      }
+      throw InputError(msg);
     }
-    MassProperties mp = mass_properties(mesh);
-    if (options.com_file) {
-      part.com_given = true;
-      com_rot = R * (s * *options.com_file);
-      if (!v.volume_trustworthy()) {
-        part.warnings.push_back({"open_mesh", open_mesh_message(src, v) + " — the given com is used; the volume "
-                                                                          "and inertia reported are not reliable"});
-      }
-      // Inertia about the given COM (parallel axis from the volume's own centre).
-      const Vec3 d = com_rot - mp.com;
-      mp.inertia_per_density += mp.volume * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-    } else {
-      if (!v.volume_trustworthy()) {
-        // What the importer said about how the surface was made (e.g. sewn from surfaces)
-        // explains the refusal, so it goes with it.
-        std::string msg = open_mesh_message(src, v);
-        for (const Warning& w : part.warnings) {
-          if (w.code == "sewn") msg += "; " + w.message;
-        }
-        throw InputError(msg);
-      }
-      if (!(mp.volume > 0)) {
-        throw InputError(src + ": the closed mesh encloses no volume (" + std::to_string(mp.volume) + " mm³)");
-      }
-      com_rot = mp.com;
+    if (!(mp.volume > 0)) {
+      throw InputError(src + ": the closed mesh encloses no volume (" + std::to_string(mp.volume) + " mm³)");
     }
-    for (Vec3& p : mesh.vertices) p -= com_rot;
-    mp.com = Vec3::Zero();
-    part.mass = mp;
-    part.mesh_O = std::move(mesh);
-    part.bbox_O = bounding_box(part.mesh_O.vertices);
+    com_rot = mp.com;
   }
+  for (Vec3& p : mesh.vertices) p -= com_rot;
+  mp.com = Vec3::Zero();
+  part.mass = mp;
+  part.mesh_O = std::move(mesh);
+  part.bbox_O = bounding_box(part.mesh_O.vertices);
+  return com_rot;
+}
+
+}  // namespace
+
+Part make_part(RawGeometry raw, const fs::path& source, FileFormat format, const LoadOptions& options) {
+  const std::string src = source.string();
+  Part part;
+  part.source = source;
+  part.format = format;
+  part.is_point_cloud = raw.is_point_cloud;
+  part.bodies = raw.bodies;
+  part.warnings = std::move(raw.warnings);
+  set_units(part, raw, format, options, src);
+  const double s = part.mm_per_file_unit * options.scale;
+  part.R_OF = rotation_from_degrees(options.rotate_deg) * up_rotation(options.up);
+  const Mat3& R = part.R_OF;
+  const CoordinateCheck check_range{src, part, s};
+  if (options.com_file) {
+    if (!options.com_file->allFinite()) throw InputError(src + ": the given com has a coordinate that is not finite");
+    check_range(*options.com_file, "the given com");
+  }
+  const Vec3 com_rot = raw.is_point_cloud ? place_cloud(part, raw, options, src, check_range, s, R)
+                                          : place_mesh(part, raw, options, src, check_range, s, R);
   part.com_file_mm = R.transpose() * com_rot;
   part.z_top = part.bbox_O.max.z();
   check_plausible_size(part, src, part.warnings);
