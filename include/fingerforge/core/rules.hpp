@@ -25,7 +25,7 @@ namespace fingerforge {
 // 64-bit FNV-1a over bytes added in order.
 struct Fnv1a64 {
   std::uint64_t h = 0xcbf29ce484222325ull;
-  constexpr void add(const void* p, std::size_t n) {
+  void add(const void* p, std::size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
     for (std::size_t i = 0; i < n; ++i) {
       h ^= b[i];
