@@ -59,8 +59,8 @@ struct GraspSpaceSettings {
 };
 
 // The printable finger's shape (issue 6, docs/fingers.md): the job keys finger.tip_radius …
-// finger.mount and finger.flat.*. The cad module turns it into its FingerGeometry
-// (finger_geometry() in fingerforge/cad/finger.hpp), which checks buildability.
+// finger.mount and finger.flat.*. With d_f it becomes a FingerShape (finger_shape() in
+// core/finger_shape.hpp), the one shape the search, the CAD, the sim and the report use.
 struct FingerShapeSettings {
   double tip_radius = 1.0;       // mm, the half-cylinder tips' radius
   double tip_height = 4.0;       // mm, along z, centred on the contact plane
