@@ -325,6 +325,7 @@ class StoredSearch {
     chunk_ = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd_ * ny_), 1, 64);
     for (std::size_t yi = 0; yi < ny_; ++yi) y_index_.emplace(quantize6(g.y_o[yi]), yi);
     total_tasks_ = run.parts.size() * g.theta.size();
+    for (const double d_f : r_.designs) shapes_.push_back(finger_shape(job_.finger, d_f));
   }
 
   void run() {
@@ -409,8 +410,6 @@ class StoredSearch {
     const PoseGrid& g = r_.grid;
     const std::size_t nd = nd_, ny = ny_;
     const PreparedPart& p = run_.parts[pi];
-    const Job& job = job_;
-    SearchResult& r = r_;
     std::vector<std::vector<store::PoseRow>> computed(todo.size());
     std::vector<SearchTask> tasks;
     for (const std::size_t ti : todo) tasks.push_back({pi, ti});
@@ -419,9 +418,8 @@ class StoredSearch {
         const std::size_t ti = todo[k];
         computed[k].reserve(nd * ny);
         for (std::size_t di = 0; di < nd; ++di) {
-          const FingerShape shape = finger_shape(job.finger, r.designs[di]);
           for (std::size_t yi = 0; yi < ny; ++yi) {
-            computed[k].push_back(to_row(p, shape, g.theta[ti], g.y_o[yi], slab[di][yi]));
+            computed[k].push_back(to_row(p, shapes_[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
           }
         }
         if (options_.progress) options_.progress("search", ++done_, total_tasks_);
@@ -452,6 +450,7 @@ class StoredSearch {
   SearchLoop loop_;
   std::size_t nd_ = 0, ny_ = 0, chunk_ = 1, total_tasks_ = 0;
   std::unordered_map<std::int64_t, std::size_t> y_index_;
+  std::vector<FingerShape> shapes_;  // per design, built once
   std::atomic<std::size_t> done_{0};
   double store_s_ = 0.0;
 };

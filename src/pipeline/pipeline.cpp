@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/report/report.hpp"
 #include "fingerforge/store/store.hpp"
@@ -42,7 +43,7 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
       const auto db = store::ResultsStore::open(run.db_path);
       for (const char* name : {"preview.png", "fingers.json"}) {
         const std::filesystem::path p = files.dir / name;
-        if (std::filesystem::exists(p)) db->put_attachment(run.run_id, std::string("fingers/") + name, read_file_bytes(p));
+        if (std::filesystem::exists(p)) db->put_attachment(run.run_id, std::string("fingers/") + name, read_file(p));
       }
     }
     char buf[64];
