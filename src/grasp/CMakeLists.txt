@@ -15,5 +15,6 @@ fingerforge_module(grasp
   dense_simplex.cpp
   hold.cpp
   hold_clp.cpp
+  load_point.cpp
 )
 target_link_libraries(fingerforge_grasp PUBLIC fingerforge_core PRIVATE PkgConfig::CLP Qhull::qhull_r nlohmann_json::nlohmann_json)
