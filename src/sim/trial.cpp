@@ -148,33 +148,7 @@ Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance) {
 }
 
 LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& tri) {
-  const Vec2 a = tri[0].head<2>(), b = tri[1].head<2>(), c = tri[2].head<2>();
-  auto seg = [](const Vec2& p, const Vec2& u, const Vec2& v) {
-    const Vec2 d = v - u;
-    const double l2 = d.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((p - u).dot(d) / l2, 0.0, 1.0) : 0.0;
-    return (p - (u + t * d)).norm();
-  };
-  auto cr = [](const Vec2& u, const Vec2& v, const Vec2& p) {
-    return (v.x() - u.x()) * (p.y() - u.y()) - (v.y() - u.y()) * (p.x() - u.x());
-  };
-  const double area = cr(a, b, c);
-  LoadPoint best;
-  best.distance = -1;
-  for (const Vec3& v : mesh_O.vertices) {
-    const Vec2 p = v.head<2>();
-    double d = std::min({seg(p, a, b), seg(p, b, c), seg(p, c, a)});
-    if (area != 0) {
-      const double s = area > 0 ? 1.0 : -1.0;
-      if (s * cr(a, b, p) >= 0 && s * cr(b, c, p) >= 0 && s * cr(c, a, p) >= 0) d = 0;
-    }
-    if (d > best.distance) {
-      best.distance = d;
-      best.p_O = v;
-    }
-  }
-  best.distance = std::max(best.distance, 0.0);
-  return best;
+  return grasp::farthest_point(mesh_O.vertices, tri);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 #include "fingerforge/core/grasp_pose.hpp"
 #include "fingerforge/core/types.hpp"
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/sim/model.hpp"
 
 namespace fingerforge::sim {
@@ -75,11 +76,9 @@ struct Jaw {
 
 // The point of the part horizontally farthest from the triangle of the grasp's contacts
 // (among the mesh's vertices, so inside the part; ties to the lower vertex index), and
-// that distance (mm). `triangle_O` are the three contacts.
-struct LoadPoint {
-  Vec3 p_O = Vec3::Zero();
-  double distance = 0.0;
-};
+// that distance (mm). `triangle_O` are the three contacts. The grasp module's load point
+// (SPEC §11.3, grasp/hold.hpp), so that the hold check and the validation load the same point.
+using LoadPoint = grasp::LoadPoint;
 [[nodiscard]] LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& triangle_O);
 
 }  // namespace fingerforge::sim
