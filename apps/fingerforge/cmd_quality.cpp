@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/io.hpp"
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "fingerforge/grasp/quality_input.hpp"
 
@@ -54,6 +55,21 @@ ordered_json to_json(const grasp::QualityResult& r) {
   return out;
 }
 
+ordered_json vec_json(const Vec3& v) { return ordered_json::array({rounded(v.x()), rounded(v.y()), rounded(v.z())}); }
+
+// The hold LP's answer (docs/quality.md "Hold (SPEC §11.3)").
+ordered_json hold_json(const grasp::HoldResult& r, double grip_force) {
+  ordered_json out;
+  const bool solved = r.status == grasp::LpStatus::optimal;
+  out["status"] = std::string(grasp::to_string(r.status));
+  out["f_req"] = solved ? ordered_json(rounded(r.f_req)) : ordered_json(nullptr);
+  out["q_hold"] = rounded(solved ? grasp::q_hold(r.f_req, grip_force) : 0.0);
+  ordered_json forces = ordered_json::array();
+  for (const Vec3& f : r.forces) forces.push_back(solved ? vec_json(f) : ordered_json(nullptr));
+  out["forces"] = forces;
+  return out;
+}
+
 struct QualityOptions {
   std::string file;
   std::string lp = "in-house";
@@ -66,9 +82,9 @@ void add_quality_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "quality",
       "Grasp measures of three contacts (JSON in, JSON out; docs/quality.md): rank(G), force closure, d*, Q_fc, "
-      "Q_com, Q_v, v, v_std, Ferrari-Canny epsilon.");
+      "Q_com, Q_v, v, v_std, Ferrari-Canny epsilon; with \"hold\", the least grip force F_req and Q_hold.");
   sub->add_option("file", opts->file, "Input JSON file, or - for standard input")->required();
-  sub->add_option("--lp", opts->lp, "LP solver for Q_fc: in-house (exact, default) or clp (COIN-OR reference)")
+  sub->add_option("--lp", opts->lp, "LP solver for Q_fc and the hold LP: in-house (default) or clp (COIN-OR reference)")
       ->check(CLI::IsMember({"in-house", "clp"}));
   sub->callback([opts] {
     const grasp::QualityInput in = grasp::parse_quality_input(read_source(opts->file), opts->file == "-" ? "<stdin>" : opts->file);
@@ -83,7 +99,16 @@ void add_quality_command(CLI::App& app) {
     if (result.epsilon && result.epsilon->status == grasp::EpsilonStatus::qhull_error) {
       std::fprintf(stderr, "fingerforge: warning: epsilon: Qhull failed, reported as 0\n");
     }
-    std::cout << to_json(result).dump(2) << "\n";
+    ordered_json out = to_json(result);
+    if (in.hold) {
+      const grasp::HoldRequest hold_request = grasp::make_hold_request(in);
+      const auto hold_solver = grasp::make_hold_solver(backend.value_or(grasp::LpBackend::in_house));
+      grasp::HoldResult hold;
+      (void)hold_solver->solve(hold_request, hold);  // the status is printed
+      out["hold"] = hold_json(hold, in.hold->grip_force);
+      out["hold"]["load_point"] = vec_json(in.hold->load_point_O);
+    }
+    std::cout << out.dump(2) << "\n";
   });
 }
 

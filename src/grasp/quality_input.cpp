@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/core/error.hpp"
@@ -60,10 +61,71 @@ void reject_unknown_keys(const json& object, const std::string& where, std::init
   }
 }
 
+double non_negative(const json& v, const std::string& field, const std::string& what) {
+  const double x = number(v, field, what);
+  if (!(x >= 0.0)) expected(field, what, v);
+  return x;
+}
+
+Vec3 nonzero_direction(const json& v, const std::string& field) {
+  const Vec3 d = vec3(v, field);
+  if (!(d.norm() > 0.0)) throw InputError(field + ": zero-length vector (expected a non-zero direction)");
+  return d.normalized();
+}
+
+QualityHoldInput parse_hold(const json& h, const ContactSet& contacts) {
+  const std::string object = "an object {\"mass\": g, ...}";
+  if (!h.is_object()) expected("hold", object, h);
+  reject_unknown_keys(h, "hold",
+                      {"mass", "gravity", "load", "load_point", "points", "fingers", "x_g", "grip_force", "torsion"});
+  QualityHoldInput out;
+  if (!h.contains("mass")) throw InputError("hold.mass: missing (expected the part's mass >= 0, in g)");
+  out.mass_g = non_negative(h["mass"], "hold.mass", "a mass >= 0 (g)");
+  if (h.contains("gravity")) out.gravity = non_negative(h["gravity"], "hold.gravity", "an acceleration >= 0 (m/s^2)");
+  if (h.contains("load")) out.load_n = non_negative(h["load"], "hold.load", "a force >= 0 (N)");
+  if (h.contains("grip_force")) out.grip_force = positive(h["grip_force"], "hold.grip_force", "a force > 0 (N)");
+  if (h.contains("torsion")) out.torsion = non_negative(h["torsion"], "hold.torsion", "a torsional friction length >= 0 (mm)");
+  if (h.contains("fingers")) {
+    const json& f = h["fingers"];
+    const std::string what = "an array of 3 fingers, each 1 or 2";
+    if (!f.is_array() || f.size() != kNumContacts) expected("hold.fingers", what, f);
+    for (std::size_t i = 0; i < kNumContacts; ++i) {
+      if (!f[i].is_number_integer() || (f[i].get<long long>() != 1 && f[i].get<long long>() != 2)) {
+        expected("hold.fingers", what, f);
+      }
+      out.fingers[i] = static_cast<int>(f[i].get<long long>());
+    }
+  }
+  if (h.contains("x_g")) {
+    out.x_g = nonzero_direction(h["x_g"], "hold.x_g");
+  } else {
+    Vec3 sum = Vec3::Zero();
+    for (std::size_t i = 0; i < kNumContacts; ++i) {
+      if (out.fingers[i] == 1) sum += contacts[i].n_O.normalized();
+    }
+    if (!(sum.norm() > 1e-9)) {
+      throw InputError("hold.x_g: missing, and finger 1's contact normals give no direction (add \"x_g\")");
+    }
+    out.x_g = sum.normalized();
+  }
+  std::vector<Vec3> points;
+  if (h.contains("points")) {
+    const json& p = h["points"];
+    if (!p.is_array()) expected("hold.points", "an array of points [x, y, z]", p);
+    for (std::size_t i = 0; i < p.size(); ++i) points.push_back(vec3(p[i], "hold.points[" + std::to_string(i) + "]"));
+  }
+  if (h.contains("load_point")) {
+    out.load_point_O = vec3(h["load_point"], "hold.load_point");
+  } else if (!points.empty()) {
+    out.load_point_O = farthest_point(points, {contacts[0].p_O, contacts[1].p_O, contacts[2].p_O}).p_O;
+  }
+  return out;
+}
+
 }  // namespace
 
 QualityInput parse_quality_input(std::string_view text, const std::string& source) {
-  // The input is 4 levels deep (object, contacts, contact, p). Far deeper nesting is refused
+  // The input is 4 levels deep (object, contacts, contact, p; object, hold, points, point). Far deeper nesting is refused
   // while parsing: printing such a value in an error message recursed once per level and
   // overflowed the stack at 200,000 nested arrays (tests/fuzz/regressions/quality/).
   constexpr int kMaxDepth = 64;
@@ -82,7 +144,7 @@ QualityInput parse_quality_input(std::string_view text, const std::string& sourc
     throw InputError(source + ": invalid JSON: " + e.what());
   }
   if (!doc.is_object()) expected(source, "a JSON object", doc);
-  reject_unknown_keys(doc, "", {"mu", "contacts", "bbox", "d_f_max", "cone_edges", "torque_scale"});
+  reject_unknown_keys(doc, "", {"mu", "contacts", "bbox", "d_f_max", "cone_edges", "torque_scale", "hold"});
 
   QualityInput in;
   if (!doc.contains("mu")) throw InputError("mu: missing (expected a friction coefficient > 0)");
@@ -125,7 +187,23 @@ QualityInput parse_quality_input(std::string_view text, const std::string& sourc
   if (doc.contains("torque_scale")) {
     in.settings.torque_scale = positive(doc["torque_scale"], "torque_scale", "a positive length (mm)");
   }
+  if (doc.contains("hold")) in.hold = parse_hold(doc["hold"], in.contacts);
   return in;
+}
+
+HoldRequest make_hold_request(const QualityInput& in) {
+  FF_ASSERT(in.hold.has_value(), "make_hold_request needs the input's hold object");
+  const QualityHoldInput& h = *in.hold;
+  HoldRequest rq;
+  for (int i = 0; i < kNumContacts; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    rq.contacts.push_back({in.contacts[ui], h.fingers[ui], h.torsion});
+  }
+  rq.x_g = h.x_g;
+  rq.mu = in.settings.mu;
+  rq.cone_edges = in.settings.cone_edges;
+  rq.external = weight_and_load(h.mass_g, h.gravity, h.load_n, h.load_point_O);
+  return rq;
 }
 
 }  // namespace fingerforge::grasp

@@ -1,7 +1,9 @@
 // `fingerforge quality FILE|-` (issue 3 item 5): the two Table 1 examples print the paper's
-// values; the output keys; malformed input names the field and exits 2.
+// values; the output keys; malformed input names the field and exits 2; the optional "hold"
+// object adds F_req and Q_hold (SPEC §11.3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -155,6 +157,82 @@ TEST(QualityCli, MalformedInputNamesTheField) {
     EXPECT_EQ(r.result.exit_code, 2) << c.json;
     EXPECT_EQ(r.result.out, "") << c.json;
     EXPECT_NE(r.result.err.find("fingerforge: error: "), std::string::npos) << r.result.err;
+    EXPECT_NE(r.result.err.find(c.message), std::string::npos) << "expected: " << c.message << "\n got: " << r.result.err;
+  }
+}
+
+// A box 40 mm wide squeezed across x by finger 1 at (−20, 0, 0) and finger 2's tips at
+// (20, ±12.5, 0) (tests/grasp/hold_test.cpp derives F_req = W/(2µ) for it at m = 8).
+const char* kBoxContacts = R"("contacts": [{"p": [-20, 0, 0], "n": [1, 0, 0]},
+  {"p": [20, 12.5, 0], "n": [-1, 0, 0]}, {"p": [20, -12.5, 0], "n": [-1, 0, 0]}])";
+
+TEST(QualityCli, HoldReportsTheLeastGripForce) {
+  for (const char* flags : {"", "--lp clp"}) {
+    // 200 g, no load, µ = 0.5: F_req = 1.962 / (2 · 0.5) · … = 1.962 N; Q_hold = 1 − 1.962/70.
+    const CliRun r = quality(std::string(R"({"mu": 0.5, )") + kBoxContacts + R"(, "hold": {"mass": 200, "load": 0}})", flags);
+    ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+    EXPECT_EQ(keys(r.out), (std::vector<std::string>{"rank", "force_closure", "d", "q_fc", "q_com", "v", "lp_status", "hold"}));
+    const json& h = r.out["hold"];
+    EXPECT_EQ(keys(h), (std::vector<std::string>{"status", "f_req", "q_hold", "forces", "load_point"}));
+    EXPECT_EQ(h["status"], "optimal");
+    EXPECT_NEAR(h["f_req"].get<double>(), 1.962, 1e-12) << flags;
+    EXPECT_NEAR(h["q_hold"].get<double>(), 1 - 1.962 / 70, 1e-12);
+    ASSERT_EQ(h["forces"].size(), 3u);
+    EXPECT_NEAR(h["forces"][0][0].get<double>(), 1.962, 1e-9);  // finger 1 pushes with F along +x
+    EXPECT_NEAR(h["forces"][0][2].get<double>(), 0.981, 1e-9);  // and carries half the weight
+    EXPECT_EQ(h["load_point"], json::parse("[0.0, 0.0, 0.0]"));
+  }
+  // The load at the farthest of the given points (here (0, 40, 0), 27.5 mm beside the triangle),
+  // a grip force of 20 N, m = 4: its moment about the gripping axis needs more than the
+  // moment-free (W + L)/(2µ).
+  const CliRun r = quality(std::string(R"({"mu": 0.6, "cone_edges": 4, )") + kBoxContacts +
+                           R"(, "hold": {"mass": 200, "load": 1, "grip_force": 20, "fingers": [1, 2, 2], "x_g": [2, 0, 0],
+                                 "points": [[0, 0, 5], [10, 10, 0], [0, 40, 0], [0, -39, 0]]}})");
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  const json& h = r.out["hold"];
+  EXPECT_EQ(h["load_point"], json::parse("[0.0, 40.0, 0.0]"));
+  EXPECT_EQ(h["status"], "optimal");
+  const double f = h["f_req"].get<double>();
+  EXPECT_GT(f, (1.962 + 1) / 2 / 0.6);
+  EXPECT_NEAR(h["q_hold"].get<double>(), std::clamp(1 - f / 20, 0.0, 1.0), 1e-12);
+  // An explicit load point wins over the points; torsion lowers F_req.
+  const CliRun t = quality(std::string(R"({"mu": 0.6, "cone_edges": 4, )") + kBoxContacts +
+                           R"(, "hold": {"mass": 200, "load": 1, "load_point": [0, 40, 0], "torsion": 2, "points": [[0, 0, 0]]}})");
+  ASSERT_EQ(t.result.exit_code, 0) << t.result.err;
+  EXPECT_EQ(t.out["hold"]["load_point"], json::parse("[0.0, 40.0, 0.0]"));
+  EXPECT_LT(t.out["hold"]["f_req"].get<double>(), f);
+  // One finger touches everything: infeasible, f_req null.
+  const CliRun one = quality(std::string(R"({"mu": 0.6, )") + kBoxContacts + R"(, "hold": {"mass": 100, "fingers": [1, 1, 1]}})");
+  ASSERT_EQ(one.result.exit_code, 0) << one.result.err;
+  EXPECT_EQ(one.out["hold"]["status"], "infeasible");
+  EXPECT_TRUE(one.out["hold"]["f_req"].is_null());
+  EXPECT_EQ(one.out["hold"]["q_hold"], 0.0);
+}
+
+TEST(QualityCli, MalformedHoldNamesTheKey) {
+  const std::string head = std::string(R"({"mu": 0.6, )") + kBoxContacts + R"(, "hold": )";
+  const std::vector<BadInput> cases = {
+      {head + "5}", "hold: expected an object"},
+      {head + R"({"load": 5}})", "hold.mass: missing"},
+      {head + R"({"mass": -1}})", "hold.mass: expected a mass >= 0 (g), found -1"},
+      {head + R"({"mass": 100, "weight": 1}})", "hold: unknown key \"weight\""},
+      {head + R"({"mass": 100, "gravity": "g"}})", "hold.gravity: expected an acceleration >= 0"},
+      {head + R"({"mass": 100, "load": -5}})", "hold.load: expected a force >= 0 (N), found -5"},
+      {head + R"({"mass": 100, "grip_force": 0}})", "hold.grip_force: expected a force > 0 (N), found 0"},
+      {head + R"({"mass": 100, "torsion": -1}})", "hold.torsion: expected a torsional friction length >= 0"},
+      {head + R"({"mass": 100, "fingers": [1, 3, 2]}})", "hold.fingers: expected an array of 3 fingers, each 1 or 2"},
+      {head + R"({"mass": 100, "fingers": [1, 2]}})", "hold.fingers: expected an array of 3 fingers"},
+      {head + R"({"mass": 100, "fingers": [2, 2, 2]}})", "hold.x_g: missing, and finger 1's contact normals give no direction"},
+      {head + R"({"mass": 100, "x_g": [0, 0, 0]}})", "hold.x_g: zero-length vector"},
+      {head + R"({"mass": 100, "x_g": [1, 0]}})", "hold.x_g: expected an array of 3 numbers"},
+      {head + R"({"mass": 100, "load_point": "far"}})", "hold.load_point: expected an array of 3 numbers"},
+      {head + R"({"mass": 100, "points": [[0, 0, 0], [1, 2]]}})", "hold.points[1]: expected an array of 3 numbers"},
+      {head + R"({"mass": 100, "points": 3}})", "hold.points: expected an array of points"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = quality(c.json);
+    EXPECT_EQ(r.result.exit_code, 2) << c.json;
+    EXPECT_EQ(r.result.out, "") << c.json;
     EXPECT_NE(r.result.err.find(c.message), std::string::npos) << "expected: " << c.message << "\n got: " << r.result.err;
   }
 }
