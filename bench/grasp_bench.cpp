@@ -1,5 +1,5 @@
 // Grasp analysis per contact set (issue 3 item 10): grasp matrix, SVD, Q_fc with each LP
-// solver, Q_com, Q_v, ε, and all measures together. Instances: a fixed seeded mixture of
+// solver, Q_com, Q_v, ε, and all measures together; the hold LP (SPEC §11.3) and the load point. Instances: a fixed seeded mixture of
 // contact sets (force closure and not), cycled so that no branch predictor learns one input.
 // How to run and the recorded figures: docs/performance.md.
 #include <benchmark/benchmark.h>
@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "../src/grasp/lp_backends.hpp"  // the literal-form Clp (one plain run), for comparison
 
@@ -169,6 +170,72 @@ void BM_AllMeasures(benchmark::State& state) { run_all(state, LpBackend::in_hous
 void BM_AllMeasuresClp(benchmark::State& state) { run_all(state, LpBackend::clp); }
 BENCHMARK(BM_AllMeasures);
 BENCHMARK(BM_AllMeasuresClp);
+
+// The hold LP of SPEC §11.3 (grasp/hold.hpp): 512 seeded squeezes of boxes 10–40 mm wide,
+// turned about z, with normals tilted by noise, the weight (50–500 g) and a 5 N load at a random
+// point of the box; µ = 0.6, m = 8. `torsion`: every contact with 1 mm of torsional friction
+// (3m + 2 generators per contact).
+std::vector<HoldRequest> hold_instances(double torsion) {
+  std::mt19937_64 rng(20241117);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<HoldRequest> out(512);
+  for (auto& rq : out) {
+    const double a = 10 + 10 * std::abs(u(rng)), d = 5 + 20 * std::abs(u(rng)), theta = 3.14159 * u(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(theta, Vec3::UnitZ()).toRotationMatrix();
+    auto tip = [&](const Vec3& p, const Vec3& n, int finger) {
+      const Vec3 noisy = (n + 0.1 * Vec3(u(rng), u(rng), u(rng))).normalized();
+      rq.contacts.push_back({Contact{R * p, R * noisy}, finger, torsion});
+    };
+    const double z = 5 * u(rng);
+    tip(Vec3(-a, 0, z), Vec3(1, 0, 0), 1);
+    tip(Vec3(a, d / 2, z), Vec3(-1, 0, 0), 2);
+    tip(Vec3(a, -d / 2, z), Vec3(-1, 0, 0), 2);
+    rq.x_g = R * Vec3::UnitX();
+    rq.mu = kMu;
+    rq.external = weight_and_load(50 + 450 * std::abs(u(rng)), 9.81, 5.0, Vec3(a * u(rng), 2 * a * u(rng), 10 * u(rng)));
+  }
+  return out;
+}
+
+void run_hold(benchmark::State& state, LpBackend backend, double torsion) {
+  const std::vector<HoldRequest> set = hold_instances(torsion);
+  auto solver = make_hold_solver(backend);
+  HoldResult r;
+  std::size_t i = 0;
+  std::size_t held = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver->solve(set[i], r));
+    held += r.holds_at(70.0) ? 1 : 0;
+    i = (i + 1) % set.size();
+  }
+  state.counters["hold_share"] = benchmark::Counter(static_cast<double>(held), benchmark::Counter::kAvgIterations);
+}
+void BM_HoldInHouse(benchmark::State& state) { run_hold(state, LpBackend::in_house, 0.0); }
+void BM_HoldClp(benchmark::State& state) { run_hold(state, LpBackend::clp, 0.0); }
+void BM_HoldInHouseTorsion(benchmark::State& state) { run_hold(state, LpBackend::in_house, 1.0); }
+void BM_HoldClpTorsion(benchmark::State& state) { run_hold(state, LpBackend::clp, 1.0); }
+BENCHMARK(BM_HoldInHouse);
+BENCHMARK(BM_HoldClp);
+BENCHMARK(BM_HoldInHouseTorsion);
+BENCHMARK(BM_HoldClpTorsion);
+
+// The load point for a 100,000-vertex cloud: brute force against the index (built once).
+void BM_LoadPoint(benchmark::State& state) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> points;
+  while (points.size() < 100000) {
+    const Vec3 p(50 * u(rng), 50 * u(rng), 20 * u(rng));
+    if (p.head<2>().norm() <= 50) points.push_back(p);
+  }
+  const LoadPointIndex index(points);
+  const std::array<Vec3, 3> tri = {Vec3(-10, 0, 0), Vec3(10, 8, 0), Vec3(10, -8, 0)};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(state.range(0) == 0 ? farthest_point(points, tri) : index.farthest(tri));
+  }
+  state.counters["candidates"] = static_cast<double>(index.candidates());
+}
+BENCHMARK(BM_LoadPoint)->Arg(0)->Arg(1);
 
 }  // namespace
 

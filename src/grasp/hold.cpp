@@ -120,19 +120,27 @@ void HoldLp::build(const HoldRequest& rq) {
     }
   };
   std::size_t col = 0;
-  const double step = 2.0 * std::numbers::pi / m;
+  if (static_cast<int>(cos_.size()) != m) {  // the edge directions, once per m
+    cos_.resize(static_cast<std::size_t>(m));
+    sin_.resize(static_cast<std::size_t>(m));
+    const double step = 2.0 * std::numbers::pi / m;
+    for (int j = 0; j < m; ++j) {
+      cos_[static_cast<std::size_t>(j)] = std::cos(step * j);
+      sin_[static_cast<std::size_t>(j)] = std::sin(step * j);
+    }
+  }
   for (std::size_t i = 0; i < rq.contacts.size(); ++i) {
     const HoldContact& hc = rq.contacts[i];
     const Mat3 R = contact_frame(hc.contact.n_O);
     const int ci = static_cast<int>(i);
     // SPEC §8's edges: ψ = 0.
-    for (int j = 0; j < m; ++j) put(col++, ci, hc, R, rq.mu * std::cos(step * j), rq.mu * std::sin(step * j), 0.0);
+    for (std::size_t j = 0; j < cos_.size(); ++j) put(col++, ci, hc, R, rq.mu * cos_[j], rq.mu * sin_[j], 0.0);
     if (hc.torsion > 0.0) {
       // The rings ψ = ±π/4: (µ cos φ cos ψ, µ sin φ cos ψ, torsion sin ψ), and the poles.
       const double h = std::numbers::sqrt2 / 2.0;
       for (double sign : {1.0, -1.0}) {
-        for (int j = 0; j < m; ++j) {
-          put(col++, ci, hc, R, rq.mu * h * std::cos(step * j), rq.mu * h * std::sin(step * j), sign * hc.torsion * h);
+        for (std::size_t j = 0; j < cos_.size(); ++j) {
+          put(col++, ci, hc, R, rq.mu * h * cos_[j], rq.mu * h * sin_[j], sign * hc.torsion * h);
         }
       }
       put(col++, ci, hc, R, 0.0, 0.0, hc.torsion);

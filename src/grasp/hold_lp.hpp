@@ -50,6 +50,7 @@ struct HoldLp {
   std::vector<int> contact;        // per column but F: its contact
   std::vector<Vec3> force;         // per column but F: g_k (frame O)
   std::vector<double> moment;      // per column but F: τ_k (N·mm per N of normal force)
+  std::vector<double> cos_, sin_;  // cos φ_j, sin φ_j for the last m built
 
   // Fills the LP from a validated request; reuses the vectors' storage.
   void build(const HoldRequest& request);
