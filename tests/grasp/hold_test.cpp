@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <cstdio>
 #include <numbers>
 #include <random>
@@ -12,6 +15,18 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/grasp/hold.hpp"
+
+// Counts the test binary's heap allocations, for the in-house solver's "no allocation once warm".
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace fingerforge::grasp {
 namespace {
@@ -311,6 +326,29 @@ TEST(HoldLp, WeightAndLoadAndQHold) {
   EXPECT_EQ(q_hold(90, 70), 0.0);
   EXPECT_EQ(q_hold(0, 70), 1.0);
   EXPECT_EQ(q_hold(std::numeric_limits<double>::infinity(), 70), 0.0);
+}
+
+TEST(HoldLp, AWarmInHouseSolverDoesNotAllocate) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<HoldRequest> requests;
+  for (int i = 0; i < 200; ++i) {
+    HoldRequest rq = box_squeeze(15 + 5 * u(rng), 20 + 5 * u(rng), 0.6, 8);
+    for (auto& c : rq.contacts) {
+      c.contact.n_O += 0.1 * Vec3(u(rng), u(rng), u(rng));
+      c.torsion = i % 2 == 0 ? 1.0 : 0.0;
+    }
+    rq.external = weight_and_load(200, 9.81, 5, Vec3(10 * u(rng), 30 * u(rng), 5 * u(rng)));
+    requests.push_back(rq);
+  }
+  auto solver = make_hold_solver(LpBackend::in_house);
+  HoldResult r;
+  for (const HoldRequest& rq : requests) (void)solver->solve(rq, r);  // warm-up: the largest sizes
+  const long before = g_allocations.load();
+  int optimal = 0;
+  for (const HoldRequest& rq : requests) optimal += solver->solve(rq, r) == LpStatus::optimal ? 1 : 0;
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(optimal, 150);
 }
 
 // ---------------------------------------------------------------------------------------------
