@@ -12,6 +12,7 @@ const char* check_name(Check c) {
     case Check::stroke: return "stroke";
     case Check::force_closure: return "force_closure";
     case Check::finger_collision: return "finger_collision";
+    case Check::hold: return "hold";
   }
   return "?";
 }
@@ -25,6 +26,7 @@ const char* check_label(Check c) {
     case Check::stroke: return "gripper stroke";
     case Check::force_closure: return "no force closure";
     case Check::finger_collision: return "finger collision";
+    case Check::hold: return "cannot hold (F_req > grip force)";
   }
   return "?";
 }
@@ -33,7 +35,8 @@ std::vector<Check> method_checks(Method m) {
   if (m == Method::paper) {
     return {Check::no_contact, Check::contact_feasibility, Check::base_collision, Check::stroke, Check::force_closure};
   }
-  return {Check::no_contact, Check::contact_feasibility, Check::finger_collision, Check::stroke, Check::force_closure};
+  return {Check::no_contact,    Check::contact_feasibility, Check::finger_collision,
+          Check::stroke,        Check::force_closure,       Check::hold};
 }
 
 std::size_t decisive_check(std::span<const Check> order, const RejectionCounts& rejected) {

@@ -140,13 +140,22 @@ void GripperSettings::validate(const std::string& field) const {
 }
 
 void QualityWeights::validate(const std::string& field) const {
-  const double w[4] = {fc, com, r, v};
-  const char* names[4] = {"fc", "com", "r", "v"};
-  for (int i = 0; i < 4; ++i) require_non_negative(w[i], field + "." + names[i], "a weight");
-  const double sum = fc + com + r + v;
+  const double w[5] = {fc, com, r, v, hold};
+  const char* names[5] = {"fc", "com", "r", "v", "hold"};
+  for (int i = 0; i < 5; ++i) require_non_negative(w[i], field + "." + names[i], "a weight");
+  const double sum = fc + com + r + v + hold;
   if (std::abs(sum - 1.0) > 1e-9) {
     throw InputError(field + ": the weights fc " + num(fc) + ", com " + num(com) + ", r " + num(r) + ", v " + num(v) +
-                     " sum to " + num(sum) + "; they must sum to 1 (they are not rescaled)");
+                     (hold != 0 ? ", hold " + num(hold) : std::string()) + " sum to " + num(sum) +
+                     "; they must sum to 1 (they are not rescaled)");
+  }
+}
+
+void HoldSettings::validate(const std::string& field) const {
+  require_non_negative(load, field + ".load", "a load in N");
+  if (load > 1e5) {
+    throw InputError(field + ".load: " + num(load) + " N is beyond any test load of a parallel-jaw grasp; expected at "
+                     "most 100000 N (the paper hangs 5 N)");
   }
 }
 

@@ -386,13 +386,17 @@ class Reader {
 void Job::validate() const {
   auto validate_section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) { (this->*m).validate(name); };
   Job::sections(validate_section);
-  if (parts.empty()) throw InputError("parts: a job needs at least one part");
-  std::set<std::string> names;
   auto g = [](double v) {
     std::ostringstream ss;
     ss << v;
     return ss.str();
   };
+  if (method == Method::paper && quality.weights.hold != 0) {
+    throw InputError("quality.weights.hold: Q_hold is method physical's measure (SPEC §11.3); under method: paper "
+                     "(SPEC §§1-9 exactly) it must be 0, found " + g(quality.weights.hold));
+  }
+  if (parts.empty()) throw InputError("parts: a job needs at least one part");
+  std::set<std::string> names;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string f = "parts[" + std::to_string(i) + "]";
     if (parts[i].name.empty()) throw InputError(f + ".name: expected a non-empty name");
@@ -454,8 +458,10 @@ gripper:
   force: 70                                 # N per finger, the continuous grip force (Franka Hand)
   opening: {min: null, max: null}           # mm, jaw opening range; null: 0 and 80 under physical
                                             # (the Franka Hand's stroke), no stroke check under paper
+hold:                                       # physical: can the gripper hold the part? (SPEC §11.3)
+  load: 5                                   # N along -z at the load point, besides the weight
 quality:
-  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
+  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25, hold: 0}   # >= 0, summing to 1; hold: physical only
   robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}
   seed: 0
   gravity: 9.81                             # m/s^2, for M_G

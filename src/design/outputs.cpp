@@ -49,6 +49,10 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
          {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
   j["epsilon"] = eps ? json(*eps) : json(nullptr);
   j["m_g"] = grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity);
+  if (run.job.method == Method::physical) {  // the hold check (SPEC §11.3); a feasible grasp's F_req is finite
+    j["f_req"] = o.m.f_req;
+    j["q_hold"] = o.m.q_hold;
+  }
   return j;
 }
 
@@ -164,17 +168,19 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
     }
     write_file(dir / "feasible_counts.csv", f.str());
   }
+  const bool physical = run.job.method == Method::physical;
   auto grasp_row = [&](std::ostringstream& f, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
     const PoseOutcome o = r.outcomes.at(pi, di, k);
     const double y = r.grid.y_o_of(k);
     f << num(r.grid.theta_of(k)) << "," << num(y) << "," << num(o.m.q_fc) << "," << num(o.m.q_com) << ","
       << num(o.m.q_r) << "," << num(o.m.q_v) << "," << num(o.m.q_net) << "," << (eps ? num(*eps) : "") << ","
       << num(grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity));
+    if (physical) f << "," << num(o.m.f_req) << "," << num(o.m.q_hold);
   };
   // Tables 5–7: the best and the worst feasible grasp per design and part.
   {
     std::ostringstream f;
-    f << "d_f,part,grasp,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g\n";
+    f << "d_f,part,grasp,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g" << (physical ? ",f_req,q_hold" : "") << "\n";
     for (std::size_t di = 0; di < r.summaries.size(); ++di) {
       const DesignSummary& ds = r.summaries[di];
       for (std::size_t pi = 0; pi < np; ++pi) {
@@ -209,7 +215,8 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   // Table 12: the chosen design's grasps, with their contacts.
   {
     std::ostringstream f;
-    f << "part,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g,p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z\n";
+    f << "part,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g" << (physical ? ",f_req,q_hold" : "")
+      << ",p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z\n";
     if (r.chosen) {
       const std::size_t di = *r.chosen;
       for (std::size_t pi = 0; pi < np; ++pi) {
@@ -353,8 +360,13 @@ std::string summary_text(const DesignRun& run) {
                   "theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); %s\n",
                   r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
                   count(ps.feasible, "feasible grasp", "feasible grasps").c_str());
+    std::string line = buf;
+    if (run.job.method == Method::physical) {  // SPEC §11.3: the least grip force that holds it
+      std::snprintf(buf, sizeof buf, "; held from %.1f N per finger", o.m.f_req);
+      line.insert(line.find("); ") + 1, buf);
+    }
     const std::string& name = run.parts[pi].spec.name;
-    s << "  " << name << std::string(width - text_width(name) + 1, ' ') << buf;
+    s << "  " << name << std::string(width - text_width(name) + 1, ' ') << line;
   }
   s << numerical_trouble_line(r.stats);
   return s.str();

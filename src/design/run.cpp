@@ -126,6 +126,14 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
     f.f64(job.gripper.effective_opening_max(job.method).value_or(-1));
     f.f64(job.finger.shape.base_length);
     f.f64(job.finger.shape.tip_height);
+    // The hold check (SPEC §11.3): rows of physical runs before it are keyed apart.
+    f.str("hold");
+    f.f64(job.gripper.force);
+    f.f64(job.hold.load);
+    f.f64(job.quality.gravity);
+    f.f64(p.spec.mass_g);
+    f.f64(job.baseline.cone_edges);
+    f.f64(job.quality.weights.hold);
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
@@ -264,9 +272,12 @@ std::unique_ptr<store::ResultsStore> open_store(DesignRun& run) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
                                                   std::to_string(db->migrated_from()) + " to " +
                                                   std::to_string(store::kSchemaVersion) +
-                                                  (db->migrated_from() == 1 ? " (added the attachments table and the poses' finger column; "
-                                                                              "its runs and rows are kept)"
-                                                                            : " (added the poses' finger column; its runs and rows are kept)")});
+                                                  (db->migrated_from() == 1   ? " (added the attachments table, the poses' finger column "
+                                                                                "and their F_req and Q_hold; its runs and rows are kept)"
+                                                   : db->migrated_from() == 2 ? " (added the poses' finger column and their F_req and "
+                                                                                "Q_hold; its runs and rows are kept)"
+                                                                              : " (added the poses' F_req and Q_hold; its runs and rows "
+                                                                                "are kept)")});
   }
   return db;
 }

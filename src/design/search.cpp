@@ -10,7 +10,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <span>
 #include <sstream>
 #include <unordered_map>
 
@@ -90,6 +92,7 @@ PreparedPart& PreparedPart::operator=(PreparedPart&& o) noexcept {
   section_index = SectionIndex(section);  // rebuilt: it points into this part's section
   band = std::move(o.band);
   sweep = std::move(o.sweep);
+  load_points = std::move(o.load_points);
   part_key = o.part_key;
   quality = o.quality;
   model = std::move(o.model);
@@ -105,6 +108,7 @@ PreparedPart& PreparedPart::operator=(const PreparedPart& o) {
   section_index = SectionIndex(section);
   band = o.band;
   sweep = o.sweep;
+  load_points = o.load_points;
   part_key = o.part_key;
   quality = o.quality;
   model = o.model;
@@ -139,6 +143,9 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
     const double z_lo = p.z_c - job.finger.shape.tip_height / 2.0;
     p.sweep = p.part.is_point_cloud ? SweepIndex(p.part.cloud_O, z_lo, p.part.z_top)
                                     : SweepIndex(p.part.mesh_O, z_lo, p.part.z_top);
+    // §11.3: the load point is one of the part's vertices (a cloud's points).
+    p.load_points = std::make_shared<const grasp::LoadPointIndex>(
+        p.part.is_point_cloud ? std::span<const Vec3>(p.part.cloud_O.points) : std::span<const Vec3>(p.part.mesh_O.vertices));
   }
   p.part_key = fnv1a64(spec.name);
   const Vec3 e = p.part.bbox_O.extents();
@@ -181,6 +188,27 @@ grasp::ContactSet contacts_of(const PreparedPart& part, const Vec3& x_g, const V
 }
 
 }  // namespace
+
+double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g, const grasp::ContactSet& contacts,
+                  SearchWorkspace& ws) {
+  FF_ASSERT(part.load_points, "the part has its load point candidates (physical)");
+  grasp::HoldRequest& req = ws.hold_request;
+  req.contacts.resize(3);
+  for (int i = 0; i < 3; ++i) {
+    req.contacts[i].contact = contacts[i];
+    req.contacts[i].finger = i == 0 ? 1 : 2;
+    req.contacts[i].torsion = 0.0;  // SPEC §11.3: point contacts
+  }
+  req.x_g = x_g;
+  req.mu = part.quality.mu;
+  req.cone_edges = job.baseline.cone_edges;
+  const grasp::LoadPoint lp = part.load_points->farthest({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O});
+  req.external = grasp::weight_and_load(part.spec.mass_g, job.quality.gravity, job.hold.load, lp.p_O);
+  ++ws.lp_solves;
+  const grasp::LpStatus st = ws.hold->solve(req, ws.hold_result);
+  if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
+  return st == grasp::LpStatus::optimal ? ws.hold_result.f_req : std::numeric_limits<double>::infinity();
+}
 
 double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
                   SearchWorkspace& ws) {
@@ -305,6 +333,16 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       if (st != grasp::LpStatus::optimal || qr.rank() != 6 || !qr.force_closure()) {
         o.check = Check::force_closure;
         continue;
+      }
+      // 6. Hold (§11.3, physical): the gripper's force holds the part against its weight and the
+      // test load.
+      if (physical) {
+        o.m.f_req = hold_force(part, job, x_g, req.contacts, ws);
+        o.m.q_hold = grasp::q_hold(o.m.f_req, job.gripper.force);
+        if (!(o.m.f_req <= job.gripper.force * (1 + 1e-9))) {
+          o.check = Check::hold;
+          continue;
+        }
       }
       o.check = Check::feasible;
       o.m.q_fc = qr.q_fc;

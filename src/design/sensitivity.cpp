@@ -21,9 +21,14 @@ double& weight_ref(QualityWeights& w, int i) {
     case 0: return w.fc;
     case 1: return w.com;
     case 2: return w.r;
-    default: return w.v;
+    case 3: return w.v;
+    default: return w.hold;
   }
 }
+
+// The weights that are moved: the paper's four, and Q_hold's when the search gave it weight
+// (physical, SPEC §11.3). With w_hold = 0 it stays 0 under every rescale.
+int moved_weights(const QualityWeights& base) { return base.hold > 0 ? kNumWeights : kNumWeights - 1; }
 
 std::string num(double v) {
   char b[32];
@@ -51,7 +56,7 @@ std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi
 }  // namespace
 
 const char* weight_key(int weight) {
-  static const char* const keys[kNumWeights] = {"fc", "com", "r", "v"};
+  static const char* const keys[kNumWeights] = {"fc", "com", "r", "v", "hold"};
   FF_ASSERT(weight >= 0 && weight < kNumWeights, "weight index out of range");
   return keys[weight];
 }
@@ -68,7 +73,7 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
   const std::size_t nd = r.designs.size();
   const std::size_t np = r.outcomes.parts();
   FF_ASSERT(r.summaries.size() == nd, "weight_sensitivity needs the summaries (run_search or summarize)");
-  for (int wi = 0; wi < kNumWeights; ++wi) {
+  for (int wi = 0; wi < moved_weights(base); ++wi) {
     for (const double delta : {-step, step}) {
       const double old_w = weight_value(base, wi);
       double new_w = old_w + delta;
@@ -131,8 +136,11 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
 nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& r,
                                 const std::vector<std::string>& part_names) {
   using nlohmann::json;
-  const auto weights = [](const QualityWeights& w) {
-    return json{{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}};
+  const bool hold = s.base.hold > 0;  // Q_hold's weight only when the search gave it one
+  const auto weights = [hold](const QualityWeights& w) {
+    json j{{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}};
+    if (hold) j["hold"] = w.hold;
+    return j;
   };
   json variants = json::array();
   for (const WeightVariant& v : s.variants) {

@@ -39,6 +39,8 @@ GraspRecord grasp(const json& j) {
   g.h = j.value("h", 0.0);
   g.m_g = j.value("m_g", 0.0);
   g.epsilon = opt_num(j, "epsilon");
+  g.f_req = opt_num(j, "f_req");
+  g.q_hold = opt_num(j, "q_hold");
   const json& s = j.at("s");
   for (int i = 0; i < 3; ++i) g.s[i] = s.at(i).get<double>();
   const json& c = j.at("contacts");

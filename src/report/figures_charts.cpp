@@ -63,6 +63,7 @@ CellStyle reject_style(Check check) {
     case Check::base_collision: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};
     case Check::stroke: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::horizontal};
     case Check::finger_collision: return {{0.87, 0.87, 0.87}, {0.40, 0.40, 0.40}, Hatch::diagonal};  // base collision's place
+    case Check::hold: return {{0.80, 0.80, 0.80}, {0.30, 0.30, 0.30}, Hatch::back_diagonal};  // after force closure
     default: return {{0.70, 0.70, 0.70}, {0.25, 0.25, 0.25}, Hatch::cross};  // force closure
   }
 }

@@ -391,6 +391,7 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
                            VAlign::baseline, true);
     std::string extra = "   M_{G} " + fmt("%.2f", g->m_g) + " N·mm";
     if (g->epsilon) extra = "   ε " + fmt("%.4f", *g->epsilon) + extra;
+    if (g->f_req) extra += "   F_{req} " + fmt("%.1f", *g->f_req) + " N";  // physical (SPEC §11.3)
     text(cr, u + wq, ty + font * 3.1, extra, font);
   } else {
     const PartDesignRecord& pr = ds.parts[pi];

@@ -280,9 +280,13 @@ void chosen_table_html(Html& h, const ReportData& d) {
   if (d.chosen) {
     const DesignRecord& c = d.designs[*d.chosen];
     h << "<h3>Best grasp on each part with the chosen fingertip (paper Table 12)</h3>\n";
+    // physical: the hold check's least grip force and Q_hold (SPEC §11.3).
+    bool hold = false;
+    for (const PartDesignRecord& p : c.parts) hold = hold || (p.best && p.best->f_req);
     h << "<table>\n<tr><th class=\"l\">part</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th><th>Q<sub>fc</sub></th>"
          "<th>Q<sub>com</sub></th><th>Q<sub>r</sub></th><th>Q<sub>v</sub></th><th>Q<sub>net</sub></th><th>ε</th>"
-         "<th>M<sub>G</sub> (N·mm)</th><th>feasible grasps</th></tr>\n";
+         "<th>M<sub>G</sub> (N·mm)</th>"
+      << (hold ? "<th>F<sub>req</sub> (N)</th><th>Q<sub>hold</sub></th>" : "") << "<th>feasible grasps</th></tr>\n";
     for (std::size_t pi = 0; pi < np; ++pi) {
       const auto& b = c.parts[pi].best;
       if (!b) continue;
@@ -290,7 +294,12 @@ void chosen_table_html(Html& h, const ReportData& d) {
         << signed_g(b->y_o) << "</td><td>" << num("%.3f", b->q_fc) << "</td><td>" << num("%.3f", b->q_com) << "</td><td>"
         << num("%.2f", b->q_r) << "</td><td>" << num("%.3f", b->q_v) << "</td><td><b>" << num("%.3f", b->q_net)
         << "</b></td><td>" << (b->epsilon ? num("%.4f", *b->epsilon) : std::string("–")) << "</td><td>"
-        << num("%.2f", b->m_g) << "</td><td>" << std::to_string(c.parts[pi].feasible) << "</td></tr>\n";
+        << num("%.2f", b->m_g) << "</td><td>";
+      if (hold) {
+        h << (b->f_req ? num("%.1f", *b->f_req) : std::string("–")) << "</td><td>"
+          << (b->q_hold ? num("%.3f", *b->q_hold) : std::string("–")) << "</td><td>";
+      }
+      h << std::to_string(c.parts[pi].feasible) << "</td></tr>\n";
     }
     h << "</table>\n";
   }

@@ -33,6 +33,7 @@ CREATE TABLE IF NOT EXISTS poses(
   part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
   check_id INTEGER NOT NULL, s1 REAL, s2 REAL, s3 REAL, f1 INTEGER, f2 INTEGER, f3 INTEGER, h REAL,
   q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, contacts BLOB, finger INTEGER,
+  f_req REAL, q_hold REAL,
   PRIMARY KEY(part_id, d_q, theta_q, y_q)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS runs(
   id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
@@ -57,6 +58,15 @@ UPDATE meta SET value='2' WHERE key='schema_version';
 const char* kMigrate2To3 = R"sql(
 ALTER TABLE poses ADD COLUMN finger INTEGER;
 UPDATE meta SET value='3' WHERE key='schema_version';
+)sql";
+
+// Schema 3 → 4 added the hold check's F_req and Q_hold (method physical, SPEC §11.3); older
+// rows never ran it (paper rows never do; older physical rows are keyed apart, design/run.cpp),
+// so NULL is their value.
+const char* kMigrate3To4 = R"sql(
+ALTER TABLE poses ADD COLUMN f_req REAL;
+ALTER TABLE poses ADD COLUMN q_hold REAL;
+UPDATE meta SET value='4' WHERE key='schema_version';
 )sql";
 
 class Stmt {
@@ -165,9 +175,10 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
           found = -1;
         }
       }
-      if (found == 1 || found == 2) {
+      if (found >= 1 && found <= 3) {
         if (found == 1) im.exec(kMigrate1To2);
-        im.exec(kMigrate2To3);
+        if (found <= 2) im.exec(kMigrate2To3);
+        im.exec(kMigrate3To4);
         s->migrated_from_ = found;
         found = kSchemaVersion;
       }
@@ -237,8 +248,8 @@ std::optional<PartRecord> ResultsStore::part(std::int64_t id) const {
 
 namespace {
 constexpr const char* kRowColumns =
-    "SELECT d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, contacts, finger "
-    "FROM poses ";
+    "SELECT d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, contacts, finger, "
+    "f_req, q_hold FROM poses ";
 }  // namespace
 
 namespace {
@@ -277,6 +288,10 @@ std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
       r.has_contacts = true;
     }
     if (!q.is_null(18)) r.finger = static_cast<std::uint8_t>(q.i64(18));
+    if (!q.is_null(19)) {
+      r.m.f_req = q.f64(19);
+      r.m.q_hold = q.f64(20);
+    }
     out.push_back(r);
   }
   return out;
@@ -317,7 +332,8 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
   try {
     Stmt ins(im.db,
              "INSERT OR IGNORE INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, "
-             "q_com, q_r, q_v, q_net, v, contacts, finger) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+             "q_com, q_r, q_v, q_net, v, contacts, finger, f_req, q_hold) "
+             "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
              im.where);
     for (const PoseRow& r : rows) {
       ins.bind(1, id);
@@ -351,6 +367,11 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
         ins.bind_blob(19, v, sizeof v);
       }
       if (r.finger != 0) ins.bind(20, static_cast<std::int64_t>(r.finger));
+      // The hold check ran (physical, from check hold on): F_req > 0 for a part of positive mass.
+      if (r.m.f_req > 0) {
+        ins.bind(21, r.m.f_req);
+        ins.bind(22, r.m.q_hold);
+      }
       ins.step(im.where);
       ins.reset();
     }

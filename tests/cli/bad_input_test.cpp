@@ -166,10 +166,10 @@ TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
   sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   expect_error(design(job("parts/rect.stl")),
-               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 3");
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 4");
 }
 
-// A store of an earlier schema (1: no attachments, no poses' finger column) is migrated with a
+// A store of an earlier schema (1: no attachments, no poses' finger, F_req, Q_hold) is migrated with a
 // warning and the run finishes, reusing its rows.
 TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   const auto first = design(job("parts/rect.stl"));
@@ -177,7 +177,8 @@ TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path("out/fingerforge.db").c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db,
-                         "ALTER TABLE poses DROP COLUMN finger; DROP TABLE attachments; "
+                         "ALTER TABLE poses DROP COLUMN finger; ALTER TABLE poses DROP COLUMN f_req; "
+                         "ALTER TABLE poses DROP COLUMN q_hold; DROP TABLE attachments; "
                          "UPDATE meta SET value='1' WHERE key='schema_version'",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
@@ -185,8 +186,8 @@ TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   const auto r = design(job("parts/rect.stl"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") +
-                       ": results store migrated from schema version 1 to 3 (added the attachments table and the "
-                       "poses' finger column; its runs and rows are kept)"),
+                       ": results store migrated from schema version 1 to 4 (added the attachments table, the "
+                       "poses' finger column and their F_req and Q_hold; its runs and rows are kept)"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;

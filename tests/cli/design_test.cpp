@@ -188,9 +188,10 @@ TEST(DemoCli, DemoJobRunsEndToEnd) {
     for (const auto& p : d["parts"]) {
       EXPECT_TRUE(p["feasible_count"].is_number_integer());
       std::size_t total = p["feasible_count"].get<std::size_t>();
-      // The default method's checks: the finger collision in place of the paper's check 3.
-      ASSERT_EQ(p["rejected"].size(), 5u);
-      for (const char* k : {"no_contact", "contact_feasibility", "finger_collision", "stroke", "force_closure"}) {
+      // The default method's checks: the finger collision in place of the paper's check 3, and
+      // the hold check after force closure.
+      ASSERT_EQ(p["rejected"].size(), 6u);
+      for (const char* k : {"no_contact", "contact_feasibility", "finger_collision", "stroke", "force_closure", "hold"}) {
         total += p["rejected"][k].get<std::size_t>();
       }
       EXPECT_EQ(total, 63u * 21u);

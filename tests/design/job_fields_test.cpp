@@ -43,7 +43,8 @@ Job perturbed_job() {
   Job job;
   auto f = [&]<class T>(const char*, T Job::*m, const FieldInfo&) { Perturb::apply(job.*m); };
   Job::sections(f);
-  job.quality.weights = {0.1, 0.2, 0.3, 0.4};  // they must still sum to 1
+  job.quality.weights = {0.1, 0.2, 0.3, 0.3, 0.1};  // they must still sum to 1
+  job.hold.load = 7.5;
   return job;
 }
 

@@ -18,7 +18,13 @@ namespace fs = std::filesystem;
 using test::read_bytes;
 
 // The plate and the puck (report_fixture.hpp), under the default method.
-Job plate_and_puck(const fs::path& dir, std::vector<double> d_f) { return test::plate_and_puck(dir, std::move(d_f), Method::physical); }
+// Without the hold check's test load: a 5 mm finger cannot hold the plate against 5 N at its
+// far corner (F_req > 70 N, SPEC §11.3), and these tests want feasible grasps on d_f = 5.
+Job plate_and_puck(const fs::path& dir, std::vector<double> d_f) {
+  Job job = test::plate_and_puck(dir, std::move(d_f), Method::physical);
+  job.hold.load = 0;
+  return job;
+}
 
 // The width in the PNG's IHDR chunk (bytes 16–19, big-endian).
 std::uint32_t png_width(const std::string& png) {

@@ -111,11 +111,12 @@ TEST(Sensitivity, EightVariantsForTheDefaultWeights) {
     const double moved = weight_value(v.weights, v.weight);
     EXPECT_NEAR(moved, 0.25 + v.delta, 1e-12);
     EXPECT_NEAR(v.weights.fc + v.weights.com + v.weights.r + v.weights.v, 1.0, 1e-12);
-    for (int j = 0; j < kNumWeights; ++j) {
+    for (int j = 0; j < 4; ++j) {
       if (j != v.weight) {
         EXPECT_NEAR(weight_value(v.weights, j), (1 - moved) / 3, 1e-12);
       }
     }
+    EXPECT_EQ(v.weights.hold, 0.0);  // no weight, so not moved and never rescaled into one
   }
 }
 

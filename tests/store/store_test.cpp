@@ -1,6 +1,8 @@
 // The results store: bitwise round trips, reuse, provenance, and clear refusals.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <sqlite3.h>
 
 #include "fingerforge/core/error.hpp"
@@ -111,7 +113,7 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
     (void)ResultsStore::open(dir / "old.db");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 3"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 4"), std::string::npos)
         << e.what();
   }
   ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
@@ -194,11 +196,16 @@ void write_old_store(const std::filesystem::path& path, int version) {
                            nullptr, nullptr),
               SQLITE_OK);
   }
+  if (version == 3) {  // version 3 added the poses' finger column
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE poses ADD COLUMN finger INTEGER; UPDATE meta SET value='3' WHERE key='schema_version'",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+  }
   sqlite3_close(db);
 }
 
-TEST(Store, MigratesSchemaOneAndTwoInPlace) {
-  for (const int version : {1, 2}) {
+TEST(Store, MigratesSchemaOneTwoAndThreeInPlace) {
+  for (const int version : {1, 2, 3}) {
     test::TempDir dir("ff-store");
     const auto path = dir / "old.db";
     write_old_store(path, version);
@@ -215,6 +222,7 @@ TEST(Store, MigratesSchemaOneAndTwoInPlace) {
       EXPECT_EQ(rows[0].h, 7.25);
       EXPECT_EQ(rows[0].s[0], -1.5);
       EXPECT_EQ(rows[0].finger, 0);
+      EXPECT_EQ(rows[0].m.f_req, 0.0);  // no hold check ran
       // New rows keep their finger.
       PoseRow r;
       r.d_q = 11000000;
@@ -224,6 +232,21 @@ TEST(Store, MigratesSchemaOneAndTwoInPlace) {
       r.finger = 2;
       s->insert(1, {r});
       EXPECT_EQ(s->rows(1, 11000000, 1, 1).at(0).finger, 2);
+      // … and their hold check's F_req and Q_hold (schema 4), ∞ included.
+      PoseRow h = r;
+      h.theta_q = 2;
+      h.check = Check::hold;
+      h.m.f_req = std::numeric_limits<double>::infinity();
+      PoseRow f = r;
+      f.theta_q = 3;
+      f.check = Check::feasible;
+      f.m.f_req = 12.5;
+      f.m.q_hold = 0.8214285714285714;
+      s->insert(1, {h, f});
+      EXPECT_EQ(s->rows(1, 11000000, 2, 2).at(0).m.f_req, std::numeric_limits<double>::infinity());
+      EXPECT_EQ(s->rows(1, 11000000, 2, 2).at(0).m.q_hold, 0.0);
+      EXPECT_EQ(s->rows(1, 11000000, 3, 3).at(0).m.f_req, 12.5);
+      EXPECT_EQ(s->rows(1, 11000000, 3, 3).at(0).m.q_hold, 0.8214285714285714);
       s->put_attachment(1, "x", "y");
       EXPECT_EQ(*s->attachment(1, "x"), "y");
       EXPECT_TRUE(s->integrity_ok());

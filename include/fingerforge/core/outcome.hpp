@@ -17,7 +17,8 @@
 namespace fingerforge {
 
 // The outcome of SPEC §4's checks; the first that fails rejects. `paper` applies 1, 2, 3, 4,
-// 5; `physical` replaces the finger-base check 3 by the finger collision of §11.2. The values
+// 5; `physical` replaces the finger-base check 3 by the finger collision of §11.2 and adds
+// the hold check of §11.3 after 5. The values
 // are stored (the poses' check column): never renumber, only append.
 enum class Check : std::uint8_t {
   feasible = 0,
@@ -27,8 +28,9 @@ enum class Check : std::uint8_t {
   stroke = 4,
   force_closure = 5,
   finger_collision = 6,
+  hold = 7,  // physical: F_req > gripper.force (SPEC §11.3)
 };
-inline constexpr int kNumChecks = 7;  // Check values 0 … kNumChecks − 1
+inline constexpr int kNumChecks = 8;  // Check values 0 … kNumChecks − 1
 // result.json's and the CSVs' key: "feasible", "no_contact", "contact_feasibility", …
 [[nodiscard]] const char* check_name(Check c);
 // The report's words: "feasible", "no contact", "contact feasibility", "finger-base collision", …
@@ -46,15 +48,20 @@ using RejectionCounts = std::array<std::size_t, kNumChecks>;
 // position in `order` (0 when none rejected anything).
 [[nodiscard]] std::size_t decisive_check(std::span<const Check> order, const RejectionCounts& rejected);
 
-// The four measures of a feasible grasp (SPEC §6) and their weighted sum.
+// The four measures of a feasible grasp (SPEC §6), physical's hold measure (§11.3) and
+// their weighted sum.
 struct Measures {
   double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0;
   double v = 0;                     // Π σ_i
+  // physical only (0 under paper): the least grip force per finger that holds the part against
+  // its weight and the test load (N; +∞ when none does), and Q_hold = clamp(1 − F_req / force, 0, 1).
+  // Set from the hold check on: for feasible poses and those the hold check rejected.
+  double f_req = 0, q_hold = 0;
 };
 
-// Q_net of a pose's four measures under the weights w (core/rules.hpp).
+// Q_net of a pose's measures under the weights w (core/rules.hpp).
 [[nodiscard]] inline double q_net(const QualityWeights& w, const Measures& m) {
-  return q_net(w, m.q_fc, m.q_com, m.q_r, m.q_v);
+  return q_net(w, m.q_fc, m.q_com, m.q_r, m.q_v, m.q_hold);
 }
 
 // One (part, design, pose): what the checks found and, when feasible, the measures.

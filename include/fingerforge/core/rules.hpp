@@ -47,10 +47,14 @@ struct Fnv1a64 {
   return f.h;
 }
 
-// Q_net = w_fc·Q_fc + w_com·Q_com + w_r·Q_r + w_v·Q_v (paper eq. 20, SPEC §6). The weights
-// are the job's, checked when the job is read (QualityWeights::validate); never rescaled.
-[[nodiscard]] inline double q_net(const QualityWeights& w, double q_fc, double q_com, double q_r, double q_v) {
-  return w.fc * q_fc + w.com * q_com + w.r * q_r + w.v * q_v;
+// Q_net = w_fc·Q_fc + w_com·Q_com + w_r·Q_r + w_v·Q_v (paper eq. 20, SPEC §6), + w_hold·Q_hold
+// under physical (SPEC §11.3). The weights are the job's, checked when the job is read
+// (QualityWeights::validate); never rescaled. With w_hold = 0 (always under paper) the hold
+// term is not added, so Q_net is the paper's sum to the last bit.
+[[nodiscard]] inline double q_net(const QualityWeights& w, double q_fc, double q_com, double q_r, double q_v,
+                                  double q_hold = 0.0) {
+  const double paper = w.fc * q_fc + w.com * q_com + w.r * q_r + w.v * q_v;
+  return w.hold == 0 ? paper : paper + w.hold * q_hold;
 }
 
 }  // namespace fingerforge

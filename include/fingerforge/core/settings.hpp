@@ -152,6 +152,9 @@ struct GripperSettings {
 
 struct QualityWeights {
   double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
+  // Of Q_hold (SPEC §11.3, method physical only; 0 under paper). Its default is set by the
+  // evidence of docs/validation.md (SPEC §11.5).
+  double hold = 0.0;
   template <class V>
   static void fields(V& v) {
     using S = QualityWeights;
@@ -159,8 +162,21 @@ struct QualityWeights {
     v("com", &S::com, {.unit = "weight", .doc = "of Q_com"});
     v("r", &S::r, {.unit = "weight", .doc = "of Q_r"});
     v("v", &S::v, {.unit = "weight", .doc = "of Q_v"});
+    v("hold", &S::hold, {.unit = "weight", .doc = "of Q_hold (method physical; 0 under paper)"});
   }
-  // ≥ 0 and summing to 1 within 1e-9 (SPEC §6); InputError naming the weights otherwise.
+  // ≥ 0 and summing to 1 within 1e-9 (SPEC §6, §11.3); InputError naming the weights otherwise.
+  void validate(const std::string& field) const;
+};
+
+// The hold check (SPEC §11.3, method physical): the test load the grip must hold besides the
+// part's weight, at the load point (the part's point horizontally farthest from the contacts).
+struct HoldSettings {
+  double load = 5.0;  // N along −z (the paper's §6.6 weight)
+  template <class V>
+  static void fields(V& v) {
+    using S = HoldSettings;
+    v("load", &S::load, {.unit = "N", .doc = "N along -z at the load point, besides the weight (method physical)"});
+  }
   void validate(const std::string& field) const;
 };
 

@@ -37,6 +37,7 @@ struct Job {
   GraspSpaceSettings grasp_space;
   FingerSettings finger;
   GripperSettings gripper;
+  HoldSettings hold;             // physical: the hold check's test load (SPEC §11.3)
   QualitySettings quality;
   BaselineSettings baseline;
   ReadOptions tessellation;      // CAD import defaults for every part
@@ -49,11 +50,12 @@ struct Job {
     v("grasp_space", &Job::grasp_space, {});
     v("finger", &Job::finger, {});
     v("gripper", &Job::gripper, {.null_is_default = true});
+    v("hold", &Job::hold, {.null_is_default = true});
     v("quality", &Job::quality, {});
     v("baseline", &Job::baseline, {});
   }
 
-  // Every setting, and the parts: unique names, 0 < µ ≤ kMaxFriction, 0 < mass ≤ kMaxPartMassG.
+  // Every setting (and quality.weights.hold = 0 under paper), and the parts: unique names, 0 < µ ≤ kMaxFriction, 0 < mass ≤ kMaxPartMassG.
   void validate() const;
 };
 

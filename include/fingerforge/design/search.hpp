@@ -19,6 +19,7 @@
 #include "fingerforge/core/finger_shape.hpp"
 #include "fingerforge/core/grasp_pose.hpp"
 #include "fingerforge/design/job.hpp"
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
 
 namespace fingerforge {
@@ -49,6 +50,9 @@ struct PreparedPart {
   SectionIndex section_index;       // over `section`: single queries at arbitrary θ (Q_r)
   PointBand band;                   // point clouds: the points within r_pc of the plane
   SweepIndex sweep;                 // physical: the part over the fingers' height band (§11.2)
+  // physical: the candidates for the hold check's load point (§11.3), over the mesh's vertices
+  // or the cloud's points. Shared: immutable once built.
+  std::shared_ptr<const grasp::LoadPointIndex> load_points;
   [[nodiscard]] bool is_cloud() const { return part.is_point_cloud; }
   // Outward normal of a hit face (mesh) or point (cloud).
   [[nodiscard]] Vec3 n_out(std::uint32_t id) const;
@@ -71,9 +75,14 @@ struct PreparedPart {
 // one θ's line hits, kept between calls so that a θ allocates nothing once the first has run;
 // and the counts the run's SearchStats sum.
 struct SearchWorkspace {
-  explicit SearchWorkspace(grasp::LpBackend backend = grasp::LpBackend::in_house) : quality(backend) {}
-  explicit SearchWorkspace(grasp::QualityWorkspace q) : quality(std::move(q)) {}
+  explicit SearchWorkspace(grasp::LpBackend backend = grasp::LpBackend::in_house)
+      : quality(backend), hold(grasp::make_hold_solver(backend)) {}
+  explicit SearchWorkspace(grasp::QualityWorkspace q)
+      : quality(std::move(q)), hold(grasp::make_hold_solver(quality.lp().backend())) {}
   grasp::QualityWorkspace quality;
+  std::unique_ptr<grasp::HoldSolver> hold;         // physical's hold LP (§11.3), the same backend
+  grasp::HoldRequest hold_request;                 // reused: its contacts keep their storage
+  grasp::HoldResult hold_result;
   std::unordered_map<double, LineHits> line_hits;  // lateral offset → hits, for the θ in hand
   std::vector<std::vector<PoseOutcome>> slab;       // evaluate_theta's out[design][y_o] for the loop
   std::uint64_t lp_solves = 0;
@@ -87,6 +96,14 @@ struct SearchWorkspace {
 // (θ, lateral offset) and are shared across poses and designs.
 void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t theta_index,
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
+
+// F_req of a pose that passed checks 1–5 (SPEC §11.3): the least grip force per finger that
+// holds the part against its weight and the job's test load at the load point, with the
+// contacts on their fingers (CP1 on finger 1, CP2 and CP3 on finger 2). +∞ when no force holds
+// (or the LP ended in numerical trouble, counted in ws.lp_numerical_trouble). Needs
+// part.load_points (prepare_part builds it under physical).
+[[nodiscard]] double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g,
+                                const grasp::ContactSet& contacts, SearchWorkspace& ws);
 
 // Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream.
 [[nodiscard]] double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose,

@@ -18,8 +18,9 @@
 
 namespace fingerforge {
 
-inline constexpr int kNumWeights = 4;
-// "fc", "com", "r", "v": the job keys quality.weights.* in Q_net's order.
+inline constexpr int kNumWeights = 5;  // fc, com, r, v and physical's hold
+// "fc", "com", "r", "v", "hold": the job keys quality.weights.* in Q_net's order. hold is moved
+// only when the search gave it weight.
 [[nodiscard]] const char* weight_key(int weight);
 [[nodiscard]] double weight_value(const QualityWeights& w, int weight);
 
@@ -31,7 +32,7 @@ struct SensitivityGrasp {
 };
 
 struct WeightVariant {
-  int weight = 0;                       // 0 fc, 1 com, 2 r, 3 v: the weight that moved
+  int weight = 0;                       // 0 fc, 1 com, 2 r, 3 v, 4 hold: the weight that moved
   double delta = 0.0;                   // +step or −step
   QualityWeights weights;               // all four after the move and the rescale
   // Per design (job order): FS under these weights, nullopt where the design is not

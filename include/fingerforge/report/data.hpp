@@ -27,6 +27,7 @@ struct GraspRecord {
   std::optional<double> epsilon;                      // ε (best grasps only)
   double m_g = 0;                                     // N·mm
   std::array<Contact, 3> contacts{};                  // frame O, inward unit normals
+  std::optional<double> f_req, q_hold;                // physical: the hold check (N; SPEC §11.3)
 };
 
 struct PartDesignRecord {

@@ -19,7 +19,7 @@ namespace fingerforge::store {
 // 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). 3: + the
 // poses' finger (the finger of a finger-collision depth, SPEC §11.2). A version-1 or -2 store
 // is migrated in place when opened (migrated_from() tells); other versions are refused.
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 
