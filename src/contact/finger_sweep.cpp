@@ -112,6 +112,25 @@ SweepExtent OrientedSweep::extent(double lo, double hi) const {
   return e;
 }
 
+SweepExtent sweep_extent(const SweepIndex& index, double theta, double lo, double hi) {
+  const double c = std::cos(theta), sn = std::sin(theta);
+  SweepExtent e;
+  const double slack = 1e-9;  // as OrientedSweep::extent's bound
+  double l[8], x[8];
+  for (const SweepIndex::Polygon& p : index.polygons_) {
+    const double lc = -sn * p.centre.x() + c * p.centre.y();
+    if (lc + p.radius + slack < lo || lc - p.radius - slack > hi) continue;
+    // A triangle clipped to the height band has at most 5 vertices.
+    for (std::uint32_t i = 0; i < p.count; ++i) {
+      const Vec2& v = index.xy_[p.first + i];
+      l[i] = -sn * v.x() + c * v.y();
+      x[i] = c * v.x() + sn * v.y();
+    }
+    clip_extent(l, x, p.count, lo, hi, e);
+  }
+  return e;
+}
+
 SweepExtent sweep_extent_reference(const SweepIndex& index, double theta, double lo, double hi) {
   const double c = std::cos(theta), s = std::sin(theta);
   SweepExtent e;

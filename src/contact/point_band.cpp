@@ -81,4 +81,14 @@ LineHits band_hits(const PointBand& band, double theta, double l) {
   });
 }
 
+std::optional<double> band_max_s_in_open_strip(const PointBand& band, double theta, double lo, double hi) {
+  const double c = std::cos(theta), sn = std::sin(theta);
+  std::optional<double> best;
+  for (const BandPoint& bp : band.points) {
+    const Projected p = project(bp, c, sn);
+    if (p.l > lo && p.l < hi) best = best ? std::max(*best, p.s) : p.s;
+  }
+  return best;
+}
+
 }  // namespace fingerforge

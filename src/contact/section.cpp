@@ -99,6 +99,29 @@ bool s_at(const Projected& g, double l, double& out) {
   return true;
 }
 
+// The sup of s over the segments' points whose lateral offset lies in the open strip
+// (lo, hi), one segment at a time: the same arithmetic for the sorted and the indexed queries.
+struct StripSup {
+  double best = -INFINITY;
+  bool any = false;
+  void add(const Projected& g, double lo_l, double hi_l) {
+    if (!(g.l1 > lo_l && g.l0 < hi_l)) return;
+    any = true;
+    if (g.l0 == g.l1) {
+      best = std::max({best, g.s0, g.s1});
+      return;
+    }
+    // s is linear in l: its sup over the clipped piece is at one of the clip ends.
+    const double a = std::max(g.l0, lo_l);
+    const double b = std::min(g.l1, hi_l);
+    const double k = (g.s1 - g.s0) / (g.l1 - g.l0);
+    const double sa = a == g.l0 ? g.s0 : g.s0 + k * (a - g.l0);
+    const double sb = b == g.l1 ? g.s1 : g.s0 + k * (b - g.l0);
+    best = std::max({best, sa, sb});
+  }
+  [[nodiscard]] std::optional<double> value() const { return any ? std::optional<double>(best) : std::nullopt; }
+};
+
 }  // namespace
 
 OrientedSection::OrientedSection(const Section& section, double theta)
@@ -250,26 +273,35 @@ std::optional<double> OrientedSection::max_s_in_open_strip(double lo_l, double h
   auto first = std::lower_bound(segs_.begin(), segs_.end(), lo_l - max_len_,
                                 [](const Seg& s, double v) { return s.l0 < v; });
   auto last = std::lower_bound(first, segs_.end(), hi_l, [](const Seg& s, double v) { return s.l0 < v; });
-  double best = -INFINITY;
-  bool any = false;
-  for (auto it = first; it != last; ++it) {
-    const Seg& g = *it;
-    if (!(g.l1 > lo_l && g.l0 < hi_l)) continue;
-    any = true;
-    if (g.l0 == g.l1) {
-      best = std::max({best, g.s0, g.s1});
+  StripSup sup;
+  for (auto it = first; it != last; ++it) sup.add({it->l0, it->l1, it->s0, it->s1, it->n_dot_x}, lo_l, hi_l);
+  return sup.value();
+}
+
+std::optional<double> SectionIndex::max_s_in_open_strip(double theta, double lo_l, double hi_l) const {
+  if (!(hi_l > lo_l) || section_ == nullptr || nodes_.empty()) return std::nullopt;
+  const double c = std::cos(theta), sn = std::sin(theta);
+  StripSup sup;
+  std::uint32_t stack[64];
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    // The box's lateral range, as in hits(): skip it when it misses the strip.
+    const double a = -node.lo.x() * sn, b = -node.hi.x() * sn;
+    const double e = node.lo.y() * c, f = node.hi.y() * c;
+    if (hi_l < std::min(a, b) + std::min(e, f) - margin_ || lo_l > std::max(a, b) + std::max(e, f) + margin_) continue;
+    if (node.count == 0) {
+      FF_ASSERT(top + 2 <= 64, "section index deeper than its bound");
+      stack[top++] = node.first;
+      stack[top++] = node.first + 1;
       continue;
     }
-    // s is linear in l: its sup over the clipped piece is at one of the clip ends.
-    const double a = std::max(g.l0, lo_l);
-    const double b = std::min(g.l1, hi_l);
-    const double k = (g.s1 - g.s0) / (g.l1 - g.l0);
-    const double sa = a == g.l0 ? g.s0 : g.s0 + k * (a - g.l0);
-    const double sb = b == g.l1 ? g.s1 : g.s0 + k * (b - g.l0);
-    best = std::max({best, sa, sb});
+    for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+      sup.add(project(section_->segments[order_[k]], c, sn), lo_l, hi_l);
+    }
   }
-  if (!any) return std::nullopt;
-  return best;
+  return sup.value();
 }
 
 }  // namespace fingerforge

@@ -158,6 +158,8 @@ void RobustnessSettings::validate(const std::string& field) const {
   require_non_negative(sigma_y, field + ".sigma_y", "a standard deviation in mm");
   require_finite(alpha, field + ".alpha");
   if (alpha < 0 || alpha > 1) throw InputError(field + ".alpha: expected a threshold in [0, 1], found " + num(alpha));
+  // contact_check: true, false or unset are all valid under either method (the readers refuse
+  // anything else by its kind).
 }
 
 void QualitySettings::validate(const std::string& field) const {

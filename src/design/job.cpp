@@ -268,6 +268,16 @@ class Reader {
   void value(const YAML::Node& n, const std::string& field, std::optional<double>& v, const FieldInfo& info) const {
     v = optional_number(n, field, info.unit);
   }
+  void value(const YAML::Node& n, const std::string& field, std::optional<bool>& v, const FieldInfo&) const {
+    if (n.IsNull()) {
+      v.reset();
+      return;
+    }
+    if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false")) {
+      fail(n, field, "expected true, false or null (the method's default), found " + kind(n));
+    }
+    v = n.Scalar() == "true";
+  }
   void value(const YAML::Node& n, const std::string& field, int& v, const FieldInfo& info) const {
     const long long k = integer(n, field);
     if (k < info.min || k > info.max) {
@@ -456,7 +466,9 @@ gripper:
                                             # (the Franka Hand's stroke), no stroke check under paper
 quality:
   weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
-  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}
+  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4,
+               contact_check: null}         # perturbed poses must pass checks 1, 2, 3|11.2, 4 too
+                                            # (SPEC §11.4); null: true under physical, false under paper
   seed: 0
   gravity: 9.81                             # m/s^2, for M_G
 baseline:                                   # the Ferrari-Canny epsilon comparison

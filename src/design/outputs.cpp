@@ -37,7 +37,8 @@ std::string csv_text(const std::string& s) {
   return out + "\"";
 }
 
-json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
+json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps,
+                const std::optional<QrVariants>& q_r) {
   const SearchResult& r = run.result;
   const PoseOutcome o = r.outcomes.at(pi, di, k);
   const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
@@ -48,6 +49,8 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
          {"q_r", o.m.q_r},      {"q_v", o.m.q_v},     {"q_net", o.m.q_net}, {"v", o.m.v},
          {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
   j["epsilon"] = eps ? json(*eps) : json(nullptr);
+  // Q_r both ways (SPEC §6 and §11.4); "q_r" is the one in Q_net.
+  if (q_r) j["q_r_variants"] = {{"lines", q_r->lines}, {"contact_check", q_r->contact_check}};
   j["m_g"] = grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity);
   return j;
 }
@@ -93,8 +96,8 @@ json result_json(const DesignRun& run) {
       json rej;
       for (const Check c : method_checks(run.job.method)) rej[check_name(c)] = at(s.rejected, c);
       e["rejected"] = rej;
-      e["best"] = s.best ? grasp_json(run, pi, di, *s.best, s.best_epsilon) : json(nullptr);
-      e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt) : json(nullptr);
+      e["best"] = s.best ? grasp_json(run, pi, di, *s.best, s.best_epsilon, s.best_q_r) : json(nullptr);
+      e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt, s.worst_q_r) : json(nullptr);
       dp.push_back(e);
     }
     json d{{"d_f", ds.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};

@@ -61,11 +61,12 @@ json job_settings_json(const Job& job) {
   json j;
   auto section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) { j[name] = fields_to_json(job.*m); };
   Job::sections(section);
-  // The values in force: the standard grasp's spacing, and under physical an unset opening
-  // bound is the Franka Hand's stroke.
+  // The values in force: the standard grasp's spacing, under physical an unset opening
+  // bound is the Franka Hand's stroke, and an unset contact_check is the method's (SPEC §11.4).
   j["finger"]["d_f_max"] = job.finger.effective_d_f_max();
   j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
                              {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
+  j["quality"]["robustness"]["contact_check"] = job.quality.robustness.effective_contact_check(job.method);
   j["method"] = method_name(job.method);
   j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
                        {"angular_deflection", job.tessellation.angular_deflection_rad}};
@@ -127,6 +128,9 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
     f.f64(job.finger.shape.base_length);
     f.f64(job.finger.shape.tip_height);
   }
+  // SPEC §11.4 changes Q_r, so rows of one value are never reused for the other; off (paper's
+  // default, and every row stored before the setting existed) keeps the keys it always had.
+  if (job.quality.robustness.effective_contact_check(job.method)) f.str("robustness.contact_check");
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   // A second, differently seeded pass halves the chance of a collision again.

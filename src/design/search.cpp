@@ -182,32 +182,116 @@ grasp::ContactSet contacts_of(const PreparedPart& part, const Vec3& x_g, const V
 
 }  // namespace
 
+namespace {
+
+// What SPEC §4's checks 1–4 of a pose take from the job, read once.
+struct PoseChecks {
+  explicit PoseChecks(const Job& job)
+      : tau(job.finger.contact_tolerance),
+        half_plate(job.finger.shape.base_length / 2.0),
+        open_min(job.gripper.effective_opening_min(job.method)),
+        open_max(job.gripper.effective_opening_max(job.method)),
+        physical(job.method == Method::physical) {}
+  double tau;                             // mm (§5.1)
+  double half_plate;                      // mm, half the plate's base_length (§11.2)
+  std::optional<double> open_min, open_max;  // mm, the stroke (check 4), when set
+  bool physical;                          // §11.2's finger collision in place of check 3
+};
+
+// SPEC §4's checks 1–4 of one pose, in order (under physical §11.2's finger collision in place
+// of check 3): the first that fails, or Check::feasible when all pass (force closure, check 5,
+// is the caller's). The pose's geometry comes from three callables: hits(l), the LineHits of
+// the tip line at lateral offset l; strip(lo, hi), the sup of s over the section in the open
+// strip (check 3); plate(), the part's SweepExtent in the pose's plate region (§11.2). `h` gets
+// the three contacts' hits (CP1, CP2, CP3) and `o` the s, faces, h and finger found on the way.
+// With `only_contact`, check 1 alone (Q_r's perturbed poses without §11.4, SPEC §6).
+template <class Hits, class Strip, class Plate>
+Check pose_checks(const PoseChecks& pc, const FingerShape& shape, const std::array<double, 3>& lateral,
+                  const Hits& hits, const Strip& strip, const Plate& plate, bool only_contact,
+                  std::array<LineHit, 3>& h, PoseOutcome& o) {
+  // Copies, one after the other: a cache behind hits() may rehash between the calls.
+  h[0] = hits(lateral[0]).first;
+  h[1] = hits(lateral[1]).last;
+  h[2] = hits(lateral[2]).last;
+  // 1. Contact: all three lines hit the part.
+  if (!h[0].hit || !h[1].hit || !h[2].hit) return Check::no_contact;
+  o.s = {h[0].s, h[1].s, h[2].s};
+  o.face = {h[0].face, h[1].face, h[2].face};
+  if (only_contact) return Check::feasible;
+  // 2. Contact feasibility (§5.1): both tips of finger 2 touch.
+  if (!(std::abs(h[1].s - h[2].s) <= pc.tau + kLengthSlack)) return Check::contact_feasibility;
+  const double s_tips = std::max(h[1].s, h[2].s);
+  if (!pc.physical) {
+    // 3. Finger-base collision (§5.2), exact on the section: the open strip between finger 2's tips.
+    const std::optional<double> sup = strip(std::min(lateral[1], lateral[2]), std::max(lateral[1], lateral[2]));
+    o.h = sup ? *sup - s_tips : 0.0;
+    if (!(o.h <= shape.tip_depth + kLengthSlack)) return Check::base_collision;
+  } else {
+    // 3'. Finger collision over both plates, swept along the closing direction (§11.2).
+    const SweepExtent& e = plate();
+    const double h_1 = e.any ? h[0].s - e.min_s : 0.0;   // u_1 = −x_g, a_1 = −s_1
+    const double h_2 = e.any ? e.max_s - s_tips : 0.0;   // u_2 = +x_g, a_2 = max(s_2, s_3)
+    o.finger = h_2 > h_1 ? 2 : 1;
+    o.h = std::max(h_1, h_2);
+    if (!(o.h <= shape.tip_depth + kLengthSlack)) return Check::finger_collision;
+  }
+  // 4. Gripper stroke (when the job names the opening range; always under physical).
+  const double opening = s_tips - h[0].s;
+  if ((pc.open_min && opening < *pc.open_min - kLengthSlack) || (pc.open_max && opening > *pc.open_max + kLengthSlack)) {
+    return Check::stroke;
+  }
+  return Check::feasible;
+}
+
+// 5. Force closure (§3.2.2) of three contacts: the LP solved, rank(G) = 6 and d* > 1e-9. `qr`
+// holds the measures; the workspace counts the solve (and its numerical trouble).
+bool force_closure(const PreparedPart& part, SearchWorkspace& ws, const grasp::ContactSet& contacts,
+                   grasp::QualityResult& qr) {
+  grasp::QualityRequest req;
+  req.contacts = contacts;
+  ++ws.lp_solves;
+  const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
+  if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
+  return st == grasp::LpStatus::optimal && qr.rank() == 6 && qr.force_closure();
+}
+
+}  // namespace
+
 double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
                   SearchWorkspace& ws) {
+  return robustness(part, job, pose, shape, ws, job.quality.robustness.effective_contact_check(job.method));
+}
+
+double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
+                  SearchWorkspace& ws, bool contact_check) {
   const RobustnessSettings& rs = job.quality.robustness;
+  const PoseChecks pc(job);
   const std::uint64_t key = pose_key(job.quality.seed, part.part_key, pose.theta, pose.y_o);
   int successes = 0;
   grasp::QualityResult qr;
+  std::array<LineHit, 3> h;
   for (int j = 0; j < rs.samples; ++j) {
     const PoseDraw d = pose_draw(key, static_cast<std::uint64_t>(j), rs.sigma_theta, rs.sigma_y);
     const GraspPose g{pose.theta + d.d_theta, pose.y_o + d.d_y};
     const std::array<double, 3> lateral = tip_laterals(g, shape);
-    auto query = [&](double l) {
+    // Single queries at the perturbed θ, bitwise those of the grid's oriented views.
+    auto hits = [&](double l) {
+      ++ws.line_queries;
       return part.is_cloud() ? band_hits(part.band, g.theta, l) : part.section_index.hits(g.theta, l);
     };
-    const LineHits a = query(lateral[0]);
-    const LineHits b = query(lateral[1]);
-    const LineHits c = query(lateral[2]);
-    ws.line_queries += 3;
-    if (!a.first.hit || !b.last.hit || !c.last.hit) continue;  // checks 2–4 are skipped (SPEC §6)
-    const LineHit* h[3] = {&a.first, &b.last, &c.last};
-    grasp::QualityRequest req;
-    req.contacts = contacts_of(part, g.x_g(), g.y_g(), lateral.data(), h);
-    ++ws.lp_solves;
-    const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
-    if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
-    if (st != grasp::LpStatus::optimal) continue;
-    if (qr.rank() == 6 && qr.force_closure() && qr.q_fc >= rs.alpha - 1e-9) ++successes;
+    auto strip = [&](double lo, double hi) {
+      return part.is_cloud() ? band_max_s_in_open_strip(part.band, g.theta, lo, hi)
+                             : part.section_index.max_s_in_open_strip(g.theta, lo, hi);
+    };
+    auto plate = [&] { return sweep_extent(part.sweep, g.theta, g.y_o - pc.half_plate, g.y_o + pc.half_plate); };
+    // Without §11.4 only the contacts are taken again (checks 2–4 are skipped, SPEC §6).
+    PoseOutcome o;
+    if (pose_checks(pc, shape, lateral, hits, strip, plate, !contact_check, h, o) != Check::feasible) continue;
+    const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
+    if (force_closure(part, ws, contacts_of(part, g.x_g(), g.y_g(), lateral.data(), hp), qr) &&
+        qr.q_fc >= rs.alpha - 1e-9) {
+      ++successes;
+    }
   }
   return static_cast<double>(successes) / rs.samples;
 }
@@ -222,13 +306,10 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
   const FingerSettings& finger = job.finger;
   const QualityWeights& w = job.quality.weights;
-  const std::optional<double> open_min = job.gripper.effective_opening_min(job.method);
-  const std::optional<double> open_max = job.gripper.effective_opening_max(job.method);
-  const bool physical = job.method == Method::physical;
+  const PoseChecks pc(job);
   // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
   std::optional<OrientedSweep> sweep;
-  std::vector<std::optional<SweepExtent>> plate(physical ? grid.y_o.size() : 0);
-  const double half_plate = finger.shape.base_length / 2.0;
+  std::vector<std::optional<SweepExtent>> plate(pc.physical ? grid.y_o.size() : 0);
   std::unordered_map<double, LineHits>& cache = ws.line_hits;  // this θ's: cleared, its buckets kept
   cache.clear();
   cache.reserve(grid.y_o.size() * (1 + 2 * finger.d_f.size()));
@@ -238,8 +319,10 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
     ++ws.line_queries;
     return cache.emplace(l, os.hits(l)).first->second;
   };
+  auto strip = [&](double lo, double hi) { return os.max_s_in_open_strip(lo, hi); };
   out.resize(finger.d_f.size());
   grasp::QualityResult qr;
+  std::array<LineHit, 3> h;
   for (std::size_t di = 0; di < finger.d_f.size(); ++di) {
     const FingerShape shape = finger_shape(finger, finger.d_f[di]);
     out[di].assign(grid.y_o.size(), PoseOutcome{});
@@ -248,61 +331,17 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
       PoseOutcome& o = out[di][yi];
       const GraspPose pose{theta, y};
       const std::array<double, 3> lateral = tip_laterals(pose, shape);
-      // Copies: the cache may rehash while the three are looked up.
-      const LineHit h1 = hits(lateral[0]).first;
-      const LineHit h2 = hits(lateral[1]).last;
-      const LineHit h3 = hits(lateral[2]).last;
-      // 1. Contact: all three lines hit the part.
-      if (!h1.hit || !h2.hit || !h3.hit) {
-        o.check = Check::no_contact;
-        continue;
-      }
-      o.s = {h1.s, h2.s, h3.s};
-      o.face = {h1.face, h2.face, h3.face};
-      // 2. Contact feasibility (§5.1): both tips of finger 2 touch.
-      if (!(std::abs(h2.s - h3.s) <= finger.contact_tolerance + kLengthSlack)) {
-        o.check = Check::contact_feasibility;
-        continue;
-      }
-      const double s_tips = std::max(h2.s, h3.s);
-      if (!physical) {
-        // 3. Finger-base collision (§5.2), exact on the section.
-        // The open strip between finger 2's tips.
-        const std::optional<double> sup =
-            os.max_s_in_open_strip(std::min(lateral[1], lateral[2]), std::max(lateral[1], lateral[2]));
-        o.h = sup ? *sup - s_tips : 0.0;
-        if (!(o.h <= shape.tip_depth + kLengthSlack)) {
-          o.check = Check::base_collision;
-          continue;
-        }
-      } else {
-        // 3'. Finger collision over both plates, swept along the closing direction (§11.2).
+      auto plate_of = [&]() -> const SweepExtent& {
         if (!sweep) sweep.emplace(part.sweep, theta);
-        if (!plate[yi]) plate[yi] = sweep->extent(y - half_plate, y + half_plate);
-        const SweepExtent& e = *plate[yi];
-        const double h_1 = e.any ? h1.s - e.min_s : 0.0;  // u_1 = −x_g, a_1 = −s_1
-        const double h_2 = e.any ? e.max_s - s_tips : 0.0;  // u_2 = +x_g, a_2 = max(s_2, s_3)
-        o.finger = h_2 > h_1 ? 2 : 1;
-        o.h = std::max(h_1, h_2);
-        if (!(o.h <= shape.tip_depth + kLengthSlack)) {
-          o.check = Check::finger_collision;
-          continue;
-        }
-      }
-      // 4. Gripper stroke (when the job names the opening range; always under physical).
-      const double opening = s_tips - h1.s;
-      if ((open_min && opening < *open_min - kLengthSlack) || (open_max && opening > *open_max + kLengthSlack)) {
-        o.check = Check::stroke;
-        continue;
-      }
+        if (!plate[yi]) plate[yi] = sweep->extent(y - pc.half_plate, y + pc.half_plate);
+        return *plate[yi];
+      };
+      // Checks 1–4.
+      o.check = pose_checks(pc, shape, lateral, hits, strip, plate_of, false, h, o);
+      if (o.check != Check::feasible) continue;
       // 5. Force closure (§3.2.2).
-      const LineHit* h[3] = {&h1, &h2, &h3};
-      grasp::QualityRequest req;
-      req.contacts = contacts_of(part, x_g, y_g, lateral.data(), h);
-      ++ws.lp_solves;
-      const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
-      if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
-      if (st != grasp::LpStatus::optimal || qr.rank() != 6 || !qr.force_closure()) {
+      const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
+      if (!force_closure(part, ws, contacts_of(part, x_g, y_g, lateral.data(), hp), qr)) {
         o.check = Check::force_closure;
         continue;
       }
@@ -449,6 +488,35 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
   });
 }
 
+// Both Q_r variants of every design's best and worst grasps (QrVariants): the job's is the
+// stored one, the other is computed here, in parallel, one slot each.
+void reported_q_r_variants(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r,
+                           grasp::LpBackend lp) {
+  const PoseGrid& g = r.grid;
+  const bool used = job.quality.robustness.effective_contact_check(job.method);
+  struct Slot {
+    std::size_t di, pi, pose;
+    std::optional<QrVariants>* out;
+  };
+  std::vector<Slot> slots;
+  for (std::size_t di = 0; di < r.summaries.size(); ++di) {
+    for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+      PartDesignSummary& s = r.summaries[di].parts[pi];
+      if (s.best) slots.push_back({di, pi, *s.best, &s.best_q_r});
+      if (s.worst) slots.push_back({di, pi, *s.worst, &s.worst_q_r});
+    }
+  }
+  std::vector<FingerShape> shapes;
+  for (const double d_f : r.designs) shapes.push_back(finger_shape(job.finger, d_f));
+  tbb::enumerable_thread_specific<SearchWorkspace> tws([lp] { return SearchWorkspace(lp); });
+  tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t i) {
+    const Slot& sl = slots[i];
+    const double stored = r.outcomes.at(sl.pi, sl.di, sl.pose).m.q_r;
+    const double other = robustness(parts[sl.pi], job, pose_of(g, sl.pose), shapes[sl.di], tws.local(), !used);
+    *sl.out = used ? QrVariants{other, stored} : QrVariants{stored, other};
+  });
+}
+
 // The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
 void choose_design(SearchResult& r) {
   r.chosen.reset();
@@ -536,6 +604,7 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
 void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
   summarize_designs(parts, job, r);
   best_epsilons(parts, job, r, lp);
+  reported_q_r_variants(parts, job, r, lp);
   choose_design(r);
   compare_chosen(parts, job, r, lp);
 }

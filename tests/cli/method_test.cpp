@@ -4,10 +4,11 @@
 //
 // The checksums below were taken with the fingerforge of 69237a6 (before `method`) on the
 // same jobs: FNV-1a 64 of each CSV table, and of result.json's tables (designs, chosen,
-// comparison, sensitivity, grid) dumped compactly. Two things are left out of the JSON on
-// purpose: the provenance and settings blocks (the settings now name the method), and the
+// comparison, sensitivity, grid) dumped compactly. Three things are left out of the JSON on
+// purpose: the provenance and settings blocks (the settings now name the method), the
 // `why_infeasible` / `why_none` texts, which name the decisive check since issue 13 (they
-// used to name the most common rejection).
+// used to name the most common rejection), and the best and worst grasps' `q_r_variants`
+// (issue 15: Q_r with and without SPEC §11.4's contact check; their `q_r` is kept).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -34,7 +35,14 @@ std::string table_checksums(const fs::path& out) {
   json j = json::parse(test::read_text(out / "result.json"));
   json t;
   for (const char* k : {"designs", "chosen", "comparison", "sensitivity", "grid"}) t[k] = j[k];
-  for (auto& d : t["designs"]) d.erase("why_infeasible");
+  for (auto& d : t["designs"]) {
+    d.erase("why_infeasible");
+    for (auto& p : d["parts"]) {
+      for (const char* g : {"best", "worst"}) {
+        if (p[g].is_object()) p[g].erase("q_r_variants");
+      }
+    }
+  }
   std::string s = "result.json=" + hex(fnv1a64(t.dump())) + "\n";
   for (const char* csv : {"feasible_counts.csv", "best_worst.csv", "fingertip_scores.csv", "chosen_grasps.csv",
                           "epsilon_comparison.csv"}) {

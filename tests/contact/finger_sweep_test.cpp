@@ -79,10 +79,15 @@ TEST(FingerSweep, ExactExtentBoundsAndMeetsDenseSamplesOnRandomMeshes) {
     const OrientedSweep o(idx, theta);
     const SweepExtent e = o.extent(lo, hi);
     const SweepExtent r = sweep_extent_reference(idx, theta, lo, hi);
+    // The single query at an arbitrary θ (Q_r's perturbed poses, SPEC §11.4) too.
+    const SweepExtent d = sweep_extent(idx, theta, lo, hi);
     ASSERT_EQ(e.any, r.any);
+    ASSERT_EQ(e.any, d.any);
     if (e.any) {
       EXPECT_EQ(e.min_s, r.min_s);
       EXPECT_EQ(e.max_s, r.max_s);
+      EXPECT_EQ(e.min_s, d.min_s);
+      EXPECT_EQ(e.max_s, d.max_s);
     }
     // Dense barycentric samples of every face: those in the region, and those in the region
     // grown by δ. Every point of a face is within (|b − a| + |c − a|)/n < δ of a sample, so

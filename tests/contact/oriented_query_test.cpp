@@ -21,6 +21,9 @@ struct SectionModel {
   Section section = cross_section(test::box_mesh(60, 40, 20, Vec3(-30, -20, -10)), 0.1);
   [[nodiscard]] OrientedSection oriented(double theta) const { return {section, theta}; }
   [[nodiscard]] LineHits direct(double theta, double l) const { return section_hits(section, theta, l); }
+  [[nodiscard]] std::optional<double> direct_strip(double theta, double lo, double hi) const {
+    return SectionIndex(section).max_s_in_open_strip(theta, lo, hi);
+  }
 };
 
 struct BandModel {
@@ -29,6 +32,9 @@ struct BandModel {
   PointBand band = point_band(test::box_walls(60, 40, 20, 0.25), 0.1, 0.5);
   [[nodiscard]] OrientedBand oriented(double theta) const { return {band, theta}; }
   [[nodiscard]] LineHits direct(double theta, double l) const { return band_hits(band, theta, l); }
+  [[nodiscard]] std::optional<double> direct_strip(double theta, double lo, double hi) const {
+    return band_max_s_in_open_strip(band, theta, lo, hi);
+  }
 };
 
 template <class Model>
@@ -102,6 +108,24 @@ TYPED_TEST(OrientedQuery, SortedQueryIsTheDirectOneBitForBit) {
     EXPECT_EQ(a.last.face, b.last.face);
   }
   EXPECT_GT(hits, 100);
+}
+
+// The single query at an arbitrary θ (Q_r's perturbed poses with SPEC §11.4's check 3) is the
+// sorted one, bit for bit, so that a perturbed pose on the grid is judged as the grid judges it.
+TYPED_TEST(OrientedQuery, OpenStripDirectQueryIsTheSortedOneBitForBit) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ut(0, 2 * M_PI), ul(-40, 40), uw(0, 30);
+  int found = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double theta = ut(rng), lo = ul(rng), hi = lo + (i % 50 == 0 ? 0.0 : uw(rng));
+    const std::optional<double> a = this->model.oriented(theta).max_s_in_open_strip(lo, hi);
+    const std::optional<double> b = this->model.direct_strip(theta, lo, hi);
+    ASSERT_EQ(a.has_value(), b.has_value()) << theta << " " << lo << " " << hi;
+    if (!a) continue;
+    ++found;
+    EXPECT_EQ(*a, *b);
+  }
+  EXPECT_GT(found, 100);
 }
 
 TYPED_TEST(OrientedQuery, OpenStripSupremumIsTheFarWall) {

@@ -122,6 +122,34 @@ TEST(Section, AgreesWithBruteForceOnRandomLines) {
   EXPECT_GT(st.vertex_lines, 1000);
 }
 
+TEST(Section, IndexedOpenStripIsTheSortedOneBitForBit) {
+  // SectionIndex's strip query (Q_r's perturbed poses, SPEC §11.4) on concave and tilted
+  // sections: the same supremum as OrientedSection's, bit for bit, and the same "none".
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> ut(0, 2 * M_PI), ul(-55, 55), uw(0, 40), uz(-12, 12);
+  int found = 0, none = 0;
+  for (int shape = 0; shape < 8; ++shape) {
+    TriangleMesh m = star_frustum(rng, 12 + 9 * shape, 15, 50, 30, 0.7 + 0.05 * shape);
+    if (shape % 2 == 1) rotate(m, (Eigen::AngleAxisd(0.3, Vec3(1, 2, 0).normalized())).toRotationMatrix());
+    const Section sec = cross_section(m, uz(rng));
+    const SectionIndex index(sec);
+    for (int i = 0; i < 300; ++i) {
+      const double theta = ut(rng), lo = ul(rng), hi = lo + uw(rng);
+      const std::optional<double> a = OrientedSection(sec, theta).max_s_in_open_strip(lo, hi);
+      const std::optional<double> b = index.max_s_in_open_strip(theta, lo, hi);
+      ASSERT_EQ(a.has_value(), b.has_value()) << shape << " " << theta << " " << lo << " " << hi;
+      if (!a) {
+        ++none;
+        continue;
+      }
+      ++found;
+      EXPECT_EQ(*a, *b);
+    }
+  }
+  EXPECT_GT(found, 1500);
+  EXPECT_GT(none, 50);
+}
+
 TEST(Section, BoxHitsAndEdgeRule) {
   const TriangleMesh box = test::box_mesh(60, 40, 20, Vec3(-30, -20, -10));
   const Section sec = cross_section(box, 0.0);

@@ -28,6 +28,7 @@ struct Perturb {
     auto f = [&]<class T>(const char*, T S::*m, const FieldInfo& info) {
       T& v = s.*m;
       if constexpr (Described<T>) apply(v);
+      else if constexpr (std::is_same_v<T, std::optional<bool>>) v = true;
       else if constexpr (IsOpt<T>::value) v = 1.25;
       else if constexpr (std::is_same_v<T, std::string>) v = info.choices.empty() ? v + "x" : info.choices.back();
       else if constexpr (std::is_same_v<T, std::vector<double>>) v = {7, 11};
@@ -122,6 +123,8 @@ void yaml_of(const S& s, int indent, std::string& out) {
         out += p + key + ":\n";
         yaml_of(v, indent + 2, out);
       }
+    } else if constexpr (std::is_same_v<T, std::optional<bool>>) {
+      out += p + key + ": " + (v ? (*v ? "true" : "false") : "null") + "\n";
     } else if constexpr (IsOpt<T>::value) {
       out += p + key + ": " + (v ? number_text(*v) : "null") + "\n";
     } else if constexpr (std::is_same_v<T, std::string>) {
@@ -181,14 +184,34 @@ TEST(JobFields, TheSettingsJsonOfTheDefaultsReadsBackAsTheDefaults) {
   Job back = from_settings_json(j);
   EXPECT_EQ(back.gripper.opening_min, 0.0);  // physical: the Franka Hand's stroke, stored
   EXPECT_EQ(back.gripper.opening_max, 80.0);
+  EXPECT_EQ(back.quality.robustness.contact_check, true);  // physical's default, stored (SPEC §11.4)
   back.gripper.opening_min = back.gripper.opening_max = std::nullopt;
+  back.quality.robustness.contact_check = std::nullopt;
   EXPECT_EQ(job_differences(job, back), std::vector<std::string>{});
+  // Under paper the value in force is false; an explicit value is kept under either method.
+  Job paper = job;
+  paper.method = Method::paper;
+  EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.robustness.contact_check, false);
+  paper.quality.robustness.contact_check = true;
+  EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.robustness.contact_check, true);
   // A run stored before a key existed reads it as the default; a key of the wrong kind is named.
   nlohmann::json old = j;
   old["finger"].erase("shape");
   old["quality"].erase("gravity");
-  const std::vector<std::string> opening = {"gripper.opening.min", "gripper.opening.max"};
+  const std::vector<std::string> opening = {"gripper.opening.min", "gripper.opening.max",
+                                            "quality.robustness.contact_check"};
   EXPECT_EQ(job_differences(job, from_settings_json(old)), opening);
+  // A store written before contact_check existed reads it as unset: the method's default.
+  nlohmann::json older = j;
+  older["quality"]["robustness"].erase("contact_check");
+  EXPECT_EQ(from_settings_json(older).quality.robustness.contact_check, std::nullopt);
+  older["quality"]["robustness"]["contact_check"] = 1;
+  try {
+    (void)from_settings_json(older);
+    ADD_FAILURE() << "a number contact_check was read";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "settings.quality.robustness.contact_check: expected true, false or null, found 1");
+  }
   old["finger"]["tip_depth"] = "deep";
   try {
     (void)from_settings_json(old);
@@ -206,6 +229,29 @@ TEST(JobFields, PrintedDefaultsNameEveryFieldAndParseBackToTheDefaults) {
   }
   const Job printed = parse_job(text, "defaults.yaml", "/d");
   EXPECT_EQ(job_differences(Job{}, printed), std::vector<std::string>{});
+}
+
+TEST(JobFields, ContactCheckIsTrueFalseOrNull) {
+  const std::string parts = "parts:\n  - name: a\n    file: a.stl\n    mass: 30\n";
+  for (const auto& [text, want] : {std::pair<const char*, std::optional<bool>>{"true", true}, {"false", false},
+                                   {"null", std::nullopt}, {"~", std::nullopt}}) {
+    const Job job = parse_job("quality: {robustness: {contact_check: " + std::string(text) + "}}\n" + parts, "job.yaml", "/j");
+    EXPECT_EQ(job.quality.robustness.contact_check, want) << text;
+  }
+  EXPECT_EQ(test::job_error("quality: {robustness: {contact_check: yes}}\n" + parts),
+            "job.yaml:1: quality.robustness.contact_check: expected true, false or null (the method's default), "
+            "found 'yes'");
+  EXPECT_EQ(test::job_error("quality: {robustness: {contact_check: [1]}}\n" + parts),
+            "job.yaml:1: quality.robustness.contact_check: expected true, false or null (the method's default), "
+            "found a list");
+  // The value in force: the method's default unless given, and a given value under either method.
+  RobustnessSettings r;
+  EXPECT_TRUE(r.effective_contact_check(Method::physical));
+  EXPECT_FALSE(r.effective_contact_check(Method::paper));
+  r.contact_check = true;
+  EXPECT_TRUE(r.effective_contact_check(Method::paper));
+  r.contact_check = false;
+  EXPECT_FALSE(r.effective_contact_check(Method::physical));
 }
 
 TEST(JobFields, UnknownKeysListTheFieldsInFileOrder) {

@@ -39,6 +39,7 @@ class SweepIndex {
  private:
   friend class OrientedSweep;
   friend SweepExtent sweep_extent_reference(const SweepIndex&, double, double, double);
+  friend SweepExtent sweep_extent(const SweepIndex&, double, double, double);
   struct Polygon {
     std::uint32_t first = 0, count = 0;  // into xy_: 1 vertex for a cloud point, 3 … 5 for a clipped triangle
     Vec2 centre = Vec2::Zero();          // of the vertices' box, and its half-diagonal:
@@ -61,6 +62,10 @@ class OrientedSweep {
   double c_, s_;
   std::vector<double> l_, x_;  // per vertex: lateral offset and position along x_g
 };
+
+// One query at an arbitrary θ (a perturbed pose of Q_r, SPEC §11.4): bitwise
+// OrientedSweep(index, theta).extent(l_lo, l_hi), turning only the polygons the band may meet.
+[[nodiscard]] SweepExtent sweep_extent(const SweepIndex& index, double theta, double l_lo, double l_hi);
 
 // The same extent by clipping every polygon with no precomputed rotation or bound: the
 // slow reference for tests.

@@ -56,5 +56,7 @@ class OrientedBand {
 
 // One query at an arbitrary θ by a scan of the band: bitwise the same as OrientedBand.
 [[nodiscard]] LineHits band_hits(const PointBand& band, double theta, double lateral);
+// The same for OrientedBand's max_s_in_open_strip, bitwise.
+[[nodiscard]] std::optional<double> band_max_s_in_open_strip(const PointBand& band, double theta, double lo, double hi);
 
 }  // namespace fingerforge

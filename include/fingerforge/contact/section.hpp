@@ -90,6 +90,9 @@ class SectionIndex {
   SectionIndex() = default;
   explicit SectionIndex(const Section& section);
   [[nodiscard]] LineHits hits(double theta, double lateral) const;
+  // The same as OrientedSection(section, theta).max_s_in_open_strip(lo, hi), bitwise (SPEC §4
+  // item 3 at a perturbed pose, §11.4), visiting only the boxes the strip meets.
+  [[nodiscard]] std::optional<double> max_s_in_open_strip(double theta, double lo, double hi) const;
 
  private:
   struct Node {

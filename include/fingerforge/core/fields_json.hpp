@@ -68,8 +68,12 @@ void fields_from_json(const nlohmann::json& j, S& s, const std::string& where) {
     if constexpr (Described<T>) {
       fields_from_json(x, v, f);
     } else if constexpr (detail::IsOptional<T>::value) {
+      using U = typename T::value_type;
       if (x.is_null()) v.reset();
-      else if (x.is_number()) v = x.get<typename T::value_type>();
+      else if constexpr (std::is_same_v<U, bool>) {
+        if (!x.is_boolean()) bad("true, false or null");
+        v = x.get<bool>();
+      } else if (x.is_number()) v = x.get<U>();
       else bad("a number or null");
     } else if constexpr (std::is_same_v<T, bool>) {
       if (!x.is_boolean()) bad("true or false");

@@ -169,6 +169,9 @@ struct RobustnessSettings {
   double sigma_theta = 0.05;    // rad
   double sigma_y = 0.5;         // mm
   double alpha = 0.4;           // Q_fc threshold
+  // SPEC §11.4: a perturbed pose counts only if it also passes checks 1, 2, 3 (paper) or 11.2
+  // (physical) and 4 there. Unset: the method's default, on under physical, off under paper.
+  std::optional<bool> contact_check;
   template <class V>
   static void fields(V& v) {
     using S = RobustnessSettings;
@@ -176,7 +179,11 @@ struct RobustnessSettings {
     v("sigma_theta", &S::sigma_theta, {.unit = "rad", .doc = "rad"});
     v("sigma_y", &S::sigma_y, {.unit = "mm", .doc = "mm"});
     v("alpha", &S::alpha, {.unit = "threshold", .doc = "the Q_fc threshold"});
+    v("contact_check", &S::contact_check,
+      {.doc = "a perturbed pose must also pass the contact, finger and stroke checks (SPEC §11.4); "
+              "null: true under physical, false under paper"});
   }
+  [[nodiscard]] bool effective_contact_check(Method m) const { return contact_check.value_or(m == Method::physical); }
   void validate(const std::string& field) const;
 };
 

@@ -88,14 +88,29 @@ struct SearchWorkspace {
 void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t theta_index,
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
 
-// Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream.
+// Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream, with the
+// job's choice of SPEC §11.4's contact check (quality.robustness.contact_check, by default on
+// under physical, off under paper).
 [[nodiscard]] double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose,
                                 const FingerShape& shape, SearchWorkspace& ws);
+// The same with the contact check on or off, whatever the job says: off, a perturbed pose
+// counts when its three lines hit the part and it is in force closure with Q_fc ≥ α (SPEC §6);
+// on, it must also pass checks 2, 3 (paper) or §11.2 (physical) and 4 there (§11.4). The same
+// draws, in the same order, either way.
+[[nodiscard]] double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose,
+                                const FingerShape& shape, SearchWorkspace& ws, bool contact_check);
 
 // Ranking with SPEC §7's tie rules: Q_net then Q_fc rounded to 9 decimals, then the pose
 // order precedes() (smaller |y_o|, smaller θ, smaller signed y_o). True when a ranks above b.
 [[nodiscard]] bool ranks_above(const Measures& a, const GraspPose& pose_a, const Measures& b,
                                const GraspPose& pose_b);
+
+// Q_r of a reported grasp both ways (SPEC §6 and §11.4): the one the job's setting chose is its
+// Q_r in Q_net; the other is computed for the reported grasps only, after the search.
+struct QrVariants {
+  double lines = 0.0;          // contact_check off: the three lines hit, force closure, Q_fc ≥ α
+  double contact_check = 0.0;  // on: and checks 2, 3 or §11.2, and 4 at the perturbed pose
+};
 
 struct PartDesignSummary {
   std::size_t feasible = 0;
@@ -103,6 +118,7 @@ struct PartDesignSummary {
   std::optional<std::size_t> best;    // pose index
   std::optional<std::size_t> worst;   // lowest Q_net (ties: lower Q_fc, then as best)
   std::optional<double> best_epsilon;
+  std::optional<QrVariants> best_q_r, worst_q_r;  // set with best and worst by summarize()
 };
 
 struct DesignSummary {
