@@ -34,7 +34,10 @@ class SimDemo : public ::testing::Test {
     const auto files = write_demo_parts(dir_->path() / "parts", DemoPartOptions{});
     std::ostringstream y;
     // The demo's long-stroke gripper (docs/demo-parts.md): the housing and cover are wider than 80 mm.
-    y << "gripper: {opening: {min: 0, max: 150}}\nparts:\n";
+    // Q_r without SPEC §11.4's contact check (physical's default since issue 15): with it the
+    // housing's chosen grasp is (4.90, −5), where MuJoCo's fingers close on two tips only, and
+    // the tests below are about the validation's path on grasps that close on three.
+    y << "gripper: {opening: {min: 0, max: 150}}\nquality: {robustness: {contact_check: false}}\nparts:\n";
     for (const DemoPartFiles& f : files) {
       y << "  - name: " << f.part.name << "\n    file: parts/" << f.stl.filename().string() << "\n    units: mm\n"
         << "    mass: " << f.mass_g << "\n    friction: " << f.part.friction << "\n";
