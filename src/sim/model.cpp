@@ -103,10 +103,15 @@ void PhysicsSettings::validate(const std::string& field) const {
           "expected 0 < contact_dmin ≤ contact_dmax < 1, found " + num(contact_dmin) + " and " + num(contact_dmax));
   positive(contact_width, "contact_width", "mm");
   positive(friction_impedance_ratio, "friction_impedance_ratio", "1");
+  require(solver_iterations >= 1, field + ".solver_iterations", "expected ≥ 1, found " + std::to_string(solver_iterations));
   require(noslip_iterations >= 0, field + ".noslip_iterations", "expected ≥ 0, found " + std::to_string(noslip_iterations));
   require(std::isfinite(table_friction) && table_friction >= 0, field + ".table_friction",
           "expected µ ≥ 0, found " + num(table_friction));
   if (friction) positive(*friction, "friction", "µ");
+  if (tip_torsion) {
+    require(std::isfinite(*tip_torsion) && *tip_torsion >= 0, field + ".tip_torsion",
+            "expected a value ≥ 0 (mm; 0: point contacts), found " + num(*tip_torsion));
+  }
   require(std::isfinite(gravity) && gravity >= 0, field + ".gravity", "expected ≥ 0 (m/s²), found " + num(gravity));
 }
 
@@ -138,15 +143,34 @@ SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, doub
   return p;
 }
 
+double tip_contact_length_mm(const SimPart& part, const FingerShape& f) {
+  const double lo = std::max(part.z_c - f.tip_height / 2, part.bbox_O.min.z());
+  const double hi = std::min(part.z_c + f.tip_height / 2, part.bbox_O.max.z());
+  return std::max(0.0, hi - lo);
+}
+
+// A line contact of length L under uniform pressure p = F/L turned about its middle: each
+// element dx at distance |x| resists with µ·p·|x|·dx, so M = µ·(F/L)·2·∫₀^{L/2} x dx = µ·F·L/4
+// (docs/validation.md "Torsional friction").
+double tip_torsion_mm(const SimPart& part, const FingerShape& f, const PhysicsSettings& ph) {
+  if (ph.tip_torsion) return *ph.tip_torsion;
+  return ph.friction.value_or(part.friction) * tip_contact_length_mm(part, f) / 4;
+}
+
 std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsSettings& ph) {
   ph.validate("sim.physics");
   const double mu = ph.friction.value_or(part.friction);
+  const double torsion = tip_torsion_mm(part, f, ph);
+  // The tips' contacts: condim 4 (sliding and torsion) when they have torsional friction; MuJoCo
+  // takes the larger condim and each larger coefficient of a pair (the part's pieces have none).
+  const std::string tip_friction = torsion > 0 ? "condim=\"4\" friction=\"" + num(mu) + " " + num(torsion * kM) + " 0\""
+                                               : "friction=\"" + num(mu) + " 0 0\"";
   std::ostringstream x;
   x << "<mujoco model=\"fingerforge " << part.name << "\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"true\"/>\n"
     << "  <option timestep=\"" << num(ph.timestep) << "\" gravity=\"0 0 " << num(-ph.gravity)
-    << "\" cone=\"elliptic\" impratio=\"" << num(ph.friction_impedance_ratio) << "\" noslip_iterations=\""
-    << ph.noslip_iterations << "\"/>\n"
+    << "\" cone=\"elliptic\" impratio=\"" << num(ph.friction_impedance_ratio) << "\" iterations=\""
+    << ph.solver_iterations << "\" noslip_iterations=\"" << ph.noslip_iterations << "\"/>\n"
     << "  <size njmax=\"600\" nconmax=\"150\"/>\n"
     << "  <default>\n"
     << "    <geom condim=\"3\" solref=\"" << num(ph.contact_time_constant) << " " << num(ph.contact_damping_ratio)
@@ -227,7 +251,7 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
     for (std::size_t t = 0; t < offsets.size(); ++t) {
       x << "        <geom name=\"tip" << finger << "_" << t << "\" type=\"mesh\" mesh=\"tip\" pos=\""
         << vec((tips[t].depth - f.tip_depth) * kM, offsets[t] * kM, 0) << "\" contype=\"" << kFingerBit << "\" conaffinity=\"" << kBandBit
-        << "\" friction=\"" << num(mu) << " 0 0\"/>\n";
+        << "\" " << tip_friction << "/>\n";
     }
     x << "        <geom name=\"plate" << finger << "\" type=\"box\" pos=\"" << vec(plate_x * kM, 0, plate_z * kM)
       << "\" size=\"" << vec(f.base_width / 2 * kM, f.base_length / 2 * kM, plate_hz * kM) << "\" contype=\""

@@ -36,13 +36,13 @@ namespace fingerforge::sim {
 
 // Physics settings (docs/validation.md "Settings"; validate() names the field and value).
 struct PhysicsSettings {
-  // N per finger (finger 2's two tips share it). The Franka Hand of the paper's §6.6 holds up to
-  // 70 N continuously (docs/validation.md "Grip force" has the demo at both).
-  double grip_force = 20.0;
+  // N per finger (finger 2's two tips share it): the Franka Hand of the paper's §6.6 holds 70 N
+  // continuously, SPEC §11.1's gripper.force default. validate_run takes the run's gripper.force.
+  double grip_force = 70.0;
   double finger_mass = 50.0;         // g per finger
   // mm/s: the fingers close at this speed whatever the grip force, as a gripper's grasp command
   // takes a speed and a force: each finger joint's damping is grip_force / closing_speed
-  // (400 N·s/m at 20 N). A damping fixed in N·s/m made a 70 N grip close 3.5 times faster and
+  // (1400 N·s/m at 70 N). A damping fixed in N·s/m made a 70 N grip close 3.5 times faster and
   // knock the part about on the table before it was held (docs/validation.md "Grip force").
   double closing_speed = 50.0;
   std::optional<double> finger_damping;  // N·s/m on each finger joint; set, it overrides closing_speed
@@ -51,8 +51,10 @@ struct PhysicsSettings {
   double finger_servo_gain = 1e5;    // N/m, the position servo (its force is limited to grip_force)
   double hand_mass = 730.0;          // g (the Franka Hand)
   // s. At 1 ms the light fingers' settling under a 70 N grip turned a box 0.6° in the grip; at
-  // 0.5 ms 0.0004° (docs/validation.md "Grip force").
-  double timestep = 5e-4;
+  // 0.5 ms 0.0004° (docs/validation.md "Grip force"). At 0.5 ms and 70 N two of the demo's chosen
+  // grasps failed that hold at 0.25 ms and at 0.125 ms (the rosette's gripped with two tips):
+  // 0.25 ms is the longest step whose halving changes no verdict (issue 15 §1).
+  double timestep = 2.5e-4;
   // s, MuJoCo solref[0] (≥ 2 timesteps). The contacts' softness stands for the tips' anti-slip
   // tape: at 20 N a tip sinks 0.07 mm, of the order of SPEC's τ = 0.1 mm by which finger 2's two
   // tips may differ, so that both touch (1 ms: 0.02 mm, and one of them stood off).
@@ -65,8 +67,15 @@ struct PhysicsSettings {
   // the normal ones: at 1000 a gripped part creeps by ~0.1 mm in 4 s (docs/validation.md).
   double friction_impedance_ratio = 1000.0;  // MuJoCo impratio
   int noslip_iterations = 10;        // MuJoCo's no-slip pass
+  int solver_iterations = 100;       // MuJoCo's main solver (iterations; its default)
   double table_friction = 0.5;       // µ of the table (MuJoCo takes the larger of a pair)
   std::optional<double> friction;    // µ at the tips; default: the part's µ from the job
+  // mm: torsional friction at the tips, the largest moment about the contact normal per newton
+  // of normal force (MuJoCo condim 4 with elliptic cones, friction = [µ, torsion, 0]). Default:
+  // from the tip's contact patch, µ·L/4 for a line of length L = the tip's height on the part's
+  // wall under uniform pressure (tip_torsion_mm; docs/validation.md "Torsional friction").
+  // 0: point contacts (condim 3), the model before issue 15, bit for bit.
+  std::optional<double> tip_torsion;
   double gravity = 9.81;             // m/s²
   void validate(const std::string& field) const;
 };
@@ -99,6 +108,13 @@ struct CollisionSettings {
 [[nodiscard]] SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, double friction,
                                     const Mat3& inertia_per_density, double volume_mm3, double z_c,
                                     const FingerShape& fingers, const CollisionSettings& collision = {});
+
+// The tips' torsional friction on `part` (mm): physics.tip_torsion when set, else µ·L/4 with
+// L the length of the tip's line contact on the part's wall, the tip's height clipped to the
+// part's height range (its bounding box), µ the tips' friction.
+[[nodiscard]] double tip_torsion_mm(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
+// That line's length L (mm): tip_height where the part's wall is at least as tall.
+[[nodiscard]] double tip_contact_length_mm(const SimPart& part, const FingerShape& fingers);
 
 // The MJCF text of the model (SI units). Exposed for tests and `validate --write-mjcf`.
 [[nodiscard]] std::string model_mjcf(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
