@@ -26,10 +26,11 @@ struct ValidateArgs {
   int threads = 0;
   int samples = -1;
   int cycles = 5;
-  double grip_force = 20.0;
+  double grip_force = 0.0;  // used only when --grip-force is given
+  double tip_torsion = -1.0;  // used only when --tip-torsion is given
   double closing_speed = 50.0;
   double load = 5.0;
-  double timestep = 5e-4;
+  double timestep = 0.0;  // used only when --timestep is given
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
@@ -52,17 +53,22 @@ void add_validate_command(CLI::App& app) {
   add_threads_option(cmd, a->threads);
   cmd->add_option("--samples", a->samples, "perturbed poses per grasp (default: the run's Q_r k)");
   cmd->add_option("--cycles", a->cycles, "pick-and-place cycles per trial (default 5)");
-  cmd->add_option("--grip-force", a->grip_force, "grip force per finger, N (default 20; the Franka Hand holds up to 70)");
+  CLI::Option* grip = cmd->add_option("--grip-force", a->grip_force,
+                                      "grip force per finger, N, for this validation (default: the run's gripper.force, "
+                                      "70 unless the job says otherwise: the Franka Hand's continuous force)");
+  CLI::Option* torsion = cmd->add_option("--tip-torsion", a->tip_torsion,
+                                         "torsional friction at the tips, mm of moment per N of normal force (default: "
+                                         "from the tip's line contact, mu * L / 4; 0: point contacts)");
   cmd->add_option("--closing-speed", a->closing_speed, "speed the fingers close at, mm/s (default 50), whatever the grip force");
   cmd->add_option("--load", a->load, "extra load along -z at the farthest point, N (default 5; 0: none)");
-  cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.0005; the contacts' time constant is 2 ms, or 2 timesteps if more)");
+  CLI::Option* step = cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.00025; the contacts' time constant is 2 ms, or 2 timesteps if more)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
   cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
-  cmd->callback([a] {
+  cmd->callback([a, grip, torsion, step] {
 #ifdef FINGERFORGE_HAVE_SIM
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
@@ -75,10 +81,13 @@ void add_validate_command(CLI::App& app) {
     o.settings.trial.load = a->load;
     o.settings.trial.slip_limit = a->slip_limit;
     o.settings.trial.rotation_limit = a->rotation_limit;
-    o.settings.physics.grip_force = a->grip_force;
+    if (grip->count() > 0) o.settings.grip_force = a->grip_force;
+    if (torsion->count() > 0) o.settings.physics.tip_torsion = a->tip_torsion;
     o.settings.physics.closing_speed = a->closing_speed;
-    o.settings.physics.timestep = a->timestep;
-    if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
+    if (step->count() > 0) {
+      o.settings.physics.timestep = a->timestep;
+      if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
+    }
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
     ProgressBar bar(a->quiet);
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };

@@ -239,6 +239,9 @@ void ValidationSettings::validate(const std::string& f) const {
   trial.validate(f + ".trial");
   collision.validate(f + ".collision");
   if (samples && *samples < 0) throw InputError(f + ".samples: expected ≥ 0, found " + std::to_string(*samples));
+  if (grip_force && !(std::isfinite(*grip_force) && *grip_force > 0)) {
+    throw InputError(f + ".grip_force: expected a value > 0 (N per finger), found " + fmt("%g", *grip_force));
+  }
 }
 
 json settings_json(const ValidationSettings& s) {
@@ -260,8 +263,10 @@ json settings_json(const ValidationSettings& s) {
             {"contact_width", p.contact_width},
             {"friction_impedance_ratio", p.friction_impedance_ratio},
             {"noslip_iterations", p.noslip_iterations},
+            {"solver_iterations", p.solver_iterations},
             {"table_friction", p.table_friction},
             {"friction", p.friction ? json(*p.friction) : json(nullptr)},
+            {"tip_torsion", p.tip_torsion ? json(*p.tip_torsion) : json(nullptr)},
             {"gravity", p.gravity}}},
           {"trial",
            {{"cycles", t.cycles},
@@ -302,6 +307,7 @@ struct RunInputs {
   std::uint64_t seed = 0;
   double sigma_theta = 0, sigma_y = 0;
   FingerShape fingers;
+  GripperSettings gripper;  // the job's (its force is the trials' unless overridden)
   double d_f_max = 0;
   BaselineSettings baseline;
   std::size_t design = 0;  // the chosen design's index in result.json's designs
@@ -345,6 +351,8 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   in.fingers = finger_shape(finger, d_f);
   in.d_f_max = finger.effective_d_f_max();
   if (settings.contains("baseline")) fields_from_json(settings["baseline"], in.baseline, where + ": settings.baseline");
+  // A run from before SPEC §11.1 has no gripper section: its default is the gripper's.
+  if (settings.contains("gripper")) fields_from_json(settings["gripper"], in.gripper, where + ": settings.gripper");
 
   const json& parts_info = field(result, "parts", where);
   const json& designs = field(result, "designs", where);
@@ -570,6 +578,7 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
                      {"open_chains", pv.collision.open_chains},
                      {"dropped_slivers", pv.collision.dropped_slivers},
                      {"hull_points", sim_part->hull_points.size()}};
+  if (model) pj["tip_torsion_mm"] = tip_torsion_mm(model->part(), model->fingers(), model->physics());
   // Ranks over the part's distinct grasps.
   std::vector<const GraspValidation*> distinct;
   for (const GraspValidation& g : pv.grasps)
@@ -639,12 +648,18 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
 
 }  // namespace
 
-ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& options) {
+ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& given) {
   const auto t_start = std::chrono::steady_clock::now();
-  const ValidationSettings& vs = options.settings;
-  vs.validate("sim");
+  given.settings.validate("sim");
   ValidationResult out;
-  const RunInputs in = read_run(result_dir, options, out);
+  const RunInputs in = read_run(result_dir, given, out);
+  // The grip force: the option's, else the run's gripper.force (SPEC §11.1).
+  ValidationOptions options = given;
+  out.grip_force = options.settings.grip_force.value_or(in.gripper.force);
+  out.grip_force_from = options.settings.grip_force ? "option" : "gripper.force";
+  options.settings.physics.grip_force = out.grip_force;
+  options.settings.physics.validate("sim.physics");
+  const ValidationSettings& vs = options.settings;
 
   // Parts and their grasps (serial: loading is quick next to the trials).
   const std::size_t np = in.part_ids.size();
@@ -676,6 +691,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
               {"samples", out.samples},
               {"sigma_theta", in.sigma_theta},
               {"sigma_y", in.sigma_y},
+              {"grip_force", {{"newtons", out.grip_force}, {"from", out.grip_force_from}}},
               {"settings", settings_json(vs)},
               {"parts", parts_json},
               {"summary", {{"nominal", held_json}, {"agreement", agree_json}}}};
@@ -692,8 +708,9 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
 
 std::string validation_summary_text(const ValidationResult& r) {
   std::ostringstream o;
-  o << "validation of run " << r.run_id << " (d_f = " << fmt("%g", r.d_f) << " mm, " << r.samples
-    << " perturbed poses per grasp)\n";
+  o << "validation of run " << r.run_id << " (d_f = " << fmt("%g", r.d_f) << " mm, grip force " << fmt("%g", r.grip_force)
+    << " N per finger" << (r.grip_force_from == "option" ? " (given for this validation)" : " (the run's gripper.force)") << ", "
+    << r.samples << " perturbed poses per grasp)\n";
   for (const PartValidation& p : r.parts) {
     if (!p.skipped.empty()) {
       o << "  " << p.name << ": skipped, " << p.skipped << "\n";

@@ -178,7 +178,7 @@ TEST(SimTrial, FingersOpenSymmetricallySoTheGripDoesNotPushThePart) {
   const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
   const std::vector<Vec2> outline{{-20, -15}, {20, -15}, {20, -5}, {22, -5}, {22, 5}, {20, 5}, {20, 15}, {-20, 15}};
   const SimPart part = sim_part_of("bumped box", test::extrude_polygon(outline, 0, 20), 100, 0.6, 15.0, f);
-  const SimModel model(part, f, PhysicsSettings{});
+  const SimModel model(part, f, at_20_newtons());
   TrialSettings ts;
   const Jaw jaw = jaw_of(model, {0.0, 0.0}, ts.clearance);
   ASSERT_TRUE(jaw.contacts);
@@ -254,6 +254,8 @@ TEST(SimTrial, SettingsAreCheckedAndNamed) {
   }
   // The closing speed decides each finger joint's damping unless the damping is given.
   PhysicsSettings speed;
+  EXPECT_DOUBLE_EQ(speed.grip_force, 70.0);  // the Franka Hand's continuous force (SPEC §11.1)
+  speed.grip_force = 20.0;
   EXPECT_DOUBLE_EQ(speed.damping(), 400.0);  // 20 N at 50 mm/s
   EXPECT_DOUBLE_EQ(speed.approach_speed(), 0.05);
   speed.grip_force = 70.0;

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -120,6 +122,48 @@ TEST_F(SimDemo, SameSeedGivesTheSameValidationOnOneAndTwoThreads) {
   EXPECT_EQ(a.json.dump(), b.json.dump());
 }
 
+// Issue 15 §1: halving the time step, and doubling the solver's iterations (main and no-slip),
+// changes no verdict on the demo's chosen grasps (nominal trials at the defaults, the run's
+// gripper.force and the derived tip torsion, with one cycle and the 5 N load to keep it cheap;
+// docs/validation.md has the five-cycle check). At the earlier 0.5 ms step two verdicts changed.
+TEST_F(SimDemo, HalfTheTimeStepOrTwiceTheIterationsChangesNoChosenVerdict) {
+  auto run = [&](const char* what, const std::function<void(PhysicsSettings&)>& change) {
+    ValidationOptions o;
+    o.threads = 2;
+    o.settings.chosen_only = true;
+    o.settings.samples = 0;
+    o.settings.trial.cycles = 1;
+    o.write_file = o.store = false;
+    change(o.settings.physics);
+    const auto t0 = std::chrono::steady_clock::now();
+    const ValidationResult r = validate_run(dir_->path(), o);
+    std::string line = std::string(what) + ":";
+    for (const PartValidation& p : r.parts) {
+      const TrialResult& n = p.grasps.at(0).nominal;
+      char b[160];
+      std::snprintf(b, sizeof b, " %s %s (%.2f mm, %.2f deg%s%s)", p.name.c_str(), n.success ? "holds" : "fails",
+                    n.max.slip_mm, n.max.rotation_deg, n.success ? "" : ", ", n.failed_phase.c_str());
+      line += b;
+    }
+    std::printf("%s; %.1f s\n", line.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return r;
+  };
+  const ValidationResult base = run("defaults", [](PhysicsSettings&) {});
+  EXPECT_EQ(base.grip_force, 70.0);
+  const ValidationResult half = run("half the time step", [](PhysicsSettings& p) { p.timestep /= 2; });
+  const ValidationResult iters = run("200 + 20 iterations", [](PhysicsSettings& p) {
+    p.solver_iterations *= 2;
+    p.noslip_iterations *= 2;
+  });
+  for (const ValidationResult* v : {&half, &iters}) {
+    ASSERT_EQ(v->parts.size(), base.parts.size());
+    for (std::size_t j = 0; j < base.parts.size(); ++j) {
+      EXPECT_EQ(v->parts[j].grasps.at(0).nominal.success, base.parts[j].grasps.at(0).nominal.success)
+          << base.parts[j].name << (v == &half ? " at half the time step" : " at twice the iterations");
+    }
+  }
+}
+
 TEST_F(SimDemo, CommandPrintsEveryPartAndStoresTheResults) {
   const test::CommandResult c = test::run_fingerforge("validate " + dir_->path().string() +
                                                       " --chosen-only --samples 0 --cycles 1 --load 0 --threads 2");
@@ -138,7 +182,8 @@ TEST(SimCli, DesignValidateRunsTheTrialsAndTheReportShowsThem) {
   test::TempDir dir("sim-design");
   write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
   test::write_text(dir.path() / "job.yaml",
-                   "finger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, y_o: {from: -4, to: 4, step: 4}}\n"
+                   "gripper: {force: 40}\nfinger: {d_f: [11]}\n"
+                   "grasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, y_o: {from: -4, to: 4, step: 4}}\n"
                    "parts:\n  - name: box\n    file: box.stl\n    mass: 100\n    friction: 0.6\n");
   const test::CommandResult c = test::run_fingerforge("design " + (dir.path() / "job.yaml").string() + " --out " +
                                                       (dir.path() / "out").string() + " --validate --no-fingers --threads 2");
@@ -147,6 +192,9 @@ TEST(SimCli, DesignValidateRunsTheTrialsAndTheReportShowsThem) {
   EXPECT_NE(c.out.find("  box ("), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("chosen"), std::string::npos) << c.out;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / kValidationFile));
+  // It grips with the job's gripper.force (SPEC §11.1).
+  EXPECT_EQ(nlohmann::json::parse(test::read_text(dir.path() / "out" / kValidationFile)).at("grip_force"),
+            (nlohmann::json{{"newtons", 40.0}, {"from", "gripper.force"}}));
   const std::string html = test::read_text(dir.path() / "out" / "report.html");
   EXPECT_NE(html.find("<section class=\"validation\" id=\"validation\">"), std::string::npos);
   EXPECT_NE(html.find("<td>box</td>"), std::string::npos);
@@ -160,6 +208,50 @@ TEST_F(SimDemo, MissingStoreAndUnchosenRunsAreNamed) {
   EXPECT_NE(c.err.find("result.json"), std::string::npos) << c.err;
 }
 #endif
+
+// --- Issue 15 §2 (SPEC §11.1): validate grips with the run's gripper.force unless
+// --grip-force overrides it for one validation; validation.json says which.
+TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
+  test::TempDir dir("sim-force");
+  write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
+  test::write_text(dir.path() / "job.yaml",
+                   "gripper: {force: 40}\nfinger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
+                   "y_o: {from: -4, to: 4, step: 4}}\nparts:\n  - name: box\n    file: box.stl\n    mass: 100\n");
+  const std::filesystem::path out = dir.path() / "out";
+  const auto d = test::run_fingerforge("design '" + (dir.path() / "job.yaml").string() + "' --out '" + out.string() +
+                                       "' --no-fingers --no-report --threads 2");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::string quick = " --chosen-only --samples 0 --cycles 1 --load 0 --threads 2";
+  auto validation = [&] { return nlohmann::json::parse(test::read_text(out / kValidationFile)); };
+  const auto c = test::run_fingerforge("validate '" + out.string() + "'" + quick);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("grip force 40 N per finger (the run's gripper.force)"), std::string::npos) << c.out;
+  nlohmann::json v = validation();
+  EXPECT_EQ(v.at("grip_force"), (nlohmann::json{{"newtons", 40.0}, {"from", "gripper.force"}}));
+  EXPECT_EQ(v.at("settings").at("physics").at("grip_force"), 40.0);
+  EXPECT_EQ(v.at("settings").at("physics").at("finger_damping"), 800.0);  // 40 N at 50 mm/s
+  const auto o = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --grip-force 25");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("grip force 25 N per finger (given for this validation)"), std::string::npos) << o.out;
+  v = validation();
+  EXPECT_EQ(v.at("grip_force"), (nlohmann::json{{"newtons", 25.0}, {"from", "option"}}));
+  EXPECT_EQ(v.at("settings").at("physics").at("grip_force"), 25.0);
+  // The library: the same without the command line.
+  ValidationOptions lib;
+  lib.settings.chosen_only = true;
+  lib.settings.samples = 0;
+  lib.settings.trial.cycles = 1;
+  lib.settings.trial.load = 0;
+  lib.write_file = lib.store = false;
+  lib.threads = 2;
+  EXPECT_EQ(validate_run(out, lib).grip_force, 40.0);
+  lib.settings.grip_force = 30.0;
+  const ValidationResult r = validate_run(out, lib);
+  EXPECT_EQ(r.grip_force, 30.0);
+  EXPECT_EQ(r.grip_force_from, "option");
+  lib.settings.grip_force = -1.0;
+  EXPECT_THROW((void)validate_run(out, lib), InputError);
+}
 
 // --- Issue 13, defect 1: validate finds the run's own store from any working folder, checks
 // that it is that run's, and does not write into another folder's store unasked.

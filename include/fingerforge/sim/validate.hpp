@@ -29,7 +29,12 @@ inline constexpr int kValidationSchema = 1;
 inline constexpr const char* kValidationFile = "validation.json";
 
 struct ValidationSettings {
+  // physics.grip_force is replaced by the grip force validate_run takes (`grip_force`).
   PhysicsSettings physics;
+  // N per finger, the grip force of every trial. Unset: the run's own gripper.force (SPEC §11.1:
+  // the job's, 70 N by default, the Franka Hand's continuous force); set (validate --grip-force),
+  // it overrides that for this validation. validation.json records which, "grip_force".
+  std::optional<double> grip_force;
   TrialSettings trial;
   CollisionSettings collision;
   std::optional<int> samples;  // perturbed trials per grasp; default the run's Q_r k
@@ -82,6 +87,8 @@ struct PartValidation {
 struct ValidationResult {
   std::int64_t run_id = 0;
   double d_f = 0.0;
+  double grip_force = 0.0;          // N per finger, the force the trials gripped with
+  std::string grip_force_from;      // "gripper.force" (the run's job settings) or "option"
   int samples = 0;
   std::vector<PartValidation> parts;
   nlohmann::json json;              // validation.json: deterministic (no times)
