@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
 
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/sim/trial.hpp"
 #include "sim/sim_fixtures.hpp"
 
@@ -104,7 +106,10 @@ TEST(SimClosedForm, BoxLiftsAtTheGripForceWhereTwoMuFIsItsWeight) {
 // 1's tip carries the vertical load V = m·g + L without sliding and twists τ·F·√(1 − (V/µF)²).
 // (Adding τ·F·2 to µ·F·d_f/2 instead, as if twist came free with sliding, overstates it: the
 // figure is printed.) A light plate (30 g, 40 × 160 mm) and a 2 N load 75 mm out keep V small
-// next to the cones (2.3 N of finger 1's 12 N at 20 N).
+// next to the cones (2.3 N of finger 1's 12 N at 20 N). The same threshold from the hold LP of
+// SPEC §11.3 (grasp::HoldSolver) on the three contacts the trial made (at the apexes it measured),
+// with the tips' torsion and 64 cone edges (within 0.1 % of the Coulomb cone MuJoCo's elliptic
+// one is), the plate's weight and the load at its point.
 struct TurnCase {
   double mass_g = 30, mu = 0.6, load = 2.0, r = 75.0;
   FingerShape f = three_tips();
@@ -145,9 +150,11 @@ TEST(SimClosedForm, ThreeContactsTurnWhereTheLoadsMomentExceedsTheFrictionMoment
   for (const double torsion : {0.0, derived}) {
     const double expected = c.hand(torsion);
     const auto t0 = std::chrono::steady_clock::now();
+    std::array<double, 2> apex{};
     const Bracket b = bisect(0.5 * expected, 2 * expected, 7, [&](double force) {
       const TrialResult r = c.run(force, torsion);
       EXPECT_EQ(r.tip_contacts, 3) << force << " N";
+      apex = r.apex_s;
       std::printf("  torsion %.2f mm, grip %.3f N: %s (load %.3f mm, %.3f deg)\n", torsion, force,
                   r.success ? "holds" : "turns", r.load.slip_mm, r.load.rotation_deg);
       return r.success;
@@ -162,6 +169,26 @@ TEST(SimClosedForm, ThreeContactsTurnWhereTheLoadsMomentExceedsTheFrictionMoment
     RecordProperty(torsion > 0 ? "turn_threshold_torsion_N" : "turn_threshold_point_N", fmt("%.3f", b.mid()));
     RecordProperty(torsion > 0 ? "turn_closed_form_torsion_N" : "turn_closed_form_point_N", fmt("%.3f", expected));
     EXPECT_NEAR(ratio, 1.0, 0.10) << msg;
+
+    // The hold LP on the contacts the trial made.
+    const double z = c.part.z_c, h = c.f.d_f / 2;
+    grasp::HoldRequest req;
+    req.x_g = Vec3::UnitX();
+    req.mu = c.mu;
+    req.cone_edges = 64;
+    req.contacts = {grasp::HoldContact{Contact{Vec3(apex[0], 0, z), Vec3::UnitX()}, 1, torsion},
+                    grasp::HoldContact{Contact{Vec3(apex[1], h, z), -Vec3::UnitX()}, 2, torsion},
+                    grasp::HoldContact{Contact{Vec3(apex[1], -h, z), -Vec3::UnitX()}, 2, torsion}};
+    req.external = grasp::weight_and_load(c.mass_g, kG, c.load, c.load_point());
+    grasp::HoldResult hold;
+    ASSERT_EQ(grasp::make_hold_solver()->solve(req, hold), grasp::LpStatus::optimal);
+    const double lp_ratio = b.mid() / hold.f_req;
+    const std::string lp_msg = "torsion " + fmt("%.2f", torsion) + " mm: the hold LP's F_req = " +
+                               fmt("%.2f", hold.f_req) + " N against the simulated " + fmt("%.2f", b.mid()) +
+                               " N: ratio " + fmt("%.3f", lp_ratio);
+    std::printf("%s\n", lp_msg.c_str());
+    RecordProperty(torsion > 0 ? "turn_hold_lp_torsion_N" : "turn_hold_lp_point_N", fmt("%.3f", hold.f_req));
+    EXPECT_NEAR(lp_ratio, 1.0, 0.10) << lp_msg;
   }
 }
 
