@@ -125,7 +125,7 @@ TEST_F(SimDemo, SameSeedGivesTheSameValidationOnOneAndTwoThreads) {
 // Issue 15 §1: halving the time step, and doubling the solver's iterations (main and no-slip),
 // changes no verdict on the demo's chosen grasps (nominal trials at the defaults, the run's
 // gripper.force and the derived tip torsion, with one cycle and the 5 N load to keep it cheap;
-// docs/validation.md has the five-cycle check). At the earlier 0.5 ms step two verdicts changed.
+// docs/validation.md has the five-cycle check). At the earlier 0.5 ms step the rosette's changed.
 TEST_F(SimDemo, HalfTheTimeStepOrTwiceTheIterationsChangesNoChosenVerdict) {
   auto run = [&](const char* what, const std::function<void(PhysicsSettings&)>& change) {
     ValidationOptions o;

@@ -51,9 +51,10 @@ struct PhysicsSettings {
   double finger_servo_gain = 1e5;    // N/m, the position servo (its force is limited to grip_force)
   double hand_mass = 730.0;          // g (the Franka Hand)
   // s. At 1 ms the light fingers' settling under a 70 N grip turned a box 0.6° in the grip; at
-  // 0.5 ms 0.0004° (docs/validation.md "Grip force"). At 0.5 ms and 70 N two of the demo's chosen
-  // grasps failed that hold at 0.25 ms and at 0.125 ms (the rosette's gripped with two tips):
-  // 0.25 ms is the longest step whose halving changes no verdict (issue 15 §1).
+  // 0.5 ms 0.0004° (docs/validation.md "Grip force"). At 0.5 ms and 70 N the demo rosette's chosen
+  // grasp gripped with two tips and failed, and the skew plate's turned 1.5° (4° without torsion),
+  // where at 0.25 and 0.125 ms both hold with 0.002°: 0.25 ms is the longest step whose halving
+  // changes no verdict on the demo's chosen grasps (issue 15 §1).
   double timestep = 2.5e-4;
   // s, MuJoCo solref[0] (≥ 2 timesteps). The contacts' softness stands for the tips' anti-slip
   // tape: at 20 N a tip sinks 0.07 mm, of the order of SPEC's τ = 0.1 mm by which finger 2's two
