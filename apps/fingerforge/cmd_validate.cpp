@@ -60,7 +60,9 @@ void add_validate_command(CLI::App& app) {
                                          "torsional friction at the tips, mm of moment per N of normal force (default: "
                                          "from the tip's line contact, mu * L / 4; 0: point contacts)");
   cmd->add_option("--closing-speed", a->closing_speed, "speed the fingers close at, mm/s (default 50), whatever the grip force");
-  cmd->add_option("--load", a->load, "extra load along -z at the farthest point, N (default 5; 0: none)");
+  CLI::Option* load = cmd->add_option("--load", a->load,
+                                      "extra load along -z at the farthest point, N, for this validation (default: the "
+                                      "run's hold.load, 5 unless the job says otherwise; 0: none)");
   CLI::Option* step = cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.00025; the contacts' time constant is 2 ms, or 2 timesteps if more)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
@@ -68,7 +70,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
   cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
-  cmd->callback([a, grip, torsion, step] {
+  cmd->callback([a, grip, load, torsion, step] {
 #ifdef FINGERFORGE_HAVE_SIM
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
@@ -78,7 +80,7 @@ void add_validate_command(CLI::App& app) {
     if (a->samples >= 0) o.settings.samples = a->samples;
     o.settings.chosen_only = a->chosen_only;
     o.settings.trial.cycles = a->cycles;
-    o.settings.trial.load = a->load;
+    if (load->count() > 0) o.settings.load = a->load;
     o.settings.trial.slip_limit = a->slip_limit;
     o.settings.trial.rotation_limit = a->rotation_limit;
     if (grip->count() > 0) o.settings.grip_force = a->grip_force;

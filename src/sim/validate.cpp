@@ -242,6 +242,9 @@ void ValidationSettings::validate(const std::string& f) const {
   if (grip_force && !(std::isfinite(*grip_force) && *grip_force > 0)) {
     throw InputError(f + ".grip_force: expected a value > 0 (N per finger), found " + fmt("%g", *grip_force));
   }
+  if (load && !(std::isfinite(*load) && *load >= 0)) {
+    throw InputError(f + ".load: expected a value ≥ 0 (N), found " + fmt("%g", *load));
+  }
 }
 
 json settings_json(const ValidationSettings& s) {
@@ -308,6 +311,7 @@ struct RunInputs {
   double sigma_theta = 0, sigma_y = 0;
   FingerShape fingers;
   GripperSettings gripper;  // the job's (its force is the trials' unless overridden)
+  HoldSettings hold;        // the job's (its load is the load phase's unless overridden)
   double d_f_max = 0;
   BaselineSettings baseline;
   std::size_t design = 0;  // the chosen design's index in result.json's designs
@@ -353,6 +357,8 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   if (settings.contains("baseline")) fields_from_json(settings["baseline"], in.baseline, where + ": settings.baseline");
   // A run from before SPEC §11.1 has no gripper section: its default is the gripper's.
   if (settings.contains("gripper")) fields_from_json(settings["gripper"], in.gripper, where + ": settings.gripper");
+  // One from before SPEC §11.3 has no hold section: the paper's 5 N.
+  if (settings.contains("hold")) fields_from_json(settings["hold"], in.hold, where + ": settings.hold");
 
   const json& parts_info = field(result, "parts", where);
   const json& designs = field(result, "designs", where);
@@ -658,6 +664,11 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   out.grip_force = options.settings.grip_force.value_or(in.gripper.force);
   out.grip_force_from = options.settings.grip_force ? "option" : "gripper.force";
   options.settings.physics.grip_force = out.grip_force;
+  // The load: the option's, else the run's hold.load (SPEC §11.3), the one F_req held against.
+  out.load = options.settings.load.value_or(in.hold.load);
+  out.load_from = options.settings.load ? "option" : "hold.load";
+  options.settings.trial.load = out.load;
+  options.settings.trial.validate("sim.trial");
   options.settings.physics.validate("sim.physics");
   const ValidationSettings& vs = options.settings;
 
@@ -692,6 +703,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
               {"sigma_theta", in.sigma_theta},
               {"sigma_y", in.sigma_y},
               {"grip_force", {{"newtons", out.grip_force}, {"from", out.grip_force_from}}},
+              {"load", {{"newtons", out.load}, {"from", out.load_from}}},
               {"settings", settings_json(vs)},
               {"parts", parts_json},
               {"summary", {{"nominal", held_json}, {"agreement", agree_json}}}};
@@ -709,8 +721,9 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
 std::string validation_summary_text(const ValidationResult& r) {
   std::ostringstream o;
   o << "validation of run " << r.run_id << " (d_f = " << fmt("%g", r.d_f) << " mm, grip force " << fmt("%g", r.grip_force)
-    << " N per finger" << (r.grip_force_from == "option" ? " (given for this validation)" : " (the run's gripper.force)") << ", "
-    << r.samples << " perturbed poses per grasp)\n";
+    << " N per finger" << (r.grip_force_from == "option" ? " (given for this validation)" : " (the run's gripper.force)")
+    << ", load " << fmt("%g", r.load) << " N" << (r.load_from == "option" ? " (given for this validation)" : " (the run's hold.load)")
+    << ", " << r.samples << " perturbed poses per grasp)\n";
   for (const PartValidation& p : r.parts) {
     if (!p.skipped.empty()) {
       o << "  " << p.name << ": skipped, " << p.skipped << "\n";

@@ -214,29 +214,37 @@ TEST_F(SimDemo, MissingStoreAndUnchosenRunsAreNamed) {
 
 // --- Issue 15 §2 (SPEC §11.1): validate grips with the run's gripper.force unless
 // --grip-force overrides it for one validation; validation.json says which.
+// … and loads with the run's hold.load (SPEC §11.3) unless --load overrides it.
 TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   test::TempDir dir("sim-force");
   write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
   test::write_text(dir.path() / "job.yaml",
-                   "gripper: {force: 40}\nfinger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
+                   "gripper: {force: 40}\nhold: {load: 2}\nfinger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
                    "y_o: {from: -4, to: 4, step: 4}}\nparts:\n  - name: box\n    file: box.stl\n    mass: 100\n");
   const std::filesystem::path out = dir.path() / "out";
   const auto d = test::run_fingerforge("design '" + (dir.path() / "job.yaml").string() + "' --out '" + out.string() +
                                        "' --no-fingers --no-report --threads 2");
   ASSERT_EQ(d.exit_code, 0) << d.err;
-  const std::string quick = " --chosen-only --samples 0 --cycles 1 --load 0 --threads 2";
+  const std::string quick = " --chosen-only --samples 0 --cycles 1 --threads 2";
   auto validation = [&] { return nlohmann::json::parse(test::read_text(out / kValidationFile)); };
   const auto c = test::run_fingerforge("validate '" + out.string() + "'" + quick);
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  EXPECT_NE(c.out.find("grip force 40 N per finger (the run's gripper.force)"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("grip force 40 N per finger (the run's gripper.force), load 2 N (the run's hold.load)"),
+            std::string::npos)
+      << c.out;
   nlohmann::json v = validation();
+  EXPECT_EQ(v.at("load"), (nlohmann::json{{"newtons", 2.0}, {"from", "hold.load"}}));
+  EXPECT_EQ(v.at("settings").at("trial").at("load"), 2.0);
   EXPECT_EQ(v.at("grip_force"), (nlohmann::json{{"newtons", 40.0}, {"from", "gripper.force"}}));
   EXPECT_EQ(v.at("settings").at("physics").at("grip_force"), 40.0);
   EXPECT_EQ(v.at("settings").at("physics").at("finger_damping"), 800.0);  // 40 N at 50 mm/s
-  const auto o = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --grip-force 25");
+  const auto o = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --grip-force 25 --load 0");
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("grip force 25 N per finger (given for this validation)"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("grip force 25 N per finger (given for this validation), load 0 N (given for this validation)"),
+            std::string::npos)
+      << o.out;
   v = validation();
+  EXPECT_EQ(v.at("load"), (nlohmann::json{{"newtons", 0.0}, {"from", "option"}}));
   EXPECT_EQ(v.at("grip_force"), (nlohmann::json{{"newtons", 25.0}, {"from", "option"}}));
   EXPECT_EQ(v.at("settings").at("physics").at("grip_force"), 25.0);
   // The library: the same without the command line.
@@ -244,10 +252,11 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   lib.settings.chosen_only = true;
   lib.settings.samples = 0;
   lib.settings.trial.cycles = 1;
-  lib.settings.trial.load = 0;
+  lib.settings.load = 0.0;
   lib.write_file = lib.store = false;
   lib.threads = 2;
   EXPECT_EQ(validate_run(out, lib).grip_force, 40.0);
+  EXPECT_EQ(validate_run(out, lib).load_from, "option");
   lib.settings.grip_force = 30.0;
   const ValidationResult r = validate_run(out, lib);
   EXPECT_EQ(r.grip_force, 30.0);

@@ -35,6 +35,10 @@ struct ValidationSettings {
   // the job's, 70 N by default, the Franka Hand's continuous force); set (validate --grip-force),
   // it overrides that for this validation. validation.json records which, "grip_force".
   std::optional<double> grip_force;
+  // trial.load is replaced the same way: N along −z at the load point. Unset: the run's hold.load
+  // (SPEC §11.3, 5 N by default: the load the hold check held against); set (validate --load),
+  // it overrides that. validation.json records which, "load".
+  std::optional<double> load;
   TrialSettings trial;
   CollisionSettings collision;
   std::optional<int> samples;  // perturbed trials per grasp; default the run's Q_r k
@@ -89,6 +93,8 @@ struct ValidationResult {
   double d_f = 0.0;
   double grip_force = 0.0;          // N per finger, the force the trials gripped with
   std::string grip_force_from;      // "gripper.force" (the run's job settings) or "option"
+  double load = 0.0;                // N, the load phase's load
+  std::string load_from;            // "hold.load" (the run's job settings) or "option"
   int samples = 0;
   std::vector<PartValidation> parts;
   nlohmann::json json;              // validation.json: deterministic (no times)
