@@ -184,18 +184,23 @@ void reset_hold_result(std::size_t contacts, HoldResult& result) {
   result.iterations = 0;
 }
 
+bool begin_hold_solve(const HoldRequest& request, HoldLp& lp, HoldResult& result) {
+  validate_hold_request(request);
+  reset_hold_result(request.contacts.size(), result);
+  if (!both_fingers_touch(request)) {
+    result.status = LpStatus::infeasible;
+    return false;
+  }
+  lp.build(request);
+  return true;
+}
+
 namespace {
 
 class InHouseHoldSolver final : public HoldSolver {
  public:
   [[nodiscard]] LpStatus solve(const HoldRequest& request, HoldResult& result) override {
-    validate_hold_request(request);
-    reset_hold_result(request.contacts.size(), result);
-    if (!both_fingers_touch(request)) {
-      result.status = LpStatus::infeasible;
-      return result.status;
-    }
-    lp_.build(request);
+    if (!begin_hold_solve(request, lp_, result)) return result.status;
     const LpStatus status = simplex_.solve(lp_.rows, lp_.cols, lp_.A, lp_.b, lp_.c);
     result.iterations = simplex_.iterations();
     result.status = status;

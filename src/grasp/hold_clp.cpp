@@ -12,10 +12,10 @@
 #include <vector>
 
 #include <ClpSimplex.hpp>
-#include <ClpSolve.hpp>
 #include <CoinFinite.hpp>
 
 #include "fingerforge/grasp/hold.hpp"
+#include "clp_run.hpp"
 #include "hold_lp.hpp"
 
 namespace fingerforge::grasp::detail {
@@ -25,11 +25,8 @@ namespace {
 constexpr double kClpTolerance = 1e-10;
 constexpr double kCertificate = 1e-9;
 
-enum class Algorithm { automatic, dual, primal };
-struct Config {
-  Algorithm algorithm;
-  int scaling;  // Clp: 0 off, 3 automatic
-};
+using Algorithm = ClpAlgorithm;
+using Config = ClpConfig;
 constexpr std::array<Config, 4> kConfigs = {{
     {Algorithm::dual, 3},
     {Algorithm::primal, 3},
@@ -42,13 +39,7 @@ class ClpHoldSolver final : public HoldSolver {
   ClpHoldSolver() : model_(std::make_unique<ClpSimplex>()) {}
 
   [[nodiscard]] LpStatus solve(const HoldRequest& request, HoldResult& result) override {
-    validate_hold_request(request);
-    reset_hold_result(request.contacts.size(), result);
-    if (!both_fingers_touch(request)) {
-      result.status = LpStatus::infeasible;
-      return result.status;
-    }
-    lp_.build(request);
+    if (!begin_hold_solve(request, lp_, result)) return result.status;
     std::size_t infeasible_votes = 0;
     for (const Config& config : kConfigs) {
       const int status = run(config);
@@ -90,21 +81,7 @@ class ClpHoldSolver final : public HoldSolver {
     m.loadProblem(lp_.cols, lp_.rows, start_.data(), index_.data(), value_.data(), col_lo_.data(), col_up_.data(),
                   lp_.c.data(), lp_.b.data(), lp_.b.data());
     m.setOptimizationDirection(1.0);
-    m.setLogLevel(0);
-    m.scaling(config.scaling);
-    m.setPrimalTolerance(kClpTolerance);
-    m.setDualTolerance(kClpTolerance);
-    switch (config.algorithm) {
-      case Algorithm::dual: m.dual(); break;
-      case Algorithm::primal: m.primal(); break;
-      case Algorithm::automatic: {
-        ClpSolve options;
-        options.setPresolveType(ClpSolve::presolveOff);
-        m.initialSolve(options);
-        break;
-      }
-    }
-    return m.status();
+    return run_clp(m, config, kClpTolerance);
   }
 
   [[nodiscard]] bool certified() const {

@@ -62,6 +62,10 @@ struct HoldLp {
 // forces and moments zero) without freeing its vectors' storage.
 void reset_hold_result(std::size_t contacts, HoldResult& result);
 
+// What both solvers do first: validate the request, reset the result, and build the LP into
+// `lp`. False, with result.status infeasible, when a finger has no contact (no LP is needed).
+[[nodiscard]] bool begin_hold_solve(const HoldRequest& request, HoldLp& lp, HoldResult& result);
+
 [[nodiscard]] std::unique_ptr<HoldSolver> make_clp_hold_solver();
 
 }  // namespace fingerforge::grasp::detail

@@ -18,10 +18,10 @@
 #include <memory>
 
 #include <ClpSimplex.hpp>
-#include <ClpSolve.hpp>
 #include <CoinFinite.hpp>
 #include <Eigen/Core>
 
+#include "clp_run.hpp"
 #include "lp_backends.hpp"
 
 namespace fingerforge::grasp::detail {
@@ -38,11 +38,8 @@ constexpr int kSumRow = kRows - 1;
 constexpr double kClpTolerance = 1e-11;
 constexpr double kCertificate = 1e-10;
 
-enum class Algorithm { automatic, dual, primal };
-struct Config {
-  Algorithm algorithm;
-  int scaling;  // Clp: 0 off, 3 automatic
-};
+using Algorithm = ClpAlgorithm;
+using Config = ClpConfig;
 // Tried in this order until one run is certified (normalized form).
 constexpr std::array<Config, 4> kConfigs = {{
     {Algorithm::automatic, 3},
@@ -146,21 +143,7 @@ class ClpLpSolver final : public LpSolver {
     m.loadProblem(kCols, kRows, start.data(), index.data(), value.data(), col_lo_.data(), col_up_.data(), obj_.data(),
                   row_lo_.data(), row_up_.data());
     m.setOptimizationDirection(-1.0);  // maximise d
-    m.setLogLevel(0);
-    m.scaling(config.scaling);
-    m.setPrimalTolerance(kClpTolerance);
-    m.setDualTolerance(kClpTolerance);
-    switch (config.algorithm) {
-      case Algorithm::dual: m.dual(); break;
-      case Algorithm::primal: m.primal(); break;
-      case Algorithm::automatic: {
-        ClpSolve options;
-        options.setPresolveType(ClpSolve::presolveOff);
-        m.initialSolve(options);
-        break;
-      }
-    }
-    return m.status();
+    return run_clp(m, config, kClpTolerance);
   }
 
   // (λ, d) feasible to kCertificate, and the Lagrangian bound within kCertificate of d.
