@@ -112,7 +112,7 @@ LoadPointIndex::LoadPointIndex(std::span<const Vec3> points) : all_(points.begin
       while (hull.size() >= base + 2 && turn(hull[hull.size() - 2], hull.back(), p) <= 0) hull.pop_back();
       hull.push_back(p);
     }
-    hull.pop_back();  // the last point starts the other chain
+    if (hull.size() > base) hull.pop_back();  // the last point starts the other chain (none without points)
   }
   const double depth = kDepth * (1.0 + extent_);
   for (std::size_t i = 0; i < points.size(); ++i) {
