@@ -322,6 +322,14 @@ QUALITY = {
     "huge_numbers.json": '{"mu": 1e308, "torque_scale": 1e-308, "contacts": [{"p": [1e300, 0, 0], "n": [1, 0, 0]}, '
                          '{"p": [-1e300, 0, 0], "n": [-1, 1e-300, 0]}, {"p": [0, 1e300, 0], "n": [0, 1, 0]}]}',
     "unicode_key.json": '{"mu": 0.6, "\\u00b5": 1, "contacts": ' + OK_CONTACTS + '}',
+    # The hold check's input (SPEC §11.3): a whole one, one with torsion and points, and bad ones.
+    "hold_all_keys.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"mass": 100, "gravity": 9.81, '
+                          '"load": 5, "load_point": [0, 20, 0], "fingers": [2, 2, 1], "x_g": [0, -1, 0], '
+                          '"grip_force": 70, "torsion": 0}}',
+    "hold_torsion_points.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"mass": 50, "torsion": 0.6, '
+                                '"points": [[0, 0, 0], [30, 0, 0], [0, 30, 5]]}}',
+    "hold_one_finger.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"mass": 10, "fingers": [1, 1, 1]}}',
+    "hold_no_mass.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"load": 5}}',
 }
 
 

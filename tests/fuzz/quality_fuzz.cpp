@@ -1,5 +1,9 @@
 // libFuzzer target: the `fingerforge quality` input (parse_quality_input), then what the
-// command does with it: the model (which validates the settings) and one evaluation with ε.
+// command does with it: the model (which validates the settings), one evaluation with ε and,
+// with a "hold" object, the hold LP (SPEC §11.3).
+#include <cmath>
+
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "fingerforge/grasp/quality_input.hpp"
 #include "fuzz_target.hpp"
@@ -17,6 +21,15 @@ extern "C" int FINGERFORGE_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size
     grasp::QualityResult result;
     (void)grasp::evaluate(model, workspace, request, result);
     if (result.rank() < 0 || result.rank() > 6) fuzz::violation("rank outside 0…6");
+    if (in.hold) {
+      const auto solver = grasp::make_hold_solver();
+      grasp::HoldResult hold;
+      const grasp::LpStatus st = solver->solve(grasp::make_hold_request(in), hold);
+      if (st == grasp::LpStatus::optimal && !(hold.f_req >= 0 && std::isfinite(hold.f_req))) {
+        fuzz::violation("an optimal F_req that is negative or not finite");
+      }
+      if (st == grasp::LpStatus::infeasible && !std::isinf(hold.f_req)) fuzz::violation("an infeasible F_req that is finite");
+    }
   });
   return 0;
 }

@@ -22,9 +22,13 @@ gripper:
   force: 70                                 # N per finger, the continuous grip force (Franka Hand)
   opening: {min: null, max: null}           # mm, jaw opening range; null: 0 and 80 under physical
                                             # (the Franka Hand's stroke), no stroke check under paper
+hold:                                       # physical: can the gripper hold the part? (SPEC §11.3)
+  load: 5                                   # N along -z at the load point, besides the weight
 quality:
-  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25}   # >= 0, summing to 1
-  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4}
+  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25, hold: 0}   # >= 0, summing to 1; hold: physical only
+  robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4,
+               contact_check: null}         # perturbed poses must pass checks 1, 2, 3|11.2, 4 too
+                                            # (SPEC §11.4); null: true under physical, false under paper
   seed: 0
   gravity: 9.81                             # m/s^2, for M_G
 baseline:                                   # the Ferrari-Canny epsilon comparison
