@@ -218,34 +218,38 @@ SectionIndex::SectionIndex(const Section& section) : section_(&section) {
   }
 }
 
+template <class Visit>
+void SectionIndex::walk_band(double c, double sn, double lo, double hi, const Visit& visit) const {
+  // Depth ≤ ⌈log2 n⌉ + 1 ≤ 33 for 32-bit indices; each level leaves one node on the stack.
+  std::uint32_t stack[64];
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    // Lateral range of the box: l = −x·sin θ + y·cos θ is linear, so its corners bound it.
+    const double a = -node.lo.x() * sn, b = -node.hi.x() * sn;
+    const double e = node.lo.y() * c, f = node.hi.y() * c;
+    if (hi < std::min(a, b) + std::min(e, f) - margin_ || lo > std::max(a, b) + std::max(e, f) + margin_) continue;
+    if (node.count == 0) {
+      FF_ASSERT(top + 2 <= 64, "section index deeper than its bound");
+      stack[top++] = node.first;
+      stack[top++] = node.first + 1;
+      continue;
+    }
+    for (std::uint32_t k = node.first; k < node.first + node.count; ++k) visit(section_->segments[order_[k]]);
+  }
+}
+
 LineHits SectionIndex::hits(double theta, double l) const {
   if (section_ == nullptr || nodes_.empty()) return {};
   const double c = std::cos(theta), sn = std::sin(theta);
   // Walks the boxes the line crosses and calls emit for every hit segment.
   auto walk = [&](const auto& emit) {
-    // Depth ≤ ⌈log2 n⌉ + 1 ≤ 33 for 32-bit indices; each level leaves one node on the stack.
-    std::uint32_t stack[64];
-    std::size_t top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
-      // Lateral range of the box: l = −x·sin θ + y·cos θ is linear, so its corners bound it.
-      const double a = -node.lo.x() * sn, b = -node.hi.x() * sn;
-      const double e = node.lo.y() * c, f = node.hi.y() * c;
-      if (l < std::min(a, b) + std::min(e, f) - margin_ || l > std::max(a, b) + std::max(e, f) + margin_) continue;
-      if (node.count == 0) {
-        FF_ASSERT(top + 2 <= 64, "section index deeper than its bound");
-        stack[top++] = node.first;
-        stack[top++] = node.first + 1;
-        continue;
-      }
-      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const SectionSegment& g = section_->segments[order_[k]];
-        const Projected p = project(g, c, sn);
-        double s;
-        if (s_at(p, l, s)) emit(s, p.n_dot_x, g);
-      }
-    }
+    walk_band(c, sn, l, l, [&](const SectionSegment& g) {
+      const Projected p = project(g, c, sn);
+      double s;
+      if (s_at(p, l, s)) emit(s, p.n_dot_x, g);
+    });
   };
   // One walk into a small buffer; a line that meets more segments than it holds (a long
   // wall cut into many pieces along the line) walks again for each of the rule's two passes.
@@ -282,25 +286,7 @@ std::optional<double> SectionIndex::max_s_in_open_strip(double theta, double lo_
   if (!(hi_l > lo_l) || section_ == nullptr || nodes_.empty()) return std::nullopt;
   const double c = std::cos(theta), sn = std::sin(theta);
   StripSup sup;
-  std::uint32_t stack[64];
-  std::size_t top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    // The box's lateral range, as in hits(): skip it when it misses the strip.
-    const double a = -node.lo.x() * sn, b = -node.hi.x() * sn;
-    const double e = node.lo.y() * c, f = node.hi.y() * c;
-    if (hi_l < std::min(a, b) + std::min(e, f) - margin_ || lo_l > std::max(a, b) + std::max(e, f) + margin_) continue;
-    if (node.count == 0) {
-      FF_ASSERT(top + 2 <= 64, "section index deeper than its bound");
-      stack[top++] = node.first;
-      stack[top++] = node.first + 1;
-      continue;
-    }
-    for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-      sup.add(project(section_->segments[order_[k]], c, sn), lo_l, hi_l);
-    }
-  }
+  walk_band(c, sn, lo_l, hi_l, [&](const SectionSegment& g) { sup.add(project(g, c, sn), lo_l, hi_l); });
   return sup.value();
 }
 

@@ -95,6 +95,10 @@ class SectionIndex {
   [[nodiscard]] std::optional<double> max_s_in_open_strip(double theta, double lo, double hi) const;
 
  private:
+  // Calls visit(segment) for every segment in a leaf whose box may meet the lateral band
+  // [lo, hi] at θ (c = cos θ, sn = sin θ): the one tree walk of hits() and max_s_in_open_strip().
+  template <class Visit>
+  void walk_band(double c, double sn, double lo, double hi, const Visit& visit) const;
   struct Node {
     Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // box of the segments below
     std::uint32_t first = 0;  // leaf: first index into order_; inner: left child (right = left + 1)
