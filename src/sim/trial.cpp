@@ -249,10 +249,11 @@ class TrialRun {
     for (const Phase& phase : plan_.phases) {
       if (stop) break;
       if (phase.reference_at_end && first_reference_) part_pose_W(R_before_grip_, p_before_grip_);
+      if (phase.load) record_contacts(phase.name);
       const long n = std::max(1L, std::lround(phase.duration / m_->opt.timestep));
       for (long k = 0; k < n && !stop; ++k) stop = !step(phase, k, n);
       if (stop) break;
-      if (phase.reference_at_end) take_reference();
+      if (phase.reference_at_end) take_reference(phase.name);
     }
     r_.simulated_s = static_cast<double>(r_.steps) * m_->opt.timestep;
     r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
@@ -342,10 +343,38 @@ class TrialRun {
     return true;
   }
 
+  // The finger–part contacts now, in frame O, with x_g and up (TrialResult::held_contacts).
+  void record_contacts(const std::string& at) {
+    Mat3 R_WP;
+    Vec3 p_WP;
+    part_pose_W(R_WP, p_WP);
+    r_.held_contacts.clear();
+    r_.held_contacts_at = at;
+    for_finger_part_contacts([&](const mjContact& con, bool plate) {
+      TrialContact c;
+      const Vec3 pos_W(con.pos[0], con.pos[1], con.pos[2]);
+      c.p_O = R_WP.transpose() * (pos_W - p_WP) / kM;
+      // MuJoCo's normal points from geom1 to geom2: into the part when the part is geom2.
+      const Vec3 n_W(con.frame[0], con.frame[1], con.frame[2]);
+      c.n_O = R_WP.transpose() * (m_->geom_bodyid[con.geom2] == im_.part_body ? n_W : Vec3(-n_W));
+      const int g = m_->geom_bodyid[con.geom1] == im_.part_body ? con.geom2 : con.geom1;
+      c.finger = m_->geom_bodyid[g] == im_.finger_body[0] ? 1 : 2;
+      c.plate = plate;
+      c.mu = con.friction[0];
+      c.torsion = con.dim >= 4 ? con.friction[2] / kM : 0.0;  // MuJoCo expands [slide, spin, roll] to [slide, slide, spin, roll, roll]
+      c.depth_mm = -con.dist / kM;
+      r_.held_contacts.push_back(c);
+    });
+    const Mat3 R_WH = mat_of(d_->xmat + 9 * im_.hand_body);
+    r_.x_g_O = R_WP.transpose() * R_WH.col(0);
+    r_.up_O = R_WP.transpose() * Vec3::UnitZ();
+  }
+
   // The grip has settled: drift is measured from here. The first time, what the grip did.
-  void take_reference() {
+  void take_reference(const std::string& phase) {
     relative(R_ref_, p_ref_);
     measuring_ = true;
+    record_contacts(phase);
     if (!first_reference_) return;
     r_.tip_contacts = finger_part_contacts(false);
     Mat3 R_WP;
@@ -412,6 +441,37 @@ class TrialRun {
 };
 
 }  // namespace
+
+grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity, double load_n,
+                                   const Vec3& load_point_O, int cone_edges) {
+  grasp::HoldRequest req;
+  bool on[2] = {false, false};
+  for (const TrialContact& c : trial.held_contacts) {
+    grasp::HoldContact h;
+    h.contact.p_O = c.p_O;
+    h.contact.n_O = c.n_O;
+    h.finger = c.finger;
+    h.torsion = c.torsion;
+    req.contacts.push_back(h);
+    on[c.finger - 1] = true;
+    req.mu = c.mu;
+  }
+  if (!on[0] || !on[1]) {
+    throw InputError(std::string("sim: the trial made no contact with finger ") + (on[0] ? "2" : "1") +
+                     (trial.held_contacts_at.empty() ? "" : " at '" + trial.held_contacts_at + "'") +
+                     ": the hold LP needs both jaws");
+  }
+  // The LP's jaws push equally along x_g, so it holds no net force along x_g: x_g is taken
+  // level (square to up), as the hand holds it. The hand's tilt in a trial is ~1e-6 rad, but a
+  // weight with even 1e-5 N along x_g would make the LP infeasible against flat jaws.
+  const Vec3 up = trial.up_O.normalized();
+  req.x_g = (trial.x_g_O - trial.x_g_O.dot(up) * up).normalized();
+  req.cone_edges = cone_edges;
+  const Vec3 down = -up;
+  req.external.force = (mass_g * 1e-3 * gravity + load_n) * down;
+  req.external.torque = load_point_O.cross(load_n * down);
+  return req;
+}
 
 TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
                       const TrialSettings& ts) {

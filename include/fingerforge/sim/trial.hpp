@@ -39,6 +39,17 @@ struct Drift {
   double rotation_deg = 0.0;  // largest rotation angle in the hand frame
 };
 
+// A finger–part contact as MuJoCo made it, in the part's frame O (mm).
+struct TrialContact {
+  Vec3 p_O = Vec3::Zero();
+  Vec3 n_O = Vec3::UnitX();  // unit, into the part
+  int finger = 1;            // 1 or 2
+  bool plate = false;        // on a finger's base plate, not a tip
+  double mu = 0.0;           // the contact's sliding friction
+  double torsion = 0.0;      // mm: its torsional friction (condim 4), 0 for a point contact
+  double depth_mm = 0.0;     // how far the geoms overlap
+};
+
 struct TrialResult {
   bool success = false;
   std::string failed_phase;      // "" on success, else e.g. "cycle 2 carry", "load"
@@ -57,6 +68,14 @@ struct TrialResult {
                                  // contacts let a tip sink in; it grows with the grip force)
   double simulated_s = 0.0;      // simulated time
   long steps = 0;
+  // The finger–part contacts the load met: when the load phase began (the part lifted, the
+  // load not yet on); in a trial stopped before it, when its last grip settled; with the
+  // hand's x_g (finger 1 pushes along it) and world up, both in frame O at that moment.
+  // The hold LP on these contacts is the analytic verdict on the grasp the trial made
+  // (hold_request_of below).
+  std::vector<TrialContact> held_contacts;
+  std::string held_contacts_at;  // the phase they were taken at ("" when no grip settled)
+  Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
 };
 
 // The jaw of a pose (a top grasp, SPEC §2, on the model's part with its finger shape): the tip
@@ -73,6 +92,14 @@ struct Jaw {
 // same model, pose and settings give the same result bit for bit.
 [[nodiscard]] TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
                                     const TrialSettings& settings);
+
+// SPEC §11.3's hold LP on the contacts a trial made (TrialResult::held_contacts, plates
+// included, each with its torsion): the part's weight (mass_g g, m·g along −up) and `load_n` N along −up
+// at `load_point_O`, x_g the hand's. Its F_req against the trial's grip force says whether the
+// contacts the simulator made can hold (docs/validation.md "Trials against the hold LP").
+// InputError when the trial has no contact on a finger.
+[[nodiscard]] grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity,
+                                                 double load_n, const Vec3& load_point_O, int cone_edges = 64);
 
 // The point of the part horizontally farthest from the triangle of the grasp's contacts
 // (among the mesh's vertices, so inside the part; ties to the lower vertex index), and
