@@ -6,6 +6,7 @@
 
 #include "fingerforge/design/search.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
@@ -27,15 +28,7 @@ TriangleMesh eared_part() {
                  test::box_mesh(30, 6, 20, Vec3(-10, -14, 0))});
 }
 
-PreparedPart prepared(const TriangleMesh& mesh, const Job& job) {
-  RawGeometry raw;
-  raw.mesh = mesh;
-  PartSpec spec;
-  spec.name = "eared";
-  spec.file = "eared.stl";
-  spec.mass_g = 100;
-  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
-}
+PreparedPart prepared(const TriangleMesh& mesh, const Job& job) { return test::prepared_mesh("eared", mesh, job); }
 
 Job one_pose_job(Method method, double theta) {
   Job job;
@@ -49,13 +42,10 @@ Job one_pose_job(Method method, double theta) {
 // The whole outcome of the job's one pose (a search result keeps only the check of a rejected
 // pose; its depths go to the store), and the search agrees on the check.
 PoseOutcome only_outcome(const PreparedPart& p, const Job& job) {
-  const PoseGrid grid = make_grid(job.grasp_space);
-  SearchWorkspace ws;
-  std::vector<std::vector<PoseOutcome>> slab;
-  evaluate_theta(p, job, grid, 0, ws, slab);
+  const PoseOutcome o = test::first_pose_outcome(p, job);
   const SearchResult r = run_search({p}, job);
-  EXPECT_EQ(r.outcomes.check(0, 0, 0), slab.at(0).at(0).check);
-  return slab.at(0).at(0);
+  EXPECT_EQ(r.outcomes.check(0, 0, 0), o.check);
+  return o;
 }
 
 // At θ = 0 finger 2 (+x) closes on the body's face between the ears. The paper's check looks

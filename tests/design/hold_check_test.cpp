@@ -9,21 +9,13 @@
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/grasp/grasp_matrix.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
 
 // 40 mm across x (the closing direction at θ = 0), 60 mm along y, 20 mm tall; 500 g, µ 0.6.
-PreparedPart box_part(const Job& job) {
-  RawGeometry raw;
-  raw.mesh = test::box_mesh(40, 60, 20);
-  PartSpec spec;
-  spec.name = "box";
-  spec.file = "box.stl";
-  spec.mass_g = 500;
-  spec.friction = 0.6;
-  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
-}
+PreparedPart box_part(const Job& job) { return test::prepared_mesh("box", test::box_mesh(40, 60, 20), job, 500, 0.6); }
 
 Job square_job(Method method) {
   Job job;
@@ -34,13 +26,7 @@ Job square_job(Method method) {
   return job;
 }
 
-PoseOutcome only_outcome(const PreparedPart& p, const Job& job) {
-  const PoseGrid grid = make_grid(job.grasp_space);
-  SearchWorkspace ws;
-  std::vector<std::vector<PoseOutcome>> slab;
-  evaluate_theta(p, job, grid, 0, ws, slab);
-  return slab.at(0).at(0);
-}
+PoseOutcome only_outcome(const PreparedPart& p, const Job& job) { return test::first_pose_outcome(p, job); }
 
 // The radius of SPEC §8's inscribed m-gon (circumradius µ) in the tangent direction d, for the
 // contact frame of a normal n: µ·cos(π/m) / cos(δ − π/m), δ the angle from the nearest edge.

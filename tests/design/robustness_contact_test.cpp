@@ -14,19 +14,13 @@
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
 
 PreparedPart prepared(const std::string& name, const TriangleMesh& mesh, const Job& job) {
-  RawGeometry raw;
-  raw.mesh = mesh;
-  PartSpec spec;
-  spec.name = name;
-  spec.file = name + ".stl";
-  spec.mass_g = 100;
-  spec.friction = 0.6;
-  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+  return test::prepared_mesh(name, mesh, job);
 }
 
 // The 60 × 50 × 18 mm box; in O it is [−30, 30] × [−25, 25] × [−9, 9], the contact plane z = 4.

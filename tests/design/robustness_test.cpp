@@ -16,6 +16,7 @@
 #include "fingerforge/contact/ray_mesh.hpp"
 #include "fingerforge/design/search.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
@@ -125,16 +126,10 @@ TriangleMesh turned_about_z(TriangleMesh m, double phi) {
 
 PreparedPart prepared(const std::string& name, const TriangleMesh& mesh, const Job& job,
                       std::optional<Vec3> com = std::nullopt, const Vec3& rotate_deg = Vec3::Zero()) {
-  RawGeometry raw;
-  raw.mesh = mesh;
-  PartSpec spec;
-  spec.name = name;
-  spec.file = name + ".stl";
-  spec.mass_g = 100;
-  spec.friction = 0.6;
-  spec.load.com_file = com;
-  spec.load.rotate_deg = rotate_deg;
-  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+  LoadOptions load;
+  load.com_file = com;
+  load.rotate_deg = rotate_deg;
+  return test::prepared_mesh(name, mesh, job, 100, 0.6, load);
 }
 
 // Every pose of every design: out[design][pose], pose θ-major as in SearchResult, by the

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
@@ -80,13 +81,7 @@ TEST(RunSize, Defect5_HugeGridIsRefusedBeforeAnyWork) {
 TEST(RunSize, Defect5_OutcomeTableHoldsAByteAPosePlusTheFeasibleGrasps) {
   Job job;
   job.finger.d_f = {7, 11, 21};
-  RawGeometry raw;
-  raw.mesh = test::box_mesh(60, 40, 20);
-  PartSpec spec;
-  spec.name = "box";
-  spec.file = "box.stl";
-  spec.mass_g = 100;
-  const PreparedPart p = prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+  const PreparedPart p = test::prepared_mesh("box", test::box_mesh(60, 40, 20), job);
   const SearchResult r = run_search({p}, job);
   std::size_t feasible = 0;
   for (const DesignSummary& d : r.summaries) feasible += d.parts[0].feasible;

@@ -7,6 +7,7 @@
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/grasp/lp.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
@@ -21,14 +22,7 @@ Job job_with(std::vector<double> d_f, double mu = 0.6) {
 
 PreparedPart prism_part(const std::string& name, const TriangleMesh& mesh, const Job& job, double mu = 0.6,
                         double mass = 100) {
-  RawGeometry raw;
-  raw.mesh = mesh;
-  PartSpec spec;
-  spec.name = name;
-  spec.file = name + ".stl";
-  spec.mass_g = mass;
-  spec.friction = mu;
-  return prepare_part(spec, make_part(std::move(raw), spec.file, FileFormat::stl, spec.load), job);
+  return test::prepared_mesh(name, mesh, job, mass, mu);
 }
 
 std::size_t feasible_count(const SearchResult& r, std::size_t part, std::size_t design) {
