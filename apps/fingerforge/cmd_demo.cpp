@@ -97,7 +97,8 @@ void run_demo(const DemoArgs& a) {
         break;
       case K::fingers:
       case K::report: print_stage_line(e, false); break;
-      case K::validated: break;  // the demo does not validate
+      case K::validated:
+      case K::verified: break;  // the demo neither validates nor verifies
     }
   });
   if (!res.run.result.chosen) throw ExitStatus{kExitNoFeasibleDesign};

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -26,10 +28,31 @@ struct DesignArgs {
   bool no_fingers = false;
   bool quiet = false;
   bool validate = false;
+  std::string verify;                  // --verify [K]: "" when not given
+  double verify_within = 5.0;          // %
+  int verify_designs = 5;
+  std::optional<int> verify_cycles;
   std::uint64_t max_poses = kDefaultMaxEvaluations;
 };
 
 }  // namespace
+
+// --verify's K: a whole number ≥ 1. The value is read as text so that `design --verify JOB`
+// (the job taken for K) says what happened.
+static int verify_grasps_arg(const std::string& text) {
+  int k = 0;
+  std::size_t used = 0;
+  try {
+    k = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || used == 0 || k < 1) {
+    throw InputError("--verify: expected a number of grasps per part ≥ 1, found '" + text +
+                     "' (give the job file before --verify, or write --verify=K)");
+  }
+  return k;
+}
 
 grasp::LpBackend lp_backend_arg(const std::string& name) {
   const auto b = grasp::parse_lp_backend(name);
@@ -55,12 +78,28 @@ void add_design_command(CLI::App& app) {
   cmd->add_flag("--validate", a->validate,
                 "then try the chosen, best-ε and worst grasps in MuJoCo, as `fingerforge validate OUT` does "
                 "(docs/validation.md)");
-  cmd->callback([a] {
+  CLI::Option* verify =
+      cmd->add_option("--verify", a->verify,
+                      "then simulate the top K grasps (default 3) of every part on the best designs once each and "
+                      "choose the design by what held (docs/validation.md \"design --verify\")")
+          ->expected(0, 1)
+          ->default_str("3")
+          ->type_name("[K]");
+  cmd->add_option("--verify-within", a->verify_within,
+                  "--verify tries the designs whose FS is within this many percent of the best (default 5)")
+      ->needs(verify);
+  cmd->add_option("--verify-designs", a->verify_designs, "--verify tries at most this many designs (default 5)")
+      ->needs(verify);
+  cmd->add_option("--verify-cycles", a->verify_cycles,
+                  "pick-and-place cycles of each --verify trial before the load (default 5, as validate)")
+      ->needs(verify);
+  cmd->callback([a, verify] {
     if (a->print_defaults) {
       std::cout << default_job_yaml();
       return;
     }
     const auto t_start = std::chrono::steady_clock::now();
+    if (verify->count() > 0) (void)verify_grasps_arg(a->verify);  // before the job: `--verify JOB` took the job
     if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     const Job job = read_job(a->job);
@@ -74,9 +113,33 @@ void add_design_command(CLI::App& app) {
     po.fingers = !a->no_fingers;
     po.report = !a->no_report;
     po.validate = a->validate;
+    if (verify->count() > 0) {
+      VerifyOptions vo;
+      vo.settings.grasps = verify_grasps_arg(a->verify);
+      if (!(a->verify_within >= 0 && a->verify_within < 100)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%g", a->verify_within);
+        throw InputError(std::string("--verify-within: expected a percentage in [0, 100), found ") + buf);
+      }
+      vo.settings.within = a->verify_within / 100.0;
+      if (a->verify_designs < 1) {
+        throw InputError("--verify-designs: expected a whole number ≥ 1, found " + std::to_string(a->verify_designs));
+      }
+      vo.settings.max_designs = a->verify_designs;
+      if (a->verify_cycles && *a->verify_cycles < 0) {
+        throw InputError("--verify-cycles: expected a whole number ≥ 0, found " + std::to_string(*a->verify_cycles));
+      }
+      vo.cycles = a->verify_cycles;
+      po.verify = vo;
+    }
     // The run's size before any work (issue 13); run_design refuses it above the limit.
     if (!a->quiet) std::fprintf(stderr, "design: %s\n", estimate_text(estimate_run(job)).c_str());
-    ProgressBar bar(a->quiet), vbar(a->quiet);
+    ProgressBar bar(a->quiet), vbar(a->quiet), verify_bar(a->quiet);
+    if (po.verify) {
+      po.verify->progress = [&verify_bar](std::size_t done, std::size_t total) {
+        verify_bar.update("verify trials", done, total);
+      };
+    }
     opt.progress = [&bar](const char* stage, std::size_t done, std::size_t total) { bar.update(stage, done, total); };
     po.validation_progress = [&vbar](std::size_t done, std::size_t total) { vbar.update("trials", done, total); };
     const PipelineResult res = run_job(job, po, [&](const PipelineEvent& e) {
@@ -89,6 +152,14 @@ void add_design_command(CLI::App& app) {
           std::printf("%s", summary_text(*e.run).c_str());
           break;
         case K::removed: note_removed(e.removed, a->quiet); break;
+        case K::verified:
+          if (!e.ok) {
+            std::fprintf(stderr, "warning: --verify: no design was chosen, so there is nothing to verify\n");
+            break;
+          }
+          verify_bar.finish();
+          std::printf("%s", e.line.c_str());
+          break;
         case K::validated:
           if (!e.ok) {
             std::fprintf(stderr, "warning: --validate: no design was chosen, so there is nothing to validate\n");
@@ -103,7 +174,7 @@ void add_design_command(CLI::App& app) {
     });
     const DesignRun& run = res.run;
     const bool chosen = run.result.chosen.has_value();
-    const StageSeconds extra{res.fingers_s, res.validation_s, res.report_s};
+    const StageSeconds extra{res.fingers_s, res.validation_s, res.report_s, res.verify_s};
     if (!a->quiet) {
       std::printf("results in %s (run %lld in %s; %s computed, %llu reused) in %s\n", a->out.c_str(),
                   static_cast<long long>(run.run_id), run.db_path.string().c_str(),

@@ -23,7 +23,7 @@ inline std::string plural(unsigned long long n, const char* one, const char* man
 
 // The stages the command ran after run_design, in seconds (unset: not run).
 struct StageSeconds {
-  std::optional<double> fingers, validation, report;
+  std::optional<double> fingers, validation, report, verify;
 };
 
 // "2.31 s (load 0.10 s, search 0.09 s, store 0.20 s, outputs 0.05 s, fingers 1.20 s, report
@@ -39,6 +39,7 @@ inline std::string stage_times_text(double wall_s, const StageTimes& t, const St
   add("search", t.search_s);
   add("store", t.store_s);
   add("outputs", t.output_s);
+  if (extra.verify) add("verify", *extra.verify);
   if (extra.fingers) add("fingers", *extra.fingers);
   if (extra.validation) add("validation", *extra.validation);
   if (extra.report) add("report", *extra.report);

@@ -5,6 +5,7 @@ fingerforge_module(design
   run.cpp
   outputs.cpp
   sensitivity.cpp
+  verify.cpp
 )
 target_link_libraries(fingerforge_design PUBLIC nlohmann_json::nlohmann_json fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
                       PRIVATE yaml-cpp TBB::tbb)

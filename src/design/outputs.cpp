@@ -59,6 +59,17 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
   return j;
 }
 
+// The grasp a designer takes for part pi on the chosen design: the verified one after
+// design --verify, else the best by Q_net.
+std::size_t chosen_pose(const DesignRun& run, std::size_t pi) {
+  const SearchResult& r = run.result;
+  if (run.verification) {
+    const VerifiedPart& p = run.verification->chosen_design().parts[pi];
+    if (!p.grasps.empty()) return p.grasps[p.chosen].pose;
+  }
+  return *r.summaries[*r.chosen].parts[pi].best;
+}
+
 }  // namespace
 
 StoreRecord store_record(const fs::path& db, const fs::path& out_dir) {
@@ -112,6 +123,11 @@ json result_json(const DesignRun& run) {
   j["designs"] = designs;
   if (r.chosen) {
     j["chosen"] = {{"d_f", r.designs[*r.chosen]}, {"fs", r.summaries[*r.chosen].score}};
+    // design --verify: the chosen design is the verified one; both choices are in "verify".
+    if (run.verification) {
+      j["chosen"]["by"] = "verify";
+      j["verify"] = verification_json(*run.verification);
+    }
     j["why_none"] = nullptr;
     json cmp = json::array();
     for (std::size_t pi = 0; pi < r.comparison.parts.size(); ++pi) {
@@ -224,10 +240,12 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
       const std::size_t di = *r.chosen;
       for (std::size_t pi = 0; pi < np; ++pi) {
         const PartDesignSummary& s = r.summaries[di].parts[pi];
+        const std::size_t k = chosen_pose(run, pi);
         f << csv_text(run.parts[pi].spec.name) << ",";
-        grasp_row(f, pi, di, *s.best, s.best_epsilon);
-        const auto c = pose_contacts(run.parts[pi], GraspPose{r.grid.theta_of(*s.best), r.grid.y_o_of(*s.best)},
-                                     finger_shape(run.job.finger, r.designs[di]), r.outcomes.at(pi, di, *s.best));
+        // ε is known for the analytic best only.
+        grasp_row(f, pi, di, k, k == *s.best ? s.best_epsilon : std::nullopt);
+        const auto c = pose_contacts(run.parts[pi], GraspPose{r.grid.theta_of(k), r.grid.y_o_of(k)},
+                                     finger_shape(run.job.finger, r.designs[di]), r.outcomes.at(pi, di, k));
         for (const Contact& x : c) f << "," << num(x.p_O.x()) << "," << num(x.p_O.y()) << "," << num(x.p_O.z());
         f << "\n";
       }
@@ -314,6 +332,7 @@ std::vector<std::string> remove_previous_outputs(const fs::path& out_dir, const 
     if (remove_our_files(out_dir / "figures", report_figure_file)) removed.push_back("figures/");
   }
   if (!writes.validation && remove_file(out_dir / "validation.json")) removed.push_back("validation.json");
+  if (!writes.verification && remove_file(out_dir / "verify.json")) removed.push_back("verify.json");
   return removed;
 }
 
@@ -354,19 +373,46 @@ std::string summary_text(const DesignRun& run) {
                 r.designs[di], r.summaries[di].score, count(run.parts.size(), "part", "parts").c_str(),
                 count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
+  if (run.verification) {  // design --verify chose it; the grasps below are the verified ones
+    const Verification& v = *run.verification;
+    const VerifiedDesign& c = v.chosen_design();
+    std::snprintf(buf, sizeof buf, "  verified in physics: %d of %s held by a simulated grasp", c.parts_held,
+                  count(c.parts.size(), "part", "parts").c_str());
+    s << buf;
+    if (v.analytic != v.chosen) {
+      std::snprintf(buf, sizeof buf, " (the analytic choice was d_f = %g mm, FS = %.4f)", r.designs[v.analytic],
+                    r.summaries[v.analytic].score);
+      s << buf;
+    }
+    s << "\n";
+  }
   std::size_t width = 12;
   for (const PreparedPart& p : run.parts) width = std::max(width, text_width(p.spec.name));
   for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
     const PartDesignSummary& ps = r.summaries[di].parts[pi];
-    const PoseOutcome o = r.outcomes.at(pi, di, *ps.best);
+    const std::size_t k = chosen_pose(run, pi);
+    const PoseOutcome o = r.outcomes.at(pi, di, k);
     std::snprintf(buf, sizeof buf,
                   "theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); %s\n",
-                  r.grid.theta_of(*ps.best), r.grid.y_o_of(*ps.best), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
+                  r.grid.theta_of(k), r.grid.y_o_of(k), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
                   count(ps.feasible, "feasible grasp", "feasible grasps").c_str());
     std::string line = buf;
     if (run.job.method == Method::physical) {  // SPEC §11.3: the least grip force that holds it
       std::snprintf(buf, sizeof buf, "; held from %.1f N per finger", o.m.f_req);
       line.insert(line.find("); ") + 1, buf);
+    }
+    if (run.verification) {
+      const VerifiedPart& vp = run.verification->chosen_design().parts[pi];
+      line.pop_back();
+      if (!vp.skipped.empty()) {
+        line += "; not simulated: " + vp.skipped;
+      } else if (vp.held) {
+        line += "; held in the trial";
+      } else {
+        const std::string& phase = vp.grasps.empty() ? std::string() : vp.grasps[vp.chosen].failed_phase;
+        line += "; no simulated grasp held (failed in " + (phase.empty() ? std::string("?") : phase) + ")";
+      }
+      line += "\n";
     }
     const std::string& name = run.parts[pi].spec.name;
     s << "  " << name << std::string(width - text_width(name) + 1, ' ') << line;

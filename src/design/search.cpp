@@ -648,6 +648,13 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
   compare_chosen(parts, job, r, lp);
 }
 
+void set_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, std::size_t design,
+                grasp::LpBackend lp) {
+  r.chosen = design;
+  r.why_none.clear();
+  compare_chosen(parts, job, r, lp);
+}
+
 struct SearchLoop::Workspaces {
   explicit Workspaces(grasp::LpBackend lp) : tls([lp] { return SearchWorkspace(lp); }) {}
   tbb::enumerable_thread_specific<SearchWorkspace> tls;

@@ -85,7 +85,7 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
   };
   PipelineResult res;
   res.run = run_design(job, options.design);
-  const DesignRun& run = res.run;
+  DesignRun& run = res.run;
   const std::filesystem::path& out = options.design.out_dir;
   const bool chosen = run.result.chosen.has_value();
   {
@@ -99,6 +99,7 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
   writes.fingers = chosen && options.fingers;
   writes.report = options.report;
   writes.validation = chosen && options.validate;
+  writes.verification = chosen && options.verify.has_value();
   const auto removed = [&](bool first) {
     PipelineEvent e;
     e.kind = PipelineEvent::Kind::removed;
@@ -108,6 +109,21 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
     emit(e);
   };
   removed(true);
+  if (options.verify) {
+    const auto t0 = Clock::now();
+    VerifyOptions vo = *options.verify;
+    vo.threads = options.design.threads;
+    vo.lp = options.design.lp;
+    vo.write_file = options.design.write_outputs;
+    PipelineEvent e;
+    e.kind = PipelineEvent::Kind::verified;
+    e.run = &run;
+    const Verification* v = verify_run(run, vo);
+    e.ok = v != nullptr;
+    if (v) e.line = verification_text(*v);
+    emit(e);
+    res.verify_s = seconds_since(t0);
+  }
   // A stage that may fail without failing the run: fingers, report.
   const auto stage = [&](PipelineEvent::Kind kind, bool& wanted, std::optional<double>& seconds, auto&& write) {
     const auto t0 = Clock::now();

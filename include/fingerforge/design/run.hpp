@@ -12,6 +12,7 @@
 
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/design/search.hpp"
+#include "fingerforge/design/verify.hpp"
 
 namespace fingerforge {
 
@@ -58,6 +59,9 @@ struct DesignRun {
   std::uint64_t reused_rows = 0;             // taken from the store
   StageTimes times;
   Warnings warnings;                         // run-level: e.g. the store was migrated
+  // design --verify (design/verify.hpp): set once the trials chose the design; result.chosen is
+  // then the verified design, and result.json, the tables and the summary follow it.
+  std::optional<Verification> verification;
 };
 
 [[nodiscard]] DesignRun run_design(const Job& job, const DesignRunOptions& options);
@@ -92,14 +96,15 @@ struct RunOutputs {
   bool fingers = false;
   bool report = false;
   bool validation = false;
+  bool verification = false;  // verify.json (design --verify)
 };
 // Removes from out_dir the outputs of an earlier run that this one will not rewrite, so that
 // every output there belongs to the run result.json describes. Only the names fingerforge
 // writes are touched (finger1/2.step|stl|3mf, preview.png and fingers.json in fingers/;
-// report.html; the report's figure files in figures/; validation.json); a folder is removed
+// report.html; the report's figure files in figures/; validation.json; verify.json); a folder is removed
 // only when that leaves it empty, so a user's files and the results store (which keeps
 // earlier runs on purpose) stay. Returns what was removed ("fingers/", "report.html",
-// "figures/", "validation.json"), in that order.
+// "figures/", "validation.json", "verify.json"), in that order.
 [[nodiscard]] std::vector<std::string> remove_previous_outputs(const std::filesystem::path& out_dir,
                                                                const RunOutputs& this_run_writes);
 // One line for stderr: "removed the previous run's fingers/ and report.html (this run

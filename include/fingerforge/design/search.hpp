@@ -269,4 +269,9 @@ class SearchLoop {
 void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result,
                grasp::LpBackend lp = grasp::LpBackend::in_house);
 
+// Makes `design` the chosen design (design --verify's choice) and redoes Table 13's comparison
+// for it.
+void set_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result, std::size_t design,
+                grasp::LpBackend lp = grasp::LpBackend::in_house);
+
 }  // namespace fingerforge

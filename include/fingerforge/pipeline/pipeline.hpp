@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/pipeline/verify.hpp"
 
 namespace fingerforge {
 
@@ -20,6 +21,10 @@ struct PipelineOptions {
   // MuJoCo trials of the chosen, best-ε and worst grasps (docs/validation.md); InputError
   // after the fingers when this fingerforge was built without the sim module.
   bool validate = false;
+  // design --verify (pipeline/verify.hpp): trials of the best designs' top grasps right after
+  // the design, before the fingers, so that the fingers, result.json and the report follow the
+  // verified choice. Its threads and LP are the design's.
+  std::optional<VerifyOptions> verify;
   // (done, total) trials of the validation; called from worker threads; may be empty.
   std::function<void(std::size_t, std::size_t)> validation_progress;
 };
@@ -28,6 +33,7 @@ struct PipelineOptions {
 struct PipelineEvent {
   enum class Kind {
     designed,   // the design run is stored and result.json written (`run` is set)
+    verified,   // design --verify ended: `line` is its summary; `ok` false: no design to verify
     removed,    // earlier runs' outputs removed from out_dir (`removed`, possibly empty); first
                 // right after the design, again when fingers or the report fail
     fingers,    // the fingers: `ok` and `line` (written: the folder; else why not)
@@ -46,7 +52,7 @@ struct PipelineResult {
   DesignRun run;
   RunOutputs written;                 // what the run's folder holds besides result.json and the tables
   // Each later stage's seconds (unset: not run).
-  std::optional<double> fingers_s, validation_s, report_s;
+  std::optional<double> fingers_s, validation_s, report_s, verify_s;
 };
 
 [[nodiscard]] PipelineResult run_job(const Job& job, const PipelineOptions& options,

@@ -1,0 +1,268 @@
+// design --verify: the trials, their reuse and the verified choice (pipeline/verify.hpp).
+#include "fingerforge/pipeline/verify.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "fingerforge/core/error.hpp"
+
+#ifdef FINGERFORGE_HAVE_SIM
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "fingerforge/core/io.hpp"
+#include "fingerforge/core/rules.hpp"
+#include "fingerforge/core/version.hpp"
+#include "fingerforge/sim/model.hpp"
+#include "fingerforge/sim/trial.hpp"
+#include "fingerforge/sim/validate.hpp"
+#include "fingerforge/store/store.hpp"
+#endif
+
+namespace fingerforge {
+
+#ifdef FINGERFORGE_HAVE_SIM
+
+namespace {
+
+using nlohmann::json;
+
+// What determines a trial, hashed (FNV-1a over doubles as bytes, strings with their length).
+struct Key : Fnv1a64 {
+  void f64(double v) { add(&v, sizeof v); }
+  void str(const std::string& s) {
+    const std::uint64_t n = s.size();
+    add(&n, sizeof n);
+    add(s.data(), s.size());
+  }
+  [[nodiscard]] std::string hex() const {
+    char b[17];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+    return b;
+  }
+};
+
+// The part as the simulator sees it: its mesh, mass, µ and contact plane.
+Key part_key(const PreparedPart& p) {
+  Key k;
+  k.str("fingerforge-verify-part");
+  const TriangleMesh& m = p.part.mesh_O;
+  const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
+  k.add(&nv, sizeof nv);
+  for (const Vec3& v : m.vertices) k.add(v.data(), 3 * sizeof(double));
+  k.add(&nt, sizeof nt);
+  if (nt) k.add(m.triangles.data(), nt * sizeof(Triangle));
+  k.f64(p.spec.mass_g);
+  k.f64(p.spec.friction);
+  k.f64(p.z_c);
+  return k;
+}
+
+// The fingers' geometry of one design.
+void add_shape(Key& k, const FingerShape& s) {
+  for (double x : {s.d_f, s.tip_depth, s.tip_radius, s.tip_height, s.base_length, s.base_width, s.base_height}) k.f64(x);
+  for (const auto& row : s.tips) {
+    const std::uint64_t n = row.size();
+    k.add(&n, sizeof n);
+    for (const Tip& t : row) {
+      k.f64(t.offset);
+      k.f64(t.depth);
+    }
+  }
+}
+
+// Every trial of the store's earlier runs, newest first: key → the grasp's outcome.
+std::map<std::string, VerifiedGrasp> stored_trials(const store::ResultsStore& db, std::int64_t before_run) {
+  std::map<std::string, VerifiedGrasp> out;
+  for (std::int64_t id = before_run - 1; id >= 1; --id) {
+    const auto text = db.attachment(id, kVerifyFile);
+    if (!text) continue;
+    json j;
+    try {
+      j = json::parse(*text);
+      if (j.value("schema", 0) != kVerifySchema) continue;
+      for (const json& d : j.at("verification").at("designs")) {
+        for (const json& p : d.at("parts")) {
+          for (const json& g : p.at("grasps")) {
+            if (!g.at("simulated").get<bool>()) continue;
+            VerifiedGrasp v;
+            v.simulated = true;
+            v.held = g.at("held").get<bool>();
+            v.failed_phase = g.at("failed_phase").is_null() ? std::string() : g.at("failed_phase").get<std::string>();
+            v.slip_mm = g.at("slip_mm").get<double>();
+            v.rotation_deg = g.at("rotation_deg").get<double>();
+            v.tip_contacts = g.at("tip_contacts").get<int>();
+            out.emplace(g.at("key").get<std::string>(), v);  // the newest run's first
+          }
+        }
+      }
+    } catch (const json::exception&) {
+      continue;  // an unreadable attachment is not a cache
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
+  options.settings.validate("verify");
+  if (options.cycles && *options.cycles < 0) {
+    throw InputError("verify.cycles: expected a whole number ≥ 0, found " + std::to_string(*options.cycles));
+  }
+  if (!run.result.chosen) return nullptr;
+  const Job& job = run.job;
+  std::vector<std::string> names;
+  for (const PreparedPart& p : run.parts) names.push_back(p.spec.name);
+  Verification v = plan_verification(run.result, names, options.settings);
+
+  // validate's protocol at the run's gripper.force and hold.load (SPEC §11.1, §11.3).
+  sim::ValidationSettings vs;
+  vs.physics.grip_force = job.gripper.force;
+  vs.trial.load = job.hold.load;
+  if (options.cycles) vs.trial.cycles = *options.cycles;
+  vs.validate("verify");
+  v.grip_force = vs.physics.grip_force;
+  v.load = vs.trial.load;
+  v.cycles = vs.trial.cycles;
+  const std::string settings_text = sim::settings_json(vs).dump();
+
+  // Every (design, part) to simulate on, and every grasp's key.
+  struct Slot {
+    std::size_t d = 0, p = 0;              // into v.designs, and the part
+    FingerShape shape;
+    std::optional<sim::SimPart> part;
+    std::unique_ptr<sim::SimModel> model;
+  };
+  std::vector<Slot> slots;
+  struct Task {
+    std::size_t slot = 0, grasp = 0;
+    Vec3 load_point = Vec3::Zero();
+    sim::TrialResult result;
+  };
+  std::vector<Task> tasks;
+  const auto db = store::ResultsStore::open(run.db_path);
+  const std::map<std::string, VerifiedGrasp> stored = stored_trials(*db, run.run_id);
+  std::vector<Key> part_keys;
+  for (const PreparedPart& p : run.parts) part_keys.push_back(part_key(p));
+  for (std::size_t d = 0; d < v.designs.size(); ++d) {
+    VerifiedDesign& vd = v.designs[d];
+    const FingerShape shape = finger_shape(job.finger, vd.d_f);
+    for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
+      const PreparedPart& pp = run.parts[pi];
+      VerifiedPart& part = vd.parts[pi];
+      if (pp.is_cloud()) {
+        part.skipped = "a point cloud: it has no volume to simulate";
+        continue;
+      }
+      Slot slot{d, pi, shape, std::nullopt, nullptr};
+      bool needed = false;
+      for (std::size_t gi = 0; gi < part.grasps.size(); ++gi) {
+        VerifiedGrasp& g = part.grasps[gi];
+        Key k = part_keys[pi];
+        k.str("design");
+        add_shape(k, shape);
+        k.str("pose");
+        k.f64(g.theta);
+        k.f64(g.y_o);
+        k.str(settings_text);
+        g.key = k.hex();
+        ++v.trials;
+        if (const auto it = stored.find(g.key); it != stored.end()) {
+          const std::string key = g.key;
+          const std::size_t pose = g.pose;
+          const double theta = g.theta, y_o = g.y_o, q_net = g.q_net;
+          g = it->second;
+          g.key = key;
+          g.pose = pose;
+          g.theta = theta;
+          g.y_o = y_o;
+          g.q_net = q_net;
+          g.reused = true;
+          ++v.reused;
+          continue;
+        }
+        const GraspPose pose{g.theta, g.y_o};
+        const grasp::ContactSet c = pose_contacts(pp, pose, shape, run.result.outcomes.at(pi, vd.design, g.pose));
+        Task t;
+        t.slot = slots.size();
+        t.grasp = gi;
+        t.load_point = sim::farthest_point(pp.part.mesh_O, {c[0].p_O, c[1].p_O, c[2].p_O}).p_O;
+        tasks.push_back(t);
+        needed = true;
+      }
+      if (needed) slots.push_back(std::move(slot));
+    }
+  }
+  v.simulated = tasks.size();
+
+  // The models, then the trials, in parallel; every task writes only its own slot.
+  std::atomic<std::size_t> done{0};
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t i) {
+      Slot& s = slots[i];
+      const PreparedPart& pp = run.parts[s.p];
+      s.part = sim::make_sim_part(pp.spec.name, pp.part.mesh_O, pp.spec.mass_g, pp.spec.friction,
+                                  pp.part.mass.inertia_per_density, pp.part.mass.volume, pp.z_c, s.shape, vs.collision);
+      s.model = std::make_unique<sim::SimModel>(*s.part, s.shape, vs.physics);
+    });
+    tbb::parallel_for(
+        std::size_t{0}, tasks.size(),
+        [&](std::size_t i) {
+          Task& t = tasks[i];
+          const Slot& s = slots[t.slot];
+          const VerifiedGrasp& g = v.designs[s.d].parts[s.p].grasps[t.grasp];
+          t.result = sim::run_trial(*s.model, GraspPose{g.theta, g.y_o}, t.load_point, vs.trial);
+          const std::size_t n = ++done;
+          if (options.progress) options.progress(n, tasks.size());
+        },
+        tbb::simple_partitioner{});
+  });
+  for (const Task& t : tasks) {
+    const Slot& s = slots[t.slot];
+    VerifiedGrasp& g = v.designs[s.d].parts[s.p].grasps[t.grasp];
+    g.simulated = true;
+    g.held = t.result.success;
+    g.failed_phase = t.result.failed_phase;
+    g.slip_mm = t.result.max.slip_mm;
+    g.rotation_deg = t.result.max.rotation_deg;
+    g.tip_contacts = t.result.tip_contacts;
+  }
+
+  choose_verified(v);
+  run.verification = std::move(v);
+  arena.execute([&] { set_chosen(run.parts, job, run.result, run.verification->chosen, options.lp); });
+
+  // The run's outputs follow the verified choice; the trials are stored with it.
+  const json result = result_json(run);
+  if (options.write_file) {
+    write_file(run.out_dir / "result.json", result.dump(2) + "\n");
+    write_tables(run, run.out_dir);
+  }
+  db->finish_run(run.run_id, result.dump());
+  const json vj{{"schema", kVerifySchema},
+                {"fingerforge", kVersion},
+                {"run_id", run.run_id},
+                {"settings", {{"verify", result.at("verify").at("settings")}, {"sim", sim::settings_json(vs)}}},
+                {"verification", result.at("verify")}};
+  const std::string text = vj.dump(2) + "\n";
+  if (options.write_file) write_file(run.out_dir / kVerifyFile, text);
+  db->put_attachment(run.run_id, kVerifyFile, text);
+  return &*run.verification;
+}
+
+#else
+
+const Verification* verify_run(DesignRun& run, const VerifyOptions&) {
+  throw InputError("--verify: this fingerforge was built without MuJoCo and CGAL; install libmujoco-dev and "
+                   "libcgal-dev and rebuild (the design results are in " + run.out_dir.string() + ")");
+}
+
+#endif
+
+}  // namespace fingerforge
