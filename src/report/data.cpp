@@ -307,6 +307,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
     }
     read_finger_files(db, *run_id, d);
     d.validation_json = db.attachment(*run_id, "validation.json");
+    d.verify_json = db.attachment(*run_id, "verify.json");
     read_parts(db, *run_id, r, d);
     read_designs(r, d);
     read_comparison(r, d);

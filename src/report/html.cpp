@@ -374,6 +374,7 @@ void header_html(Html& h, const ReportData& d) {
   }
   h << "<nav><a href=\"#fs\">Fingertip score</a><a href=\"#chosen\">Chosen grasps</a><a href=\"#measures\">Measures and "
        "sensitivity</a><a href=\"#comparison\">Q<sub>net</sub> vs ε</a>" +
+       std::string(d.verify_json ? "<a href=\"#verify\">Verified design</a>" : "") +
        std::string(d.validation_json ? "<a href=\"#validation\">Validation</a>" : "") +
        "<a href=\"#counts\">Feasible counts</a><a "
        "href=\"#parts\">Every design, per part</a><a href=\"#settings\">Settings</a></nav>\n";
@@ -543,6 +544,82 @@ void comparison_html(Html& h, const ReportData& d) {
   h << "</section>\n";
 }
 
+// "Verified in physics" from the run's verify.json (design --verify; docs/validation.md): the
+// analytic and the verified choice, and each candidate design's tried grasps.
+std::string verify_html(const json& file) {
+  std::ostringstream o;
+  const json& v = file.at("verification");
+  const json& s = v.at("settings");
+  auto val = [](const json& j, const char* f) { return j.is_number() ? num(f, j.get<double>()) : std::string("—"); };
+  o << "<section class=\"verify\" id=\"verify\">\n<h2>Verified in physics (design --verify)</h2>\n";
+  const json& a = v.at("analytic");
+  const json& c = v.at("verified");
+  o << "<p>The top " << s.at("grasps").get<int>() << " grasps of every part on the designs within "
+    << num("%g", 100 * s.at("within").get<double>()) << " % of the best FS (at most " << s.at("max_designs").get<int>()
+    << ") were each tried once in MuJoCo: " << s.at("cycles").get<int>() << " pick-and-place cycles, then "
+    << val(s.at("load"), "%g") << " N at the load point, gripped with " << val(s.at("grip_force"), "%g")
+    << " N per finger. The design is chosen by the number of parts with a grasp that held, then by FS: d<sub>f</sub> = "
+    << val(c.at("d_f"), "%g") << " mm (FS " << val(c.at("fs"), "%.4f") << ", " << c.at("parts_held").get<int>()
+    << " parts held)";
+  if (a.at("d_f") != c.at("d_f")) {
+    o << " where the analytic choice was d<sub>f</sub> = " << val(a.at("d_f"), "%g") << " mm (FS "
+      << val(a.at("fs"), "%.4f") << ", " << a.at("parts_held").get<int>() << " parts held)";
+  } else {
+    o << ", the analytic choice";
+  }
+  o << ". Each part's verified grasp is its best by Q<sub>net</sub> among those that held.</p>\n";
+  o << "<table class=\"verify\">\n<thead><tr><th>d<sub>f</sub> (mm)</th><th>FS</th><th>part</th><th>θ (rad)</th>"
+    << "<th>y<sub>o</sub> (mm)</th><th>Q<sub>net</sub></th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
+    << "<th>fails in</th></tr></thead>\n<tbody>\n";
+  for (const json& d : v.at("designs")) {
+    const bool chosen = d.at("d_f") == c.at("d_f");
+    for (const json& p : d.at("parts")) {
+      const std::string name = esc(p.at("name").get<std::string>());
+      const std::string lead = "<tr" + std::string(chosen ? " class=\"chosen\"" : "") + "><td>" + val(d.at("d_f"), "%g") +
+                               (chosen ? " (chosen)" : "") + "</td><td>" + val(d.at("fs"), "%.4f") + "</td><td>" + name;
+      if (!p.at("skipped").is_null()) {
+        o << lead << "</td><td colspan=\"7\">not simulated: " << esc(p.at("skipped").get<std::string>()) << "</td></tr>\n";
+        continue;
+      }
+      const json& gs = p.at("grasps");
+      for (std::size_t i = 0; i < gs.size(); ++i) {
+        const json& g = gs[i];
+        const bool ok = g.at("held").get<bool>();
+        const bool verified = p.at("verified").is_number() && p.at("verified").get<std::size_t>() == i;
+        o << lead << (verified ? " (verified)" : "") << "</td><td>" << val(g.at("theta"), "%.2f") << "</td><td>"
+          << val(g.at("y_o"), "%+.0f") << "</td><td>" << val(g.at("q_net"), "%.3f") << "</td><td class=\""
+          << (ok ? "pass" : "fail") << "\">" << (ok ? "yes" : "no") << "</td><td>" << val(g.at("slip_mm"), "%.2f")
+          << "</td><td>" << val(g.at("rotation_deg"), "%.2f") << "</td><td>"
+          << (g.at("failed_phase").is_null() ? std::string("—") : esc(g.at("failed_phase").get<std::string>()))
+          << "</td></tr>\n";
+      }
+    }
+  }
+  o << "</tbody>\n</table>\n";
+  for (const json& p : v.at("parts")) {
+    if (!p.at("note").is_null()) {
+      o << "<p class=\"warn\">" << esc(p.at("name").get<std::string>()) << ": " << esc(p.at("note").get<std::string>());
+      if (p.contains("failed_phase") && !p.at("failed_phase").is_null()) {
+        o << " (its best grasp failed in " << esc(p.at("failed_phase").get<std::string>()) << ")";
+      }
+      o << "; its grasp is the analytic best.</p>\n";
+    }
+  }
+  o << "</section>\n";
+  return o.str();
+}
+
+void verify_section_html(Html& h, const ReportData& d) {
+  if (!d.verify_json) return;
+  try {
+    h << verify_html(json::parse(*d.verify_json));
+  } catch (const json::exception& e) {
+    h << "<section class=\"verify\" id=\"verify\">\n<h2>Verified in physics (design --verify)</h2>\n<p class=\"warn\">"
+         "The run's verify.json could not be read: "
+      << esc(e.what()) << "</p>\n</section>\n";
+  }
+}
+
 // Validation in physics, when the run was validated (fingerforge validate).
 void validation_section_html(Html& h, const ReportData& d) {
   if (d.validation_json) {
@@ -637,6 +714,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   chosen_html(h, d, fig);
   measures_html(h, d, fig);
   comparison_html(h, d);
+  verify_section_html(h, d);
   validation_section_html(h, d);
   counts_html(h, d);
   every_design_html(h, d, fig);

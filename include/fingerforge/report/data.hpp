@@ -135,6 +135,7 @@ struct ReportData {
   FingerShape finger;
   std::optional<FingerFilesRecord> finger_files;
   std::optional<std::string> validation_json;         // the run's validation.json (fingerforge validate)
+  std::optional<std::string> verify_json;             // the run's verify.json (design --verify)
   double gravity = 9.81;
   // Every job setting but the parts, flattened: ("quality.weights.fc", "0.25").
   std::vector<std::pair<std::string, std::string>> settings;
