@@ -89,12 +89,7 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   const int rv = kRowsVersion;
   f.bytes(&rv, sizeof rv);
   f.str(p.spec.name);
-  const TriangleMesh& m = p.part.mesh_O;
-  const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
-  f.bytes(&nv, sizeof nv);
-  for (const Vec3& v : m.vertices) f.bytes(v.data(), 3 * sizeof(double));
-  f.bytes(&nt, sizeof nt);
-  if (nt) f.bytes(m.triangles.data(), nt * sizeof(Triangle));
+  hash_mesh(f, p.part.mesh_O);
   const PointCloud& cl = p.part.cloud_O;
   const std::uint64_t np = cl.points.size();
   f.bytes(&np, sizeof np);

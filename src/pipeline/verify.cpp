@@ -50,12 +50,7 @@ struct Key : Fnv1a64 {
 Key part_key(const PreparedPart& p) {
   Key k;
   k.str("fingerforge-verify-part");
-  const TriangleMesh& m = p.part.mesh_O;
-  const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
-  k.add(&nv, sizeof nv);
-  for (const Vec3& v : m.vertices) k.add(v.data(), 3 * sizeof(double));
-  k.add(&nt, sizeof nt);
-  if (nt) k.add(m.triangles.data(), nt * sizeof(Triangle));
+  hash_mesh(k, p.part.mesh_O);
   k.f64(p.spec.mass_g);
   k.f64(p.spec.friction);
   k.f64(p.z_c);

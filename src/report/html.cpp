@@ -609,28 +609,28 @@ std::string verify_html(const json& file) {
   return o.str();
 }
 
-void verify_section_html(Html& h, const ReportData& d) {
-  if (!d.verify_json) return;
+// A section drawn from a stored JSON attachment by `draw`; when the text is not what `draw`
+// reads, the section says so instead.
+void attachment_section_html(Html& h, const std::optional<std::string>& text, const char* id, const char* title,
+                             const char* file, std::string (*draw)(const json&)) {
+  if (!text) return;
   try {
-    h << verify_html(json::parse(*d.verify_json));
+    h << draw(json::parse(*text));
   } catch (const json::exception& e) {
-    h << "<section class=\"verify\" id=\"verify\">\n<h2>Verified in physics (design --verify)</h2>\n<p class=\"warn\">"
-         "The run's verify.json could not be read: "
-      << esc(e.what()) << "</p>\n</section>\n";
+    h << "<section class=\"" << id << "\" id=\"" << id << "\">\n<h2>" << title << "</h2>\n<p class=\"warn\">The run's "
+      << file << " could not be read: " << esc(e.what()) << "</p>\n</section>\n";
   }
+}
+
+// Verified in physics, when the run was designed with --verify.
+void verify_section_html(Html& h, const ReportData& d) {
+  attachment_section_html(h, d.verify_json, "verify", "Verified in physics (design --verify)", "verify.json", verify_html);
 }
 
 // Validation in physics, when the run was validated (fingerforge validate).
 void validation_section_html(Html& h, const ReportData& d) {
-  if (d.validation_json) {
-    try {
-      h << validation_html(json::parse(*d.validation_json));
-    } catch (const json::exception& e) {
-      h << "<section class=\"validation\" id=\"validation\">\n<h2>Validation in physics (MuJoCo)</h2>\n<p class=\"warn\">"
-           "The run's validation.json could not be read: "
-        << esc(e.what()) << "</p>\n</section>\n";
-    }
-  }
+  attachment_section_html(h, d.validation_json, "validation", "Validation in physics (MuJoCo)", "validation.json",
+                          validation_html);
 }
 
 // Feasible grasps per design (paper Table 4) and the rejections.

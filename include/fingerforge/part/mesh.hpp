@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/types.hpp"
 
 namespace fingerforge {
@@ -18,6 +19,16 @@ struct TriangleMesh {
 
   [[nodiscard]] bool empty() const { return triangles.empty(); }
 };
+
+// Adds the mesh to a hash (cache keys): the vertex count, every vertex's three doubles as bytes,
+// the triangle count and the triangles' indices as bytes.
+inline void hash_mesh(Fnv1a64& h, const TriangleMesh& m) {
+  const std::uint64_t nv = m.vertices.size(), nt = m.triangles.size();
+  h.add(&nv, sizeof nv);
+  for (const Vec3& v : m.vertices) h.add(v.data(), 3 * sizeof(double));
+  h.add(&nt, sizeof nt);
+  if (nt) h.add(m.triangles.data(), nt * sizeof(Triangle));
+}
 
 // Oriented point cloud (scanned parts): points and their outward normals as stored.
 struct PointCloud {
