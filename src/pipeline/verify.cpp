@@ -31,6 +31,11 @@ namespace {
 
 using nlohmann::json;
 
+// Bump when a change to the simulator (src/sim: the model, the trial, the collision pieces)
+// changes any trial's outcome, so that earlier runs' trials are not reused; as kRowsVersion
+// does for the search's rows.
+constexpr int kTrialsVersion = 1;
+
 // What determines a trial, hashed (FNV-1a over doubles as bytes, strings with their length).
 struct Key : Fnv1a64 {
   void f64(double v) { add(&v, sizeof v); }
@@ -50,6 +55,8 @@ struct Key : Fnv1a64 {
 Key part_key(const PreparedPart& p) {
   Key k;
   k.str("fingerforge-verify-part");
+  k.add(&kTrialsVersion, sizeof kTrialsVersion);
+  k.str(kVersion);
   hash_mesh(k, p.part.mesh_O);
   k.f64(p.spec.mass_g);
   k.f64(p.spec.friction);
