@@ -559,11 +559,11 @@ std::string verify_html(const json& file) {
     << ") were each tried once in MuJoCo: " << s.at("cycles").get<int>() << " pick-and-place cycles, then "
     << val(s.at("load"), "%g") << " N at the load point, gripped with " << val(s.at("grip_force"), "%g")
     << " N per finger. The design is chosen by the number of parts with a grasp that held, then by FS: d<sub>f</sub> = "
-    << val(c.at("d_f"), "%g") << " mm (FS " << val(c.at("fs"), "%.4f") << ", " << c.at("parts_held").get<int>()
-    << " parts held)";
+    << val(c.at("d_f"), "%g") << " mm (FS " << val(c.at("fs"), "%.4f") << ", "
+    << plural(c.at("parts_held").get<std::size_t>(), "part") << " held)";
   if (a.at("d_f") != c.at("d_f")) {
     o << " where the analytic choice was d<sub>f</sub> = " << val(a.at("d_f"), "%g") << " mm (FS "
-      << val(a.at("fs"), "%.4f") << ", " << a.at("parts_held").get<int>() << " parts held)";
+      << val(a.at("fs"), "%.4f") << ", " << plural(a.at("parts_held").get<std::size_t>(), "part") << " held)";
   } else {
     o << ", the analytic choice";
   }
@@ -603,6 +603,11 @@ std::string verify_html(const json& file) {
         o << " (its best grasp failed in " << esc(p.at("failed_phase").get<std::string>()) << ")";
       }
       o << "; its grasp is the analytic best.</p>\n";
+    } else if (p.value("rank", 1) > 1) {
+      // The sections above draw each design's analytic best; this part's grasp to use is another.
+      o << "<p class=\"warn\">" << esc(p.at("name").get<std::string>()) << ": its analytic best grasp failed; use the "
+        << "verified grasp θ = " << val(p.at("theta"), "%.2f") << " rad, y<sub>o</sub> = " << val(p.at("y_o"), "%+.0f")
+        << " mm (its rank " << p.at("rank").get<int>() << " by Q<sub>net</sub>), not the one drawn under Chosen grasps.</p>\n";
     }
   }
   o << "</section>\n";

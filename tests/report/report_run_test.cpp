@@ -7,6 +7,8 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/design/verify.hpp"
+#include "fingerforge/store/store.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/report/report.hpp"
 #include "report_fixture.hpp"
@@ -161,6 +163,44 @@ TEST(ReportFigures, FileStems) {
   EXPECT_EQ(report::file_stem("skew plate/2"), "skew_plate_2");
   EXPECT_EQ(report::d_f_stem(31), "31");
   EXPECT_EQ(report::d_f_stem(12.5), "12p5");
+}
+
+// design --verify's section, from a verify.json attachment with injected outcomes (the trials
+// themselves are tests/sim/verify_test.cpp's): the plate held only by its second grasp, the
+// puck by none; the report says which grasp to use and which part no grasp held.
+TEST(ReportRun, VerifySectionNamesTheGraspToUseAndThePartsNoGraspHeld) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {15}));
+  ASSERT_TRUE(run.result.chosen.has_value());
+  Verification v = plan_verification(run.result, {"plate", "puck"}, VerifySettings{});
+  ASSERT_EQ(v.designs.size(), 1u);
+  ASSERT_GE(v.designs[0].parts[0].grasps.size(), 2u);
+  ASSERT_GE(v.designs[0].parts[1].grasps.size(), 1u);
+  for (VerifiedPart& p : v.designs[0].parts) {
+    for (VerifiedGrasp& g : p.grasps) {
+      g.simulated = true;
+      g.failed_phase = "load";
+    }
+  }
+  v.designs[0].parts[0].grasps[1].held = true;
+  v.designs[0].parts[0].grasps[1].failed_phase.clear();
+  v.grip_force = 70;
+  v.load = 5;
+  v.cycles = 5;
+  choose_verified(v);
+  const nlohmann::json file{{"schema", 1}, {"verification", verification_json(v)}};
+  store::ResultsStore::open(run.db_path)->put_attachment(run.run_id, "verify.json", file.dump());
+  report::ReportOptions o;
+  o.out_dir = tmp / "report";
+  o.pdf = false;
+  const std::string html = read_bytes(report::write_report(run.db_path, o).html);
+  EXPECT_NE(html.find("<section class=\"verify\" id=\"verify\">"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"#verify\">Verified design</a>"), std::string::npos);
+  EXPECT_NE(html.find("plate: its analytic best grasp failed; use the verified grasp"), std::string::npos);
+  EXPECT_NE(html.find("(its rank 2 by Q<sub>net</sub>)"), std::string::npos);
+  EXPECT_NE(html.find("puck: no simulated grasp held (its best grasp failed in load); its grasp is the analytic best."),
+            std::string::npos);
+  EXPECT_NE(html.find("1 part held), the analytic choice."), std::string::npos);
 }
 
 }  // namespace
