@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -73,6 +74,66 @@ std::string prism_vertices(const Polygon2& poly, double z0, double z1, const Vec
 
 void quiet_warnings(const char*) {}
 [[noreturn]] void throw_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo: ") + msg); }
+
+// The box of a geom's collision shape in its body's frame: a mesh's vertices (MuJoCo collides
+// their hull) or a box's corners; false for other types.
+bool geom_body_box(const mjModel* m, int g, BodyBox& box) {
+  std::vector<Vec3> local;
+  if (m->geom_type[g] == mjGEOM_MESH) {
+    const int mesh = m->geom_dataid[g];
+    const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+    for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) local.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  } else if (m->geom_type[g] == mjGEOM_BOX) {
+    const mjtNum* h = m->geom_size + 3 * g;
+    for (int c = 0; c < 8; ++c) local.emplace_back(c & 1 ? h[0] : -h[0], c & 2 ? h[1] : -h[1], c & 4 ? h[2] : -h[2]);
+  } else {
+    return false;
+  }
+  mjtNum R[9];
+  mju_quat2Mat(R, m->geom_quat + 4 * g);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& p : local) {
+    Vec3 b;
+    for (int i = 0; i < 3; ++i) b[i] = m->geom_pos[3 * g + i] + R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2];
+    lo = lo.cwiseMin(b);
+    hi = hi.cwiseMax(b);
+  }
+  // Widened by the geom's margin (0 here: contacts start at touch) and a rounding allowance.
+  const double grow = m->geom_margin[g] + 1e-9;
+  box.centre = (lo + hi) / 2;
+  box.half = (hi - lo) / 2 + Vec3::Constant(grow);
+  return true;
+}
+
+// The pair pruning's view of a compiled model: the band pieces, each finger's geoms and a
+// contype bit for each (bits above kFingerBit; none left: no pruning).
+PairPruning pair_pruning(const mjModel* m, int part_body, const std::array<int, 2>& finger_body) {
+  PairPruning p;
+  int next_bit = 3;  // 1 << 3 = 8, above the table, band and finger bits
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    BodyBox box;
+    if (b == part_body && (m->geom_conaffinity[g] & kBandBit) != 0) {
+      if (!geom_body_box(m, g, box)) return {};
+      p.pieces.push_back(g);
+      p.piece_boxes.push_back(box);
+    }
+    for (std::size_t f = 0; f < 2; ++f) {
+      if (b != finger_body[f]) continue;
+      if (!geom_body_box(m, g, box) || next_bit > 30) return {};
+      p.finger_geoms[f].push_back(g);
+      p.finger_boxes[f].push_back(box);
+      p.finger_bits[f].push_back(1 << next_bit++);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 corner = box.centre + Vec3(c & 1 ? box.half.x() : -box.half.x(), c & 2 ? box.half.y() : -box.half.y(),
+                                              c & 4 ? box.half.z() : -box.half.z());
+        p.finger_radius[f] = std::max(p.finger_radius[f], corner.norm());
+      }
+    }
+  }
+  p.usable = true;
+  return p;
+}
 
 std::mutex& compile_mutex() {
   static std::mutex m;
@@ -318,6 +379,7 @@ SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const Physic
     impl_->plate_geom[i] = mj_name2id(m, mjOBJ_GEOM, ("plate" + std::to_string(i + 1)).c_str());
     impl_->finger_body[i] = mj_name2id(m, mjOBJ_BODY, n.c_str());
   }
+  impl_->pruning = pair_pruning(m, impl_->part_body, impl_->finger_body);
 }
 
 SimModel::~SimModel() = default;

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "fingerforge/contact/section.hpp"
 #include "fingerforge/core/error.hpp"
@@ -230,12 +232,144 @@ Plan plan_trial(const SimModel& model, const GraspPose& pose, const TrialSetting
   return plan;
 }
 
+// A box with its own axes (m): centre, axes (columns) and half-extents.
+struct OrientedBox {
+  Vec3 centre = Vec3::Zero();
+  Mat3 axes = Mat3::Identity();
+  Vec3 half = Vec3::Zero();
+};
+
+// True when a plane separates the two boxes (the separating axis test: the boxes' 3 + 3 face
+// normals and their 9 edge cross products); `a` is axis-aligned.
+bool separated(const BodyBox& a, const OrientedBox& b) {
+  const Vec3 t = b.centre - a.centre;
+  auto apart = [&](const Vec3& axis) {
+    const double ra = a.half.dot(axis.cwiseAbs());
+    const double rb = b.half.dot((b.axes.transpose() * axis).cwiseAbs());
+    return std::abs(t.dot(axis)) > ra + rb;
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (apart(Vec3::Unit(i)) || apart(b.axes.col(i))) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 axis = Vec3::Unit(i).cross(b.axes.col(j));
+      if (axis.squaredNorm() > 1e-18 && apart(axis)) return true;
+    }
+  }
+  return false;
+}
+
+// Pair pruning for one trial (docs/validation.md "Pair pruning"), on the trial's own copy of
+// the model: a finger geom and a band piece may collide only while their boxes are within
+// `reach` of each other. Decided at a configuration, the choice holds as long as no point of a
+// finger has moved more than `reach` relative to the part: MuJoCo would find no contact in a
+// pair left out (its shapes lie inside the boxes), so the trial is the same bit for bit.
+class PairPruner {
+ public:
+  static constexpr double kReach = 1e-3;  // m
+
+  PairPruner(const SimModel::Impl& im, mjModel* m, bool wanted) : im_(im), p_(im.pruning), m_(m) {
+    on_ = wanted && p_.usable && (m->opt.integrator == mjINT_EULER || m->opt.integrator == mjINT_IMPLICIT);
+    if (!on_) return;
+    for (std::size_t f = 0; f < 2; ++f) {
+      for (std::size_t k = 0; k < p_.finger_geoms[f].size(); ++k) {
+        m->geom_contype[p_.finger_geoms[f][k]] = p_.finger_bits[f][k];
+        m->geom_conaffinity[p_.finger_geoms[f][k]] = 0;
+      }
+      finger_joint_[f] = m->dof_jntid[im.finger_dof[f]];
+    }
+    for (int g : p_.pieces) m->geom_contype[g] = 0;
+  }
+
+  // Before MuJoCo collides at d->qpos: decides the pairs again once a finger may have moved
+  // `kReach` relative to the part since the last decision.
+  void update(const mjData* d) {
+    if (!on_) return;
+    std::array<Mat3, 2> R;
+    std::array<Vec3, 2> t;
+    bool moved = !decided_;
+    for (std::size_t f = 0; f < 2; ++f) {
+      finger_in_part(d, f, R[f], t[f]);
+      if (decided_ && (R[f] - R_[f]).norm() * p_.finger_radius[f] + (t[f] - t_[f]).norm() > kReach) moved = true;
+    }
+    if (!moved) return;
+    R_ = R;
+    t_ = t;
+    decided_ = true;
+    ++decisions_;
+    std::vector<int>& mask = mask_;  // per piece: the bits of the finger geoms it may touch
+    mask.assign(p_.pieces.size(), 0);
+    for (std::size_t f = 0; f < 2; ++f) {
+      for (std::size_t k = 0; k < p_.finger_geoms[f].size(); ++k) {
+        const BodyBox& local = p_.finger_boxes[f][k];
+        OrientedBox box{R[f] * local.centre + t[f], R[f], local.half + Vec3::Constant(kReach)};
+        const Vec3 extent = R[f].cwiseAbs() * box.half;  // its axis-aligned half-extent in the part frame
+        for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
+          const BodyBox& piece = p_.piece_boxes[i];
+          const Vec3 gap = (box.centre - piece.centre).cwiseAbs() - extent - piece.half;
+          if (gap.maxCoeff() > 0 || separated(piece, box)) continue;
+          mask[i] |= p_.finger_bits[f][k];
+        }
+      }
+    }
+    for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
+      m_->geom_conaffinity[p_.pieces[i]] = mask[i];
+      enabled_ += std::popcount(static_cast<unsigned>(mask[i]));
+    }
+  }
+
+  [[nodiscard]] long decisions() const { return decisions_; }
+  [[nodiscard]] long enabled() const { return enabled_; }
+
+ private:
+  // Finger f's body frame in the part's, from the joint positions as MuJoCo's kinematics
+  // computes it (free part and hand, the finger on a slide joint of the hand).
+  void finger_in_part(const mjData* d, std::size_t f, Mat3& R, Vec3& t) const {
+    const mjtNum* qp = d->qpos + im_.part_qpos;
+    const mjtNum* qh = d->qpos + im_.hand_qpos;
+    mjtNum quat_p[4], quat_h[4], quat_f[4], Rp[9], Rf[9], pos_f[3];
+    mju_copy4(quat_p, qp + 3);
+    mju_normalize4(quat_p);
+    mju_copy4(quat_h, qh + 3);
+    mju_normalize4(quat_h);
+    const int b = im_.finger_body[f];
+    mju_mulQuat(quat_f, quat_h, m_->body_quat + 4 * b);
+    mju_quat2Mat(Rp, quat_p);
+    mju_quat2Mat(Rf, quat_f);
+    mjtNum Rh[9];
+    mju_quat2Mat(Rh, quat_h);
+    mju_rotVecMat(pos_f, m_->body_pos + 3 * b, Rh);
+    mju_addTo3(pos_f, qh);
+    const int j = finger_joint_[f];
+    const int a = m_->jnt_qposadr[j];
+    mjtNum axis[3];
+    mju_rotVecMat(axis, m_->jnt_axis + 3 * j, Rf);
+    mju_addToScl3(pos_f, axis, d->qpos[a] - m_->qpos0[a]);
+    const Mat3 RP = mat_of(Rp), RF = mat_of(Rf);
+    R = RP.transpose() * RF;
+    t = RP.transpose() * (Vec3(pos_f[0], pos_f[1], pos_f[2]) - Vec3(qp[0], qp[1], qp[2]));
+  }
+
+  const SimModel::Impl& im_;
+  const PairPruning& p_;
+  mjModel* m_;
+  bool on_ = false, decided_ = false;
+  std::array<int, 2> finger_joint_{};
+  std::array<Mat3, 2> R_{};
+  std::array<Vec3, 2> t_{};
+  std::vector<int> mask_;
+  long decisions_ = 0, enabled_ = 0;
+};
+
 // One trial's MuJoCo state and what it has measured so far.
 class TrialRun {
  public:
   TrialRun(const SimModel& model, const Plan& plan, const Vec3& load_point_O, const TrialSettings& ts)
-      : im_(model.impl()), m_(im_.m.get()), plan_(plan), load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
-    if (!d_) throw InputError("MuJoCo could not allocate the data of a trial");
+      : im_(model.impl()), own_(mj_copyModel(nullptr, im_.m.get()), mj_deleteModel), m_(own_.get()), plan_(plan),
+        load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
+    if (!own_ || !d_) throw InputError("MuJoCo could not allocate the model or data of a trial");
+    pruner_.emplace(im_, own_.get(), model.physics().pair_pruning);
     slip_lost_ = ts.slip_limit * ts.lost_factor;
     rot_lost_ = ts.rotation_limit * ts.lost_factor;
     r_.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
@@ -255,6 +389,8 @@ class TrialRun {
       if (phase.reference_at_end) take_reference();
     }
     r_.simulated_s = static_cast<double>(r_.steps) * m_->opt.timestep;
+    r_.pair_decisions = pruner_->decisions();
+    r_.pairs_enabled = r_.pair_decisions > 0 ? static_cast<double>(pruner_->enabled()) / static_cast<double>(r_.pair_decisions) : 0.0;
     r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
     return r_;
   }
@@ -274,6 +410,7 @@ class TrialRun {
       d->qpos[im_.finger_qpos[f]] = plan_.q_open[static_cast<std::size_t>(f)];
       d->ctrl[im_.finger_actuator[f]] = plan_.q_open[static_cast<std::size_t>(f)];
     }
+    pruner_->update(d);
     mj_forward(m, d);
   }
 
@@ -289,6 +426,7 @@ class TrialRun {
     }
     mju_zero(d->xfrc_applied + 6 * im_.part_body, 6);
     if (phase.load) apply_load((k + 1) * m_->opt.timestep);
+    pruner_->update(d);
     mj_step(m_, d);
     ++r_.steps;
     if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_CONTACTFULL].number > 0 ||
@@ -398,7 +536,9 @@ class TrialRun {
   }
 
   const SimModel::Impl& im_;
+  std::unique_ptr<mjModel, void (*)(mjModel*)> own_;  // the trial's copy: its pair pruning
   const mjModel* m_;
+  std::optional<PairPruner> pruner_;
   const Plan& plan_;
   const Vec3& load_point_O_;
   const TrialSettings& ts_;

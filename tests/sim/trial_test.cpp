@@ -213,6 +213,55 @@ TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   EXPECT_GT(a.max.slip_mm, 0.0);
 }
 
+// A 12-toothed gear (teeth 6 mm deep, deeper than h_t = 3 mm, so that a base plate can meet a
+// tooth) has 60-odd convex pieces. Pair pruning leaves most finger–piece pairs out of MuJoCo's
+// collision, re-deciding as the fingers move; MuJoCo would have found no contact in any of them,
+// so every figure of the trial is the same bit for bit as with every pair tested at every step.
+TEST(SimTrial, PairPruningChangesNoTrialBitForBit) {
+  std::vector<Vec2> gear;
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2 * M_PI * i / 24, r = i % 2 == 0 ? 30.0 : 24.0;
+    gear.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
+  const SimPart part = sim_part_of("gear", test::extrude_polygon(gear, 0, 20), 100, 0.6, 15.0, f);
+  ASSERT_GT(part.collision.prisms.size(), 10u);
+  TrialSettings ts;
+  ts.cycles = 1;
+  ts.lift = 20;
+  ts.carry = 0;
+  PhysicsSettings all_pairs;
+  all_pairs.pair_pruning = false;
+  const SimModel pruned_model(part, f, PhysicsSettings{});
+  const SimModel full_model(part, f, all_pairs);
+  bool some_plate = false;
+  for (const GraspPose& pose : {GraspPose{0.0, 0.0}, GraspPose{0.13, 2.0}, GraspPose{0.26, -4.0}}) {
+    const TrialResult a = timed("pruned", pruned_model, pose, Vec3(25, 10, 5), ts);
+    const TrialResult b = timed("all pairs", full_model, pose, Vec3(25, 10, 5), ts);
+    std::printf("  %ld decisions, %.1f of %zu finger-piece pairs enabled\n", a.pair_decisions, a.pairs_enabled,
+                5 * part.collision.prisms.size());
+    EXPECT_GT(a.pair_decisions, 0);
+    EXPECT_LT(a.pairs_enabled, 0.1 * 5 * static_cast<double>(part.collision.prisms.size()));
+    EXPECT_EQ(b.pair_decisions, 0);
+    EXPECT_EQ(a.success, b.success);
+    EXPECT_EQ(a.failed_phase, b.failed_phase);
+    EXPECT_EQ(a.lost, b.lost);
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
+    EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
+    EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
+    EXPECT_EQ(a.load.rotation_deg, b.load.rotation_deg);
+    EXPECT_EQ(a.tip_contacts, b.tip_contacts);
+    EXPECT_EQ(a.apex_s, b.apex_s);
+    EXPECT_EQ(a.grip_shift_mm, b.grip_shift_mm);
+    EXPECT_EQ(a.grip_turn_deg, b.grip_turn_deg);
+    EXPECT_EQ(a.plate_contact, b.plate_contact);
+    EXPECT_EQ(a.penetration_mm, b.penetration_mm);
+    some_plate = some_plate || a.plate_contact;
+  }
+  EXPECT_TRUE(some_plate) << "no pose made a base plate touch a tooth";
+}
+
 // The fingers' tip geoms and the jaw's tip lines come from the shape's tip list: finger 2's tips
 // moved to +4 and −9 mm along y_g stand at y_F = −4 and +9 mm in its (turned) body (MJCF in m),
 // and on a 40 × 30 box the lines at y_o + 4 and y_o − 9 still meet the x = 20 face.

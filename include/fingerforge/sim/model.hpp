@@ -78,6 +78,10 @@ struct PhysicsSettings {
   // 0: point contacts (condim 3), the model before issue 15, bit for bit.
   std::optional<double> tip_torsion;
   double gravity = 9.81;             // m/s²
+  // Each trial collides a finger geom with a band piece only while their boxes are within 1 mm
+  // (docs/validation.md "Pair pruning"): the same trial bit for bit, at a fraction of the
+  // collision cost. false: every pair at every step, as MuJoCo alone does (for the tests).
+  bool pair_pruning = true;
   void validate(const std::string& field) const;
 };
 

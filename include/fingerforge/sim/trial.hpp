@@ -57,6 +57,8 @@ struct TrialResult {
                                  // contacts let a tip sink in; it grows with the grip force)
   double simulated_s = 0.0;      // simulated time
   long steps = 0;
+  long pair_decisions = 0;       // how often the pair pruning chose the finger–piece pairs
+  double pairs_enabled = 0.0;    // and how many it enabled, on average (of fingers' geoms × pieces)
 };
 
 // The jaw of a pose (a top grasp, SPEC §2, on the model's part with its finger shape): the tip
