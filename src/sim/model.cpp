@@ -155,6 +155,7 @@ void PhysicsSettings::validate(const std::string& field) const {
   positive(finger_servo_gain, "finger_servo_gain", "N/m");
   positive(hand_mass, "hand_mass", "g");
   positive(timestep, "timestep", "s");
+  require(held_step_factor >= 1, field + ".held_step_factor", "expected ≥ 1, found " + std::to_string(held_step_factor));
   positive(contact_time_constant, "contact_time_constant", "s");
   require(contact_time_constant >= 2 * timestep - 1e-15, field + ".contact_time_constant",
           "expected at least two timesteps (" + num(2 * timestep) + " s), found " + num(contact_time_constant) +

@@ -370,6 +370,8 @@ class TrialRun {
         load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
     if (!own_ || !d_) throw InputError("MuJoCo could not allocate the model or data of a trial");
     pruner_.emplace(im_, own_.get(), model.physics().pair_pruning);
+    fine_step_ = m_->opt.timestep;
+    held_step_ = model.physics().held_timestep();
     slip_lost_ = ts.slip_limit * ts.lost_factor;
     rot_lost_ = ts.rotation_limit * ts.lost_factor;
     r_.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
@@ -380,17 +382,24 @@ class TrialRun {
   TrialResult run() {
     start();
     bool stop = false;
+    long fine_steps = 0, held_steps = 0;
     for (const Phase& phase : plan_.phases) {
       if (stop) break;
       if (phase.reference_at_end && first_reference_) part_pose_W(R_before_grip_, p_before_grip_);
-      const long n = std::max(1L, std::lround(phase.duration / m_->opt.timestep));
+      const double dt = phase.window == Window::none ? fine_step_ : held_step_;
+      own_->opt.timestep = dt;
+      const long n = std::max(1L, std::lround(phase.duration / dt));
+      const long before = r_.steps;
       for (long k = 0; k < n && !stop; ++k) stop = !step(phase, k, n);
+      (dt == fine_step_ ? fine_steps : held_steps) += r_.steps - before;
       if (stop) break;
       if (phase.reference_at_end) take_reference();
     }
-    r_.simulated_s = static_cast<double>(r_.steps) * m_->opt.timestep;
     r_.pair_decisions = pruner_->decisions();
     r_.pairs_enabled = r_.pair_decisions > 0 ? static_cast<double>(pruner_->enabled()) / static_cast<double>(r_.pair_decisions) : 0.0;
+    r_.simulated_s = held_step_ == fine_step_ ? static_cast<double>(r_.steps) * fine_step_
+                                              : static_cast<double>(fine_steps) * fine_step_ +
+                                                    static_cast<double>(held_steps) * held_step_;
     r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
     return r_;
   }
@@ -425,7 +434,7 @@ class TrialRun {
       d->ctrl[im_.finger_actuator[f]] = phase.fingers == Fingers::open ? plan_.q_open[fi] : plan_.q_closed[fi];
     }
     mju_zero(d->xfrc_applied + 6 * im_.part_body, 6);
-    if (phase.load) apply_load((k + 1) * m_->opt.timestep);
+    if (phase.load) apply_load(static_cast<double>(k + 1) * m_->opt.timestep);
     pruner_->update(d);
     mj_step(m_, d);
     ++r_.steps;
@@ -549,6 +558,7 @@ class TrialRun {
   Mat3 R_ref_ = Mat3::Identity(), R_before_grip_ = Mat3::Identity();
   Vec3 p_ref_ = Vec3::Zero(), p_before_grip_ = Vec3::Zero();
   double slip_lost_ = 0.0, rot_lost_ = 0.0;
+  double fine_step_ = 0.0, held_step_ = 0.0;  // s: the closes and releases', the held phases'
 };
 
 }  // namespace

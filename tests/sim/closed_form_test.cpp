@@ -246,7 +246,8 @@ TEST(SimClosedForm, ZeroTorsionReproducesThePointContactModelBitForBit) {
   PhysicsSettings ph;
   ph.grip_force = 20.0;
   ph.tip_torsion = 0.0;
-  ph.timestep = 5e-4;  // that build's default
+  ph.timestep = 5e-4;      // that build's default,
+  ph.held_step_factor = 1;  // in every phase
   const SimModel model(part, f, ph);
   EXPECT_EQ(model.mjcf().find("condim=\"4\""), std::string::npos);
   const Jaw jaw = jaw_of(model, {0.0, 0.0}, 5.0);

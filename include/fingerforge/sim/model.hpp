@@ -19,6 +19,7 @@
 //
 // MuJoCo types stay out of this header. Units here are fingerforge's (mm, g, N, s); the
 // model is in SI.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -56,6 +57,15 @@ struct PhysicsSettings {
   // where at 0.25 and 0.125 ms both hold with 0.002°: 0.25 ms is the longest step whose halving
   // changes no verdict on the demo's chosen grasps (issue 15 §1).
   double timestep = 2.5e-4;
+  // While the part is held and carried (the trial's lift, carry, place and load phases; the
+  // grips close and settle, and the part is released, at `timestep`) the step is this many
+  // times longer, but at most half the contacts' time constant: what the short step is needed
+  // for is the fingers striking and settling on the part (docs/validation.md "Time step"). 1:
+  // every phase at `timestep`.
+  int held_step_factor = 2;
+  [[nodiscard]] double held_timestep() const {
+    return std::max(timestep, std::min(held_step_factor * timestep, contact_time_constant / 2));
+  }
   // s, MuJoCo solref[0] (≥ 2 timesteps). The contacts' softness stands for the tips' anti-slip
   // tape: at 20 N a tip sinks 0.07 mm, of the order of SPEC's τ = 0.1 mm by which finger 2's two
   // tips may differ, so that both touch (1 ms: 0.02 mm, and one of them stood off).
