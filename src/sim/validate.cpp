@@ -259,6 +259,7 @@ json settings_json(const ValidationSettings& s) {
             {"finger_servo_gain", p.finger_servo_gain},
             {"hand_mass", p.hand_mass},
             {"timestep", p.timestep},
+            {"held_step_factor", p.held_step_factor},
             {"contact_time_constant", p.contact_time_constant},
             {"contact_damping_ratio", p.contact_damping_ratio},
             {"contact_dmin", p.contact_dmin},

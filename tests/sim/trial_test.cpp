@@ -46,6 +46,25 @@ TrialResult timed(const char* what, const SimModel& m, const GraspPose& pose, co
   return r;
 }
 
+// Every figure of two trials equal, bit for bit.
+void expect_same_trial(const TrialResult& a, const TrialResult& b) {
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.failed_phase, b.failed_phase);
+  EXPECT_EQ(a.lost, b.lost);
+  EXPECT_EQ(a.unstable, b.unstable);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
+  EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
+  EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
+  EXPECT_EQ(a.load.rotation_deg, b.load.rotation_deg);
+  EXPECT_EQ(a.tip_contacts, b.tip_contacts);
+  EXPECT_EQ(a.apex_s, b.apex_s);
+  EXPECT_EQ(a.grip_shift_mm, b.grip_shift_mm);
+  EXPECT_EQ(a.grip_turn_deg, b.grip_turn_deg);
+  EXPECT_EQ(a.plate_contact, b.plate_contact);
+  EXPECT_EQ(a.penetration_mm, b.penetration_mm);
+}
+
 // The box grasped across its 40 mm with d_f = 25 mm, the 5 N at the point farthest from the
 // grasp triangle (a corner, 15 mm beside the gripping axis: 75 N·mm against the 150 N·mm that
 // friction at finger 2's tips can resist about it).
@@ -204,12 +223,7 @@ TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   const GraspPose pose{0.05, 1.3};
   const TrialResult a = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
   const TrialResult b = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
-  EXPECT_EQ(a.success, b.success);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
-  EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
-  EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
-  EXPECT_EQ(a.apex_s, b.apex_s);
+  expect_same_trial(a, b);
   EXPECT_GT(a.max.slip_mm, 0.0);
 }
 
@@ -276,20 +290,7 @@ TEST(SimTrial, PairPruningChangesNoTrialBitForBit) {
     EXPECT_GT(a.pair_decisions, 0);
     EXPECT_LT(a.pairs_enabled, 0.1 * 5 * static_cast<double>(part.collision.prisms.size()));
     EXPECT_EQ(b.pair_decisions, 0);
-    EXPECT_EQ(a.success, b.success);
-    EXPECT_EQ(a.failed_phase, b.failed_phase);
-    EXPECT_EQ(a.lost, b.lost);
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
-    EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
-    EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
-    EXPECT_EQ(a.load.rotation_deg, b.load.rotation_deg);
-    EXPECT_EQ(a.tip_contacts, b.tip_contacts);
-    EXPECT_EQ(a.apex_s, b.apex_s);
-    EXPECT_EQ(a.grip_shift_mm, b.grip_shift_mm);
-    EXPECT_EQ(a.grip_turn_deg, b.grip_turn_deg);
-    EXPECT_EQ(a.plate_contact, b.plate_contact);
-    EXPECT_EQ(a.penetration_mm, b.penetration_mm);
+    expect_same_trial(a, b);
     some_plate = some_plate || a.plate_contact;
   }
   EXPECT_TRUE(some_plate) << "no pose made a base plate touch a tooth";
