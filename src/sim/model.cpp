@@ -105,11 +105,10 @@ bool geom_body_box(const mjModel* m, int g, BodyBox& box) {
   return true;
 }
 
-// The pair pruning's view of a compiled model: the band pieces, each finger's geoms and a
-// contype bit for each (bits above kFingerBit; none left: no pruning).
+// The pair pruning's view of a compiled model: the band pieces, each finger's geoms, and the
+// compiled pairs of each (not usable when a pair is missing).
 PairPruning pair_pruning(const mjModel* m, int part_body, const std::array<int, 2>& finger_body) {
   PairPruning p;
-  int next_bit = 3;  // 1 << 3 = 8, above the table, band and finger bits
   for (int g = 0; g < m->ngeom; ++g) {
     const int b = m->geom_bodyid[g];
     BodyBox box;
@@ -120,10 +119,9 @@ PairPruning pair_pruning(const mjModel* m, int part_body, const std::array<int, 
     }
     for (std::size_t f = 0; f < 2; ++f) {
       if (b != finger_body[f]) continue;
-      if (!geom_body_box(m, g, box) || next_bit > 30) return {};
+      if (!geom_body_box(m, g, box)) return {};
       p.finger_geoms[f].push_back(g);
       p.finger_boxes[f].push_back(box);
-      p.finger_bits[f].push_back(1 << next_bit++);
       for (int c = 0; c < 8; ++c) {
         const Vec3 corner = box.centre + Vec3(c & 1 ? box.half.x() : -box.half.x(), c & 2 ? box.half.y() : -box.half.y(),
                                               c & 4 ? box.half.z() : -box.half.z());
@@ -131,6 +129,29 @@ PairPruning pair_pruning(const mjModel* m, int part_body, const std::array<int, 
       }
     }
   }
+  // The compiled pairs in the order MuJoCo's own pairing would visit them: the table's first,
+  // then finger 1's geoms against each piece, then finger 2's.
+  auto find = [&](int g1, int g2) {
+    for (int k = 0; k < m->npair; ++k) {
+      if ((m->pair_geom1[k] == g1 && m->pair_geom2[k] == g2) || (m->pair_geom1[k] == g2 && m->pair_geom2[k] == g1)) return k;
+    }
+    return -1;
+  };
+  const int table = mj_name2id(m, mjOBJ_GEOM, "table"), hull = mj_name2id(m, mjOBJ_GEOM, "hull");
+  p.table_pair = {find(table, hull), table, hull};
+  for (std::size_t f = 0; f < 2; ++f) {
+    p.pairs[f].resize(p.pieces.size() * p.finger_geoms[f].size());
+    for (std::size_t i = 0; i < p.pieces.size(); ++i) {
+      for (std::size_t k = 0; k < p.finger_geoms[f].size(); ++k) {
+        const int g = p.finger_geoms[f][k];
+        p.pairs[f][i * p.finger_geoms[f].size() + k] = {find(p.pieces[i], g), p.pieces[i], g};
+      }
+    }
+  }
+  for (std::size_t f = 0; f < 2; ++f)
+    for (const PairPruning::Pair& q : p.pairs[f])
+      if (q.index < 0) return {};
+  if (p.table_pair.index < 0 || m->opt.collision != mjCOL_PAIR) return {};
   p.usable = true;
   return p;
 }
@@ -232,7 +253,7 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"true\"/>\n"
     << "  <option timestep=\"" << num(ph.timestep) << "\" gravity=\"0 0 " << num(-ph.gravity)
     << "\" cone=\"elliptic\" impratio=\"" << num(ph.friction_impedance_ratio) << "\" iterations=\""
-    << ph.solver_iterations << "\" noslip_iterations=\"" << ph.noslip_iterations << "\"/>\n"
+    << ph.solver_iterations << "\" noslip_iterations=\"" << ph.noslip_iterations << "\" collision=\"predefined\"/>\n"
     << "  <size njmax=\"600\" nconmax=\"150\"/>\n"
     << "  <default>\n"
     << "    <geom condim=\"3\" solref=\"" << num(ph.contact_time_constant) << " " << num(ph.contact_damping_ratio)
@@ -321,8 +342,35 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
       << "      </body>\n";
   }
   x << "    </body>\n"
-    << "  </worldbody>\n"
-    << "  <equality>\n"
+    << "  </worldbody>\n";
+  // Every pair that can touch, listed (MuJoCo's "predefined" collisions) in the order and with
+  // the parameters MuJoCo's own pairing would give them (the larger condim and coefficients,
+  // the shared solref and solimp): the table and the hull, then each finger's geoms against the
+  // band pieces, piece by piece. A trial's pair pruning keeps the ones that may touch.
+  {
+    const std::string common = "solref=\"" + num(ph.contact_time_constant) + " " + num(ph.contact_damping_ratio) +
+                               "\" solimp=\"" + num(ph.contact_dmin) + " " + num(ph.contact_dmax) + " " +
+                               num(ph.contact_width * kM) + "\"";
+    const std::string table_mu = num(std::max(ph.table_friction, mu));
+    x << "  <contact>\n"
+      << "    <pair geom1=\"table\" geom2=\"hull\" condim=\"3\" friction=\"" << table_mu << " " << table_mu
+      << " 0 0 0\" " << common << "/>\n";
+    const std::string tip_pair = torsion > 0 ? "condim=\"4\" friction=\"" + num(mu) + " " + num(mu) + " " + num(torsion * kM) + " 0 0\""
+                                             : "condim=\"3\" friction=\"" + num(mu) + " " + num(mu) + " 0 0 0\"";
+    const std::string plate_pair = "condim=\"3\" friction=\"" + num(mu) + " " + num(mu) + " 0 0 0\"";
+    for (int finger = 1; finger <= 2; ++finger) {
+      for (std::size_t i = 0; i < part.collision.prisms.size(); ++i) {
+        for (std::size_t t = 0; t < f.finger_tips(finger).size(); ++t) {
+          x << "    <pair geom1=\"piece" << i << "\" geom2=\"tip" << finger << "_" << t << "\" " << tip_pair << " "
+            << common << "/>\n";
+        }
+        x << "    <pair geom1=\"piece" << i << "\" geom2=\"plate" << finger << "\" " << plate_pair << " " << common
+          << "/>\n";
+      }
+    }
+    x << "  </contact>\n";
+  }
+  x << "  <equality>\n"
     << "    <weld name=\"grip\" body1=\"hand\" body2=\"target\" solref=\"0.005 1\"/>\n"
     << "  </equality>\n"
     << "  <actuator>\n";

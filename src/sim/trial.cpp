@@ -270,16 +270,14 @@ class PairPruner {
   static constexpr double kReach = 1e-3;  // m
 
   PairPruner(const SimModel::Impl& im, mjModel* m, bool wanted) : im_(im), p_(im.pruning), m_(m) {
-    on_ = wanted && p_.usable && (m->opt.integrator == mjINT_EULER || m->opt.integrator == mjINT_IMPLICIT);
-    if (!on_) return;
-    for (std::size_t f = 0; f < 2; ++f) {
-      for (std::size_t k = 0; k < p_.finger_geoms[f].size(); ++k) {
-        m->geom_contype[p_.finger_geoms[f][k]] = p_.finger_bits[f][k];
-        m->geom_conaffinity[p_.finger_geoms[f][k]] = 0;
-      }
-      finger_joint_[f] = m->dof_jntid[im.finger_dof[f]];
-    }
-    for (int g : p_.pieces) m->geom_contype[g] = 0;
+    if (!p_.usable) return;
+    for (std::size_t f = 0; f < 2; ++f) finger_joint_[f] = m->dof_jntid[im.finger_dof[f]];
+    on_ = wanted && (m->opt.integrator == mjINT_EULER || m->opt.integrator == mjINT_IMPLICIT);
+    if (on_) return;
+    // Not pruned: every pair, in the order MuJoCo's own pairing visits them.
+    std::vector<PairPruning::Pair> all{p_.table_pair};
+    for (std::size_t f = 0; f < 2; ++f) all.insert(all.end(), p_.pairs[f].begin(), p_.pairs[f].end());
+    write(all);
   }
 
   // Before MuJoCo collides at d->qpos: decides the pairs again once a finger may have moved
@@ -298,25 +296,30 @@ class PairPruner {
     t_ = t;
     decided_ = true;
     ++decisions_;
-    std::vector<int>& mask = mask_;  // per piece: the bits of the finger geoms it may touch
-    mask.assign(p_.pieces.size(), 0);
+    // Finger f's geoms' boxes, grown by the reach, in the part frame, and their axis-aligned extents.
+    std::array<std::vector<OrientedBox>, 2> boxes;
+    std::array<std::vector<Vec3>, 2> extents;
     for (std::size_t f = 0; f < 2; ++f) {
-      for (std::size_t k = 0; k < p_.finger_geoms[f].size(); ++k) {
-        const BodyBox& local = p_.finger_boxes[f][k];
-        OrientedBox box{R[f] * local.centre + t[f], R[f], local.half + Vec3::Constant(kReach)};
-        const Vec3 extent = R[f].cwiseAbs() * box.half;  // its axis-aligned half-extent in the part frame
-        for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
-          const BodyBox& piece = p_.piece_boxes[i];
-          const Vec3 gap = (box.centre - piece.centre).cwiseAbs() - extent - piece.half;
-          if (gap.maxCoeff() > 0 || separated(piece, box)) continue;
-          mask[i] |= p_.finger_bits[f][k];
+      for (const BodyBox& local : p_.finger_boxes[f]) {
+        boxes[f].push_back({R[f] * local.centre + t[f], R[f], local.half + Vec3::Constant(kReach)});
+        extents[f].push_back(R[f].cwiseAbs() * boxes[f].back().half);
+      }
+    }
+    std::vector<PairPruning::Pair>& kept = kept_;
+    kept.assign(1, p_.table_pair);
+    for (std::size_t f = 0; f < 2; ++f) {
+      const std::size_t ng = p_.finger_geoms[f].size();
+      for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
+        const BodyBox& piece = p_.piece_boxes[i];
+        for (std::size_t k = 0; k < ng; ++k) {
+          const Vec3 gap = (boxes[f][k].centre - piece.centre).cwiseAbs() - extents[f][k] - piece.half;
+          if (gap.maxCoeff() > 0 || separated(piece, boxes[f][k])) continue;
+          kept.push_back(p_.pairs[f][i * ng + k]);
         }
       }
     }
-    for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
-      m_->geom_conaffinity[p_.pieces[i]] = mask[i];
-      enabled_ += std::popcount(static_cast<unsigned>(mask[i]));
-    }
+    enabled_ += static_cast<long>(kept.size()) - 1;
+    write(kept);
   }
 
   [[nodiscard]] long decisions() const { return decisions_; }
@@ -351,6 +354,26 @@ class PairPruner {
     t = RP.transpose() * (Vec3(pos_f[0], pos_f[1], pos_f[2]) - Vec3(qp[0], qp[1], qp[2]));
   }
 
+  // The copy's pair list becomes `pairs`, each from the compiled model's entry, in this order.
+  void write(const std::vector<PairPruning::Pair>& pairs) {
+    const mjModel* src = im_.m.get();
+    int n = 0;
+    for (const PairPruning::Pair& q : pairs) {
+      const int c = q.index;
+      m_->pair_dim[n] = src->pair_dim[c];
+      m_->pair_geom1[n] = q.geom1;
+      m_->pair_geom2[n] = q.geom2;
+      m_->pair_signature[n] = src->pair_signature[c];
+      mju_copy(m_->pair_solref + mjNREF * n, src->pair_solref + mjNREF * c, mjNREF);
+      mju_copy(m_->pair_solimp + mjNIMP * n, src->pair_solimp + mjNIMP * c, mjNIMP);
+      m_->pair_margin[n] = src->pair_margin[c];
+      m_->pair_gap[n] = src->pair_gap[c];
+      mju_copy(m_->pair_friction + 5 * n, src->pair_friction + 5 * c, 5);
+      ++n;
+    }
+    m_->npair = n;
+  }
+
   const SimModel::Impl& im_;
   const PairPruning& p_;
   mjModel* m_;
@@ -358,7 +381,7 @@ class PairPruner {
   std::array<int, 2> finger_joint_{};
   std::array<Mat3, 2> R_{};
   std::array<Vec3, 2> t_{};
-  std::vector<int> mask_;
+  std::vector<PairPruning::Pair> kept_;
   long decisions_ = 0, enabled_ = 0;
 };
 
