@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -74,6 +75,87 @@ std::string prism_vertices(const Polygon2& poly, double z0, double z1, const Vec
 void quiet_warnings(const char*) {}
 [[noreturn]] void throw_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo: ") + msg); }
 
+// The box of a geom's collision shape in its body's frame: a mesh's vertices (MuJoCo collides
+// their hull) or a box's corners; false for other types.
+bool geom_body_box(const mjModel* m, int g, BodyBox& box) {
+  std::vector<Vec3> local;
+  if (m->geom_type[g] == mjGEOM_MESH) {
+    const int mesh = m->geom_dataid[g];
+    const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+    for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) local.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  } else if (m->geom_type[g] == mjGEOM_BOX) {
+    const mjtNum* h = m->geom_size + 3 * g;
+    for (int c = 0; c < 8; ++c) local.emplace_back(c & 1 ? h[0] : -h[0], c & 2 ? h[1] : -h[1], c & 4 ? h[2] : -h[2]);
+  } else {
+    return false;
+  }
+  mjtNum R[9];
+  mju_quat2Mat(R, m->geom_quat + 4 * g);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& p : local) {
+    Vec3 b;
+    for (int i = 0; i < 3; ++i) b[i] = m->geom_pos[3 * g + i] + R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2];
+    lo = lo.cwiseMin(b);
+    hi = hi.cwiseMax(b);
+  }
+  // Widened by the geom's margin (0 here: contacts start at touch) and a rounding allowance.
+  const double grow = m->geom_margin[g] + 1e-9;
+  box.centre = (lo + hi) / 2;
+  box.half = (hi - lo) / 2 + Vec3::Constant(grow);
+  return true;
+}
+
+// The pair pruning's view of a compiled model: the band pieces, each finger's geoms, and the
+// compiled pairs of each (not usable when a pair is missing).
+PairPruning pair_pruning(const mjModel* m, int part_body, const std::array<int, 2>& finger_body) {
+  PairPruning p;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    BodyBox box;
+    if (b == part_body && (m->geom_conaffinity[g] & kBandBit) != 0) {
+      if (!geom_body_box(m, g, box)) return {};
+      p.pieces.push_back(g);
+      p.piece_boxes.push_back(box);
+    }
+    for (std::size_t f = 0; f < 2; ++f) {
+      if (b != finger_body[f]) continue;
+      if (!geom_body_box(m, g, box)) return {};
+      p.finger_geoms[f].push_back(g);
+      p.finger_boxes[f].push_back(box);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 corner = box.centre + Vec3(c & 1 ? box.half.x() : -box.half.x(), c & 2 ? box.half.y() : -box.half.y(),
+                                              c & 4 ? box.half.z() : -box.half.z());
+        p.finger_radius[f] = std::max(p.finger_radius[f], corner.norm());
+      }
+    }
+  }
+  // The compiled pairs in the order MuJoCo's own pairing would visit them: the table's first,
+  // then finger 1's geoms against each piece, then finger 2's.
+  auto find = [&](int g1, int g2) {
+    for (int k = 0; k < m->npair; ++k) {
+      if ((m->pair_geom1[k] == g1 && m->pair_geom2[k] == g2) || (m->pair_geom1[k] == g2 && m->pair_geom2[k] == g1)) return k;
+    }
+    return -1;
+  };
+  const int table = mj_name2id(m, mjOBJ_GEOM, "table"), hull = mj_name2id(m, mjOBJ_GEOM, "hull");
+  p.table_pair = {find(table, hull), table, hull};
+  for (std::size_t f = 0; f < 2; ++f) {
+    p.pairs[f].resize(p.pieces.size() * p.finger_geoms[f].size());
+    for (std::size_t i = 0; i < p.pieces.size(); ++i) {
+      for (std::size_t k = 0; k < p.finger_geoms[f].size(); ++k) {
+        const int g = p.finger_geoms[f][k];
+        p.pairs[f][i * p.finger_geoms[f].size() + k] = {find(p.pieces[i], g), p.pieces[i], g};
+      }
+    }
+  }
+  for (std::size_t f = 0; f < 2; ++f)
+    for (const PairPruning::Pair& q : p.pairs[f])
+      if (q.index < 0) return {};
+  if (p.table_pair.index < 0 || m->opt.collision != mjCOL_PAIR) return {};
+  p.usable = true;
+  return p;
+}
+
 std::mutex& compile_mutex() {
   static std::mutex m;
   return m;
@@ -94,6 +176,7 @@ void PhysicsSettings::validate(const std::string& field) const {
   positive(finger_servo_gain, "finger_servo_gain", "N/m");
   positive(hand_mass, "hand_mass", "g");
   positive(timestep, "timestep", "s");
+  require(held_step_factor >= 1, field + ".held_step_factor", "expected ≥ 1, found " + std::to_string(held_step_factor));
   positive(contact_time_constant, "contact_time_constant", "s");
   require(contact_time_constant >= 2 * timestep - 1e-15, field + ".contact_time_constant",
           "expected at least two timesteps (" + num(2 * timestep) + " s), found " + num(contact_time_constant) +
@@ -170,7 +253,7 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" balanceinertia=\"true\"/>\n"
     << "  <option timestep=\"" << num(ph.timestep) << "\" gravity=\"0 0 " << num(-ph.gravity)
     << "\" cone=\"elliptic\" impratio=\"" << num(ph.friction_impedance_ratio) << "\" iterations=\""
-    << ph.solver_iterations << "\" noslip_iterations=\"" << ph.noslip_iterations << "\"/>\n"
+    << ph.solver_iterations << "\" noslip_iterations=\"" << ph.noslip_iterations << "\" collision=\"predefined\"/>\n"
     << "  <size njmax=\"600\" nconmax=\"150\"/>\n"
     << "  <default>\n"
     << "    <geom condim=\"3\" solref=\"" << num(ph.contact_time_constant) << " " << num(ph.contact_damping_ratio)
@@ -259,8 +342,35 @@ std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsS
       << "      </body>\n";
   }
   x << "    </body>\n"
-    << "  </worldbody>\n"
-    << "  <equality>\n"
+    << "  </worldbody>\n";
+  // Every pair that can touch, listed (MuJoCo's "predefined" collisions) in the order and with
+  // the parameters MuJoCo's own pairing would give them (the larger condim and coefficients,
+  // the shared solref and solimp): the table and the hull, then each finger's geoms against the
+  // band pieces, piece by piece. A trial's pair pruning keeps the ones that may touch.
+  {
+    const std::string common = "solref=\"" + num(ph.contact_time_constant) + " " + num(ph.contact_damping_ratio) +
+                               "\" solimp=\"" + num(ph.contact_dmin) + " " + num(ph.contact_dmax) + " " +
+                               num(ph.contact_width * kM) + "\"";
+    const std::string table_mu = num(std::max(ph.table_friction, mu));
+    x << "  <contact>\n"
+      << "    <pair geom1=\"table\" geom2=\"hull\" condim=\"3\" friction=\"" << table_mu << " " << table_mu
+      << " 0 0 0\" " << common << "/>\n";
+    const std::string tip_pair = torsion > 0 ? "condim=\"4\" friction=\"" + num(mu) + " " + num(mu) + " " + num(torsion * kM) + " 0 0\""
+                                             : "condim=\"3\" friction=\"" + num(mu) + " " + num(mu) + " 0 0 0\"";
+    const std::string plate_pair = "condim=\"3\" friction=\"" + num(mu) + " " + num(mu) + " 0 0 0\"";
+    for (int finger = 1; finger <= 2; ++finger) {
+      for (std::size_t i = 0; i < part.collision.prisms.size(); ++i) {
+        for (std::size_t t = 0; t < f.finger_tips(finger).size(); ++t) {
+          x << "    <pair geom1=\"piece" << i << "\" geom2=\"tip" << finger << "_" << t << "\" " << tip_pair << " "
+            << common << "/>\n";
+        }
+        x << "    <pair geom1=\"piece" << i << "\" geom2=\"plate" << finger << "\" " << plate_pair << " " << common
+          << "/>\n";
+      }
+    }
+    x << "  </contact>\n";
+  }
+  x << "  <equality>\n"
     << "    <weld name=\"grip\" body1=\"hand\" body2=\"target\" solref=\"0.005 1\"/>\n"
     << "  </equality>\n"
     << "  <actuator>\n";
@@ -318,6 +428,7 @@ SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const Physic
     impl_->plate_geom[i] = mj_name2id(m, mjOBJ_GEOM, ("plate" + std::to_string(i + 1)).c_str());
     impl_->finger_body[i] = mj_name2id(m, mjOBJ_BODY, n.c_str());
   }
+  impl_->pruning = pair_pruning(m, impl_->part_body, impl_->finger_body);
 }
 
 SimModel::~SimModel() = default;

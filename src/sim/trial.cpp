@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "fingerforge/contact/section.hpp"
 #include "fingerforge/core/error.hpp"
@@ -230,12 +232,169 @@ Plan plan_trial(const SimModel& model, const GraspPose& pose, const TrialSetting
   return plan;
 }
 
+// A box with its own axes (m): centre, axes (columns) and half-extents.
+struct OrientedBox {
+  Vec3 centre = Vec3::Zero();
+  Mat3 axes = Mat3::Identity();
+  Vec3 half = Vec3::Zero();
+};
+
+// True when a plane separates the two boxes (the separating axis test: the boxes' 3 + 3 face
+// normals and their 9 edge cross products); `a` is axis-aligned.
+bool separated(const BodyBox& a, const OrientedBox& b) {
+  const Vec3 t = b.centre - a.centre;
+  auto apart = [&](const Vec3& axis) {
+    const double ra = a.half.dot(axis.cwiseAbs());
+    const double rb = b.half.dot((b.axes.transpose() * axis).cwiseAbs());
+    return std::abs(t.dot(axis)) > ra + rb;
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (apart(Vec3::Unit(i)) || apart(b.axes.col(i))) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Vec3 axis = Vec3::Unit(i).cross(b.axes.col(j));
+      if (axis.squaredNorm() > 1e-18 && apart(axis)) return true;
+    }
+  }
+  return false;
+}
+
+// Pair pruning for one trial (docs/validation.md "Pair pruning"), on the trial's own copy of
+// the model: a finger geom and a band piece may collide only while their boxes are within
+// `reach` of each other. Decided at a configuration, the choice holds as long as no point of a
+// finger has moved more than `reach` relative to the part: MuJoCo would find no contact in a
+// pair left out (its shapes lie inside the boxes), so the trial is the same bit for bit.
+class PairPruner {
+ public:
+  static constexpr double kReach = 1e-3;  // m
+
+  PairPruner(const SimModel::Impl& im, mjModel* m, bool wanted) : im_(im), p_(im.pruning), m_(m) {
+    if (!p_.usable) return;
+    for (std::size_t f = 0; f < 2; ++f) finger_joint_[f] = m->dof_jntid[im.finger_dof[f]];
+    on_ = wanted && (m->opt.integrator == mjINT_EULER || m->opt.integrator == mjINT_IMPLICIT);
+    if (on_) return;
+    // Not pruned: every pair, in the order MuJoCo's own pairing visits them.
+    std::vector<PairPruning::Pair> all{p_.table_pair};
+    for (std::size_t f = 0; f < 2; ++f) all.insert(all.end(), p_.pairs[f].begin(), p_.pairs[f].end());
+    write(all);
+  }
+
+  // Before MuJoCo collides at d->qpos: decides the pairs again once a finger may have moved
+  // `kReach` relative to the part since the last decision.
+  void update(const mjData* d) {
+    if (!on_) return;
+    std::array<Mat3, 2> R;
+    std::array<Vec3, 2> t;
+    bool moved = !decided_;
+    for (std::size_t f = 0; f < 2; ++f) {
+      finger_in_part(d, f, R[f], t[f]);
+      if (decided_ && (R[f] - R_[f]).norm() * p_.finger_radius[f] + (t[f] - t_[f]).norm() > kReach) moved = true;
+    }
+    if (!moved) return;
+    R_ = R;
+    t_ = t;
+    decided_ = true;
+    ++decisions_;
+    // Finger f's geoms' boxes, grown by the reach, in the part frame, and their axis-aligned extents.
+    std::array<std::vector<OrientedBox>, 2> boxes;
+    std::array<std::vector<Vec3>, 2> extents;
+    for (std::size_t f = 0; f < 2; ++f) {
+      for (const BodyBox& local : p_.finger_boxes[f]) {
+        boxes[f].push_back({R[f] * local.centre + t[f], R[f], local.half + Vec3::Constant(kReach)});
+        extents[f].push_back(R[f].cwiseAbs() * boxes[f].back().half);
+      }
+    }
+    std::vector<PairPruning::Pair>& kept = kept_;
+    kept.assign(1, p_.table_pair);
+    for (std::size_t f = 0; f < 2; ++f) {
+      const std::size_t ng = p_.finger_geoms[f].size();
+      for (std::size_t i = 0; i < p_.pieces.size(); ++i) {
+        const BodyBox& piece = p_.piece_boxes[i];
+        for (std::size_t k = 0; k < ng; ++k) {
+          const Vec3 gap = (boxes[f][k].centre - piece.centre).cwiseAbs() - extents[f][k] - piece.half;
+          if (gap.maxCoeff() > 0 || separated(piece, boxes[f][k])) continue;
+          kept.push_back(p_.pairs[f][i * ng + k]);
+        }
+      }
+    }
+    enabled_ += static_cast<long>(kept.size()) - 1;
+    write(kept);
+  }
+
+  [[nodiscard]] long decisions() const { return decisions_; }
+  [[nodiscard]] long enabled() const { return enabled_; }
+
+ private:
+  // Finger f's body frame in the part's, from the joint positions as MuJoCo's kinematics
+  // computes it (free part and hand, the finger on a slide joint of the hand).
+  void finger_in_part(const mjData* d, std::size_t f, Mat3& R, Vec3& t) const {
+    const mjtNum* qp = d->qpos + im_.part_qpos;
+    const mjtNum* qh = d->qpos + im_.hand_qpos;
+    mjtNum quat_p[4], quat_h[4], quat_f[4], Rp[9], Rf[9], pos_f[3];
+    mju_copy4(quat_p, qp + 3);
+    mju_normalize4(quat_p);
+    mju_copy4(quat_h, qh + 3);
+    mju_normalize4(quat_h);
+    const int b = im_.finger_body[f];
+    mju_mulQuat(quat_f, quat_h, m_->body_quat + 4 * b);
+    mju_quat2Mat(Rp, quat_p);
+    mju_quat2Mat(Rf, quat_f);
+    mjtNum Rh[9];
+    mju_quat2Mat(Rh, quat_h);
+    mju_rotVecMat(pos_f, m_->body_pos + 3 * b, Rh);
+    mju_addTo3(pos_f, qh);
+    const int j = finger_joint_[f];
+    const int a = m_->jnt_qposadr[j];
+    mjtNum axis[3];
+    mju_rotVecMat(axis, m_->jnt_axis + 3 * j, Rf);
+    mju_addToScl3(pos_f, axis, d->qpos[a] - m_->qpos0[a]);
+    const Mat3 RP = mat_of(Rp), RF = mat_of(Rf);
+    R = RP.transpose() * RF;
+    t = RP.transpose() * (Vec3(pos_f[0], pos_f[1], pos_f[2]) - Vec3(qp[0], qp[1], qp[2]));
+  }
+
+  // The copy's pair list becomes `pairs`, each from the compiled model's entry, in this order.
+  void write(const std::vector<PairPruning::Pair>& pairs) {
+    const mjModel* src = im_.m.get();
+    int n = 0;
+    for (const PairPruning::Pair& q : pairs) {
+      const int c = q.index;
+      m_->pair_dim[n] = src->pair_dim[c];
+      m_->pair_geom1[n] = q.geom1;
+      m_->pair_geom2[n] = q.geom2;
+      m_->pair_signature[n] = src->pair_signature[c];
+      mju_copy(m_->pair_solref + mjNREF * n, src->pair_solref + mjNREF * c, mjNREF);
+      mju_copy(m_->pair_solimp + mjNIMP * n, src->pair_solimp + mjNIMP * c, mjNIMP);
+      m_->pair_margin[n] = src->pair_margin[c];
+      m_->pair_gap[n] = src->pair_gap[c];
+      mju_copy(m_->pair_friction + 5 * n, src->pair_friction + 5 * c, 5);
+      ++n;
+    }
+    m_->npair = n;
+  }
+
+  const SimModel::Impl& im_;
+  const PairPruning& p_;
+  mjModel* m_;
+  bool on_ = false, decided_ = false;
+  std::array<int, 2> finger_joint_{};
+  std::array<Mat3, 2> R_{};
+  std::array<Vec3, 2> t_{};
+  std::vector<PairPruning::Pair> kept_;
+  long decisions_ = 0, enabled_ = 0;
+};
+
 // One trial's MuJoCo state and what it has measured so far.
 class TrialRun {
  public:
   TrialRun(const SimModel& model, const Plan& plan, const Vec3& load_point_O, const TrialSettings& ts)
-      : im_(model.impl()), m_(im_.m.get()), plan_(plan), load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
-    if (!d_) throw InputError("MuJoCo could not allocate the data of a trial");
+      : im_(model.impl()), own_(mj_copyModel(nullptr, im_.m.get()), mj_deleteModel), m_(own_.get()), plan_(plan),
+        load_point_O_(load_point_O), ts_(ts), d_(mj_makeData(m_), mj_deleteData) {
+    if (!own_ || !d_) throw InputError("MuJoCo could not allocate the model or data of a trial");
+    pruner_.emplace(im_, own_.get(), model.physics().pair_pruning);
+    fine_step_ = m_->opt.timestep;
+    held_step_ = model.physics().held_timestep();
     slip_lost_ = ts.slip_limit * ts.lost_factor;
     rot_lost_ = ts.rotation_limit * ts.lost_factor;
     r_.cycles.assign(static_cast<std::size_t>(ts.cycles), Drift{});
@@ -246,16 +405,25 @@ class TrialRun {
   TrialResult run() {
     start();
     bool stop = false;
+    long fine_steps = 0, held_steps = 0;
     for (const Phase& phase : plan_.phases) {
       if (stop) break;
       if (phase.reference_at_end && first_reference_) part_pose_W(R_before_grip_, p_before_grip_);
       if (phase.load) record_contacts(phase.name);
-      const long n = std::max(1L, std::lround(phase.duration / m_->opt.timestep));
+      const double dt = phase.window == Window::none ? fine_step_ : held_step_;
+      own_->opt.timestep = dt;
+      const long n = std::max(1L, std::lround(phase.duration / dt));
+      const long before = r_.steps;
       for (long k = 0; k < n && !stop; ++k) stop = !step(phase, k, n);
+      (dt == fine_step_ ? fine_steps : held_steps) += r_.steps - before;
       if (stop) break;
       if (phase.reference_at_end) take_reference(phase.name);
     }
-    r_.simulated_s = static_cast<double>(r_.steps) * m_->opt.timestep;
+    r_.pair_decisions = pruner_->decisions();
+    r_.pairs_enabled = r_.pair_decisions > 0 ? static_cast<double>(pruner_->enabled()) / static_cast<double>(r_.pair_decisions) : 0.0;
+    r_.simulated_s = held_step_ == fine_step_ ? static_cast<double>(r_.steps) * fine_step_
+                                              : static_cast<double>(fine_steps) * fine_step_ +
+                                                    static_cast<double>(held_steps) * held_step_;
     r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
     return r_;
   }
@@ -275,6 +443,7 @@ class TrialRun {
       d->qpos[im_.finger_qpos[f]] = plan_.q_open[static_cast<std::size_t>(f)];
       d->ctrl[im_.finger_actuator[f]] = plan_.q_open[static_cast<std::size_t>(f)];
     }
+    pruner_->update(d);
     mj_forward(m, d);
   }
 
@@ -289,7 +458,8 @@ class TrialRun {
       d->ctrl[im_.finger_actuator[f]] = phase.fingers == Fingers::open ? plan_.q_open[fi] : plan_.q_closed[fi];
     }
     mju_zero(d->xfrc_applied + 6 * im_.part_body, 6);
-    if (phase.load) apply_load((k + 1) * m_->opt.timestep);
+    if (phase.load) apply_load(static_cast<double>(k + 1) * m_->opt.timestep);
+    pruner_->update(d);
     mj_step(m_, d);
     ++r_.steps;
     if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_CONTACTFULL].number > 0 ||
@@ -427,7 +597,9 @@ class TrialRun {
   }
 
   const SimModel::Impl& im_;
+  std::unique_ptr<mjModel, void (*)(mjModel*)> own_;  // the trial's copy: its pair pruning
   const mjModel* m_;
+  std::optional<PairPruner> pruner_;
   const Plan& plan_;
   const Vec3& load_point_O_;
   const TrialSettings& ts_;
@@ -438,6 +610,7 @@ class TrialRun {
   Mat3 R_ref_ = Mat3::Identity(), R_before_grip_ = Mat3::Identity();
   Vec3 p_ref_ = Vec3::Zero(), p_before_grip_ = Vec3::Zero();
   double slip_lost_ = 0.0, rot_lost_ = 0.0;
+  double fine_step_ = 0.0, held_step_ = 0.0;  // s: the closes and releases', the held phases'
 };
 
 }  // namespace

@@ -46,6 +46,25 @@ TrialResult timed(const char* what, const SimModel& m, const GraspPose& pose, co
   return r;
 }
 
+// Every figure of two trials equal, bit for bit.
+void expect_same_trial(const TrialResult& a, const TrialResult& b) {
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.failed_phase, b.failed_phase);
+  EXPECT_EQ(a.lost, b.lost);
+  EXPECT_EQ(a.unstable, b.unstable);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
+  EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
+  EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
+  EXPECT_EQ(a.load.rotation_deg, b.load.rotation_deg);
+  EXPECT_EQ(a.tip_contacts, b.tip_contacts);
+  EXPECT_EQ(a.apex_s, b.apex_s);
+  EXPECT_EQ(a.grip_shift_mm, b.grip_shift_mm);
+  EXPECT_EQ(a.grip_turn_deg, b.grip_turn_deg);
+  EXPECT_EQ(a.plate_contact, b.plate_contact);
+  EXPECT_EQ(a.penetration_mm, b.penetration_mm);
+}
+
 // The box grasped across its 40 mm with d_f = 25 mm, the 5 N at the point farthest from the
 // grasp triangle (a corner, 15 mm beside the gripping axis: 75 N·mm against the 150 N·mm that
 // friction at finger 2's tips can resist about it).
@@ -204,13 +223,77 @@ TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   const GraspPose pose{0.05, 1.3};
   const TrialResult a = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
   const TrialResult b = run_trial(SimModel(part, fingers_15(), PhysicsSettings{}), pose, Vec3(20, 15, 10), ts);
-  EXPECT_EQ(a.success, b.success);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.max.slip_mm, b.max.slip_mm);
-  EXPECT_EQ(a.max.rotation_deg, b.max.rotation_deg);
-  EXPECT_EQ(a.load.slip_mm, b.load.slip_mm);
-  EXPECT_EQ(a.apex_s, b.apex_s);
+  expect_same_trial(a, b);
   EXPECT_GT(a.max.slip_mm, 0.0);
+}
+
+// The held phases (lift, carry, place, load) step twice as long as the closes and releases by
+// default: the box of BoxSquareGraspHolds, one cycle and the load at 70 N, moves by micrometres
+// in the hand either way, and its grip (contacts, apexes, depth) is the same bit for bit: it is
+// made in the close, at the short step.
+TEST(SimTrial, TheLongerStepWhileHeldChangesTheBoxTrialByMicrometres) {
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
+  const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
+  TrialSettings ts;
+  ts.cycles = 1;
+  PhysicsSettings same_step;
+  same_step.held_step_factor = 1;
+  EXPECT_DOUBLE_EQ(PhysicsSettings{}.held_timestep(), 5e-4);
+  EXPECT_DOUBLE_EQ(same_step.held_timestep(), 2.5e-4);
+  const TrialResult held = timed("held step 0.5 ms", SimModel(part, f, PhysicsSettings{}), {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  const TrialResult fine = timed("every step 0.25 ms", SimModel(part, f, same_step), {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_TRUE(held.success);
+  EXPECT_TRUE(fine.success);
+  EXPECT_NEAR(held.simulated_s, fine.simulated_s, 1e-3);
+  EXPECT_LT(held.steps, 0.7 * static_cast<double>(fine.steps));
+  EXPECT_EQ(held.tip_contacts, fine.tip_contacts);
+  EXPECT_EQ(held.apex_s, fine.apex_s);
+  EXPECT_EQ(held.grip_shift_mm, fine.grip_shift_mm);
+  EXPECT_NEAR(held.max.slip_mm, fine.max.slip_mm, 0.005);
+  EXPECT_NEAR(held.max.rotation_deg, fine.max.rotation_deg, 0.005);
+  EXPECT_NEAR(held.penetration_mm, fine.penetration_mm, 0.005);
+  // At most half the contacts' time constant: a 1 ms step stays 1 ms while held.
+  PhysicsSettings coarse;
+  coarse.timestep = 1e-3;
+  EXPECT_DOUBLE_EQ(coarse.held_timestep(), 1e-3);
+  coarse.held_step_factor = 0;
+  EXPECT_THROW(coarse.validate("sim.physics"), InputError);
+}
+
+// A 12-toothed gear (teeth 6 mm deep, deeper than h_t = 3 mm, so that a base plate can meet a
+// tooth) has 60-odd convex pieces. Pair pruning leaves most finger–piece pairs out of MuJoCo's
+// collision, re-deciding as the fingers move; MuJoCo would have found no contact in any of them,
+// so every figure of the trial is the same bit for bit as with every pair tested at every step.
+TEST(SimTrial, PairPruningChangesNoTrialBitForBit) {
+  std::vector<Vec2> gear;
+  for (int i = 0; i < 24; ++i) {
+    const double a = 2 * M_PI * i / 24, r = i % 2 == 0 ? 30.0 : 24.0;
+    gear.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
+  const SimPart part = sim_part_of("gear", test::extrude_polygon(gear, 0, 20), 100, 0.6, 15.0, f);
+  ASSERT_GT(part.collision.prisms.size(), 10u);
+  TrialSettings ts;
+  ts.cycles = 1;
+  ts.lift = 20;
+  ts.carry = 0;
+  PhysicsSettings all_pairs;
+  all_pairs.pair_pruning = false;
+  const SimModel pruned_model(part, f, PhysicsSettings{});
+  const SimModel full_model(part, f, all_pairs);
+  bool some_plate = false;
+  for (const GraspPose& pose : {GraspPose{0.0, 0.0}, GraspPose{0.13, 2.0}, GraspPose{0.26, -4.0}}) {
+    const TrialResult a = timed("pruned", pruned_model, pose, Vec3(25, 10, 5), ts);
+    const TrialResult b = timed("all pairs", full_model, pose, Vec3(25, 10, 5), ts);
+    std::printf("  %ld decisions, %.1f of %zu finger-piece pairs enabled\n", a.pair_decisions, a.pairs_enabled,
+                5 * part.collision.prisms.size());
+    EXPECT_GT(a.pair_decisions, 0);
+    EXPECT_LT(a.pairs_enabled, 0.1 * 5 * static_cast<double>(part.collision.prisms.size()));
+    EXPECT_EQ(b.pair_decisions, 0);
+    expect_same_trial(a, b);
+    some_plate = some_plate || a.plate_contact;
+  }
+  EXPECT_TRUE(some_plate) << "no pose made a base plate touch a tooth";
 }
 
 // The fingers' tip geoms and the jaw's tip lines come from the shape's tip list: finger 2's tips

@@ -76,6 +76,8 @@ struct TrialResult {
   std::vector<TrialContact> held_contacts;
   std::string held_contacts_at;  // the phase they were taken at ("" when no grip settled)
   Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
+  long pair_decisions = 0;       // how often the pair pruning chose the finger–piece pairs
+  double pairs_enabled = 0.0;    // and how many it enabled, on average (of fingers' geoms × pieces)
 };
 
 // The jaw of a pose (a top grasp, SPEC §2, on the model's part with its finger shape): the tip
