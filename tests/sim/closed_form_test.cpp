@@ -14,6 +14,7 @@
 #include <string>
 
 #include "fingerforge/grasp/hold.hpp"
+#include "fingerforge/sim/grip_force.hpp"
 #include "fingerforge/sim/trial.hpp"
 #include "sim/sim_fixtures.hpp"
 
@@ -45,23 +46,28 @@ TrialSettings short_trial() {
   return ts;
 }
 
-// The bracket [lo, hi] of the value where `holds` changes, after `steps` halvings; `holds` must
-// differ at the two ends (checked: two more trials).
+// The bracket [lo, hi] of the value where `pred` turns true, after `steps` halvings of
+// [lo, hi] (least_true of sim/grip_force.hpp, the grip-force search's own bracket); `pred` must
+// differ at the two ends (checked).
 struct Bracket {
   double lo = 0, hi = 0;
   int trials = 0;
   [[nodiscard]] double mid() const { return 0.5 * (lo + hi); }
 };
-Bracket bisect(double lo, double hi, int steps, const std::function<bool(double)>& holds) {
-  Bracket b{lo, hi, 2};
-  const bool at_lo = holds(lo);
-  const bool at_hi = holds(hi);
-  EXPECT_NE(at_lo, at_hi) << "the bracket [" << lo << ", " << hi << "] does not hold the threshold";
-  for (int i = 0; i < steps; ++i, ++b.trials) {
-    const double m = b.mid();
-    (holds(m) == at_lo ? b.lo : b.hi) = m;
-  }
-  return b;
+ThresholdSearch halvings(double lo, double hi, int steps) {
+  ThresholdSearch s;
+  s.min = lo;
+  s.max = hi;
+  s.tolerance = (hi - lo) / std::ldexp(1.0, steps);
+  return s;
+}
+Bracket bracket_of(const ThresholdSearch& s, const ThresholdResult& r) {
+  EXPECT_TRUE(r.least && r.below) << "the bracket [" << s.min << ", " << s.max << "] does not hold the threshold";
+  return {r.below.value_or(s.min), r.least.value_or(s.max), static_cast<int>(r.tries.size())};
+}
+Bracket bisect(double lo, double hi, int steps, const std::function<bool(double)>& pred) {
+  const ThresholdSearch s = halvings(lo, hi, steps);
+  return bracket_of(s, least_true(s, pred));
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -80,14 +86,18 @@ TEST(SimClosedForm, BoxLiftsAtTheGripForceWhereTwoMuFIsItsWeight) {
   const TrialSettings ts = short_trial();
   const double expected = mass_g * 1e-3 * kG / (2 * mu);  // 19.62 N
   const auto t0 = std::chrono::steady_clock::now();
-  const Bracket b = bisect(0.5 * expected, 2 * expected, 7, [&](double force) {
-    PhysicsSettings ph;
-    ph.grip_force = force;
-    const TrialResult r = run_trial(SimModel(part, f, ph), {0.0, 0.0}, Vec3::Zero(), ts);
-    EXPECT_EQ(r.tip_contacts, 3) << force << " N";
-    std::printf("  grip %.3f N: %s (slip %.3f mm)\n", force, r.success ? "lifts" : "slips", r.max.slip_mm);
-    return r.success;
-  });
+  // The least holding force of the validation (validate --find-grip-force), over these short trials.
+  const ThresholdSearch s = halvings(0.5 * expected, 2 * expected, 7);
+  const GripForceResult g = least_holding_force(part, f, PhysicsSettings{}, {0.0, 0.0}, Vec3::Zero(), ts, s);
+  for (const GripForceTry& t : g.tries) {
+    EXPECT_EQ(t.result.tip_contacts, 3) << t.force << " N";
+    std::printf("  grip %.3f N: %s (slip %.3f mm)\n", t.force, t.result.success ? "lifts" : "slips", t.result.max.slip_mm);
+  }
+  ThresholdResult tr;
+  tr.least = g.least;
+  tr.below = g.below;
+  tr.tries.resize(g.tries.size());
+  const Bracket b = bracket_of(s, tr);
   const double ratio = b.mid() / expected;
   const std::string msg = "lift threshold " + fmt("%.2f", b.lo) + "–" + fmt("%.2f", b.hi) + " N against m·g/(2µ) = " +
                           fmt("%.2f", expected) + " N: ratio " + fmt("%.3f", ratio) + " (" + std::to_string(b.trials) +
@@ -215,7 +225,7 @@ TEST(SimClosedForm, TwoContactsResistTurningAboutTheirLineWithTheTorsionalFricti
     const TrialResult res = run_trial(model, {0.0, 0.0}, Vec3(0, r, part.z_c), t);
     EXPECT_EQ(res.tip_contacts, 2) << moment << " N·mm";
     std::printf("  twist %.3f N·mm: %s (%.3f deg)\n", moment, res.success ? "holds" : "turns", res.load.rotation_deg);
-    return res.success;
+    return !res.success;  // the least twist that turns it
   });
   const double ratio = b.mid() / expected;
   const std::string msg = "two contacts at " + fmt("%.0f", ph.grip_force) + " N resist " + fmt("%.2f", b.lo) + "–" +
