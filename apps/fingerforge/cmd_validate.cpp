@@ -1,6 +1,7 @@
 // fingerforge validate RESULT_DIR: the chosen fingers and grasps of a design run tried in
 // MuJoCo after the paper's robot validation (issue 8, docs/validation.md).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 
 #include "commands.hpp"
@@ -34,6 +35,9 @@ struct ValidateArgs {
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
+  bool find_grip_force = false;
+  int sample = 0;
+  std::uint64_t seed = 0;  // used only when --seed is given
   bool no_report = false;
   bool quiet = false;
   std::string write_mjcf;
@@ -44,8 +48,9 @@ struct ValidateArgs {
 void add_validate_command(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part, "
-                  "pick-and-place and an offset load, nominal and perturbed as for Q_r (writes validation.json)");
+      "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part (and a seeded "
+                  "sample with --sample), pick-and-place and an offset load, nominal and perturbed as for Q_r, and how "
+                  "well each measure predicts the trials (writes validation.json)");
   cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)")->required();
   cmd->add_option("--db", a->db, "results store (default: result.json's provenance.db, found from RESULT_DIR; it must be inside RESULT_DIR "
                   "unless named here)");
@@ -67,10 +72,17 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
+  cmd->add_flag("--find-grip-force", a->find_grip_force,
+                "also find, per grasp, the least grip force per finger (1 to 140 N, to 1 N) at which its nominal "
+                "trial holds, starting from the hold LP's F_req (validation.json: least_holding_force)");
+  cmd->add_option("--sample", a->sample,
+                  "also validate N grasps drawn (seeded, uniformly) from the feasible grasps of the chosen design over "
+                  "every part, as role \"sample\", for the agreement of the measures with the trials");
+  CLI::Option* seed = cmd->add_option("--seed", a->seed, "seed of --sample's draw and of the bootstrap (default: the run's quality.seed)");
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
   cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
-  cmd->callback([a, grip, load, torsion, step] {
+  cmd->callback([a, grip, load, torsion, step, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
@@ -79,6 +91,10 @@ void add_validate_command(CLI::App& app) {
     if (a->run != 0) o.run_id = a->run;
     if (a->samples >= 0) o.settings.samples = a->samples;
     o.settings.chosen_only = a->chosen_only;
+    o.settings.find_grip_force = a->find_grip_force;
+    if (a->sample < 0) throw InputError("--sample: expected a number of grasps ≥ 0");
+    o.settings.sample = a->sample;
+    if (seed->count() > 0) o.settings.sample_seed = a->seed;
     o.settings.trial.cycles = a->cycles;
     if (load->count() > 0) o.settings.load = a->load;
     o.settings.trial.slip_limit = a->slip_limit;

@@ -21,9 +21,12 @@
 #include "fingerforge/core/settings.hpp"
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/core/version.hpp"
+#include "fingerforge/design/job.hpp"
+#include "fingerforge/design/search.hpp"
 #include "fingerforge/grasp/epsilon.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "fingerforge/part/part.hpp"
+#include "fingerforge/sim/statistics.hpp"
 #include "fingerforge/store/store.hpp"
 
 namespace fingerforge::sim {
@@ -123,13 +126,6 @@ json trial_json(const TrialResult& r) {
           {"simulated_s", r.simulated_s}};
 }
 
-// The share of a grasp's k + 1 trials that held: the simulated score the measures are
-// ranked against.
-double sim_score(const GraspValidation& g) {
-  return (static_cast<double>(g.nominal.success) + g.perturbed_successes) /
-         (1.0 + static_cast<double>(g.perturbed.size()));
-}
-
 // Competition ranks (1 = best; equal values share the better rank), rounded to 9 decimals.
 std::vector<int> ranks(const std::vector<double>& v) {
   std::vector<int> r(v.size(), 1);
@@ -159,6 +155,13 @@ bool inside_folder(const fs::path& path, const fs::path& dir) {
 }
 
 }  // namespace
+
+// The share of a grasp's k + 1 trials that held: the simulated score the measures are
+// ranked against.
+double sim_score(const GraspValidation& g) {
+  return (static_cast<double>(g.nominal.success) + g.perturbed_successes) /
+         (1.0 + static_cast<double>(g.perturbed.size()));
+}
 
 fs::path find_run_store(const fs::path& result_dir, const json& provenance, const std::optional<fs::path>& db) {
   if (db) {
@@ -245,6 +248,11 @@ void ValidationSettings::validate(const std::string& f) const {
   if (load && !(std::isfinite(*load) && *load >= 0)) {
     throw InputError(f + ".load: expected a value ≥ 0 (N), found " + fmt("%g", *load));
   }
+  grip_force_search.validate(f + ".grip_force_search");
+  if (sample < 0) throw InputError(f + ".sample: expected a number of grasps ≥ 0, found " + std::to_string(sample));
+  if (bootstrap_resamples < 1) {
+    throw InputError(f + ".bootstrap_resamples: expected ≥ 1, found " + std::to_string(bootstrap_resamples));
+  }
 }
 
 json settings_json(const ValidationSettings& s) {
@@ -294,7 +302,16 @@ json settings_json(const ValidationSettings& s) {
             {"band_margin", c.band_margin},
             {"hull_directions", c.hull_directions}}},
           {"samples", s.samples ? json(*s.samples) : json(nullptr)},
-          {"chosen_only", s.chosen_only}};
+          {"chosen_only", s.chosen_only},
+          {"find_grip_force", s.find_grip_force},
+          {"grip_force_search",
+           {{"min", s.grip_force_search.min},
+            {"max", s.grip_force_search.max},
+            {"tolerance", s.grip_force_search.tolerance},
+            {"first_step", s.grip_force_search.first_step}}},
+          {"sample", s.sample},
+          {"sample_seed", s.sample_seed ? json(*s.sample_seed) : json(nullptr)},
+          {"bootstrap_resamples", s.bootstrap_resamples}};
 }
 
 namespace {
@@ -315,7 +332,38 @@ struct RunInputs {
   double d_f_max = 0;
   BaselineSettings baseline;
   std::size_t design = 0;  // the chosen design's index in result.json's designs
+  Job job;                 // the run's job settings, for Q_r both ways and F_req (design/search.hpp)
 };
+
+// The run's job as result.json's settings record it (job_settings_json): its sections, its
+// method (a run from before the key: paper) and its parts; the part files are as recorded.
+Job job_of_run(const json& settings, const std::string& where) {
+  Job job;
+  const std::string sw = where + ": settings";
+  (void)field(settings, "quality", sw);
+  (void)field(settings, "finger", sw);
+  auto section = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) {
+    if (settings.contains(name) && !settings[name].is_null()) fields_from_json(settings[name], job.*m, sw + "." + name);
+  };
+  Job::sections(section);
+  const std::string method = settings.contains("method") ? text(settings, "method", sw) : std::string("paper");
+  const auto m = parse_method(method);
+  if (!m) throw InputError(sw + ".method: expected paper or physical, found " + method);
+  job.method = *m;
+  const json& parts = field(settings, "parts", sw);
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    const std::string pw = sw + ".parts[" + std::to_string(j) + "]";
+    const json& p = parts[j];
+    PartSpec spec;
+    spec.name = text(p, "name", pw);
+    spec.file = text(p, "file", pw);
+    spec.load = load_options(p, settings, pw);
+    spec.mass_g = number(p, "mass", pw);
+    spec.friction = number(p, "friction", pw);
+    job.parts.push_back(std::move(spec));
+  }
+  return job;
+}
 
 RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options, ValidationResult& out) {
   const ValidationSettings& vs = options.settings;
@@ -344,21 +392,20 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   in.part_ids = in.store->run_parts(out.run_id);
 
   // The run's settings, read through their field lists (core/fields_json.hpp).
-  fingerforge::QualitySettings quality;  // the job's (grasp::QualityModelSettings is the measures' own)
-  fields_from_json(field(settings, "quality", where + ": settings"), quality, where + ": settings.quality");
+  in.job = job_of_run(settings, where);
+  const fingerforge::QualitySettings& quality = in.job.quality;  // (grasp::QualityModelSettings is the measures' own)
   in.seed = quality.seed;
   in.sigma_theta = quality.robustness.sigma_theta;
   in.sigma_y = quality.robustness.sigma_y;
   out.samples = vs.samples.value_or(quality.robustness.samples);
-  FingerSettings finger;
-  fields_from_json(field(settings, "finger", where + ": settings"), finger, where + ": settings.finger");
+  const FingerSettings& finger = in.job.finger;
   in.fingers = finger_shape(finger, d_f);
   in.d_f_max = finger.effective_d_f_max();
-  if (settings.contains("baseline")) fields_from_json(settings["baseline"], in.baseline, where + ": settings.baseline");
-  // A run from before SPEC §11.1 has no gripper section: its default is the gripper's.
-  if (settings.contains("gripper")) fields_from_json(settings["gripper"], in.gripper, where + ": settings.gripper");
-  // One from before SPEC §11.3 has no hold section: the paper's 5 N.
-  if (settings.contains("hold")) fields_from_json(settings["hold"], in.hold, where + ": settings.hold");
+  in.baseline = in.job.baseline;
+  // A run from before SPEC §11.1 has no gripper section: its default is the gripper's; one from
+  // before SPEC §11.3 has no hold section: the paper's 5 N (job_of_run keeps the defaults).
+  in.gripper = in.job.gripper;
+  in.hold = in.job.hold;
 
   const json& parts_info = field(result, "parts", where);
   const json& designs = field(result, "designs", where);
@@ -383,7 +430,8 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
 // grasps that are simulated (a repeated pose is not). Returns the part's SimPart, or none
 // for a part that is skipped.
 std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions& options, std::size_t j,
-                                    ValidationResult& out, std::vector<std::size_t>& unique) {
+                                    const std::vector<GraspPose>& samples, ValidationResult& out,
+                                    std::vector<std::size_t>& unique) {
   const ValidationSettings& vs = options.settings;
   const json& result = in.result;
   const json& settings = *in.settings;
@@ -402,7 +450,7 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   pv.name = text(info, "name", pw);
   const json& spec = item(part_specs, j, where + ": settings.parts");
   const fs::path file = text(spec, "file", pw);
-  const Part part = load_part(file, load_options(spec, settings, pw));
+  Part part = load_part(file, load_options(spec, settings, pw));
   if (part.is_point_cloud) {
     pv.skipped = "a point cloud: it has no volume to simulate";
     return sim_part;
@@ -439,23 +487,34 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
     qs.torque_scale = *in.baseline.torque_scale;
   }
   const grasp::QualityModel qmodel(qs);
+  // The part as the design search saw it, for Q_r both ways and (under paper) F_req: prepared as
+  // under physical, which adds the finger sweep and the load points to what paper needs.
+  Job prep_job = in.job;
+  prep_job.method = Method::physical;
+  const fingerforge::PreparedPart prepared = fingerforge::prepare_part(in.job.parts.at(j), std::move(part), prep_job);
+  SearchWorkspace ws;
 
   const std::string dw = where + ": designs[" + std::to_string(di) + "].parts[" + std::to_string(j) + "]";
   const json& dp = item(field(designs[di], "parts", where + ": designs[" + std::to_string(di) + "]"), j, dw);
-  std::vector<std::pair<std::string, json>> wanted;
-  if (!field(dp, "best", dw).is_null()) wanted.emplace_back("chosen", dp["best"]);
+  std::vector<std::pair<std::string, GraspPose>> wanted;
+  auto want = [&](const char* role, const json& g) {
+    wanted.emplace_back(role, GraspPose{number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)});
+  };
+  if (!field(dp, "best", dw).is_null()) want("chosen", dp["best"]);
   if (!vs.chosen_only) {
     if (comparison.is_object() && comparison.contains("parts") && j < comparison["parts"].size()) {
       const std::string cw = where + ": comparison.parts[" + std::to_string(j) + "]";
       const json& be = field(comparison["parts"][j], "by_epsilon", cw);
-      if (be.is_array() && !be.empty()) wanted.emplace_back("best_epsilon", be[0]);
+      if (be.is_array() && !be.empty()) want("best_epsilon", be[0]);
     }
-    if (!field(dp, "worst", dw).is_null()) wanted.emplace_back("worst", dp["worst"]);
+    if (!field(dp, "worst", dw).is_null()) want("worst", dp["worst"]);
   }
-  for (const auto& [role, g] : wanted) {
+  for (const GraspPose& pose : samples) wanted.emplace_back("sample", pose);
+  const bool paper = in.job.method == Method::paper;
+  for (const auto& [role, pose] : wanted) {
     GraspValidation gv;
     gv.role = role;
-    gv.pose = {number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)};
+    gv.pose = pose;
     const auto it = rows.find({quantize6(gv.pose.theta), quantize6(gv.pose.y_o)});
     if (it == rows.end() || !it->second.has_contacts) {
       throw InputError(out.db.string() + ": run " + std::to_string(out.run_id) + " has no stored pose θ = " +
@@ -464,16 +523,29 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
     const store::PoseRow& row = it->second;
     gv.q_net = row.m.q_net;
     gv.q_r = row.m.q_r;
+    GraspMeasures& m = gv.measures;
+    m.q_fc = row.m.q_fc;
+    m.q_com = row.m.q_com;
+    m.q_v = row.m.q_v;
+    m.q_r_lines = fingerforge::robustness(prepared, in.job, gv.pose, fingers, ws, false);
+    m.q_r_contact_check = fingerforge::robustness(prepared, in.job, gv.pose, fingers, ws, true);
+    m.q_net_paper = fingerforge::q_net(QualityWeights{}, m.q_fc, m.q_com, m.q_r_lines, m.q_v, 0.0);
+    // F_req and Q_hold (SPEC §11.3): stored under physical, computed here under paper.
+    m.f_req = paper ? fingerforge::hold_force(prepared, in.job, gv.pose.x_g(), row.contacts, ws) : row.m.f_req;
+    m.q_hold = paper ? std::clamp(1.0 - m.f_req / in.gripper.force, 0.0, 1.0) : row.m.q_hold;
+    if (!std::isfinite(m.q_hold)) m.q_hold = 0.0;
     grasp::EpsilonResult er;
     if (qmodel.epsilon_options() &&
         grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
       gv.epsilon = er.epsilon;
     }
     gv.load_point = farthest_point(sim_part->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
-    for (const GraspValidation& earlier : pv.grasps) {
-      if (earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&
+    for (std::size_t e = 0; e < pv.grasps.size(); ++e) {
+      const GraspValidation& earlier = pv.grasps[e];
+      if (gv.same_as.empty() && earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&
           quantize6(earlier.pose.y_o) == quantize6(gv.pose.y_o)) {
         gv.same_as = earlier.role;
+        gv.same_index = e;
       }
     }
     if (gv.same_as.empty()) unique.push_back(pv.grasps.size());
@@ -508,8 +580,16 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
   for (std::size_t j = 0; j < np; ++j)
     for (std::size_t g : unique[j])
       for (int t = 0; t <= out.samples; ++t) tasks.push_back({j, g, t});
+  // The grip-force searches: one per simulated grasp, after its trials (its nominal trial is a
+  // known point of the bracket).
+  std::vector<std::pair<std::size_t, std::size_t>> searches;
+  if (vs.find_grip_force) {
+    for (std::size_t j = 0; j < np; ++j)
+      for (std::size_t g : unique[j]) searches.emplace_back(j, g);
+  }
+  const std::size_t total = tasks.size() + searches.size();
   std::vector<std::unique_ptr<SimModel>> models(np);
-  std::vector<double> task_seconds(tasks.size(), 0.0);
+  std::vector<double> task_seconds(tasks.size(), 0.0), search_seconds(searches.size(), 0.0);
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -533,11 +613,30 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
           }
           task_seconds[i] = seconds_since(t0);
           const std::size_t n = ++done;
-          if (options.progress) options.progress(n, tasks.size());
+          if (options.progress) options.progress(n, total);
+        },
+        tbb::simple_partitioner{});
+    tbb::parallel_for(
+        std::size_t{0}, searches.size(),
+        [&](std::size_t i) {
+          const auto [j, gi] = searches[i];
+          GraspValidation& g = out.parts[j].grasps[gi];
+          const auto t0 = std::chrono::steady_clock::now();
+          ThresholdSearch search = vs.grip_force_search;
+          // Start from the hold LP's answer when it has one (SPEC §11.3).
+          if (std::isfinite(g.measures.f_req) && g.measures.f_req > 0) search.start = g.measures.f_req;
+          g.grip_force = least_holding_force(*sim_parts[j], fingers, vs.physics, g.pose, g.load_point.p_O, vs.trial,
+                                             search, {{vs.physics.grip_force, g.nominal.success}});
+          search_seconds[i] = seconds_since(t0);
+          const std::size_t n = ++done;
+          if (options.progress) options.progress(n, total);
         },
         tbb::simple_partitioner{});
   });
   for (std::size_t i = 0; i < tasks.size(); ++i) out.parts[tasks[i].part].grasps[tasks[i].grasp].seconds += task_seconds[i];
+  for (std::size_t i = 0; i < searches.size(); ++i) {
+    out.parts[searches[i].first].grasps[searches[i].second].seconds += search_seconds[i];
+  }
   if (options.mjcf_dir) {
     std::error_code ec;
     fs::create_directories(*options.mjcf_dir, ec);
@@ -559,12 +658,10 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
   if (model) pv.geoms = model->geoms();
   for (GraspValidation& g : pv.grasps) {
     if (!g.same_as.empty()) {
-      for (const GraspValidation& e : pv.grasps) {
-        if (e.role == g.same_as) {
-          g.nominal = e.nominal;
-          g.perturbed = e.perturbed;
-        }
-      }
+      const GraspValidation& e = pv.grasps[g.same_index];
+      g.nominal = e.nominal;
+      g.perturbed = e.perturbed;
+      g.grip_force = e.grip_force;
     }
     g.perturbed_successes = 0;
     for (const PerturbedTrial& pt : g.perturbed) g.perturbed_successes += pt.result.success ? 1 : 0;
@@ -587,8 +684,12 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
   if (model) pj["tip_torsion_mm"] = tip_torsion_mm(model->part(), model->fingers(), model->physics());
   // Ranks over the part's distinct grasps.
   std::vector<const GraspValidation*> distinct;
-  for (const GraspValidation& g : pv.grasps)
+  std::vector<std::size_t> place(pv.grasps.size(), 0);  // each grasp's index in `distinct`
+  for (std::size_t i = 0; i < pv.grasps.size(); ++i) {
+    const GraspValidation& g = pv.grasps[i];
+    place[i] = g.same_as.empty() ? distinct.size() : place[g.same_index];
     if (g.same_as.empty()) distinct.push_back(&g);
+  }
   std::vector<double> qn, qr, eps, sim;
   for (const GraspValidation* g : distinct) {
     qn.push_back(g->q_net);
@@ -617,7 +718,9 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
   agree("q_r", qr);
   agree("epsilon", eps);
   json grasps = json::array();
-  for (const GraspValidation& g : pv.grasps) {
+  for (std::size_t gi = 0; gi < pv.grasps.size(); ++gi) {
+    const GraspValidation& g = pv.grasps[gi];
+    const GraspMeasures& m = g.measures;
     json gj{{"role", g.role},
             {"same_as", g.same_as.empty() ? json(nullptr) : json(g.same_as)},
             {"theta", g.pose.theta},
@@ -625,6 +728,15 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
             {"q_net", g.q_net},
             {"q_r", g.q_r},
             {"epsilon", g.epsilon},
+            {"measures",
+             {{"q_fc", m.q_fc},
+              {"q_com", m.q_com},
+              {"q_r_lines", m.q_r_lines},
+              {"q_r_contact_check", m.q_r_contact_check},
+              {"q_v", m.q_v},
+              {"q_net_paper", m.q_net_paper},
+              {"f_req", std::isfinite(m.f_req) ? json(m.f_req) : json(nullptr)},
+              {"q_hold", m.q_hold}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
             {"nominal", trial_json(g.nominal)},
@@ -641,15 +753,137 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
       pert.push_back(tj);
     }
     gj["perturbed"] = pert;
+    gj["least_holding_force"] = g.grip_force && g.grip_force->least ? json(*g.grip_force->least) : json(nullptr);
+    if (g.grip_force) {
+      json tries = json::array();
+      for (const GripForceTry& t : g.grip_force->tries) {
+        tries.push_back({{"force", t.force},
+                         {"success", t.result.success},
+                         {"failed_phase", t.result.failed_phase.empty() ? json(nullptr) : json(t.result.failed_phase)},
+                         {"slip_mm", t.result.max.slip_mm},
+                         {"rotation_deg", t.result.max.rotation_deg},
+                         {"tip_contacts", t.result.tip_contacts}});
+      }
+      gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
+                                 {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
+                                 {"tries", tries}};
+    } else {
+      gj["grip_force_search"] = nullptr;
+    }
     // The grasp's place among the part's distinct grasps (a repeated pose shares its ranks).
-    std::size_t k = 0;
-    for (std::size_t x = 0; x < distinct.size(); ++x)
-      if (distinct[x]->role == (g.same_as.empty() ? g.role : g.same_as)) k = x;
+    const std::size_t k = place[gi];
     gj["ranks"] = {{"q_net", rq[k]}, {"q_r", rr[k]}, {"epsilon", re[k]}, {"sim", rs[k]}};
     grasps.push_back(gj);
   }
   pj["grasps"] = grasps;
   return pj;
+}
+
+// validate --sample: `n` grasps drawn without replacement, uniformly over the feasible grasps of
+// the chosen design on every part (partial Fisher–Yates on SplitMix64 from the seed), each
+// part's in pose order. A pool smaller than n gives all of it.
+std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const ValidationResult& out, int n,
+                                                std::uint64_t seed) {
+  struct Candidate {
+    std::size_t part;
+    std::int64_t theta_q, y_q;
+  };
+  std::vector<Candidate> pool;
+  const std::int64_t dq = quantize6(out.d_f);
+  for (std::size_t j = 0; j < in.part_ids.size(); ++j) {
+    std::vector<Candidate> part_pool;
+    for (const store::PoseRow& r : in.store->rows(in.part_ids[j])) {
+      if (r.d_q == dq && r.feasible()) part_pool.push_back({j, r.theta_q, r.y_q});
+    }
+    std::sort(part_pool.begin(), part_pool.end(),
+              [](const Candidate& a, const Candidate& b) { return std::tie(a.theta_q, a.y_q) < std::tie(b.theta_q, b.y_q); });
+    pool.insert(pool.end(), part_pool.begin(), part_pool.end());
+  }
+  SplitMix64 rng(mix64(seed ^ 0x73616d706c65ull));  // "sample": not the Q_r stream
+  const std::size_t take = std::min(pool.size(), static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < take; ++i) std::swap(pool[i], pool[i + rng.below(pool.size() - i)]);
+  pool.resize(take);
+  std::sort(pool.begin(), pool.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.part, a.theta_q, a.y_q) < std::tie(b.part, b.theta_q, b.y_q);
+  });
+  std::vector<std::vector<GraspPose>> per_part(in.part_ids.size());
+  for (const Candidate& c : pool) per_part[c.part].push_back({static_cast<double>(c.theta_q) * 1e-6, static_cast<double>(c.y_q) * 1e-6});
+  return per_part;
+}
+
+// The measures of the agreement (issue 15 §5), each oriented so that larger is better: F_req,
+// lower is better, enters as −F_req.
+struct MeasureOf {
+  const char* name;
+  double (*of)(const GraspValidation&);
+};
+const MeasureOf kMeasures[] = {
+    {"q_fc", [](const GraspValidation& g) { return g.measures.q_fc; }},
+    {"q_com", [](const GraspValidation& g) { return g.measures.q_com; }},
+    {"q_r_lines", [](const GraspValidation& g) { return g.measures.q_r_lines; }},
+    {"q_r_contact_check", [](const GraspValidation& g) { return g.measures.q_r_contact_check; }},
+    {"q_v", [](const GraspValidation& g) { return g.measures.q_v; }},
+    {"q_net", [](const GraspValidation& g) { return g.q_net; }},
+    {"q_net_paper", [](const GraspValidation& g) { return g.measures.q_net_paper; }},
+    {"epsilon", [](const GraspValidation& g) { return g.epsilon; }},
+    {"f_req", [](const GraspValidation& g) { return std::isfinite(g.measures.f_req) ? -g.measures.f_req : -1e12; }},
+    {"q_hold", [](const GraspValidation& g) { return g.measures.q_hold; }},
+};
+
+// validation.json's "agreement": over every simulated grasp of every part (a repeated pose
+// counted once), Kendall's τ-b of each measure against the share of k + 1 trials held and, with
+// the grip-force search, against the least holding force (lower is better: it enters negated,
+// and a grasp that did not hold at the search's max ranks below every other); and F_req against
+// the least holding force (the grasps where both are finite).
+json agreement_json(const ValidationResult& out, const ValidationSettings& vs, std::uint64_t seed) {
+  std::vector<const GraspValidation*> gs;
+  for (const PartValidation& p : out.parts)
+    for (const GraspValidation& g : p.grasps)
+      if (g.same_as.empty() && p.skipped.empty()) gs.push_back(&g);
+  auto r9 = [](double x) { return static_cast<double>(round9(x)); };
+  std::vector<double> held, least;
+  for (const GraspValidation* g : gs) {
+    held.push_back(r9(sim_score(*g)));
+    if (g->grip_force) {
+      least.push_back(-(g->grip_force->least ? *g->grip_force->least : vs.grip_force_search.max + vs.grip_force_search.tolerance));
+    }
+  }
+  auto tau = [&](const std::vector<double>& m, const std::vector<double>& o) -> json {
+    const auto t = kendall_tau_b(m, o);
+    const auto ci = kendall_bootstrap_interval(m, o, seed, vs.bootstrap_resamples);
+    return {{"tau_b", t ? json(*t) : json(nullptr)},
+            {"ci", ci ? json::array({ci->lo, ci->hi}) : json(nullptr)},
+            {"n", m.size()}};
+  };
+  json measures = json::array();
+  for (const MeasureOf& mo : kMeasures) {
+    std::vector<double> m;
+    for (const GraspValidation* g : gs) m.push_back(r9(mo.of(*g)));
+    json e{{"measure", mo.name}, {"share_held", tau(m, held)}};
+    e["least_force"] = vs.find_grip_force ? tau(m, least) : json(nullptr);
+    measures.push_back(e);
+  }
+  json fr = nullptr;
+  if (vs.find_grip_force) {
+    std::vector<double> f, l, ratio;
+    for (const GraspValidation* g : gs) {
+      if (!std::isfinite(g->measures.f_req) || !(g->measures.f_req > 0) || !g->grip_force || !g->grip_force->least) continue;
+      f.push_back(g->measures.f_req);
+      l.push_back(*g->grip_force->least);
+      ratio.push_back(l.back() / f.back());
+    }
+    auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+    fr = {{"n", f.size()},
+          {"left_out", gs.size() - f.size()},
+          {"pearson", opt(pearson(f, l))},
+          {"median_ratio", opt(quantile(ratio, 0.5))},
+          {"ratio_p10", opt(quantile(ratio, 0.1))},
+          {"ratio_p90", opt(quantile(ratio, 0.9))}};
+  }
+  return {{"grasps", gs.size()},
+          {"bootstrap", {{"resamples", vs.bootstrap_resamples}, {"seed", seed}, {"level", 0.95}}},
+          {"measures", measures},
+          {"f_req_vs_least_force", fr}};
 }
 
 }  // namespace
@@ -677,7 +911,10 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   out.parts.resize(np);
   std::vector<std::optional<SimPart>> sim_parts(np);
   std::vector<std::vector<std::size_t>> unique(np);  // indices into grasps that are simulated
-  for (std::size_t j = 0; j < np; ++j) sim_parts[j] = prepare_part(in, options, j, out, unique[j]);
+  const std::uint64_t sample_seed = vs.sample_seed.value_or(in.seed);
+  const std::vector<std::vector<GraspPose>> samples =
+      vs.sample > 0 ? draw_sample(in, out, vs.sample, sample_seed) : std::vector<std::vector<GraspPose>>(np);
+  for (std::size_t j = 0; j < np; ++j) sim_parts[j] = prepare_part(in, options, j, samples[j], out, unique[j]);
 
   const std::vector<std::unique_ptr<SimModel>> models = run_trials(in, options, sim_parts, unique, out);
 
@@ -706,7 +943,8 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
               {"load", {{"newtons", out.load}, {"from", out.load_from}}},
               {"settings", settings_json(vs)},
               {"parts", parts_json},
-              {"summary", {{"nominal", held_json}, {"agreement", agree_json}}}};
+              {"summary", {{"nominal", held_json}, {"agreement", agree_json}}},
+              {"agreement", agreement_json(out, vs, sample_seed)}};
   const std::string text = out.json.dump(2) + "\n";
   if (options.write_file) {
     out.file = result_dir / kValidationFile;
@@ -717,6 +955,39 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   return out;
 }
 
+
+std::string agreement_text(const json& a) {
+  if (!a.is_object()) return "";
+  std::ostringstream o;
+  auto cell = [](const json& t) {
+    if (t.is_null() || t.at("tau_b").is_null()) return std::string("      —              ");
+    std::string c = fmt("%+.2f", t.at("tau_b").get<double>());
+    if (!t.at("ci").is_null()) c += " [" + fmt("%+.2f", t.at("ci")[0].get<double>()) + ", " + fmt("%+.2f", t.at("ci")[1].get<double>()) + "]";
+    return c;
+  };
+  const json& ms = a.at("measures");
+  const bool least = !ms.empty() && !ms[0].at("least_force").is_null();
+  o << "agreement over " << a.at("grasps").get<std::size_t>() << " grasps (Kendall tau-b, bootstrap 95 % interval; "
+    << "oriented so that +1 is perfect agreement: F_req and the least force count lower as better):\n";
+  o << "  measure             vs share held" << (least ? "            vs least holding force" : "") << "\n";
+  for (const json& m : ms) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-18s  %-23s", m.at("measure").get<std::string>().c_str(),
+                  cell(m.at("share_held")).c_str());
+    o << line;
+    if (least) o << "  " << cell(m.at("least_force"));
+    o << "\n";
+  }
+  const json& f = a.at("f_req_vs_least_force");
+  if (f.is_object()) {
+    auto v = [&](const char* k, const char* form) { return f.at(k).is_null() ? std::string("—") : fmt(form, f.at(k).get<double>()); };
+    o << "  least holding force against F_req over " << f.at("n").get<std::size_t>() << " grasps ("
+      << f.at("left_out").get<std::size_t>() << " left out: no F_req or no holding force): Pearson " << v("pearson", "%.3f")
+      << ", median ratio " << v("median_ratio", "%.3f") << " (10th-90th percentile " << v("ratio_p10", "%.3f") << "-"
+      << v("ratio_p90", "%.3f") << ")\n";
+  }
+  return o.str();
+}
 
 std::string validation_summary_text(const ValidationResult& r) {
   std::ostringstream o;
@@ -744,6 +1015,11 @@ std::string validation_summary_text(const ValidationResult& r) {
                       g.perturbed_successes, g.perturbed.size(), g.sim_robustness, g.q_r);
         o << line;
       }
+      if (g.grip_force) {
+        o << "; least holding force "
+          << (g.grip_force->least ? fmt("%g N", *g.grip_force->least) : "none up to the search's max") << " (F_req "
+          << (std::isfinite(g.measures.f_req) ? fmt("%.1f N", g.measures.f_req) : std::string("none")) << ")";
+      }
       if (!g.same_as.empty()) {
         o << "; same pose as " << g.same_as << "\n";
       } else {
@@ -751,6 +1027,7 @@ std::string validation_summary_text(const ValidationResult& r) {
       }
     }
   }
+  o << agreement_text(r.json.value("agreement", json(nullptr)));
   if (!r.file.empty()) o << "validation.json in " << r.file.string() << " (" << fmt("%.2f", r.seconds) << " s)\n";
   return o.str();
 }

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/report/report.hpp"
+#include "fingerforge/sim/statistics.hpp"
 #include "fingerforge/store/store.hpp"
 #include "sim/sim_fixtures.hpp"
 #include "support/support.hpp"
@@ -263,6 +266,96 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   EXPECT_EQ(r.grip_force_from, "option");
   lib.settings.grip_force = -1.0;
   EXPECT_THROW((void)validate_run(out, lib), InputError);
+}
+
+// --- Issue 15 §3 and §5: validate --sample draws grasps from the chosen design's feasible ones
+// (seeded), records every measure, --find-grip-force the least holding force, and the
+// "agreement" block ranks the measures against the trials (a box, one short cycle).
+TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
+  test::TempDir dir("sim-sample");
+  write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
+  test::write_text(dir.path() / "job.yaml",
+                   "hold: {load: 2}\nfinger: {d_f: [11]}\ngrasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, "
+                   "y_o: {from: -4, to: 4, step: 4}}\nparts:\n  - name: box\n    file: box.stl\n    mass: 100\n");
+  const std::filesystem::path out = dir.path() / "out";
+  const auto d = test::run_fingerforge("design '" + (dir.path() / "job.yaml").string() + "' --out '" + out.string() +
+                                       "' --no-fingers --threads 2");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto c = test::run_fingerforge("validate '" + out.string() +
+                                       "' --chosen-only --samples 1 --cycles 1 --threads 2 --sample 2 --seed 5 "
+                                       "--find-grip-force");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  std::printf("%s", c.out.c_str());
+  EXPECT_NE(c.out.find("least holding force "), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("agreement over "), std::string::npos) << c.out;
+  const nlohmann::json v = nlohmann::json::parse(test::read_text(out / kValidationFile));
+  const nlohmann::json& gs = v.at("parts").at(0).at("grasps");
+  ASSERT_EQ(gs.size(), 3u);  // chosen and two drawn
+  EXPECT_EQ(gs[0].at("role"), "chosen");
+  std::vector<double> q_fc, held, least;
+  for (const nlohmann::json& g : gs) {
+    const nlohmann::json& m = g.at("measures");
+    // The run is physical with the contact check: its Q_r is that variant, recomputed here.
+    EXPECT_DOUBLE_EQ(g.at("q_r").get<double>(), m.at("q_r_contact_check").get<double>()) << g.dump();
+    EXPECT_GE(m.at("q_r_lines").get<double>(), m.at("q_r_contact_check").get<double>());
+    EXPECT_NEAR(m.at("q_net_paper").get<double>(),
+                0.25 * (m.at("q_fc").get<double>() + m.at("q_com").get<double>() + m.at("q_r_lines").get<double>() +
+                        m.at("q_v").get<double>()),
+                1e-12);
+    ASSERT_TRUE(m.at("f_req").is_number());
+    EXPECT_NEAR(m.at("q_hold").get<double>(), std::clamp(1 - m.at("f_req").get<double>() / 70.0, 0.0, 1.0), 1e-12);
+    if (!g.at("same_as").is_null()) continue;
+    // The least holding force: a whole number of newtons that held, 1 N above one that did not.
+    const nlohmann::json& s = g.at("grip_force_search");
+    ASSERT_TRUE(s.is_object());
+    ASSERT_TRUE(g.at("least_holding_force").is_number());
+    const double l = g.at("least_holding_force").get<double>();
+    EXPECT_EQ(l, std::round(l));
+    if (l > 1) {
+      EXPECT_EQ(s.at("below").get<double>(), l - 1);
+    }
+    bool tried = false;
+    for (const nlohmann::json& t : s.at("tries")) {
+      EXPECT_EQ(t.at("success").get<bool>(), t.at("force").get<double>() >= l) << t.dump();
+      tried = tried || t.at("force").get<double>() == l || l == 70.0;
+    }
+    EXPECT_TRUE(tried);
+    EXPECT_LE(s.at("tries").size(), 8u) << "the bracket starts at F_req";
+    q_fc.push_back(static_cast<double>(round9(m.at("q_fc").get<double>())));
+    held.push_back(static_cast<double>(round9(g.at("sim_score").get<double>())));
+    least.push_back(-l);
+  }
+  const nlohmann::json& a = v.at("agreement");
+  EXPECT_EQ(a.at("grasps").get<std::size_t>(), q_fc.size());
+  ASSERT_EQ(a.at("measures").size(), 10u);
+  const nlohmann::json& fc = a.at("measures").at(0);
+  EXPECT_EQ(fc.at("measure"), "q_fc");
+  const auto t = kendall_tau_b_pairs(q_fc, least);
+  EXPECT_EQ(fc.at("least_force").at("tau_b").is_null(), !t.has_value());
+  if (t) {
+    EXPECT_NEAR(fc.at("least_force").at("tau_b").get<double>(), *t, 1e-12);
+  }
+  EXPECT_TRUE(a.at("f_req_vs_least_force").is_object());
+  // The report draws the agreement as a figure and a table.
+  const std::string html = test::read_text(out / "report.html");
+  EXPECT_NE(html.find("Which measure predicts the trials"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out / "figures" / "validation_agreement.svg"));
+  // The draw is seeded: the same seed draws the same grasps, the library gives the same poses.
+  ValidationOptions lib;
+  lib.settings.chosen_only = true;
+  lib.settings.samples = 0;
+  lib.settings.trial.cycles = 0;
+  lib.settings.load = 0.0;
+  lib.settings.sample = 2;
+  lib.settings.sample_seed = 5;
+  lib.write_file = lib.store = false;
+  const ValidationResult r = validate_run(out, lib);
+  ASSERT_EQ(r.parts.at(0).grasps.size(), 3u);
+  for (std::size_t i = 1; i < 3; ++i) {
+    EXPECT_EQ(r.parts[0].grasps[i].role, "sample");
+    EXPECT_DOUBLE_EQ(r.parts[0].grasps[i].pose.theta, gs[i].at("theta").get<double>());
+    EXPECT_DOUBLE_EQ(r.parts[0].grasps[i].pose.y_o, gs[i].at("y_o").get<double>());
+  }
 }
 
 // --- Issue 13, defect 1: validate finds the run's own store from any working folder, checks

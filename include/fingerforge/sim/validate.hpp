@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/sim/grip_force.hpp"
 #include "fingerforge/sim/model.hpp"
 #include "fingerforge/sim/trial.hpp"
 
@@ -43,6 +44,16 @@ struct ValidationSettings {
   CollisionSettings collision;
   std::optional<int> samples;  // perturbed trials per grasp; default the run's Q_r k
   bool chosen_only = false;    // only the chosen grasp of each part
+  // validate --find-grip-force: per simulated grasp, the least grip force per finger at which
+  // its nominal trial holds (least_holding_force; the bracket starts at the grasp's F_req and
+  // uses the nominal trial at `grip_force` as a known point).
+  bool find_grip_force = false;
+  ThresholdSearch grip_force_search;  // [1, 140] N to 1 N
+  // validate --sample N: N more grasps drawn (seeded, uniformly, without replacement) from the
+  // feasible grasps of the chosen design over all the run's parts, as role "sample".
+  int sample = 0;
+  std::optional<std::uint64_t> sample_seed;  // default: the run's quality.seed
+  int bootstrap_resamples = 2000;            // of the agreement's τ-b intervals
   void validate(const std::string& field) const;
 };
 // Every setting as JSON (stored in validation.json).
@@ -66,11 +77,26 @@ struct PerturbedTrial {
   TrialResult result;
 };
 
+// Every measure of a grasp (issue 15 §5): the stored row's, the other Q_r variant and, for a
+// run under `method: paper`, F_req and Q_hold computed here (SPEC §11.3, the run's hold.load and
+// gripper.force).
+struct GraspMeasures {
+  double q_fc = 0.0, q_com = 0.0, q_v = 0.0;
+  double q_r_lines = 0.0;          // SPEC §6: the three lines, force closure, Q_fc ≥ α
+  double q_r_contact_check = 0.0;  // SPEC §11.4: and the contact checks at the perturbed pose
+  double q_net_paper = 0.0;        // the paper's weights (¼ each) on Q_fc, Q_com, Q_r lines, Q_v
+  double f_req = 0.0;              // N per finger, +∞ when no force holds
+  double q_hold = 0.0;
+};
+
 struct GraspValidation {
-  std::string role;                 // "chosen", "best_epsilon", "worst"
+  std::string role;                 // "chosen", "best_epsilon", "worst", "sample"
   std::string same_as;              // the earlier role with the same pose, else ""
+  std::size_t same_index = 0;       // with same_as: that grasp's index in the part's grasps
   GraspPose pose;
-  double q_net = 0.0, q_r = 0.0, epsilon = 0.0;
+  double q_net = 0.0, q_r = 0.0, epsilon = 0.0;  // the run's Q_net and Q_r (its contact_check)
+  GraspMeasures measures;
+  std::optional<GripForceResult> grip_force;      // with find_grip_force
   LoadPoint load_point;             // farthest from the contact triangle (frame O)
   TrialResult nominal;
   std::vector<PerturbedTrial> perturbed;
@@ -126,8 +152,14 @@ void check_store_holds_run(const store::ResultsStore& store, std::int64_t run_id
                            const std::filesystem::path& result_dir, const nlohmann::json& settings,
                            const nlohmann::json& parts);
 
-// One line per part and grasp: success, slip, simulated robustness, run time.
+// The share of a grasp's k + 1 trials that held (nominal and perturbed).
+[[nodiscard]] double sim_score(const GraspValidation& g);
+
+// One line per part and grasp: success, slip, simulated robustness, run time; then the
+// agreement of the measures with the trials (validation.json's "agreement").
 [[nodiscard]] std::string validation_summary_text(const ValidationResult& result);
+// The "agreement" block of validation.json as text ("" when it is not an object).
+[[nodiscard]] std::string agreement_text(const nlohmann::json& agreement);
 
 
 }  // namespace fingerforge::sim
