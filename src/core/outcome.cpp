@@ -53,7 +53,7 @@ bool is_report_figure_file(const std::string& n) {
   if (dot == std::string::npos) return false;
   const std::string ext = n.substr(dot);
   if (ext != ".svg" && ext != ".png") return false;
-  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity."}) {
+  for (const char* prefix : {"grasp_", "map_", "chosen_", "fs_vs_df.", "measures.", "sensitivity.", "validation_"}) {
     if (n.rfind(prefix, 0) == 0) return true;
   }
   return false;

@@ -8,6 +8,7 @@ fingerforge_module(report
   render.cpp
   figures_grasp.cpp
   figures_charts.cpp
+  figures_validation.cpp
   html.cpp
   report.cpp
 )

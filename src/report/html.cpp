@@ -179,7 +179,7 @@ const char* kPrintScript =
 // The "Validation in physics" section from the run's validation.json (issue 8;
 // docs/validation.md has the format).
 using json = nlohmann::json;
-std::string validation_html(const json& v) {
+std::string validation_html(const json& v, const std::string& figure) {
   std::ostringstream o;
   auto val = [](const json& j, const char* f) { return j.is_number() ? num(f, j.get<double>()) : std::string("—"); };
   const int k = v.value("samples", 0);
@@ -197,11 +197,12 @@ std::string validation_html(const json& v) {
     << (k == 1 ? "holds" : "hold") << ".</p>\n";
   o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
     << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
-    << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th></tr></thead>\n<tbody>\n";
+    << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th>"
+    << "<th>F<sub>req</sub> (N)</th><th>least holding force (N)</th></tr></thead>\n<tbody>\n";
   for (const json& p : v.at("parts")) {
     const std::string name = p.at("name").get<std::string>();
     if (!p.at("skipped").is_null()) {
-      o << "<tr><td>" << esc(name) << "</td><td colspan=\"12\">skipped: " << esc(p.at("skipped").get<std::string>())
+      o << "<tr><td>" << esc(name) << "</td><td colspan=\"14\">skipped: " << esc(p.at("skipped").get<std::string>())
         << "</td></tr>\n";
       continue;
     }
@@ -219,7 +220,9 @@ std::string validation_html(const json& v) {
         << (n.at("failed_phase").is_null() ? std::string("—") : esc(n.at("failed_phase").get<std::string>()))
         << "</td><td>" << g.at("perturbed_successes").get<int>() << "/" << g.at("perturbed").size() << " ("
         << val(g.at("sim_robustness"), "%.2f") << ")</td><td>" << r.at("q_net").get<int>() << " / "
-        << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>()
+        << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>() << "</td><td>"
+        << (g.contains("measures") ? val(g.at("measures").at("f_req"), "%.1f") : std::string("—")) << "</td><td>"
+        << (g.contains("least_holding_force") ? val(g.at("least_holding_force"), "%g") : std::string("—"))
         << "</td></tr>\n";
     }
   }
@@ -233,6 +236,48 @@ std::string validation_html(const json& v) {
         << ";";
     }
     o << "</p>\n";
+  }
+  if (v.contains("agreement") && v.at("agreement").is_object()) {
+    const json& a = v.at("agreement");
+    const json& ms = a.at("measures");
+    const bool least = !ms.empty() && ms[0].at("least_force").is_object();
+    auto cell = [&](const json& t) {
+      if (!t.is_object() || !t.at("tau_b").is_number()) return std::string("<td>—</td><td>—</td>");
+      std::string ci = "—";
+      if (t.at("ci").is_array()) ci = num("%+.2f", t.at("ci")[0].get<double>()) + " … " + num("%+.2f", t.at("ci")[1].get<double>());
+      return "<td>" + num("%+.2f", t.at("tau_b").get<double>()) + "</td><td>" + ci + "</td>";
+    };
+    static const std::map<std::string, std::string> names{
+        {"q_fc", "Q<sub>fc</sub>"}, {"q_com", "Q<sub>com</sub>"}, {"q_r_lines", "Q<sub>r</sub> (lines)"},
+        {"q_r_contact_check", "Q<sub>r</sub> (contact check)"}, {"q_v", "Q<sub>v</sub>"},
+        {"q_net", "Q<sub>net</sub> (the run's)"}, {"q_net_paper", "Q<sub>net</sub> (paper weights)"}, {"epsilon", "ε"},
+        {"f_req", "F<sub>req</sub> (lower is better)"}, {"q_hold", "Q<sub>hold</sub>"}};
+    o << "<h3>Which measure predicts the trials</h3>\n<p>Over " << a.at("grasps").get<int>()
+      << " simulated grasps of every part: Kendall's τ-b (with ties) of each measure against the share of the k + 1 "
+         "trials that held"
+      << (least ? " and against the least holding force" : "")
+      << ", oriented so that +1 means the measure orders the grasps as the simulation does (F<sub>req</sub> and the "
+         "least force count lower as better), with a percentile bootstrap 95 % interval ("
+      << a.at("bootstrap").at("resamples").get<int>() << " resamples).</p>\n";
+    o << figure;
+    o << "<table class=\"validation\">\n<thead><tr><th>measure</th><th>τ-b vs share held</th><th>95 % interval</th>"
+      << (least ? "<th>τ-b vs least holding force</th><th>95 % interval</th>" : "") << "<th>n</th></tr></thead>\n<tbody>\n";
+    for (const json& m : ms) {
+      const std::string k = m.at("measure").get<std::string>();
+      const auto it = names.find(k);
+      o << "<tr><td>" << (it == names.end() ? esc(k) : it->second) << "</td>" << cell(m.at("share_held"))
+        << (least ? cell(m.at("least_force")) : std::string()) << "<td>" << m.at("share_held").at("n").get<int>()
+        << "</td></tr>\n";
+    }
+    o << "</tbody>\n</table>\n";
+    const json& fr = a.at("f_req_vs_least_force");
+    if (fr.is_object()) {
+      o << "<p>The least holding force against F<sub>req</sub> over " << fr.at("n").get<int>() << " grasps ("
+        << fr.at("left_out").get<int>() << " left out: no finite F<sub>req</sub> or no force up to the search's top "
+        << "held): Pearson " << val(fr.at("pearson"), "%.3f") << ", median ratio (simulated / F<sub>req</sub>) "
+        << val(fr.at("median_ratio"), "%.3f") << ", 10th–90th percentile " << val(fr.at("ratio_p10"), "%.3f") << "–"
+        << val(fr.at("ratio_p90"), "%.3f") << ".</p>\n";
+    }
   }
   o << "</section>\n";
   return o.str();
@@ -544,10 +589,10 @@ void comparison_html(Html& h, const ReportData& d) {
 }
 
 // Validation in physics, when the run was validated (fingerforge validate).
-void validation_section_html(Html& h, const ReportData& d) {
+void validation_section_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   if (d.validation_json) {
     try {
-      h << validation_html(json::parse(*d.validation_json));
+      h << validation_html(json::parse(*d.validation_json), fig("validation_agreement"));
     } catch (const json::exception& e) {
       h << "<section class=\"validation\" id=\"validation\">\n<h2>Validation in physics (MuJoCo)</h2>\n<p class=\"warn\">"
            "The run's validation.json could not be read: "
@@ -637,7 +682,7 @@ std::string report_html(const ReportData& d, const std::vector<Figure>& figures,
   chosen_html(h, d, fig);
   measures_html(h, d, fig);
   comparison_html(h, d);
-  validation_section_html(h, d);
+  validation_section_html(h, d, fig);
   counts_html(h, d);
   every_design_html(h, d, fig);
   h << "</body>\n</html>\n";

@@ -38,6 +38,7 @@ std::vector<Figure> report_figures(const ReportData& d) {
   }
   f.push_back(measures_figure(d));
   f.push_back(sensitivity_figure(d));
+  if (auto v = validation_agreement_figure(d)) f.push_back(std::move(*v));
   for (std::size_t pi = 0; pi < d.parts.size(); ++pi) {
     for (std::size_t di = 0; di < d.designs.size(); ++di) {
       f.push_back(grasp_figure(d, pi, di));

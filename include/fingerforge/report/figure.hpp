@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,5 +96,9 @@ struct MeasureLabel {
 // FS of every design under the search's weights and under each weight moved by ±0.1,
 // each row's chosen design marked.
 [[nodiscard]] Figure sensitivity_figure(const ReportData& d);
+// From the run's validation.json (fingerforge validate), when it has an "agreement" block: each
+// measure's Kendall τ-b against the trials with its bootstrap interval, and the simulated least
+// holding force against F_req (validate --find-grip-force). nullopt without one.
+[[nodiscard]] std::optional<Figure> validation_agreement_figure(const ReportData& d);
 
 }  // namespace fingerforge::report
