@@ -7,9 +7,12 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "progress.hpp"
 
 #ifdef FINGERFORGE_HAVE_SIM
+#include <nlohmann/json.hpp>
+
 #include "fingerforge/sim/validate.hpp"
 #endif
 
@@ -41,6 +44,8 @@ struct ValidateArgs {
   bool no_report = false;
   bool quiet = false;
   std::string write_mjcf;
+  std::vector<std::string> agreement_of;
+  std::string agreement_json;
 };
 
 }  // namespace
@@ -51,7 +56,7 @@ void add_validate_command(CLI::App& app) {
       "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part (and a seeded "
                   "sample with --sample), pick-and-place and an offset load, nominal and perturbed as for Q_r, and how "
                   "well each measure predicts the trials (writes validation.json)");
-  cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)")->required();
+  cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)");
   cmd->add_option("--db", a->db, "results store (default: result.json's provenance.db, found from RESULT_DIR; it must be inside RESULT_DIR "
                   "unless named here)");
   cmd->add_option("--run", a->run, "run id in the store (default: result.json's)");
@@ -82,8 +87,24 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
   cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
+  cmd->add_option("--agreement-of", a->agreement_of,
+                  "no trials: pool the validation.json of these result folders (or files) and print the agreement "
+                  "of the measures with their trials (without RESULT_DIR)");
+  cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
   cmd->callback([a, grip, load, torsion, step, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
+    if (!a->agreement_of.empty()) {
+      if (!a->dir.empty()) throw InputError("--agreement-of pools validations already made: give no RESULT_DIR with it");
+      std::vector<std::filesystem::path> files(a->agreement_of.begin(), a->agreement_of.end());
+      const nlohmann::json ag = sim::pooled_agreement(files, 2000, seed->count() > 0 ? std::optional<std::uint64_t>(a->seed) : std::nullopt);
+      std::printf("%s", sim::agreement_text(ag).c_str());
+      if (!a->agreement_json.empty()) {
+        write_file(a->agreement_json, ag.dump(2) + "\n");
+        std::printf("agreement in %s\n", a->agreement_json.c_str());
+      }
+      return;
+    }
+    if (a->dir.empty()) throw InputError("validate: RESULT_DIR is required (the folder of a design run)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
     o.threads = a->threads;

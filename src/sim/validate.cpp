@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -811,65 +812,94 @@ std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const Valid
   return per_part;
 }
 
-// The measures of the agreement (issue 15 §5), each oriented so that larger is better: F_req,
-// lower is better, enters as −F_req.
-struct MeasureOf {
+}  // namespace
+
+namespace {
+
+// The measures of the agreement (issue 15 §5) as validation.json's grasps hold them: "measures"
+// members, or the grasp's own ("q_net", "epsilon").
+struct MeasureKey {
   const char* name;
-  double (*of)(const GraspValidation&);
+  bool in_measures;
 };
-const MeasureOf kMeasures[] = {
-    {"q_fc", [](const GraspValidation& g) { return g.measures.q_fc; }},
-    {"q_com", [](const GraspValidation& g) { return g.measures.q_com; }},
-    {"q_r_lines", [](const GraspValidation& g) { return g.measures.q_r_lines; }},
-    {"q_r_contact_check", [](const GraspValidation& g) { return g.measures.q_r_contact_check; }},
-    {"q_v", [](const GraspValidation& g) { return g.measures.q_v; }},
-    {"q_net", [](const GraspValidation& g) { return g.q_net; }},
-    {"q_net_paper", [](const GraspValidation& g) { return g.measures.q_net_paper; }},
-    {"epsilon", [](const GraspValidation& g) { return g.epsilon; }},
-    {"f_req", [](const GraspValidation& g) { return std::isfinite(g.measures.f_req) ? -g.measures.f_req : -1e12; }},
-    {"q_hold", [](const GraspValidation& g) { return g.measures.q_hold; }},
+constexpr MeasureKey kAgreementMeasures[] = {
+    {"q_fc", true},  {"q_com", true}, {"q_r_lines", true},   {"q_r_contact_check", true}, {"q_v", true},
+    {"q_net", false}, {"q_net_paper", true}, {"epsilon", false}, {"f_req", true},         {"q_hold", true},
 };
 
-// validation.json's "agreement": over every simulated grasp of every part (a repeated pose
-// counted once), Kendall's τ-b of each measure against the share of k + 1 trials held and, with
-// the grip-force search, against the least holding force (lower is better: it enters negated,
-// and a grasp that did not hold at the search's max ranks below every other); and F_req against
-// the least holding force (the grasps where both are finite).
-json agreement_json(const ValidationResult& out, const ValidationSettings& vs, std::uint64_t seed) {
-  std::vector<const GraspValidation*> gs;
-  for (const PartValidation& p : out.parts)
-    for (const GraspValidation& g : p.grasps)
-      if (g.same_as.empty() && p.skipped.empty()) gs.push_back(&g);
-  auto r9 = [](double x) { return static_cast<double>(round9(x)); };
-  std::vector<double> held, least;
-  for (const GraspValidation* g : gs) {
-    held.push_back(r9(sim_score(*g)));
-    if (g->grip_force) {
-      least.push_back(-(g->grip_force->least ? *g->grip_force->least : vs.grip_force_search.max + vs.grip_force_search.tolerance));
+}  // namespace
+
+std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& where) {
+  std::vector<AgreementGrasp> out;
+  const json& settings = field(v, "settings", where);
+  double censored = 0;
+  if (settings.contains("grip_force_search")) {
+    const json& s = settings["grip_force_search"];
+    censored = number(s, "max", where + ": settings.grip_force_search") +
+               number(s, "tolerance", where + ": settings.grip_force_search");
+  }
+  const json& parts = field(v, "parts", where);
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    const json& p = parts[j];
+    if (!field(p, "skipped", where).is_null()) continue;
+    const json& grasps = field(p, "grasps", where + ": parts[" + std::to_string(j) + "]");
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      const json& g = grasps[i];
+      const std::string gw = where + ": parts[" + std::to_string(j) + "].grasps[" + std::to_string(i) + "]";
+      if (!field(g, "same_as", gw).is_null()) continue;
+      const json& m = field(g, "measures", gw);
+      AgreementGrasp a;
+      for (const MeasureKey& k : kAgreementMeasures) {
+        const json& x = field(k.in_measures ? m : g, k.name, gw);
+        if (std::string(k.name) == "f_req") {
+          a.f_req = x.is_null() ? std::numeric_limits<double>::infinity() : number(m, "f_req", gw);
+          a.measures.push_back(std::isfinite(a.f_req) ? -a.f_req : -1e12);  // lower is better
+        } else {
+          a.measures.push_back(number(k.in_measures ? m : g, k.name, gw));
+        }
+      }
+      a.share_held = number(g, "sim_score", gw);
+      a.searched = g.contains("grip_force_search") && !g["grip_force_search"].is_null();
+      if (a.searched && g["least_holding_force"].is_number()) a.least = g["least_holding_force"].get<double>();
+      a.censored = censored;
+      out.push_back(std::move(a));
     }
+  }
+  return out;
+}
+
+json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::uint64_t seed) {
+  auto r9 = [](double x) { return static_cast<double>(round9(x)); };
+  // The least force enters only where every grasp was searched (a mix would rank unsearched
+  // grasps arbitrarily).
+  const bool searched = !gs.empty() && std::all_of(gs.begin(), gs.end(), [](const AgreementGrasp& g) { return g.searched; });
+  std::vector<double> held, least;
+  for (const AgreementGrasp& g : gs) {
+    held.push_back(r9(g.share_held));
+    if (searched) least.push_back(-(g.least ? *g.least : g.censored));  // lower is better
   }
   auto tau = [&](const std::vector<double>& m, const std::vector<double>& o) -> json {
     const auto t = kendall_tau_b(m, o);
-    const auto ci = kendall_bootstrap_interval(m, o, seed, vs.bootstrap_resamples);
+    const auto ci = kendall_bootstrap_interval(m, o, seed, resamples);
     return {{"tau_b", t ? json(*t) : json(nullptr)},
             {"ci", ci ? json::array({ci->lo, ci->hi}) : json(nullptr)},
             {"n", m.size()}};
   };
   json measures = json::array();
-  for (const MeasureOf& mo : kMeasures) {
+  for (std::size_t k = 0; k < std::size(kAgreementMeasures); ++k) {
     std::vector<double> m;
-    for (const GraspValidation* g : gs) m.push_back(r9(mo.of(*g)));
-    json e{{"measure", mo.name}, {"share_held", tau(m, held)}};
-    e["least_force"] = vs.find_grip_force ? tau(m, least) : json(nullptr);
+    for (const AgreementGrasp& g : gs) m.push_back(r9(g.measures.at(k)));
+    json e{{"measure", kAgreementMeasures[k].name}, {"share_held", tau(m, held)}};
+    e["least_force"] = searched ? tau(m, least) : json(nullptr);
     measures.push_back(e);
   }
   json fr = nullptr;
-  if (vs.find_grip_force) {
+  if (searched) {
     std::vector<double> f, l, ratio;
-    for (const GraspValidation* g : gs) {
-      if (!std::isfinite(g->measures.f_req) || !(g->measures.f_req > 0) || !g->grip_force || !g->grip_force->least) continue;
-      f.push_back(g->measures.f_req);
-      l.push_back(*g->grip_force->least);
+    for (const AgreementGrasp& g : gs) {
+      if (!std::isfinite(g.f_req) || !(g.f_req > 0) || !g.least) continue;
+      f.push_back(g.f_req);
+      l.push_back(*g.least);
       ratio.push_back(l.back() / f.back());
     }
     auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
@@ -881,12 +911,35 @@ json agreement_json(const ValidationResult& out, const ValidationSettings& vs, s
           {"ratio_p90", opt(quantile(ratio, 0.9))}};
   }
   return {{"grasps", gs.size()},
-          {"bootstrap", {{"resamples", vs.bootstrap_resamples}, {"seed", seed}, {"level", 0.95}}},
+          {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
           {"measures", measures},
           {"f_req_vs_least_force", fr}};
 }
 
-}  // namespace
+json pooled_agreement(const std::vector<fs::path>& files, int resamples, std::optional<std::uint64_t> seed) {
+  std::vector<AgreementGrasp> all;
+  std::uint64_t s = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const fs::path f = fs::is_directory(files[i]) ? files[i] / kValidationFile : files[i];
+    const std::string text = read_file(f, "a validation.json");
+    json v;
+    try {
+      v = json::parse(text);
+    } catch (const json::exception& e) {
+      throw InputError(f.string() + ": not valid JSON: " + e.what());
+    }
+    if (i == 0 && v.contains("agreement") && v["agreement"].is_object()) {
+      s = v["agreement"].at("bootstrap").value("seed", std::uint64_t{0});
+    }
+    std::vector<AgreementGrasp> g = agreement_grasps(v, f.string());
+    all.insert(all.end(), g.begin(), g.end());
+  }
+  json a = agreement_json(all, resamples, seed.value_or(s));
+  json sources = json::array();
+  for (const fs::path& f : files) sources.push_back(f.string());
+  a["sources"] = sources;
+  return a;
+}
 
 ValidationResult validate_run(const fs::path& result_dir, const ValidationOptions& given) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -944,7 +997,8 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
               {"settings", settings_json(vs)},
               {"parts", parts_json},
               {"summary", {{"nominal", held_json}, {"agreement", agree_json}}},
-              {"agreement", agreement_json(out, vs, sample_seed)}};
+              {"agreement", nullptr}};
+  out.json["agreement"] = agreement_json(agreement_grasps(out.json, "validation.json"), vs.bootstrap_resamples, sample_seed);
   const std::string text = out.json.dump(2) + "\n";
   if (options.write_file) {
     out.file = result_dir / kValidationFile;

@@ -336,6 +336,17 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_NEAR(fc.at("least_force").at("tau_b").get<double>(), *t, 1e-12);
   }
   EXPECT_TRUE(a.at("f_req_vs_least_force").is_object());
+  // Pooled with itself (validate --agreement-of): twice the grasps, and the block of one file is
+  // its own agreement again.
+  EXPECT_EQ(pooled_agreement({out}).at("measures"), a.at("measures"));
+  const auto p = test::run_fingerforge("validate --agreement-of '" + out.string() + "' '" +
+                                       (out / kValidationFile).string() + "' --agreement-json '" +
+                                       (dir.path() / "pooled.json").string() + "'");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(p.out.find("agreement over " + std::to_string(2 * q_fc.size()) + " grasps"), std::string::npos) << p.out;
+  const nlohmann::json pooled = nlohmann::json::parse(test::read_text(dir.path() / "pooled.json"));
+  EXPECT_EQ(pooled.at("grasps").get<std::size_t>(), 2 * q_fc.size());
+  EXPECT_EQ(pooled.at("sources").size(), 2u);
   // The report draws the agreement as a figure and a table.
   const std::string html = test::read_text(out / "report.html");
   EXPECT_NE(html.find("Which measure predicts the trials"), std::string::npos);

@@ -152,6 +152,29 @@ void check_store_holds_run(const store::ResultsStore& store, std::int64_t run_id
                            const std::filesystem::path& result_dir, const nlohmann::json& settings,
                            const nlohmann::json& parts);
 
+// One simulated grasp as the agreement of the measures with the trials sees it (read from
+// validation.json's grasps, so that validations of several runs can be pooled).
+struct AgreementGrasp {
+  // q_fc, q_com, q_r_lines, q_r_contact_check, q_v, q_net, q_net_paper, epsilon, −F_req (−1e12
+  // when none holds), q_hold: each oriented so that larger is better.
+  std::vector<double> measures;
+  double share_held = 0.0;          // of the k + 1 trials (sim_score)
+  bool searched = false;            // validate --find-grip-force ran on it
+  std::optional<double> least;      // N, the least holding force (nullopt: none up to the search's max)
+  double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
+  double f_req = 0.0;               // N, +∞ when no force holds
+};
+// The distinct simulated grasps of a validation.json (InputError naming `where` and the field).
+[[nodiscard]] std::vector<AgreementGrasp> agreement_grasps(const nlohmann::json& validation, const std::string& where);
+// validation.json's "agreement" block over `grasps` (docs/validation.md): Kendall's τ-b of each
+// measure against the share held and (when every grasp was searched) the least holding force,
+// each with a seeded percentile bootstrap 95 % interval; F_req against the least force.
+[[nodiscard]] nlohmann::json agreement_json(const std::vector<AgreementGrasp>& grasps, int resamples, std::uint64_t seed);
+// The same over the validation.json files (or result folders holding one) of several runs, with
+// "sources"; the seed defaults to the first file's bootstrap seed. `validate --agreement-of`.
+[[nodiscard]] nlohmann::json pooled_agreement(const std::vector<std::filesystem::path>& files, int resamples = 2000,
+                                              std::optional<std::uint64_t> seed = std::nullopt);
+
 // The share of a grasp's k + 1 trials that held (nominal and perturbed).
 [[nodiscard]] double sim_score(const GraspValidation& g);
 
