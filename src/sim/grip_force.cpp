@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
+#include <sstream>
 
 #include "fingerforge/core/error.hpp"
 
@@ -13,9 +13,9 @@ namespace fingerforge::sim {
 namespace {
 
 std::string num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+  std::ostringstream o;
+  o << v;
+  return o.str();
 }
 
 }  // namespace

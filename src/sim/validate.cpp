@@ -535,6 +535,19 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
     m.f_req = paper ? fingerforge::hold_force(prepared, in.job, gv.pose.x_g(), row.contacts, ws) : row.m.f_req;
     m.q_hold = paper ? std::clamp(1.0 - m.f_req / in.gripper.force, 0.0, 1.0) : row.m.q_hold;
     if (!std::isfinite(m.q_hold)) m.q_hold = 0.0;
+    {
+      grasp::HoldRequest req;
+      const double torsion = tip_torsion_mm(*sim_part, fingers, vs.physics);
+      for (int c = 0; c < 3; ++c) req.contacts.push_back({row.contacts[c], c == 0 ? 1 : 2, torsion});
+      req.x_g = gv.pose.x_g();
+      req.mu = vs.physics.friction.value_or(mu);
+      req.cone_edges = 64;
+      const Vec3 lp = farthest_point(sim_part->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O}).p_O;
+      req.external = grasp::weight_and_load(sim_part->mass_g, vs.physics.gravity, vs.trial.load, lp);
+      grasp::HoldResult hr;
+      m.f_req_sim_model = ws.hold->solve(req, hr) == grasp::LpStatus::optimal ? hr.f_req
+                                                                               : std::numeric_limits<double>::infinity();
+    }
     grasp::EpsilonResult er;
     if (qmodel.epsilon_options() &&
         grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
@@ -737,7 +750,8 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"q_v", m.q_v},
               {"q_net_paper", m.q_net_paper},
               {"f_req", std::isfinite(m.f_req) ? json(m.f_req) : json(nullptr)},
-              {"q_hold", m.q_hold}}},
+              {"q_hold", m.q_hold},
+              {"f_req_sim_model", std::isfinite(m.f_req_sim_model) ? json(m.f_req_sim_model) : json(nullptr)}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
             {"nominal", trial_json(g.nominal)},
@@ -858,6 +872,9 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
           a.measures.push_back(number(k.in_measures ? m : g, k.name, gw));
         }
       }
+      a.f_req_sim_model = m.contains("f_req_sim_model") && m["f_req_sim_model"].is_number()
+                              ? m["f_req_sim_model"].get<double>()
+                              : std::numeric_limits<double>::infinity();
       a.share_held = number(g, "sim_score", gw);
       a.searched = g.contains("grip_force_search") && !g["grip_force_search"].is_null();
       if (a.searched && g["least_holding_force"].is_number()) a.least = g["least_holding_force"].get<double>();
@@ -893,22 +910,28 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     e["least_force"] = searched ? tau(m, least) : json(nullptr);
     measures.push_back(e);
   }
-  json fr = nullptr;
-  if (searched) {
+  // The least force against an analytic force (F_req or the LP with the simulator's contacts).
+  auto against = [&](double AgreementGrasp::*analytic) -> json {
     std::vector<double> f, l, ratio;
     for (const AgreementGrasp& g : gs) {
-      if (!std::isfinite(g.f_req) || !(g.f_req > 0) || !g.least) continue;
-      f.push_back(g.f_req);
+      const double a = g.*analytic;
+      if (!std::isfinite(a) || !(a > 0) || !g.least) continue;
+      f.push_back(a);
       l.push_back(*g.least);
       ratio.push_back(l.back() / f.back());
     }
     auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-    fr = {{"n", f.size()},
-          {"left_out", gs.size() - f.size()},
-          {"pearson", opt(pearson(f, l))},
-          {"median_ratio", opt(quantile(ratio, 0.5))},
-          {"ratio_p10", opt(quantile(ratio, 0.1))},
-          {"ratio_p90", opt(quantile(ratio, 0.9))}};
+    return {{"n", f.size()},
+            {"left_out", gs.size() - f.size()},
+            {"pearson", opt(pearson(f, l))},
+            {"median_ratio", opt(quantile(ratio, 0.5))},
+            {"ratio_p10", opt(quantile(ratio, 0.1))},
+            {"ratio_p90", opt(quantile(ratio, 0.9))}};
+  };
+  json fr = nullptr;
+  if (searched) {
+    fr = against(&AgreementGrasp::f_req);
+    fr["sim_model"] = against(&AgreementGrasp::f_req_sim_model);
   }
   return {{"grasps", gs.size()},
           {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
@@ -1039,6 +1062,14 @@ std::string agreement_text(const json& a) {
       << f.at("left_out").get<std::size_t>() << " left out: no F_req or no holding force): Pearson " << v("pearson", "%.3f")
       << ", median ratio " << v("median_ratio", "%.3f") << " (10th-90th percentile " << v("ratio_p10", "%.3f") << "-"
       << v("ratio_p90", "%.3f") << ")\n";
+    if (f.contains("sim_model")) {
+      const json& sm = f.at("sim_model");
+      auto w = [&](const char* k, const char* form) { return sm.at(k).is_null() ? std::string("—") : fmt(form, sm.at(k).get<double>()); };
+      o << "  … against the hold LP with the simulator's contact model (tip torsion, 64 cone edges) over "
+        << sm.at("n").get<std::size_t>() << " grasps: Pearson " << w("pearson", "%.3f") << ", median ratio "
+        << w("median_ratio", "%.3f") << " (10th-90th percentile " << w("ratio_p10", "%.3f") << "-" << w("ratio_p90", "%.3f")
+        << ")\n";
+    }
   }
   return o.str();
 }

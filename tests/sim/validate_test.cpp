@@ -304,6 +304,11 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
                 1e-12);
     ASSERT_TRUE(m.at("f_req").is_number());
     EXPECT_NEAR(m.at("q_hold").get<double>(), std::clamp(1 - m.at("f_req").get<double>() / 70.0, 0.0, 1.0), 1e-12);
+    // The hold LP with the simulator's contacts (their torsion, a finer cone; the same load):
+    // more capacity, so no more force.
+    ASSERT_TRUE(m.at("f_req_sim_model").is_number());
+    EXPECT_LE(m.at("f_req_sim_model").get<double>(), m.at("f_req").get<double>() * (1 + 1e-9));
+    EXPECT_GT(m.at("f_req_sim_model").get<double>(), 0.5 * m.at("f_req").get<double>());
     if (!g.at("same_as").is_null()) continue;
     // The least holding force: a whole number of newtons that held, 1 N above one that did not.
     const nlohmann::json& s = g.at("grip_force_search");

@@ -87,6 +87,12 @@ struct GraspMeasures {
   double q_net_paper = 0.0;        // the paper's weights (¼ each) on Q_fc, Q_com, Q_r lines, Q_v
   double f_req = 0.0;              // N per finger, +∞ when no force holds
   double q_hold = 0.0;
+  // The hold LP with the simulator's contact model at the planned contacts: each tip's torsion
+  // (tip_torsion_mm), 64 cone edges (within 0.1 % of the Coulomb cone MuJoCo's elliptic one is),
+  // the load phase's load and the physics' gravity. Where it and F_req differ, the analytic
+  // model's point contacts and inscribed cone are the cause; where it and the simulated least
+  // force differ, the simulation (or the contacts it made) is.
+  double f_req_sim_model = 0.0;
 };
 
 struct GraspValidation {
@@ -163,6 +169,7 @@ struct AgreementGrasp {
   std::optional<double> least;      // N, the least holding force (nullopt: none up to the search's max)
   double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
   double f_req = 0.0;               // N, +∞ when no force holds
+  double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
 };
 // The distinct simulated grasps of a validation.json (InputError naming `where` and the field).
 [[nodiscard]] std::vector<AgreementGrasp> agreement_grasps(const nlohmann::json& validation, const std::string& where);
