@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
@@ -548,6 +549,11 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
       m.f_req_sim_model = ws.hold->solve(req, hr) == grasp::LpStatus::optimal ? hr.f_req
                                                                                : std::numeric_limits<double>::infinity();
     }
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 push = (c == 0 ? 1.0 : -1.0) * gv.pose.x_g();
+      const double cosine = std::clamp(row.contacts[c].n_O.dot(push), -1.0, 1.0);
+      m.obliquity_deg = std::max(m.obliquity_deg, std::acos(cosine) * 180.0 / std::numbers::pi);
+    }
     grasp::EpsilonResult er;
     if (qmodel.epsilon_options() &&
         grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
@@ -751,7 +757,8 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"q_net_paper", m.q_net_paper},
               {"f_req", std::isfinite(m.f_req) ? json(m.f_req) : json(nullptr)},
               {"q_hold", m.q_hold},
-              {"f_req_sim_model", std::isfinite(m.f_req_sim_model) ? json(m.f_req_sim_model) : json(nullptr)}}},
+              {"f_req_sim_model", std::isfinite(m.f_req_sim_model) ? json(m.f_req_sim_model) : json(nullptr)},
+              {"obliquity_deg", m.obliquity_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
             {"nominal", trial_json(g.nominal)},

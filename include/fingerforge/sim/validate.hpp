@@ -93,6 +93,9 @@ struct GraspMeasures {
   // model's point contacts and inscribed cone are the cause; where it and the simulated least
   // force differ, the simulation (or the contacts it made) is.
   double f_req_sim_model = 0.0;
+  // Degrees: the largest angle between a contact's inward normal and the direction its finger
+  // pushes (+x_g for finger 1, −x_g for finger 2). 0 on walls square to the grip.
+  double obliquity_deg = 0.0;
 };
 
 struct GraspValidation {
