@@ -1,14 +1,18 @@
 // fingerforge validate RESULT_DIR: the chosen fingers and grasps of a design run tried in
 // MuJoCo after the paper's robot validation (issue 8, docs/validation.md).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdio>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/io.hpp"
 #include "progress.hpp"
 
 #ifdef FINGERFORGE_HAVE_SIM
+#include <nlohmann/json.hpp>
+
 #include "fingerforge/sim/validate.hpp"
 #endif
 
@@ -34,9 +38,14 @@ struct ValidateArgs {
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
+  bool find_grip_force = false;
+  int sample = 0;
+  std::uint64_t seed = 0;  // used only when --seed is given
   bool no_report = false;
   bool quiet = false;
   std::string write_mjcf;
+  std::vector<std::string> agreement_of;
+  std::string agreement_json;
 };
 
 }  // namespace
@@ -44,9 +53,10 @@ struct ValidateArgs {
 void add_validate_command(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part, "
-                  "pick-and-place and an offset load, nominal and perturbed as for Q_r (writes validation.json)");
-  cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)")->required();
+      "validate", "Try a design run's chosen fingers in MuJoCo: the chosen, best-ε and worst grasp of every part (and a seeded "
+                  "sample with --sample), pick-and-place and an offset load, nominal and perturbed as for Q_r, and how "
+                  "well each measure predicts the trials (writes validation.json)");
+  cmd->add_option("result_dir", a->dir, "the folder of a design run (its result.json and fingerforge.db)");
   cmd->add_option("--db", a->db, "results store (default: result.json's provenance.db, found from RESULT_DIR; it must be inside RESULT_DIR "
                   "unless named here)");
   cmd->add_option("--run", a->run, "run id in the store (default: result.json's)");
@@ -67,11 +77,34 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
+  cmd->add_flag("--find-grip-force", a->find_grip_force,
+                "also find, per grasp, the least grip force per finger (1 to 140 N, to 1 N) at which its nominal "
+                "trial holds, starting from the hold LP's F_req (validation.json: least_holding_force)");
+  cmd->add_option("--sample", a->sample,
+                  "also validate N grasps drawn (seeded, uniformly) from the feasible grasps of the chosen design over "
+                  "every part, as role \"sample\", for the agreement of the measures with the trials");
+  CLI::Option* seed = cmd->add_option("--seed", a->seed, "seed of --sample's draw and of the bootstrap (default: the run's quality.seed)");
   cmd->add_flag("--no-report", a->no_report, "do not redraw RESULT_DIR/report.html");
   cmd->add_flag("--quiet", a->quiet, "no progress bar and no per-grasp lines: print only where the results went");
   cmd->add_option("--write-mjcf", a->write_mjcf, "also write each part's MuJoCo model (MJCF) into this folder");
-  cmd->callback([a, grip, load, torsion, step] {
+  cmd->add_option("--agreement-of", a->agreement_of,
+                  "no trials: pool the validation.json of these result folders (or files) and print the agreement "
+                  "of the measures with their trials (without RESULT_DIR)");
+  cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
+  cmd->callback([a, grip, load, torsion, step, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
+    if (!a->agreement_of.empty()) {
+      if (!a->dir.empty()) throw InputError("--agreement-of pools validations already made: give no RESULT_DIR with it");
+      std::vector<std::filesystem::path> files(a->agreement_of.begin(), a->agreement_of.end());
+      const nlohmann::json ag = sim::pooled_agreement(files, 2000, seed->count() > 0 ? std::optional<std::uint64_t>(a->seed) : std::nullopt);
+      std::printf("%s", sim::agreement_text(ag).c_str());
+      if (!a->agreement_json.empty()) {
+        write_file(a->agreement_json, ag.dump(2) + "\n");
+        std::printf("agreement in %s\n", a->agreement_json.c_str());
+      }
+      return;
+    }
+    if (a->dir.empty()) throw InputError("validate: RESULT_DIR is required (the folder of a design run)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
     o.threads = a->threads;
@@ -79,6 +112,10 @@ void add_validate_command(CLI::App& app) {
     if (a->run != 0) o.run_id = a->run;
     if (a->samples >= 0) o.settings.samples = a->samples;
     o.settings.chosen_only = a->chosen_only;
+    o.settings.find_grip_force = a->find_grip_force;
+    if (a->sample < 0) throw InputError("--sample: expected a number of grasps ≥ 0");
+    o.settings.sample = a->sample;
+    if (seed->count() > 0) o.settings.sample_seed = a->seed;
     o.settings.trial.cycles = a->cycles;
     if (load->count() > 0) o.settings.load = a->load;
     o.settings.trial.slip_limit = a->slip_limit;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/sim/grip_force.hpp"
 #include "fingerforge/sim/model.hpp"
 #include "fingerforge/sim/trial.hpp"
 
@@ -43,6 +44,16 @@ struct ValidationSettings {
   CollisionSettings collision;
   std::optional<int> samples;  // perturbed trials per grasp; default the run's Q_r k
   bool chosen_only = false;    // only the chosen grasp of each part
+  // validate --find-grip-force: per simulated grasp, the least grip force per finger at which
+  // its nominal trial holds (least_holding_force; the bracket starts at the grasp's F_req and
+  // uses the nominal trial at `grip_force` as a known point).
+  bool find_grip_force = false;
+  ThresholdSearch grip_force_search;  // [1, 140] N to 1 N
+  // validate --sample N: N more grasps drawn (seeded, uniformly, without replacement) from the
+  // feasible grasps of the chosen design over all the run's parts, as role "sample".
+  int sample = 0;
+  std::optional<std::uint64_t> sample_seed;  // default: the run's quality.seed
+  int bootstrap_resamples = 2000;            // of the agreement's τ-b intervals
   void validate(const std::string& field) const;
 };
 // Every setting as JSON (stored in validation.json).
@@ -66,11 +77,35 @@ struct PerturbedTrial {
   TrialResult result;
 };
 
+// Every measure of a grasp (issue 15 §5): the stored row's, the other Q_r variant and, for a
+// run under `method: paper`, F_req and Q_hold computed here (SPEC §11.3, the run's hold.load and
+// gripper.force).
+struct GraspMeasures {
+  double q_fc = 0.0, q_com = 0.0, q_v = 0.0;
+  double q_r_lines = 0.0;          // SPEC §6: the three lines, force closure, Q_fc ≥ α
+  double q_r_contact_check = 0.0;  // SPEC §11.4: and the contact checks at the perturbed pose
+  double q_net_paper = 0.0;        // the paper's weights (¼ each) on Q_fc, Q_com, Q_r lines, Q_v
+  double f_req = 0.0;              // N per finger, +∞ when no force holds
+  double q_hold = 0.0;
+  // The hold LP with the simulator's contact model at the planned contacts: each tip's torsion
+  // (tip_torsion_mm), 64 cone edges (within 0.1 % of the Coulomb cone MuJoCo's elliptic one is),
+  // the load phase's load and the physics' gravity. Where it and F_req differ, the analytic
+  // model's point contacts and inscribed cone are the cause; where it and the simulated least
+  // force differ, the simulation (or the contacts it made) is.
+  double f_req_sim_model = 0.0;
+  // Degrees: the largest angle between a contact's inward normal and the direction its finger
+  // pushes (+x_g for finger 1, −x_g for finger 2). 0 on walls square to the grip.
+  double obliquity_deg = 0.0;
+};
+
 struct GraspValidation {
-  std::string role;                 // "chosen", "best_epsilon", "worst"
+  std::string role;                 // "chosen", "best_epsilon", "worst", "sample"
   std::string same_as;              // the earlier role with the same pose, else ""
+  std::size_t same_index = 0;       // with same_as: that grasp's index in the part's grasps
   GraspPose pose;
-  double q_net = 0.0, q_r = 0.0, epsilon = 0.0;
+  double q_net = 0.0, q_r = 0.0, epsilon = 0.0;  // the run's Q_net and Q_r (its contact_check)
+  GraspMeasures measures;
+  std::optional<GripForceResult> grip_force;      // with find_grip_force
   LoadPoint load_point;             // farthest from the contact triangle (frame O)
   TrialResult nominal;
   std::vector<PerturbedTrial> perturbed;
@@ -126,8 +161,38 @@ void check_store_holds_run(const store::ResultsStore& store, std::int64_t run_id
                            const std::filesystem::path& result_dir, const nlohmann::json& settings,
                            const nlohmann::json& parts);
 
-// One line per part and grasp: success, slip, simulated robustness, run time.
+// One simulated grasp as the agreement of the measures with the trials sees it (read from
+// validation.json's grasps, so that validations of several runs can be pooled).
+struct AgreementGrasp {
+  // q_fc, q_com, q_r_lines, q_r_contact_check, q_v, q_net, q_net_paper, epsilon, −F_req (−1e12
+  // when none holds), q_hold: each oriented so that larger is better.
+  std::vector<double> measures;
+  double share_held = 0.0;          // of the k + 1 trials (sim_score)
+  bool searched = false;            // validate --find-grip-force ran on it
+  std::optional<double> least;      // N, the least holding force (nullopt: none up to the search's max)
+  double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
+  double f_req = 0.0;               // N, +∞ when no force holds
+  double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
+};
+// The distinct simulated grasps of a validation.json (InputError naming `where` and the field).
+[[nodiscard]] std::vector<AgreementGrasp> agreement_grasps(const nlohmann::json& validation, const std::string& where);
+// validation.json's "agreement" block over `grasps` (docs/validation.md): Kendall's τ-b of each
+// measure against the share held and (when every grasp was searched) the least holding force,
+// each with a seeded percentile bootstrap 95 % interval; F_req against the least force.
+[[nodiscard]] nlohmann::json agreement_json(const std::vector<AgreementGrasp>& grasps, int resamples, std::uint64_t seed);
+// The same over the validation.json files (or result folders holding one) of several runs, with
+// "sources"; the seed defaults to the first file's bootstrap seed. `validate --agreement-of`.
+[[nodiscard]] nlohmann::json pooled_agreement(const std::vector<std::filesystem::path>& files, int resamples = 2000,
+                                              std::optional<std::uint64_t> seed = std::nullopt);
+
+// The share of a grasp's k + 1 trials that held (nominal and perturbed).
+[[nodiscard]] double sim_score(const GraspValidation& g);
+
+// One line per part and grasp: success, slip, simulated robustness, run time; then the
+// agreement of the measures with the trials (validation.json's "agreement").
 [[nodiscard]] std::string validation_summary_text(const ValidationResult& result);
+// The "agreement" block of validation.json as text ("" when it is not an object).
+[[nodiscard]] std::string agreement_text(const nlohmann::json& agreement);
 
 
 }  // namespace fingerforge::sim
