@@ -191,7 +191,7 @@ TEST(CommandLine, Defect5_OptionErrorsPrintTheDocumentedFormAndExit2) {
     EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": one line\n" << r.err;
   };
-  expect("validate", "validate: result_dir is required");                                 // missing argument
+  expect("validate", "validate: RESULT_DIR is required (the folder of a design run)");   // missing argument
   expect("design job.yaml --threads x", "design: --threads: expected a whole number, found 'x' (see fingerforge design --help)");  // a bad number
   expect("design job.yaml --frobnicate", "design: The following argument was not expected: --frobnicate");
   expect("report", "report: db is required");
