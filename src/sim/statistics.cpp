@@ -147,4 +147,30 @@ std::optional<Interval> kendall_bootstrap_interval(const std::vector<double>& x,
   return Interval{*quantile(taus, a), *quantile(taus, 1 - a)};
 }
 
+std::optional<Interval> kendall_difference_interval(const std::vector<double>& a, const std::vector<double>& b,
+                                                    const std::vector<double>& y, std::uint64_t seed, int resamples,
+                                                    double level) {
+  FF_ASSERT(resamples > 0 && level > 0 && level < 1, "a bootstrap of ≥ 1 resample at a level in (0, 1)");
+  FF_ASSERT(a.size() == b.size(), "the two measures have the same size");
+  const Pairs da = zip(a, y), db = zip(b, y);
+  if (!tau_b_of(da) || !tau_b_of(db)) return std::nullopt;
+  const std::uint64_t n = da.size();
+  SplitMix64 rng(seed);
+  std::vector<double> diffs;
+  diffs.reserve(static_cast<std::size_t>(resamples));
+  Pairs va(n), vb(n);
+  for (int r = 0; r < resamples; ++r) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(rng.below(n));
+      va[i] = da[k];
+      vb[i] = db[k];
+    }
+    const auto ta = tau_b_of(va), tb = tau_b_of(vb);
+    if (ta && tb) diffs.push_back(*ta - *tb);
+  }
+  if (diffs.empty()) return std::nullopt;
+  const double q = (1 - level) / 2;
+  return Interval{*quantile(diffs, q), *quantile(diffs, 1 - q)};
+}
+
 }  // namespace fingerforge::sim

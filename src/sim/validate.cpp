@@ -108,7 +108,33 @@ LoadOptions load_options(const json& spec, const json& settings, const std::stri
 }
 
 
-json trial_json(const TrialResult& r) {
+// What a trial's held contacts give the hold LP (SPEC §11.3 on the contacts MuJoCo made, each
+// with its torsion; docs/validation.md "Trials against the hold LP"): the weight and the load at
+// the grasp's load point.
+struct HoldContext {
+  double mass_g = 0.0, gravity = 9.81, load_n = 0.0;
+  Vec3 load_point_O = Vec3::Zero();
+};
+
+json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
+  int tips = 0, plates = 0;
+  for (const TrialContact& c : r.held_contacts) ++(c.plate ? plates : tips);
+  json j{{"at", r.held_contacts_at.empty() ? json(nullptr) : json(r.held_contacts_at)},
+         {"tips", tips},
+         {"plates", plates},
+         {"f_req", nullptr}};
+  bool both = false, one = false;
+  for (const TrialContact& c : r.held_contacts) (c.finger == 1 ? one : both) = true;
+  if (!one || !both) return j;  // a finger without a contact: no grasp to hold with
+  grasp::HoldResult res;
+  if (lp.solve(hold_request_of(r, h.mass_g, h.gravity, h.load_n, h.load_point_O), res) == grasp::LpStatus::optimal &&
+      std::isfinite(res.f_req)) {
+    j["f_req"] = res.f_req;
+  }
+  return j;
+}
+
+json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
   json cycles = json::array();
   for (const Drift& d : r.cycles) cycles.push_back({{"slip_mm", d.slip_mm}, {"rotation_deg", d.rotation_deg}});
   return {{"success", r.success},
@@ -125,6 +151,7 @@ json trial_json(const TrialResult& r) {
           {"grip_turn_deg", r.grip_turn_deg},
           {"plate_contact", r.plate_contact},
           {"penetration_mm", r.penetration_mm},
+          {"held_contacts", held_contacts_json(r, h, lp)},
           {"simulated_s", r.simulated_s}};
 }
 
@@ -675,7 +702,7 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
 // Part j's entry of validation.json, with its grasps' ranks over its distinct grasps; the
 // pairs of grasps go into `agreement` and the nominal holds into `held`.
 json part_summary_json(PartValidation& pv, const SimModel* model, const std::optional<SimPart>& sim_part,
-                       std::map<std::string, Agreement>& agreement, std::map<std::string, std::pair<int, int>>& held) {
+                       const ValidationSettings& vs, std::map<std::string, Agreement>& agreement, std::map<std::string, std::pair<int, int>>& held) {
   if (model) pv.geoms = model->geoms();
   for (GraspValidation& g : pv.grasps) {
     if (!g.same_as.empty()) {
@@ -739,9 +766,11 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
   agree("q_r", qr);
   agree("epsilon", eps);
   json grasps = json::array();
+  const std::unique_ptr<grasp::HoldSolver> lp = grasp::make_hold_solver();
   for (std::size_t gi = 0; gi < pv.grasps.size(); ++gi) {
     const GraspValidation& g = pv.grasps[gi];
     const GraspMeasures& m = g.measures;
+    const HoldContext hc{sim_part->mass_g, vs.physics.gravity, vs.trial.load, g.load_point.p_O};
     json gj{{"role", g.role},
             {"same_as", g.same_as.empty() ? json(nullptr) : json(g.same_as)},
             {"theta", g.pose.theta},
@@ -762,13 +791,13 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"obliquity_deg", m.obliquity_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
-            {"nominal", trial_json(g.nominal)},
+            {"nominal", trial_json(g.nominal, hc, *lp)},
             {"perturbed_successes", g.perturbed_successes},
             {"sim_robustness", g.sim_robustness},
             {"sim_score", sim_score(g)}};
     json pert = json::array();
     for (const PerturbedTrial& pt : g.perturbed) {
-      json tj = trial_json(pt.result);
+      json tj = trial_json(pt.result, hc, *lp);
       tj["d_theta"] = pt.d_theta;
       tj["d_y"] = pt.d_y;
       tj["theta"] = pt.pose.theta;
@@ -785,7 +814,8 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
                          {"failed_phase", t.result.failed_phase.empty() ? json(nullptr) : json(t.result.failed_phase)},
                          {"slip_mm", t.result.max.slip_mm},
                          {"rotation_deg", t.result.max.rotation_deg},
-                         {"tip_contacts", t.result.tip_contacts}});
+                         {"tip_contacts", t.result.tip_contacts},
+                         {"held_contacts", held_contacts_json(t.result, hc, *lp)}});
       }
       gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
                                  {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
@@ -883,6 +913,11 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
       a.f_req_sim_model = m.contains("f_req_sim_model") && m["f_req_sim_model"].is_number()
                               ? m["f_req_sim_model"].get<double>()
                               : std::numeric_limits<double>::infinity();
+      a.q_fc = number(m, "q_fc", gw);
+      a.q_com = number(m, "q_com", gw);
+      a.q_v = number(m, "q_v", gw);
+      a.q_hold = number(m, "q_hold", gw);
+      a.q_r = number(g, "q_r", gw);
       a.share_held = number(g, "sim_score", gw);
       a.searched = g.contains("grip_force_search") && !g["grip_force_search"].is_null();
       if (a.searched && g["least_holding_force"].is_number()) a.least = g["least_holding_force"].get<double>();
@@ -936,6 +971,30 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
             {"ratio_p10", opt(quantile(ratio, 0.1))},
             {"ratio_p90", opt(quantile(ratio, 0.9))}};
   };
+  // Q_net with Q_hold's weight w and the other four equal (the family of SPEC §11.5's default).
+  // Each with the paired bootstrap interval of its τ-b less that of w = 0 ("gain"): whether the
+  // weight ranks the outcome better than Q_net without it.
+  json sweep = json::array();
+  std::vector<double> without;
+  for (int step = 0; step <= 10; ++step) {
+    const double w = step / 10.0;
+    const double rest = (1.0 - w) / 4.0;
+    const QualityWeights qw{.fc = rest, .com = rest, .r = rest, .v = rest, .hold = w};
+    std::vector<double> m;
+    for (const AgreementGrasp& g : gs) m.push_back(r9(fingerforge::q_net(qw, g.q_fc, g.q_com, g.q_r, g.q_v, g.q_hold)));
+    if (step == 0) without = m;
+    auto with_gain = [&](const std::vector<double>& outcome) {
+      json t = tau(m, outcome);
+      const auto t0 = kendall_tau_b(without, outcome);
+      const auto ci = kendall_difference_interval(m, without, outcome, seed, resamples);
+      t["gain"] = {{"tau_b", t["tau_b"].is_number() && t0 ? json(t["tau_b"].get<double>() - *t0) : json(nullptr)},
+                   {"ci", ci ? json::array({ci->lo, ci->hi}) : json(nullptr)}};
+      return t;
+    };
+    json e{{"hold", w}, {"share_held", with_gain(held)}};
+    e["least_force"] = searched ? with_gain(least) : json(nullptr);
+    sweep.push_back(e);
+  }
   json fr = nullptr;
   if (searched) {
     fr = against(&AgreementGrasp::f_req);
@@ -944,6 +1003,7 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
   return {{"grasps", gs.size()},
           {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
           {"measures", measures},
+          {"hold_weight", sweep},
           {"f_req_vs_least_force", fr}};
 }
 
@@ -1007,7 +1067,7 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   std::map<std::string, std::pair<int, int>> held;  // role → (nominal successes, parts)
   json parts_json = json::array();
   for (std::size_t j = 0; j < np; ++j) {
-    parts_json.push_back(part_summary_json(out.parts[j], models[j].get(), sim_parts[j], agreement, held));
+    parts_json.push_back(part_summary_json(out.parts[j], models[j].get(), sim_parts[j], vs, agreement, held));
   }
   json agree_json = json::object();
   for (const auto& [name, a] : agreement) {

@@ -103,5 +103,50 @@ TEST(SimStatistics, BootstrapIntervalIsSeededAndHoldsTheEstimate) {
   EXPECT_FALSE(kendall_bootstrap_interval({1, 2, 3}, {0, 0, 0}, 1));
 }
 
+// The paired difference against the slow reference: the same SplitMix64 draws (one index per
+// pair, both measures on it), each τ-b by counting pairs, NumPy's quantile of the differences.
+// Swapping the measures negates it; a measure against itself differs by 0 in every resample.
+TEST(SimStatistics, PairedDifferenceIntervalMatchesThePairCountReferenceOnSeededInputs) {
+  for (std::uint64_t trial = 1; trial <= 25; ++trial) {
+    std::vector<double> a, b, y;
+    std::uint64_t s = trial * 1000;
+    const int n = 8 + static_cast<int>(trial % 17);
+    for (int i = 0; i < n; ++i) {
+      s += kGoldenGamma;
+      const double noise = static_cast<double>(mix64(s) % 9);
+      y.push_back(static_cast<double>(mix64(s ^ 0x55) % 6));  // ties in the outcome
+      a.push_back(y.back() + 0.5 * noise);
+      b.push_back(static_cast<double>(mix64(s ^ 0xaa) % 5));  // ties, unrelated
+    }
+    const int resamples = 300;
+    const auto got = kendall_difference_interval(a, b, y, trial, resamples);
+    SplitMix64 rng(trial);
+    std::vector<double> diffs;
+    for (int r = 0; r < resamples; ++r) {
+      std::vector<double> ra, rb, ry;
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(n)));
+        ra.push_back(a[k]);
+        rb.push_back(b[k]);
+        ry.push_back(y[k]);
+      }
+      const auto ta = kendall_tau_b_pairs(ra, ry), tb = kendall_tau_b_pairs(rb, ry);
+      if (ta && tb) diffs.push_back(*ta - *tb);
+    }
+    ASSERT_TRUE(got) << trial;
+    EXPECT_NEAR(got->lo, *quantile(diffs, 0.025), 1e-12) << trial;
+    EXPECT_NEAR(got->hi, *quantile(diffs, 0.975), 1e-12) << trial;
+    const auto swapped = kendall_difference_interval(b, a, y, trial, resamples);
+    ASSERT_TRUE(swapped);
+    EXPECT_NEAR(swapped->lo, -got->hi, 1e-12);
+    EXPECT_NEAR(swapped->hi, -got->lo, 1e-12);
+    const auto self = kendall_difference_interval(a, a, y, trial, resamples);
+    ASSERT_TRUE(self);
+    EXPECT_EQ(self->lo, 0.0);
+    EXPECT_EQ(self->hi, 0.0);
+  }
+  EXPECT_FALSE(kendall_difference_interval({1, 2, 3}, {1, 1, 1}, {1, 2, 3}, 1));
+}
+
 }  // namespace
 }  // namespace fingerforge::sim

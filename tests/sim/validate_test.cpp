@@ -91,7 +91,23 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
     const PoseOutcome& best = run_->result.outcomes.at(j, *run_->result.chosen, *run_->result.summaries[*run_->result.chosen].parts[j].best);
     EXPECT_DOUBLE_EQ(g.q_net, best.m.q_net);
     EXPECT_DOUBLE_EQ(g.q_r, best.m.q_r);
-    EXPECT_EQ(g.nominal.tip_contacts, 3) << p.name << ": the fingers close on the part's three contacts";
+    // The fingers close on the part's three contacts: finger 1's tip, and both of finger 2's
+    // (their contacts d_f apart along y_g). MuJoCo makes one contact per tip and convex piece,
+    // so a tip over a piece boundary counts twice (the housing's chosen grasp: 4).
+    EXPECT_GE(g.nominal.tip_contacts, 3) << p.name;
+    double lo2 = 1e9, hi2 = -1e9;
+    int on1 = 0;
+    for (const TrialContact& c : g.nominal.held_contacts) {
+      if (c.plate) continue;  // a plate may touch too (the skew plate's slope), besides the tips
+      if (c.finger == 1) {
+        ++on1;
+      } else {
+        lo2 = std::min(lo2, c.p_O.dot(g.pose.y_g()));
+        hi2 = std::max(hi2, c.p_O.dot(g.pose.y_g()));
+      }
+    }
+    EXPECT_GE(on1, 1) << p.name << ": finger 1 touched";
+    EXPECT_GT(hi2 - lo2, 0.5 * r.d_f) << p.name << ": both of finger 2's tips touched";
     EXPECT_GT(g.nominal.steps, 0);
     ASSERT_EQ(g.perturbed.size(), 1u);
     EXPECT_GT(g.load_point.distance, 0.0);
@@ -99,6 +115,18 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
   // validation.json, and the same text with the run in the store.
   const std::string text = test::read_text(dir_->path() / kValidationFile);
   EXPECT_EQ(text, r.json.dump(2) + "\n");
+  // Each trial's contacts as the hold LP sees them: a chosen grasp that held did so on contacts
+  // the LP says hold at the trial's grip force (docs/validation.md "Trials against the hold LP").
+  for (const nlohmann::json& p : r.json.at("parts")) {
+    for (const nlohmann::json& g : p.at("grasps")) {
+      const nlohmann::json& hc = g.at("nominal").at("held_contacts");
+      EXPECT_EQ(hc.at("at"), "load") << p.at("name");
+      EXPECT_GE(hc.at("tips").get<int>(), 3) << p.at("name");
+      if (!g.at("nominal").at("success").get<bool>()) continue;
+      ASSERT_TRUE(hc.at("f_req").is_number()) << p.at("name");
+      EXPECT_LE(hc.at("f_req").get<double>(), r.grip_force) << p.at("name");
+    }
+  }
   auto store = store::ResultsStore::open(run_->db_path);
   const auto stored = store->attachment(run_->run_id, kValidationFile);
   ASSERT_TRUE(stored.has_value());
@@ -341,6 +369,23 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_NEAR(fc.at("least_force").at("tau_b").get<double>(), *t, 1e-12);
   }
   EXPECT_TRUE(a.at("f_req_vs_least_force").is_object());
+  // The hold-weight sweep: w = 0, 0.1, …, 1 of Q_net with the four equal. At 1 it is Q_hold's
+  // ranking; at 0 it gains nothing over itself; each gain is its τ-b less w = 0's.
+  const nlohmann::json& sweep = a.at("hold_weight");
+  ASSERT_EQ(sweep.size(), 11u);
+  EXPECT_EQ(sweep.at(10).at("hold").get<double>(), 1.0);
+  EXPECT_EQ(sweep.at(10).at("share_held").at("tau_b"), a.at("measures").at(9).at("share_held").at("tau_b"));
+  EXPECT_EQ(a.at("measures").at(9).at("measure"), "q_hold");
+  if (sweep.at(0).at("share_held").at("tau_b").is_number()) {
+    EXPECT_EQ(sweep.at(0).at("share_held").at("gain").at("tau_b").get<double>(), 0.0);
+    EXPECT_EQ(sweep.at(0).at("share_held").at("gain").at("ci"), nlohmann::json::array({0.0, 0.0}));
+    for (const nlohmann::json& e : sweep) {
+      if (!e.at("share_held").at("tau_b").is_number()) continue;
+      EXPECT_NEAR(e.at("share_held").at("gain").at("tau_b").get<double>(),
+                  e.at("share_held").at("tau_b").get<double>() - sweep.at(0).at("share_held").at("tau_b").get<double>(),
+                  1e-12);
+    }
+  }
   // Pooled with itself (validate --agreement-of): twice the grasps, and the block of one file is
   // its own agreement again.
   EXPECT_EQ(pooled_agreement({out}).at("measures"), a.at("measures"));

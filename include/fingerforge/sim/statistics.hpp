@@ -51,4 +51,14 @@ struct Interval {
                                                                  const std::vector<double>& y, std::uint64_t seed,
                                                                  int resamples = 2000, double level = 0.95);
 
+// The paired percentile bootstrap interval of τ-b(a, y) − τ-b(b, y): each resample draws one set
+// of indices (SplitMix64 from `seed`, as above) and takes both τ-b on it, so that what the two
+// measures share cancels. Whether `a` ranks y better than `b` does: an interval above 0. Resamples
+// where either τ-b is undefined are left out; nullopt when either is undefined on the data or no
+// resample has both. a, b and y must have the same size.
+[[nodiscard]] std::optional<Interval> kendall_difference_interval(const std::vector<double>& a,
+                                                                  const std::vector<double>& b,
+                                                                  const std::vector<double>& y, std::uint64_t seed,
+                                                                  int resamples = 2000, double level = 0.95);
+
 }  // namespace fingerforge::sim

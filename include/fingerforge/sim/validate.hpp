@@ -173,12 +173,16 @@ struct AgreementGrasp {
   double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
   double f_req = 0.0;               // N, +∞ when no force holds
   double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
+  // For the hold-weight sweep: the run's Q_fc, Q_com, Q_r (its own variant), Q_v and Q_hold.
+  double q_fc = 0.0, q_com = 0.0, q_r = 0.0, q_v = 0.0, q_hold = 0.0;
 };
 // The distinct simulated grasps of a validation.json (InputError naming `where` and the field).
 [[nodiscard]] std::vector<AgreementGrasp> agreement_grasps(const nlohmann::json& validation, const std::string& where);
 // validation.json's "agreement" block over `grasps` (docs/validation.md): Kendall's τ-b of each
 // measure against the share held and (when every grasp was searched) the least holding force,
-// each with a seeded percentile bootstrap 95 % interval; F_req against the least force.
+// each with a seeded percentile bootstrap 95 % interval; F_req against the least force; and
+// "hold_weight": the same τ-b for Q_net with weights ((1 − w)/4 × 4, hold w), w = 0, 0.1, …, 1
+// (SPEC §11.5: how much weight Q_hold should carry).
 [[nodiscard]] nlohmann::json agreement_json(const std::vector<AgreementGrasp>& grasps, int resamples, std::uint64_t seed);
 // The same over the validation.json files (or result folders holding one) of several runs, with
 // "sources"; the seed defaults to the first file's bootstrap seed. `validate --agreement-of`.
