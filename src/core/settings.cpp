@@ -140,14 +140,17 @@ void GripperSettings::validate(const std::string& field) const {
 }
 
 void QualityWeights::validate(const std::string& field) const {
-  const double w[5] = {fc, com, r, v, hold};
+  const double h = hold.value_or(0.0);
+  const double w[5] = {fc, com, r, v, h};
   const char* names[5] = {"fc", "com", "r", "v", "hold"};
   for (int i = 0; i < 5; ++i) require_non_negative(w[i], field + "." + names[i], "a weight");
-  const double sum = fc + com + r + v + hold;
+  const double sum = fc + com + r + v + h;
   if (std::abs(sum - 1.0) > 1e-9) {
     throw InputError(field + ": the weights fc " + num(fc) + ", com " + num(com) + ", r " + num(r) + ", v " + num(v) +
-                     (hold != 0 ? ", hold " + num(hold) : std::string()) + " sum to " + num(sum) +
-                     "; they must sum to 1 (they are not rescaled)");
+                     (hold ? ", hold " + num(h) : std::string()) + " sum to " + num(sum) +
+                     (hold ? "; they must sum to 1 (they are not rescaled)"
+                           : "; they must sum to 1 (they are not rescaled; with hold unset, method physical gives Q_hold " +
+                                 num(kPhysicalHoldWeight) + " and these four the rest in their proportions)"));
   }
 }
 

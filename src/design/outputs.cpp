@@ -153,7 +153,7 @@ json result_json(const DesignRun& run) {
   {
     std::vector<std::string> names;
     for (const PreparedPart& p : run.parts) names.push_back(p.spec.name);
-    j["sensitivity"] = sensitivity_json(weight_sensitivity(r, run.job.quality.weights), r, names);
+    j["sensitivity"] = sensitivity_json(weight_sensitivity(r, run.job.quality.weights.effective(run.job.method)), r, names);
   }
   j["grid"] = {{"theta", r.grid.theta.size()}, {"y_o", r.grid.y_o.size()}, {"designs", r.designs.size()}};
   j["settings"] = job_settings_json(run.job);

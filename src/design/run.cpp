@@ -67,6 +67,7 @@ json job_settings_json(const Job& job) {
   j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
                              {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
   j["quality"]["robustness"]["contact_check"] = job.quality.robustness.effective_contact_check(job.method);
+  j["quality"]["weights"] = fields_to_json(job.quality.weights.effective(job.method));
   j["method"] = method_name(job.method);
   j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
                        {"angular_deflection", job.tessellation.angular_deflection_rad}};
@@ -105,7 +106,7 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   f.f64(job.finger.effective_d_f_max());
   f.f64(job.gripper.opening_min.value_or(-1));
   f.f64(job.gripper.opening_max.value_or(-1));
-  const QualityWeights& w = job.quality.weights;
+  const QualityWeights w = job.quality.weights.effective(job.method);
   for (double x : {w.fc, w.com, w.r, w.v}) f.f64(x);
   const RobustnessSettings& r = job.quality.robustness;
   f.f64(r.samples);
@@ -129,7 +130,7 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
     f.f64(job.quality.gravity);
     f.f64(p.spec.mass_g);
     f.f64(job.baseline.cone_edges);
-    f.f64(job.quality.weights.hold);
+    f.f64(*w.hold);
   }
   // SPEC §11.4 changes Q_r, so rows of one value are never reused for the other; off (paper's
   // default, and every row stored before the setting existed) keeps the keys it always had.

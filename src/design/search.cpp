@@ -333,7 +333,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   const double theta = grid.theta[ti];
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
   const FingerSettings& finger = job.finger;
-  const QualityWeights& w = job.quality.weights;
+  const QualityWeights w = job.quality.weights.effective(job.method);
   const PoseChecks pc(job);
   // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
   std::optional<OrientedSweep> sweep;

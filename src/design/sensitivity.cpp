@@ -22,13 +22,15 @@ double& weight_ref(QualityWeights& w, int i) {
     case 1: return w.com;
     case 2: return w.r;
     case 3: return w.v;
-    default: return w.hold;
+    default:
+      if (!w.hold) w.hold = 0.0;
+      return *w.hold;
   }
 }
 
 // The weights that are moved: the paper's four, and Q_hold's when the search gave it weight
 // (physical, SPEC §11.3). With w_hold = 0 it stays 0 under every rescale.
-int moved_weights(const QualityWeights& base) { return base.hold > 0 ? kNumWeights : kNumWeights - 1; }
+int moved_weights(const QualityWeights& base) { return base.hold.value_or(0.0) > 0 ? kNumWeights : kNumWeights - 1; }
 
 std::string num(double v) {
   char b[32];
@@ -136,10 +138,10 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
 nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& r,
                                 const std::vector<std::string>& part_names) {
   using nlohmann::json;
-  const bool hold = s.base.hold > 0;  // Q_hold's weight only when the search gave it one
+  const bool hold = s.base.hold.value_or(0.0) > 0;  // Q_hold's weight only when the search gave it one
   const auto weights = [hold](const QualityWeights& w) {
     json j{{"fc", w.fc}, {"com", w.com}, {"r", w.r}, {"v", w.v}};
-    if (hold) j["hold"] = w.hold;
+    if (hold) j["hold"] = w.hold.value_or(0.0);
     return j;
   };
   json variants = json::array();

@@ -105,7 +105,8 @@ void read_settings(const json& settings, ReportData& d) {
   d.y_o = grasp_space.y_o.values();
   QualitySettings quality;
   fields_from_json(settings.at("quality"), quality, "settings.quality");
-  d.weights = quality.weights;
+  d.weights = quality.weights.effective(settings.value("method", std::string("paper")) == "physical" ? Method::physical
+                                                                                                    : Method::paper);
   d.gravity = quality.gravity;
   if (settings.value("method", std::string("paper")) == "physical") d.checks = method_checks(Method::physical);
   FingerSettings finger;

@@ -616,8 +616,12 @@ Figure measures_figure(const ReportData& d) {
     text(cr, lx + 22, ly, "Q_{net} (weighted sum)", 9.5, Align::left, VAlign::middle);
     ly += 18;
     const Weights& w = d.weights;
-    text(cr, lx, ly + 4, "weights (fc, com, r, v):", 9);
-    text(cr, lx, ly + 18, fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v), 9);
+    const double wh = w.hold.value_or(0.0);
+    text(cr, lx, ly + 4, wh > 0 ? "weights (fc, com, r, v, hold):" : "weights (fc, com, r, v):", 9);
+    text(cr, lx, ly + 18,
+         fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v) +
+             (wh > 0 ? ", " + fmt("%.3g", wh) : std::string()),
+         9);
   };
   return f;
 }
@@ -646,8 +650,10 @@ Figure sensitivity_figure(const ReportData& d) {
       bool base = false;
     };
     std::vector<Row> rows;
-    auto wtext = [](const Weights& w) {
-      return "(" + fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v) + ")";
+    const bool hold = d.weights.hold.value_or(0.0) > 0;  // Q_hold's weight, shown when the search gave it one
+    auto wtext = [hold](const Weights& w) {
+      return "(" + fmt("%.3g", w.fc) + ", " + fmt("%.3g", w.com) + ", " + fmt("%.3g", w.r) + ", " + fmt("%.3g", w.v) +
+             (hold ? ", " + fmt("%.3g", w.hold.value_or(0.0)) : std::string()) + ")";
     };
     Row base;
     base.label = "search weights";
@@ -687,7 +693,8 @@ Figure sensitivity_figure(const ReportData& d) {
     }
     set(cr, kText);
     text(cr, lu, pv - 10, "variant", 9.5, Align::left, VAlign::baseline, true);
-    text(cr, lu + 92, pv - 10, "weights (fc, com, r, v)", 9.5, Align::left, VAlign::baseline, true);
+    text(cr, lu + 92, pv - 10, hold ? "weights (fc, com, r, v, hold)" : "weights (fc, com, r, v)", 9.5, Align::left,
+         VAlign::baseline, true);
     text(cr, pu + pw + 12, pv - 10, "chosen d_{f}", 9.5, Align::left, VAlign::baseline, true);
     text(cr, pu + pw + 100, pv - 10, "best grasps moved", 9.5, Align::left, VAlign::baseline, true);
     for (std::size_t ri = 0; ri < rows.size(); ++ri) {

@@ -496,11 +496,14 @@ void measures_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   h << "<section id=\"measures\">\n<h2>Measures and weight sensitivity</h2>\n" << fig("measures") << fig("sensitivity");
   if (d.sensitivity) {
     const SensitivityData& s = *d.sensitivity;
+    const bool hold = d.weights.hold.value_or(0.0) > 0;  // Q_hold's weight, shown when the search gave it one
     h << "<table>\n<tr><th class=\"l\">variant</th><th>w<sub>fc</sub></th><th>w<sub>com</sub></th><th>w<sub>r</sub></th>"
-         "<th>w<sub>v</sub></th><th>chosen d<sub>f</sub> (mm)</th><th>FS</th>";
+         "<th>w<sub>v</sub></th>"
+      << (hold ? "<th>w<sub>hold</sub></th>" : "") << "<th>chosen d<sub>f</sub> (mm)</th><th>FS</th>";
     for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>θ, y<sub>o</sub></th>";
     h << "</tr>\n<tr class=\"chosen\"><td class=\"l\">search weights</td><td>" << g(d.weights.fc) << "</td><td>"
       << g(d.weights.com) << "</td><td>" << g(d.weights.r) << "</td><td>" << g(d.weights.v) << "</td><td>"
+      << (hold ? g(d.weights.hold.value_or(0.0)) + "</td><td>" : std::string())
       << (d.chosen ? g(d.designs[*d.chosen].d_f) : std::string("none")) << "</td><td>"
       << (d.chosen ? num("%.4f", *d.designs[*d.chosen].score) : std::string("–")) << "</td>";
     for (std::size_t pi = 0; pi < np; ++pi) {
@@ -512,7 +515,8 @@ void measures_html(Html& h, const ReportData& d, const FigureHtml& fig) {
       const bool moved_design = v.chosen != d.chosen;
       h << "<tr><td class=\"l\">w<sub>" << esc(v.weight) << "</sub> " << (v.delta < 0 ? "&minus; " : "+ ")
         << g(std::abs(v.delta)) << "</td><td>" << num("%.3f", v.weights.fc) << "</td><td>" << num("%.3f", v.weights.com)
-        << "</td><td>" << num("%.3f", v.weights.r) << "</td><td>" << num("%.3f", v.weights.v) << "</td><td"
+        << "</td><td>" << num("%.3f", v.weights.r) << "</td><td>" << num("%.3f", v.weights.v) << "</td>"
+        << (hold ? "<td>" + num("%.3f", v.weights.hold.value_or(0.0)) + "</td>" : std::string()) << "<td"
         << (moved_design ? " class=\"moved\"" : "") << ">"
         << (v.chosen ? g(d.designs[*v.chosen].d_f) : std::string("none")) << (moved_design ? " (moved)" : "")
         << "</td><td>" << (v.chosen && v.score[*v.chosen] ? num("%.4f", *v.score[*v.chosen]) : std::string("–")) << "</td>";

@@ -130,10 +130,51 @@ TEST(Job, BadRanges) {
             "job.yaml:1: finger.d_f: the list is empty; expected at least one spacing (mm)");
 }
 
+// SPEC §11.5's default: with quality.weights.hold unset, physical gives Q_hold 0.5 and the four
+// the rest in their proportions; paper gives it none; a given hold is kept as it is.
+TEST(Job, HoldWeightDefaultsByMethod) {
+  QualityWeights w;
+  const QualityWeights phys = w.effective(Method::physical), paper = w.effective(Method::paper);
+  EXPECT_EQ(phys.hold, 0.5);
+  for (double x : {phys.fc, phys.com, phys.r, phys.v}) EXPECT_EQ(x, 0.125);
+  EXPECT_EQ(paper.hold, 0.0);
+  for (double x : {paper.fc, paper.com, paper.r, paper.v}) EXPECT_EQ(x, 0.25);
+  w = {.fc = 0.4, .com = 0.2, .r = 0.2, .v = 0.2};
+  const QualityWeights scaled = w.effective(Method::physical);
+  EXPECT_DOUBLE_EQ(scaled.fc, 0.2);
+  EXPECT_DOUBLE_EQ(scaled.com, 0.1);
+  EXPECT_DOUBLE_EQ(scaled.fc + scaled.com + scaled.r + scaled.v + *scaled.hold, 1.0);
+  w.hold = 0.0;
+  EXPECT_EQ(w.effective(Method::physical).fc, 0.4);
+  EXPECT_EQ(w.effective(Method::physical).hold, 0.0);
+  // From the job file: unset, and given.
+  EXPECT_EQ(parse_job(kMinimal, "job.yaml", "/jobs").quality.weights.effective(Method::physical).hold, 0.5);
+  const Job given = parse_job(std::string("quality:\n  weights: {fc: 0.2, com: 0.2, r: 0.2, v: 0.2, hold: 0.2}\n") + kMinimal, "job.yaml", "/jobs");
+  EXPECT_EQ(given.quality.weights.effective(given.method).hold, 0.2);
+  EXPECT_EQ(given.quality.weights.effective(given.method).fc, 0.2);
+  const Job paper_job = parse_job(
+      std::string("method: paper\nquality:\n  weights: {fc: 0.2, com: 0.2, r: 0.2, v: 0.2, hold: 0.2}\n") + kMinimal,
+      "job.yaml", "/jobs");
+  try {
+    paper_job.validate();
+    ADD_FAILURE() << "a hold weight under paper was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("quality.weights.hold: Q_hold is method physical's measure"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Job, WeightsMustSumToOne) {
   const std::string e = error_of(std::string("quality:\n  weights: {fc: 0.5, com: 0.25, r: 0.25, v: 0.25}\n") + kMinimal);
   EXPECT_EQ(e, "job.yaml:2: quality.weights: the weights fc 0.5, com 0.25, r 0.25, v 0.25 sum to 1.25; they must sum "
-               "to 1 (they are not rescaled)");
+               "to 1 (they are not rescaled; with hold unset, method physical gives Q_hold 0.5 and these four the rest "
+               "in their proportions)");
+  // Given, hold is one of the five that sum to 1: the four's defaults and hold 0.3 make 1.3.
+  const std::string five = error_of(std::string("quality:\n  weights: {hold: 0.3}\n") + kMinimal);
+  EXPECT_NE(five.find("the weights fc 0.25, com 0.25, r 0.25, v 0.25, hold 0.3 sum to 1.3; they must sum to 1 (they "
+                      "are not rescaled)"),
+            std::string::npos)
+      << five;
   const std::string neg = error_of(std::string("quality:\n  weights: {fc: -0.25, com: 0.75, r: 0.25, v: 0.25}\n") + kMinimal);
   EXPECT_NE(neg.find("quality.weights.fc: expected a weight ≥ 0, found -0.25"), std::string::npos) << neg;
 }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fingerforge/core/random_stream.hpp"
+#include "fingerforge/core/rules.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/part/readers.hpp"
@@ -83,7 +84,7 @@ TEST(RobustnessContactCheck, TurnedTipsThatFailContactFeasibilityDoNotCount) {
 
 TEST(RobustnessContactCheck, TheMethodsDefaultsAndAnExplicitValue) {
   // In the search: under paper Q_r is SPEC §6's (lines), under physical §11.4's, and an
-  // explicit value is honoured under either method; Q_net moves by w_r × ΔQ_r = 0.25 × 0.3.
+  // explicit value is honoured under either method; Q_net moves by w_r × ΔQ_r.
   for (const Method m : {Method::paper, Method::physical}) {
     for (const std::optional<bool> setting : {std::optional<bool>{}, std::optional<bool>{true}, std::optional<bool>{false}}) {
       Job job = box_job(m, 1.0);
@@ -97,7 +98,8 @@ TEST(RobustnessContactCheck, TheMethodsDefaultsAndAnExplicitValue) {
       ASSERT_TRUE(r.outcomes.feasible(0, 0, 0)) << what;
       const PoseOutcome o = r.outcomes.at(0, 0, 0);
       EXPECT_EQ(o.m.q_r, on ? 0.7 : 1.0) << what;
-      EXPECT_NEAR(o.m.q_net, 0.25 * (o.m.q_fc + o.m.q_com + o.m.q_v + (on ? 0.7 : 1.0)), 1e-15) << what;
+      const QualityWeights w = job.quality.weights.effective(m);  // physical: Q_hold's 0.5, the four 0.125
+      EXPECT_NEAR(o.m.q_net, q_net(w, o.m.q_fc, o.m.q_com, on ? 0.7 : 1.0, o.m.q_v, o.m.q_hold), 1e-15) << what;
       // Both variants for the reported grasps, whichever is in Q_net.
       const PartDesignSummary& s = r.summaries[0].parts[0];
       ASSERT_TRUE(s.best_q_r && s.worst_q_r) << what;

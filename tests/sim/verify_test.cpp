@@ -23,7 +23,9 @@ std::filesystem::path box_job(const test::TempDir& dir) {
   write_stl_binary(test::box_mesh(40, 30, 20), dir.path() / "box.stl");
   const std::filesystem::path job = dir.path() / "job.yaml";
   test::write_text(job,
-                   "gripper: {force: 40}\nfinger: {d_f: [11, 15]}\n"
+                   // Q_hold without weight (as before its default was set): the two designs
+                   // lie within 5 % of each other, which is what --verify is tested on.
+                   "gripper: {force: 40}\nfinger: {d_f: [11, 15]}\nquality: {weights: {hold: 0}}\n"
                    "grasp_space: {theta: {from: 0, to: 3.1, step: 0.5}, y_o: {from: -4, to: 4, step: 4}}\n"
                    "parts:\n  - name: box\n    file: box.stl\n    mass: 100\n    friction: 0.6\n");
   return job;

@@ -54,7 +54,8 @@ struct Fnv1a64 {
 [[nodiscard]] inline double q_net(const QualityWeights& w, double q_fc, double q_com, double q_r, double q_v,
                                   double q_hold = 0.0) {
   const double paper = w.fc * q_fc + w.com * q_com + w.r * q_r + w.v * q_v;
-  return w.hold == 0 ? paper : paper + w.hold * q_hold;
+  const double h = w.hold.value_or(0.0);  // resolved weights (QualityWeights::effective) always set it
+  return h == 0 ? paper : paper + h * q_hold;
 }
 
 }  // namespace fingerforge

@@ -150,11 +150,16 @@ struct GripperSettings {
   void validate(const std::string& field) const;
 };
 
+// Q_hold's weight under physical when the job leaves quality.weights.hold unset: set by the
+// rank agreement of docs/validation.md ("The defaults this sets", SPEC §11.5).
+inline constexpr double kPhysicalHoldWeight = 0.5;
+
 struct QualityWeights {
   double fc = 0.25, com = 0.25, r = 0.25, v = 0.25;
-  // Of Q_hold (SPEC §11.3, method physical only; 0 under paper). Its default is set by the
-  // evidence of docs/validation.md (SPEC §11.5).
-  double hold = 0.0;
+  // Of Q_hold (SPEC §11.3, method physical only; 0 under paper). Unset: the method's default,
+  // under physical kPhysicalHoldWeight with the other four scaled by 1 − kPhysicalHoldWeight
+  // (their sum stays 1); under paper 0. Given, the five must sum to 1 (never rescaled).
+  std::optional<double> hold;
   template <class V>
   static void fields(V& v) {
     using S = QualityWeights;
@@ -162,10 +167,24 @@ struct QualityWeights {
     v("com", &S::com, {.unit = "weight", .doc = "of Q_com"});
     v("r", &S::r, {.unit = "weight", .doc = "of Q_r"});
     v("v", &S::v, {.unit = "weight", .doc = "of Q_v"});
-    v("hold", &S::hold, {.unit = "weight", .doc = "of Q_hold (method physical; 0 under paper)"});
+    v("hold", &S::hold,
+      {.unit = "weight", .doc = "of Q_hold (method physical; 0 under paper); null: 0.5 under physical, the others x 0.5"});
   }
-  // ≥ 0 and summing to 1 within 1e-9 (SPEC §6, §11.3); InputError naming the weights otherwise.
+  // ≥ 0 and summing to 1 within 1e-9 (SPEC §6, §11.3): the four when hold is unset, the five
+  // when it is given; InputError naming the weights otherwise.
   void validate(const std::string& field) const;
+  // The weights in force under method m: hold set (see above). What Q_net, the run's key,
+  // result.json's settings and the report use.
+  [[nodiscard]] QualityWeights effective(Method m) const {
+    if (hold) return *this;
+    QualityWeights w = *this;
+    const double h = m == Method::physical ? kPhysicalHoldWeight : 0.0;
+    if (h > 0) {
+      for (double* x : {&w.fc, &w.com, &w.r, &w.v}) *x *= 1.0 - h;
+    }
+    w.hold = h;
+    return w;
+  }
 };
 
 // The hold check (SPEC §11.3, method physical): the test load the grip must hold besides the

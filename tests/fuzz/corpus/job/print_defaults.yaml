@@ -25,7 +25,8 @@ gripper:
 hold:                                       # physical: can the gripper hold the part? (SPEC §11.3)
   load: 5                                   # N along -z at the load point, besides the weight
 quality:
-  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25, hold: 0}   # >= 0, summing to 1; hold: physical only
+  weights: {fc: 0.25, com: 0.25, r: 0.25, v: 0.25, hold: null}  # >= 0, summing to 1; hold: physical only;
+                                            # null: 0.5 under physical, the four scaled by 0.5, 0 under paper
   robustness: {samples: 10, sigma_theta: 0.05, sigma_y: 0.5, alpha: 0.4,
                contact_check: null}         # perturbed poses must pass checks 1, 2, 3|11.2, 4 too
                                             # (SPEC §11.4); null: true under physical, false under paper
