@@ -35,6 +35,7 @@ struct ValidateArgs {
   double closing_speed = 50.0;
   double load = 5.0;
   double timestep = 0.0;  // used only when --timestep is given
+  int held_step_factor = 0;  // used only when --held-step-factor is given
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
@@ -73,7 +74,12 @@ void add_validate_command(CLI::App& app) {
   CLI::Option* load = cmd->add_option("--load", a->load,
                                       "extra load along -z at the farthest point, N, for this validation (default: the "
                                       "run's hold.load, 5 unless the job says otherwise; 0: none)");
-  CLI::Option* step = cmd->add_option("--timestep", a->timestep, "MuJoCo timestep, s (default 0.00025; the contacts' time constant is 2 ms, or 2 timesteps if more)");
+  CLI::Option* step = cmd->add_option("--timestep", a->timestep,
+                                      "MuJoCo timestep while the fingers close, settle and release, s (default 0.00025; "
+                                      "the contacts' time constant is 2 ms, or 2 timesteps if more)");
+  CLI::Option* held = cmd->add_option("--held-step-factor", a->held_step_factor,
+                                      "while the part is held and carried the step is this many timesteps, at most half "
+                                      "the contacts' time constant (default 4; 1: every phase at --timestep)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
@@ -91,7 +97,7 @@ void add_validate_command(CLI::App& app) {
                   "no trials: pool the validation.json of these result folders (or files) and print the agreement "
                   "of the measures with their trials (without RESULT_DIR)");
   cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
-  cmd->callback([a, grip, load, torsion, step, seed] {
+  cmd->callback([a, grip, load, torsion, step, held, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
     if (!a->agreement_of.empty()) {
       if (!a->dir.empty()) throw InputError("--agreement-of pools validations already made: give no RESULT_DIR with it");
@@ -127,6 +133,7 @@ void add_validate_command(CLI::App& app) {
       o.settings.physics.timestep = a->timestep;
       if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
     }
+    if (held->count() > 0) o.settings.physics.held_step_factor = a->held_step_factor;
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
     ProgressBar bar(a->quiet);
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };

@@ -227,10 +227,10 @@ TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   EXPECT_GT(a.max.slip_mm, 0.0);
 }
 
-// The held phases (lift, carry, place, load) step twice as long as the closes and releases by
-// default: the box of BoxSquareGraspHolds, one cycle and the load at 70 N, moves by micrometres
-// in the hand either way, and its grip (contacts, apexes, depth) is the same bit for bit: it is
-// made in the close, at the short step.
+// The held phases (lift, carry, place, load) step four times as long as the closes and releases
+// by default (1 ms, half the contacts' time constant): the box of BoxSquareGraspHolds, one cycle
+// and the load at 70 N, moves by micrometres in the hand either way, and its grip (contacts,
+// apexes, depth) is the same bit for bit: it is made in the close, at the short step.
 TEST(SimTrial, TheLongerStepWhileHeldChangesTheBoxTrialByMicrometres) {
   const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
   const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
@@ -238,13 +238,13 @@ TEST(SimTrial, TheLongerStepWhileHeldChangesTheBoxTrialByMicrometres) {
   ts.cycles = 1;
   PhysicsSettings same_step;
   same_step.held_step_factor = 1;
-  EXPECT_DOUBLE_EQ(PhysicsSettings{}.held_timestep(), 5e-4);
+  EXPECT_DOUBLE_EQ(PhysicsSettings{}.held_timestep(), 1e-3);
   EXPECT_DOUBLE_EQ(same_step.held_timestep(), 2.5e-4);
-  const TrialResult held = timed("held step 0.5 ms", SimModel(part, f, PhysicsSettings{}), {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  const TrialResult held = timed("held step 1 ms", SimModel(part, f, PhysicsSettings{}), {0.0, 0.0}, Vec3(20, 15, 10), ts);
   const TrialResult fine = timed("every step 0.25 ms", SimModel(part, f, same_step), {0.0, 0.0}, Vec3(20, 15, 10), ts);
   EXPECT_TRUE(held.success);
   EXPECT_TRUE(fine.success);
-  EXPECT_NEAR(held.simulated_s, fine.simulated_s, 1e-3);
+  EXPECT_NEAR(held.simulated_s, fine.simulated_s, 5e-3);  // each held phase ends on a 1 ms step
   EXPECT_LT(held.steps, 0.7 * static_cast<double>(fine.steps));
   EXPECT_EQ(held.tip_contacts, fine.tip_contacts);
   EXPECT_EQ(held.apex_s, fine.apex_s);

@@ -61,8 +61,9 @@ struct PhysicsSettings {
   // grips close and settle, and the part is released, at `timestep`) the step is this many
   // times longer, but at most half the contacts' time constant: what the short step is needed
   // for is the fingers striking and settling on the part (docs/validation.md "Time step"). 1:
-  // every phase at `timestep`.
-  int held_step_factor = 2;
+  // every phase at `timestep`. 4 (1 ms, half the time constant): the demo's 121 trials at the
+  // defaults gave the verdicts of 2 (0.5 ms) one by one, for 0.68 × the time.
+  int held_step_factor = 4;
   [[nodiscard]] double held_timestep() const {
     return std::max(timestep, std::min(held_step_factor * timestep, contact_time_constant / 2));
   }
