@@ -530,7 +530,20 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   auto want = [&](const char* role, const json& g) {
     wanted.emplace_back(role, GraspPose{number(g, "theta", dw + ": " + role), number(g, "y_o", dw + ": " + role)});
   };
-  if (!field(dp, "best", dw).is_null()) want("chosen", dp["best"]);
+  // The grasp to use: after design --verify the verified one (result.json verify.parts[j], the
+  // best by Q_net of the top grasps that held), else the chosen design's best by Q_net.
+  const json* verified = nullptr;
+  if (result.contains("chosen") && result["chosen"].is_object() && result["chosen"].value("by", "") == "verify" &&
+      result.contains("verify") && result["verify"].is_object()) {
+    const json& vp = field(result["verify"], "parts", where + ": verify");
+    const json& e = item(vp, j, where + ": verify.parts");
+    if (e.contains("theta") && e["theta"].is_number()) verified = &e;
+  }
+  if (verified) {
+    want("chosen", *verified);
+  } else if (!field(dp, "best", dw).is_null()) {
+    want("chosen", dp["best"]);
+  }
   if (!vs.chosen_only) {
     if (comparison.is_object() && comparison.contains("parts") && j < comparison["parts"].size()) {
       const std::string cw = where + ": comparison.parts[" + std::to_string(j) + "]";

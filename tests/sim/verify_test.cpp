@@ -129,6 +129,30 @@ TEST(SimVerify, DesignVerifyPrintsBothChoicesAndTheReportHasTheTable) {
   const std::string html = test::read_text(out / "report.html");
   EXPECT_NE(html.find("<section class=\"verify\" id=\"verify\">"), std::string::npos);
   EXPECT_NE(html.find("11 (chosen)"), std::string::npos);
+  // validate's "chosen" role is the verified grasp verify.parts[] names: here made the design's
+  // worst grasp (another stored pose), so that it differs from the analytic best.
+  {
+    json r = read_json(out / "result.json");
+    ASSERT_EQ(r.at("chosen").at("by"), "verify");
+    const double d_f = r.at("chosen").at("d_f").get<double>();
+    json worst;
+    for (const json& d : r.at("designs")) {
+      if (d.at("d_f").get<double>() == d_f) worst = d.at("parts").at(0).at("worst");
+    }
+    ASSERT_TRUE(worst.is_object());
+    const json best_pose = r.at("verify").at("parts").at(0);
+    ASSERT_FALSE(worst.at("theta") == best_pose.at("theta") && worst.at("y_o") == best_pose.at("y_o"));
+    r["verify"]["parts"][0]["theta"] = worst.at("theta");
+    r["verify"]["parts"][0]["y_o"] = worst.at("y_o");
+    test::write_text(out / "result.json", r.dump(2) + "\n");
+    const test::CommandResult v = test::run_fingerforge("validate '" + out.string() +
+                                                        "' --chosen-only --samples 0 --cycles 0 --load 0 --no-report --quiet");
+    ASSERT_EQ(v.exit_code, 0) << v.err;
+    const json g = read_json(out / "validation.json").at("parts").at(0).at("grasps").at(0);
+    EXPECT_EQ(g.at("role"), "chosen");
+    EXPECT_EQ(g.at("theta"), worst.at("theta"));
+    EXPECT_EQ(g.at("y_o"), worst.at("y_o"));
+  }
   // A run without --verify removes the earlier verify.json.
   const test::CommandResult d = test::run_fingerforge("design '" + job.string() + "' --out '" + out.string() +
                                                       "' --no-fingers --no-report --threads 2");
