@@ -1,5 +1,6 @@
 // fingerforge validate RESULT_DIR: the chosen fingers and grasps of a design run tried in
 // MuJoCo after the paper's robot validation (issue 8, docs/validation.md).
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -36,6 +37,9 @@ struct ValidateArgs {
   double load = 5.0;
   double timestep = 0.0;  // used only when --timestep is given
   int held_step_factor = 0;  // used only when --held-step-factor is given
+  int noslip_iterations = 0;  // used only when --noslip-iterations is given
+  double impratio = 0.0;      // used only when --impratio is given
+  double min_slab = 0.0;      // used only when --min-slab is given
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
@@ -80,6 +84,14 @@ void add_validate_command(CLI::App& app) {
   CLI::Option* held = cmd->add_option("--held-step-factor", a->held_step_factor,
                                       "while the part is held and carried the step is this many timesteps, at most half "
                                       "the contacts' time constant (default 4; 1: every phase at --timestep)");
+  CLI::Option* noslip = cmd->add_option("--noslip-iterations", a->noslip_iterations,
+                                        "MuJoCo's no-slip passes after each step's solver (default 10; 0: none)");
+  CLI::Option* impratio = cmd->add_option("--impratio", a->impratio,
+                                          "MuJoCo impratio: the friction constraints' stiffness against the normal "
+                                          "ones (default 1000)");
+  CLI::Option* min_slab = cmd->add_option("--min-slab", a->min_slab,
+                                          "collision model: mesh vertex levels closer than this share a slab, mm "
+                                          "(default 0.25)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
@@ -97,7 +109,7 @@ void add_validate_command(CLI::App& app) {
                   "no trials: pool the validation.json of these result folders (or files) and print the agreement "
                   "of the measures with their trials (without RESULT_DIR)");
   cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
-  cmd->callback([a, grip, load, torsion, step, held, seed] {
+  cmd->callback([a, grip, load, torsion, step, held, noslip, impratio, min_slab, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
     if (!a->agreement_of.empty()) {
       if (!a->dir.empty()) throw InputError("--agreement-of pools validations already made: give no RESULT_DIR with it");
@@ -134,6 +146,12 @@ void add_validate_command(CLI::App& app) {
       if (a->timestep * 2 > o.settings.physics.contact_time_constant) o.settings.physics.contact_time_constant = 2 * a->timestep;
     }
     if (held->count() > 0) o.settings.physics.held_step_factor = a->held_step_factor;
+    if (noslip->count() > 0) o.settings.physics.noslip_iterations = a->noslip_iterations;
+    if (impratio->count() > 0) o.settings.physics.friction_impedance_ratio = a->impratio;
+    if (min_slab->count() > 0) {
+      o.settings.collision.decomposition.min_slab = a->min_slab;
+      o.settings.collision.decomposition.max_slab = std::max(o.settings.collision.decomposition.max_slab, a->min_slab);
+    }
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
     ProgressBar bar(a->quiet);
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };

@@ -278,6 +278,24 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   EXPECT_EQ(v.at("load"), (nlohmann::json{{"newtons", 0.0}, {"from", "option"}}));
   EXPECT_EQ(v.at("grip_force"), (nlohmann::json{{"newtons", 25.0}, {"from", "option"}}));
   EXPECT_EQ(v.at("settings").at("physics").at("grip_force"), 25.0);
+  // The model's knobs, each into validation.json's settings; a bad value is named.
+  EXPECT_EQ(v.at("settings").at("physics").at("held_step_factor"), 4);
+  EXPECT_EQ(v.at("settings").at("collision").at("min_slab"), 0.25);
+  const auto k = test::run_fingerforge("validate '" + out.string() + "'" + quick +
+                                       " --held-step-factor 1 --noslip-iterations 0 --impratio 10 --min-slab 3");
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  v = validation();
+  EXPECT_EQ(v.at("settings").at("physics").at("held_step_factor"), 1);
+  EXPECT_EQ(v.at("settings").at("physics").at("noslip_iterations"), 0);
+  EXPECT_EQ(v.at("settings").at("physics").at("friction_impedance_ratio"), 10.0);
+  EXPECT_EQ(v.at("settings").at("collision").at("min_slab"), 3.0);
+  EXPECT_EQ(v.at("settings").at("collision").at("max_slab"), 3.0);  // raised to it: no slab thinner
+  const auto bad = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --impratio 0");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("friction_impedance_ratio"), std::string::npos) << bad.err;
+  const auto bad_step = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --held-step-factor 0");
+  EXPECT_EQ(bad_step.exit_code, 2);
+  EXPECT_NE(bad_step.err.find("held_step_factor"), std::string::npos) << bad_step.err;
   // The library: the same without the command line.
   ValidationOptions lib;
   lib.settings.chosen_only = true;
