@@ -1136,6 +1136,25 @@ std::string agreement_text(const json& a) {
     if (least) o << "  " << cell(m.at("least_force"));
     o << "\n";
   }
+  // Q_hold's weight in Q_net (SPEC §11.5): τ-b at w and its paired gain over w = 0.
+  if (a.contains("hold_weight") && a.at("hold_weight").is_array()) {
+    auto gain = [](const json& t) {
+      if (t.is_null() || !t.contains("gain") || t.at("gain").at("tau_b").is_null()) return std::string("—");
+      const json& g = t.at("gain");
+      std::string c = fmt("%+.2f", g.at("tau_b").get<double>());
+      if (!g.at("ci").is_null()) c += " [" + fmt("%+.2f", g.at("ci")[0].get<double>()) + ", " + fmt("%+.2f", g.at("ci")[1].get<double>()) + "]";
+      return c;
+    };
+    o << "  Q_net with Q_hold's weight w (the other four equal), tau-b and its gain over w = 0 (paired bootstrap):\n";
+    for (const json& e : a.at("hold_weight")) {
+      char line[320];
+      std::snprintf(line, sizeof line, "  w = %-4s share held %-23s gain %-23s", fmt("%.1f", e.at("hold").get<double>()).c_str(),
+                    cell(e.at("share_held")).c_str(), gain(e.at("share_held")).c_str());
+      o << line;
+      if (least) o << "  least force " << cell(e.at("least_force")) << " gain " << gain(e.at("least_force"));
+      o << "\n";
+    }
+  }
   const json& f = a.at("f_req_vs_least_force");
   if (f.is_object()) {
     auto v = [&](const char* k, const char* form) { return f.at(k).is_null() ? std::string("—") : fmt(form, f.at(k).get<double>()); };

@@ -412,6 +412,8 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
                                        (dir.path() / "pooled.json").string() + "'");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("agreement over " + std::to_string(2 * q_fc.size()) + " grasps"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("Q_net with Q_hold's weight w"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("  w = 0.5  share held "), std::string::npos) << p.out;
   const nlohmann::json pooled = nlohmann::json::parse(test::read_text(dir.path() / "pooled.json"));
   EXPECT_EQ(pooled.at("grasps").get<std::size_t>(), 2 * q_fc.size());
   EXPECT_EQ(pooled.at("sources").size(), 2u);
