@@ -45,10 +45,10 @@ TEST(Rules, Fnv1a64MatchesTheReferenceVectors) {
 TEST(Rules, QnetIsThePapersWeightedSum) {
   const QualityWeights w;  // 0.25 each
   EXPECT_NEAR(q_net(w, 0.8, 0.4, 1.0, 0.2), 0.6, 1e-15);
-  const QualityWeights w2{0.4, 0.3, 0.2, 0.1};
+  const QualityWeights w2{0.4, 0.3, 0.2, 0.1, std::nullopt};
   EXPECT_NEAR(q_net(w2, 1.0, 0.5, 0.0, 1.0), 0.4 + 0.15 + 0.1, 1e-15);
   // The order of operations the stored results use: ((w·fc + w·com) + w·r) + w·v.
-  const QualityWeights w3{0.1, 0.2, 0.3, 0.4};
+  const QualityWeights w3{0.1, 0.2, 0.3, 0.4, std::nullopt};
   const double fc = 0.7, com = 0.3, r = 0.9, v = 0.11;
   const double expect = ((0.1 * fc + 0.2 * com) + 0.3 * r) + 0.4 * v;
   EXPECT_EQ(q_net(w3, fc, com, r, v), expect);
@@ -64,10 +64,10 @@ TEST(Rules, WeightsAreCheckedOnceNamingTheField) {
     return "";
   };
   EXPECT_EQ(message(QualityWeights{}), "");
-  EXPECT_EQ(message(QualityWeights{0.25 + 4e-10, 0.25, 0.25, 0.25}), "");  // within 1e-9: kept as is
-  EXPECT_NE(message(QualityWeights{0.25 + 2e-9, 0.25, 0.25, 0.25}).find("sum to 1"), std::string::npos);
-  EXPECT_NE(message(QualityWeights{0.5, -0.1, 0.3, 0.3}).find("quality.weights.com"), std::string::npos);
-  EXPECT_NE(message(QualityWeights{std::nan(""), 0.25, 0.25, 0.25}), "");
+  EXPECT_EQ(message(QualityWeights{0.25 + 4e-10, 0.25, 0.25, 0.25, std::nullopt}), "");  // within 1e-9: kept as is
+  EXPECT_NE(message(QualityWeights{0.25 + 2e-9, 0.25, 0.25, 0.25, std::nullopt}).find("sum to 1"), std::string::npos);
+  EXPECT_NE(message(QualityWeights{0.5, -0.1, 0.3, 0.3, std::nullopt}).find("quality.weights.com"), std::string::npos);
+  EXPECT_NE(message(QualityWeights{std::nan(""), 0.25, 0.25, 0.25, std::nullopt}), "");
 }
 
 }  // namespace

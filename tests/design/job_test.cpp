@@ -139,7 +139,7 @@ TEST(Job, HoldWeightDefaultsByMethod) {
   for (double x : {phys.fc, phys.com, phys.r, phys.v}) EXPECT_EQ(x, 0.125);
   EXPECT_EQ(paper.hold, 0.0);
   for (double x : {paper.fc, paper.com, paper.r, paper.v}) EXPECT_EQ(x, 0.25);
-  w = {.fc = 0.4, .com = 0.2, .r = 0.2, .v = 0.2};
+  w = {.fc = 0.4, .com = 0.2, .r = 0.2, .v = 0.2, .hold = std::nullopt};
   const QualityWeights scaled = w.effective(Method::physical);
   EXPECT_DOUBLE_EQ(scaled.fc, 0.2);
   EXPECT_DOUBLE_EQ(scaled.com, 0.1);

@@ -757,7 +757,7 @@ TEST(Robustness, TinyAndHugeBoxesMatchTheClosedFormAndEachOther) {
   std::vector<std::vector<std::vector<PoseOutcome>>> outs;
   for (double s : scales) {
     Job job = scaled_job(base, s);
-    job.quality.weights = {0.5, 0.5, 0, 0};
+    job.quality.weights = {0.5, 0.5, 0, 0, 0.0};
     const TriangleMesh box = test::box_mesh(60 * s, 36 * s, 18 * s, Vec3(7, -3, 2) * s);
     parts.push_back(prepared("box", box, job));
     // 2 m is a plausible size; 1 mm is under the 1.5 mm of issue 13, so it warns (units) and
@@ -800,7 +800,7 @@ TEST(Robustness, TwoMetreBoxWithDefaultSettings) {
   // except the weights: the closed form above, for designs 60 to 400 times smaller than it.
   Job job;
   job.method = Method::paper;  // SPEC §§1–9
-  job.quality.weights = {0.5, 0.5, 0, 0};
+  job.quality.weights = {0.5, 0.5, 0, 0, 0.0};
   const PreparedPart p = prepared("big", test::box_mesh(2000, 1200, 600, Vec3(-1000, 250, 40)), job);
   SearchOptions one;
   one.threads = 1;
@@ -924,7 +924,7 @@ TEST(Robustness, TurningAPartByWholeThetaStepsShiftsItsPoseGrid) {
     job.method = Method::paper;  // SPEC §§1–9
     job.finger.d_f = {5, 9, 15};
     job.finger.contact_tolerance = taus[i % 3];
-    job.quality.weights = {0.5, 0.5, 0, 0};
+    job.quality.weights = {0.5, 0.5, 0, 0, 0.0};
     const double step = job.grasp_space.theta.step;
     const bool convex = i % 2 == 0;
     const double h = uh(rng);
