@@ -128,49 +128,56 @@ std::optional<double> quantile(std::vector<double> v, double p) {
   return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
 }
 
+namespace {
+
+// The percentile bootstrap shared by both intervals: `resamples` draws of n indices with
+// replacement (SplitMix64 from `seed`, one index per pair in order), `stat` of each draw
+// (nullopt: left out), and the (1 ± level)/2 quantiles of what is left.
+template <class Stat>
+std::optional<Interval> percentile_bootstrap(std::uint64_t n, std::uint64_t seed, int resamples, double level,
+                                             Stat stat) {
+  FF_ASSERT(resamples > 0 && level > 0 && level < 1, "a bootstrap of ≥ 1 resample at a level in (0, 1)");
+  SplitMix64 rng(seed);
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(resamples));
+  std::vector<std::size_t> draw(n);
+  for (int r = 0; r < resamples; ++r) {
+    for (std::uint64_t i = 0; i < n; ++i) draw[i] = static_cast<std::size_t>(rng.below(n));
+    if (const std::optional<double> v = stat(draw)) values.push_back(*v);
+  }
+  if (values.empty()) return std::nullopt;
+  const double q = (1 - level) / 2;
+  return Interval{*quantile(values, q), *quantile(values, 1 - q)};
+}
+
+Pairs pick(const Pairs& data, const std::vector<std::size_t>& draw) {
+  Pairs v(draw.size());
+  for (std::size_t i = 0; i < draw.size(); ++i) v[i] = data[draw[i]];
+  return v;
+}
+
+}  // namespace
+
 std::optional<Interval> kendall_bootstrap_interval(const std::vector<double>& x, const std::vector<double>& y,
                                                    std::uint64_t seed, int resamples, double level) {
-  FF_ASSERT(resamples > 0 && level > 0 && level < 1, "a bootstrap of ≥ 1 resample at a level in (0, 1)");
   const Pairs data = zip(x, y);
   if (!tau_b_of(data)) return std::nullopt;
-  const std::uint64_t n = data.size();
-  SplitMix64 rng(seed);
-  std::vector<double> taus;
-  taus.reserve(static_cast<std::size_t>(resamples));
-  Pairs v(n);
-  for (int b = 0; b < resamples; ++b) {
-    for (std::uint64_t i = 0; i < n; ++i) v[i] = data[static_cast<std::size_t>(rng.below(n))];
-    if (const auto t = tau_b_of(v)) taus.push_back(*t);
-  }
-  if (taus.empty()) return std::nullopt;
-  const double a = (1 - level) / 2;
-  return Interval{*quantile(taus, a), *quantile(taus, 1 - a)};
+  return percentile_bootstrap(data.size(), seed, resamples, level,
+                              [&](const std::vector<std::size_t>& d) { return tau_b_of(pick(data, d)); });
 }
 
 std::optional<Interval> kendall_difference_interval(const std::vector<double>& a, const std::vector<double>& b,
                                                     const std::vector<double>& y, std::uint64_t seed, int resamples,
                                                     double level) {
-  FF_ASSERT(resamples > 0 && level > 0 && level < 1, "a bootstrap of ≥ 1 resample at a level in (0, 1)");
   FF_ASSERT(a.size() == b.size(), "the two measures have the same size");
   const Pairs da = zip(a, y), db = zip(b, y);
   if (!tau_b_of(da) || !tau_b_of(db)) return std::nullopt;
-  const std::uint64_t n = da.size();
-  SplitMix64 rng(seed);
-  std::vector<double> diffs;
-  diffs.reserve(static_cast<std::size_t>(resamples));
-  Pairs va(n), vb(n);
-  for (int r = 0; r < resamples; ++r) {
-    for (std::uint64_t i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(rng.below(n));
-      va[i] = da[k];
-      vb[i] = db[k];
-    }
-    const auto ta = tau_b_of(va), tb = tau_b_of(vb);
-    if (ta && tb) diffs.push_back(*ta - *tb);
-  }
-  if (diffs.empty()) return std::nullopt;
-  const double q = (1 - level) / 2;
-  return Interval{*quantile(diffs, q), *quantile(diffs, 1 - q)};
+  return percentile_bootstrap(da.size(), seed, resamples, level,
+                              [&](const std::vector<std::size_t>& d) -> std::optional<double> {
+                                const auto ta = tau_b_of(pick(da, d)), tb = tau_b_of(pick(db, d));
+                                if (!ta || !tb) return std::nullopt;
+                                return *ta - *tb;
+                              });
 }
 
 }  // namespace fingerforge::sim

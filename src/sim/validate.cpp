@@ -123,9 +123,9 @@ json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldS
          {"tips", tips},
          {"plates", plates},
          {"f_req", nullptr}};
-  bool both = false, one = false;
-  for (const TrialContact& c : r.held_contacts) (c.finger == 1 ? one : both) = true;
-  if (!one || !both) return j;  // a finger without a contact: no grasp to hold with
+  bool on1 = false, on2 = false;
+  for (const TrialContact& c : r.held_contacts) (c.finger == 1 ? on1 : on2) = true;
+  if (!on1 || !on2) return j;  // a finger without a contact: no grasp to hold with
   grasp::HoldResult res;
   if (lp.solve(hold_request_of(r, h.mass_g, h.gravity, h.load_n, h.load_point_O), res) == grasp::LpStatus::optimal &&
       std::isfinite(res.f_req)) {
