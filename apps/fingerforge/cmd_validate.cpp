@@ -40,6 +40,7 @@ struct ValidateArgs {
   int noslip_iterations = 0;  // used only when --noslip-iterations is given
   double impratio = 0.0;      // used only when --impratio is given
   double min_slab = 0.0;      // used only when --min-slab is given
+  bool no_tip_slab = false;
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
   bool chosen_only = false;
@@ -92,6 +93,9 @@ void add_validate_command(CLI::App& app) {
   CLI::Option* min_slab = cmd->add_option("--min-slab", a->min_slab,
                                           "collision model: mesh vertex levels closer than this share a slab, mm "
                                           "(default 0.25)");
+  cmd->add_flag("--no-tip-slab", a->no_tip_slab,
+                "collision model: cut the tips' heights at the mesh's vertex levels too, as above them (the model "
+                "before the tips' slab; default: one slab there, the section at the contact plane)");
   cmd->add_option("--slip-limit", a->slip_limit, "largest drift of the part in the hand, mm (default 2)");
   cmd->add_option("--rotation-limit", a->rotation_limit, "largest rotation of the part in the hand, degrees (default 2)");
   cmd->add_flag("--chosen-only", a->chosen_only, "only the chosen grasp of each part");
@@ -148,6 +152,7 @@ void add_validate_command(CLI::App& app) {
     if (held->count() > 0) o.settings.physics.held_step_factor = a->held_step_factor;
     if (noslip->count() > 0) o.settings.physics.noslip_iterations = a->noslip_iterations;
     if (impratio->count() > 0) o.settings.physics.friction_impedance_ratio = a->impratio;
+    if (a->no_tip_slab) o.settings.collision.tip_slab = false;
     if (min_slab->count() > 0) {
       o.settings.collision.decomposition.min_slab = a->min_slab;
       o.settings.collision.decomposition.max_slab = std::max(o.settings.collision.decomposition.max_slab, a->min_slab);

@@ -297,11 +297,18 @@ void DecompositionSettings::validate(const std::string& field) const {
   if (!(dent_tolerance >= 0) || !std::isfinite(dent_tolerance)) fail("dent_tolerance", "expected a length ≥ 0 (mm)");
 }
 
-Decomposition decompose_band(const TriangleMesh& mesh_O, double z_lo, double z_hi, const DecompositionSettings& s) {
+Decomposition decompose_band(const TriangleMesh& mesh_O, double z_lo, double z_hi, const DecompositionSettings& s,
+                             const std::optional<ContactSlab>& contact) {
   s.validate("sim.collision");
   if (!(z_hi > z_lo)) {
     throw InputError("sim collision band: expected z_hi > z_lo, found [" + std::to_string(z_lo) + ", " +
                      std::to_string(z_hi) + "] mm");
+  }
+  if (contact && !(contact->z0 >= z_lo && contact->z1 <= z_hi && contact->z0 < contact->z1 &&
+                   contact->z_section >= contact->z0 && contact->z_section <= contact->z1)) {
+    throw InputError("sim collision band: the tips' slab [" + std::to_string(contact->z0) + ", " +
+                     std::to_string(contact->z1) + "] mm (section at " + std::to_string(contact->z_section) +
+                     ") is not inside the band [" + std::to_string(z_lo) + ", " + std::to_string(z_hi) + "] mm");
   }
   std::vector<double> levels;
   levels.reserve(mesh_O.vertices.size());
@@ -309,15 +316,33 @@ Decomposition decompose_band(const TriangleMesh& mesh_O, double z_lo, double z_h
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
 
+  // The contact slab's bounds are fixed; vertex levels give way to them.
+  std::vector<double> fixed;
+  if (contact) {
+    if (contact->z0 > z_lo) fixed.push_back(contact->z0);
+    if (contact->z1 < z_hi) fixed.push_back(contact->z1);
+  }
+  const auto near_contact = [&](double z) {
+    return contact && z > contact->z0 - s.min_slab && z < contact->z1 + s.min_slab;
+  };
   std::vector<double> bounds{z_lo};
+  std::size_t next_fixed = 0;
   for (double z : levels) {
+    while (next_fixed < fixed.size() && fixed[next_fixed] <= z) bounds.push_back(fixed[next_fixed++]);
+    if (near_contact(z)) continue;
     if (z > bounds.back() + s.min_slab && z < z_hi - s.min_slab) bounds.push_back(z);
   }
+  while (next_fixed < fixed.size()) bounds.push_back(fixed[next_fixed++]);
   bounds.push_back(z_hi);
+  const auto is_contact_slab = [&](double a, double b) {
+    return contact && a >= contact->z0 && b <= contact->z1;
+  };
   std::vector<double> fine{bounds.front()};
   for (std::size_t i = 0; i + 1 < bounds.size(); ++i) {
     const double t = bounds[i + 1] - bounds[i];
-    const int n = std::max(1, static_cast<int>(std::ceil(t / s.max_slab - 1e-9)));
+    const int n = is_contact_slab(bounds[i], bounds[i + 1])
+                      ? 1
+                      : std::max(1, static_cast<int>(std::ceil(t / s.max_slab - 1e-9)));
     for (int k = 1; k < n; ++k) fine.push_back(bounds[i] + t * k / n);
     fine.push_back(bounds[i + 1]);
   }
@@ -328,7 +353,7 @@ Decomposition decompose_band(const TriangleMesh& mesh_O, double z_lo, double z_h
   std::vector<std::vector<Polygon2>> slabs;
   std::vector<double> merged{fine.front()};
   for (std::size_t i = 0; i + 1 < fine.size(); ++i) {
-    double z = 0.5 * (fine[i] + fine[i + 1]);
+    double z = is_contact_slab(fine[i], fine[i + 1]) ? contact->z_section : 0.5 * (fine[i] + fine[i + 1]);
     // Never cut exactly at a vertex level: faces lying in the plane are not in a section.
     const auto it = std::lower_bound(levels.begin(), levels.end(), z - 1e-9);
     if (it != levels.end() && std::abs(*it - z) <= 1e-9) z += 1e-6;

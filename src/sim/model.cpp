@@ -220,7 +220,11 @@ SimPart make_sim_part(std::string name, TriangleMesh mesh_O, double mass_g, doub
   p.bbox_O = bounding_box(mesh_O.vertices);
   p.section = cross_section(mesh_O, z_c);
   const double lo = std::max(p.bbox_O.min.z(), z_c - fingers.tip_height / 2 - collision.band_margin);
-  p.collision = decompose_band(mesh_O, lo, p.bbox_O.max.z(), collision.decomposition);
+  std::optional<ContactSlab> tips;
+  if (collision.tip_slab) {
+    tips = ContactSlab{lo, std::min(p.bbox_O.max.z(), z_c + fingers.tip_height / 2 + collision.band_margin), z_c};
+  }
+  p.collision = decompose_band(mesh_O, lo, p.bbox_O.max.z(), collision.decomposition, tips);
   p.hull_points = support_points(mesh_O.vertices, collision.hull_directions);
   p.mesh_O = std::move(mesh_O);
   return p;

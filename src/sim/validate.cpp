@@ -330,6 +330,7 @@ json settings_json(const ValidationSettings& s) {
             {"max_slabs", c.decomposition.max_slabs},
             {"dent_tolerance", c.decomposition.dent_tolerance},
             {"band_margin", c.band_margin},
+            {"tip_slab", c.tip_slab},
             {"hull_directions", c.hull_directions}}},
           {"samples", s.samples ? json(*s.samples) : json(nullptr)},
           {"chosen_only", s.chosen_only},

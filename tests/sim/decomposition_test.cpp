@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fingerforge/contact/section.hpp"
+#include "fingerforge/core/error.hpp"
 #include "fingerforge/sim/trial.hpp"
 #include "sim/sim_fixtures.hpp"
 
@@ -82,6 +83,55 @@ TEST(SimDecomposition, SlabsFollowTheMeshLevelsAndMergeEqualSections) {
   ASSERT_EQ(d.prisms.size(), 2u);
   EXPECT_NEAR(signed_area(d.prisms[0].polygon), 1200.0, 1e-9);
   EXPECT_NEAR(signed_area(d.prisms[1].polygon), 200.0, 1e-9);
+}
+
+// A 40 × 30 × 20 box whose walls lean in by 1e-3 mm per mm and carry a vertex row every
+// 0.27 mm, as a scanned part's: every cut between two rows is a different section, so without
+// the tips' slab the band [12, 20] is cut at nearly every row. With it, [12, 18] is one slab
+// (no boundary inside), and its pieces are the section at 15 mm exactly (area (40 − 0.03)·
+// (30 − 0.03) = 1199.1009 mm², not the section at the slab's middle, 15.0 mm too here, so the
+// section height is moved to 13).
+TEST(SimDecomposition, TipsSlabIsOneSlabOfTheContactPlanesSectionWhateverTheVertexRows) {
+  const TriangleMesh m = test::layered_box_mesh(40, 30, test::scan_like_levels(20), 1e-3);
+  const Decomposition rows = decompose_band(m, 12.0, 20.0);
+  EXPECT_GE(rows.slab_bounds.size(), 20u) << "slabs at the rows, 0.27 mm apart";
+  const Decomposition d = decompose_band(m, 12.0, 20.0, {}, ContactSlab{12.0, 18.0, 13.0});
+  ASSERT_GE(d.slab_bounds.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.slab_bounds[0], 12.0);
+  EXPECT_DOUBLE_EQ(d.slab_bounds[1], 18.0);
+  for (std::size_t i = 2; i < d.slab_bounds.size(); ++i) {
+    EXPECT_GT(d.slab_bounds[i], 18.0 + DecompositionSettings{}.min_slab) << i;
+  }
+  double area = 0;
+  for (const ConvexPrism& p : d.prisms) {
+    if (p.z0 == 12.0) {
+      EXPECT_DOUBLE_EQ(p.z1, 18.0);
+      area += signed_area(p.polygon);
+    }
+  }
+  const double in = 13.0 * 1e-3;
+  EXPECT_NEAR(area, (40 - 2 * in) * (30 - 2 * in), 1e-6);
+  // A slab outside the band, or its section outside the slab, is refused by name.
+  EXPECT_THROW((void)decompose_band(m, 12.0, 20.0, {}, ContactSlab{11.0, 18.0, 13.0}), InputError);
+  EXPECT_THROW((void)decompose_band(m, 12.0, 20.0, {}, ContactSlab{12.0, 18.0, 19.0}), InputError);
+}
+
+// make_sim_part's tips' slab: from band_margin below the tips' bottom to band_margin above
+// their top, the section at z_c; CollisionSettings::tip_slab false restores the rows.
+TEST(SimDecomposition, SimPartsTipsSlabSpansTheTipsAndTheMargins) {
+  const FingerShape f = with_three_contacts(FingerShape{}, 15.0);
+  const TriangleMesh m = test::layered_box_mesh(40, 30, test::scan_like_levels(20), 1e-3);
+  const SimPart part = test::sim_part_of("rows", m, 100, 0.6, 10.0, f);
+  const double bottom = part.z_c - f.tip_height / 2 - 1.0, top = part.z_c + f.tip_height / 2 + 1.0;
+  ASSERT_GE(part.collision.slab_bounds.size(), 3u);
+  EXPECT_NEAR(part.collision.slab_bounds[0], bottom, 1e-9);
+  EXPECT_NEAR(part.collision.slab_bounds[1], top, 1e-9);
+  CollisionSettings rows;
+  rows.tip_slab = false;
+  const SimPart old = test::sim_part_of("rows", m, 100, 0.6, 10.0, f, rows);
+  int inside = 0;
+  for (double b : old.collision.slab_bounds) inside += b > bottom + 1e-9 && b < top - 1e-9;
+  EXPECT_GE(inside, 10) << "without the tips' slab the rows cut the tips' heights";
 }
 
 TEST(SimDecomposition, SupportPointsKeepTheBoxCorners) {

@@ -216,6 +216,30 @@ TEST(SimTrial, FingersOpenSymmetricallySoTheGripDoesNotPushThePart) {
   EXPECT_LT(r.grip_turn_deg, 0.1);
 }
 
+// A scanned part's walls (a vertex row every 0.27 mm, leaning in by 1e-4 so that no two slabs
+// merge) on the 40 × 30 × 20 box: the tips' slab gives the tips the contact plane's section,
+// so each tip makes one side contact (normal horizontal) and the box holds at 70 N. Cut at the
+// rows (tip_slab false), slab boundaries lay inside the tips' heights: on the YCB wood block
+// their contacts had vertical normals (up to 298 N) and the block was lost in every lift
+// (docs/validation.md "Collision geometry").
+TEST(SimTrial, ScanLikeWallRowsGiveTheTipsOnlySideContacts) {
+  const FingerShape f = fingers_15();
+  const SimPart part = sim_part_of("rows", test::layered_box_mesh(40, 30, test::scan_like_levels(20), 1e-4), 100.0,
+                                   0.6, 15.0, f);
+  TrialSettings ts;
+  ts.cycles = 1;
+  const SimModel model(part, f, PhysicsSettings{});
+  const TrialResult r = timed("scan-like rows, tips' slab", model, {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_TRUE(r.success) << r.failed_phase;
+  EXPECT_LT(r.max.slip_mm, 0.1);
+  EXPECT_EQ(r.tip_contacts, 3);
+  ASSERT_EQ(r.held_contacts.size(), 3u);
+  for (const TrialContact& c : r.held_contacts) {
+    EXPECT_FALSE(c.plate);
+    EXPECT_LT(std::abs(c.n_O.z()), 0.01) << "finger " << c.finger << " at z " << c.p_O.z() << " mm";
+  }
+}
+
 TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {
   const SimPart part = box_part(100, 0.6);
   TrialSettings ts;

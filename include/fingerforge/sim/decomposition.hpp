@@ -9,6 +9,7 @@
 //
 // Frame O (SPEC §1), mm.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,12 +73,25 @@ struct Decomposition {
   std::size_t dropped_slivers = 0;      // pieces too thin for MuJoCo's mesh compiler
 };
 
+// One slab over the heights [z0, z1] that takes the section at z_section, whatever the mesh's
+// vertex levels between: the tips' slab (make_sim_part), so that the tips meet the contact
+// plane's section (SPEC §3's contacts) as one set of prisms, with no slab boundary within the
+// band margin of a tip's flat end.
+struct ContactSlab {
+  double z0 = 0.0, z1 = 0.0;  // mm, O; z0 < z1, inside the band
+  double z_section = 0.0;     // mm, O; in [z0, z1]
+};
+
 // Slab boundaries: z_lo, z_hi and every mesh vertex level between them (levels closer than
 // min_slab merged), slabs thicker than max_slab split evenly. Each slab takes the section
 // at its middle height; neighbouring slabs with the same convex pieces are merged.
-// InputError when the band is empty or yields more than max_slabs slabs.
+// With `contact`: its bounds are slab boundaries, no vertex level inside it (or within
+// min_slab of it) is, and its one slab, never split, takes the section at its z_section.
+// InputError when the band is empty or yields more than max_slabs slabs, or `contact` is not
+// inside the band.
 [[nodiscard]] Decomposition decompose_band(const TriangleMesh& mesh_O, double z_lo, double z_hi,
-                                           const DecompositionSettings& settings = {});
+                                           const DecompositionSettings& settings = {},
+                                           const std::optional<ContactSlab>& contact = std::nullopt);
 
 // The part's hull for the table, thinned: the vertex farthest along each of `directions`
 // directions (a Fibonacci sphere, plus ±x, ±y, ±z), in first-found order. Their hull lies

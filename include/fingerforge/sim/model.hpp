@@ -111,10 +111,15 @@ struct SimPart {
 };
 
 // The band the fingers can touch: from band_margin below the tips' bottom (z_c − tip_height/2)
-// to the part's top, clipped to the part.
+// to the part's top, clipped to the part. With tip_slab, the band's first slab reaches
+// band_margin above the tips' top and is the section at z_c (ContactSlab): the tips meet the
+// contact plane's section whatever the mesh's vertex rows (a scanned part has one every
+// ~0.27 mm, and slab boundaries across the tips made contacts with vertical normals;
+// docs/validation.md "Collision geometry"). false: slabs at the vertex levels there too.
 struct CollisionSettings {
   DecompositionSettings decomposition;
   double band_margin = 1.0;  // mm
+  bool tip_slab = true;
   int hull_directions = 256; // support directions of the part's hull for the table
   void validate(const std::string& field) const;
 };
