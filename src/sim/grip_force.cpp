@@ -103,22 +103,24 @@ ThresholdResult least_true(const ThresholdSearch& s, const std::function<bool(do
 
 GripForceResult least_holding_force(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& base,
                                     const GraspPose& pose, const Vec3& load_point_O, const TrialSettings& trial,
-                                    const ThresholdSearch& search, const std::vector<ThresholdTry>& known) {
+                                    const ThresholdSearch& search, const std::vector<ThresholdTry>& known,
+                                    const std::vector<ThresholdTry>& known_rest) {
   GripForceResult out;
-  const ThresholdResult r = least_true(
-      search,
-      [&](double force) {
-        PhysicsSettings ph = base;
-        ph.grip_force = force;
-        const SimModel model(part, fingers, ph);
-        GripForceTry t{force, run_trial(model, pose, load_point_O, trial)};
-        const bool held = t.result.success;
-        out.tries.push_back(std::move(t));
-        return held;
-      },
-      known);
+  const auto run = [&](double force) -> const TrialResult& {
+    PhysicsSettings ph = base;
+    ph.grip_force = force;
+    const SimModel model(part, fingers, ph);
+    out.tries.push_back({force, run_trial(model, pose, load_point_O, trial)});
+    return out.tries.back().result;
+  };
+  const ThresholdResult r = least_true(search, [&](double force) { return run(force).success; }, known);
   out.least = r.least;
   out.below = r.below;
+  std::vector<ThresholdTry> rest = known_rest;
+  for (const GripForceTry& t : out.tries) rest.push_back({t.force, t.result.at_rest});
+  const ThresholdResult q = least_true(search, [&](double force) { return run(force).at_rest; }, rest);
+  out.rest_least = q.least;
+  out.rest_below = q.below;
   return out;
 }
 

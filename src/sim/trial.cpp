@@ -105,6 +105,15 @@ void TrialSettings::validate(const std::string& field) const {
   }
   require(std::isfinite(lost_factor) && lost_factor >= 1, field + ".lost_factor",
           "expected ≥ 1, found " + std::to_string(lost_factor));
+  require(std::isfinite(rest_window) && rest_window > 0 && rest_window <= load_time, field + ".rest_window",
+          "expected a time > 0 and at most load_time (" + std::to_string(load_time) + " s), found " +
+              std::to_string(rest_window));
+  require(std::isfinite(settle_factor) && settle_factor >= 1, field + ".settle_factor",
+          "expected ≥ 1, found " + std::to_string(settle_factor));
+  require(std::isfinite(rest_slip) && rest_slip >= 0, field + ".rest_slip",
+          "expected a value ≥ 0 (mm), found " + std::to_string(rest_slip));
+  require(std::isfinite(rest_rotation) && rest_rotation >= 0, field + ".rest_rotation",
+          "expected a value ≥ 0 (degrees), found " + std::to_string(rest_rotation));
 }
 
 Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance) {
@@ -425,6 +434,12 @@ class TrialRun {
                                               : static_cast<double>(fine_steps) * fine_step_ +
                                                     static_cast<double>(held_steps) * held_step_;
     r_.success = r_.failed_phase.empty() && !r_.unstable && !r_.lost;
+    r_.at_rest = ts_.load > 0 ? load_ended_ && !r_.unstable && !r_.lost &&
+                                    r_.rest_motion.slip_mm <= ts_.rest_slip &&
+                                    r_.rest_motion.rotation_deg <= ts_.rest_rotation &&
+                                    r_.load.slip_mm <= ts_.settle_factor * ts_.slip_limit &&
+                                    r_.load.rotation_deg <= ts_.settle_factor * ts_.rotation_limit
+                              : r_.success;
     return r_;
   }
 
@@ -462,6 +477,7 @@ class TrialRun {
     pruner_->update(d);
     mj_step(m_, d);
     ++r_.steps;
+    if (phase.load) track_rest(k, n);
     if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_CONTACTFULL].number > 0 ||
         d->warning[mjWARN_CNSTRFULL].number > 0) {
       r_.unstable = true;
@@ -485,6 +501,20 @@ class TrialRun {
     for (int i = 0; i < 3; ++i) {
       d->xfrc_applied[6 * b + i] = force[i];
       d->xfrc_applied[6 * b + 3 + i] = torque[i];
+    }
+  }
+
+  // The load's last rest_window: the pose in the hand where it begins, the motion from there at
+  // its end (TrialResult::rest_motion).
+  void track_rest(long k, long n) {
+    const long window = std::max(1L, std::lround(ts_.rest_window / m_->opt.timestep));
+    if (k + 1 == std::max(1L, n - window)) relative(R_rest_, p_rest_);
+    if (k + 1 == n) {
+      Mat3 R;
+      Vec3 p;
+      relative(R, p);
+      r_.rest_motion = {(p - p_rest_).norm() / kM, rotation_angle_deg(R_rest_.transpose() * R)};
+      load_ended_ = true;
     }
   }
 
@@ -609,6 +639,9 @@ class TrialRun {
   bool first_reference_ = true;
   Mat3 R_ref_ = Mat3::Identity(), R_before_grip_ = Mat3::Identity();
   Vec3 p_ref_ = Vec3::Zero(), p_before_grip_ = Vec3::Zero();
+  Mat3 R_rest_ = Mat3::Identity();  // the pose in the hand where the load's last rest_window began
+  Vec3 p_rest_ = Vec3::Zero();
+  bool load_ended_ = false;
   double slip_lost_ = 0.0, rot_lost_ = 0.0;
   double fine_step_ = 0.0, held_step_ = 0.0;  // s: the closes and releases', the held phases'
 };

@@ -145,6 +145,8 @@ json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& l
           {"rotation_deg", r.max.rotation_deg},
           {"cycles", cycles},
           {"load", {{"slip_mm", r.load.slip_mm}, {"rotation_deg", r.load.rotation_deg}}},
+          {"at_rest", r.at_rest},
+          {"rest_motion", {{"slip_mm", r.rest_motion.slip_mm}, {"rotation_deg", r.rest_motion.rotation_deg}}},
           {"tip_contacts", r.tip_contacts},
           {"apex_s", {r.apex_s[0], r.apex_s[1]}},
           {"grip_shift_mm", r.grip_shift_mm},
@@ -323,6 +325,10 @@ json settings_json(const ValidationSettings& s) {
             {"load_ramp", t.load_ramp},
             {"slip_limit", t.slip_limit},
             {"rotation_limit", t.rotation_limit},
+            {"rest_window", t.rest_window},
+            {"rest_slip", t.rest_slip},
+            {"rest_rotation", t.rest_rotation},
+            {"settle_factor", t.settle_factor},
             {"lost_factor", t.lost_factor}}},
           {"collision",
            {{"max_slab", c.decomposition.max_slab},
@@ -688,7 +694,8 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
           // Start from the hold LP's answer when it has one (SPEC §11.3).
           if (std::isfinite(g.measures.f_req) && g.measures.f_req > 0) search.start = g.measures.f_req;
           g.grip_force = least_holding_force(*sim_parts[j], fingers, vs.physics, g.pose, g.load_point.p_O, vs.trial,
-                                             search, {{vs.physics.grip_force, g.nominal.success}});
+                                             search, {{vs.physics.grip_force, g.nominal.success}},
+                                             {{vs.physics.grip_force, g.nominal.at_rest}});
           search_seconds[i] = seconds_since(t0);
           const std::size_t n = ++done;
           if (options.progress) options.progress(n, total);
@@ -820,6 +827,7 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
     }
     gj["perturbed"] = pert;
     gj["least_holding_force"] = g.grip_force && g.grip_force->least ? json(*g.grip_force->least) : json(nullptr);
+    gj["least_resting_force"] = g.grip_force && g.grip_force->rest_least ? json(*g.grip_force->rest_least) : json(nullptr);
     if (g.grip_force) {
       json tries = json::array();
       for (const GripForceTry& t : g.grip_force->tries) {
@@ -828,11 +836,16 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
                          {"failed_phase", t.result.failed_phase.empty() ? json(nullptr) : json(t.result.failed_phase)},
                          {"slip_mm", t.result.max.slip_mm},
                          {"rotation_deg", t.result.max.rotation_deg},
+                         {"at_rest", t.result.at_rest},
+                         {"rest_motion", {{"slip_mm", t.result.rest_motion.slip_mm},
+                                          {"rotation_deg", t.result.rest_motion.rotation_deg}}},
                          {"tip_contacts", t.result.tip_contacts},
                          {"held_contacts", held_contacts_json(t.result, hc, *lp)}});
       }
       gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
                                  {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
+                                 {"rest_least", gj["least_resting_force"]},
+                                 {"rest_below", g.grip_force->rest_below ? json(*g.grip_force->rest_below) : json(nullptr)},
                                  {"tries", tries}};
     } else {
       gj["grip_force_search"] = nullptr;
@@ -935,6 +948,9 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
       a.share_held = number(g, "sim_score", gw);
       a.searched = g.contains("grip_force_search") && !g["grip_force_search"].is_null();
       if (a.searched && g["least_holding_force"].is_number()) a.least = g["least_holding_force"].get<double>();
+      if (a.searched && g.contains("least_resting_force") && g["least_resting_force"].is_number()) {
+        a.least_rest = g["least_resting_force"].get<double>();
+      }
       a.censored = censored;
       out.push_back(std::move(a));
     }
@@ -968,13 +984,14 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     measures.push_back(e);
   }
   // The least force against an analytic force (F_req or the LP with the simulator's contacts).
-  auto against = [&](double AgreementGrasp::*analytic) -> json {
+  auto against = [&](double AgreementGrasp::*analytic,
+                     std::optional<double> AgreementGrasp::*simulated = &AgreementGrasp::least) -> json {
     std::vector<double> f, l, ratio;
     for (const AgreementGrasp& g : gs) {
       const double a = g.*analytic;
-      if (!std::isfinite(a) || !(a > 0) || !g.least) continue;
+      if (!std::isfinite(a) || !(a > 0) || !(g.*simulated)) continue;
       f.push_back(a);
-      l.push_back(*g.least);
+      l.push_back(*(g.*simulated));
       ratio.push_back(l.back() / f.back());
     }
     auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
@@ -1013,6 +1030,7 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
   if (searched) {
     fr = against(&AgreementGrasp::f_req);
     fr["sim_model"] = against(&AgreementGrasp::f_req_sim_model);
+    fr["rest"] = against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest);
   }
   return {{"grasps", gs.size()},
           {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
@@ -1171,6 +1189,14 @@ std::string agreement_text(const json& a) {
         << w("median_ratio", "%.3f") << " (10th-90th percentile " << w("ratio_p10", "%.3f") << "-" << w("ratio_p90", "%.3f")
         << ")\n";
     }
+    if (f.contains("rest") && f.at("rest").at("n").get<std::size_t>() > 0) {
+      const json& r = f.at("rest");
+      auto w = [&](const char* k, const char* form) { return r.at(k).is_null() ? std::string("—") : fmt(form, r.at(k).get<double>()); };
+      o << "  least resting force (the part comes to rest under the load, past the limits or not) against F_req over "
+        << r.at("n").get<std::size_t>() << " grasps: Pearson " << w("pearson", "%.3f") << ", median ratio "
+        << w("median_ratio", "%.3f") << " (10th-90th percentile " << w("ratio_p10", "%.3f") << "-" << w("ratio_p90", "%.3f")
+        << ")\n";
+    }
   }
   return o.str();
 }
@@ -1203,7 +1229,8 @@ std::string validation_summary_text(const ValidationResult& r) {
       }
       if (g.grip_force) {
         o << "; least holding force "
-          << (g.grip_force->least ? fmt("%g N", *g.grip_force->least) : "none up to the search's max") << " (F_req "
+          << (g.grip_force->least ? fmt("%g N", *g.grip_force->least) : "none up to the search's max") << ", at rest from "
+          << (g.grip_force->rest_least ? fmt("%g N", *g.grip_force->rest_least) : "none") << " (F_req "
           << (std::isfinite(g.measures.f_req) ? fmt("%.1f N", g.measures.f_req) : std::string("none")) << ")";
       }
       if (!g.same_as.empty()) {

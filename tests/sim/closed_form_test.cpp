@@ -165,8 +165,9 @@ TEST(SimClosedForm, ThreeContactsTurnWhereTheLoadsMomentExceedsTheFrictionMoment
       const TrialResult r = c.run(force, torsion);
       EXPECT_EQ(r.tip_contacts, 3) << force << " N";
       apex = r.apex_s;
-      std::printf("  torsion %.2f mm, grip %.3f N: %s (load %.3f mm, %.3f deg)\n", torsion, force,
-                  r.success ? "holds" : "turns", r.load.slip_mm, r.load.rotation_deg);
+      std::printf("  torsion %.2f mm, grip %.3f N: %s (load %.3f mm, %.3f deg; last %.2f s %.4f deg)\n", torsion, force,
+                  r.success ? "holds" : "turns", r.load.slip_mm, r.load.rotation_deg, c.trial().rest_window,
+                  r.rest_motion.rotation_deg);
       return r.success;
     });
     const double ratio = b.mid() / expected;
@@ -179,6 +180,23 @@ TEST(SimClosedForm, ThreeContactsTurnWhereTheLoadsMomentExceedsTheFrictionMoment
     RecordProperty(torsion > 0 ? "turn_threshold_torsion_N" : "turn_threshold_point_N", fmt("%.3f", b.mid()));
     RecordProperty(torsion > 0 ? "turn_closed_form_torsion_N" : "turn_closed_form_point_N", fmt("%.3f", expected));
     EXPECT_NEAR(ratio, 1.0, 0.10) << msg;
+
+    // The least force at which the plate comes to rest (TrialResult::at_rest): just above the
+    // friction limit the plate still turns ~1.4° in the load's last 0.5 s, inside the 2° of the
+    // success criterion over this short load but not at rest, so this threshold lies above the
+    // one of success, by MuJoCo's creep near the cone's limit.
+    const Bracket rest = bisect(0.5 * expected, 2 * expected, 7, [&](double force) {
+      const TrialResult r = c.run(force, torsion);
+      if (r.at_rest) EXPECT_TRUE(r.success) << force << " N: at rest but not held";
+      return r.at_rest;
+    });
+    const std::string rest_msg = "torsion " + fmt("%.2f", torsion) + " mm: resting threshold " + fmt("%.2f", rest.lo) +
+                                 "–" + fmt("%.2f", rest.hi) + " N against the hand formula's " + fmt("%.2f", expected) +
+                                 " N: ratio " + fmt("%.3f", rest.mid() / expected);
+    std::printf("%s\n", rest_msg.c_str());
+    RecordProperty(torsion > 0 ? "rest_threshold_torsion_N" : "rest_threshold_point_N", fmt("%.3f", rest.mid()));
+    EXPECT_GE(rest.mid(), b.lo) << rest_msg;
+    EXPECT_NEAR(rest.mid() / expected, 1.0, 0.25) << rest_msg;
 
     // The hold LP on the contacts the trial made.
     const double z = c.part.z_c, h = c.f.d_f / 2;

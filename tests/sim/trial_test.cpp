@@ -89,6 +89,31 @@ TEST(SimTrial, BoxSquareGraspHolds) {
   EXPECT_GT(r.simulated_s, 20.0);
 }
 
+// A trial past its limits is still at rest when the part stops moving: the box held square (it
+// moves micrometres) against limits of 1e-4 mm and 1e-4° fails them, but over the load's last
+// 0.5 s it moves less than rest_slip and rest_rotation. The slippery box below is not at rest.
+TEST(SimTrial, APartPastTheLimitsThatStopsMovingIsAtRest) {
+  const SimPart part = box_part(100, 0.6);
+  const SimModel model(part, fingers_15(), PhysicsSettings{});  // 70 N
+  TrialSettings ts;
+  ts.cycles = 1;
+  const TrialResult loose = timed("box, default limits", model, {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_TRUE(loose.success) << loose.failed_phase;
+  EXPECT_TRUE(loose.at_rest);
+  ts.slip_limit = 1e-4;
+  ts.rotation_limit = 1e-4;
+  ts.lost_factor = 1e6;    // never stopped
+  ts.settle_factor = 1e6;  // nor too far settled
+  const TrialResult r = timed("box, 1e-4 limits", model, {0.0, 0.0}, Vec3(20, 15, 10), ts);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.at_rest) << "rest motion " << r.rest_motion.slip_mm << " mm, " << r.rest_motion.rotation_deg << " deg";
+  EXPECT_LE(r.rest_motion.slip_mm, ts.rest_slip);
+  EXPECT_LE(r.rest_motion.rotation_deg, ts.rest_rotation);
+  // Bit for bit the same physics: the limits only judge it.
+  EXPECT_EQ(r.rest_motion.slip_mm, loose.rest_motion.slip_mm);
+  EXPECT_EQ(r.max.slip_mm, loose.max.slip_mm);
+}
+
 // 200 g, µ = 0.02: the friction the grip can give, µ·(20 N + 2 × 10 N) = 0.8 N, is less than
 // the weight, 1.96 N, so the box slides down as soon as the hand lifts.
 TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
@@ -102,6 +127,7 @@ TEST(SimTrial, BoxWithTooLittleFrictionSlips) {
   EXPECT_EQ(r.failed_phase, "cycle 1 lift");
   EXPECT_GT(r.max.slip_mm, ts.slip_limit);
   EXPECT_EQ(r.tip_contacts, 3);  // it was gripped, and slipped
+  EXPECT_FALSE(r.at_rest);
 
   // The same box at µ = 0.1 (4 N of friction) holds it: the slip above is the friction's doing.
   const SimModel grippy(box_part(200, 0.1), fingers_15(), at_20_newtons());
@@ -351,6 +377,14 @@ TEST(SimTrial, SettingsAreCheckedAndNamed) {
   TrialSettings ts;
   ts.slip_limit = 0;
   EXPECT_THROW(ts.validate("sim.trial"), InputError);
+  TrialSettings rest;
+  rest.rest_window = rest.load_time + 0.1;  // the window must lie inside the load
+  try {
+    rest.validate("sim.trial");
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.trial.rest_window"), std::string::npos) << e.what();
+  }
   PhysicsSettings ph;
   ph.contact_time_constant = ph.timestep;  // MuJoCo would silently stiffen it
   try {

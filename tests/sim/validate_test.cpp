@@ -371,7 +371,18 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
       tried = tried || t.at("force").get<double>() == l || l == 70.0;
     }
     EXPECT_TRUE(tried);
-    EXPECT_LE(s.at("tries").size(), 8u) << "the bracket starts at F_req";
+    // The least resting force: the same bracket on at_rest over the same tries (and more).
+    ASSERT_TRUE(g.at("least_resting_force").is_number()) << g.dump();
+    const double rest = g.at("least_resting_force").get<double>();
+    EXPECT_EQ(rest, s.at("rest_least").get<double>());
+    for (const nlohmann::json& t : s.at("tries")) {
+      EXPECT_EQ(t.at("at_rest").get<bool>(), t.at("force").get<double>() >= rest) << t.dump();
+      if (t.at("at_rest").get<bool>()) {
+        EXPECT_LE(t.at("rest_motion").at("slip_mm").get<double>(), 0.1);
+        EXPECT_LE(t.at("rest_motion").at("rotation_deg").get<double>(), 0.1);
+      }
+    }
+    EXPECT_LE(s.at("tries").size(), 10u) << "the brackets start at F_req";
     q_fc.push_back(static_cast<double>(round9(m.at("q_fc").get<double>())));
     held.push_back(static_cast<double>(round9(g.at("sim_score").get<double>())));
     least.push_back(-l);
@@ -387,6 +398,7 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_NEAR(fc.at("least_force").at("tau_b").get<double>(), *t, 1e-12);
   }
   EXPECT_TRUE(a.at("f_req_vs_least_force").is_object());
+  EXPECT_EQ(a.at("f_req_vs_least_force").at("rest").at("n").get<std::size_t>(), q_fc.size());
   // The hold-weight sweep: w = 0, 0.1, …, 1 of Q_net with the four equal. At 1 it is Q_hold's
   // ranking; at 0 it gains nothing over itself; each gain is its τ-b less w = 0's.
   const nlohmann::json& sweep = a.at("hold_weight");

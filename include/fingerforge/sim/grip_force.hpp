@@ -63,6 +63,11 @@ struct GripForceTry {
 struct GripForceResult {
   std::optional<double> least;   // N: the least force that held (nullopt: not even at max)
   std::optional<double> below;   // N: the largest force that did not hold (nullopt: min held)
+  // The same for the part coming to rest under the load (TrialResult::at_rest), past the
+  // trial's slip and rotation limits or not: the simulated counterpart of F_req's static
+  // equilibrium. Searched after `least`, from the same start, reusing every try.
+  std::optional<double> rest_least;
+  std::optional<double> rest_below;
   std::vector<GripForceTry> tries;  // in the order tried
 };
 
@@ -71,11 +76,12 @@ struct GripForceResult {
 // grip_force is replaced; a finger_damping set there stays fixed, else the damping follows
 // each force at base.closing_speed). Holding is taken to be monotone in the force. `known`:
 // trials already run on this grasp with these settings at other forces (force, held), e.g. the
-// validation's nominal trial. Deterministic.
+// validation's nominal trial, and `known_rest` the same for at_rest. Deterministic.
 [[nodiscard]] GripForceResult least_holding_force(const SimPart& part, const FingerShape& fingers,
                                                   const PhysicsSettings& base, const GraspPose& pose,
                                                   const Vec3& load_point_O, const TrialSettings& trial,
                                                   const ThresholdSearch& search = {},
-                                                  const std::vector<ThresholdTry>& known = {});
+                                                  const std::vector<ThresholdTry>& known = {},
+                                                  const std::vector<ThresholdTry>& known_rest = {});
 
 }  // namespace fingerforge::sim

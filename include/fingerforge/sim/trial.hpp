@@ -31,6 +31,15 @@ struct TrialSettings {
   double slip_limit = 2.0;          // mm: largest drift of the part's COM in the hand frame
   double rotation_limit = 2.0;      // degrees: largest rotation of the part in the hand frame
   double lost_factor = 10.0;        // a trial stops once a drift exceeds this × its limit
+  // Whether the part came to rest under the load (TrialResult::at_rest): over the load's last
+  // rest_window seconds it moved in the hand by at most rest_slip and turned by at most
+  // rest_rotation. The hold LP's F_req is the least force at which the part *can* be in static
+  // equilibrium; a part that turns 3° as the load comes on and is then held is at rest, though
+  // past the 2° of rotation_limit (docs/validation.md "Least holding force").
+  double rest_window = 0.5;         // s, at most load_time
+  double rest_slip = 0.1;           // mm
+  double rest_rotation = 0.1;       // degrees
+  double settle_factor = 5.0;       // and the load's drift within this × slip_limit and rotation_limit
   void validate(const std::string& field) const;
 };
 
@@ -58,6 +67,13 @@ struct TrialResult {
   Drift max;                     // over every held phase
   std::vector<Drift> cycles;     // per pick-and-place cycle (lift, carry, place)
   Drift load;                    // the load sequence (lift, load)
+  // The part's motion in the hand over the load's last rest_window (from the pose then to the
+  // pose at the end), and whether it came to rest: the load ran to its end, the part not lost
+  // and the trial stable, and that motion within rest_slip and rest_rotation. Without a load
+  // phase (load 0) at_rest is success. A part that turned past settle_factor × the limits
+  // before it stopped is not at rest: it has settled into another grasp.
+  Drift rest_motion;
+  bool at_rest = false;
   int tip_contacts = 0;          // finger–part contacts when the first grip settled
   std::array<double, 2> apex_s{};  // then: each finger's apex along x_g in the part's frame O (mm),
                                    // to compare with the planned s_1 and max(s_2, s_3)

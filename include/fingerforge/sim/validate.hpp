@@ -170,6 +170,7 @@ struct AgreementGrasp {
   double share_held = 0.0;          // of the k + 1 trials (sim_score)
   bool searched = false;            // validate --find-grip-force ran on it
   std::optional<double> least;      // N, the least holding force (nullopt: none up to the search's max)
+  std::optional<double> least_rest; // N, the least resting force (nullopt: none, or not in the file)
   double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
   double f_req = 0.0;               // N, +∞ when no force holds
   double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
@@ -180,7 +181,8 @@ struct AgreementGrasp {
 [[nodiscard]] std::vector<AgreementGrasp> agreement_grasps(const nlohmann::json& validation, const std::string& where);
 // validation.json's "agreement" block over `grasps` (docs/validation.md): Kendall's τ-b of each
 // measure against the share held and (when every grasp was searched) the least holding force,
-// each with a seeded percentile bootstrap 95 % interval; F_req against the least force; and
+// each with a seeded percentile bootstrap 95 % interval; F_req against the least force (and,
+// "rest", against the least force at which the part comes to rest); and
 // "hold_weight": the same τ-b for Q_net with weights ((1 − w)/4 × 4, hold w), w = 0, 0.1, …, 1
 // (SPEC §11.5: how much weight Q_hold should carry).
 [[nodiscard]] nlohmann::json agreement_json(const std::vector<AgreementGrasp>& grasps, int resamples, std::uint64_t seed);
