@@ -40,17 +40,23 @@ ThresholdResult least_true(const ThresholdSearch& s, const std::function<bool(do
   ThresholdResult out;
   std::map<double, bool> seen;
   for (const ThresholdTry& k : known) seen.emplace(k.x, k.value);
-  // lo: the largest x known false; hi: the least known true (within [min, max]).
+  // hi: the least x known true; lo: the largest known false below it (within [min, max]). A
+  // false above hi (the predicate not monotone there) is left out, so that lo < hi always.
   std::optional<double> lo, hi;
-  auto note = [&](double x, bool v) {
-    if (x < s.min || x > s.max) return;
-    if (v) {
-      if (!hi || x < *hi) hi = x;
-    } else if (!lo || x > *lo) {
-      lo = x;
+  auto note = [&](double, bool) {
+    lo.reset();
+    hi.reset();
+    for (const auto& [x, v] : seen) {
+      if (x >= s.min && x <= s.max && v) {
+        hi = x;
+        break;  // seen is ordered by x
+      }
+    }
+    for (const auto& [x, v] : seen) {
+      if (x >= s.min && x <= s.max && !v && (!hi || x < *hi)) lo = x;
     }
   };
-  for (const auto& [x, v] : seen) note(x, v);
+  note(0, false);
   auto eval = [&](double x) {
     const auto it = seen.find(x);
     if (it != seen.end()) return it->second;

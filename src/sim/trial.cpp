@@ -514,6 +514,7 @@ class TrialRun {
       Vec3 p;
       relative(R, p);
       r_.rest_motion = {(p - p_rest_).norm() / kM, rotation_angle_deg(R_rest_.transpose() * R)};
+      r_.rest_contacts = contacts_now("load end");
       load_ended_ = true;
     }
   }
@@ -545,11 +546,19 @@ class TrialRun {
 
   // The finger–part contacts now, in frame O, with x_g and up (TrialResult::held_contacts).
   void record_contacts(const std::string& at) {
+    ContactSet s = contacts_now(at);
+    r_.held_contacts = std::move(s.contacts);
+    r_.held_contacts_at = std::move(s.at);
+    r_.x_g_O = s.x_g_O;
+    r_.up_O = s.up_O;
+  }
+
+  ContactSet contacts_now(const std::string& at) const {
+    ContactSet s;
     Mat3 R_WP;
     Vec3 p_WP;
     part_pose_W(R_WP, p_WP);
-    r_.held_contacts.clear();
-    r_.held_contacts_at = at;
+    s.at = at;
     for_finger_part_contacts([&](const mjContact& con, bool plate) {
       TrialContact c;
       const Vec3 pos_W(con.pos[0], con.pos[1], con.pos[2]);
@@ -563,11 +572,12 @@ class TrialRun {
       c.mu = con.friction[0];
       c.torsion = con.dim >= 4 ? con.friction[2] / kM : 0.0;  // MuJoCo expands [slide, spin, roll] to [slide, slide, spin, roll, roll]
       c.depth_mm = -con.dist / kM;
-      r_.held_contacts.push_back(c);
+      s.contacts.push_back(c);
     });
     const Mat3 R_WH = mat_of(d_->xmat + 9 * im_.hand_body);
-    r_.x_g_O = R_WP.transpose() * R_WH.col(0);
-    r_.up_O = R_WP.transpose() * Vec3::UnitZ();
+    s.x_g_O = R_WP.transpose() * R_WH.col(0);
+    s.up_O = R_WP.transpose() * Vec3::UnitZ();
+    return s;
   }
 
   // The grip has settled: drift is measured from here. The first time, what the grip did.
@@ -650,9 +660,15 @@ class TrialRun {
 
 grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity, double load_n,
                                    const Vec3& load_point_O, int cone_edges) {
+  return hold_request_of(ContactSet{trial.held_contacts, trial.held_contacts_at, trial.x_g_O, trial.up_O}, mass_g,
+                         gravity, load_n, load_point_O, cone_edges);
+}
+
+grasp::HoldRequest hold_request_of(const ContactSet& set, double mass_g, double gravity, double load_n,
+                                   const Vec3& load_point_O, int cone_edges) {
   grasp::HoldRequest req;
   bool on[2] = {false, false};
-  for (const TrialContact& c : trial.held_contacts) {
+  for (const TrialContact& c : set.contacts) {
     grasp::HoldContact h;
     h.contact.p_O = c.p_O;
     h.contact.n_O = c.n_O;
@@ -664,14 +680,14 @@ grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, doub
   }
   if (!on[0] || !on[1]) {
     throw InputError(std::string("sim: the trial made no contact with finger ") + (on[0] ? "2" : "1") +
-                     (trial.held_contacts_at.empty() ? "" : " at '" + trial.held_contacts_at + "'") +
+                     (set.at.empty() ? "" : " at '" + set.at + "'") +
                      ": the hold LP needs both jaws");
   }
   // The LP's jaws push equally along x_g, so it holds no net force along x_g: x_g is taken
   // level (square to up), as the hand holds it. The hand's tilt in a trial is ~1e-6 rad, but a
   // weight with even 1e-5 N along x_g would make the LP infeasible against flat jaws.
-  const Vec3 up = trial.up_O.normalized();
-  req.x_g = (trial.x_g_O - trial.x_g_O.dot(up) * up).normalized();
+  const Vec3 up = set.up_O.normalized();
+  req.x_g = (set.x_g_O - set.x_g_O.dot(up) * up).normalized();
   req.cone_edges = cone_edges;
   const Vec3 down = -up;
   req.external.force = (mass_g * 1e-3 * gravity + load_n) * down;

@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -116,22 +117,31 @@ struct HoldContext {
   Vec3 load_point_O = Vec3::Zero();
 };
 
-json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
+json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver& lp) {
   int tips = 0, plates = 0;
-  for (const TrialContact& c : r.held_contacts) ++(c.plate ? plates : tips);
-  json j{{"at", r.held_contacts_at.empty() ? json(nullptr) : json(r.held_contacts_at)},
+  std::array<int, 2> per_finger{};
+  for (const TrialContact& c : s.contacts) {
+    ++(c.plate ? plates : tips);
+    if (!c.plate) ++per_finger[static_cast<std::size_t>(c.finger - 1)];
+  }
+  json j{{"at", s.at.empty() ? json(nullptr) : json(s.at)},
          {"tips", tips},
+         {"tips_per_finger", {per_finger[0], per_finger[1]}},
          {"plates", plates},
          {"f_req", nullptr}};
   bool on1 = false, on2 = false;
-  for (const TrialContact& c : r.held_contacts) (c.finger == 1 ? on1 : on2) = true;
+  for (const TrialContact& c : s.contacts) (c.finger == 1 ? on1 : on2) = true;
   if (!on1 || !on2) return j;  // a finger without a contact: no grasp to hold with
   grasp::HoldResult res;
-  if (lp.solve(hold_request_of(r, h.mass_g, h.gravity, h.load_n, h.load_point_O), res) == grasp::LpStatus::optimal &&
+  if (lp.solve(hold_request_of(s, h.mass_g, h.gravity, h.load_n, h.load_point_O), res) == grasp::LpStatus::optimal &&
       std::isfinite(res.f_req)) {
     j["f_req"] = res.f_req;
   }
   return j;
+}
+
+json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
+  return contacts_json(ContactSet{r.held_contacts, r.held_contacts_at, r.x_g_O, r.up_O}, h, lp);
 }
 
 json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
@@ -154,6 +164,7 @@ json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& l
           {"plate_contact", r.plate_contact},
           {"penetration_mm", r.penetration_mm},
           {"held_contacts", held_contacts_json(r, h, lp)},
+          {"rest_contacts", contacts_json(r.rest_contacts, h, lp)},
           {"simulated_s", r.simulated_s}};
 }
 
@@ -840,7 +851,8 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
                          {"rest_motion", {{"slip_mm", t.result.rest_motion.slip_mm},
                                           {"rotation_deg", t.result.rest_motion.rotation_deg}}},
                          {"tip_contacts", t.result.tip_contacts},
-                         {"held_contacts", held_contacts_json(t.result, hc, *lp)}});
+                         {"held_contacts", held_contacts_json(t.result, hc, *lp)},
+                         {"rest_contacts", contacts_json(t.result.rest_contacts, hc, *lp)}});
       }
       gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
                                  {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
@@ -1176,26 +1188,21 @@ std::string agreement_text(const json& a) {
   }
   const json& f = a.at("f_req_vs_least_force");
   if (f.is_object()) {
-    auto v = [&](const char* k, const char* form) { return f.at(k).is_null() ? std::string("—") : fmt(form, f.at(k).get<double>()); };
+    // One figure: "over N grasps…: Pearson, median ratio (10th-90th percentile)".
+    auto figure = [](const json& x) {
+      auto v = [&](const char* k, const char* form) { return x.at(k).is_null() ? std::string("—") : fmt(form, x.at(k).get<double>()); };
+      return "Pearson " + v("pearson", "%.3f") + ", median ratio " + v("median_ratio", "%.3f") + " (10th-90th percentile " +
+             v("ratio_p10", "%.3f") + "-" + v("ratio_p90", "%.3f") + ")";
+    };
     o << "  least holding force against F_req over " << f.at("n").get<std::size_t>() << " grasps ("
-      << f.at("left_out").get<std::size_t>() << " left out: no F_req or no holding force): Pearson " << v("pearson", "%.3f")
-      << ", median ratio " << v("median_ratio", "%.3f") << " (10th-90th percentile " << v("ratio_p10", "%.3f") << "-"
-      << v("ratio_p90", "%.3f") << ")\n";
+      << f.at("left_out").get<std::size_t>() << " left out: no F_req or no holding force): " << figure(f) << "\n";
     if (f.contains("sim_model")) {
-      const json& sm = f.at("sim_model");
-      auto w = [&](const char* k, const char* form) { return sm.at(k).is_null() ? std::string("—") : fmt(form, sm.at(k).get<double>()); };
       o << "  … against the hold LP with the simulator's contact model (tip torsion, 64 cone edges) over "
-        << sm.at("n").get<std::size_t>() << " grasps: Pearson " << w("pearson", "%.3f") << ", median ratio "
-        << w("median_ratio", "%.3f") << " (10th-90th percentile " << w("ratio_p10", "%.3f") << "-" << w("ratio_p90", "%.3f")
-        << ")\n";
+        << f.at("sim_model").at("n").get<std::size_t>() << " grasps: " << figure(f.at("sim_model")) << "\n";
     }
     if (f.contains("rest") && f.at("rest").at("n").get<std::size_t>() > 0) {
-      const json& r = f.at("rest");
-      auto w = [&](const char* k, const char* form) { return r.at(k).is_null() ? std::string("—") : fmt(form, r.at(k).get<double>()); };
       o << "  least resting force (the part comes to rest under the load, past the limits or not) against F_req over "
-        << r.at("n").get<std::size_t>() << " grasps: Pearson " << w("pearson", "%.3f") << ", median ratio "
-        << w("median_ratio", "%.3f") << " (10th-90th percentile " << w("ratio_p10", "%.3f") << "-" << w("ratio_p90", "%.3f")
-        << ")\n";
+        << f.at("rest").at("n").get<std::size_t>() << " grasps: " << figure(f.at("rest")) << "\n";
     }
   }
   return o.str();

@@ -63,6 +63,17 @@ TEST(SimGripForce, AGoodGuessSavesTrialsAndKnownValuesAreNotTriedAgain) {
   EXPECT_EQ(*c.least, 24.0);
   for (const ThresholdTry& k : c.tries) EXPECT_NE(k.x, 70.0);
   for (const ThresholdTry& k : c.tries) EXPECT_NE(k.x, 140.0);
+  // Known points that are not monotone (held at 70 and 140 N, not at 85 and 104: a skew plate's
+  // resting verdicts over five cycles): the bracket is below the least known hold, never one with
+  // its false end above its true end (which returned 70 unsearched).
+  ThresholdSearch from_guess;
+  from_guess.start = 19.0;
+  const ThresholdResult d =
+      least_true(from_guess, pred, {{70.0, true}, {85.0, false}, {104.0, false}, {140.0, true}});
+  ASSERT_TRUE(d.least);
+  EXPECT_EQ(*d.least, 24.0);
+  EXPECT_EQ(*d.below, 23.0);
+  for (const ThresholdTry& k : d.tries) EXPECT_LT(k.x, 70.0);
   // Never holds; always holds.
   EXPECT_FALSE(least_true(plain, [](double) { return false; }).least);
   const ThresholdResult all = least_true(guided, [](double) { return true; });

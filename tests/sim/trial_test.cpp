@@ -264,6 +264,14 @@ TEST(SimTrial, ScanLikeWallRowsGiveTheTipsOnlySideContacts) {
     EXPECT_FALSE(c.plate);
     EXPECT_LT(std::abs(c.n_O.z()), 0.01) << "finger " << c.finger << " at z " << c.p_O.z() << " mm";
   }
+  // The same three at the load's end, where it came to rest.
+  EXPECT_TRUE(r.at_rest);
+  EXPECT_EQ(r.rest_contacts.at, "load end");
+  ASSERT_EQ(r.rest_contacts.contacts.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.rest_contacts.contacts[i].finger, r.held_contacts[i].finger);
+    EXPECT_LT((r.rest_contacts.contacts[i].p_O - r.held_contacts[i].p_O).norm(), 0.1);
+  }
 }
 
 TEST(SimTrial, SameInputsGiveTheSameResultBitForBit) {

@@ -377,9 +377,17 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_EQ(rest, s.at("rest_least").get<double>());
     for (const nlohmann::json& t : s.at("tries")) {
       EXPECT_EQ(t.at("at_rest").get<bool>(), t.at("force").get<double>() >= rest) << t.dump();
+      const nlohmann::json& rc = t.at("rest_contacts");
+      EXPECT_EQ(rc.at("tips").get<int>(), rc.at("tips_per_finger")[0].get<int>() + rc.at("tips_per_finger")[1].get<int>());
       if (t.at("at_rest").get<bool>()) {
         EXPECT_LE(t.at("rest_motion").at("slip_mm").get<double>(), 0.1);
         EXPECT_LE(t.at("rest_motion").at("rotation_deg").get<double>(), 0.1);
+        EXPECT_EQ(rc.at("at"), "load end");
+        // A box at rest on its three tips: the LP on them holds it at the force it rested at.
+        if (rc.at("tips_per_finger") == nlohmann::json::array({1, 2}) && rc.at("plates") == 0) {
+          ASSERT_TRUE(rc.at("f_req").is_number()) << rc.dump();
+          EXPECT_LE(rc.at("f_req").get<double>(), t.at("force").get<double>() * 1.1) << t.dump();
+        }
       }
     }
     EXPECT_LE(s.at("tries").size(), 10u) << "the brackets start at F_req";

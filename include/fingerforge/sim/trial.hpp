@@ -59,6 +59,13 @@ struct TrialContact {
   double depth_mm = 0.0;     // how far the geoms overlap
 };
 
+// Contacts taken at one moment of a trial, with the hand's x_g and world up in frame O then.
+struct ContactSet {
+  std::vector<TrialContact> contacts;
+  std::string at;  // the phase ("" when not taken)
+  Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
+};
+
 struct TrialResult {
   bool success = false;
   std::string failed_phase;      // "" on success, else e.g. "cycle 2 carry", "load"
@@ -74,6 +81,9 @@ struct TrialResult {
   // before it stopped is not at rest: it has settled into another grasp.
   Drift rest_motion;
   bool at_rest = false;
+  // The finger–part contacts at the load's end, the ones the part rested (or moved) on; "at"
+  // is "load end", empty when the load did not run to its end.
+  ContactSet rest_contacts;
   int tip_contacts = 0;          // finger–part contacts when the first grip settled
   std::array<double, 2> apex_s{};  // then: each finger's apex along x_g in the part's frame O (mm),
                                    // to compare with the planned s_1 and max(s_2, s_3)
@@ -117,6 +127,9 @@ struct Jaw {
 // contacts the simulator made can hold (docs/validation.md "Trials against the hold LP").
 // InputError when the trial has no contact on a finger.
 [[nodiscard]] grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity,
+                                                 double load_n, const Vec3& load_point_O, int cone_edges = 64);
+// The same on any set of a trial's contacts (TrialResult::rest_contacts).
+[[nodiscard]] grasp::HoldRequest hold_request_of(const ContactSet& contacts, double mass_g, double gravity,
                                                  double load_n, const Vec3& load_point_O, int cone_edges = 64);
 
 // The point of the part horizontally farthest from the triangle of the grasp's contacts
