@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,8 @@ std::string measure_text(const std::string& m) {
 }
 
 struct Scatter {
-  double f_req = 0, least = 0;
+  double f_req = 0;
+  std::optional<double> least, rest;  // the least holding and resting forces (N)
 };
 
 }  // namespace
@@ -54,7 +56,12 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
       if (!g.value("same_as", json(nullptr)).is_null()) continue;
       const json& m = g.contains("measures") ? g["measures"] : json(nullptr);
       const json& l = g.contains("least_holding_force") ? g["least_holding_force"] : json(nullptr);
-      if (m.is_object() && m["f_req"].is_number() && l.is_number()) pts.push_back({m["f_req"].get<double>(), l.get<double>()});
+      const json& r = g.contains("least_resting_force") ? g["least_resting_force"] : json(nullptr);
+      if (!m.is_object() || !m["f_req"].is_number() || !(l.is_number() || r.is_number())) continue;
+      Scatter s{m["f_req"].get<double>(), std::nullopt, std::nullopt};
+      if (l.is_number()) s.least = l.get<double>();
+      if (r.is_number()) s.rest = r.get<double>();
+      pts.push_back(s);
     }
   }
   const bool least = !a["measures"].empty() && a["measures"][0]["least_force"].is_object();
@@ -62,7 +69,8 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
   f.name = "validation_agreement";
   f.caption = "How well each measure predicts the simulated trials: Kendall's τ-b (with its bootstrap 95 % interval) "
               "against the share of trials held" +
-              std::string(least ? " and against the least holding force; right: the least holding force against F_{req}"
+              std::string(least ? " and against the least holding force; right: the least holding force (filled) and "
+                                  "the least force at which the part comes to rest under the load (hollow) against F_{req}"
                                 : "") +
               ".";
   const double lu = 170, pv = 50, lw = 300, rowh = 22;
@@ -114,10 +122,10 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
     }
     if (pts.empty()) return;
     double hi = 1;
-    for (const Scatter& p : pts) hi = std::max({hi, p.f_req, p.least});
+    for (const Scatter& p : pts) hi = std::max({hi, p.f_req, p.least.value_or(0.0), p.rest.value_or(0.0)});
     hi *= 1.08;
     Axes sx = make_axes(ru, pv, rw, ph, 0, hi, 0, hi, 5, 5);
-    draw_axes(cr, sx, "F_{req}, the hold LP (N)", "least holding force, simulated (N)", true, 10);
+    draw_axes(cr, sx, "F_{req}, the hold LP (N)", "least holding / resting force, simulated (N)", true, 10);
     set(cr, kAxis);
     cairo_set_line_width(cr, 0.8);
     dashes(cr, 1);
@@ -125,13 +133,28 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
     cairo_line_to(cr, sx.x(hi), sx.y(hi));
     cairo_stroke(cr);
     dashes(cr, 0);
-    for (const Scatter& p : pts) marker(cr, Marker::diamond, sx.x(p.f_req), sx.y(p.least), 3.2, least_c, kBlack, 0.6);
+    for (const Scatter& p : pts) {
+      if (p.rest) {
+        cairo_new_path(cr);
+        cairo_arc(cr, sx.x(p.f_req), sx.y(*p.rest), 4.2, 0, 2 * M_PI);
+        set(cr, held_c);
+        cairo_set_line_width(cr, 1.1);
+        cairo_stroke(cr);
+      }
+      if (p.least) marker(cr, Marker::diamond, sx.x(p.f_req), sx.y(*p.least), 3.2, least_c, kBlack, 0.6);
+    }
     const json& fr = a["f_req_vs_least_force"];
-    if (fr.is_object() && fr["pearson"].is_number() && fr["median_ratio"].is_number()) {
+    auto line = [&](const json& x, const char* what, double dy) {
+      if (!x.is_object() || !x["pearson"].is_number() || !x["median_ratio"].is_number()) return;
       set(cr, kText);
-      text(cr, ru + 6, pv + 12,
-           "Pearson " + fmt("%.2f", fr["pearson"].get<double>()) + ", median ratio " + fmt("%.2f", fr["median_ratio"].get<double>()),
+      text(cr, ru + 6, pv + 12 + dy,
+           std::string(what) + ": Pearson " + fmt("%.2f", x["pearson"].get<double>()) + ", median ratio " +
+               fmt("%.2f", x["median_ratio"].get<double>()),
            9, Align::left, VAlign::middle);
+    };
+    if (fr.is_object()) {
+      line(fr, "holding", 0);
+      if (fr.contains("rest")) line(fr["rest"], "resting", 13);
     }
   };
   return f;

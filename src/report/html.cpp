@@ -199,11 +199,11 @@ std::string validation_html(const json& v, const std::string& figure) {
   o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
     << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
     << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th>"
-    << "<th>F<sub>req</sub> (N)</th><th>least holding force (N)</th></tr></thead>\n<tbody>\n";
+    << "<th>F<sub>req</sub> (N)</th><th>least holding force (N)</th><th>at rest from (N)</th></tr></thead>\n<tbody>\n";
   for (const json& p : v.at("parts")) {
     const std::string name = p.at("name").get<std::string>();
     if (!p.at("skipped").is_null()) {
-      o << "<tr><td>" << esc(name) << "</td><td colspan=\"14\">skipped: " << esc(p.at("skipped").get<std::string>())
+      o << "<tr><td>" << esc(name) << "</td><td colspan=\"15\">skipped: " << esc(p.at("skipped").get<std::string>())
         << "</td></tr>\n";
       continue;
     }
@@ -223,7 +223,8 @@ std::string validation_html(const json& v, const std::string& figure) {
         << val(g.at("sim_robustness"), "%.2f") << ")</td><td>" << r.at("q_net").get<int>() << " / "
         << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>() << "</td><td>"
         << (g.contains("measures") ? val(g.at("measures").at("f_req"), "%.1f") : std::string("—")) << "</td><td>"
-        << (g.contains("least_holding_force") ? val(g.at("least_holding_force"), "%g") : std::string("—"))
+        << (g.contains("least_holding_force") ? val(g.at("least_holding_force"), "%g") : std::string("—")) << "</td><td>"
+        << (g.contains("least_resting_force") ? val(g.at("least_resting_force"), "%g") : std::string("—"))
         << "</td></tr>\n";
     }
   }
@@ -278,6 +279,14 @@ std::string validation_html(const json& v, const std::string& figure) {
         << "held): Pearson " << val(fr.at("pearson"), "%.3f") << ", median ratio (simulated / F<sub>req</sub>) "
         << val(fr.at("median_ratio"), "%.3f") << ", 10th–90th percentile " << val(fr.at("ratio_p10"), "%.3f") << "–"
         << val(fr.at("ratio_p90"), "%.3f") << ".</p>\n";
+      if (fr.contains("rest") && fr.at("rest").at("n").get<int>() > 0) {
+        const json& r = fr.at("rest");
+        o << "<p>The least force at which the part comes to rest under the load (past the slip and rotation limits or "
+          << "not) against F<sub>req</sub> over " << r.at("n").get<int>() << " grasps: Pearson "
+          << val(r.at("pearson"), "%.3f") << ", median ratio " << val(r.at("median_ratio"), "%.3f")
+          << ", 10th–90th percentile " << val(r.at("ratio_p10"), "%.3f") << "–" << val(r.at("ratio_p90"), "%.3f")
+          << ".</p>\n";
+      }
     }
   }
   o << "</section>\n";

@@ -441,6 +441,12 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
   const std::string html = test::read_text(out / "report.html");
   EXPECT_NE(html.find("Which measure predicts the trials"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out / "figures" / "validation_agreement.svg"));
+  // … with each grasp's resting force in the table and the pooled resting figure below it.
+  EXPECT_NE(html.find("<th>at rest from (N)</th>"), std::string::npos);
+  EXPECT_NE(html.find("comes to rest under the load (past the slip and rotation limits or not) against F<sub>req</sub> over " +
+                      std::to_string(q_fc.size()) + " grasps"),
+            std::string::npos);
+  EXPECT_NE(html.find("comes to rest under the load (hollow)"), std::string::npos);  // the figure's caption
   // The draw is seeded: the same seed draws the same grasps, the library gives the same poses.
   ValidationOptions lib;
   lib.settings.chosen_only = true;
