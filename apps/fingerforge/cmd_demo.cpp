@@ -56,15 +56,32 @@ std::string demo_job_yaml(const std::vector<DemoPartFiles>& files) {
 }
 #endif
 
+}  // namespace
+
+std::string write_demo_job(const std::filesystem::path& dir, std::size_t* parts) {
+#ifdef FINGERFORGE_HAVE_OCCT
+  const auto files = write_demo_parts(dir / "parts", DemoPartOptions{});
+  if (parts) *parts = files.size();
+  const std::filesystem::path job_path = dir / "demo.yaml";
+  write_file(job_path, demo_job_yaml(files));
+  return job_path.string();
+#else
+  (void)dir;
+  (void)parts;
+  throw InputError("the demo parts need OpenCASCADE: install libocct-*-dev and rebuild");
+#endif
+}
+
+namespace {
+
 void run_demo(const DemoArgs& a) {
 #ifdef FINGERFORGE_HAVE_OCCT
   namespace fs = std::filesystem;
   const fs::path out = a.out;
   ensure_output_dir(out);
-  const auto files = write_demo_parts(out / "parts", DemoPartOptions{});
-  std::printf("generated %zu demo parts in %s\n", files.size(), (out / "parts").string().c_str());
-  const fs::path job_path = out / "demo.yaml";
-  write_file(job_path, demo_job_yaml(files));
+  std::size_t parts = 0;
+  const fs::path job_path = write_demo_job(out, &parts);
+  std::printf("generated %zu demo parts in %s\n", parts, (out / "parts").string().c_str());
   const Job job = read_job(job_path);
   PipelineOptions po;
   po.design.out_dir = out;

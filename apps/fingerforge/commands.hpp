@@ -1,6 +1,10 @@
 #pragma once
 // Each subcommand registers itself on the application; the callback parses, calls one
 // library function, and prints (CONVENTIONS habit 13).
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
 namespace CLI {
 class App;
 }
@@ -18,6 +22,11 @@ inline constexpr int kExitNoFeasibleDesign = 3; // design ran, but no fingertip 
 struct ExitStatus {
   int status = kExitOk;
 };
+
+// Writes the demo parts into DIR/parts and the demo job over them, DIR/demo.yaml, and returns
+// its path (cmd_demo.cpp): `demo` runs it, `bench` without a job times it. `parts`: how many
+// parts were written. InputError without OpenCASCADE.
+std::string write_demo_job(const std::filesystem::path& dir, std::size_t* parts = nullptr);
 
 void add_inspect_command(CLI::App& app);
 void add_parts_command(CLI::App& app);
