@@ -1,17 +1,18 @@
-// fingerforge bench [JOB]: the design run in-process, timed per stage (issue 4 item 9).
+// fingerforge bench [JOB]: the design run in-process, timed per stage (issue 4 item 9), with
+// the chosen design's fingers and the report as `design` writes them (issue 16).
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "options.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/pipeline/pipeline.hpp"
 
-#ifdef FINGERFORGE_HAVE_OCCT
-#include "fingerforge/cad/demo_parts.hpp"
-#endif
 
 namespace fingerforge::cli {
 
@@ -29,27 +30,13 @@ struct BenchArgs {
   int threads = 0;
   std::string lp = "in-house";
   std::string work;
+  bool no_report = false;
+  bool no_fingers = false;
 };
 
-Job demo_job(const fs::path& dir) {
-#ifdef FINGERFORGE_HAVE_OCCT
-  const auto files = write_demo_parts(dir / "parts", DemoPartOptions{});
-  Job job;
-  for (const DemoPartFiles& f : files) {
-    PartSpec p;
-    p.name = f.part.name;
-    p.file = f.part.paper_object ? f.step : f.stl;
-    p.mass_g = f.mass_g;
-    p.friction = f.part.friction;
-    job.parts.push_back(p);
-  }
-  job.path = dir / "demo.yaml";
-  return job;
-#else
-  (void)dir;
-  throw InputError("bench: without a job file the bench runs the demo parts, which need OpenCASCADE");
-#endif
-}
+// The demo job exactly as `fingerforge demo` writes it (its gripper included: without it the
+// physical method's 80 mm stroke rejects the housing and the cover, and no design is chosen).
+Job demo_job(const fs::path& dir) { return read_job(write_demo_job(dir)); }
 
 json stage_json(const DesignRun& r) {
   return {{"load_s", r.times.load_s},
@@ -62,7 +49,7 @@ json stage_json(const DesignRun& r) {
           {"line_queries", r.result.stats.line_queries}};
 }
 
-DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
+DesignRunOptions fresh_run(const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
   DesignRunOptions opt;
   opt.out_dir = dir / tag;
   opt.db = dir / (tag + ".db");
@@ -72,7 +59,29 @@ DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag,
   fs::remove(dir / (tag + ".db-shm"), ec);
   opt.threads = threads;
   opt.lp = lp;
-  return run_design(job, opt);
+  return opt;
+}
+
+DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
+  return run_design(job, fresh_run(dir, tag, threads, lp));
+}
+
+// The design run as `design` makes it: the run, then the fingers and the report when asked, each
+// timed (PipelineResult); the wall time of all of it, as a user waits for it.
+struct FullRun {
+  PipelineResult result;
+  double wall_s = 0.0;
+};
+
+FullRun timed_full_run(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
+  PipelineOptions po;
+  po.design = fresh_run(dir, "base", a.threads, lp);
+  po.fingers = !a.no_fingers;
+  po.report = !a.no_report;
+  const auto t0 = std::chrono::steady_clock::now();
+  FullRun f{run_job(job, po), 0.0};
+  f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return f;
 }
 
 void print_run(const char* title, const DesignRun& r) {
@@ -93,9 +102,14 @@ void run_bench(const BenchArgs& a) {
   ensure_output_dir(dir);
   Job job = a.job.empty() ? demo_job(dir) : read_job(a.job);
   const grasp::LpBackend lp = lp_backend_arg(a.lp);
-  const DesignRun base = timed_run(job, dir, "base", a.threads, lp);
+  const FullRun full = timed_full_run(job, dir, a, lp);
+  const DesignRun& base = full.result.run;
   const DesignRun one = timed_run(job, dir, "one", 1, lp);
   json out = stage_json(base);
+  auto seconds = [](const std::optional<double>& s) { return s ? json(*s) : json(nullptr); };
+  out["fingers_s"] = seconds(full.result.fingers_s);  // null: not written (--no-fingers)
+  out["report_s"] = seconds(full.result.report_s);    // null: not written (--no-report)
+  out["wall_s"] = full.wall_s;                        // the design run with its fingers and report
   out["threads_1_search_s"] = one.times.search_s;
   out["thread_speedup"] = one.times.search_s / base.times.search_s;
   std::optional<DesignRun> fine;
@@ -112,6 +126,16 @@ void run_bench(const BenchArgs& a) {
     std::cout << out.dump(2) << "\n";
   } else {
     print_run("design run, all threads:", base);
+    auto later = [](const char* name, const std::optional<double>& s) {
+      if (s) {
+        std::printf("  %-7s %8.4f s\n", name, *s);
+      } else {
+        std::printf("  %-7s        — (not asked)\n", name);
+      }
+    };
+    later("fingers", full.result.fingers_s);
+    later("report", full.result.report_s);
+    std::printf("  wall    %8.4f s  (the run with its fingers and report, as design writes them)\n", full.wall_s);
     std::printf("search on 1 thread: %.4f s; speed-up with all threads: %.2fx\n", one.times.search_s,
                 one.times.search_s / base.times.search_s);
     if (fine) {
@@ -133,11 +157,14 @@ void add_bench_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Time a design run per stage (default: the demo parts, SPEC's default "
                                               "spaces), on all threads and on one; --scale adds a 10x finer grid");
   cmd->add_option("job", a->job, "job file (default: the demo job)");
-  cmd->add_flag("--json", a->json, "print JSON: load_s, search_s, store_s, output_s, total_s, poses, lp_solves, …");
+  cmd->add_flag("--json", a->json,
+                "print JSON: load_s, search_s, store_s, output_s, total_s, fingers_s, report_s, wall_s, poses, lp_solves, …");
   cmd->add_flag("--scale", a->scale, "also run with theta and y_o steps ten times finer");
   add_threads_option(cmd, a->threads);
   add_lp_option(cmd, a->lp);
   cmd->add_option("--work", a->work, "keep the bench's parts, stores and outputs in this folder");
+  cmd->add_flag("--no-report", a->no_report, "do not write (and time) the report");
+  cmd->add_flag("--no-fingers", a->no_fingers, "do not write (and time) the chosen design's finger files");
   cmd->callback([a] { run_bench(*a); });
 }
 

@@ -143,6 +143,34 @@ TEST(DesignRun, ResumesAfterKill9WithIdenticalResults) {
   EXPECT_EQ(results_of(killed), results_of(dir / "fresh"));
 }
 
+// fingerforge bench (issue 16): every stage of the design run, the fingers and the report among
+// them, timed; --no-report and --no-fingers leave theirs out (null). The stages lie inside the
+// wall time, and the search's poses are the job's.
+TEST(BenchCli, TimesEveryStageWithTheFingersAndTheReport) {
+  test::TempDir dir("ff-bench");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "job.yaml", job_text({"rect"}));
+  const auto r = test::run_fingerforge("bench '" + (dir / "job.yaml").string() + "' --json --threads 2 --work '" +
+                                       (dir / "w").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json b = json::parse(r.out);
+  for (const char* k : {"load_s", "search_s", "store_s", "output_s", "total_s", "fingers_s", "report_s", "wall_s"}) {
+    ASSERT_TRUE(b.at(k).is_number()) << k << ": " << r.out;
+    EXPECT_GT(b.at(k).get<double>(), 0.0) << k;
+  }
+  EXPECT_GE(b.at("wall_s").get<double>(),
+            b.at("total_s").get<double>() + b.at("fingers_s").get<double>() + b.at("report_s").get<double>());
+  EXPECT_GT(b.at("poses").get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "w" / "base" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir / "w" / "base" / "fingers"));
+  const auto bare = test::run_fingerforge("bench '" + (dir / "job.yaml").string() + "' --json --no-report --no-fingers");
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  const json c = json::parse(bare.out);
+  EXPECT_TRUE(c.at("fingers_s").is_null());
+  EXPECT_TRUE(c.at("report_s").is_null());
+  EXPECT_EQ(c.at("poses"), b.at("poses"));
+}
+
 TEST(DesignCli, PrintDefaultsIsAValidJob) {
   const auto r = test::run_fingerforge("design --print-defaults");
   ASSERT_EQ(r.exit_code, 0);
