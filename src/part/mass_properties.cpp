@@ -2,6 +2,8 @@
 // solid is the signed sum of the tetrahedra (o, a, b, c) over its faces, o = box centre.
 #include "fingerforge/part/mass_properties.hpp"
 
+#include <cmath>
+
 namespace fingerforge {
 
 MassProperties mass_properties(const TriangleMesh& mesh) {
@@ -11,6 +13,7 @@ MassProperties mass_properties(const TriangleMesh& mesh) {
   const Vec3 o = 0.5 * (box.min + box.max);
 
   double six_v = 0.0;           // 6 × volume
+  double six_v_abs = 0.0;       // Σ |6 × tetra volume|: the scale of the sum's round-off
   Vec3 first = Vec3::Zero();    // 24 × ∫ x dV  (relative to o)
   Mat3 second = Mat3::Zero();   // 120 × ∫ x xᵀ dV
   for (const Triangle& t : mesh.triangles) {
@@ -19,12 +22,16 @@ MassProperties mass_properties(const TriangleMesh& mesh) {
     const Vec3 c = mesh.vertices[t[2]] - o;
     const double d = a.dot(b.cross(c));  // 6 × signed tetra volume
     six_v += d;
+    six_v_abs += std::abs(d);
     const Vec3 s = a + b + c;
     first += d * s;
     // Covariance of the tetrahedron (0, a, b, c): V/20 (aaᵀ + bbᵀ + ccᵀ + ssᵀ).
     second += d * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
   }
-  const double volume = six_v / 6.0;
+  // A volume within round-off of zero (the faces' tetrahedra cancel; a fuzzed box with
+  // denormal coordinates summed to 5e-312 mm³) is zero: divided into the moments it gave a COM
+  // of inf and nan (tests/fuzz/regressions/ply/nonfinite-vertex-after-framing.ply).
+  const double volume = std::abs(six_v) <= 1e-12 * six_v_abs ? 0.0 : six_v / 6.0;
   mp.volume = volume;
   if (volume == 0.0) {
     mp.com = o;

@@ -81,5 +81,25 @@ TEST(MassProperties, InvertedMeshHasNegativeVolume) {
   EXPECT_NEAR(mp.volume, -24.0, 1e-12);
 }
 
+// A box and the same box inverted with one corner moved by a denormal (1e-310 mm): the two
+// shells cancel but for round-off far below the sum's scale. The volume is 0, not a denormal
+// that, divided into the moments, gave the COM inf and nan (the PLY fuzzer's find,
+// tests/fuzz/regressions/ply/nonfinite-vertex-after-framing.ply).
+TEST(MassProperties, FacesThatCancelToRoundOffEncloseNoVolume) {
+  TriangleMesh m = box_mesh(2, 3, 4);
+  TriangleMesh back = test::inverted(box_mesh(2, 3, 4));
+  back.vertices[1].y() += 1e-310;
+  const auto off = static_cast<std::uint32_t>(m.vertices.size());
+  for (const Vec3& v : back.vertices) m.vertices.push_back(v);
+  for (Triangle t : back.triangles) m.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  const MassProperties mp = mass_properties(m);
+  EXPECT_EQ(mp.volume, 0.0);
+  EXPECT_TRUE(mp.com.allFinite());
+  EXPECT_NEAR((mp.com - Vec3(1, 1.5, 2)).norm(), 0.0, 1e-12);  // the box centre
+  EXPECT_TRUE(mp.inertia_per_density.isZero());
+  // One box alone is untouched.
+  EXPECT_NEAR(mass_properties(box_mesh(2, 3, 4)).volume, 24.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace fingerforge

@@ -14,7 +14,8 @@ struct MassProperties {
 
 // Exact for any closed oriented mesh (every edge used as often in each direction). The
 // integrals are taken about the box centre so that parts far from the origin keep their
-// precision.
+// precision. A volume within round-off of zero (|6V| ≤ 1e-12 × the sum of the tetrahedra's
+// |6V|: the faces cancel) is 0, with the box centre as com and zero inertia.
 [[nodiscard]] MassProperties mass_properties(const TriangleMesh& mesh);
 
 }  // namespace fingerforge
