@@ -187,7 +187,9 @@ TEST(SimClosedForm, ThreeContactsTurnWhereTheLoadsMomentExceedsTheFrictionMoment
     // one of success, by MuJoCo's creep near the cone's limit.
     const Bracket rest = bisect(0.5 * expected, 2 * expected, 7, [&](double force) {
       const TrialResult r = c.run(force, torsion);
-      if (r.at_rest) EXPECT_TRUE(r.success) << force << " N: at rest but not held";
+      if (r.at_rest) {
+        EXPECT_TRUE(r.success) << force << " N: at rest but not held";
+      }
       return r.at_rest;
     });
     const std::string rest_msg = "torsion " + fmt("%.2f", torsion) + " mm: resting threshold " + fmt("%.2f", rest.lo) +
