@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <map>
-#include <regex>
+#include <string_view>
 
 #include "canvas.hpp"
 #include "fingerforge/core/error.hpp"
@@ -42,34 +42,6 @@ void paint(const Figure& f, cairo_t* cr) {
   f.draw(cr);
   cairo_restore(cr);
   check(cairo_status(cr), "figure " + f.name);
-}
-
-// Cairo numbers the SVG's surfaces, patterns and clip paths from per-process counters, so
-// the same figure drawn later in a process, or in another one, gets other ids. Renumber
-// every such id in order of first appearance.
-std::string normalize_svg_ids(const std::string& svg) {
-  static const std::regex id(R"((surface|pattern|clip|mask|image|source|linear|radial|filter)(\d+))");
-  std::map<std::string, std::string> renamed;
-  std::map<std::string, int> next;
-  std::string out;
-  out.reserve(svg.size());
-  auto it = std::sregex_iterator(svg.begin(), svg.end(), id);
-  std::size_t last = 0;
-  for (; it != std::sregex_iterator(); ++it) {
-    const std::smatch& m = *it;
-    const auto pos = static_cast<std::size_t>(m.position(0));
-    // Only whole tokens: "id=\"surface12\"", "#surface12", "url(#clip3)".
-    const char before = pos > 0 ? svg[pos - 1] : ' ';
-    if (before != '"' && before != '#') continue;
-    out.append(svg, last, pos - last);
-    const std::string key = m.str(0);
-    auto r = renamed.find(key);
-    if (r == renamed.end()) r = renamed.emplace(key, m.str(1) + std::to_string(++next[m.str(1)])).first;
-    out += r->second;
-    last = pos + static_cast<std::size_t>(m.length(0));
-  }
-  out.append(svg, last, std::string::npos);
-  return out;
 }
 
 void put32(std::string& s, std::uint32_t v) {
@@ -138,6 +110,42 @@ std::string encode_png(cairo_surface_t* s) {
 }
 
 }  // namespace
+
+// Cairo numbers the SVG's surfaces, patterns and clip paths from per-process counters, so
+// the same figure drawn later in a process, or in another one, gets other ids. Renumber
+// every such id in order of first appearance. One pass over the text: an id is one of the
+// words below followed by digits, right after '"' or '#' ("id=\"surface12\"",
+// "#surface12", "url(#clip3)"); the test checks it against std::regex on every figure.
+std::string normalize_svg_ids(const std::string& svg) {
+  static constexpr std::string_view kWords[] = {"surface", "pattern", "clip",   "mask",  "image",
+                                                "source",  "linear",  "radial", "filter"};
+  std::map<std::string, std::string, std::less<>> renamed;
+  std::map<std::string_view, int> next;
+  std::string out;
+  out.reserve(svg.size());
+  const std::string_view s(svg);
+  std::size_t last = 0;
+  for (std::size_t pos = 1; pos < s.size(); ++pos) {
+    const char before = s[pos - 1];
+    if (before != '"' && before != '#') continue;
+    for (const std::string_view w : kWords) {
+      if (s.compare(pos, w.size(), w) != 0) continue;
+      std::size_t end = pos + w.size();
+      while (end < s.size() && s[end] >= '0' && s[end] <= '9') ++end;
+      if (end == pos + w.size()) break;
+      out.append(svg, last, pos - last);
+      const std::string_view key = s.substr(pos, end - pos);
+      auto r = renamed.find(key);
+      if (r == renamed.end()) r = renamed.emplace(std::string(key), std::string(w) + std::to_string(++next[w])).first;
+      out += r->second;
+      last = end;
+      pos = end - 1;
+      break;
+    }
+  }
+  out.append(svg, last, std::string::npos);
+  return out;
+}
 
 std::string render_svg(const Figure& f) {
   std::string out;

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <random>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/core/error.hpp"
@@ -140,6 +143,72 @@ TEST(ReportFigures, ViridisLuminanceRisesMonotonically) {
   }
   EXPECT_LT(report::luminance(report::viridis(0)), 0.1);
   EXPECT_GT(report::luminance(report::viridis(1)), 0.8);
+}
+
+namespace {
+
+// The renumbering as it was first written, with std::regex: the slow reference.
+std::string normalize_svg_ids_regex(const std::string& svg) {
+  static const std::regex id(R"((surface|pattern|clip|mask|image|source|linear|radial|filter)(\d+))");
+  std::map<std::string, std::string> renamed;
+  std::map<std::string, int> next;
+  std::string out;
+  std::size_t last = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), id); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const auto pos = static_cast<std::size_t>(m.position(0));
+    const char before = pos > 0 ? svg[pos - 1] : ' ';
+    if (before != '"' && before != '#') continue;
+    out.append(svg, last, pos - last);
+    auto r = renamed.find(m.str(0));
+    if (r == renamed.end()) r = renamed.emplace(m.str(0), m.str(1) + std::to_string(++next[m.str(1)])).first;
+    out += r->second;
+    last = pos + static_cast<std::size_t>(m.length(0));
+  }
+  out.append(svg, last, std::string::npos);
+  return out;
+}
+
+}  // namespace
+
+// The one-pass renumbering against the regex it replaced: every figure of a run with its ids
+// shifted as another process would number them, and 20,000 seeded strings of id-like tokens
+// (ids after '"', '#' or neither, words without digits, ids at the very start and end).
+TEST(ReportFigures, SvgIdRenumberingMatchesTheRegexReference) {
+  test::TempDir tmp("ff-report");
+  const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {5, 15}));
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db);
+  std::size_t figures = 0, shifted = 0;
+  for (const report::Figure& f : report::report_figures(d)) {
+    const std::string svg = report::render_svg(f);
+    // Another process's numbering: every id's number plus 40.
+    std::string other;
+    static const std::regex num(R"((["#](?:surface|pattern|clip|mask|image|source|linear|radial|filter))(\d+))");
+    std::size_t last = 0;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), num); it != std::sregex_iterator(); ++it) {
+      other.append(svg, last, static_cast<std::size_t>(it->position(0)) - last);
+      other += (*it)[1].str() + std::to_string(std::stoi((*it)[2].str()) + 40);
+      last = static_cast<std::size_t>(it->position(0) + it->length(0));
+      ++shifted;
+    }
+    other.append(svg, last, std::string::npos);
+    EXPECT_EQ(report::normalize_svg_ids(other), normalize_svg_ids_regex(other)) << f.name;
+    EXPECT_EQ(report::normalize_svg_ids(other), svg) << f.name;
+    ++figures;
+  }
+  EXPECT_GT(figures, 10u);
+  EXPECT_GT(shifted, 40u);
+  const std::vector<std::string> tokens = {"surface", "clip", "image", "mask", "pattern", "source", "linear",
+                                           "radial", "filter", "surfac", "7", "12", "0", "\"", "#", "url(#",
+                                           " id=\"", "x", "-", "\"clip", "#surface3", "glyph0-1", "\n"};
+  std::mt19937 rng(16);
+  std::uniform_int_distribution<std::size_t> pick(0, tokens.size() - 1), len(0, 40);
+  for (int k = 0; k < 20000; ++k) {
+    std::string s;
+    for (std::size_t n = len(rng); n > 0; --n) s += tokens[pick(rng)];
+    ASSERT_EQ(report::normalize_svg_ids(s), normalize_svg_ids_regex(s)) << s;
+  }
 }
 
 TEST(ReportFigures, SvgIsTheSameInAnyOrderAndProcess) {

@@ -62,6 +62,9 @@ inline constexpr double kPngScale = 2.0;  // PNG pixels per point
 // The figure as SVG text, deterministic: the same figure gives the same bytes in any
 // process (Cairo's per-process surface ids are renumbered).
 [[nodiscard]] std::string render_svg(const Figure& f);
+// Cairo's per-process surface, pattern and clip ids in an SVG renumbered in order of first
+// appearance (what render_svg applies).
+[[nodiscard]] std::string normalize_svg_ids(const std::string& svg);
 // PNG bytes, round(width·scale) × round(height·scale) pixels, white background.
 [[nodiscard]] std::string render_png(const Figure& f, double scale = kPngScale);
 // One PDF with each figure on its own page; `date` (ISO 8601) is written as its creation
