@@ -78,12 +78,30 @@ void draw_shaded(cairo_surface_t* surface, const TriangleMesh& m, const View& v,
                  double cx, double cy, const Vec2& centre, const Rgb& colour, double x_base, int x0, int y0, int w,
                  int h) {
   const int sw = w * kSuper, sh = h * kSuper;
-  std::vector<double> depth(static_cast<std::size_t>(sw) * sh, -INFINITY);
-  std::vector<Rgb> rgb(static_cast<std::size_t>(sw) * sh, Rgb{0, 0, 0});
   const auto sample = [&](const Vec3& p) {
     return Vec3((cx - x0 + (p.dot(v.right) - centre.x()) * scale) * kSuper,
                 (cy - y0 - (p.dot(v.up) - centre.y()) * scale) * kSuper, p.dot(v.d));
   };
+  // The samples the mesh can reach: its projection's box within the panel.
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  for (const Vec3& p : m.vertices) {
+    const Vec3 q = sample(p);
+    lo_x = std::min(lo_x, q.x());
+    lo_y = std::min(lo_y, q.y());
+    hi_x = std::max(hi_x, q.x());
+    hi_y = std::max(hi_y, q.y());
+  }
+  if (!(lo_x <= hi_x && lo_y <= hi_y)) return;
+  const int bx0 = std::max(0, static_cast<int>(std::floor(lo_x))), bx1 = std::min(sw - 1, static_cast<int>(std::ceil(hi_x)));
+  const int by0 = std::max(0, static_cast<int>(std::floor(lo_y))), by1 = std::min(sh - 1, static_cast<int>(std::ceil(hi_y)));
+  if (bx0 > bx1 || by0 > by1) return;
+  const int bw = bx1 - bx0 + 1, bh = by1 - by0 + 1;
+  // Per sample of that box: the depth and the index of the colour of the triangle seen
+  // there (the colours once per triangle: a sample is 12 bytes, not 32).
+  std::vector<double> depth(static_cast<std::size_t>(bw) * bh, -INFINITY);
+  std::vector<std::uint32_t> seen(static_cast<std::size_t>(bw) * bh, 0);
+  std::vector<Rgb> colours;
+  colours.reserve(m.triangles.size());
   for (const Triangle& t : m.triangles) {
     const Vec3& a = m.vertices[t[0]];
     const Vec3& b = m.vertices[t[1]];
@@ -99,22 +117,31 @@ void draw_shaded(cairo_surface_t* surface, const TriangleMesh& m, const View& v,
     const Vec3 p0 = sample(a), p1 = sample(b), p2 = sample(c);
     const double area = (p1.x() - p0.x()) * (p2.y() - p0.y()) - (p2.x() - p0.x()) * (p1.y() - p0.y());
     if (area == 0.0) continue;
-    const int ix0 = std::max(0, static_cast<int>(std::floor(std::min({p0.x(), p1.x(), p2.x()}))));
-    const int ix1 = std::min(sw - 1, static_cast<int>(std::ceil(std::max({p0.x(), p1.x(), p2.x()}))));
-    const int iy0 = std::max(0, static_cast<int>(std::floor(std::min({p0.y(), p1.y(), p2.y()}))));
-    const int iy1 = std::min(sh - 1, static_cast<int>(std::ceil(std::max({p0.y(), p1.y(), p2.y()}))));
+    const auto ci = static_cast<std::uint32_t>(colours.size());
+    colours.push_back(col);
+    const int ix0 = std::max(bx0, static_cast<int>(std::floor(std::min({p0.x(), p1.x(), p2.x()}))));
+    const int ix1 = std::min(bx1, static_cast<int>(std::ceil(std::max({p0.x(), p1.x(), p2.x()}))));
+    const int iy0 = std::max(by0, static_cast<int>(std::floor(std::min({p0.y(), p1.y(), p2.y()}))));
+    const int iy1 = std::min(by1, static_cast<int>(std::ceil(std::max({p0.y(), p1.y(), p2.y()}))));
+    const bool negative = area < 0.0;
     for (int y = iy0; y <= iy1; ++y) {
       for (int x = ix0; x <= ix1; ++x) {
         const double px = x + 0.5, py = y + 0.5;
-        const double w0 = ((p1.x() - px) * (p2.y() - py) - (p2.x() - px) * (p1.y() - py)) / area;
-        const double w1 = ((p2.x() - px) * (p0.y() - py) - (p0.x() - px) * (p2.y() - py)) / area;
+        // A weight is negative exactly when its numerator's sign is not the area's (both
+        // finite, the area non-zero): the division only for samples that may be inside.
+        const double n0 = (p1.x() - px) * (p2.y() - py) - (p2.x() - px) * (p1.y() - py);
+        if (n0 != 0.0 && (n0 < 0.0) != negative) continue;
+        const double n1 = (p2.x() - px) * (p0.y() - py) - (p0.x() - px) * (p2.y() - py);
+        if (n1 != 0.0 && (n1 < 0.0) != negative) continue;
+        const double w0 = n0 / area;
+        const double w1 = n1 / area;
         const double w2 = 1.0 - w0 - w1;
         if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0) continue;
         const double z = w0 * p0.z() + w1 * p1.z() + w2 * p2.z();
-        const std::size_t i = static_cast<std::size_t>(y) * sw + x;
+        const std::size_t i = static_cast<std::size_t>(y - by0) * bw + (x - bx0);
         if (z > depth[i]) {
           depth[i] = z;
-          rgb[i] = col;
+          seen[i] = ci;
         }
       }
     }
@@ -124,20 +151,23 @@ void draw_shaded(cairo_surface_t* surface, const TriangleMesh& m, const View& v,
   unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface);
   const int width = cairo_image_surface_get_width(surface), height = cairo_image_surface_get_height(surface);
-  for (int y = 0; y < h; ++y) {
+  for (int y = by0 / kSuper; y <= by1 / kSuper; ++y) {
     if (y0 + y < 0 || y0 + y >= height) continue;
     auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y0 + y) * stride);
-    for (int x = 0; x < w; ++x) {
+    for (int x = bx0 / kSuper; x <= bx1 / kSuper; ++x) {
       if (x0 + x < 0 || x0 + x >= width) continue;
       double r = 0, g = 0, b = 0;
       int covered = 0;
       for (int j = 0; j < kSuper; ++j) {
         for (int i = 0; i < kSuper; ++i) {
-          const std::size_t k = static_cast<std::size_t>(y * kSuper + j) * sw + (x * kSuper + i);
+          const int sx = x * kSuper + i, sy = y * kSuper + j;
+          if (sx < bx0 || sx > bx1 || sy < by0 || sy > by1) continue;
+          const std::size_t k = static_cast<std::size_t>(sy - by0) * bw + (sx - bx0);
           if (depth[k] == -INFINITY) continue;
-          r += rgb[k].r;
-          g += rgb[k].g;
-          b += rgb[k].b;
+          const Rgb& c = colours[seen[k]];
+          r += c.r;
+          g += c.g;
+          b += c.b;
           ++covered;
         }
       }
