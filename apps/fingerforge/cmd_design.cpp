@@ -25,6 +25,7 @@ struct DesignArgs {
   int threads = 0;
   bool print_defaults = false;
   bool no_report = false;
+  bool pdf = false;
   bool no_fingers = false;
   bool quiet = false;
   bool validate = false;
@@ -71,6 +72,7 @@ void add_design_command(CLI::App& app) {
   add_lp_option(cmd, a->lp);
   cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
+  cmd->add_flag("--pdf", a->pdf, "also write figures/figures.pdf, every figure of the report a page");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
   cmd->add_flag("--quiet", a->quiet, "no progress bar, load warnings or notes: the summary and what failed");
   cmd->add_option("--max-poses", a->max_poses,
@@ -112,6 +114,7 @@ void add_design_command(CLI::App& app) {
     opt.max_evaluations = a->max_poses;
     po.fingers = !a->no_fingers;
     po.report = !a->no_report;
+    po.report_pdf = a->pdf;
     po.validate = a->validate;
     if (verify->count() > 0) {
       VerifyOptions vo;

@@ -20,7 +20,7 @@
 namespace fingerforge::cli {
 
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line);
+                      std::string& line, bool pdf);
 
 namespace {
 
@@ -167,7 +167,8 @@ void add_validate_command(CLI::App& app) {
     const std::filesystem::path dir = a->dir;
     if (!a->no_report && std::filesystem::exists(dir / "report.html")) {
       std::string line;
-      if (write_run_report(r.db, r.run_id, dir, line)) {
+      // Redrawn as it was: with figures.pdf when the design run wrote one (--pdf).
+      if (write_run_report(r.db, r.run_id, dir, line, std::filesystem::exists(dir / "figures" / "figures.pdf"))) {
         if (!a->quiet) std::printf("%s\n", line.c_str());
       } else {
         std::fprintf(stderr, "warning: %s\n", line.c_str());

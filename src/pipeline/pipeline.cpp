@@ -63,11 +63,12 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
 }
 
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line) {
+                      std::string& line, bool pdf) {
   try {
     report::ReportOptions o;
     o.out_dir = out_dir;
     o.run_id = run_id;
+    o.pdf = pdf;
     const report::ReportFiles files = report::write_report(db, o);
     line = "report in " + files.html.string() + " (" + std::to_string(files.figures) + " figures in " +
            (out_dir / "figures").string() + ")";
@@ -172,7 +173,7 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
   }
   if (writes.report) {
     stage(PipelineEvent::Kind::report, writes.report, res.report_s,
-          [&](std::string& line) { return write_run_report(run.db_path, run.run_id, out, line); });
+          [&](std::string& line) { return write_run_report(run.db_path, run.run_id, out, line, options.report_pdf); });
   }
   return res;
 }

@@ -58,8 +58,9 @@ void chunk(std::string& png, const char type[4], const std::string& data) {
 }
 
 // An RGB24 image surface as an 8-bit RGB PNG. Cairo's own writer (libpng defaults) spends
-// most of a report's time in its adaptive filtering; the Paeth filter on every row with
-// zlib's default level is about twice as fast here and a quarter smaller.
+// most of a report's time in its adaptive filtering; the Up filter on every row with zlib at
+// level 3 is about four times as fast here (and twice as fast as Paeth at zlib's default
+// level), for files about 15 % larger than Paeth's (docs/performance.md, the report).
 std::string encode_png(cairo_surface_t* s) {
   cairo_surface_flush(s);
   const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
@@ -76,17 +77,12 @@ std::string encode_png(cairo_surface_t* s) {
       cur[3 * x + 2] = static_cast<unsigned char>(px[x]);
     }
     unsigned char* out = &raw[static_cast<std::size_t>(y) * (row_bytes + 1)];
-    out[0] = 4;  // Paeth
-    for (std::size_t i = 0; i < row_bytes; ++i) {
-      const int a = i >= 3 ? cur[i - 3] : 0, b = prev[i], c = i >= 3 ? prev[i - 3] : 0;
-      const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-      const int pred = (pa <= pb && pa <= pc) ? a : (pb <= pc ? b : c);
-      out[i + 1] = static_cast<unsigned char>(cur[i] - pred);
-    }
+    out[0] = 2;  // Up
+    for (std::size_t i = 0; i < row_bytes; ++i) out[i + 1] = static_cast<unsigned char>(cur[i] - prev[i]);
     std::swap(prev, cur);
   }
   z_stream z{};
-  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15, 9, Z_DEFAULT_STRATEGY) != Z_OK) {
+  if (deflateInit2(&z, 3, Z_DEFLATED, 15, 9, Z_DEFAULT_STRATEGY) != Z_OK) {
     throw InputError("PNG: zlib could not start");
   }
   std::string idat(deflateBound(&z, static_cast<uLong>(raw.size())), '\0');

@@ -1,5 +1,5 @@
 // The report end to end: read the run from the store, draw every figure once into SVG,
-// PNG (and one PDF), write figures/ and report.html.
+// PNG where a PNG is wanted (and one PDF on request), write figures/ and report.html.
 #include "fingerforge/report/report.hpp"
 
 #include <tbb/parallel_for.h>
@@ -30,6 +30,15 @@ bool ours(const fs::path& p) { return is_report_figure_file(p.filename().string(
 
 }  // namespace
 
+bool is_headline_figure(const ReportData& d, const std::string& name) {
+  if (name.rfind("grasp_", 0) != 0 && name.rfind("map_", 0) != 0) return true;
+  if (!d.chosen) return false;
+  for (const PartData& p : d.parts) {
+    if (name == "map_" + file_stem(p.name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f)) return true;
+  }
+  return false;
+}
+
 std::vector<Figure> report_figures(const ReportData& d) {
   std::vector<Figure> f;
   f.push_back(fs_figure(d));
@@ -58,15 +67,13 @@ ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) 
   ReportFiles out;
   out.run_id = d.run.id;
   out.figures = figures.size();
-  // report.html embeds the figures of the "every design" section at 1 pixel per point
-  // (they are shown small there) and the others as the PNG files themselves.
-  std::set<std::string> full;
-  for (const Figure& f : figures) {
-    if (f.name.rfind("grasp_", 0) != 0 && f.name.rfind("map_", 0) != 0) full.insert(f.name);
-  }
-  if (d.chosen) {
-    for (const PartData& p : d.parts) full.insert("map_" + file_stem(p.name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f));
-  }
+  // The headline figures (everything but the "every design" section's, plus the chosen
+  // design's maps, which the chosen section shows) are written as SVG and PNG, and
+  // report.html embeds that PNG. The "every design" section's figures are written as SVG
+  // only and embedded at 1 pixel per point (they are shown small there): a PNG file of
+  // each would be most of the report's time and no one prints ninety maps.
+  std::vector<char> headline(figures.size(), 0);
+  for (std::size_t i = 0; i < figures.size(); ++i) headline[i] = is_headline_figure(d, figures[i].name) ? 1 : 0;
   std::vector<std::string> embed(figures.size());
   std::vector<std::string> errors(figures.size());
   std::string pdf_error;
@@ -88,10 +95,13 @@ ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) 
   tbb::parallel_for(std::size_t{0}, figures.size(), [&](std::size_t i) {
     try {
       const Figure& f = figures[i];
-      std::string png = render_png(f, o.png_scale);
       write_file(fig_dir / (f.name + ".svg"), render_svg(f));
-      write_file(fig_dir / (f.name + ".png"), png);
-      embed[i] = full.count(f.name) ? std::move(png) : render_png(f, 1.0);
+      if (headline[i]) {
+        embed[i] = render_png(f, o.png_scale);
+        write_file(fig_dir / (f.name + ".png"), embed[i]);
+      } else {
+        embed[i] = render_png(f, 1.0);
+      }
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }
@@ -101,9 +111,9 @@ ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) 
     if (!e.empty()) throw InputError(e);
   }
   if (!pdf_error.empty()) throw InputError(pdf_error);
-  for (const Figure& f : figures) {
-    out.files.push_back(fig_dir / (f.name + ".svg"));
-    out.files.push_back(fig_dir / (f.name + ".png"));
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    out.files.push_back(fig_dir / (figures[i].name + ".svg"));
+    if (headline[i]) out.files.push_back(fig_dir / (figures[i].name + ".png"));
   }
   if (o.pdf) out.files.push_back(pdf_path);
   const std::set<fs::path> written(out.files.begin(), out.files.end());

@@ -70,19 +70,28 @@ TEST(ReportDemo, FiguresForEveryPartAndDesign) {
   EXPECT_EQ(want.size(), 3u + 5u + 5u * 15u * 2u);
   for (const std::string& n : want) {
     EXPECT_TRUE(names.count(n)) << n << " is not among the report's figures";
-    for (const char* ext : {".svg", ".png"}) {
-      const fs::path p = d.dir / "figures" / (n + ext);
-      ASSERT_TRUE(fs::exists(p)) << p;
-      EXPECT_GT(fs::file_size(p), 1000u) << p;
+    const fs::path svg = d.dir / "figures" / (n + ".svg");
+    ASSERT_TRUE(fs::exists(svg)) << svg;
+    EXPECT_GT(fs::file_size(svg), 1000u) << svg;
+    // PNG files for the headline figures only: the 14 above the "every design" section and
+    // the chosen design's five maps, not the other 145 of that section.
+    const fs::path png = d.dir / "figures" / (n + ".png");
+    EXPECT_EQ(fs::exists(png), report::is_headline_figure(d.data, n)) << png;
+    if (fs::exists(png)) {
+      EXPECT_GT(fs::file_size(png), 1000u) << png;
     }
   }
-  EXPECT_TRUE(fs::exists(d.dir / "figures" / "figures.pdf"));
-  EXPECT_EQ(read_bytes(d.dir / "figures" / "figures.pdf").rfind("%PDF-", 0), 0u);
+  std::size_t headline = 0;
+  for (const report::Figure& f : d.figures) headline += report::is_headline_figure(d.data, f.name) ? 1 : 0;
+  EXPECT_EQ(headline, 3u + 5u + 5u + (d.figures.size() - want.size()));
+  // figures.pdf only with design --pdf.
+  EXPECT_FALSE(fs::exists(d.dir / "figures" / "figures.pdf"));
 }
 
 TEST(ReportDemo, PngsDecodeWithTheirSize) {
   const Demo& d = demo();
   for (const report::Figure& f : d.figures) {
+    if (!report::is_headline_figure(d.data, f.name)) continue;
     const test::Png png(d.dir / "figures" / (f.name + ".png"));
     EXPECT_EQ(png.width(), std::lround(f.width * report::kPngScale)) << f.name;
     EXPECT_EQ(png.height(), std::lround(f.height * report::kPngScale)) << f.name;
@@ -106,10 +115,14 @@ TEST(ReportDemo, ContactMarkersWhereTheContactsProject) {
   auto is_marker = [&](const std::array<int, 3>& c) {
     return std::abs(c[0] - mr) <= 6 && std::abs(c[1] - mg) <= 6 && std::abs(c[2] - mb) <= 6;
   };
+  test::TempDir tmp("ff-report");
   std::size_t panels = 0, contacts = 0;
   for (const report::Figure& f : d.figures) {
     if (f.panels.empty()) continue;
-    const test::Png png(d.dir / "figures" / (f.name + ".png"));
+    // The file where there is one, else the same drawing at the same scale.
+    const fs::path file = d.dir / "figures" / (f.name + ".png");
+    if (!fs::exists(file)) test::write_text(tmp / (f.name + ".png"), report::render_png(f));
+    const test::Png png(fs::exists(file) ? file : tmp / (f.name + ".png"));
     ASSERT_TRUE(png.s) << f.name;
     const double k = report::kPngScale;
     for (const report::GraspPanel& P : f.panels) {
@@ -245,7 +258,9 @@ TEST(ReportDemo, RedrawIsByteIdentical) {
     EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "a" / "figures" / name), read_bytes(e.path()))) << name;
     EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "b" / "figures" / name), read_bytes(e.path()))) << name;
   }
-  EXPECT_EQ(n, 2 * d.figures.size() + 1);
+  std::size_t headline = 0;
+  for (const report::Figure& f : d.figures) headline += report::is_headline_figure(d.data, f.name) ? 1 : 0;
+  EXPECT_EQ(n, d.figures.size() + headline);
 }
 
 // report.html without its provenance paragraph (one line).
@@ -339,6 +354,27 @@ TEST(ReportCli, DesignNoReportWritesNone) {
   EXPECT_FALSE(fs::exists(tmp / "out" / "report.html"));
   EXPECT_FALSE(fs::exists(tmp / "out" / "figures"));
   EXPECT_EQ(r.out.find("report in"), std::string::npos) << r.out;
+}
+
+// figures.pdf only on request: design --pdf and report --pdf write it, a redraw without
+// --pdf removes it (it is the report's own file), and --no-pdf is still accepted.
+TEST(ReportCli, PdfOnlyWhenAsked) {
+  const Demo& d = demo();
+  test::TempDir tmp("ff-report");
+  fs::copy_file(d.dir / "fingerforge.db", tmp / "copy.db");
+  const auto r = run_fingerforge("design '" + (d.dir / "demo.yaml").string() + "' --out '" + (tmp / "out").string() +
+                                 "' --db '" + (tmp / "copy.db").string() + "' --no-fingers --pdf");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path pdf = tmp / "out" / "figures" / "figures.pdf";
+  ASSERT_TRUE(fs::exists(pdf));
+  EXPECT_EQ(read_bytes(pdf).rfind("%PDF-", 0), 0u);
+  const std::string db = "'" + (tmp / "copy.db").string() + "'", out = "'" + (tmp / "out").string() + "'";
+  ASSERT_EQ(run_fingerforge("report " + db + " --out " + out).exit_code, 0);
+  EXPECT_FALSE(fs::exists(pdf));
+  ASSERT_EQ(run_fingerforge("report " + db + " --out " + out + " --pdf").exit_code, 0);
+  EXPECT_TRUE(fs::exists(pdf));
+  ASSERT_EQ(run_fingerforge("report " + db + " --out " + out + " --no-pdf").exit_code, 0);
+  EXPECT_FALSE(fs::exists(pdf));
 }
 
 TEST(ReportCli, RedrawsAnEarlierRunById) {

@@ -51,9 +51,18 @@ TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
   ASSERT_EQ(g.panels.size(), 2u);
   EXPECT_FALSE(g.panels[0].has_grasp);
   EXPECT_FALSE(g.panels[1].has_grasp);
-  for (const char* f : {"grasp_puck_df45.png", "map_puck_df45.png", "grasp_puck_df45.svg", "fs_vs_df.svg"}) {
+  for (const char* f : {"grasp_puck_df45.svg", "map_puck_df45.svg", "fs_vs_df.svg", "fs_vs_df.png"}) {
     EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / f)) << f;
   }
+  // Not a headline figure: SVG only (the page embeds it at 1 pixel per point); no PDF unless asked.
+  EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "grasp_puck_df45.png"));
+  EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "figures.pdf"));
+  const std::string chosen_map = "map_puck_df" + report::d_f_stem(run.result.summaries[*run.result.chosen].d_f);
+  EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / (chosen_map + ".png"))) << chosen_map;
+  o.pdf = true;
+  const report::ReportFiles with_pdf = report::write_report(run.db_path, o);
+  EXPECT_EQ(read_bytes(tmp / "report" / "figures" / "figures.pdf").rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(with_pdf.files.size(), files.files.size() + 1);
   // Every pose of the map came from the store.
   for (const auto& cells : d.parts[1].poses) {
     for (const report::PoseCell& c : cells) EXPECT_TRUE(c.present);

@@ -18,6 +18,7 @@ struct PipelineOptions {
   DesignRunOptions design;     // out_dir, store, LP, threads, limit, load/search progress
   bool fingers = true;         // the chosen design's finger files (needs OpenCASCADE)
   bool report = true;          // report.html and figures/
+  bool report_pdf = false;     // and figures/figures.pdf (design --pdf)
   // MuJoCo trials of the chosen, best-ε and worst grasps (docs/validation.md); InputError
   // after the fingers when this fingerforge was built without the sim module.
   bool validate = false;
@@ -63,8 +64,9 @@ struct PipelineResult {
 // `line` saying why not ("" when no design was chosen). An unbuildable design is a note,
 // not an error: the design results stand.
 bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
-// The run's report into out_dir: true with `line` saying where, or false with why not.
+// The run's report into out_dir (with figures/figures.pdf when `pdf`): true with `line`
+// saying where, or false with why not.
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line);
+                      std::string& line, bool pdf = false);
 
 }  // namespace fingerforge

@@ -1,7 +1,8 @@
 #pragma once
 // The design report (issue 5): OUT/report.html, one self-contained page (every figure an
-// inline data: URI, no network access), and the same figures as SVG and PNG files in
-// OUT/figures/ (plus all of them in one PDF), drawn from the results store alone so that
+// inline data: URI, no network access), and the same figures as SVG files in OUT/figures/
+// (the headline ones also as PNG; all of them in one PDF on request), drawn from the
+// results store alone so that
 // any finished run can be re-drawn without recomputing. The same run gives the same bytes
 // in every file, apart from the provenance line of report.html. docs/report.md.
 #include <cstddef>
@@ -20,7 +21,7 @@ namespace fingerforge::report {
 struct ReportOptions {
   std::filesystem::path out_dir = "report";  // report.html and figures/ go here
   std::optional<std::int64_t> run_id;        // default: the latest finished run
-  bool pdf = true;                           // figures/figures.pdf, every figure a page
+  bool pdf = false;                          // figures/figures.pdf, every figure a page
   double png_scale = kPngScale;              // PNG pixels per point
 };
 
@@ -28,8 +29,13 @@ struct ReportFiles {
   std::int64_t run_id = 0;
   std::filesystem::path html;                 // out_dir/report.html
   std::vector<std::filesystem::path> files;   // everything written into figures/, in report order
-  std::size_t figures = 0;                    // figures drawn (each as SVG and PNG)
+  std::size_t figures = 0;                    // figures drawn (each as SVG; the headline ones as PNG too)
 };
+
+// A headline figure (every figure but the "every design, per part" section's, plus the
+// chosen design's maps) is written as SVG and PNG and embedded as that PNG; the others are
+// written as SVG only and embedded at 1 pixel per point.
+[[nodiscard]] bool is_headline_figure(const ReportData& d, const std::string& name);
 
 // Every figure of the report, in the order report.html shows them.
 [[nodiscard]] std::vector<Figure> report_figures(const ReportData& d);
