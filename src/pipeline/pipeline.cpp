@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <exception>
+#include <functional>
 #include <system_error>
+#include <thread>
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/io.hpp"
@@ -63,12 +66,13 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
 }
 
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line, bool pdf) {
+                      std::string& line, bool pdf, const std::function<void()>& before_page) {
   try {
     report::ReportOptions o;
     o.out_dir = out_dir;
     o.run_id = run_id;
     o.pdf = pdf;
+    o.before_page = before_page;
     const report::ReportFiles files = report::write_report(db, o);
     line = "report in " + files.html.string() + " (" + std::to_string(files.figures) + " figures in " +
            (out_dir / "figures").string() + ")";
@@ -139,10 +143,51 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
     }
     seconds = seconds_since(t0);
   };
-  if (writes.fingers) {
+  // With nothing between them (no validation), the fingers are written on a thread of their
+  // own while the report draws its figures; the page waits for them (it shows their preview),
+  // and their event still comes before the report's.
+  const bool beside = writes.fingers && writes.report && !options.validate;
+  if (writes.fingers && !beside) {
     stage(PipelineEvent::Kind::fingers, writes.fingers, res.fingers_s,
           [&](std::string& line) { return write_chosen_fingers(run, out / "fingers", line); });
   }
+  std::thread fingers_thread;
+  PipelineEvent fingers_event;
+  std::exception_ptr fingers_error;
+  std::optional<double> fingers_s;
+  bool fingers_reported = false;
+  const auto fingers_done = [&] {
+    if (fingers_reported) return;
+    fingers_reported = true;
+    fingers_thread.join();
+    if (fingers_error) std::rethrow_exception(fingers_error);
+    res.fingers_s = fingers_s;
+    emit(fingers_event);
+    if (!fingers_event.ok) {
+      writes.fingers = false;
+      removed(false);
+    }
+  };
+  if (beside) {
+    fingers_event.kind = PipelineEvent::Kind::fingers;
+    fingers_event.run = &run;
+    fingers_thread = std::thread([&] {
+      const auto t0 = Clock::now();
+      try {
+        fingers_event.ok = write_chosen_fingers(run, out / "fingers", fingers_event.line);
+      } catch (...) {
+        fingers_error = std::current_exception();
+      }
+      fingers_s = seconds_since(t0);
+    });
+  }
+  // The thread is joined on every way out, a failed report and an exception included.
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      if (t.joinable()) t.join();
+    }
+  } join{fingers_thread};
   if (options.validate) {
 #ifdef FINGERFORGE_HAVE_SIM
     PipelineEvent e;
@@ -172,8 +217,19 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
 #endif
   }
   if (writes.report) {
-    stage(PipelineEvent::Kind::report, writes.report, res.report_s,
-          [&](std::string& line) { return write_run_report(run.db_path, run.run_id, out, line, options.report_pdf); });
+    const std::function<void()> before_page = beside ? std::function<void()>(fingers_done) : std::function<void()>();
+    const auto t0 = Clock::now();
+    PipelineEvent e;
+    e.kind = PipelineEvent::Kind::report;
+    e.run = &run;
+    e.ok = write_run_report(run.db_path, run.run_id, out, e.line, options.report_pdf, before_page);
+    if (beside) fingers_done();  // when the report failed before its page
+    emit(e);
+    if (!e.ok) {
+      writes.report = false;
+      removed(false);
+    }
+    res.report_s = seconds_since(t0);
   }
   return res;
 }

@@ -118,28 +118,6 @@ void read_settings(const json& settings, ReportData& d) {
   flatten(settings, "", d.settings);
 }
 
-void read_finger_files(const store::ResultsStore& db, std::int64_t run_id, ReportData& d) {
-  // The printable fingers, when the run wrote them.
-  if (const auto png = db.attachment(run_id, "fingers/preview.png")) {
-    FingerFilesRecord f;
-    f.preview_png = *png;
-    if (const auto fj = db.attachment(run_id, "fingers/fingers.json")) {
-      const json m = json::parse(*fj);
-      const json& ds = m.at("design");
-      f.d_f = ds.at("d_f_mm").get<double>();
-      f.tip_depth = ds.at("tip_depth_mm").get<double>();
-      f.mount = ds.value("mount", "");
-      const json& fl = m.at("fingers");
-      for (std::size_t i = 0; i < 2 && i < fl.size(); ++i) f.volume[i] = fl.at(i).at("volume_mm3").get<double>();
-      if (fl.size() == 2) {
-        const json& meas = fl.at(1).at("measured_on_mesh");
-        f.measured_tip_distance = meas.at("tip_distance_mm").get<double>();
-        f.measured_tip_depth = meas.at("tip_depth_mm").get<double>();
-      }
-    }
-    d.finger_files = std::move(f);
-  }
-}
 
 // Parts: the store's records (section, warnings, pose rows) in job order, with the run's numbers.
 void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& r, ReportData& d) {
@@ -278,6 +256,30 @@ void read_sensitivity(const json& r, ReportData& d) {
 }
 
 }  // namespace
+
+void read_finger_files(const store::ResultsStore& db, std::int64_t run_id, ReportData& d) {
+  // The printable fingers, when the run wrote them.
+  d.finger_files.reset();
+  if (const auto png = db.attachment(run_id, "fingers/preview.png")) {
+    FingerFilesRecord f;
+    f.preview_png = *png;
+    if (const auto fj = db.attachment(run_id, "fingers/fingers.json")) {
+      const json m = json::parse(*fj);
+      const json& ds = m.at("design");
+      f.d_f = ds.at("d_f_mm").get<double>();
+      f.tip_depth = ds.at("tip_depth_mm").get<double>();
+      f.mount = ds.value("mount", "");
+      const json& fl = m.at("fingers");
+      for (std::size_t i = 0; i < 2 && i < fl.size(); ++i) f.volume[i] = fl.at(i).at("volume_mm3").get<double>();
+      if (fl.size() == 2) {
+        const json& meas = fl.at(1).at("measured_on_mesh");
+        f.measured_tip_distance = meas.at("tip_distance_mm").get<double>();
+        f.measured_tip_depth = meas.at("tip_depth_mm").get<double>();
+      }
+    }
+    d.finger_files = std::move(f);
+  }
+}
 
 ReportData load_report_data(const store::ResultsStore& db, std::optional<std::int64_t> run_id) {
   const std::string where = db.path().string();

@@ -58,7 +58,7 @@ std::vector<Figure> report_figures(const ReportData& d) {
 }
 
 ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) {
-  const ReportData d = load_report_data(db, o.run_id);
+  ReportData d = load_report_data(db, o.run_id);
   make_dir(o.out_dir);
   const fs::path fig_dir = o.out_dir / "figures";
   make_dir(fig_dir);
@@ -120,6 +120,10 @@ ReportFiles write_report(const store::ResultsStore& db, const ReportOptions& o) 
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fig_dir, ec)) {
     if (e.is_regular_file() && ours(e.path()) && !written.count(e.path())) fs::remove(e.path(), ec);
+  }
+  if (o.before_page) {
+    o.before_page();
+    read_finger_files(db, d.run.id, d);
   }
   out.html = o.out_dir / "report.html";
   write_file(out.html, report_html(d, figures, embed));

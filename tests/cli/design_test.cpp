@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -145,7 +146,7 @@ TEST(DesignRun, ResumesAfterKill9WithIdenticalResults) {
 
 // fingerforge bench (issue 16): every stage of the design run, the fingers and the report among
 // them, timed; --no-report and --no-fingers leave theirs out (null). The stages lie inside the
-// wall time, and the search's poses are the job's.
+// wall time (the fingers beside the report), and the search's poses are the job's.
 TEST(BenchCli, TimesEveryStageWithTheFingersAndTheReport) {
   test::TempDir dir("ff-bench");
   write_parts(dir.path() / "parts");
@@ -158,8 +159,11 @@ TEST(BenchCli, TimesEveryStageWithTheFingersAndTheReport) {
     ASSERT_TRUE(b.at(k).is_number()) << k << ": " << r.out;
     EXPECT_GT(b.at(k).get<double>(), 0.0) << k;
   }
+  // The fingers are written beside the report's figures (the report waits for them before
+  // its page), so the wall holds the stages and the longer of the two.
   EXPECT_GE(b.at("wall_s").get<double>(),
-            b.at("total_s").get<double>() + b.at("fingers_s").get<double>() + b.at("report_s").get<double>());
+            b.at("total_s").get<double>() + std::max(b.at("fingers_s").get<double>(), b.at("report_s").get<double>()));
+  EXPECT_GE(b.at("report_s").get<double>(), b.at("fingers_s").get<double>());
   EXPECT_GT(b.at("poses").get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "w" / "base" / "report.html"));
   EXPECT_TRUE(fs::exists(dir / "w" / "base" / "fingers"));

@@ -65,8 +65,8 @@ struct PipelineResult {
 // not an error: the design results stand.
 bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
 // The run's report into out_dir (with figures/figures.pdf when `pdf`): true with `line`
-// saying where, or false with why not.
+// saying where, or false with why not. `before_page` (may be empty): report::ReportOptions.
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
-                      std::string& line, bool pdf = false);
+                      std::string& line, bool pdf = false, const std::function<void()>& before_page = {});
 
 }  // namespace fingerforge

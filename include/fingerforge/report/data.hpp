@@ -149,5 +149,8 @@ struct ReportData {
 // run, the run does not exist or did not finish, or its stored result cannot be read —
 // naming the store and the run.
 [[nodiscard]] ReportData load_report_data(const store::ResultsStore& db, std::optional<std::int64_t> run_id = {});
+// The fingers the run wrote (d.finger_files) read again from the store's attachments: for a
+// report whose figures were drawn while the fingers were being written.
+void read_finger_files(const store::ResultsStore& db, std::int64_t run_id, ReportData& d);
 
 }  // namespace fingerforge::report

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct ReportOptions {
   std::optional<std::int64_t> run_id;        // default: the latest finished run
   bool pdf = false;                          // figures/figures.pdf, every figure a page
   double png_scale = kPngScale;              // PNG pixels per point
+  // Called once the figures are drawn, before report.html is written; the page's printable
+  // fingers are then read from the store again. design writes the fingers beside the
+  // figures and waits for them here (pipeline.cpp). Empty: nothing waited for.
+  std::function<void()> before_page;
 };
 
 struct ReportFiles {
