@@ -42,6 +42,7 @@ json stage_json(const DesignRun& r) {
   return {{"load_s", r.times.load_s},
           {"search_s", r.times.search_s},
           {"store_s", r.times.store_s},
+          {"store_writer_s", r.times.store_writer_s},
           {"output_s", r.times.output_s},
           {"total_s", r.times.total_s},
           {"poses", r.result.stats.poses},
@@ -91,8 +92,8 @@ void print_run(const char* title, const DesignRun& r) {
   std::printf("  search  %8.4f s  %10.0f poses/s  %10.0f LP solves/s  %10.0f line queries/s\n", r.times.search_s,
               static_cast<double>(s.poses) / r.times.search_s, static_cast<double>(s.lp_solves) / r.times.search_s,
               static_cast<double>(s.line_queries) / r.times.search_s);
-  std::printf("  store   %8.4f s\n  output  %8.4f s\n  total   %8.4f s  (%llu poses, %llu LP solves, %llu line queries)\n",
-              r.times.store_s, r.times.output_s, r.times.total_s, static_cast<unsigned long long>(s.poses),
+  std::printf("  store   %8.4f s  (the writer thread's own %.4f s beside the search)\n  output  %8.4f s\n  total   %8.4f s  (%llu poses, %llu LP solves, %llu line queries)\n",
+              r.times.store_s, r.times.store_writer_s, r.times.output_s, r.times.total_s, static_cast<unsigned long long>(s.poses),
               static_cast<unsigned long long>(s.lp_solves), static_cast<unsigned long long>(s.line_queries));
 }
 

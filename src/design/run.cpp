@@ -7,6 +7,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <tuple>
 #include <chrono>
 #include <cmath>
@@ -272,12 +277,8 @@ std::unique_ptr<store::ResultsStore> open_store(DesignRun& run) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
                                                   std::to_string(db->migrated_from()) + " to " +
                                                   std::to_string(store::kSchemaVersion) +
-                                                  (db->migrated_from() == 1   ? " (added the attachments table, the poses' finger column "
-                                                                                "and their F_req and Q_hold; its runs and rows are kept)"
-                                                   : db->migrated_from() == 2 ? " (added the poses' finger column and their F_req and "
-                                                                                "Q_hold; its runs and rows are kept)"
-                                                                              : " (added the poses' F_req and Q_hold; its runs and rows "
-                                                                                "are kept)")});
+                                                  " (its rows packed into a block per design and θ, in which a rejected "
+                                                  "pose keeps its check; its runs and their results are kept)"});
   }
   return db;
 }
@@ -320,6 +321,96 @@ void begin_run(DesignRun& run, store::ResultsStore& db) {
   run.run_id = db.begin_run(rec);
 }
 
+// Writes the search's batches of rows on a thread of its own, through its own connection to
+// the store (WAL: the search reads what is stored while this writes), one transaction per
+// batch and at most kPending batches behind: the search waits for the store only when it
+// runs that far ahead. A run that is killed loses at most the batches in flight; one that
+// fails (an exception) still writes what was queued. flush() waits for all and rethrows
+// the writer's error.
+class StoreWriter {
+ public:
+  explicit StoreWriter(const fs::path& db) : db_(store::ResultsStore::open(db)), thread_([this] { loop(); }) {}
+  ~StoreWriter() {
+    {
+      std::lock_guard lk(m_);
+      done_ = true;
+    }
+    ready_.notify_all();
+    thread_.join();
+  }
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+
+  void push(std::int64_t part_id, std::vector<std::vector<store::PoseRow>> rows) {
+    std::unique_lock lk(m_);
+    space_.wait(lk, [&] { return queue_.size() < kPending || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back({part_id, std::move(rows)});
+    ready_.notify_one();
+  }
+  void flush() {
+    std::unique_lock lk(m_);
+    space_.wait(lk, [&] { return (queue_.empty() && !busy_) || error_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+  // The writer thread's own time in the store (beside the search).
+  [[nodiscard]] double seconds() {
+    std::lock_guard lk(m_);
+    return busy_s_;
+  }
+
+ private:
+  static constexpr std::size_t kPending = 2;
+  struct Batch {
+    std::int64_t part_id = 0;
+    std::vector<std::vector<store::PoseRow>> rows;
+  };
+  void loop() {
+    for (;;) {
+      Batch b;
+      {
+        std::unique_lock lk(m_);
+        ready_.wait(lk, [&] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return;
+        b = std::move(queue_.front());
+        queue_.pop_front();
+        busy_ = true;
+      }
+      const auto t0 = Clock::now();
+      std::exception_ptr error;
+      try {
+        std::vector<store::PoseRow> rows;
+        std::size_t n = 0;
+        for (const auto& v : b.rows) n += v.size();
+        rows.reserve(n);
+        for (auto& v : b.rows) {
+          rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+          v = {};
+        }
+        db_->insert(b.part_id, rows);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      {
+        std::lock_guard lk(m_);
+        busy_ = false;
+        busy_s_ += seconds_since(t0);
+        if (error && !error_) error_ = error;
+      }
+      space_.notify_all();
+    }
+  }
+
+  std::unique_ptr<store::ResultsStore> db_;
+  std::mutex m_;
+  std::condition_variable ready_, space_;
+  std::deque<Batch> queue_;
+  bool busy_ = false, done_ = false;
+  std::exception_ptr error_;
+  double busy_s_ = 0.0;
+  std::thread thread_;  // last: it starts once the rest is built
+};
+
 // The search through the results store. Per part, the grid in chunks of θ: what the store
 // already has is reused, the rest computed in parallel and stored in one transaction per
 // chunk, so that a run that is killed loses at most the chunk in flight, and memory holds one
@@ -329,7 +420,7 @@ class StoredSearch {
  public:
   StoredSearch(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db, tbb::task_arena& arena)
       : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(run.result),
-        loop_(run.parts, run.job, options.lp, run.result) {
+        loop_(run.parts, run.job, options.lp, run.result), writer_(run.db_path) {
     const PoseGrid& g = r_.grid;
     nd_ = r_.designs.size();
     ny_ = g.y_o.size();
@@ -341,8 +432,12 @@ class StoredSearch {
 
   void run() {
     const std::size_t nt = r_.grid.theta.size();
+    // Every part's record first: during the search this connection only reads, so it never
+    // waits for the writer's transactions.
+    std::vector<std::int64_t> ids;
+    for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) ids.push_back(store_part(pi));
     for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) {
-      const std::int64_t part_id = store_part(pi);
+      const std::int64_t part_id = ids[pi];
       for (std::size_t c0 = 0; c0 < nt; c0 += chunk_) {
         const std::vector<std::size_t> todo = reuse_stored(pi, part_id, c0, std::min(nt, c0 + chunk_));
         if (!todo.empty()) compute_and_store(pi, part_id, todo);
@@ -351,7 +446,15 @@ class StoredSearch {
     loop_.add_counts(r_.stats);
   }
 
+  // The time the store held the search back: its reads, and waiting for the writer.
   [[nodiscard]] double store_seconds() const { return store_s_; }
+  // Waits until every computed row is stored (counted in store_seconds()).
+  void flush() {
+    const auto t0 = Clock::now();
+    writer_.flush();
+    store_s_ += seconds_since(t0);
+  }
+  [[nodiscard]] double writer_seconds() { return writer_.seconds(); }
 
  private:
   // Part pi's record (its cache key, info, warnings and section), linked to the run.
@@ -437,18 +540,8 @@ class StoredSearch {
       });
     });
     const auto t0 = Clock::now();
-    std::vector<store::PoseRow> rows;
-    rows.reserve(todo.size() * nd * ny);
-    for (auto& v : computed) {
-      rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
-      v = {};
-    }
-    // In key order, so that the B-tree only appends.
-    std::sort(rows.begin(), rows.end(), [](const store::PoseRow& a, const store::PoseRow& b) {
-      return std::tie(a.d_q, a.theta_q, a.y_q) < std::tie(b.d_q, b.theta_q, b.y_q);
-    });
-    db_.insert(part_id, rows);
-    run_.computed_rows += rows.size();
+    for (const auto& v : computed) run_.computed_rows += v.size();
+    writer_.push(part_id, std::move(computed));  // the store puts them in key order
     store_s_ += seconds_since(t0);
   }
 
@@ -464,6 +557,7 @@ class StoredSearch {
   std::vector<FingerShape> shapes_;  // per design, built once
   std::atomic<std::size_t> done_{0};
   double store_s_ = 0.0;
+  StoreWriter writer_;
 };
 
 }  // namespace
@@ -487,10 +581,12 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   const auto t_search = Clock::now();
   StoredSearch search(run, options, *db, arena);
   search.run();
-  const double store_s = search.store_seconds();
   arena.execute([&] { summarize(run.parts, job, r, options.lp); });
+  search.flush();  // the last batches were written beside the summaries
+  const double store_s = search.store_seconds();
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;
+  run.times.store_writer_s = search.writer_seconds();
   run.times.search_s = seconds_since(t_search) - store_s;
   r.stats.search_s = run.times.search_s;
 

@@ -2,4 +2,5 @@
 fingerforge_module(store
   store.cpp
 )
-target_link_libraries(fingerforge_store PUBLIC fingerforge_core PRIVATE SQLite::SQLite3)
+find_package(ZLIB REQUIRED)
+target_link_libraries(fingerforge_store PUBLIC fingerforge_core PRIVATE SQLite::SQLite3 ZLIB::ZLIB)

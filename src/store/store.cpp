@@ -2,10 +2,13 @@
 #include "fingerforge/store/store.hpp"
 
 #include <sqlite3.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <tuple>
 
 #include "fingerforge/core/error.hpp"
 
@@ -29,12 +32,10 @@ CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS parts(
   id INTEGER PRIMARY KEY, cache_key TEXT UNIQUE NOT NULL, name TEXT NOT NULL, file TEXT NOT NULL,
   info_json TEXT NOT NULL, warnings_json TEXT NOT NULL, section BLOB);
-CREATE TABLE IF NOT EXISTS poses(
-  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
-  check_id INTEGER NOT NULL, s1 REAL, s2 REAL, s3 REAL, f1 INTEGER, f2 INTEGER, f3 INTEGER, h REAL,
-  q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, contacts BLOB, finger INTEGER,
-  f_req REAL, q_hold REAL,
-  PRIMARY KEY(part_id, d_q, theta_q, y_q)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS pose_blocks(
+  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS runs(
   id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
   job_path TEXT NOT NULL, settings_json TEXT NOT NULL, seed INTEGER NOT NULL, schema_version INTEGER NOT NULL,
@@ -67,6 +68,16 @@ const char* kMigrate3To4 = R"sql(
 ALTER TABLE poses ADD COLUMN f_req REAL;
 ALTER TABLE poses ADD COLUMN q_hold REAL;
 UPDATE meta SET value='4' WHERE key='schema_version';
+)sql";
+
+// Schema 4 → 5 (issue 16) keeps a block per (part, design, θ) instead of a row per pose
+// (encode_block below); the rows are converted in C++ (migrate_4_to_5), then the old table
+// goes.
+const char* kCreateBlocks = R"sql(
+CREATE TABLE IF NOT EXISTS pose_blocks(
+  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
 )sql";
 
 class Stmt {
@@ -112,6 +123,9 @@ class Stmt {
   sqlite3* db_;
   sqlite3_stmt* s_ = nullptr;
 };
+
+// Below, with the pose blocks.
+void migrate_4_to_5(sqlite3* db, const std::string& where);
 
 }  // namespace
 
@@ -159,9 +173,11 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
     // An existing store must be ours and of this schema version.
     Stmt q(im.db, "SELECT name FROM sqlite_master WHERE type='table' AND name='meta'", im.where);
     const bool has_meta = q.step(im.where);
+    q.reset();
     Stmt any(im.db, "SELECT count(*) FROM sqlite_master", im.where);
     any.step(im.where);
     const bool empty = any.i64(0) == 0;
+    any.reset();  // no statement may hold sqlite_master while a migration drops a table
     if (!has_meta && !empty) {
       throw InputError(im.where + ": is an SQLite file but not a fingerforge results store; give another --db");
     }
@@ -175,10 +191,14 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
           found = -1;
         }
       }
-      if (found >= 1 && found <= 3) {
+      v.reset();
+      if (found >= 1 && found <= 4) {
         if (found == 1) im.exec(kMigrate1To2);
         if (found <= 2) im.exec(kMigrate2To3);
-        im.exec(kMigrate3To4);
+        if (found <= 3) im.exec(kMigrate3To4);
+        im.exec(kCreateBlocks);
+        migrate_4_to_5(im.db, im.where);
+        im.exec("DROP TABLE poses; UPDATE meta SET value='5' WHERE key='schema_version';");
         s->migrated_from_ = found;
         found = kSchemaVersion;
       }
@@ -247,37 +267,274 @@ std::optional<PartRecord> ResultsStore::part(std::int64_t id) const {
 }
 
 namespace {
-constexpr const char* kRowColumns =
-    "SELECT d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, contacts, finger, "
-    "f_req, q_hold FROM poses ";
-}  // namespace
 
-namespace {
-std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
+// ---- Pose blocks (schema 5, issue 16) ----
+//
+// One block per (part, d_q, θ_q): the poses of that θ in y_q order. A rejected pose keeps only
+// its check (all that a run, a report or a validation reads back of it: the outcome table
+// keeps a byte for it); a feasible pose, and one the hold check rejected, keep their whole
+// outcome and contacts, bit for bit. Layout before compression (little-endian):
+//   varint count; count zigzag varints: y_q − previous y_q (the first from 0); count check bytes;
+//   per rich pose, in order: s[3] f64, face[3] u32, h f64, finger u8, q_fc q_com q_r q_v q_net v
+//   f_req q_hold f64, has_contacts u8, then 18 f64 (p_O, n_O of each contact) when it has them.
+// Stored as: format byte 1, varint raw size, zlib stream of the raw bytes.
+constexpr unsigned char kBlockFormat = 1;
+
+bool rich(Check c) { return c == Check::feasible || c == Check::hold; }
+
+void put_varint(std::string& out, std::uint64_t v) {
+  while (v >= 0x80) {
+    out += static_cast<char>((v & 0x7f) | 0x80);
+    v >>= 7;
+  }
+  out += static_cast<char>(v);
+}
+template <class T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+
+class Reader {
+ public:
+  Reader(const unsigned char* p, std::size_t n, const std::string& where) : begin_(p), p_(p), end_(p + n), where_(where) {}
+  std::uint64_t varint() {
+    std::uint64_t v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      need(1);
+      const unsigned char c = *p_++;
+      v |= static_cast<std::uint64_t>(c & 0x7f) << shift;
+      if (!(c & 0x80)) return v;
+    }
+    bad();
+  }
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, p_, sizeof(T));
+    p_ += sizeof(T);
+    return v;
+  }
+  [[nodiscard]] bool done() const { return p_ == end_; }
+  [[nodiscard]] std::size_t consumed() const { return static_cast<std::size_t>(p_ - begin_); }
+  [[noreturn]] void bad() const { throw InputError(where_ + ": a stored pose block is damaged"); }
+
+ private:
+  void need(std::size_t n) const {
+    if (static_cast<std::size_t>(end_ - p_) < n) bad();
+  }
+  const unsigned char* begin_;
+  const unsigned char* p_;
+  const unsigned char* end_;
+  const std::string& where_;
+};
+
+std::uint64_t zigzag(std::int64_t v) { return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63); }
+std::int64_t unzigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1); }
+
+// `rows`: one (d_q, θ_q), sorted by y_q, no y_q twice.
+std::string encode_block(const std::vector<const PoseRow*>& rows) {
+  std::string raw;
+  raw.reserve(rows.size() * 3);
+  put_varint(raw, rows.size());
+  std::int64_t prev = 0;
+  for (const PoseRow* r : rows) {
+    put_varint(raw, zigzag(r->y_q - prev));
+    prev = r->y_q;
+  }
+  for (const PoseRow* r : rows) raw += static_cast<char>(r->check);
+  for (const PoseRow* r : rows) {
+    if (!rich(r->check)) continue;
+    for (const double v : r->s) put(raw, v);
+    for (const std::uint32_t f : r->face) put(raw, f);
+    put(raw, r->h);
+    put(raw, r->finger);
+    for (const double v : {r->m.q_fc, r->m.q_com, r->m.q_r, r->m.q_v, r->m.q_net, r->m.v, r->m.f_req, r->m.q_hold}) {
+      put(raw, v);
+    }
+    put(raw, static_cast<std::uint8_t>(r->has_contacts ? 1 : 0));
+    if (r->has_contacts) {
+      for (const Contact& c : r->contacts) {
+        for (int k = 0; k < 3; ++k) put(raw, c.p_O[k]);
+        for (int k = 0; k < 3; ++k) put(raw, c.n_O[k]);
+      }
+    }
+  }
+  std::string out;
+  out += static_cast<char>(kBlockFormat);
+  put_varint(out, raw.size());
+  uLongf n = compressBound(static_cast<uLong>(raw.size()));
+  const std::size_t head = out.size();
+  out.resize(head + n);
+  if (compress2(reinterpret_cast<Bytef*>(out.data() + head), &n, reinterpret_cast<const Bytef*>(raw.data()),
+                static_cast<uLong>(raw.size()), 1) != Z_OK) {
+    throw InputError("the results store: zlib could not compress a pose block");
+  }
+  out.resize(head + n);
+  return out;
+}
+
+void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int64_t theta_q, const std::string& where,
+                  std::vector<PoseRow>& out) {
+  Reader head(static_cast<const unsigned char*>(data), size, where);
+  if (head.get<std::uint8_t>() != kBlockFormat) head.bad();
+  const std::uint64_t raw_size = head.varint();
+  const std::size_t used = head.consumed();
+  if (raw_size > (std::uint64_t{1} << 32)) head.bad();
+  std::string raw(raw_size, '\0');
+  uLongf n = static_cast<uLongf>(raw_size);
+  if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &n, static_cast<const Bytef*>(data) + used,
+                 static_cast<uLong>(size - used)) != Z_OK ||
+      n != raw_size) {
+    head.bad();
+  }
+  Reader in(reinterpret_cast<const unsigned char*>(raw.data()), raw.size(), where);
+  const std::uint64_t count = in.varint();
+  if (count > raw.size()) in.bad();
+  const std::size_t first = out.size();
+  out.resize(first + count);
+  std::int64_t y = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    PoseRow& r = out[first + i];
+    y += unzigzag(in.varint());
+    r.d_q = d_q;
+    r.theta_q = theta_q;
+    r.y_q = y;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto c = in.get<std::uint8_t>();
+    if (c >= kNumChecks) in.bad();
+    out[first + i].check = static_cast<Check>(c);
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    PoseRow& r = out[first + i];
+    if (!rich(r.check)) continue;
+    for (double& v : r.s) v = in.get<double>();
+    for (std::uint32_t& f : r.face) f = in.get<std::uint32_t>();
+    r.h = in.get<double>();
+    r.finger = in.get<std::uint8_t>();
+    for (double* v : {&r.m.q_fc, &r.m.q_com, &r.m.q_r, &r.m.q_v, &r.m.q_net, &r.m.v, &r.m.f_req, &r.m.q_hold}) {
+      *v = in.get<double>();
+    }
+    r.has_contacts = in.get<std::uint8_t>() != 0;
+    if (r.has_contacts) {
+      for (Contact& c : r.contacts) {
+        for (int k = 0; k < 3; ++k) c.p_O[k] = in.get<double>();
+        for (int k = 0; k < 3; ++k) c.n_O[k] = in.get<double>();
+      }
+    }
+  }
+  if (!in.done()) in.bad();
+}
+
+std::vector<PoseRow> read_blocks(Stmt& q, const std::string& where) {
   std::vector<PoseRow> out;
   while (q.step(where)) {
-    PoseRow r;
-    r.d_q = q.i64(0);
-    r.theta_q = q.i64(1);
-    r.y_q = q.i64(2);
-    r.check = static_cast<Check>(q.i64(3));
-    if (!q.is_null(4)) {
-      for (int k = 0; k < 3; ++k) {
-        r.s[k] = q.f64(4 + k);
-        r.face[k] = static_cast<std::uint32_t>(q.i64(7 + k));
-      }
-      r.h = q.f64(10);
+    std::size_t n = 0;
+    const void* b = q.blob(2, n);
+    decode_block(b, n, q.i64(0), q.i64(1), where, out);
+  }
+  return out;
+}
+
+// Writes `rows` (any order; the first of equal keys counts) into pose_blocks, inside the
+// caller's transaction. A block already stored keeps its poses and gains the new y_q.
+void write_blocks(sqlite3* db, std::int64_t id, const std::vector<PoseRow>& rows, const std::string& where) {
+  std::vector<const PoseRow*> order;
+  order.reserve(rows.size());
+  for (const PoseRow& r : rows) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const PoseRow* a, const PoseRow* b) {
+    return std::tie(a->d_q, a->theta_q, a->y_q) < std::tie(b->d_q, b->theta_q, b->y_q);
+  });
+  Stmt ins(db, "INSERT INTO pose_blocks(part_id, d_q, theta_q, count, data) VALUES(?,?,?,?,?) ON CONFLICT DO NOTHING",
+           where);
+  Stmt get(db, "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q = ?", where);
+  Stmt upd(db, "UPDATE pose_blocks SET count = ?, data = ? WHERE part_id = ? AND d_q = ? AND theta_q = ?", where);
+  std::vector<const PoseRow*> block;
+  for (std::size_t i = 0; i < order.size();) {
+    const std::int64_t d_q = order[i]->d_q, theta_q = order[i]->theta_q;
+    block.clear();
+    for (; i < order.size() && order[i]->d_q == d_q && order[i]->theta_q == theta_q; ++i) {
+      if (block.empty() || block.back()->y_q != order[i]->y_q) block.push_back(order[i]);
     }
-    if (!q.is_null(11)) {
-      r.m.q_fc = q.f64(11);
-      r.m.q_com = q.f64(12);
-      r.m.q_r = q.f64(13);
-      r.m.q_v = q.f64(14);
-      r.m.q_net = q.f64(15);
-      r.m.v = q.f64(16);
+    const std::string data = encode_block(block);
+    ins.bind(1, id);
+    ins.bind(2, d_q);
+    ins.bind(3, theta_q);
+    ins.bind(4, static_cast<std::int64_t>(block.size()));
+    ins.bind_blob(5, data.data(), data.size());
+    ins.step(where);
+    ins.reset();
+    if (sqlite3_changes(db) != 0) continue;
+    // Merge with the stored block: its poses are kept (they are equal), the new ones added.
+    get.bind(1, id);
+    get.bind(2, d_q);
+    get.bind(3, theta_q);
+    std::vector<PoseRow> stored = read_blocks(get, where);
+    get.reset();
+    std::vector<const PoseRow*> merged;
+    std::size_t a = 0, b = 0;
+    while (a < stored.size() || b < block.size()) {
+      if (b == block.size() || (a < stored.size() && stored[a].y_q <= block[b]->y_q)) {
+        if (b < block.size() && stored[a].y_q == block[b]->y_q) ++b;
+        merged.push_back(&stored[a++]);
+      } else {
+        merged.push_back(block[b++]);
+      }
+    }
+    if (merged.size() == stored.size()) continue;
+    const std::string m = encode_block(merged);
+    upd.bind(1, static_cast<std::int64_t>(merged.size()));
+    upd.bind_blob(2, m.data(), m.size());
+    upd.bind(3, id);
+    upd.bind(4, d_q);
+    upd.bind(5, theta_q);
+    upd.step(where);
+    upd.reset();
+  }
+}
+
+// Schema ≤ 4's poses table, a row per pose, into blocks (inside the open transaction).
+void migrate_4_to_5(sqlite3* db, const std::string& where) {
+  Stmt q(db,
+         "SELECT part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v, "
+         "contacts, finger, f_req, q_hold FROM poses ORDER BY part_id, d_q, theta_q, y_q",
+         where);
+  std::vector<PoseRow> rows;
+  std::int64_t part = 0;
+  const auto flush = [&] {
+    if (!rows.empty()) write_blocks(db, part, rows, where);
+    rows.clear();
+  };
+  while (q.step(where)) {
+    if (q.i64(0) != part || rows.size() >= 65536) {
+      flush();
+      part = q.i64(0);
+    }
+    PoseRow r;
+    r.d_q = q.i64(1);
+    r.theta_q = q.i64(2);
+    r.y_q = q.i64(3);
+    r.check = static_cast<Check>(q.i64(4));
+    if (!q.is_null(5)) {
+      for (int k = 0; k < 3; ++k) {
+        r.s[k] = q.f64(5 + k);
+        r.face[k] = static_cast<std::uint32_t>(q.i64(8 + k));
+      }
+      r.h = q.f64(11);
+    }
+    if (!q.is_null(12)) {
+      r.m.q_fc = q.f64(12);
+      r.m.q_com = q.f64(13);
+      r.m.q_r = q.f64(14);
+      r.m.q_v = q.f64(15);
+      r.m.q_net = q.f64(16);
+      r.m.v = q.f64(17);
     }
     std::size_t n = 0;
-    const void* b = q.blob(17, n);
+    const void* b = q.blob(18, n);
     if (b != nullptr && n == 18 * sizeof(double)) {
       double v[18];
       std::memcpy(v, b, sizeof v);
@@ -287,40 +544,41 @@ std::vector<PoseRow> read_rows(Stmt& q, const std::string& where) {
       }
       r.has_contacts = true;
     }
-    if (!q.is_null(18)) r.finger = static_cast<std::uint8_t>(q.i64(18));
-    if (!q.is_null(19)) {
-      r.m.f_req = q.f64(19);
-      r.m.q_hold = q.f64(20);
+    if (!q.is_null(19)) r.finger = static_cast<std::uint8_t>(q.i64(19));
+    if (!q.is_null(20)) {
+      r.m.f_req = q.f64(20);
+      r.m.q_hold = q.f64(21);
     }
-    out.push_back(r);
+    rows.push_back(r);
   }
-  return out;
+  flush();
 }
+
 }  // namespace
 
 std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
   Impl& im = *impl_;
-  Stmt q(im.db, (std::string(kRowColumns) + "WHERE part_id = ?").c_str(), im.where);
+  Stmt q(im.db, "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? ORDER BY d_q, theta_q", im.where);
   q.bind(1, id);
-  return read_rows(q, im.where);
+  return read_blocks(q, im.where);
 }
 
 std::vector<PoseRow> ResultsStore::rows(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
   Impl& im = *impl_;
   Stmt q(im.db,
-         (std::string(kRowColumns) + "WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? ORDER BY theta_q, y_q")
-             .c_str(),
+         "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? "
+         "ORDER BY theta_q",
          im.where);
   q.bind(1, id);
   q.bind(2, d_q);
   q.bind(3, lo);
   q.bind(4, hi);
-  return read_rows(q, im.where);
+  return read_blocks(q, im.where);
 }
 
 std::size_t ResultsStore::row_count(std::int64_t id) const {
   Impl& im = *impl_;
-  Stmt q(im.db, "SELECT count(*) FROM poses WHERE part_id = ?", im.where);
+  Stmt q(im.db, "SELECT coalesce(sum(count), 0) FROM pose_blocks WHERE part_id = ?", im.where);
   q.bind(1, id);
   q.step(im.where);
   return static_cast<std::size_t>(q.i64(0));
@@ -330,51 +588,7 @@ void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
   Impl& im = *impl_;
   im.exec("BEGIN IMMEDIATE;");
   try {
-    Stmt ins(im.db,
-             "INSERT OR IGNORE INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, "
-             "q_com, q_r, q_v, q_net, v, contacts, finger, f_req, q_hold) "
-             "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-             im.where);
-    for (const PoseRow& r : rows) {
-      ins.bind(1, id);
-      ins.bind(2, r.d_q);
-      ins.bind(3, r.theta_q);
-      ins.bind(4, r.y_q);
-      ins.bind(5, static_cast<std::int64_t>(r.check));
-      if (r.check != Check::no_contact) {  // rows with contacts
-        for (int k = 0; k < 3; ++k) {
-          ins.bind(6 + k, r.s[k]);
-          ins.bind(9 + k, static_cast<std::int64_t>(r.face[k]));
-        }
-        ins.bind(12, r.h);
-      }
-      if (r.check == Check::feasible) {
-        ins.bind(13, r.m.q_fc);
-        ins.bind(14, r.m.q_com);
-        ins.bind(15, r.m.q_r);
-        ins.bind(16, r.m.q_v);
-        ins.bind(17, r.m.q_net);
-        ins.bind(18, r.m.v);
-      }
-      if (r.has_contacts) {
-        double v[18];
-        for (int k = 0; k < 3; ++k) {
-          for (int c = 0; c < 3; ++c) {
-            v[6 * k + c] = r.contacts[k].p_O[c];
-            v[6 * k + 3 + c] = r.contacts[k].n_O[c];
-          }
-        }
-        ins.bind_blob(19, v, sizeof v);
-      }
-      if (r.finger != 0) ins.bind(20, static_cast<std::int64_t>(r.finger));
-      // The hold check ran (physical, from check hold on): F_req > 0 for a part of positive mass.
-      if (r.m.f_req > 0) {
-        ins.bind(21, r.m.f_req);
-        ins.bind(22, r.m.q_hold);
-      }
-      ins.step(im.where);
-      ins.reset();
-    }
+    write_blocks(im.db, id, rows, im.where);
     im.exec("COMMIT;");
   } catch (...) {
     sqlite3_exec(im.db, "ROLLBACK;", nullptr, nullptr, nullptr);

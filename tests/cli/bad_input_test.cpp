@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 
 #include "fingerforge/part/readers.hpp"
+#include "fingerforge/store/store.hpp"
 #include "support/support.hpp"
 
 namespace fingerforge {
@@ -166,31 +167,86 @@ TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
   sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   expect_error(design(job("parts/rect.stl")),
-               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 4");
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 5");
 }
 
-// A store of an earlier schema (1: no attachments, no poses' finger, F_req, Q_hold) is migrated with a
-// warning and the run finishes, reusing its rows.
+// A store of an earlier schema (1: a row per pose, no attachments, no poses' finger, F_req,
+// Q_hold) is migrated with a warning and the run finishes, reusing its rows. The schema-1
+// store is the first run's, its rows written back in that schema's table.
 TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   const auto first = design(job("parts/rect.stl"));
   ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json before = nlohmann::json::parse(test::read_text(path("out/result.json")));
+  std::vector<std::pair<std::int64_t, store::PoseRow>> rows;
+  {
+    const auto s = store::ResultsStore::open(path("out/fingerforge.db"));
+    for (const std::int64_t part : s->run_parts(1)) {
+      for (const store::PoseRow& r : s->rows(part)) rows.emplace_back(part, r);
+    }
+  }
+  ASSERT_FALSE(rows.empty());
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path("out/fingerforge.db").c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db,
-                         "ALTER TABLE poses DROP COLUMN finger; ALTER TABLE poses DROP COLUMN f_req; "
-                         "ALTER TABLE poses DROP COLUMN q_hold; DROP TABLE attachments; "
-                         "UPDATE meta SET value='1' WHERE key='schema_version'",
+                         "DROP TABLE pose_blocks; DROP TABLE attachments; "
+                         "CREATE TABLE poses(part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, "
+                         "y_q INTEGER NOT NULL, check_id INTEGER NOT NULL, s1 REAL, s2 REAL, s3 REAL, f1 INTEGER, "
+                         "f2 INTEGER, f3 INTEGER, h REAL, q_fc REAL, q_com REAL, q_r REAL, q_v REAL, q_net REAL, v REAL, "
+                         "contacts BLOB, PRIMARY KEY(part_id, d_q, theta_q, y_q)) WITHOUT ROWID; "
+                         "UPDATE meta SET value='1' WHERE key='schema_version'; BEGIN;",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
+  sqlite3_stmt* ins = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db,
+                               "INSERT INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, "
+                               "q_com, q_r, q_v, q_net, v, contacts) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+                               -1, &ins, nullptr),
+            SQLITE_OK);
+  for (const auto& [part, r] : rows) {
+    sqlite3_bind_int64(ins, 1, part);
+    sqlite3_bind_int64(ins, 2, r.d_q);
+    sqlite3_bind_int64(ins, 3, r.theta_q);
+    sqlite3_bind_int64(ins, 4, r.y_q);
+    sqlite3_bind_int64(ins, 5, static_cast<int>(r.check));
+    if (r.check == Check::feasible) {
+      for (int k = 0; k < 3; ++k) {
+        sqlite3_bind_double(ins, 6 + k, r.s[k]);
+        sqlite3_bind_int64(ins, 9 + k, r.face[k]);
+      }
+      sqlite3_bind_double(ins, 12, r.h);
+      const double m[6] = {r.m.q_fc, r.m.q_com, r.m.q_r, r.m.q_v, r.m.q_net, r.m.v};
+      for (int k = 0; k < 6; ++k) sqlite3_bind_double(ins, 13 + k, m[k]);
+      double c[18];
+      for (int k = 0; k < 3; ++k) {
+        for (int j = 0; j < 3; ++j) {
+          c[6 * k + j] = r.contacts[k].p_O[j];
+          c[6 * k + 3 + j] = r.contacts[k].n_O[j];
+        }
+      }
+      sqlite3_bind_blob(ins, 19, c, sizeof c, SQLITE_TRANSIENT);
+    }
+    ASSERT_EQ(sqlite3_step(ins), SQLITE_DONE);
+    sqlite3_reset(ins);
+    sqlite3_clear_bindings(ins);
+  }
+  sqlite3_finalize(ins);
+  ASSERT_EQ(sqlite3_exec(db, "COMMIT;", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(db);
   const auto r = design(job("parts/rect.stl"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") +
-                       ": results store migrated from schema version 1 to 4 (added the attachments table, the "
-                       "poses' finger column and their F_req and Q_hold; its runs and rows are kept)"),
+  EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") + ": results store migrated from schema version 1 to 5 ("),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;
+  // The same answer from the migrated rows (schema 1 had no F_req: this job's rows are
+  // physical ones written back without it, so only F_req and Q_hold differ).
+  const nlohmann::json after = nlohmann::json::parse(test::read_text(path("out/result.json")));
+  EXPECT_EQ(after.at("chosen"), before.at("chosen"));
+  ASSERT_EQ(after.at("designs").size(), before.at("designs").size());
+  for (std::size_t i = 0; i < before.at("designs").size(); ++i) {
+    EXPECT_EQ(after["designs"][i].at("fs"), before["designs"][i].at("fs"));
+    EXPECT_EQ(after["designs"][i]["parts"][0].at("best").at("q_net"), before["designs"][i]["parts"][0].at("best").at("q_net"));
+  }
 }
 
 // Physical nonsense is refused with the field, the value and the limit (issue 13 item 4).

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <map>
+#include <random>
+#include <tuple>
 
 #include <sqlite3.h>
 
@@ -75,6 +78,88 @@ TEST(Store, RowsRoundTripBitwise) {
   EXPECT_TRUE(s->integrity_ok());
 }
 
+// Schema 5's blocks against a plain map of what was inserted: 40 seeded batches of rows of
+// every check, over overlapping (design, θ) blocks with other y_o sets (merged into the
+// stored block) and rows inserted again (the first stays). Rich rows (feasible, hold) come
+// back bit for bit, the others with their key and check; the θ-range query agrees.
+TEST(Store, BlocksMatchAReferenceOverSeededBatches) {
+  test::TempDir dir("ff-store");
+  auto s = ResultsStore::open(dir / "r.db");
+  const std::int64_t id = s->part_id(part_record("blocks"));
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-50, 50);
+  std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, PoseRow> want;
+  for (int batch = 0; batch < 40; ++batch) {
+    std::vector<PoseRow> rows;
+    const int n = static_cast<int>(rng() % 300);
+    for (int i = 0; i < n; ++i) {
+      PoseRow r;
+      r.d_q = quantize6(5 + 2 * static_cast<double>(rng() % 3));
+      r.theta_q = quantize6(0.1 * static_cast<double>(rng() % 12));
+      r.y_q = quantize6(-10 + 0.5 * static_cast<double>(rng() % 41));
+      r.check = static_cast<Check>(rng() % kNumChecks);
+      r.s = {u(rng), u(rng), u(rng)};
+      r.face = {static_cast<std::uint32_t>(rng()), 2, static_cast<std::uint32_t>(rng() % 9)};
+      r.h = u(rng);
+      r.finger = static_cast<std::uint8_t>(rng() % 3);
+      r.m = {u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
+      if (rng() % 7 == 0) r.m.f_req = std::numeric_limits<double>::infinity();
+      r.has_contacts = r.check != Check::no_contact;
+      for (Contact& c : r.contacts) c = {Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)).normalized()};
+      rows.push_back(r);
+      want.emplace(std::make_tuple(r.d_q, r.theta_q, r.y_q), r);  // the first of a key stays
+    }
+    s->insert(id, rows);
+  }
+  const std::vector<PoseRow> back = s->rows(id);
+  ASSERT_EQ(back.size(), want.size());
+  EXPECT_EQ(s->row_count(id), want.size());
+  std::size_t rich = 0;
+  auto it = want.begin();
+  for (const PoseRow& r : back) {
+    const PoseRow& e = it->second;
+    ASSERT_EQ(std::make_tuple(r.d_q, r.theta_q, r.y_q), it->first);
+    ASSERT_EQ(r.check, e.check);
+    ++it;
+    if (e.check != Check::feasible && e.check != Check::hold) {
+      EXPECT_FALSE(r.has_contacts);
+      EXPECT_EQ(r.h, 0.0);
+      continue;
+    }
+    ++rich;
+    EXPECT_EQ(r.s, e.s);
+    EXPECT_EQ(r.face, e.face);
+    EXPECT_EQ(r.h, e.h);
+    EXPECT_EQ(r.finger, e.finger);
+    EXPECT_EQ(r.m.q_fc, e.m.q_fc);
+    EXPECT_EQ(r.m.q_com, e.m.q_com);
+    EXPECT_EQ(r.m.q_r, e.m.q_r);
+    EXPECT_EQ(r.m.q_v, e.m.q_v);
+    EXPECT_EQ(r.m.q_net, e.m.q_net);
+    EXPECT_EQ(r.m.v, e.m.v);
+    EXPECT_EQ(r.m.f_req, e.m.f_req);
+    EXPECT_EQ(r.m.q_hold, e.m.q_hold);
+    EXPECT_EQ(r.has_contacts, e.has_contacts);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(r.contacts[k].p_O, e.contacts[k].p_O);
+      EXPECT_EQ(r.contacts[k].n_O, e.contacts[k].n_O);
+    }
+  }
+  EXPECT_GT(rich, 200u);
+  // One design, θ in [0.2, 0.5]: the same rows as the reference's, in (θ, y_o) order.
+  const auto part = s->rows(id, quantize6(7), quantize6(0.2), quantize6(0.5));
+  std::vector<std::tuple<std::int64_t, std::int64_t, std::int64_t>> keys, ref;
+  for (const PoseRow& r : part) keys.emplace_back(r.d_q, r.theta_q, r.y_q);
+  for (const auto& [k, r] : want) {
+    if (std::get<0>(k) == quantize6(7) && std::get<1>(k) >= quantize6(0.2) && std::get<1>(k) <= quantize6(0.5)) {
+      ref.push_back(k);
+    }
+  }
+  EXPECT_EQ(keys, ref);
+  EXPECT_FALSE(keys.empty());
+  EXPECT_TRUE(s->integrity_ok());
+}
+
 TEST(Store, RunsRecordProvenance) {
   test::TempDir dir("ff-store");
   auto s = ResultsStore::open(dir / "r.db");
@@ -113,7 +198,7 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
     (void)ResultsStore::open(dir / "old.db");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 4"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 5"), std::string::npos)
         << e.what();
   }
   ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
@@ -183,6 +268,10 @@ INSERT INTO meta VALUES('schema_version', '2');
 INSERT INTO parts VALUES(1, 'k', 'p', 'p.stl', '{}', '[]', NULL);
 INSERT INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h)
   VALUES(1, 11000000, 0, 0, 3, -1.5, 2, 2, 4, 5, 6, 7.25);
+INSERT INTO poses(part_id, d_q, theta_q, y_q, check_id, s1, s2, s3, f1, f2, f3, h, q_fc, q_com, q_r, q_v, q_net, v,
+  contacts)
+  VALUES(1, 11000000, 0, -2000000, 0, -30.25, 29.5, 29.75, 7, 8, 9, 0.5, 0.75, 0.625, 0.9, 0.2389, 0.1000000000000001,
+  1234.5, zeroblob(144));
 INSERT INTO runs VALUES(1, '2026-01-01T00:00:00Z', '2026-01-01T00:00:01Z', '0.1.0', 'x', 'j.yaml', '{}', 0, 2,
   '{"chosen": null}');
 )sql";
@@ -196,16 +285,26 @@ void write_old_store(const std::filesystem::path& path, int version) {
                            nullptr, nullptr),
               SQLITE_OK);
   }
-  if (version == 3) {  // version 3 added the poses' finger column
+  if (version >= 3) {  // version 3 added the poses' finger column
     ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE poses ADD COLUMN finger INTEGER; UPDATE meta SET value='3' WHERE key='schema_version'",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+  }
+  if (version == 4) {  // and version 4 their F_req and Q_hold
+    ASSERT_EQ(sqlite3_exec(db,
+                           "ALTER TABLE poses ADD COLUMN f_req REAL; ALTER TABLE poses ADD COLUMN q_hold REAL; "
+                           "UPDATE poses SET finger = 1, f_req = 12.5, q_hold = 0.8214285714285714 WHERE check_id = 0; "
+                           "UPDATE meta SET value='4' WHERE key='schema_version'",
                            nullptr, nullptr, nullptr),
               SQLITE_OK);
   }
   sqlite3_close(db);
 }
 
-TEST(Store, MigratesSchemaOneTwoAndThreeInPlace) {
-  for (const int version : {1, 2, 3}) {
+// Stores of schema 1 to 4 (a row per pose) are migrated in place to schema 5's blocks: the
+// runs are kept, a feasible pose reads back bit for bit, a rejected one with its check only.
+TEST(Store, MigratesSchemaOneToFourInPlace) {
+  for (const int version : {1, 2, 3, 4}) {
     test::TempDir dir("ff-store");
     const auto path = dir / "old.db";
     write_old_store(path, version);
@@ -215,15 +314,41 @@ TEST(Store, MigratesSchemaOneTwoAndThreeInPlace) {
       ASSERT_TRUE(s->run(1));
       EXPECT_EQ(s->run(1)->result_json, "{\"chosen\": null}");
       EXPECT_EQ(s->run(1)->schema_version, 2);  // the run says which schema wrote it
-      // The old row reads back whole, with no finger (the paper's check 3 names none).
       const auto rows = s->rows(1);
-      ASSERT_EQ(rows.size(), 1u);
-      EXPECT_EQ(rows[0].check, Check::base_collision);
-      EXPECT_EQ(rows[0].h, 7.25);
-      EXPECT_EQ(rows[0].s[0], -1.5);
-      EXPECT_EQ(rows[0].finger, 0);
-      EXPECT_EQ(rows[0].m.f_req, 0.0);  // no hold check ran
-      // New rows keep their finger.
+      ASSERT_EQ(rows.size(), 2u);
+      EXPECT_EQ(s->row_count(1), 2u);
+      // In key order: y_q −2 then 0.
+      const PoseRow& old = rows[0];
+      EXPECT_EQ(old.y_q, -2000000);
+      EXPECT_EQ(old.check, Check::feasible);
+      EXPECT_EQ(old.s, (std::array<double, 3>{-30.25, 29.5, 29.75}));
+      EXPECT_EQ(old.face, (std::array<std::uint32_t, 3>{7, 8, 9}));
+      EXPECT_EQ(old.h, 0.5);
+      EXPECT_EQ(old.m.q_net, 0.1000000000000001);
+      EXPECT_EQ(old.m.v, 1234.5);
+      EXPECT_TRUE(old.has_contacts);
+      EXPECT_EQ(old.contacts[2].n_O, Vec3::Zero());
+      EXPECT_EQ(old.finger, version == 4 ? 1 : 0);
+      EXPECT_EQ(old.m.f_req, version == 4 ? 12.5 : 0.0);  // before 4 no hold check ran
+      EXPECT_EQ(old.m.q_hold, version == 4 ? 0.8214285714285714 : 0.0);
+      // The rejected pose: its check, nothing else (no run reads more of it).
+      EXPECT_EQ(rows[1].check, Check::base_collision);
+      EXPECT_EQ(rows[1].y_q, 0);
+      EXPECT_EQ(rows[1].h, 0.0);
+      EXPECT_FALSE(rows[1].has_contacts);
+      {
+        sqlite3* raw = nullptr;
+        ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+        sqlite3_stmt* q = nullptr;
+        ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT count(*) FROM sqlite_master WHERE name = 'poses'", -1, &q, nullptr),
+                  SQLITE_OK);
+        ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+        EXPECT_EQ(sqlite3_column_int(q, 0), 0) << "the old poses table is dropped";
+        sqlite3_finalize(q);
+        sqlite3_close(raw);
+      }
+      // New rows: a finger collision keeps its check; the hold check's rows their F_req and
+      // Q_hold, ∞ included.
       PoseRow r;
       r.d_q = 11000000;
       r.theta_q = 1;
@@ -231,8 +356,7 @@ TEST(Store, MigratesSchemaOneTwoAndThreeInPlace) {
       r.h = 4;
       r.finger = 2;
       s->insert(1, {r});
-      EXPECT_EQ(s->rows(1, 11000000, 1, 1).at(0).finger, 2);
-      // … and their hold check's F_req and Q_hold (schema 4), ∞ included.
+      EXPECT_EQ(s->rows(1, 11000000, 1, 1).at(0).check, Check::finger_collision);
       PoseRow h = r;
       h.theta_q = 2;
       h.check = Check::hold;

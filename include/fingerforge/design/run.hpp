@@ -44,7 +44,10 @@ struct DesignRunOptions {
 };
 
 struct StageTimes {
+  // store_s: the time the store held the run back (its reads, waiting for its writer, the
+  // run's record); store_writer_s: the writer thread's own time, beside the search.
   double load_s = 0, search_s = 0, store_s = 0, output_s = 0, total_s = 0;
+  double store_writer_s = 0;
 };
 
 struct DesignRun {

@@ -17,9 +17,11 @@
 namespace fingerforge::store {
 
 // 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). 3: + the
-// poses' finger (the finger of a finger-collision depth, SPEC §11.2). A version-1 or -2 store
-// is migrated in place when opened (migrated_from() tells); other versions are refused.
-inline constexpr int kSchemaVersion = 4;
+// poses' finger (the finger of a finger-collision depth, SPEC §11.2). 4: + the poses' F_req and
+// Q_hold. 5 (issue 16): a compressed block per (part, design, θ) instead of a row per pose, in
+// which a rejected pose keeps only its check (docs/performance.md, "The store"). A version 1–4
+// store is migrated in place when opened (migrated_from() tells); other versions are refused.
+inline constexpr int kSchemaVersion = 5;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 
@@ -64,7 +66,8 @@ class ResultsStore {
   [[nodiscard]] std::int64_t part_id(const PartRecord& part);
   [[nodiscard]] std::optional<PartRecord> part(std::int64_t part_id) const;
 
-  // All rows stored for a part.
+  // All rows stored for a part, in key order. A rejected pose's row has its key and its check
+  // only (schema 5); a feasible one, or one the hold check rejected, all its fields bit for bit.
   [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id) const;
   // The rows of one design of a part with θ (quantised) in [theta_q_lo, theta_q_hi], in key order.
   [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
