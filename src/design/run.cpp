@@ -379,15 +379,11 @@ class StoreWriter {
       const auto t0 = Clock::now();
       std::exception_ptr error;
       try {
-        std::vector<store::PoseRow> rows;
-        std::size_t n = 0;
-        for (const auto& v : b.rows) n += v.size();
-        rows.reserve(n);
-        for (auto& v : b.rows) {
-          rows.insert(rows.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
-          v = {};
+        std::vector<const store::PoseRow*> rows;
+        for (const auto& v : b.rows) {
+          for (const store::PoseRow& r : v) rows.push_back(&r);
         }
-        db_->insert(b.part_id, rows);
+        db_->insert(b.part_id, std::move(rows));
       } catch (...) {
         error = std::current_exception();
       }

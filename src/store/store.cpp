@@ -439,12 +439,9 @@ std::vector<PoseRow> read_blocks(Stmt& q, const std::string& where) {
   return out;
 }
 
-// Writes `rows` (any order; the first of equal keys counts) into pose_blocks, inside the
-// caller's transaction. A block already stored keeps its poses and gains the new y_q.
-void write_blocks(sqlite3* db, std::int64_t id, const std::vector<PoseRow>& rows, const std::string& where) {
-  std::vector<const PoseRow*> order;
-  order.reserve(rows.size());
-  for (const PoseRow& r : rows) order.push_back(&r);
+// Writes `order`'s rows (any order; the first of equal keys counts) into pose_blocks, inside
+// the caller's transaction. A block already stored keeps its poses and gains the new y_q.
+void write_blocks(sqlite3* db, std::int64_t id, std::vector<const PoseRow*> order, const std::string& where) {
   std::stable_sort(order.begin(), order.end(), [](const PoseRow* a, const PoseRow* b) {
     return std::tie(a->d_q, a->theta_q, a->y_q) < std::tie(b->d_q, b->theta_q, b->y_q);
   });
@@ -505,7 +502,9 @@ void migrate_4_to_5(sqlite3* db, const std::string& where) {
   std::vector<PoseRow> rows;
   std::int64_t part = 0;
   const auto flush = [&] {
-    if (!rows.empty()) write_blocks(db, part, rows, where);
+    std::vector<const PoseRow*> order;
+    for (const PoseRow& r : rows) order.push_back(&r);
+    if (!order.empty()) write_blocks(db, part, std::move(order), where);
     rows.clear();
   };
   while (q.step(where)) {
@@ -585,10 +584,17 @@ std::size_t ResultsStore::row_count(std::int64_t id) const {
 }
 
 void ResultsStore::insert(std::int64_t id, const std::vector<PoseRow>& rows) {
+  std::vector<const PoseRow*> order;
+  order.reserve(rows.size());
+  for (const PoseRow& r : rows) order.push_back(&r);
+  insert(id, std::move(order));
+}
+
+void ResultsStore::insert(std::int64_t id, std::vector<const PoseRow*> rows) {
   Impl& im = *impl_;
   im.exec("BEGIN IMMEDIATE;");
   try {
-    write_blocks(im.db, id, rows, im.where);
+    write_blocks(im.db, id, std::move(rows), im.where);
     im.exec("COMMIT;");
   } catch (...) {
     sqlite3_exec(im.db, "ROLLBACK;", nullptr, nullptr, nullptr);

@@ -1,6 +1,7 @@
 #pragma once
-// The results store (issue 4 item 6): SQLite, one row per (part, design, pose) with its
-// contacts, the check that rejected it and its measures, keyed by the part's cache key (a
+// The results store (issue 4 item 6): SQLite, a row per (part, design, pose) with the check
+// that rejected it and, when feasible, its measures and contacts (stored as a compressed
+// block per (part, design, θ), schema 5), keyed by the part's cache key (a
 // hash of its loaded geometry, its name — it keys Q_r — and every setting that affects
 // the row). Runs record their provenance. Rows are pure functions of their key, so a rerun
 // reuses them, and a run that was killed resumes where it stopped.
@@ -74,6 +75,8 @@ class ResultsStore {
                                           std::int64_t theta_q_hi) const;
   // Inserts in one transaction; rows already present are kept (they are equal).
   void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
+  // The same for rows held elsewhere (the search's batches, without copying them).
+  void insert(std::int64_t part_id, std::vector<const PoseRow*> rows);
   [[nodiscard]] std::size_t row_count(std::int64_t part_id) const;
 
   [[nodiscard]] std::int64_t begin_run(const RunRecord& run);
