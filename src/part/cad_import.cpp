@@ -406,9 +406,12 @@ RawGeometry shape_to_geometry(const TopoDS_Shape& shape, const std::string& sour
   builder.MakeCompound(all);
   for (const auto& b : bodies.shapes) builder.Add(all, b);
 
-  // Serial meshing: the same shape always gives the same triangles (reproducible files).
+  // Faces meshed in parallel (issue 16: the nut of the corpus 0.30 -> 0.22 s). Each face is
+  // meshed on its own from the shared edge discretisation and the triangles are gathered in
+  // the faces' topological order below, so the mesh is the serial one: checked on every
+  // STEP and IGES file of the corpus and the demo (docs/performance.md, "Loading").
   BRepMesh_IncrementalMesh mesher(all, options.chordal_deflection_mm, /*isRelative=*/false,
-                                  options.angular_deflection_rad, /*isInParallel=*/false);
+                                  options.angular_deflection_rad, /*isInParallel=*/true);
   const double weld_tol = kTopologicalWeldRelTolerance * box_diagonal(all);
   MeshStats stats;
   for (const auto& b : bodies.shapes) append_body(b, weld_tol, raw.mesh, stats);

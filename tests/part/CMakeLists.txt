@@ -1,1 +1,1 @@
-fingerforge_test_module(part fingerforge_part)
+fingerforge_test_module(part fingerforge_part TBB::tbb)

@@ -3,7 +3,10 @@
 // files are read from there and never copied into the repository.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <set>
+
+#include <tbb/task_arena.h>
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/part/cad_import.hpp"
@@ -114,6 +117,29 @@ TEST_P(Corpus, LoadsWithSaneNumbersOrIsRefusedForItsReason) {
 INSTANTIATE_TEST_SUITE_P(Manifest, Corpus, ::testing::ValuesIn(kCorpus), [](const auto& info) {
   return test::test_name(fs::path(info.param.path).filename().string());
 });
+
+// OpenCASCADE meshes the faces in parallel (issue 16); the mesh must still be one mesh: the
+// same vertices and triangles, bit for bit, on every load and on 1 or 2 threads.
+TEST(CorpusMeshing, StepMeshIsTheSameOnEveryLoadAndThreadCount) {
+  if (!cad_import_available()) GTEST_SKIP() << "built without OpenCASCADE";
+  for (const char* name : {"debian-occt-misc/Pump_Nut.step", "debian-occt-misc/CrankArm.step"}) {
+    FF_CORPUS_FILE_OR_SKIP(file, name);
+    std::optional<TriangleMesh> first;
+    for (const int threads : {1, 2, 2, 1}) {
+      tbb::task_arena arena(threads);
+      const Part p = arena.execute([&] { return load_part(file, LoadOptions{}); });
+      if (!first) {
+        first = p.mesh_O;
+        EXPECT_GT(first->triangles.size(), 1000u) << name;
+        continue;
+      }
+      ASSERT_EQ(p.mesh_O.vertices.size(), first->vertices.size()) << name << ", " << threads << " threads";
+      ASSERT_EQ(p.mesh_O.triangles.size(), first->triangles.size()) << name;
+      for (std::size_t i = 0; i < first->vertices.size(); ++i) ASSERT_EQ(p.mesh_O.vertices[i], first->vertices[i]) << name;
+      for (std::size_t i = 0; i < first->triangles.size(); ++i) ASSERT_EQ(p.mesh_O.triangles[i], first->triangles[i]) << name;
+    }
+  }
+}
 
 // Metre files read as mm load with a warning that names the likely unit.
 TEST(CorpusUnits, MetreFileReadAsMmNamesTheLikelyUnit) {
