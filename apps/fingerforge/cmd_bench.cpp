@@ -1,6 +1,7 @@
 // fingerforge bench [JOB]: the design run in-process, timed per stage (issue 4 item 9), with
 // the chosen design's fingers and the report as `design` writes them (issue 16).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "options.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
+#include "fingerforge/design/search.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
 
 
@@ -113,6 +115,25 @@ void run_bench(const BenchArgs& a) {
   out["wall_s"] = full.wall_s;                        // the design run with its fingers and report
   out["threads_1_search_s"] = one.times.search_s;
   out["thread_speedup"] = one.times.search_s / base.times.search_s;
+  // The search alone (run_search: no store, so no writer thread beside it on the other core),
+  // on one thread and on all, best of three each: the parallel loop's own speed-up.
+  const auto search_alone = [&](int threads) {
+    double best = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      SearchOptions so;
+      so.lp = lp;
+      so.threads = threads;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SearchResult r = run_search(base.parts, job, so);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      best = k == 0 ? s : std::min(best, s);
+    }
+    return best;
+  };
+  const double alone_1 = search_alone(1), alone_n = search_alone(a.threads);
+  out["search_alone_1_s"] = alone_1;
+  out["search_alone_s"] = alone_n;
+  out["search_alone_speedup"] = alone_1 / alone_n;
   std::optional<DesignRun> fine;
   if (a.scale) {
     Job f = job;
@@ -139,6 +160,8 @@ void run_bench(const BenchArgs& a) {
     std::printf("  wall    %8.4f s  (the run with its fingers and report, as design writes them)\n", full.wall_s);
     std::printf("search on 1 thread: %.4f s; speed-up with all threads: %.2fx\n", one.times.search_s,
                 one.times.search_s / base.times.search_s);
+    std::printf("search alone (no store), best of 3: %.4f s on 1 thread, %.4f s on all: %.2fx\n", alone_1, alone_n,
+                alone_1 / alone_n);
     if (fine) {
       print_run("10x finer theta and y_o steps:", *fine);
       std::printf("finer grid: %.1fx the poses, %.1fx the search time\n", out["scale"]["pose_ratio"].get<double>(),

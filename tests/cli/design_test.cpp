@@ -155,7 +155,8 @@ TEST(BenchCli, TimesEveryStageWithTheFingersAndTheReport) {
                                        (dir / "w").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json b = json::parse(r.out);
-  for (const char* k : {"load_s", "search_s", "store_s", "output_s", "total_s", "fingers_s", "report_s", "wall_s"}) {
+  for (const char* k : {"load_s", "search_s", "store_s", "store_writer_s", "output_s", "total_s", "fingers_s",
+                        "report_s", "wall_s", "search_alone_1_s", "search_alone_s", "search_alone_speedup"}) {
     ASSERT_TRUE(b.at(k).is_number()) << k << ": " << r.out;
     EXPECT_GT(b.at(k).get<double>(), 0.0) << k;
   }
