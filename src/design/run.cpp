@@ -11,6 +11,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <numeric>
 #include <thread>
 #include <tuple>
 #include <chrono>
@@ -421,7 +422,10 @@ class StoredSearch {
     nd_ = r_.designs.size();
     ny_ = g.y_o.size();
     chunk_ = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd_ * ny_), 1, 64);
-    for (std::size_t yi = 0; yi < ny_; ++yi) y_index_.emplace(quantize6(g.y_o[yi]), yi);
+    for (std::size_t yi = 0; yi < ny_; ++yi) {
+      y_index_.emplace(quantize6(g.y_o[yi]), yi);
+      grid_y_q_.push_back(quantize6(g.y_o[yi]));
+    }
     total_tasks_ = run.parts.size() * g.theta.size();
     for (const double d_f : r_.designs) shapes_.push_back(finger_shape(job_.finger, d_f));
   }
@@ -430,10 +434,10 @@ class StoredSearch {
     const std::size_t nt = r_.grid.theta.size();
     // Every part's record first: during the search this connection only reads, so it never
     // waits for the writer's transactions.
-    std::vector<std::int64_t> ids;
-    for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) ids.push_back(store_part(pi));
+    ids_.clear();
+    for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) ids_.push_back(store_part(pi));
     for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) {
-      const std::int64_t part_id = ids[pi];
+      const std::int64_t part_id = ids_[pi];
       for (std::size_t c0 = 0; c0 < nt; c0 += chunk_) {
         const std::vector<std::size_t> todo = reuse_stored(pi, part_id, c0, std::min(nt, c0 + chunk_));
         if (!todo.empty()) compute_and_store(pi, part_id, todo);
@@ -451,6 +455,46 @@ class StoredSearch {
     store_s_ += seconds_since(t0);
   }
   [[nodiscard]] double writer_seconds() { return writer_.seconds(); }
+  // The store's id of each part, in job order (after run()).
+  [[nodiscard]] const std::vector<std::int64_t>& part_ids() const { return ids_; }
+
+  // The ε earlier runs stored for these parts' poses of this grid (EpsilonCache).
+  EpsilonCache stored_epsilons() {
+    const auto t0 = Clock::now();
+    EpsilonCache cache;
+    const PoseGrid& g = r_.grid;
+    std::unordered_map<std::int64_t, std::size_t> d_index, t_index;
+    for (std::size_t di = 0; di < nd_; ++di) d_index.emplace(quantize6(r_.designs[di]), di);
+    for (std::size_t ti = 0; ti < g.theta.size(); ++ti) t_index.emplace(quantize6(g.theta[ti]), ti);
+    for (std::size_t pi = 0; pi < ids_.size(); ++pi) {
+      const auto& eo = run_.parts[pi].model->epsilon_options();
+      if (!eo) continue;
+      for (const store::StoredEpsilon& e : db_.epsilons(ids_[pi], eo->cone_edges, eo->torque_scale)) {
+        const auto d = d_index.find(e.d_q);
+        const auto t = t_index.find(e.theta_q);
+        const auto y = y_index_.find(e.y_q);
+        if (d == d_index.end() || t == t_index.end() || y == y_index_.end()) continue;  // another grid's
+        cache.known.emplace(EpsilonCache::Key{pi, d->second, t->second * ny_ + y->second}, e.epsilon);
+      }
+    }
+    store_s_ += seconds_since(t0);
+    return cache;
+  }
+  // Stores the ε the summaries computed (after flush(), so the run's connection writes alone).
+  void store_epsilons(const EpsilonCache& cache) {
+    const auto t0 = Clock::now();
+    const PoseGrid& g = r_.grid;
+    std::vector<std::vector<store::StoredEpsilon>> per_part(ids_.size());
+    for (const auto& [k, eps] : cache.computed) {
+      per_part[k.part].push_back({quantize6(r_.designs[k.design]), quantize6(g.theta_of(k.pose)),
+                                  quantize6(g.y_o_of(k.pose)), eps});
+    }
+    for (std::size_t pi = 0; pi < ids_.size(); ++pi) {
+      const auto& eo = run_.parts[pi].model->epsilon_options();
+      if (eo) db_.put_epsilons(ids_[pi], eo->cone_edges, eo->torque_scale, per_part[pi]);
+    }
+    store_s_ += seconds_since(t0);
+  }
 
  private:
   // Part pi's record (its cache key, info, warnings and section), linked to the run.
@@ -483,28 +527,63 @@ class StoredSearch {
     const auto t_read = Clock::now();
     std::unordered_map<std::int64_t, std::size_t> t_index;
     for (std::size_t ti = c0; ti < c1; ++ti) t_index.emplace(quantize6(g.theta[ti]), ti - c0);
-    std::vector<store::PoseRow> stored;
-    std::vector<std::int32_t> slot(nc * nd * ny, -1);
+    // The stored blocks (a check per pose, whole rows for the feasible ones), and for each the
+    // place of every grid y_o in it (-1: not stored; the block may be another grid's).
+    struct Found {
+      store::PoseBlock block;
+      std::vector<std::int32_t> at;   // grid y_o index → the block's pose
+      std::vector<std::int32_t> row;  // the block's pose → its rich row, or -1
+      bool whole = true;              // every grid y_o is there
+    };
+    std::vector<Found> stored;
+    std::vector<std::int32_t> slot(nc * nd, -1);  // (θ − c0, design) → stored
     for (std::size_t di = 0; di < nd; ++di) {
-      for (store::PoseRow& row : db_.rows(part_id, quantize6(r.designs[di]), quantize6(g.theta[c0]),
-                                          quantize6(g.theta[c1 - 1]))) {
-        const auto t = t_index.find(row.theta_q);
-        const auto y = y_index_.find(row.y_q);
-        if (t == t_index.end() || y == y_index_.end()) continue;  // another grid's row
-        slot[(t->second * nd + di) * ny + y->second] = static_cast<std::int32_t>(stored.size());
-        stored.push_back(std::move(row));
+      for (store::PoseBlock& b : db_.blocks(part_id, quantize6(r.designs[di]), quantize6(g.theta[c0]),
+                                            quantize6(g.theta[c1 - 1]))) {
+        const auto t = t_index.find(b.theta_q);
+        if (t == t_index.end()) continue;  // another grid's θ
+        Found f;
+        f.at.assign(ny, -1);
+        if (b.y_q == grid_y_q_) {
+          std::iota(f.at.begin(), f.at.end(), 0);
+        } else {
+          for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+            const auto y = y_index_.find(b.y_q[i]);
+            if (y != y_index_.end()) f.at[y->second] = static_cast<std::int32_t>(i);
+          }
+          f.whole = std::find(f.at.begin(), f.at.end(), -1) == f.at.end();
+        }
+        f.row.assign(b.y_q.size(), -1);
+        std::int32_t k = 0;
+        for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+          if (b.check[i] == Check::feasible || b.check[i] == Check::hold) f.row[i] = k++;
+        }
+        f.block = std::move(b);
+        slot[t->second * nd + di] = static_cast<std::int32_t>(stored.size());
+        stored.push_back(std::move(f));
       }
     }
     std::vector<std::size_t> todo;
     std::vector<PoseOutcome> line(ny);
     for (std::size_t ti = c0; ti < c1; ++ti) {
-      const std::int32_t* s = slot.data() + (ti - c0) * nd * ny;
-      if (std::find(s, s + nd * ny, -1) != s + nd * ny) {
+      const std::int32_t* s = slot.data() + (ti - c0) * nd;
+      bool all = true;
+      for (std::size_t di = 0; di < nd && all; ++di) all = s[di] >= 0 && stored[static_cast<std::size_t>(s[di])].whole;
+      if (!all) {
         todo.push_back(ti);
         continue;
       }
       for (std::size_t di = 0; di < nd; ++di) {
-        for (std::size_t yi = 0; yi < ny; ++yi) line[yi] = stored[static_cast<std::size_t>(s[di * ny + yi])];
+        const Found& f = stored[static_cast<std::size_t>(s[di])];
+        for (std::size_t yi = 0; yi < ny; ++yi) {
+          const auto i = static_cast<std::size_t>(f.at[yi]);
+          if (f.row[i] >= 0) {
+            line[yi] = f.block.rich[static_cast<std::size_t>(f.row[i])];
+          } else {
+            line[yi] = PoseOutcome{};
+            line[yi].check = f.block.check[i];
+          }
+        }
         r.outcomes.set_row(pi, di, ti, line.data());
       }
       run_.reused_rows += nd * ny;
@@ -550,6 +629,8 @@ class StoredSearch {
   SearchLoop loop_;
   std::size_t nd_ = 0, ny_ = 0, chunk_ = 1, total_tasks_ = 0;
   std::unordered_map<std::int64_t, std::size_t> y_index_;
+  std::vector<std::int64_t> grid_y_q_;  // the grid's y_o, quantised, in order
+  std::vector<std::int64_t> ids_;       // the parts' store ids
   std::vector<FingerShape> shapes_;  // per design, built once
   std::atomic<std::size_t> done_{0};
   double store_s_ = 0.0;
@@ -577,8 +658,11 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   const auto t_search = Clock::now();
   StoredSearch search(run, options, *db, arena);
   search.run();
-  arena.execute([&] { summarize(run.parts, job, r, options.lp); });
+  EpsilonCache eps = search.stored_epsilons();
+  arena.execute([&] { summarize(run.parts, job, r, options.lp, &eps); });
   search.flush();  // the last batches were written beside the summaries
+  search.store_epsilons(eps);
+  run.epsilons_computed = eps.computed.size();
   const double store_s = search.store_seconds();
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;

@@ -507,7 +507,8 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
 }
 
 // ε of every design's best grasps (Qhull, ~1.4 ms each), in parallel, one slot each.
-void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp,
+                   EpsilonCache* cache) {
   const PoseGrid& g = r.grid;
   std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (design, part)
   for (std::size_t di = 0; di < r.summaries.size(); ++di) {
@@ -518,13 +519,30 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
   std::vector<FingerShape> shapes;
   for (const double d_f : r.designs) shapes.push_back(finger_shape(job.finger, d_f));
   tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
+  std::vector<char> fresh(jobs.size(), 0);
   tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
     const auto [di, pi] = jobs[i];
     PartDesignSummary& s = r.summaries[di].parts[pi];
     const std::size_t k = *s.best;
+    if (cache) {
+      if (const auto it = cache->known.find({pi, di, k}); it != cache->known.end()) {
+        s.best_epsilon = it->second;
+        return;
+      }
+    }
     s.best_epsilon = epsilon_of(
         parts[pi], pose_contacts(parts[pi], pose_of(g, k), shapes[di], r.outcomes.at(pi, di, k)), tws.local());
+    fresh[i] = 1;
   });
+  if (cache) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (!fresh[i]) continue;
+      const auto [di, pi] = jobs[i];
+      const EpsilonCache::Key key{pi, di, *r.summaries[di].parts[pi].best};
+      cache->computed.emplace_back(key, *r.summaries[di].parts[pi].best_epsilon);
+      cache->known.emplace(key, *r.summaries[di].parts[pi].best_epsilon);
+    }
+  }
 }
 
 // Both Q_r variants of every design's best and worst grasps (QrVariants): the job's is the
@@ -578,7 +596,8 @@ void choose_design(SearchResult& r) {
 }
 
 // Table 13's comparison on the chosen design.
-void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp,
+                    EpsilonCache* cache) {
   r.comparison = Comparison{};
   if (!r.chosen) return;
   const PoseGrid& g = r.grid;
@@ -599,14 +618,29 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
     // the best grasp's is known already.
     const PartDesignSummary& cs = r.summaries[dc].parts[pi];
     tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
+    std::vector<char> fresh(outs.size(), 0);
     tbb::parallel_for(std::size_t{0}, outs.size(), [&](std::size_t i) {
       const std::size_t k = pose[i];
       if (cs.best && k == *cs.best && cs.best_epsilon) {
         eps[i] = *cs.best_epsilon;
         return;
       }
+      if (cache) {
+        if (const auto it = cache->known.find({pi, dc, k}); it != cache->known.end()) {
+          eps[i] = it->second;
+          return;
+        }
+      }
       eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k), shape, outs[i]), tws.local());
+      fresh[i] = 1;
     });
+    if (cache) {
+      for (std::size_t i = 0; i < outs.size(); ++i) {
+        if (!fresh[i]) continue;
+        cache->computed.emplace_back(EpsilonCache::Key{pi, dc, pose[i]}, eps[i]);
+        cache->known.emplace(EpsilonCache::Key{pi, dc, pose[i]}, eps[i]);
+      }
+    }
     std::vector<std::size_t> by_q(outs.size());
     std::iota(by_q.begin(), by_q.end(), std::size_t{0});
     auto by_e = by_q;
@@ -640,19 +674,20 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
 
 }  // namespace
 
-void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp) {
+void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp,
+               EpsilonCache* cache) {
   summarize_designs(parts, job, r);
-  best_epsilons(parts, job, r, lp);
+  best_epsilons(parts, job, r, lp, cache);
   reported_q_r_variants(parts, job, r, lp);
   choose_design(r);
-  compare_chosen(parts, job, r, lp);
+  compare_chosen(parts, job, r, lp, cache);
 }
 
 void set_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, std::size_t design,
-                grasp::LpBackend lp) {
+                grasp::LpBackend lp, EpsilonCache* cache) {
   r.chosen = design;
   r.why_none.clear();
-  compare_chosen(parts, job, r, lp);
+  compare_chosen(parts, job, r, lp, cache);
 }
 
 struct SearchLoop::Workspaces {

@@ -36,6 +36,10 @@ CREATE TABLE IF NOT EXISTS pose_blocks(
   part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
   data BLOB NOT NULL,
   PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS epsilons(
+  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
+  cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
+  PRIMARY KEY(part_id, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS runs(
   id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
   job_path TEXT NOT NULL, settings_json TEXT NOT NULL, seed INTEGER NOT NULL, schema_version INTEGER NOT NULL,
@@ -376,8 +380,14 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
   return out;
 }
 
+// A stored block decoded: every pose's y_q and check, the rich poses' rows in full.
 void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int64_t theta_q, const std::string& where,
-                  std::vector<PoseRow>& out) {
+                  PoseBlock& out) {
+  out.d_q = d_q;
+  out.theta_q = theta_q;
+  out.y_q.clear();
+  out.check.clear();
+  out.rich.clear();
   Reader head(static_cast<const unsigned char*>(data), size, where);
   if (head.get<std::uint8_t>() != kBlockFormat) head.bad();
   const std::uint64_t raw_size = head.varint();
@@ -393,24 +403,25 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
   Reader in(reinterpret_cast<const unsigned char*>(raw.data()), raw.size(), where);
   const std::uint64_t count = in.varint();
   if (count > raw.size()) in.bad();
-  const std::size_t first = out.size();
-  out.resize(first + count);
+  out.y_q.resize(count);
+  out.check.resize(count);
   std::int64_t y = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    PoseRow& r = out[first + i];
     y += unzigzag(in.varint());
-    r.d_q = d_q;
-    r.theta_q = theta_q;
-    r.y_q = y;
+    out.y_q[i] = y;
   }
   for (std::size_t i = 0; i < count; ++i) {
     const auto c = in.get<std::uint8_t>();
     if (c >= kNumChecks) in.bad();
-    out[first + i].check = static_cast<Check>(c);
+    out.check[i] = static_cast<Check>(c);
   }
   for (std::size_t i = 0; i < count; ++i) {
-    PoseRow& r = out[first + i];
-    if (!rich(r.check)) continue;
+    if (!rich(out.check[i])) continue;
+    PoseRow& r = out.rich.emplace_back();
+    r.d_q = d_q;
+    r.theta_q = theta_q;
+    r.y_q = out.y_q[i];
+    r.check = out.check[i];
     for (double& v : r.s) v = in.get<double>();
     for (std::uint32_t& f : r.face) f = in.get<std::uint32_t>();
     r.h = in.get<double>();
@@ -429,12 +440,30 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
   if (!in.done()) in.bad();
 }
 
+// The block's poses as rows, appended to `out`.
+void append_rows(const PoseBlock& b, std::vector<PoseRow>& out) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+    if (rich(b.check[i])) {
+      out.push_back(b.rich[k++]);
+      continue;
+    }
+    PoseRow& r = out.emplace_back();
+    r.d_q = b.d_q;
+    r.theta_q = b.theta_q;
+    r.y_q = b.y_q[i];
+    r.check = b.check[i];
+  }
+}
+
 std::vector<PoseRow> read_blocks(Stmt& q, const std::string& where) {
   std::vector<PoseRow> out;
+  PoseBlock b;
   while (q.step(where)) {
     std::size_t n = 0;
-    const void* b = q.blob(2, n);
-    decode_block(b, n, q.i64(0), q.i64(1), where, out);
+    const void* data = q.blob(2, n);
+    decode_block(data, n, q.i64(0), q.i64(1), where, b);
+    append_rows(b, out);
   }
   return out;
 }
@@ -573,6 +602,66 @@ std::vector<PoseRow> ResultsStore::rows(std::int64_t id, std::int64_t d_q, std::
   q.bind(3, lo);
   q.bind(4, hi);
   return read_blocks(q, im.where);
+}
+
+std::vector<PoseBlock> ResultsStore::blocks(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
+  Impl& im = *impl_;
+  Stmt q(im.db,
+         "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? "
+         "ORDER BY theta_q",
+         im.where);
+  q.bind(1, id);
+  q.bind(2, d_q);
+  q.bind(3, lo);
+  q.bind(4, hi);
+  std::vector<PoseBlock> out;
+  while (q.step(im.where)) {
+    std::size_t n = 0;
+    const void* data = q.blob(2, n);
+    decode_block(data, n, q.i64(0), q.i64(1), im.where, out.emplace_back());
+  }
+  return out;
+}
+
+std::vector<StoredEpsilon> ResultsStore::epsilons(std::int64_t id, int cone_edges, double torque_scale) const {
+  Impl& im = *impl_;
+  Stmt q(im.db,
+         "SELECT d_q, theta_q, y_q, epsilon FROM epsilons WHERE part_id = ? AND cone_edges = ? AND torque_scale = ?",
+         im.where);
+  q.bind(1, id);
+  q.bind(2, static_cast<std::int64_t>(cone_edges));
+  q.bind(3, torque_scale);
+  std::vector<StoredEpsilon> out;
+  while (q.step(im.where)) out.push_back({q.i64(0), q.i64(1), q.i64(2), q.f64(3)});
+  return out;
+}
+
+void ResultsStore::put_epsilons(std::int64_t id, int cone_edges, double torque_scale,
+                                const std::vector<StoredEpsilon>& values) {
+  if (values.empty()) return;
+  Impl& im = *impl_;
+  im.exec("BEGIN IMMEDIATE;");
+  try {
+    Stmt ins(im.db,
+             "INSERT OR IGNORE INTO epsilons(part_id, d_q, theta_q, y_q, cone_edges, torque_scale, epsilon) "
+             "VALUES(?,?,?,?,?,?,?)",
+             im.where);
+    for (const StoredEpsilon& e : values) {
+      ins.bind(1, id);
+      ins.bind(2, e.d_q);
+      ins.bind(3, e.theta_q);
+      ins.bind(4, e.y_q);
+      ins.bind(5, static_cast<std::int64_t>(cone_edges));
+      ins.bind(6, torque_scale);
+      ins.bind(7, e.epsilon);
+      ins.step(im.where);
+      ins.reset();
+    }
+    im.exec("COMMIT;");
+  } catch (...) {
+    sqlite3_exec(im.db, "ROLLBACK;", nullptr, nullptr, nullptr);
+    throw;
+  }
 }
 
 std::size_t ResultsStore::row_count(std::int64_t id) const {

@@ -78,6 +78,53 @@ TEST(JobPart, ValidateRefusesTheSameLimitsInAJobBuiltInCode) {
   EXPECT_EQ(validate_error(job), "");
 }
 
+// The ε the summaries compute (a Qhull hull each) are kept in the store with the rows: a
+// rerun takes them and computes none, with the same results; another grid of the same part
+// takes the ones at its poses (issue 16).
+TEST(JobPart, RerunTakesTheStoredEpsilons) {
+  test::TempDir tmp("ff-eps");
+  write_stl_binary(test::extrude_polygon(test::ellipse_polygon(45, 30, 400), 0, 20), tmp / "e.stl");
+  auto job_of = [&](double y_step) {
+    return parse_job("method: paper\ngrasp_space: {theta: {from: 0, to: 6.2, step: 0.1}, y_o: {from: -4, to: 4, step: " +
+                         std::to_string(y_step) + "}}\nfinger: {d_f: [11, 21]}\nparts:\n  - name: e\n    file: e.stl\n    mass: 100\n",
+                     "job.yaml", tmp.path());
+  };
+  DesignRunOptions o;
+  o.threads = 2;
+  o.out_dir = tmp / "out";
+  const DesignRun first = run_design(job_of(2), o);
+  ASSERT_TRUE(first.result.chosen.has_value());
+  EXPECT_GT(first.epsilons_computed, 2u);
+  const DesignRun again = run_design(job_of(2), o);
+  EXPECT_EQ(again.computed_rows, 0u);
+  EXPECT_EQ(again.epsilons_computed, 0u);
+  for (std::size_t di = 0; di < first.result.summaries.size(); ++di) {
+    EXPECT_EQ(again.result.summaries[di].parts[0].best_epsilon, first.result.summaries[di].parts[0].best_epsilon);
+  }
+  ASSERT_EQ(again.result.comparison.parts.size(), 1u);
+  const auto& a = again.result.comparison.parts[0].by_epsilon;
+  const auto& b = first.result.comparison.parts[0].by_epsilon;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].epsilon, b[i].epsilon);
+    EXPECT_EQ(a[i].pose, b[i].pose);
+  }
+  // A finer y_o grid over the same part: the poses it shares keep their ε, the new ones are
+  // computed, and every ε is what a store without any gives.
+  const DesignRun finer = run_design(job_of(1), o);
+  DesignRunOptions fresh = o;
+  fresh.out_dir = tmp / "fresh";
+  const DesignRun clean = run_design(job_of(1), fresh);
+  EXPECT_LT(finer.epsilons_computed, clean.epsilons_computed);
+  for (std::size_t di = 0; di < clean.result.summaries.size(); ++di) {
+    EXPECT_EQ(finer.result.summaries[di].parts[0].best_epsilon, clean.result.summaries[di].parts[0].best_epsilon);
+  }
+  const auto& f = finer.result.comparison.parts[0].by_epsilon;
+  const auto& c = clean.result.comparison.parts[0].by_epsilon;
+  ASSERT_EQ(f.size(), c.size());
+  for (std::size_t i = 0; i < f.size(); ++i) EXPECT_EQ(f[i].epsilon, c[i].epsilon);
+}
+
 // The run's settings name the scale only when it is not 1, so that the settings (and every
 // output that shows them) of a job without it stay byte-identical.
 TEST(JobPart, SettingsJsonNamesTheScaleOnlyWhenGiven) {

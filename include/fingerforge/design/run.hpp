@@ -60,6 +60,7 @@ struct DesignRun {
   std::string started;                       // ISO 8601 UTC
   std::uint64_t computed_rows = 0;           // (part, design, pose) evaluated this run
   std::uint64_t reused_rows = 0;             // taken from the store
+  std::uint64_t epsilons_computed = 0;       // ε hulls the summaries computed (the rest came from the store)
   StageTimes times;
   Warnings warnings;                         // run-level: e.g. the store was migrated
   // design --verify (design/verify.hpp): set once the trials chose the design; result.chosen is

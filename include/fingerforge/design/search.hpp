@@ -264,14 +264,33 @@ class SearchLoop {
 [[nodiscard]] SearchResult run_search(const std::vector<PreparedPart>& parts, const Job& job,
                                       const SearchOptions& options = {});
 
+// ε (a Qhull hull, ~1.4 ms) of the grasps the summaries report, kept between runs by the
+// results store (issue 16: a rerun of a large grid spent most of its time on them). `known`
+// holds what an earlier run computed, by (part, design, pose); the summaries add to
+// `computed` what they had to compute, in a fixed order. ε is a pure function of the
+// contacts, µ and the baseline's options, which the part's key and the store's key fix.
+struct EpsilonCache {
+  struct Key {
+    std::size_t part = 0, design = 0, pose = 0;
+    bool operator==(const Key&) const = default;
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const noexcept {
+      return std::hash<std::size_t>()((k.part * 1000003u + k.design) * 0x9E3779B97F4A7C15ull + k.pose);
+    }
+  };
+  std::unordered_map<Key, double, Hash> known;
+  std::vector<std::pair<Key, double>> computed;
+};
+
 // The summaries, chosen design and comparison from outcomes already computed (by this
-// process or read back from the results store).
+// process or read back from the results store); ε from `cache` where it has it.
 void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result,
-               grasp::LpBackend lp = grasp::LpBackend::in_house);
+               grasp::LpBackend lp = grasp::LpBackend::in_house, EpsilonCache* cache = nullptr);
 
 // Makes `design` the chosen design (design --verify's choice) and redoes Table 13's comparison
 // for it.
 void set_chosen(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result, std::size_t design,
-                grasp::LpBackend lp = grasp::LpBackend::in_house);
+                grasp::LpBackend lp = grasp::LpBackend::in_house, EpsilonCache* cache = nullptr);
 
 }  // namespace fingerforge

@@ -30,6 +30,22 @@ inline constexpr int kSchemaVersion = 5;
 // the report.
 using fingerforge::PoseRow;
 
+// One stored (part, design, θ) as the search reuses it: every pose's quantised y_o and check,
+// in y_o order, and the whole rows of the rich ones (feasible, or rejected by the hold
+// check), in the same order.
+struct PoseBlock {
+  std::int64_t d_q = 0, theta_q = 0;
+  std::vector<std::int64_t> y_q;
+  std::vector<Check> check;
+  std::vector<PoseRow> rich;
+};
+
+// A Ferrari–Canny ε the summaries computed for a stored pose (design/search.hpp EpsilonCache).
+struct StoredEpsilon {
+  std::int64_t d_q = 0, theta_q = 0, y_q = 0;
+  double epsilon = 0;
+};
+
 struct PartRecord {
   std::string cache_key;        // hex
   std::string name;
@@ -73,11 +89,20 @@ class ResultsStore {
   // The rows of one design of a part with θ (quantised) in [theta_q_lo, theta_q_hi], in key order.
   [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
                                           std::int64_t theta_q_hi) const;
+  // The same rows as blocks (what a rerun reuses, without a row per rejected pose).
+  [[nodiscard]] std::vector<PoseBlock> blocks(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
+                                              std::int64_t theta_q_hi) const;
   // Inserts in one transaction; rows already present are kept (they are equal).
   void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
   // The same for rows held elsewhere (the search's batches, without copying them).
   void insert(std::int64_t part_id, std::vector<const PoseRow*> rows);
   [[nodiscard]] std::size_t row_count(std::int64_t part_id) const;
+
+  // The ε stored for a part's poses under ε's options (cone edges, torque scale ρ in mm): the
+  // part's key fixes the geometry, µ and the finger; these two complete what ε depends on.
+  [[nodiscard]] std::vector<StoredEpsilon> epsilons(std::int64_t part_id, int cone_edges, double torque_scale) const;
+  // Adds them in one transaction (a value already stored is kept: it is equal).
+  void put_epsilons(std::int64_t part_id, int cone_edges, double torque_scale, const std::vector<StoredEpsilon>& values);
 
   [[nodiscard]] std::int64_t begin_run(const RunRecord& run);
   void add_run_part(std::int64_t run_id, std::int64_t part_id, int position);
