@@ -564,7 +564,7 @@ class StoredSearch {
       }
     }
     std::vector<std::size_t> todo;
-    std::vector<PoseOutcome> line(ny);
+    std::vector<Check> checks(ny);
     for (std::size_t ti = c0; ti < c1; ++ti) {
       const std::int32_t* s = slot.data() + (ti - c0) * nd;
       bool all = true;
@@ -575,16 +575,15 @@ class StoredSearch {
       }
       for (std::size_t di = 0; di < nd; ++di) {
         const Found& f = stored[static_cast<std::size_t>(s[di])];
+        std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible;
         for (std::size_t yi = 0; yi < ny; ++yi) {
           const auto i = static_cast<std::size_t>(f.at[yi]);
-          if (f.row[i] >= 0) {
-            line[yi] = f.block.rich[static_cast<std::size_t>(f.row[i])];
-          } else {
-            line[yi] = PoseOutcome{};
-            line[yi].check = f.block.check[i];
+          checks[yi] = f.block.check[i];
+          if (checks[yi] == Check::feasible) {
+            feasible.emplace_back(static_cast<std::uint32_t>(yi), f.block.rich[static_cast<std::size_t>(f.row[i])]);
           }
         }
-        r.outcomes.set_row(pi, di, ti, line.data());
+        r.outcomes.set_row(pi, di, ti, checks.data(), std::move(feasible));
       }
       run_.reused_rows += nd * ny;
       if (options_.progress) options_.progress("search", ++done_, total_tasks_);

@@ -67,6 +67,14 @@ void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t the
   f.shrink_to_fit();
 }
 
+void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t theta, const Check* checks,
+                           std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible) {
+  std::uint8_t* c = checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
+  for (std::size_t y = 0; y < ny_; ++y) c[y] = static_cast<std::uint8_t>(checks[y]);
+  feasible.shrink_to_fit();
+  feasible_[(part * nd_ + design) * nt_ + theta] = std::move(feasible);
+}
+
 PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t pose) const {
   PoseOutcome o;
   o.check = check(part, design, pose);

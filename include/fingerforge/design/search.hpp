@@ -191,6 +191,10 @@ class OutcomeTable {
   // One θ's row of one (part, design): `row` holds the y_o count outcomes. Rows of distinct
   // (part, design, θ) may be set from different threads at once.
   void set_row(std::size_t part, std::size_t design, std::size_t theta, const PoseOutcome* row);
+  // The same from its parts: the y_o count checks, and the feasible poses' (y_o index,
+  // outcome) in y_o order (a rerun's reuse, without a whole outcome per rejected pose).
+  void set_row(std::size_t part, std::size_t design, std::size_t theta, const Check* checks,
+               std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible);
 
   [[nodiscard]] Check check(std::size_t part, std::size_t design, std::size_t pose) const {
     return static_cast<Check>(checks_[(part * nd_ + design) * nt_ * ny_ + pose]);
