@@ -159,7 +159,7 @@ namespace {
 // the store grows by ~231 bytes per evaluation.
 constexpr double kMemoryBytesFixed = 100e6;
 constexpr double kMemoryBytesPerEvaluation = 16.0;
-constexpr double kStoreBytesPerEvaluation = 240.0;
+constexpr double kStoreBytesPerEvaluation = 16.0;  // schema 5: 0.5–11 measured (docs/performance.md)
 
 std::string grouped(std::uint64_t n) {
   std::string d = std::to_string(n), out;

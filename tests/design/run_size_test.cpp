@@ -34,7 +34,7 @@ TEST(RunSize, EstimateCountsPartsDesignsAndPoses) {
   EXPECT_EQ(e.evaluations, 3u * 15u * 1323u);
   EXPECT_DOUBLE_EQ(e.memory_bytes, 100e6 + 59535.0 * 16.0);
   EXPECT_EQ(estimate_text(e),
-            "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 14 MB of store)");
+            "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 953 kB of store)");
   Job one = job_of(1);
   one.finger.d_f = {11};
   one.grasp_space.theta = {0, 0, 1};
@@ -61,7 +61,7 @@ TEST(RunSize, Defect5_HugeGridIsRefusedBeforeAnyWork) {
   } catch (const InputError& err) {
     EXPECT_EQ(std::string(err.what()),
               "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for 1 part × 1 design × "
-              "100,000,000 poses = 100,000,000 pose evaluations (about 1.7 GB of memory, 24.0 GB of store), more than "
+              "100,000,000 poses = 100,000,000 pose evaluations (about 1.7 GB of memory, 1.6 GB of store), more than "
               "the limit of 20,000,000; narrow those ranges, or raise the limit with --max-poses 100000000 if the "
               "machine has the memory");
   }

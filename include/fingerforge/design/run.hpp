@@ -24,10 +24,11 @@ struct RunEstimate {
   double store_bytes = 0.0;                          // added to the results store
 };
 [[nodiscard]] RunEstimate estimate_run(const Job& job);
-// "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 14 MB of store)"
+// "3 parts × 15 designs × 1,323 poses = 59,535 pose evaluations (about 101 MB of memory, 953 kB of store)"
 [[nodiscard]] std::string estimate_text(const RunEstimate& e);
 // The default limit on a run's pose evaluations: a run at the limit needs about 420 MB of
-// memory, 4.8 GB of store and a quarter of an hour on 2 cores (docs/performance.md).
+// memory, 320 MB of store and 15–20 s on 2 cores (docs/performance.md); --max-poses raises it
+// (a 10^8-pose run took 83 s and 215 MB).
 inline constexpr std::uint64_t kDefaultMaxEvaluations = 20'000'000;
 
 struct DesignRunOptions {
