@@ -2,6 +2,7 @@
 #include "fingerforge/report/data.hpp"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -164,13 +165,25 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
       p.section.push_back({rec->section[k], rec->section[k + 1], rec->section[k + 2], rec->section[k + 3]});
     }
     p.poses.assign(d_f.size(), std::vector<PoseCell>(d.pose_count()));
-    for (const store::PoseRow& row : db.rows(ids[pi])) {
-      const auto a = design_of.find(row.d_q), b = theta_of.find(row.theta_q), c = y_of.find(row.y_q);
-      if (a == design_of.end() || b == theta_of.end() || c == y_of.end()) continue;  // another job's grid
-      PoseCell& cell = p.poses[a->second][b->second * d.y_o.size() + c->second];
-      cell.present = true;
-      cell.check = row.check;
-      cell.q_net = row.m.q_net;
+    // Block by block (a check per pose, whole rows for the feasible ones): a row per pose of
+    // a large grid would cost ~250 bytes a pose here.
+    for (const auto& [d_q, di] : design_of) {
+      for (const store::PoseBlock& b :
+           db.blocks(ids[pi], d_q, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max())) {
+        const auto t = theta_of.find(b.theta_q);
+        if (t == theta_of.end()) continue;  // another job's grid
+        std::size_t rich = 0;
+        for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+          const bool full = b.check[i] == Check::feasible || b.check[i] == Check::hold;
+          const double q_net = full ? b.rich[rich++].m.q_net : 0.0;
+          const auto y = y_of.find(b.y_q[i]);
+          if (y == y_of.end()) continue;
+          PoseCell& cell = p.poses[di][t->second * d.y_o.size() + y->second];
+          cell.present = true;
+          cell.check = b.check[i];
+          cell.q_net = q_net;
+        }
+      }
     }
     d.parts.push_back(std::move(p));
   }
