@@ -160,6 +160,37 @@ TEST(Store, BlocksMatchAReferenceOverSeededBatches) {
   EXPECT_TRUE(s->integrity_ok());
 }
 
+// A damaged block (a truncated blob, bytes that are not zlib, a count that does not fit) is an
+// InputError naming the store, never a crash or a wrong row.
+TEST(Store, DamagedBlockIsAnErrorNamingTheStore) {
+  test::TempDir dir("ff-store");
+  const auto path = dir / "r.db";
+  std::int64_t id = 0;
+  {
+    auto s = ResultsStore::open(path);
+    id = s->part_id(part_record("dmg"));
+    std::vector<PoseRow> rows;
+    for (int i = 0; i < 5; ++i) rows.push_back(feasible_row(i));
+    s->insert(id, rows);
+  }
+  for (const char* damage : {"UPDATE pose_blocks SET data = substr(data, 1, length(data) - 3)",
+                             "UPDATE pose_blocks SET data = x'01ff0102030405'",
+                             "UPDATE pose_blocks SET data = x'02'", "UPDATE pose_blocks SET data = x''"}) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, damage, nullptr, nullptr, nullptr), SQLITE_OK) << damage;
+    sqlite3_close(db);
+    auto s = ResultsStore::open(path);
+    try {
+      (void)s->rows(id);
+      FAIL() << damage << ": read back";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string() + ": a stored pose block is damaged"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Store, RunsRecordProvenance) {
   test::TempDir dir("ff-store");
   auto s = ResultsStore::open(dir / "r.db");
