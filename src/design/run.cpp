@@ -455,8 +455,6 @@ class StoredSearch {
     store_s_ += seconds_since(t0);
   }
   [[nodiscard]] double writer_seconds() { return writer_.seconds(); }
-  // The store's id of each part, in job order (after run()).
-  [[nodiscard]] const std::vector<std::int64_t>& part_ids() const { return ids_; }
 
   // The ε earlier runs stored for these parts' poses of this grid (EpsilonCache).
   EpsilonCache stored_epsilons() {
@@ -556,7 +554,7 @@ class StoredSearch {
         f.row.assign(b.y_q.size(), -1);
         std::int32_t k = 0;
         for (std::size_t i = 0; i < b.y_q.size(); ++i) {
-          if (b.check[i] == Check::feasible || b.check[i] == Check::hold) f.row[i] = k++;
+          if (store::keeps_outcome(b.check[i])) f.row[i] = k++;
         }
         f.block = std::move(b);
         slot[t->second * nd + di] = static_cast<std::int32_t>(stored.size());

@@ -532,11 +532,9 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
     const auto [di, pi] = jobs[i];
     PartDesignSummary& s = r.summaries[di].parts[pi];
     const std::size_t k = *s.best;
-    if (cache) {
-      if (const auto it = cache->known.find({pi, di, k}); it != cache->known.end()) {
-        s.best_epsilon = it->second;
-        return;
-      }
+    if (const double* known = cache ? cache->find({pi, di, k}) : nullptr) {
+      s.best_epsilon = *known;
+      return;
     }
     s.best_epsilon = epsilon_of(
         parts[pi], pose_contacts(parts[pi], pose_of(g, k), shapes[di], r.outcomes.at(pi, di, k)), tws.local());
@@ -546,9 +544,8 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       if (!fresh[i]) continue;
       const auto [di, pi] = jobs[i];
-      const EpsilonCache::Key key{pi, di, *r.summaries[di].parts[pi].best};
-      cache->computed.emplace_back(key, *r.summaries[di].parts[pi].best_epsilon);
-      cache->known.emplace(key, *r.summaries[di].parts[pi].best_epsilon);
+      const PartDesignSummary& s = r.summaries[di].parts[pi];
+      cache->add({pi, di, *s.best}, *s.best_epsilon);
     }
   }
 }
@@ -633,20 +630,16 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
         eps[i] = *cs.best_epsilon;
         return;
       }
-      if (cache) {
-        if (const auto it = cache->known.find({pi, dc, k}); it != cache->known.end()) {
-          eps[i] = it->second;
-          return;
-        }
+      if (const double* known = cache ? cache->find({pi, dc, k}) : nullptr) {
+        eps[i] = *known;
+        return;
       }
       eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k), shape, outs[i]), tws.local());
       fresh[i] = 1;
     });
     if (cache) {
       for (std::size_t i = 0; i < outs.size(); ++i) {
-        if (!fresh[i]) continue;
-        cache->computed.emplace_back(EpsilonCache::Key{pi, dc, pose[i]}, eps[i]);
-        cache->known.emplace(EpsilonCache::Key{pi, dc, pose[i]}, eps[i]);
+        if (fresh[i]) cache->add({pi, dc, pose[i]}, eps[i]);
       }
     }
     std::vector<std::size_t> by_q(outs.size());

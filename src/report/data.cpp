@@ -168,14 +168,12 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
     // Block by block (a check per pose, whole rows for the feasible ones): a row per pose of
     // a large grid would cost ~250 bytes a pose here.
     for (const auto& [d_q, di] : design_of) {
-      for (const store::PoseBlock& b :
-           db.blocks(ids[pi], d_q, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max())) {
+      for (const store::PoseBlock& b : db.blocks(ids[pi], d_q)) {
         const auto t = theta_of.find(b.theta_q);
         if (t == theta_of.end()) continue;  // another job's grid
         std::size_t rich = 0;
         for (std::size_t i = 0; i < b.y_q.size(); ++i) {
-          const bool full = b.check[i] == Check::feasible || b.check[i] == Check::hold;
-          const double q_net = full ? b.rich[rich++].m.q_net : 0.0;
+          const double q_net = store::keeps_outcome(b.check[i]) ? b.rich[rich++].m.q_net : 0.0;
           const auto y = y_of.find(b.y_q[i]);
           if (y == y_of.end()) continue;
           PoseCell& cell = p.poses[di][t->second * d.y_o.size() + y->second];

@@ -522,8 +522,7 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   // The store's rows of the chosen design: measures and contacts of any pose.
   std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
   const std::int64_t dq = quantize6(d_f);
-  for (store::PoseRow& r : in.store->rows(in.part_ids[j], dq, std::numeric_limits<std::int64_t>::min(),
-                                          std::numeric_limits<std::int64_t>::max())) {
+  for (store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
     rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
   }
   grasp::QualityModelSettings qs;
@@ -885,8 +884,7 @@ std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const Valid
   const std::int64_t dq = quantize6(out.d_f);
   for (std::size_t j = 0; j < in.part_ids.size(); ++j) {
     std::vector<Candidate> part_pool;
-    for (const store::PoseRow& r : in.store->rows(in.part_ids[j], dq, std::numeric_limits<std::int64_t>::min(),
-                                                  std::numeric_limits<std::int64_t>::max())) {
+    for (const store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
       if (r.feasible()) part_pool.push_back({j, r.theta_q, r.y_q});
     }
     std::sort(part_pool.begin(), part_pool.end(),

@@ -284,8 +284,6 @@ namespace {
 // Stored as: format byte 1, varint raw size, zlib stream of the raw bytes.
 constexpr unsigned char kBlockFormat = 1;
 
-bool rich(Check c) { return c == Check::feasible || c == Check::hold; }
-
 void put_varint(std::string& out, std::uint64_t v) {
   while (v >= 0x80) {
     out += static_cast<char>((v & 0x7f) | 0x80);
@@ -350,7 +348,7 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
   }
   for (const PoseRow* r : rows) raw += static_cast<char>(r->check);
   for (const PoseRow* r : rows) {
-    if (!rich(r->check)) continue;
+    if (!keeps_outcome(r->check)) continue;
     for (const double v : r->s) put(raw, v);
     for (const std::uint32_t f : r->face) put(raw, f);
     put(raw, r->h);
@@ -416,7 +414,7 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
     out.check[i] = static_cast<Check>(c);
   }
   for (std::size_t i = 0; i < count; ++i) {
-    if (!rich(out.check[i])) continue;
+    if (!keeps_outcome(out.check[i])) continue;
     PoseRow& r = out.rich.emplace_back();
     r.d_q = d_q;
     r.theta_q = theta_q;
@@ -444,7 +442,7 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
 void append_rows(const PoseBlock& b, std::vector<PoseRow>& out) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < b.y_q.size(); ++i) {
-    if (rich(b.check[i])) {
+    if (keeps_outcome(b.check[i])) {
       out.push_back(b.rich[k++]);
       continue;
     }
@@ -592,16 +590,9 @@ std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
 }
 
 std::vector<PoseRow> ResultsStore::rows(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
-  Impl& im = *impl_;
-  Stmt q(im.db,
-         "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? "
-         "ORDER BY theta_q",
-         im.where);
-  q.bind(1, id);
-  q.bind(2, d_q);
-  q.bind(3, lo);
-  q.bind(4, hi);
-  return read_blocks(q, im.where);
+  std::vector<PoseRow> out;
+  for (const PoseBlock& b : blocks(id, d_q, lo, hi)) append_rows(b, out);
+  return out;
 }
 
 std::vector<PoseBlock> ResultsStore::blocks(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {

@@ -285,6 +285,16 @@ struct EpsilonCache {
   };
   std::unordered_map<Key, double, Hash> known;
   std::vector<std::pair<Key, double>> computed;
+  // The known ε of `k`, or null (read-only: safe from parallel tasks).
+  [[nodiscard]] const double* find(const Key& k) const {
+    const auto it = known.find(k);
+    return it == known.end() ? nullptr : &it->second;
+  }
+  // A value computed here: known from now on, and to be stored.
+  void add(const Key& k, double eps) {
+    computed.emplace_back(k, eps);
+    known.emplace(k, eps);
+  }
 };
 
 // The summaries, chosen design and comparison from outcomes already computed (by this

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,10 @@ inline constexpr int kSchemaVersion = 5;
 // One (part, design, pose) row: the core type (core/outcome.hpp), shared with the search and
 // the report.
 using fingerforge::PoseRow;
+
+// The poses whose whole outcome the store keeps (the others keep only their check): feasible
+// ones, and those the hold check rejected.
+[[nodiscard]] inline bool keeps_outcome(Check c) { return c == Check::feasible || c == Check::hold; }
 
 // One stored (part, design, θ) as the search reuses it: every pose's quantised y_o and check,
 // in y_o order, and the whole rows of the rich ones (feasible, or rejected by the hold
@@ -87,11 +92,13 @@ class ResultsStore {
   // only (schema 5); a feasible one, or one the hold check rejected, all its fields bit for bit.
   [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id) const;
   // The rows of one design of a part with θ (quantised) in [theta_q_lo, theta_q_hi], in key order.
-  [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
-                                          std::int64_t theta_q_hi) const;
+  [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, std::int64_t d_q,
+                                          std::int64_t theta_q_lo = std::numeric_limits<std::int64_t>::min(),
+                                          std::int64_t theta_q_hi = std::numeric_limits<std::int64_t>::max()) const;
   // The same rows as blocks (what a rerun reuses, without a row per rejected pose).
-  [[nodiscard]] std::vector<PoseBlock> blocks(std::int64_t part_id, std::int64_t d_q, std::int64_t theta_q_lo,
-                                              std::int64_t theta_q_hi) const;
+  [[nodiscard]] std::vector<PoseBlock> blocks(std::int64_t part_id, std::int64_t d_q,
+                                              std::int64_t theta_q_lo = std::numeric_limits<std::int64_t>::min(),
+                                              std::int64_t theta_q_hi = std::numeric_limits<std::int64_t>::max()) const;
   // Inserts in one transaction; rows already present are kept (they are equal).
   void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
   // The same for rows held elsewhere (the search's batches, without copying them).
