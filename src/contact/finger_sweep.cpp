@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fingerforge/core/error.hpp"
+
 namespace fingerforge {
 
 namespace {
@@ -79,6 +81,7 @@ SweepIndex::SweepIndex(const TriangleMesh& mesh_O, double z_lo, double z_hi) {
     p.radius = 0.5 * (hi - lo).norm();
     polygons_.push_back(p);
   }
+  build_tree();
 }
 
 SweepIndex::SweepIndex(const PointCloud& cloud_O, double z_lo, double z_hi) {
@@ -86,6 +89,58 @@ SweepIndex::SweepIndex(const PointCloud& cloud_O, double z_lo, double z_hi) {
     if (v.z() < z_lo || v.z() > z_hi) continue;
     polygons_.push_back({static_cast<std::uint32_t>(xy_.size()), 1, v.head<2>(), 0.0});
     xy_.push_back(v.head<2>());
+  }
+  build_tree();
+}
+
+void SweepIndex::build_tree() {
+  const std::size_t n = polygons_.size();
+  nodes_.clear();
+  order_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) order_[i] = i;
+  if (n == 0) return;
+  // Median splits of the polygons' centres along the longer box side; leaves of up to 4.
+  struct Build {
+    std::uint32_t node, begin, end;
+  };
+  nodes_.push_back({});
+  std::vector<Build> stack{{0, 0, static_cast<std::uint32_t>(n)}};
+  while (!stack.empty()) {
+    const Build b = stack.back();
+    stack.pop_back();
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY), clo = lo, chi = hi;
+    for (std::uint32_t k = b.begin; k < b.end; ++k) {
+      const Polygon& p = polygons_[order_[k]];
+      for (std::uint32_t i = 0; i < p.count; ++i) {
+        lo = lo.cwiseMin(xy_[p.first + i]);
+        hi = hi.cwiseMax(xy_[p.first + i]);
+      }
+      clo = clo.cwiseMin(p.centre);
+      chi = chi.cwiseMax(p.centre);
+    }
+    Node node;
+    node.centre = 0.5 * (lo + hi);
+    node.radius = 0.5 * (hi - lo).norm();
+    if (b.end - b.begin <= 4) {
+      node.first = b.begin;
+      node.count = b.end - b.begin;
+      nodes_[b.node] = node;
+      continue;
+    }
+    const int axis = (chi.x() - clo.x()) >= (chi.y() - clo.y()) ? 0 : 1;
+    const std::uint32_t mid = b.begin + (b.end - b.begin) / 2;
+    std::nth_element(order_.begin() + b.begin, order_.begin() + mid, order_.begin() + b.end,
+                     [&](std::uint32_t x, std::uint32_t y) {
+                       const double cx = polygons_[x].centre[axis], cy = polygons_[y].centre[axis];
+                       return cx != cy ? cx < cy : x < y;
+                     });
+    node.first = static_cast<std::uint32_t>(nodes_.size());
+    node.count = 0;
+    nodes_[b.node] = node;
+    nodes_.emplace_back();
+    nodes_.emplace_back();
+    stack.push_back({node.first, b.begin, mid});
+    stack.push_back({node.first + 1, mid, b.end});
   }
 }
 
@@ -115,18 +170,43 @@ SweepExtent OrientedSweep::extent(double lo, double hi) const {
 SweepExtent sweep_extent(const SweepIndex& index, double theta, double lo, double hi) {
   const double c = std::cos(theta), sn = std::sin(theta);
   SweepExtent e;
-  const double slack = 1e-9;  // as OrientedSweep::extent's bound
+  if (index.nodes_.empty()) return e;
+  // Rounding in a rotated offset is far below this; the bounds only skip work. A skipped node
+  // holds no vertex (nor, by convexity, any clipped point) beyond both extremes found so far, so
+  // the min and max are those of clipping every polygon, bitwise.
+  const double slack = 1e-9;
   double l[8], x[8];
-  for (const SweepIndex::Polygon& p : index.polygons_) {
-    const double lc = -sn * p.centre.x() + c * p.centre.y();
-    if (lc + p.radius + slack < lo || lc - p.radius - slack > hi) continue;
-    // A triangle clipped to the height band has at most 5 vertices.
-    for (std::uint32_t i = 0; i < p.count; ++i) {
-      const Vec2& v = index.xy_[p.first + i];
-      l[i] = -sn * v.x() + c * v.y();
-      x[i] = c * v.x() + sn * v.y();
+  // Depth first, the child nearer an open extreme first: a stack of node indices.
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const SweepIndex::Node& nd = index.nodes_[stack[--top]];
+    const double lc = -sn * nd.centre.x() + c * nd.centre.y();
+    if (lc + nd.radius + slack < lo || lc - nd.radius - slack > hi) continue;
+    if (e.any) {
+      const double xc = c * nd.centre.x() + sn * nd.centre.y();
+      if (xc + nd.radius + slack < e.max_s && xc - nd.radius - slack > e.min_s) continue;
     }
-    clip_extent(l, x, p.count, lo, hi, e);
+    if (nd.count == 0) {
+      // Median splits: depth ≤ log2(polygons) + 1, one pending sibling per level.
+      FF_ASSERT(top + 2 <= 64, "the sweep tree is shallower than 62 levels");
+      stack[top++] = nd.first + 1;
+      stack[top++] = nd.first;
+      continue;
+    }
+    for (std::uint32_t k = nd.first; k < nd.first + nd.count; ++k) {
+      const SweepIndex::Polygon& p = index.polygons_[index.order_[k]];
+      const double plc = -sn * p.centre.x() + c * p.centre.y();
+      if (plc + p.radius + slack < lo || plc - p.radius - slack > hi) continue;
+      // A triangle clipped to the height band has at most 5 vertices.
+      for (std::uint32_t i = 0; i < p.count; ++i) {
+        const Vec2& v = index.xy_[p.first + i];
+        l[i] = -sn * v.x() + c * v.y();
+        x[i] = c * v.x() + sn * v.y();
+      }
+      clip_extent(l, x, p.count, lo, hi, e);
+    }
   }
   return e;
 }

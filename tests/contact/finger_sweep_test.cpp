@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "fingerforge/contact/finger_sweep.hpp"
@@ -127,6 +128,61 @@ TEST(FingerSweep, ExactExtentBoundsAndMeetsDenseSamplesOnRandomMeshes) {
     EXPECT_GE(e.max_s, smax - 1e-9) << trial;
   }
   EXPECT_GT(compared, 20);
+}
+
+// The single query's tree (branch and bound over the polygons, issue 17 §2's solved poses and
+// Q_r's perturbed ones) against the reference that clips every polygon, bitwise, on meshes of
+// thousands of polygons: star-shaped prisms with jagged walls and sheared boxes, random θ,
+// bands of every width (empty, inside, across and beside the part), and point clouds.
+TEST(FingerSweep, TheSingleQueryTreeIsBitwiseTheReferenceOnLargeMeshes) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, empty = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int n = 60 + trial * 40;
+    std::vector<Vec2> poly;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n, r = 20 + 15 * u(rng);
+      poly.emplace_back(r * std::cos(a) + 3, r * std::sin(a) - 2);
+    }
+    TriangleMesh m = test::extrude_polygon(poly, -10, 12);
+    // Shear the walls so that the height band's clip matters.
+    for (Vec3& v : m.vertices) v.x() += 0.2 * v.z();
+    const SweepIndex idx(m, -4.0, 15.0);
+    ASSERT_GT(idx.polygons(), static_cast<std::size_t>(n));
+    for (int q = 0; q < 60; ++q) {
+      const double theta = 2 * M_PI * u(rng);
+      const double width = q % 6 == 0 ? 0.0 : 60 * u(rng) * u(rng);
+      const double lo = -45 + 90 * u(rng);
+      const SweepExtent r = sweep_extent_reference(idx, theta, lo, lo + width);
+      const SweepExtent d = sweep_extent(idx, theta, lo, lo + width);
+      ASSERT_EQ(d.any, r.any) << trial << " " << q;
+      if (!r.any) {
+        ++empty;
+        continue;
+      }
+      ASSERT_EQ(d.min_s, r.min_s) << trial << " " << q;
+      ASSERT_EQ(d.max_s, r.max_s) << trial << " " << q;
+      ++compared;
+    }
+  }
+  // A point cloud's points are polygons of one vertex.
+  PointCloud cloud;
+  for (int i = 0; i < 5000; ++i) cloud.points.emplace_back(80 * u(rng) - 40, 60 * u(rng) - 30, 20 * u(rng));
+  const SweepIndex pts(cloud, 5.0, 15.0);
+  for (int q = 0; q < 200; ++q) {
+    const double theta = 2 * M_PI * u(rng), lo = -50 + 100 * u(rng), hi = lo + 20 * u(rng);
+    const SweepExtent r = sweep_extent_reference(pts, theta, lo, hi), d = sweep_extent(pts, theta, lo, hi);
+    ASSERT_EQ(d.any, r.any) << q;
+    if (r.any) {
+      ASSERT_EQ(d.min_s, r.min_s) << q;
+      ASSERT_EQ(d.max_s, r.max_s) << q;
+      ++compared;
+    }
+  }
+  std::printf("[sweep tree] %d extents equal to the reference bitwise, %d empty bands\n", compared, empty);
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(empty, 50);
 }
 
 TEST(FingerSweep, PointCloudUsesItsPointsInTheHeightBand) {

@@ -45,8 +45,22 @@ class SweepIndex {
     Vec2 centre = Vec2::Zero();          // of the vertices' box, and its half-diagonal:
     double radius = 0.0;                 // bounds every vertex's lateral offset about the centre's
   };
+  // A bounding-volume hierarchy over the polygons for sweep_extent's single queries: each node's
+  // circle (centre and radius of its box) holds every vertex below it, so that a node whose
+  // lateral range misses the band, or whose range along x_g cannot beat the extremes found so
+  // far, is skipped whole (branch and bound; the extremes are a min and a max, so the result
+  // is bitwise that of clipping every polygon).
+  struct Node {
+    Vec2 centre = Vec2::Zero();
+    double radius = 0.0;
+    std::uint32_t first = 0;  // leaf: first index into order_; inner: left child (right = left + 1)
+    std::uint32_t count = 0;  // leaf: number of polygons; inner: 0
+  };
+  void build_tree();
   std::vector<Vec2> xy_;  // (x, y) in O, mm
   std::vector<Polygon> polygons_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> order_;  // polygon indices, leaves contiguous
 };
 
 // The index seen along one θ (x_g = (cos θ, sin θ, 0), y_g = (−sin θ, cos θ, 0)): build once
