@@ -49,7 +49,9 @@ json stage_json(const DesignRun& r) {
           {"total_s", r.times.total_s},
           {"poses", r.result.stats.poses},
           {"lp_solves", r.result.stats.lp_solves},
-          {"line_queries", r.result.stats.line_queries}};
+          {"line_queries", r.result.stats.line_queries},
+          {"theta_solve_tries", r.result.stats.theta_solve_tries},
+          {"theta_solved", r.result.stats.theta_solved}};
 }
 
 DesignRunOptions fresh_run(const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
@@ -97,6 +99,10 @@ void print_run(const char* title, const DesignRun& r) {
   std::printf("  store   %8.4f s  (the writer thread's own %.4f s beside the search)\n  output  %8.4f s\n  total   %8.4f s  (%llu poses, %llu LP solves, %llu line queries)\n",
               r.times.store_s, r.times.store_writer_s, r.times.output_s, r.times.total_s, static_cast<unsigned long long>(s.poses),
               static_cast<unsigned long long>(s.lp_solves), static_cast<unsigned long long>(s.line_queries));
+  if (s.theta_solve_tries > 0) {
+    std::printf("  theta   %llu poses searched for a theta where finger 2's tips touch, %llu solved (grasp_space.theta_solve)\n",
+                static_cast<unsigned long long>(s.theta_solve_tries), static_cast<unsigned long long>(s.theta_solved));
+  }
 }
 
 void run_bench(const BenchArgs& a) {

@@ -41,7 +41,7 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
                 const std::optional<QrVariants>& q_r) {
   const SearchResult& r = run.result;
   const PoseOutcome o = r.outcomes.at(pi, di, k);
-  const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
+  const double t = o.theta_at(r.grid.theta_of(k)), y = r.grid.y_o_of(k);
   const auto c = pose_contacts(run.parts[pi], GraspPose{t, y}, finger_shape(run.job.finger, r.designs[di]), o);
   json contacts = json::array();
   for (const Contact& x : c) contacts.push_back({{"p", vec_json(x.p_O)}, {"n", vec_json(x.n_O)}});
@@ -49,6 +49,8 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
          {"q_r", o.m.q_r},      {"q_v", o.m.q_v},     {"q_net", o.m.q_net}, {"v", o.m.v},
          {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
   j["epsilon"] = eps ? json(*eps) : json(nullptr);
+  // grasp_space.theta_solve moved it: "theta" is the solved θ, this the grid's (issue 17 §2).
+  if (o.solved_theta) j["theta_grid"] = r.grid.theta_of(k);
   // Q_r both ways (SPEC §6 and §11.4); "q_r" is the one in Q_net.
   if (q_r) j["q_r_variants"] = {{"lines", q_r->lines}, {"contact_check", q_r->contact_check}};
   j["m_g"] = grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity);
@@ -191,7 +193,7 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   auto grasp_row = [&](std::ostringstream& f, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps) {
     const PoseOutcome o = r.outcomes.at(pi, di, k);
     const double y = r.grid.y_o_of(k);
-    f << num(r.grid.theta_of(k)) << "," << num(y) << "," << num(o.m.q_fc) << "," << num(o.m.q_com) << ","
+    f << num(o.theta_at(r.grid.theta_of(k))) << "," << num(y) << "," << num(o.m.q_fc) << "," << num(o.m.q_com) << ","
       << num(o.m.q_r) << "," << num(o.m.q_v) << "," << num(o.m.q_net) << "," << (eps ? num(*eps) : "") << ","
       << num(grasp::weight_moment(run.parts[pi].spec.mass_g, y, run.job.quality.gravity));
     if (physical) f << "," << num(o.m.f_req) << "," << num(o.m.q_hold);
@@ -244,8 +246,8 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
         f << csv_text(run.parts[pi].spec.name) << ",";
         // ε is known for the analytic best only.
         grasp_row(f, pi, di, k, k == *s.best ? s.best_epsilon : std::nullopt);
-        const auto c = pose_contacts(run.parts[pi], GraspPose{r.grid.theta_of(k), r.grid.y_o_of(k)},
-                                     finger_shape(run.job.finger, r.designs[di]), r.outcomes.at(pi, di, k));
+        const PoseOutcome o = r.outcomes.at(pi, di, k);
+        const auto c = pose_contacts(run.parts[pi], pose_of(r.grid, k, o), finger_shape(run.job.finger, r.designs[di]), o);
         for (const Contact& x : c) f << "," << num(x.p_O.x()) << "," << num(x.p_O.y()) << "," << num(x.p_O.z());
         f << "\n";
       }
@@ -394,7 +396,7 @@ std::string summary_text(const DesignRun& run) {
     const PoseOutcome o = r.outcomes.at(pi, di, k);
     std::snprintf(buf, sizeof buf,
                   "theta = %.2f rad, y_o = %+g mm: Q_net %.3f (Q_fc %.3f, Q_com %.3f, Q_r %.2f, Q_v %.3f); %s\n",
-                  r.grid.theta_of(k), r.grid.y_o_of(k), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
+                  o.theta_at(r.grid.theta_of(k)), r.grid.y_o_of(k), o.m.q_net, o.m.q_fc, o.m.q_com, o.m.q_r, o.m.q_v,
                   count(ps.feasible, "feasible grasp", "feasible grasps").c_str());
     std::string line = buf;
     if (run.job.method == Method::physical) {  // SPEC §11.3: the least grip force that holds it

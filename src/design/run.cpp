@@ -73,6 +73,9 @@ json job_settings_json(const Job& job) {
   j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
                              {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
   j["quality"]["robustness"]["contact_check"] = job.quality.robustness.effective_contact_check(job.method);
+  // θ solving (issue 17 §2) only when on, so that the settings of a run without it stay as they were.
+  j["grasp_space"].erase("theta_solve");
+  if (job.grasp_space.effective_theta_solve(job.method)) j["grasp_space"]["theta_solve"] = true;
   j["quality"]["weights"] = fields_to_json(job.quality.weights.effective(job.method));
   j["method"] = method_name(job.method);
   j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
@@ -141,6 +144,11 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   // SPEC §11.4 changes Q_r, so rows of one value are never reused for the other; off (paper's
   // default, and every row stored before the setting existed) keeps the keys it always had.
   if (job.quality.robustness.effective_contact_check(job.method)) f.str("robustness.contact_check");
+  // Solved poses (issue 17 §2) depend on the θ step (their window); off keeps the keys it had.
+  if (job.grasp_space.effective_theta_solve(job.method)) {
+    f.str("grasp_space.theta_solve");
+    f.f64(job.grasp_space.theta.step);
+  }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   // A second, differently seeded pass halves the chance of a collision again.
@@ -233,7 +241,7 @@ store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double
   r.theta_q = quantize6(theta);
   r.y_q = quantize6(y);
   if (o.check != Check::no_contact) {
-    const auto c = pose_contacts(part, GraspPose{theta, y}, shape, o);
+    const auto c = pose_contacts(part, GraspPose{o.theta_at(theta), y}, shape, o);
     for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
   }

@@ -334,6 +334,127 @@ double robustness(const PreparedPart& part, const Job& job, const GraspPose& pos
 
 namespace {
 
+// Checks 1–5, under physical the hold check, and the measures of one pose, on its geometry's
+// callables (pose_checks'); `o` gets the outcome. x_g and y_g are the pose's axes.
+template <class Hits, class Strip, class Plate>
+void evaluate_pose(const PreparedPart& part, const Job& job, const PoseChecks& pc, const QualityWeights& w,
+                   const GraspPose& pose, const Vec3& x_g, const Vec3& y_g, const FingerShape& shape, const Hits& hits,
+                   const Strip& strip, const Plate& plate, SearchWorkspace& ws, PoseOutcome& o) {
+  const std::array<double, 3> lateral = tip_laterals(pose, shape);
+  std::array<LineHit, 3> h;
+  // Checks 1–4.
+  o.check = pose_checks(pc, shape, lateral, hits, strip, plate, false, h, o);
+  if (o.check != Check::feasible) return;
+  // 5. Force closure (§3.2.2).
+  const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
+  const grasp::ContactSet contacts = contacts_of(part, x_g, y_g, lateral.data(), hp);
+  grasp::QualityResult& qr = ws.quality_result;
+  if (!force_closure(part, ws, contacts, qr)) {
+    o.check = Check::force_closure;
+    return;
+  }
+  // 6. Hold (§11.3, physical): the gripper's force holds the part against its weight and the
+  // test load.
+  if (pc.physical) {
+    o.m.f_req = hold_force(part, job, x_g, contacts, ws);
+    o.m.q_hold = grasp::q_hold(o.m.f_req, job.gripper.force);
+    if (!(o.m.f_req <= job.gripper.force * (1 + 1e-9))) {
+      o.check = Check::hold;
+      return;
+    }
+  }
+  o.check = Check::feasible;
+  o.m.q_fc = qr.q_fc;
+  o.m.q_com = qr.q_com;
+  o.m.q_v = qr.q_v.value_or(0.0);
+  o.m.v = qr.v;
+  o.m.q_r = robustness(part, job, pose, shape, ws);
+  o.m.q_net = q_net(w, o.m);
+}
+
+// grasp_space.theta_solve (issue 17 §2, docs/design.md "Grasps solved in θ"): the θ nearest
+// `theta` in [theta − half, theta + half) where finger 2's two tips touch equally, s_2 = s_3,
+// at lateral offset y_o; nullopt when there is none. f(t) = s_2(t) − s_3(t) is sampled at
+// kSolveSamples steps on each side (the samples' hits cached per θ task in ws.solve_hits:
+// poses and designs share their lines), each sign change is refined by the Illinois method on
+// single queries, and a root is taken when |f| ≤ τ there (a jump of f between two faces is
+// not). The root is rounded to the micro-radian (the store's key resolution; it moves s_2 − s_3
+// by at most d_f·5e-7 mm), so that a flat face's one normal is the same θ for every design and
+// y_o. Meshes only: a point cloud's s is piecewise constant.
+constexpr int kSolveSamples = 4;
+
+std::optional<double> solve_theta(const PreparedPart& part, const PoseChecks& pc, double theta, double half,
+                                  double y_o, const FingerShape& shape, double f_grid, SearchWorkspace& ws) {
+  const std::vector<Tip>& f2 = shape.finger_tips(2);
+  const double l2 = y_o + f2[0].offset, l3 = y_o + f2[1].offset;
+  auto f_at = [&](double t) -> std::optional<double> {
+    ws.line_queries += 2;
+    const LineHit a = part.section_index.hits(t, l2).last;
+    const LineHit b = part.section_index.hits(t, l3).last;
+    if (!a.hit || !b.hit) return std::nullopt;
+    return a.s - b.s;
+  };
+  constexpr int n = 2 * kSolveSamples + 1;
+  std::array<double, n> t{};
+  std::array<std::optional<double>, n> f{};
+  for (int j = 0; j < n; ++j) {
+    const int k = j - kSolveSamples;
+    t[j] = k == 0 ? theta : theta + half * static_cast<double>(k) / kSolveSamples;
+    if (k == 0) {
+      f[j] = f_grid;
+      continue;
+    }
+    std::unordered_map<double, LineHit>& cache = ws.solve_hits[static_cast<std::size_t>(j)];
+    auto query = [&](double l) -> LineHit {
+      const auto it = cache.find(l);
+      if (it != cache.end()) return it->second;
+      ++ws.line_queries;
+      return cache.emplace(l, part.section_index.hits(t[j], l).last).first->second;
+    };
+    const LineHit a = query(l2);
+    const LineHit b = query(l3);
+    if (a.hit && b.hit) f[j] = a.s - b.s;
+  }
+  std::optional<double> best;
+  for (int j = 0; j + 1 < n; ++j) {
+    if (!f[j] || !f[j + 1]) continue;
+    double a = t[j], b = t[j + 1], fa = *f[j], fb = *f[j + 1];
+    if (fa * fb > 0) continue;
+    // Illinois: regula falsi with the retained end's value halved.
+    double r = fa == 0 ? a : b;
+    double fr = fa == 0 ? fa : fb;
+    int side = 0;
+    for (int it = 0; it < 100 && fa != 0 && fb != 0; ++it) {
+      r = (a * fb - b * fa) / (fb - fa);
+      if (!(r > std::min(a, b) && r < std::max(a, b))) r = 0.5 * (a + b);
+      const std::optional<double> v = f_at(r);
+      if (!v) break;
+      fr = *v;
+      if (std::abs(fr) <= 1e-9 || std::abs(b - a) <= 1e-10) break;
+      if (fr * fb < 0) {
+        a = b;
+        fa = fb;
+        b = r;
+        fb = fr;
+        side = 0;
+      } else {
+        b = r;
+        fb = fr;
+        if (side == 1) fa *= 0.5;
+        side = 1;
+      }
+    }
+    if (!(std::abs(fr) <= pc.tau)) continue;  // a jump between faces, not a touch
+    r = static_cast<double>(quantize6(r)) * 1e-6;
+    if (!(r >= theta - half && r < theta + half)) continue;
+    if (!best || std::abs(r - theta) < std::abs(*best - theta) ||
+        (std::abs(r - theta) == std::abs(*best - theta) && r < *best)) {
+      best = r;
+    }
+  }
+  return best;
+}
+
 // The checks and measures of every pose of one θ, on a mesh section or a point band.
 template <class Oriented>
 void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
@@ -356,49 +477,51 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
     return cache.emplace(l, os.hits(l)).first->second;
   };
   auto strip = [&](double lo, double hi) { return os.max_s_in_open_strip(lo, hi); };
+  const bool solve = job.grasp_space.effective_theta_solve(job.method) && !part.is_cloud();
+  const double half = job.grasp_space.theta.step / 2.0;
+  ws.solve_hits.resize(2 * kSolveSamples + 1);
+  for (auto& m : ws.solve_hits) m.clear();
+  ws.solved_hits.clear();
+  ws.solved_plates.clear();
   out.resize(finger.d_f.size());
-  grasp::QualityResult qr;
-  std::array<LineHit, 3> h;
   for (std::size_t di = 0; di < finger.d_f.size(); ++di) {
     const FingerShape shape = finger_shape(finger, finger.d_f[di]);
     out[di].assign(grid.y_o.size(), PoseOutcome{});
     for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
       const double y = grid.y_o[yi];
       PoseOutcome& o = out[di][yi];
-      const GraspPose pose{theta, y};
-      const std::array<double, 3> lateral = tip_laterals(pose, shape);
       auto plate_of = [&]() -> const SweepExtent& {
         if (!sweep) sweep.emplace(part.sweep, theta);
         if (!plate[yi]) plate[yi] = sweep->extent(y - pc.half_plate, y + pc.half_plate);
         return *plate[yi];
       };
-      // Checks 1–4.
-      o.check = pose_checks(pc, shape, lateral, hits, strip, plate_of, false, h, o);
-      if (o.check != Check::feasible) continue;
-      // 5. Force closure (§3.2.2).
-      const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
-      const grasp::ContactSet contacts = contacts_of(part, x_g, y_g, lateral.data(), hp);
-      if (!force_closure(part, ws, contacts, qr)) {
-        o.check = Check::force_closure;
-        continue;
-      }
-      // 6. Hold (§11.3, physical): the gripper's force holds the part against its weight and the
-      // test load.
-      if (pc.physical) {
-        o.m.f_req = hold_force(part, job, x_g, contacts, ws);
-        o.m.q_hold = grasp::q_hold(o.m.f_req, job.gripper.force);
-        if (!(o.m.f_req <= job.gripper.force * (1 + 1e-9))) {
-          o.check = Check::hold;
-          continue;
-        }
-      }
-      o.check = Check::feasible;
-      o.m.q_fc = qr.q_fc;
-      o.m.q_com = qr.q_com;
-      o.m.q_v = qr.q_v.value_or(0.0);
-      o.m.v = qr.v;
-      o.m.q_r = robustness(part, job, pose, shape, ws);
-      o.m.q_net = q_net(w, o.m);
+      evaluate_pose(part, job, pc, w, GraspPose{theta, y}, x_g, y_g, shape, hits, strip, plate_of, ws, o);
+      if (!solve || o.check != Check::contact_feasibility) continue;
+      // §2 of issue 17: the nearest θ where finger 2's tips touch equally, evaluated instead.
+      ++ws.theta_solve_tries;
+      const std::optional<double> t = solve_theta(part, pc, theta, half, y, shape, o.s[1] - o.s[2], ws);
+      if (!t) continue;
+      ++ws.theta_solved;
+      const GraspPose g{*t, y};
+      const std::int64_t tq = quantize6(*t);
+      auto hits_t = [&](double l) -> LineHits {
+        const auto it = ws.solved_hits.find({tq, l});
+        if (it != ws.solved_hits.end()) return it->second;
+        ++ws.line_queries;
+        return ws.solved_hits.emplace(SearchWorkspace::SolvedKey{tq, l}, part.section_index.hits(g.theta, l))
+            .first->second;
+      };
+      auto strip_t = [&](double lo, double hi) { return part.section_index.max_s_in_open_strip(g.theta, lo, hi); };
+      auto plate_t = [&]() -> SweepExtent {
+        const SearchWorkspace::SolvedKey key{tq, static_cast<double>(yi)};
+        const auto it = ws.solved_plates.find(key);
+        if (it != ws.solved_plates.end()) return it->second;
+        return ws.solved_plates.emplace(key, sweep_extent(part.sweep, g.theta, y - pc.half_plate, y + pc.half_plate))
+            .first->second;
+      };
+      o = PoseOutcome{};
+      o.solved_theta = *t;
+      evaluate_pose(part, job, pc, w, g, g.x_g(), g.y_g(), shape, hits_t, strip_t, plate_t, ws, o);
     }
   }
 }
@@ -434,8 +557,6 @@ bool eps_above(double ea, const GraspPose& pa, double eb, const GraspPose& pb) {
   if (round9(ea) != round9(eb)) return round9(ea) > round9(eb);
   return precedes(pa, pb);
 }
-
-GraspPose pose_of(const PoseGrid& g, std::size_t pose) { return {g.theta_of(pose), g.y_o_of(pose)}; }
 
 double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, grasp::QualityWorkspace& ws) {
   grasp::QualityRequest req;
@@ -488,16 +609,19 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
         if (c != Check::feasible) ++at(s.rejected, c);
       }
       Measures best_m, worst_m;
+      GraspPose best_p, worst_p;
       r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
         ++s.feasible;
-        const GraspPose p = pose_of(g, k);
-        if (!s.best || ranks_above(o.m, p, best_m, pose_of(g, *s.best))) {
+        const GraspPose p = pose_of(g, k, o);
+        if (!s.best || ranks_above(o.m, p, best_m, best_p)) {
           s.best = k;
           best_m = o.m;
+          best_p = p;
         }
-        if (!s.worst || ranks_below(o.m, p, worst_m, pose_of(g, *s.worst))) {
+        if (!s.worst || ranks_below(o.m, p, worst_m, worst_p)) {
           s.worst = k;
           worst_m = o.m;
+          worst_p = p;
         }
       });
       if (s.best) {
@@ -536,8 +660,8 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
       s.best_epsilon = *known;
       return;
     }
-    s.best_epsilon = epsilon_of(
-        parts[pi], pose_contacts(parts[pi], pose_of(g, k), shapes[di], r.outcomes.at(pi, di, k)), tws.local());
+    const PoseOutcome o = r.outcomes.at(pi, di, k);
+    s.best_epsilon = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k, o), shapes[di], o), tws.local());
     fresh[i] = 1;
   });
   if (cache) {
@@ -573,8 +697,9 @@ void reported_q_r_variants(const std::vector<PreparedPart>& parts, const Job& jo
   tbb::enumerable_thread_specific<SearchWorkspace> tws([lp] { return SearchWorkspace(lp); });
   tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t i) {
     const Slot& sl = slots[i];
-    const double stored = r.outcomes.at(sl.pi, sl.di, sl.pose).m.q_r;
-    const double other = robustness(parts[sl.pi], job, pose_of(g, sl.pose), shapes[sl.di], tws.local(), !used);
+    const PoseOutcome o = r.outcomes.at(sl.pi, sl.di, sl.pose);
+    const double stored = o.m.q_r;
+    const double other = robustness(parts[sl.pi], job, pose_of(g, sl.pose, o), shapes[sl.di], tws.local(), !used);
     *sl.out = used ? QrVariants{other, stored} : QrVariants{stored, other};
   });
 }
@@ -634,7 +759,7 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
         eps[i] = *known;
         return;
       }
-      eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k), shape, outs[i]), tws.local());
+      eps[i] = epsilon_of(parts[pi], pose_contacts(parts[pi], pose_of(g, k, outs[i]), shape, outs[i]), tws.local());
       fresh[i] = 1;
     });
     if (cache) {
@@ -646,15 +771,15 @@ void compare_chosen(const std::vector<PreparedPart>& parts, const Job& job, Sear
     std::iota(by_q.begin(), by_q.end(), std::size_t{0});
     auto by_e = by_q;
     std::sort(by_q.begin(), by_q.end(), [&](std::size_t a, std::size_t b) {
-      return ranks_above(outs[a].m, pose_of(g, pose[a]), outs[b].m, pose_of(g, pose[b]));
+      return ranks_above(outs[a].m, pose_of(g, pose[a], outs[a]), outs[b].m, pose_of(g, pose[b], outs[b]));
     });
     std::sort(by_e.begin(), by_e.end(), [&](std::size_t a, std::size_t b) {
-      return eps_above(eps[a], pose_of(g, pose[a]), eps[b], pose_of(g, pose[b]));
+      return eps_above(eps[a], pose_of(g, pose[a], outs[a]), eps[b], pose_of(g, pose[b], outs[b]));
     });
     PartComparison pc;
     auto row = [&](std::size_t i) {
       const std::size_t k = pose[i];
-      return RankedGrasp{k, g.theta_of(k), g.y_o_of(k), outs[i].m.q_net, eps[i],
+      return RankedGrasp{k, outs[i].theta_at(g.theta_of(k)), g.y_o_of(k), outs[i].m.q_net, eps[i],
                          grasp::weight_moment(parts[pi].spec.mass_g, g.y_o_of(k), job.quality.gravity)};
     };
     for (std::size_t i = 0; i < std::min<std::size_t>(3, by_q.size()); ++i) {
@@ -723,6 +848,8 @@ void SearchLoop::add_counts(SearchStats& stats) const {
     stats.lp_solves += ws.lp_solves;
     stats.line_queries += ws.line_queries;
     stats.lp_numerical_trouble += ws.lp_numerical_trouble;
+    stats.theta_solve_tries += ws.theta_solve_tries;
+    stats.theta_solved += ws.theta_solved;
   }
 }
 

@@ -46,7 +46,7 @@ std::optional<SensitivityGrasp> best_under(const SearchResult& r, std::size_t pi
   r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
     Measures m = o.m;
     m.q_net = q_net(w, m);
-    const double t = r.grid.theta_of(k), y = r.grid.y_o_of(k);
+    const double t = o.theta_at(r.grid.theta_of(k)), y = r.grid.y_o_of(k);
     if (!best || ranks_above(m, GraspPose{t, y}, best_m, GraspPose{best->theta, best->y_o})) {
       best = SensitivityGrasp{k, t, y, m.q_net};
       best_m = m;

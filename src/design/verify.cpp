@@ -59,15 +59,20 @@ std::vector<std::size_t> verify_candidates(const SearchResult& r, const VerifySe
 }
 
 std::vector<std::size_t> top_grasps(const SearchResult& r, std::size_t part, std::size_t design, int k) {
-  std::vector<std::pair<std::size_t, Measures>> all;
-  r.outcomes.for_each_feasible(part, design, [&](std::size_t pose, const PoseOutcome& o) { all.emplace_back(pose, o.m); });
-  const auto pose = [&](std::size_t p) { return GraspPose{r.grid.theta_of(p), r.grid.y_o_of(p)}; };
-  const std::size_t n = std::min(all.size(), static_cast<std::size_t>(std::max(k, 0)));
-  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(), [&](const auto& a, const auto& b) {
-    return ranks_above(a.second, pose(a.first), b.second, pose(b.first));
+  struct Entry {
+    std::size_t pose;
+    Measures m;
+    GraspPose at;  // the evaluated pose (a solved θ when theta_solve moved it)
+  };
+  std::vector<Entry> all;
+  r.outcomes.for_each_feasible(part, design, [&](std::size_t pose, const PoseOutcome& o) {
+    all.push_back({pose, o.m, pose_of(r.grid, pose, o)});
   });
+  const std::size_t n = std::min(all.size(), static_cast<std::size_t>(std::max(k, 0)));
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(),
+                    [&](const Entry& a, const Entry& b) { return ranks_above(a.m, a.at, b.m, b.at); });
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(all[i].first);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(all[i].pose);
   return out;
 }
 
@@ -89,9 +94,10 @@ Verification plan_verification(const SearchResult& r, const std::vector<std::str
       for (const std::size_t k : top_grasps(r, pi, di, s.grasps)) {
         VerifiedGrasp g;
         g.pose = k;
-        g.theta = r.grid.theta_of(k);
+        const PoseOutcome o = r.outcomes.at(pi, di, k);
+        g.theta = o.theta_at(r.grid.theta_of(k));
         g.y_o = r.grid.y_o_of(k);
-        g.q_net = r.outcomes.at(pi, di, k).m.q_net;
+        g.q_net = o.m.q_net;
         p.grasps.push_back(g);
       }
       d.parts.push_back(std::move(p));

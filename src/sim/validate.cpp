@@ -394,6 +394,8 @@ Job job_of_run(const json& settings, const std::string& where) {
     if (settings.contains(name) && !settings[name].is_null()) fields_from_json(settings[name], job.*m, sw + "." + name);
   };
   Job::sections(section);
+  // θ solving is recorded only when on (job_settings_json): absent, the run did not solve.
+  if (!job.grasp_space.theta_solve) job.grasp_space.theta_solve = false;
   const std::string method = settings.contains("method") ? text(settings, "method", sw) : std::string("paper");
   const auto m = parse_method(method);
   if (!m) throw InputError(sw + ".method: expected paper or physical, found " + method);
@@ -522,8 +524,10 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   // The store's rows of the chosen design: measures and contacts of any pose.
   std::map<std::pair<std::int64_t, std::int64_t>, store::PoseRow> rows;
   const std::int64_t dq = quantize6(d_f);
+  // Keyed by the θ the pose was evaluated at (a solved θ under grasp_space.theta_solve), as
+  // result.json names it.
   for (store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
-    rows.emplace(std::make_pair(r.theta_q, r.y_q), r);
+    rows.emplace(std::make_pair(r.solved_theta ? quantize6(*r.solved_theta) : r.theta_q, r.y_q), r);
   }
   grasp::QualityModelSettings qs;
   qs.mu = mu;
@@ -879,13 +883,14 @@ std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const Valid
   struct Candidate {
     std::size_t part;
     std::int64_t theta_q, y_q;
+    double theta;  // the evaluated θ (the solved one under grasp_space.theta_solve)
   };
   std::vector<Candidate> pool;
   const std::int64_t dq = quantize6(out.d_f);
   for (std::size_t j = 0; j < in.part_ids.size(); ++j) {
     std::vector<Candidate> part_pool;
     for (const store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
-      if (r.feasible()) part_pool.push_back({j, r.theta_q, r.y_q});
+      if (r.feasible()) part_pool.push_back({j, r.theta_q, r.y_q, r.theta_at(static_cast<double>(r.theta_q) * 1e-6)});
     }
     std::sort(part_pool.begin(), part_pool.end(),
               [](const Candidate& a, const Candidate& b) { return std::tie(a.theta_q, a.y_q) < std::tie(b.theta_q, b.y_q); });
@@ -899,7 +904,7 @@ std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const Valid
     return std::tie(a.part, a.theta_q, a.y_q) < std::tie(b.part, b.theta_q, b.y_q);
   });
   std::vector<std::vector<GraspPose>> per_part(in.part_ids.size());
-  for (const Candidate& c : pool) per_part[c.part].push_back({static_cast<double>(c.theta_q) * 1e-6, static_cast<double>(c.y_q) * 1e-6});
+  for (const Candidate& c : pool) per_part[c.part].push_back({c.theta, static_cast<double>(c.y_q) * 1e-6});
   return per_part;
 }
 

@@ -282,7 +282,10 @@ namespace {
 //   per rich pose, in order: s[3] f64, face[3] u32, h f64, finger u8, q_fc q_com q_r q_v q_net v
 //   f_req q_hold f64, has_contacts u8, then 18 f64 (p_O, n_O of each contact) when it has them.
 // Stored as: format byte 1, varint raw size, zlib stream of the raw bytes.
+// 1: the schema-5 block; 2: the same with each kept row's solved θ (grasp_space.theta_solve,
+// issue 17 §2), written only when a kept row of the block has one, so blocks without stay 1.
 constexpr unsigned char kBlockFormat = 1;
+constexpr unsigned char kBlockFormatSolved = 2;
 
 void put_varint(std::string& out, std::uint64_t v) {
   while (v >= 0x80) {
@@ -338,6 +341,8 @@ std::int64_t unzigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1
 
 // `rows`: one (d_q, θ_q), sorted by y_q, no y_q twice.
 std::string encode_block(const std::vector<const PoseRow*>& rows) {
+  const bool solved = std::any_of(rows.begin(), rows.end(),
+                                  [](const PoseRow* r) { return keeps_outcome(r->check) && r->solved_theta; });
   std::string raw;
   raw.reserve(rows.size() * 3);
   put_varint(raw, rows.size());
@@ -363,9 +368,13 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
         for (int k = 0; k < 3; ++k) put(raw, c.n_O[k]);
       }
     }
+    if (solved) {
+      put(raw, static_cast<std::uint8_t>(r->solved_theta ? 1 : 0));
+      if (r->solved_theta) put(raw, *r->solved_theta);
+    }
   }
   std::string out;
-  out += static_cast<char>(kBlockFormat);
+  out += static_cast<char>(solved ? kBlockFormatSolved : kBlockFormat);
   put_varint(out, raw.size());
   uLongf n = compressBound(static_cast<uLong>(raw.size()));
   const std::size_t head = out.size();
@@ -387,7 +396,8 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
   out.check.clear();
   out.rich.clear();
   Reader head(static_cast<const unsigned char*>(data), size, where);
-  if (head.get<std::uint8_t>() != kBlockFormat) head.bad();
+  const auto format = head.get<std::uint8_t>();
+  if (format != kBlockFormat && format != kBlockFormatSolved) head.bad();
   const std::uint64_t raw_size = head.varint();
   const std::size_t used = head.consumed();
   if (raw_size > (std::uint64_t{1} << 32)) head.bad();
@@ -434,6 +444,7 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
         for (int k = 0; k < 3; ++k) c.n_O[k] = in.get<double>();
       }
     }
+    if (format == kBlockFormatSolved && in.get<std::uint8_t>() != 0) r.solved_theta = in.get<double>();
   }
   if (!in.done()) in.bad();
 }

@@ -186,10 +186,12 @@ TEST(JobFields, TheSettingsJsonOfTheDefaultsReadsBackAsTheDefaults) {
   EXPECT_EQ(back.gripper.opening_min, 0.0);  // physical: the Franka Hand's stroke, stored
   EXPECT_EQ(back.gripper.opening_max, 80.0);
   EXPECT_EQ(back.quality.robustness.contact_check, true);  // physical's default, stored (SPEC §11.4)
+  EXPECT_EQ(back.grasp_space.theta_solve, true);            // physical's default, stored when on (issue 17 §2)
   EXPECT_EQ(back.quality.weights.hold, kPhysicalHoldWeight);  // physical's default, stored (SPEC §11.5)
   EXPECT_EQ(back.quality.weights.fc, 0.25 * (1 - kPhysicalHoldWeight));
   back.gripper.opening_min = back.gripper.opening_max = std::nullopt;
   back.quality.robustness.contact_check = std::nullopt;
+  back.grasp_space.theta_solve = std::nullopt;
   back.quality.weights = job.quality.weights;
   EXPECT_EQ(job_differences(job, back), std::vector<std::string>{});
   // Under paper the value in force is false; an explicit value is kept under either method.
@@ -198,13 +200,15 @@ TEST(JobFields, TheSettingsJsonOfTheDefaultsReadsBackAsTheDefaults) {
   EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.robustness.contact_check, false);
   EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.weights.hold, 0.0);
   EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.weights.fc, 0.25);
+  // θ solving is written only when on, so that a paper run's settings stay as they were.
+  EXPECT_FALSE(job_settings_json(paper)["grasp_space"].contains("theta_solve"));
   paper.quality.robustness.contact_check = true;
   EXPECT_EQ(from_settings_json(job_settings_json(paper)).quality.robustness.contact_check, true);
   // A run stored before a key existed reads it as the default; a key of the wrong kind is named.
   nlohmann::json old = j;
   old["finger"].erase("shape");
   old["quality"].erase("gravity");
-  const std::vector<std::string> opening = {"gripper.opening.min", "gripper.opening.max", "quality.weights.fc",
+  const std::vector<std::string> opening = {"grasp_space.theta_solve", "gripper.opening.min", "gripper.opening.max", "quality.weights.fc",
                                             "quality.weights.com",  "quality.weights.r",   "quality.weights.v",
                                             "quality.weights.hold", "quality.robustness.contact_check"};
   EXPECT_EQ(job_differences(job, from_settings_json(old)), opening);

@@ -122,7 +122,7 @@ TEST(RobustnessContactCheck, EveryFeasiblePoseUsesTheMethodsVariant) {
     std::size_t feasible = 0, lower = 0;
     r.outcomes.for_each_feasible(0, 0, [&](std::size_t k, const PoseOutcome& o) {
       ++feasible;
-      const GraspPose pose{r.grid.theta_of(k), r.grid.y_o_of(k)};
+      const GraspPose pose = pose_of(r.grid, k, o);  // a solved θ under physical (issue 17 §2)
       const double lines = robustness(p, job, pose, shape, ws, false);
       const double checked = robustness(p, job, pose, shape, ws, true);
       EXPECT_EQ(o.m.q_r, m == Method::physical ? checked : lines) << k;

@@ -53,7 +53,7 @@ TEST(SimVerify, BoxJobIsVerifiedTheSameOnOneAndTwoThreadsAndARerunSimulatesNothi
   const PipelineResult a = verify_box(job, one, 1);
   ASSERT_TRUE(a.run.verification.has_value());
   const Verification& v = *a.run.verification;
-  // FS 0.654 (d_f 11) and 0.629 (d_f 15): both within 5 %, two grasps each.
+  // The two designs' FS lie within 5 % of each other (d_f 11 the higher): two grasps each.
   ASSERT_EQ(v.designs.size(), 2u);
   EXPECT_DOUBLE_EQ(v.designs[0].d_f, 11.0);
   EXPECT_DOUBLE_EQ(v.designs[1].d_f, 15.0);
@@ -121,7 +121,7 @@ TEST(SimVerify, DesignVerifyPrintsBothChoicesAndTheReportHasTheTable) {
                                                       "' --verify 1 --verify-designs 1 --verify-cycles 0 --no-fingers "
                                                       "--threads 2 --quiet");
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  EXPECT_NE(c.out.find("verified design: d_f = 11 mm, FS = 0.6542, 1 of 1 part held by a simulated grasp (the analytic "
+  EXPECT_NE(c.out.find("verified design: d_f = 11 mm, FS = 0.6792, 1 of 1 part held by a simulated grasp (the analytic "
                        "choice); 1 design × the top 1 grasps per part, 40 N, 5 N load, 0 cycles: 1 trial, 1 simulated, "
                        "0 reused"),
             std::string::npos)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -74,7 +75,13 @@ struct PoseOutcome {
   double h = 0.0;
   std::uint8_t finger = 0;
   Measures m;                                // valid when feasible
+  // grasp_space.theta_solve (issue 17 §2): the θ the pose was evaluated at when its grid θ's
+  // contacts failed contact feasibility and a θ within half a step made finger 2's tips touch
+  // equally; unset for a pose evaluated at its grid θ. Everything above is of that θ.
+  std::optional<double> solved_theta;
   [[nodiscard]] bool feasible() const { return check == Check::feasible; }
+  // The θ of the contacts and measures: the solved θ, else the grid's.
+  [[nodiscard]] double theta_at(double grid_theta) const { return solved_theta.value_or(grid_theta); }
 };
 
 

@@ -48,13 +48,21 @@ struct GraspSpaceSettings {
   double depth = 5.0;                      // δ, mm below z_top (SPEC §1)
   RangeSpec theta{0.0, 6.2, 0.1};          // rad (Table 3)
   RangeSpec y_o{-10.0, 10.0, 1.0};         // mm
+  // Issue 17 §2 (docs/design.md, "Grasps solved in θ"): a pose whose contacts exist but fail
+  // contact feasibility is evaluated instead at the nearest θ within half a θ step where finger
+  // 2's tips touch equally. Unset: true under physical, false under paper.
+  std::optional<bool> theta_solve;
   template <class V>
   static void fields(V& v) {
     using S = GraspSpaceSettings;
     v("depth", &S::depth, {.unit = "mm", .doc = "mm below the part's top: the contact plane"});
     v("theta", &S::theta, {.unit = "rad", .doc = "rad, 'to' included"});
     v("y_o", &S::y_o, {.unit = "mm", .doc = "mm, lateral offset of the gripping axis"});
+    v("theta_solve", &S::theta_solve,
+      {.doc = "a pose whose finger-2 tips do not both touch is moved, within half a theta step, to where they "
+              "do; null: true under physical, false under paper"});
   }
+  [[nodiscard]] bool effective_theta_solve(Method m) const { return theta_solve.value_or(m == Method::physical); }
   void validate(const std::string& field) const;
 };
 

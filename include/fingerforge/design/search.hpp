@@ -33,6 +33,11 @@ struct PoseGrid {
   [[nodiscard]] double y_o_of(std::size_t pose) const { return y_o[pose % y_o.size()]; }
 };
 [[nodiscard]] PoseGrid make_grid(const GraspSpaceSettings& space);
+// The pose an outcome was evaluated at: the grid's (θ, y_o) of `pose`, with the solved θ when
+// grasp_space.theta_solve moved it (issue 17 §2).
+[[nodiscard]] inline GraspPose pose_of(const PoseGrid& grid, std::size_t pose, const PoseOutcome& o) {
+  return {o.theta_at(grid.theta_of(pose)), grid.y_o_of(pose)};
+}
 
 // A part ready for the search: loaded, framed, cut at the contact plane. Immutable; not
 // copyable once indexed (the index points into the section), but movable.
@@ -84,12 +89,32 @@ struct SearchWorkspace {
   grasp::HoldRequest hold_request;                 // reused: its contacts keep their storage
   grasp::HoldResult hold_result;
   std::unordered_map<double, LineHits> line_hits;  // lateral offset → hits, for the θ in hand
+  // grasp_space.theta_solve: finger 2's hits at the solver's sample θs around the θ in hand, one
+  // map (lateral offset → hit) per sample.
+  std::vector<std::unordered_map<double, LineHit>> solve_hits;
+  // … and the hits and plate extents at the solved θs (quantised to the micro-radian, so that a
+  // face's one normal serves every design and y_o): (θ_q, lateral offset) → hits, (θ_q, y_o
+  // index) → extent. Memoisation only: the values are those of single queries.
+  struct SolvedKey {
+    std::int64_t theta_q = 0;
+    double x = 0.0;
+    bool operator==(const SolvedKey&) const = default;
+  };
+  struct SolvedHash {
+    std::size_t operator()(const SolvedKey& k) const noexcept {
+      return std::hash<std::int64_t>()(k.theta_q) * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(k.x);
+    }
+  };
+  std::unordered_map<SolvedKey, LineHits, SolvedHash> solved_hits;
+  std::unordered_map<SolvedKey, SweepExtent, SolvedHash> solved_plates;
+  grasp::QualityResult quality_result;             // force closure's, kept between poses
   std::vector<std::vector<PoseOutcome>> slab;       // evaluate_theta's out[design][y_o] for the loop
   std::uint64_t lp_solves = 0;
   std::uint64_t line_queries = 0;
   // LP solves that ended in numerical trouble (grasp/lp.hpp): such a pose is rejected by
   // force closure, as before, and counted here so that the run can say so.
   std::uint64_t lp_numerical_trouble = 0;
+  std::uint64_t theta_solve_tries = 0, theta_solved = 0;  // SearchStats'
 };
 
 // Every design for the poses of one θ: out[design][y_o index]. Line hits depend only on
@@ -174,6 +199,10 @@ struct SearchStats {
   std::uint64_t lp_solves = 0;
   std::uint64_t line_queries = 0;
   std::uint64_t lp_numerical_trouble = 0;  // LP solves in numerical trouble (rejected by force closure)
+  // grasp_space.theta_solve (issue 17 §2): poses that failed contact feasibility on the grid and
+  // were searched for a θ, and those evaluated at a solved θ.
+  std::uint64_t theta_solve_tries = 0;
+  std::uint64_t theta_solved = 0;
 };
 
 // Every (part, design, pose) outcome of a run, compactly (issue 13: memory must not grow with

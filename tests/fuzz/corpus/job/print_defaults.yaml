@@ -4,6 +4,9 @@ grasp_space:
   depth: 5                                  # mm below the part's top: the contact plane
   theta: {from: 0.0, to: 6.2, step: 0.1}    # rad, 'to' included
   y_o:   {from: -10, to: 10, step: 1}       # mm, lateral offset of the gripping axis
+  theta_solve: null                         # move a pose whose finger-2 tips do not both touch to
+                                            # where they do, within half a theta step; null: true
+                                            # under physical, false under paper (docs/design.md)
 finger:
   d_f: {from: 5, to: 33, step: 2}           # mm, tip spacing of finger 2; or a list [7, 11, 33]
   d_f_max: null                             # mm, the standard grasp's spacing; null: the largest d_f
