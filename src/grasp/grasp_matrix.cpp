@@ -35,19 +35,23 @@ Mat3 contact_frame(const Vec3& n_O) {
   return R;
 }
 
-GraspMatrix grasp_matrix(const ContactSet& contacts) {
-  GraspMatrix G;
-  for (int i = 0; i < kNumContacts; ++i) {
+namespace {
+
+template <int N>
+GraspMatrixOf<N> grasp_matrix_of(const ContactSetOf<N>& contacts) {
+  GraspMatrixOf<N> G;
+  for (int i = 0; i < N; ++i) {
     const Mat3 R = contact_frame(contacts[i].n_O);
-    G.block<3, 3>(0, 3 * i) = R;
-    G.block<3, 3>(3, 3 * i) = skew(contacts[i].p_O) * R;
+    G.template block<3, 3>(0, 3 * i) = R;
+    G.template block<3, 3>(3, 3 * i) = skew(contacts[i].p_O) * R;
   }
   return G;
 }
 
-void validate_contacts(const ContactSet& contacts) {
+template <int N>
+void validate_contacts_of(const ContactSetOf<N>& contacts) {
   auto where = [](int i) { return "contacts[" + std::to_string(i) + "]"; };  // built only on error
-  for (int i = 0; i < kNumContacts; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (!contacts[i].p_O.allFinite()) throw InputError(where(i) + ".p: expected finite coordinates");
     const double len = contacts[i].n_O.norm();
     if (!std::isfinite(len)) throw InputError(where(i) + ".n: expected finite coordinates");
@@ -55,11 +59,12 @@ void validate_contacts(const ContactSet& contacts) {
   }
 }
 
-GraspSvd decompose(const GraspMatrix& G) {
+template <int N>
+GraspSvdOf<N> decompose_of(const GraspMatrixOf<N>& G) {
   // Fixed-size: no heap allocation. Full V gives the null-space basis; thin U would do for G⁺,
   // but U is 6×6 either way.
-  Eigen::JacobiSVD<GraspMatrix> svd(G, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  GraspSvd out;
+  Eigen::JacobiSVD<GraspMatrixOf<N>> svd(G, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  GraspSvdOf<N> out;
   out.sigma = svd.singularValues();
   out.V = svd.matrixV();
   const double cutoff = kRankTolerance * out.sigma(0);
@@ -74,5 +79,14 @@ GraspSvd decompose(const GraspMatrix& G) {
   }
   return out;
 }
+
+}  // namespace
+
+GraspMatrix grasp_matrix(const ContactSet& contacts) { return grasp_matrix_of<3>(contacts); }
+GraspMatrix4 grasp_matrix(const ContactSet4& contacts) { return grasp_matrix_of<4>(contacts); }
+void validate_contacts(const ContactSet& contacts) { validate_contacts_of<3>(contacts); }
+void validate_contacts(const ContactSet4& contacts) { validate_contacts_of<4>(contacts); }
+GraspSvd decompose(const GraspMatrix& G) { return decompose_of<3>(G); }
+GraspSvd4 decompose(const GraspMatrix4& G) { return decompose_of<4>(G); }
 
 }  // namespace fingerforge::grasp

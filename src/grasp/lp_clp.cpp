@@ -28,11 +28,7 @@ namespace fingerforge::grasp::detail {
 
 namespace {
 
-constexpr int kCols = 10;  // λ_0 … λ_8, d
 constexpr int kRowsG = 6;
-constexpr int kRowsFriction = 12;
-constexpr int kRows = kRowsG + kRowsFriction + 1;
-constexpr int kSumRow = kRows - 1;
 // Clp's defaults (1e-7) let it stop on vertices that are optimal or feasible only to 1e-7; the
 // cross-check compares d* to 1e-9, so the reference runs tighter.
 constexpr double kClpTolerance = 1e-11;
@@ -48,16 +44,25 @@ constexpr std::array<Config, 4> kConfigs = {{
     {Algorithm::automatic, 0},
 }};
 
-using RowMatrix = Eigen::Matrix<double, kRows, kCols, Eigen::RowMajor>;
-using ColVector = Eigen::Matrix<double, kCols, 1>;
-using RowVector = Eigen::Matrix<double, kRows, 1>;
-
-class ClpLpSolver final : public LpSolver {
+// The LP of NC contacts (3, or 4 for issue 17's 2 + 2 finger): variables λ_0 … λ_{3NC−1} and d.
+template <int NC>
+class ClpLp {
  public:
-  explicit ClpLpSolver(ClpForm form) : form_(form), model_(std::make_unique<ClpSimplex>()) {}
+  static constexpr int kForces = 3 * NC;
+  static constexpr int kCols = kForces + 1;  // λ, d
+  static constexpr int kD = kForces;         // d's column
+  static constexpr int kRowsFriction = 4 * NC;
+  static constexpr int kRows = kRowsG + kRowsFriction + 1;
+  static constexpr int kSumRow = kRows - 1;
+  static constexpr double kNc = NC;  // Σλ_n ≤ n_c
+  using RowMatrix = Eigen::Matrix<double, kRows, kCols, Eigen::RowMajor>;
+  using ColVector = Eigen::Matrix<double, kCols, 1>;
+  using RowVector = Eigen::Matrix<double, kRows, 1>;
 
-  [[nodiscard]] LpStatus solve(const ForceClosureLp& lp, LpResult& result) override {
-    result = LpResult{};
+  explicit ClpLp(ClpForm form) : form_(form), model_(std::make_unique<ClpSimplex>()) {}
+
+  [[nodiscard]] LpStatus solve(const ForceClosureLpOf<NC>& lp, LpResultOf<NC>& result) {
+    result = LpResultOf<NC>{};
     build(lp);
     if (form_ == ClpForm::literal) {
       const int status = run({Algorithm::primal, 0});
@@ -71,7 +76,7 @@ class ClpLpSolver final : public LpSolver {
         const int status = run(config);
         result.iterations += model_->numberIterations();
         // A vote for d* = 0: infeasible, or "optimal" at d ≈ 0 (scaled runs can end at d ≈ −1e-10).
-        if (status == 1 || (status == 0 && model_->primalColumnSolution()[9] <= kCertificate)) ++zero_votes;
+        if (status == 1 || (status == 0 && model_->primalColumnSolution()[kD] <= kCertificate)) ++zero_votes;
         if (status == 0 && certified()) {
           take_solution(result);
           result.status = LpStatus::optimal;
@@ -88,39 +93,38 @@ class ClpLpSolver final : public LpSolver {
         result.status == LpStatus::optimal && lp.svd.rank == 6 && result.d > kForceClosureTolerance;
     return result.status;
   }
-  [[nodiscard]] LpBackend backend() const override { return LpBackend::clp; }
 
  private:
   // Fills the dense copy A_, the bounds and the box that contains the feasible set.
-  void build(const ForceClosureLp& lp) {
+  void build(const ForceClosureLpOf<NC>& lp) {
     const bool normalized = form_ == ClpForm::normalized;
     a_ = pyramid_slope(lp.mu);
     A_.setZero();
-    A_.topLeftCorner<kRowsG, 9>() = lp.G;
-    for (int i = 0; i < kNumContacts; ++i) {
+    A_.template topLeftCorner<kRowsG, kForces>() = lp.G;
+    for (int i = 0; i < NC; ++i) {
       const int f = kRowsG + 4 * i;  // the contact's four friction rows: ±λ_t + d ≤ aλ_n, ±λ_o + d ≤ aλ_n
       for (int q = 0; q < 4; ++q) {
         A_(f + q, 3 * i) = -a_;
         A_(f + q, 3 * i + 1 + q / 2) = (q % 2 == 0) ? 1.0 : -1.0;
-        A_(f + q, 9) = 1.0;
+        A_(f + q, kD) = 1.0;
       }
       A_(kSumRow, 3 * i) = 1.0;
     }
     col_lo_.fill(-COIN_DBL_MAX);
     col_up_.fill(COIN_DBL_MAX);
     if (normalized) {
-      col_lo_[9] = 0.0;                               // d ≥ 0
-      col_lo_[0] = col_lo_[3] = col_lo_[6] = 0.0;     // λ_n ≥ 0 (implied by d ≥ 0)
+      col_lo_[kD] = 0.0;                                          // d ≥ 0
+      for (int i = 0; i < NC; ++i) col_lo_[static_cast<std::size_t>(3 * i)] = 0.0;  // λ_n ≥ 0 (implied by d ≥ 0)
     }
     for (int r = 0; r < kRows; ++r) {
       const auto ur = static_cast<std::size_t>(r);
       row_lo_[ur] = r < kRowsG ? 0.0 : -COIN_DBL_MAX;
       row_up_[ur] = 0.0;
     }
-    row_lo_[kSumRow] = normalized ? 3.0 : -COIN_DBL_MAX;
-    row_up_[kSumRow] = 3.0;
+    row_lo_[kSumRow] = normalized ? kNc : -COIN_DBL_MAX;
+    row_up_[kSumRow] = kNc;
     obj_.fill(0.0);
-    obj_[9] = 1.0;
+    obj_[kD] = 1.0;
   }
 
   // Loads the problem afresh (no warm start: each configuration is an independent run).
@@ -163,17 +167,17 @@ class ClpLpSolver final : public LpSolver {
       if (col_lo_[uc] > -COIN_DBL_MAX) violation = std::max(violation, col_lo_[uc] - x(c));
     }
     if (violation > kCertificate) return false;
-    // Box of the feasible set: λ_n ∈ [0, 3] (d ≥ 0, Σλ_n = 3), |λ_t|, |λ_o| ≤ aλ_n − d ≤ 3a,
+    // Box of the feasible set: λ_n ∈ [0, n_c] (d ≥ 0, Σλ_n = n_c), |λ_t|, |λ_o| ≤ aλ_n − d ≤ n_c·a,
     // d ≤ a·min λ_n ≤ a. For row multipliers y with y ≥ 0 on the ≤ rows, any feasible x has
     // d = c·x ≤ c·x − yᵀ(Ax − b) ≤ yᵀb + Σ_c max over the box of (c − Aᵀy)_c·x_c.
     ColVector lo;
     ColVector hi;
-    for (int i = 0; i < kNumContacts; ++i) {
-      lo.segment<3>(3 * i) << 0.0, -3.0 * a_, -3.0 * a_;
-      hi.segment<3>(3 * i) << 3.0, 3.0 * a_, 3.0 * a_;
+    for (int i = 0; i < NC; ++i) {
+      lo.template segment<3>(3 * i) << 0.0, -kNc * a_, -kNc * a_;
+      hi.template segment<3>(3 * i) << kNc, kNc * a_, kNc * a_;
     }
-    lo(9) = 0.0;
-    hi(9) = a_;
+    lo(kD) = 0.0;
+    hi(kD) = a_;
     const RowVector duals = Eigen::Map<const RowVector>(m.dualRowSolution());
     double bound = COIN_DBL_MAX;
     for (double sign : {1.0, -1.0}) {  // whichever sign convention Clp reports in
@@ -181,18 +185,18 @@ class ClpLpSolver final : public LpSolver {
       for (int r = kRowsG; r < kSumRow; ++r) y(r) = std::max(0.0, y(r));
       if (!y.allFinite()) continue;
       ColVector g = -(A_.transpose() * y);
-      g(9) += 1.0;
-      double b = 3.0 * y(kSumRow);
+      g(kD) += 1.0;
+      double b = kNc * y(kSumRow);
       for (int c = 0; c < kCols; ++c) b += std::max(g(c) * lo(c), g(c) * hi(c));
       bound = std::min(bound, b);
     }
-    return bound - x(9) <= kCertificate;
+    return bound - x(kD) <= kCertificate;
   }
 
-  void take_solution(LpResult& result) const {
+  void take_solution(LpResultOf<NC>& result) const {
     const double* x = model_->primalColumnSolution();
-    for (int c = 0; c < 9; ++c) result.lambda(c) = x[c];
-    result.d = x[9];
+    for (int c = 0; c < kForces; ++c) result.lambda(c) = x[c];
+    result.d = x[kD];
   }
 
   [[nodiscard]] static LpStatus map_status(int status) {
@@ -213,6 +217,18 @@ class ClpLpSolver final : public LpSolver {
   std::array<double, kCols> obj_{};
   std::array<double, kRows> row_lo_{};
   std::array<double, kRows> row_up_{};
+};
+
+class ClpLpSolver final : public LpSolver {
+ public:
+  explicit ClpLpSolver(ClpForm form) : three_(form), four_(form) {}
+  [[nodiscard]] LpStatus solve(const ForceClosureLp& lp, LpResult& result) override { return three_.solve(lp, result); }
+  [[nodiscard]] LpStatus solve(const ForceClosureLp4& lp, LpResult4& result) override { return four_.solve(lp, result); }
+  [[nodiscard]] LpBackend backend() const override { return LpBackend::clp; }
+
+ private:
+  ClpLp<3> three_;
+  ClpLp<4> four_;
 };
 
 }  // namespace

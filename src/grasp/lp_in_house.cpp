@@ -20,6 +20,10 @@
 // degenerate vertices this LP has (e.g. all 12 rows tight when Q_fc = 1). Each vertex is
 // solved afresh from its basis (no accumulated updates). Fixed-size Eigen for k = 3; a
 // bounded-capacity dynamic size otherwise: no heap allocation.
+//
+// Four contacts (issue 17 §1) are the same LP read with n_c = 4: N is 12×k (k = 6 at rank 6),
+// 16 friction rows, s·z ≤ 4; both facts hold as written with 3 replaced by n_c (fact 2 does not
+// depend on n_c at all).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,8 +39,6 @@ namespace fingerforge::grasp::detail {
 
 namespace {
 
-constexpr int kRows = 12;
-constexpr int kMaxVars = 9;
 constexpr int kMaxIterations = 200;
 constexpr double kIndependence = 1e-14;  // residual of a unit row against the active span
 constexpr double kDirection = 1e-12;     // C_j·p (unit p) above which row j can block a step
@@ -44,7 +46,8 @@ constexpr double kTie = 1e-13;           // step lengths this close tie (Bland: 
 constexpr double kMultiplier = 1e-13;    // a multiplier below −this means dropping the row helps
 constexpr double kFeasibility = 1e-10;   // final primal check on the unit rows
 
-template <int M>
+// kRows friction rows (4 per contact), M variables (Eigen::Dynamic: up to kMaxVars).
+template <int kRows, int kMaxVars, int M>
 struct HyperplaneLp {
   static constexpr int kCap = M == Eigen::Dynamic ? kMaxVars : M;
   using Vec = Eigen::Matrix<double, M, 1, Eigen::ColMajor, kCap, 1>;
@@ -175,13 +178,16 @@ struct HyperplaneLp {
   }
 };
 
-// K = k (the null-space dimension), or Eigen::Dynamic.
-template <int K>
-LpStatus solve_reduced(const ForceClosureLp& lp, LpResult& result) {
+// NC contacts; K = k (the null-space dimension), or Eigen::Dynamic.
+template <int NC, int K>
+LpStatus solve_reduced(const ForceClosureLpOf<NC>& lp, LpResultOf<NC>& result) {
+  constexpr int kForces = 3 * NC;
+  constexpr int kRows = 4 * NC;
+  constexpr int kMaxVars = kForces;
   constexpr int kCapK = K == Eigen::Dynamic ? kMaxVars : K;
-  using NMat = Eigen::Matrix<double, 9, K, Eigen::ColMajor, 9, kCapK>;
+  using NMat = Eigen::Matrix<double, kForces, K, Eigen::ColMajor, kForces, kCapK>;
   using ZVec = Eigen::Matrix<double, K, 1, Eigen::ColMajor, kCapK, 1>;
-  using Lp = HyperplaneLp<K>;  // variables (u ∈ R^{k−1}, d): k of them
+  using Lp = HyperplaneLp<kRows, kMaxVars, K>;  // variables (u ∈ R^{k−1}, d): k of them
 
   const NMat N = lp.svd.null_space();
   const int k = static_cast<int>(N.cols());
@@ -191,7 +197,8 @@ LpStatus solve_reduced(const ForceClosureLp& lp, LpResult& result) {
   ZVec s = ZVec::Zero(k);
   double ns2 = 0.0;  // element-wise: GCC 12 misreads Eigen's vectorised norm of a bounded-size vector
   for (int c = 0; c < k; ++c) {
-    s(c) = N(0, c) + N(3, c) + N(6, c);
+    s(c) = N(0, c) + N(3, c) + N(6, c);  // Σ_i N_n,i, in the order of three contacts' sum
+    for (int i = 3; i < NC; ++i) s(c) += N(3 * i, c);
     ns2 += s(c) * s(c);
   }
   const double ns = std::sqrt(ns2);
@@ -199,9 +206,9 @@ LpStatus solve_reduced(const ForceClosureLp& lp, LpResult& result) {
     result.status = LpStatus::optimal;
     return result.status;
   }
-  // z = z0 + P·u with z0 = 3s/‖s‖² on H and P (k×(k−1)) an orthonormal basis of s⊥: the
+  // z = z0 + P·u with z0 = n_c·s/‖s‖² on H and P (k×(k−1)) an orthonormal basis of s⊥: the
   // trailing columns of the Householder reflection that maps s to a multiple of e_1.
-  const ZVec z0 = (3.0 / (ns * ns)) * s;
+  const ZVec z0 = (static_cast<double>(NC) / (ns * ns)) * s;
   ZVec h = s / ns;
   h(0) += h(0) >= 0.0 ? 1.0 : -1.0;
   const double hn2 = h.squaredNorm();
@@ -213,7 +220,7 @@ LpStatus solve_reduced(const ForceClosureLp& lp, LpResult& result) {
   hl.C.resize(kRows, k);
   int j0 = 0;
   double d0 = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < kNumContacts; ++i) {
+  for (int i = 0; i < NC; ++i) {
     const auto nrm = N.row(3 * i);
     const auto tan = N.row(3 * i + 1);
     const auto ort = N.row(3 * i + 2);
@@ -254,7 +261,14 @@ class InHouseLpSolver final : public LpSolver {
   [[nodiscard]] LpStatus solve(const ForceClosureLp& lp, LpResult& result) override {
     result = LpResult{};
     const LpStatus status =
-        lp.svd.nullity() == 3 ? solve_reduced<3>(lp, result) : solve_reduced<Eigen::Dynamic>(lp, result);
+        lp.svd.nullity() == 3 ? solve_reduced<3, 3>(lp, result) : solve_reduced<3, Eigen::Dynamic>(lp, result);
+    result.force_closure = status == LpStatus::optimal && lp.svd.rank == 6 && result.d > kForceClosureTolerance;
+    return status;
+  }
+  [[nodiscard]] LpStatus solve(const ForceClosureLp4& lp, LpResult4& result) override {
+    result = LpResult4{};
+    const LpStatus status =
+        lp.svd.nullity() == 6 ? solve_reduced<4, 6>(lp, result) : solve_reduced<4, Eigen::Dynamic>(lp, result);
     result.force_closure = status == LpStatus::optimal && lp.svd.rank == 6 && result.d > kForceClosureTolerance;
     return status;
   }

@@ -8,21 +8,30 @@
 
 namespace fingerforge::grasp {
 
-double q_fc(const LpResult& lp, double mu) {
+namespace {
+
+template <int N>
+double q_fc_of(const LpResultOf<N>& lp, double mu) {
   if (lp.status != LpStatus::optimal || !(mu > 0.0)) return 0.0;
   return std::clamp(lp.d * std::sqrt(2.0) / mu, 0.0, 1.0);
 }
 
-ContactForces com_forces(const GraspSvd& svd) {
+template <int N>
+double q_com_of(const GraspSvdOf<N>& svd) {
   // w = (0, 0, −1, 0, 0, 0): λ = −G⁺w = G⁺·e_3.
-  return svd.pinv.col(2);
+  const double inf_norm = svd.pinv.col(2).cwiseAbs().maxCoeff();
+  if (!(inf_norm > 0.0)) return 0.0;  // G⁺ always has rank ≥ 3 here; guard against NaN all the same
+  return std::clamp(1.0 / (N * inf_norm), 0.0, 1.0);
 }
 
-double q_com(const GraspSvd& svd) {
-  const double inf_norm = com_forces(svd).cwiseAbs().maxCoeff();
-  if (!(inf_norm > 0.0)) return 0.0;  // G⁺ always has rank ≥ 3 here; guard against NaN all the same
-  return std::clamp(1.0 / (kNumContacts * inf_norm), 0.0, 1.0);
-}
+}  // namespace
+
+double q_fc(const LpResult& lp, double mu) { return q_fc_of<3>(lp, mu); }
+double q_fc(const LpResult4& lp, double mu) { return q_fc_of<4>(lp, mu); }
+ContactForces com_forces(const GraspSvd& svd) { return svd.pinv.col(2); }
+ContactForces4 com_forces(const GraspSvd4& svd) { return svd.pinv.col(2); }
+double q_com(const GraspSvd& svd) { return q_com_of<3>(svd); }
+double q_com(const GraspSvd4& svd) { return q_com_of<4>(svd); }
 
 StandardGrasp standard_grasp(double L_x, double L_y, double d_f_max) {
   if (!(std::isfinite(L_x) && std::isfinite(L_y) && L_x > 0.0 && L_y > 0.0)) {

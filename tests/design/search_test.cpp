@@ -156,6 +156,11 @@ class TroubledLp final : public grasp::LpSolver {
     r.status = grasp::LpStatus::numerical_trouble;
     return r.status;
   }
+  grasp::LpStatus solve(const grasp::ForceClosureLp4&, grasp::LpResult4& r) override {
+    r = grasp::LpResult4{};
+    r.status = grasp::LpStatus::numerical_trouble;
+    return r.status;
+  }
   [[nodiscard]] grasp::LpBackend backend() const override { return grasp::LpBackend::in_house; }
 };
 

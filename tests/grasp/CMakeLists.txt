@@ -1,2 +1,2 @@
 # grasp_tests: every tests/grasp/*_test.cpp. nlohmann_json parses the quality command's output.
-fingerforge_test_module(grasp FIRST "LpCrossCheck.InHouseAgreesWithClpOnTenThousandSeededSets" fingerforge_grasp nlohmann_json::nlohmann_json)
+fingerforge_test_module(grasp FIRST "LpCrossCheck.InHouseAgreesWithClpOnTenThousandSeededSets:FourContacts.InHouseAgreesWithClpOnTenThousandSeededSets" fingerforge_grasp nlohmann_json::nlohmann_json)

@@ -2,7 +2,7 @@
 // The force-closure LP of SPEC §6 (paper §3.2.2, §4.1) behind one interface, two solvers:
 //   maximise d over (λ ∈ R⁹, d) subject to Gλ = 0;
 //   for every contact i: ±λ_t,i + d ≤ a·λ_n,i and ±λ_o,i + d ≤ a·λ_n,i, a = µ/√2;
-//   Σ λ_n,i ≤ n_c = 3.
+//   Σ λ_n,i ≤ n_c = 3 (issue 17 §1: also n_c = 4, λ ∈ R¹², the same rows per contact).
 // - LpBackend::in_house (the default): an exact dense active-set simplex on the reduced LP
 //   λ = N·z (N the null-space basis of the SVD), variables (z, d), 13 inequalities.
 // - LpBackend::clp: COIN-OR Clp on the full LP above, the reference.
@@ -30,26 +30,33 @@ enum class LpBackend { in_house, clp };
 [[nodiscard]] std::optional<LpBackend> parse_lp_backend(std::string_view name);
 
 // The request: G, its decomposition and µ (> 0). A view: the referenced objects must outlive it.
-struct ForceClosureLp {
-  const GraspMatrix& G;
-  const GraspSvd& svd;
+template <int N>
+struct ForceClosureLpOf {
+  const GraspMatrixOf<N>& G;
+  const GraspSvdOf<N>& svd;
   double mu;
 };
+using ForceClosureLp = ForceClosureLpOf<kNumContacts>;
+using ForceClosureLp4 = ForceClosureLpOf<4>;
 
-struct LpResult {
+template <int N>
+struct LpResultOf {
   LpStatus status = LpStatus::numerical_trouble;
   double d = 0.0;                 // d* (N), meaningful when status == optimal
   bool force_closure = false;     // optimal, rank(G) = 6 and d* > 1e-9 (SPEC §4 check 5)
-  ContactForces lambda = ContactForces::Zero();  // an optimal λ (contact frames)
+  ContactForcesOf<N> lambda = ContactForcesOf<N>::Zero();  // an optimal λ (contact frames)
   int iterations = 0;             // simplex pivots
 };
+using LpResult = LpResultOf<kNumContacts>;
+using LpResult4 = LpResultOf<4>;
 
 // One solver per thread (it may keep scratch state, e.g. Clp's model); not thread-safe.
 class LpSolver {
  public:
   virtual ~LpSolver() = default;
-  // Fills `result` and returns result.status.
+  // Fills `result` and returns result.status: three contacts, or four.
   [[nodiscard]] virtual LpStatus solve(const ForceClosureLp& lp, LpResult& result) = 0;
+  [[nodiscard]] virtual LpStatus solve(const ForceClosureLp4& lp, LpResult4& result) = 0;
   [[nodiscard]] virtual LpBackend backend() const = 0;
 };
 

@@ -9,11 +9,14 @@ namespace fingerforge::grasp {
 
 // Q_fc = clamp(d*·√2/µ, 0, 1) (SPEC §6); 0 unless the LP was solved to optimality.
 [[nodiscard]] double q_fc(const LpResult& lp, double mu);
+[[nodiscard]] double q_fc(const LpResult4& lp, double mu);
 
 // λ = −G⁺w with w = (0, 0, −1, 0, 0, 0), the 1 N weight at the COM (SPEC §6; G⁺, not the Gᵀ of
-// the paper's eq. 12). Q_com = clamp(1/(n_c·‖λ‖∞), 0, 1).
+// the paper's eq. 12). Q_com = clamp(1/(n_c·‖λ‖∞), 0, 1), n_c = 3 or 4.
 [[nodiscard]] ContactForces com_forces(const GraspSvd& svd);
+[[nodiscard]] ContactForces4 com_forces(const GraspSvd4& svd);
 [[nodiscard]] double q_com(const GraspSvd& svd);
+[[nodiscard]] double q_com(const GraspSvd4& svd);
 
 // The standard grasp of SPEC §6 (paper Fig. 8): circle of radius R = (L_x + L_y)/4 in z = 0,
 // CP1 at (−R, 0, 0), CP2/CP3 at (√(R² − (d/2)²), ±d/2, 0), d = min(d_f,max, 1.9·R), normals
