@@ -39,7 +39,8 @@ double rounded(double x) {
   return std::strtod(buf, nullptr);
 }
 
-ordered_json to_json(const grasp::QualityResult& r) {
+template <class Result>
+ordered_json to_json(const Result& r) {
   ordered_json out;
   const bool solved = r.lp.status == grasp::LpStatus::optimal;
   out["rank"] = r.rank();
@@ -81,7 +82,7 @@ void add_quality_command(CLI::App& app) {
   auto opts = std::make_shared<QualityOptions>();
   CLI::App* sub = app.add_subcommand(
       "quality",
-      "Grasp measures of three contacts (JSON in, JSON out; docs/quality.md): rank(G), force closure, d*, Q_fc, "
+      "Grasp measures of three (or four) contacts (JSON in, JSON out; docs/quality.md): rank(G), force closure, d*, Q_fc, "
       "Q_com, Q_v, v, v_std, Ferrari-Canny epsilon; with \"hold\", the least grip force F_req and Q_hold.");
   sub->add_option("file", opts->file, "Input JSON file, or - for standard input")->required();
   sub->add_option("--lp", opts->lp, "LP solver for Q_fc and the hold LP: in-house (default) or clp (COIN-OR reference)")
@@ -91,15 +92,25 @@ void add_quality_command(CLI::App& app) {
     const grasp::QualityModel model(in.settings);
     const auto backend = grasp::parse_lp_backend(opts->lp);
     grasp::QualityWorkspace workspace(backend.value_or(grasp::LpBackend::in_house));
-    grasp::QualityRequest request;
-    request.contacts = in.contacts;
-    request.with_epsilon = true;
-    grasp::QualityResult result;
-    (void)grasp::evaluate(model, workspace, request, result);  // the status is printed as lp_status
-    if (result.epsilon && result.epsilon->status == grasp::EpsilonStatus::qhull_error) {
-      std::fprintf(stderr, "fingerforge: warning: epsilon: Qhull failed, reported as 0\n");
+    // Three contacts, or four (a 2 + 2 finger, issue 17 §1): the same measures and keys.
+    auto measure = [&](auto request, auto result) {
+      request.with_epsilon = true;
+      (void)grasp::evaluate(model, workspace, request, result);  // the status is printed as lp_status
+      if (result.epsilon && result.epsilon->status == grasp::EpsilonStatus::qhull_error) {
+        std::fprintf(stderr, "fingerforge: warning: epsilon: Qhull failed, reported as 0\n");
+      }
+      return to_json(result);
+    };
+    ordered_json out;
+    if (in.contacts.size() == 3) {
+      grasp::QualityRequest request;
+      request.contacts = in.three();
+      out = measure(request, grasp::QualityResult{});
+    } else {
+      grasp::QualityRequest4 request;
+      request.contacts = in.four();
+      out = measure(request, grasp::QualityResult4{});
     }
-    ordered_json out = to_json(result);
     if (in.hold) {
       const grasp::HoldRequest hold_request = grasp::make_hold_request(in);
       const auto hold_solver = grasp::make_hold_solver(backend.value_or(grasp::LpBackend::in_house));

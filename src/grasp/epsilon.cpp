@@ -70,10 +70,9 @@ class MemoryStream {
   FILE* file_ = nullptr;
 };
 
-}  // namespace
-
-EpsilonStatus ferrari_canny(const ContactSet& contacts, double mu, const EpsilonOptions& options,
-                            EpsilonResult& result) {
+template <int N>
+EpsilonStatus ferrari_canny_of(const ContactSetOf<N>& contacts, double mu, const EpsilonOptions& options,
+                               EpsilonResult& result) {
   result = EpsilonResult{};
   options.validate();
   if (!(std::isfinite(mu) && mu > 0.0)) {
@@ -84,10 +83,10 @@ EpsilonStatus ferrari_canny(const ContactSet& contacts, double mu, const Epsilon
   validate_contacts(contacts);
 
   const int m = options.cone_edges;
-  const int count = kNumContacts * m;
+  const int count = N * m;
   std::vector<coordT> points(static_cast<std::size_t>(6 * count));
   double max_norm = 0.0;
-  for (int i = 0; i < kNumContacts; ++i) {
+  for (int i = 0; i < N; ++i) {
     const Mat3 R = contact_frame(contacts[i].n_O);
     for (int j = 0; j < m; ++j) {
       const double phi = 2.0 * std::numbers::pi * j / m;
@@ -132,6 +131,18 @@ EpsilonStatus ferrari_canny(const ContactSet& contacts, double mu, const Epsilon
   int totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
   return result.status;
+}
+
+}  // namespace
+
+EpsilonStatus ferrari_canny(const ContactSet& contacts, double mu, const EpsilonOptions& options,
+                            EpsilonResult& result) {
+  return ferrari_canny_of<3>(contacts, mu, options, result);
+}
+
+EpsilonStatus ferrari_canny(const ContactSet4& contacts, double mu, const EpsilonOptions& options,
+                            EpsilonResult& result) {
+  return ferrari_canny_of<4>(contacts, mu, options, result);
 }
 
 }  // namespace fingerforge::grasp

@@ -47,12 +47,15 @@ QualityModel::QualityModel(const QualityModelSettings& settings) : settings_(set
 
 QualityWorkspace::QualityWorkspace(LpBackend backend) : lp_(make_lp_solver(backend)) {}
 
-LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const QualityRequest& request,
-                  QualityResult& result) {
+namespace {
+
+template <int N>
+LpStatus evaluate_of(const QualityModel& model, QualityWorkspace& workspace, const QualityRequestOf<N>& request,
+                     QualityResultOf<N>& result) {
   validate_contacts(request.contacts);
-  const GraspMatrix G = grasp_matrix(request.contacts);
+  const GraspMatrixOf<N> G = grasp_matrix(request.contacts);
   result.svd = decompose(G);
-  const LpStatus status = workspace.lp().solve(ForceClosureLp{G, result.svd, model.mu()}, result.lp);
+  const LpStatus status = workspace.lp().solve(ForceClosureLpOf<N>{G, result.svd, model.mu()}, result.lp);
   result.q_fc = q_fc(result.lp, model.mu());
   result.q_com = q_com(result.svd);
   result.v = result.svd.volume();
@@ -70,6 +73,18 @@ LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const 
     result.epsilon = std::move(eps);
   }
   return status;
+}
+
+}  // namespace
+
+LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const QualityRequest& request,
+                  QualityResult& result) {
+  return evaluate_of<3>(model, workspace, request, result);
+}
+
+LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const QualityRequest4& request,
+                  QualityResult4& result) {
+  return evaluate_of<4>(model, workspace, request, result);
 }
 
 }  // namespace fingerforge::grasp

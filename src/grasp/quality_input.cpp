@@ -73,7 +73,7 @@ Vec3 nonzero_direction(const json& v, const std::string& field) {
   return d.normalized();
 }
 
-QualityHoldInput parse_hold(const json& h, const ContactSet& contacts) {
+QualityHoldInput parse_hold(const json& h, const std::vector<Contact>& contacts) {
   const std::string object = "an object {\"mass\": g, ...}";
   if (!h.is_object()) expected("hold", object, h);
   reject_unknown_keys(h, "hold",
@@ -85,11 +85,13 @@ QualityHoldInput parse_hold(const json& h, const ContactSet& contacts) {
   if (h.contains("load")) out.load_n = non_negative(h["load"], "hold.load", "a force >= 0 (N)");
   if (h.contains("grip_force")) out.grip_force = positive(h["grip_force"], "hold.grip_force", "a force > 0 (N)");
   if (h.contains("torsion")) out.torsion = non_negative(h["torsion"], "hold.torsion", "a torsional friction length >= 0 (mm)");
+  const std::size_t n = contacts.size();
+  out.fingers = n == 4 ? std::vector<int>{1, 1, 2, 2} : std::vector<int>{1, 2, 2};
   if (h.contains("fingers")) {
     const json& f = h["fingers"];
-    const std::string what = "an array of 3 fingers, each 1 or 2";
-    if (!f.is_array() || f.size() != kNumContacts) expected("hold.fingers", what, f);
-    for (std::size_t i = 0; i < kNumContacts; ++i) {
+    const std::string what = "an array of " + std::to_string(n) + " fingers (one per contact), each 1 or 2";
+    if (!f.is_array() || f.size() != n) expected("hold.fingers", what, f);
+    for (std::size_t i = 0; i < n; ++i) {
       if (!f[i].is_number_integer() || (f[i].get<long long>() != 1 && f[i].get<long long>() != 2)) {
         expected("hold.fingers", what, f);
       }
@@ -100,7 +102,7 @@ QualityHoldInput parse_hold(const json& h, const ContactSet& contacts) {
     out.x_g = nonzero_direction(h["x_g"], "hold.x_g");
   } else {
     Vec3 sum = Vec3::Zero();
-    for (std::size_t i = 0; i < kNumContacts; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (out.fingers[i] == 1) sum += contacts[i].n_O.normalized();
     }
     if (!(sum.norm() > 1e-9)) {
@@ -117,6 +119,11 @@ QualityHoldInput parse_hold(const json& h, const ContactSet& contacts) {
   if (h.contains("load_point")) {
     out.load_point_O = vec3(h["load_point"], "hold.load_point");
   } else if (!points.empty()) {
+    // SPEC §11.3's load point is the farthest from the triangle of three contacts.
+    if (n != 3) {
+      throw InputError("hold.points: the farthest point is defined from three contacts; with " + std::to_string(n) +
+                       " give hold.load_point");
+    }
     out.load_point_O = farthest_point(points, {contacts[0].p_O, contacts[1].p_O, contacts[2].p_O}).p_O;
   }
   return out;
@@ -150,12 +157,13 @@ QualityInput parse_quality_input(std::string_view text, const std::string& sourc
   if (!doc.contains("mu")) throw InputError("mu: missing (expected a friction coefficient > 0)");
   in.settings.mu = positive(doc["mu"], "mu", "a friction coefficient > 0");
 
-  if (!doc.contains("contacts")) throw InputError("contacts: missing (expected an array of 3 contacts)");
+  if (!doc.contains("contacts")) throw InputError("contacts: missing (expected an array of 3 or 4 contacts)");
   const json& cs = doc["contacts"];
-  if (!cs.is_array() || cs.size() != kNumContacts) {
-    expected("contacts", "an array of 3 contacts {\"p\": [x, y, z], \"n\": [x, y, z]}", cs);
+  if (!cs.is_array() || (cs.size() != 3 && cs.size() != 4)) {
+    expected("contacts", "an array of 3 or 4 contacts {\"p\": [x, y, z], \"n\": [x, y, z]}", cs);
   }
-  for (int i = 0; i < kNumContacts; ++i) {
+  in.contacts.resize(cs.size());
+  for (int i = 0; i < static_cast<int>(cs.size()); ++i) {
     const std::string where = "contacts[" + std::to_string(i) + "]";
     const json& c = cs[static_cast<std::size_t>(i)];
     if (!c.is_object()) expected(where, "an object {\"p\": [x, y, z], \"n\": [x, y, z]}", c);
@@ -165,7 +173,11 @@ QualityInput parse_quality_input(std::string_view text, const std::string& sourc
     in.contacts[static_cast<std::size_t>(i)].p_O = vec3(c["p"], where + ".p");
     in.contacts[static_cast<std::size_t>(i)].n_O = vec3(c["n"], where + ".n");
   }
-  validate_contacts(in.contacts);  // zero-length normals
+  if (in.contacts.size() == 3) {  // zero-length normals
+    validate_contacts(in.three());
+  } else {
+    validate_contacts(in.four());
+  }
 
   if (doc.contains("bbox")) {
     const json& b = doc["bbox"];
@@ -191,14 +203,21 @@ QualityInput parse_quality_input(std::string_view text, const std::string& sourc
   return in;
 }
 
+ContactSet QualityInput::three() const {
+  FF_ASSERT(contacts.size() == 3, "three contacts");
+  return {contacts[0], contacts[1], contacts[2]};
+}
+
+ContactSet4 QualityInput::four() const {
+  FF_ASSERT(contacts.size() == 4, "four contacts");
+  return {contacts[0], contacts[1], contacts[2], contacts[3]};
+}
+
 HoldRequest make_hold_request(const QualityInput& in) {
   FF_ASSERT(in.hold.has_value(), "make_hold_request needs the input's hold object");
   const QualityHoldInput& h = *in.hold;
   HoldRequest rq;
-  for (int i = 0; i < kNumContacts; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    rq.contacts.push_back({in.contacts[ui], h.fingers[ui], h.torsion});
-  }
+  for (std::size_t i = 0; i < in.contacts.size(); ++i) rq.contacts.push_back({in.contacts[i], h.fingers[i], h.torsion});
   rq.x_g = h.x_g;
   rq.mu = in.settings.mu;
   rq.cone_edges = in.settings.cone_edges;

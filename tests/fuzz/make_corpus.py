@@ -330,6 +330,13 @@ QUALITY = {
                                 '"points": [[0, 0, 0], [30, 0, 0], [0, 30, 5]]}}',
     "hold_one_finger.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"mass": 10, "fingers": [1, 1, 1]}}',
     "hold_no_mass.json": '{"mu": 0.6, "contacts": ' + OK_CONTACTS + ', "hold": {"load": 5}}',
+    # Four contacts (a 2 + 2 finger, issue 17 §1): a whole one, and its hold with the default fingers.
+    "four_circle.json": '{"mu": 0.6, "bbox": [20, 20], "d_f_max": 20, "cone_edges": 6, "contacts": ['
+                        '{"p": [10, 0, 0], "n": [-1, 0, 0]}, {"p": [0, 10, 0], "n": [0, -1, 0]}, '
+                        '{"p": [-10, 0, 0], "n": [1, 0, 0]}, {"p": [0, -10, 0], "n": [0, 1, 0]}]}',
+    "four_hold.json": '{"mu": 0.5, "contacts": [{"p": [-20, 5, 0], "n": [1, 0, 0]}, {"p": [-20, -5, 0], "n": [1, 0, 0]}, '
+                      '{"p": [20, 5, 0], "n": [-1, 0, 0]}, {"p": [20, -5, 0], "n": [-1, 0, 0]}], '
+                      '"hold": {"mass": 200, "load": 1, "load_point": [0, 30, 0], "fingers": [1, 1, 2, 2]}}',
 }
 
 

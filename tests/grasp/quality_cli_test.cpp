@@ -142,7 +142,7 @@ TEST(QualityCli, MalformedInputNamesTheField) {
       {R"({"mu": "high", "contacts": )" + ok_contacts + "}", "mu: expected a friction coefficient > 0, found \"high\""},
       {R"({"contacts": )" + ok_contacts + "}", "mu: missing"},
       {R"({"mu": 0.6, "contact": )" + ok_contacts + "}", "unknown key \"contact\""},
-      {R"({"mu": 0.6, "contacts": [{"p": [-3, 5, 0], "n": [0, -1, 0]}]})", "contacts: expected an array of 3 contacts"},
+      {R"({"mu": 0.6, "contacts": [{"p": [-3, 5, 0], "n": [0, -1, 0]}]})", "contacts: expected an array of 3 or 4 contacts"},
       {R"({"mu": 0.6, "bbox": [20, -1], "contacts": )" + ok_contacts + "}", "bbox: expected an array of 2 positive numbers"},
       {R"({"mu": 0.6, "bbox": [20], "contacts": )" + ok_contacts + "}", "bbox: expected an array of 2 positive numbers"},
       {R"({"mu": 0.6, "d_f_max": 0, "contacts": )" + ok_contacts + "}", "d_f_max: expected a positive length"},
@@ -220,7 +220,7 @@ TEST(QualityCli, MalformedHoldNamesTheKey) {
       {head + R"({"mass": 100, "load": -5}})", "hold.load: expected a force >= 0 (N), found -5"},
       {head + R"({"mass": 100, "grip_force": 0}})", "hold.grip_force: expected a force > 0 (N), found 0"},
       {head + R"({"mass": 100, "torsion": -1}})", "hold.torsion: expected a torsional friction length >= 0"},
-      {head + R"({"mass": 100, "fingers": [1, 3, 2]}})", "hold.fingers: expected an array of 3 fingers, each 1 or 2"},
+      {head + R"({"mass": 100, "fingers": [1, 3, 2]}})", "hold.fingers: expected an array of 3 fingers (one per contact), each 1 or 2"},
       {head + R"({"mass": 100, "fingers": [1, 2]}})", "hold.fingers: expected an array of 3 fingers"},
       {head + R"({"mass": 100, "fingers": [2, 2, 2]}})", "hold.x_g: missing, and finger 1's contact normals give no direction"},
       {head + R"({"mass": 100, "x_g": [0, 0, 0]}})", "hold.x_g: zero-length vector"},
@@ -235,6 +235,52 @@ TEST(QualityCli, MalformedHoldNamesTheKey) {
     EXPECT_EQ(r.result.out, "") << c.json;
     EXPECT_NE(r.result.err.find(c.message), std::string::npos) << "expected: " << c.message << "\n got: " << r.result.err;
   }
+}
+
+TEST(QualityCli, FourContactsOfATwoPlusTwoFinger) {
+  // Issue 17 §1: four contacts 90° apart on a circle of radius 10, normals to the centre: d* =
+  // µ/√2, Q_fc = 1, Q_com = 1 (docs/quality.md "Four contacts"), on both solvers, with ε.
+  const char* circle = R"({"mu": 0.6, "bbox": [20, 20], "d_f_max": 20, "contacts": [
+    {"p": [10, 0, 0], "n": [-1, 0, 0]}, {"p": [0, 10, 0], "n": [0, -1, 0]},
+    {"p": [-10, 0, 0], "n": [1, 0, 0]}, {"p": [0, -10, 0], "n": [0, 1, 0]}]})";
+  for (const char* flags : {"", "--lp clp"}) {
+    const CliRun r = quality(circle, flags);
+    ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+    EXPECT_EQ(keys(r.out), (std::vector<std::string>{"rank", "force_closure", "d", "q_fc", "q_com", "q_v", "v", "v_std",
+                                                     "epsilon", "lp_status"}));
+    EXPECT_EQ(r.out["rank"], 6);
+    EXPECT_EQ(r.out["force_closure"], true);
+    EXPECT_NEAR(r.out["d"].get<double>(), 0.6 / std::sqrt(2.0), 1e-12) << flags;
+    EXPECT_NEAR(r.out["q_fc"].get<double>(), 1.0, 1e-12);
+    EXPECT_NEAR(r.out["q_com"].get<double>(), 1.0, 1e-12);
+    EXPECT_GT(r.out["epsilon"].get<double>(), 0.0);
+  }
+  // A 2 + 2 box grasp, 200 g, no load, µ = 0.5, fingers {1, 1, 2, 2} by default: the weight is
+  // carried by friction at both fingers, F_req = W/(2µ) = 1.962 N, as with three contacts.
+  const char* box = R"({"mu": 0.5, "contacts": [
+    {"p": [-20, 5, 0], "n": [1, 0, 0]}, {"p": [-20, -5, 0], "n": [1, 0, 0]},
+    {"p": [20, 5, 0], "n": [-1, 0, 0]}, {"p": [20, -5, 0], "n": [-1, 0, 0]}], "hold": {"mass": 200, "load": 0}})";
+  for (const char* flags : {"", "--lp clp"}) {
+    const CliRun r = quality(box, flags);
+    ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+    EXPECT_EQ(r.out["force_closure"], true);
+    EXPECT_NEAR(r.out["hold"]["f_req"].get<double>(), 1.962, 1e-9) << flags;
+    EXPECT_EQ(r.out["hold"]["forces"].size(), 4u);
+  }
+  // With four contacts the farthest-point rule (three contacts' triangle) is not defined.
+  const CliRun p = quality(R"({"mu": 0.5, "contacts": [
+    {"p": [-20, 5, 0], "n": [1, 0, 0]}, {"p": [-20, -5, 0], "n": [1, 0, 0]},
+    {"p": [20, 5, 0], "n": [-1, 0, 0]}, {"p": [20, -5, 0], "n": [-1, 0, 0]}],
+    "hold": {"mass": 200, "points": [[0, 0, 0]]}})");
+  EXPECT_EQ(p.result.exit_code, 2);
+  EXPECT_NE(p.result.err.find("hold.points: the farthest point is defined from three contacts; with 4 give "
+                              "hold.load_point"),
+            std::string::npos)
+      << p.result.err;
+  const CliRun five = quality(R"({"mu": 0.5, "contacts": [{"p": [1, 0, 0], "n": [1, 0, 0]}, {"p": [2, 0, 0], "n": [1, 0, 0]},
+    {"p": [3, 0, 0], "n": [1, 0, 0]}, {"p": [4, 0, 0], "n": [1, 0, 0]}, {"p": [5, 0, 0], "n": [1, 0, 0]}]})");
+  EXPECT_EQ(five.result.exit_code, 2);
+  EXPECT_NE(five.result.err.find("contacts: expected an array of 3 or 4 contacts"), std::string::npos);
 }
 
 TEST(QualityCli, FileErrorsAndStdin) {

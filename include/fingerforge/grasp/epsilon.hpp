@@ -45,5 +45,8 @@ struct EpsilonResult {
 // Normals need not be unit (they are normalised); µ > 0. Qhull prints nothing.
 [[nodiscard]] EpsilonStatus ferrari_canny(const ContactSet& contacts, double mu, const EpsilonOptions& options,
                                           EpsilonResult& result);
+// Four contacts (issue 17 §1): the hull of 4m wrenches.
+[[nodiscard]] EpsilonStatus ferrari_canny(const ContactSet4& contacts, double mu, const EpsilonOptions& options,
+                                          EpsilonResult& result);
 
 }  // namespace fingerforge::grasp

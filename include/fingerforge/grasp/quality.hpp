@@ -51,14 +51,20 @@ class QualityWorkspace {
   std::unique_ptr<LpSolver> lp_;
 };
 
-struct QualityRequest {
-  ContactSet contacts{};
+// Three contacts (SPEC §2's grasp) or four (a 2 + 2 finger, issue 17 §1): the same measures,
+// Q_v against the three-contact standard grasp either way.
+template <int N>
+struct QualityRequestOf {
+  ContactSetOf<N> contacts{};
   bool with_epsilon = false;  // ε costs milliseconds; computed only when asked and possible
 };
+using QualityRequest = QualityRequestOf<kNumContacts>;
+using QualityRequest4 = QualityRequestOf<4>;
 
-struct QualityResult {
-  GraspSvd svd;                        // rank(G), σ_1…σ_6, G⁺, null-space basis
-  LpResult lp;                         // d*, verdict, status
+template <int N>
+struct QualityResultOf {
+  GraspSvdOf<N> svd;                   // rank(G), σ_1…σ_6, G⁺, null-space basis
+  LpResultOf<N> lp;                    // d*, verdict, status
   double q_fc = 0.0;
   double q_com = 0.0;
   double v = 0.0;                      // Π σ_i
@@ -68,10 +74,14 @@ struct QualityResult {
   [[nodiscard]] int rank() const { return svd.rank; }
   [[nodiscard]] bool force_closure() const { return lp.force_closure; }
 };
+using QualityResult = QualityResultOf<kNumContacts>;
+using QualityResult4 = QualityResultOf<4>;
 
 // Throws InputError for non-finite positions or zero-length normals (validate_contacts);
 // returns the LP status (also in result.lp.status).
 [[nodiscard]] LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const QualityRequest& request,
                                 QualityResult& result);
+[[nodiscard]] LpStatus evaluate(const QualityModel& model, QualityWorkspace& workspace, const QualityRequest4& request,
+                                QualityResult4& result);
 
 }  // namespace fingerforge::grasp
