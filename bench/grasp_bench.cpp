@@ -133,6 +133,57 @@ void BM_LpRatio(benchmark::State& state) {
 }
 BENCHMARK(BM_LpRatio)->Unit(benchmark::kMillisecond);
 
+// Four contacts (issue 17 §1's 2 + 2 finger): the same mixture with a fourth contact, G 6 × 12.
+struct Instance4 {
+  ContactSet4 contacts;
+  GraspMatrix4 G;
+  GraspSvd4 svd;
+};
+const std::vector<Instance4>& instances4() {
+  static const std::vector<Instance4> set = [] {
+    std::mt19937_64 rng(20261224);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> uni(-1.0, 1.0);
+    std::vector<Instance4> out(512);
+    for (auto& inst : out) {
+      for (auto& c : inst.contacts) {
+        c.p_O = Vec3(15.0 * uni(rng), 15.0 * uni(rng), 3.0 * uni(rng));
+        const Vec3 noise(gauss(rng), gauss(rng), gauss(rng));
+        c.n_O = (-Vec3(c.p_O.x(), c.p_O.y(), 0.0).normalized() + 0.15 * noise).normalized();
+      }
+      inst.G = grasp_matrix(inst.contacts);
+      inst.svd = decompose(inst.G);
+    }
+    return out;
+  }();
+  return set;
+}
+void BM_Svd4(benchmark::State& state) {
+  const auto& set = instances4();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(decompose(set[i].G));
+    i = (i + 1) % set.size();
+  }
+}
+BENCHMARK(BM_Svd4);
+void run_lp4(benchmark::State& state, std::unique_ptr<LpSolver> solver) {
+  const auto& set = instances4();
+  LpResult4 r;
+  std::size_t i = 0;
+  std::size_t closure = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver->solve(ForceClosureLp4{set[i].G, set[i].svd, kMu}, r));
+    closure += r.force_closure ? 1 : 0;
+    i = (i + 1) % set.size();
+  }
+  state.counters["fc_share"] = benchmark::Counter(static_cast<double>(closure), benchmark::Counter::kAvgIterations);
+}
+void BM_Qfc4InHouse(benchmark::State& state) { run_lp4(state, make_lp_solver(LpBackend::in_house)); }
+void BM_Qfc4Clp(benchmark::State& state) { run_lp4(state, make_lp_solver(LpBackend::clp)); }
+BENCHMARK(BM_Qfc4InHouse);
+BENCHMARK(BM_Qfc4Clp);
+
 void BM_Qcom(benchmark::State& state) {
   each_instance(state, [](const auto& x) { return q_com(x.svd); });
 }
