@@ -14,6 +14,7 @@
 // the brute force over all points.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -61,9 +62,51 @@ double distance(const Vec3& v, const Triangle2& t) {
   return d;
 }
 
+// Four contacts: their horizontal convex hull, counter-clockwise (the distance to the hull of
+// the contacts is convex as the triangle's is, so the index's argument holds unchanged).
+struct Hull2 {
+  std::array<Vec2, 8> v{};
+  int n = 0;  // 1 … 4 vertices; up to 6 when rounding makes nearly collinear contacts turn both ways
+};
+
+Hull2 horizontal(const std::array<Vec3, 4>& c) {
+  std::array<Vec2, 4> p{};
+  for (int i = 0; i < 4; ++i) p[static_cast<std::size_t>(i)] = c[static_cast<std::size_t>(i)].head<2>();
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  // Andrew's monotone chain, collinear points dropped.
+  std::array<Vec2, 8> h{};
+  int k = 0;
+  for (int i = 0; i < 4; ++i) {
+    while (k >= 2 && cross2(h[static_cast<std::size_t>(k - 2)], h[static_cast<std::size_t>(k - 1)], p[static_cast<std::size_t>(i)]) <= 0) --k;
+    h[static_cast<std::size_t>(k++)] = p[static_cast<std::size_t>(i)];
+  }
+  for (int i = 2, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && cross2(h[static_cast<std::size_t>(k - 2)], h[static_cast<std::size_t>(k - 1)], p[static_cast<std::size_t>(i)]) <= 0) --k;
+    h[static_cast<std::size_t>(k++)] = p[static_cast<std::size_t>(i)];
+  }
+  Hull2 out;
+  out.n = std::max(1, k - 1);
+  for (int i = 0; i < out.n; ++i) out.v[static_cast<std::size_t>(i)] = h[static_cast<std::size_t>(i)];
+  return out;
+}
+
+double distance(const Vec3& v, const Hull2& h) {
+  const Vec2 p = v.head<2>();
+  if (h.n == 1) return (p - h.v[0]).norm();
+  double d = std::numeric_limits<double>::infinity();
+  bool inside = h.n >= 3;
+  for (int i = 0; i < h.n; ++i) {
+    const Vec2& a = h.v[static_cast<std::size_t>(i)];
+    const Vec2& b = h.v[static_cast<std::size_t>((i + 1) % h.n)];
+    d = std::min(d, segment_distance(p, a, b));
+    if (cross2(a, b, p) < 0) inside = false;
+  }
+  return inside ? 0.0 : d;
+}
+
 // Over points[index[k]] (or every point when index is empty), in order: the first farthest.
-template <class Points, class Index>
-LoadPoint search(const Points& points, const Index& index, std::size_t count, const Triangle2& t) {
+template <class Points, class Index, class Shape>
+LoadPoint search(const Points& points, const Index& index, std::size_t count, const Shape& t) {
   LoadPoint best;
   best.distance = -1;
   for (std::size_t k = 0; k < count; ++k) {
@@ -85,6 +128,10 @@ double horizontal_extent(const Vec3& p) { return std::max(std::abs(p.x()), std::
 
 LoadPoint farthest_point(std::span<const Vec3> points, const std::array<Vec3, 3>& triangle_O) {
   return search(points, [](std::size_t k) { return k; }, points.size(), horizontal(triangle_O));
+}
+
+LoadPoint farthest_point_of_four(std::span<const Vec3> points, const std::array<Vec3, 4>& contacts_O) {
+  return search(points, [](std::size_t k) { return k; }, points.size(), horizontal(contacts_O));
 }
 
 LoadPointIndex::LoadPointIndex(std::span<const Vec3> points) : all_(points.begin(), points.end()) {
@@ -130,14 +177,22 @@ LoadPointIndex::LoadPointIndex(std::span<const Vec3> points) : all_(points.begin
   }
 }
 
-LoadPoint LoadPointIndex::farthest(const std::array<Vec3, 3>& triangle_O) const {
-  const Triangle2 t = horizontal(triangle_O);
+template <std::size_t N, class Shape>
+LoadPoint LoadPointIndex::farthest_of(const std::array<Vec3, N>& contacts_O, const Shape& t) const {
   double reach = extent_;
-  for (const Vec3& p : triangle_O) reach = std::max(reach, horizontal_extent(p));
+  for (const Vec3& p : contacts_O) reach = std::max(reach, horizontal_extent(p));
   if (!std::isfinite(reach) || kRounding * (1.0 + extent_ + reach) > kDepth * (1.0 + extent_)) {
-    return search(all_, [](std::size_t k) { return k; }, all_.size(), t);  // far triangle: brute force
+    return search(all_, [](std::size_t k) { return k; }, all_.size(), t);  // far contacts: brute force
   }
   return search(points_, [&](std::size_t k) { return candidates_[k]; }, points_.size(), t);
+}
+
+LoadPoint LoadPointIndex::farthest(const std::array<Vec3, 3>& triangle_O) const {
+  return farthest_of(triangle_O, horizontal(triangle_O));
+}
+
+LoadPoint LoadPointIndex::farthest_of_four(const std::array<Vec3, 4>& contacts_O) const {
+  return farthest_of(contacts_O, horizontal(contacts_O));
 }
 
 }  // namespace fingerforge::grasp

@@ -119,12 +119,11 @@ QualityHoldInput parse_hold(const json& h, const std::vector<Contact>& contacts)
   if (h.contains("load_point")) {
     out.load_point_O = vec3(h["load_point"], "hold.load_point");
   } else if (!points.empty()) {
-    // SPEC §11.3's load point is the farthest from the triangle of three contacts.
-    if (n != 3) {
-      throw InputError("hold.points: the farthest point is defined from three contacts; with " + std::to_string(n) +
-                       " give hold.load_point");
-    }
-    out.load_point_O = farthest_point(points, {contacts[0].p_O, contacts[1].p_O, contacts[2].p_O}).p_O;
+    // SPEC §11.3's load point: the farthest from the contacts' triangle, or from the hull of four.
+    out.load_point_O = n == 3 ? farthest_point(points, {contacts[0].p_O, contacts[1].p_O, contacts[2].p_O}).p_O
+                              : farthest_point_of_four(points, {contacts[0].p_O, contacts[1].p_O, contacts[2].p_O,
+                                                                contacts[3].p_O})
+                                    .p_O;
   }
   return out;
 }

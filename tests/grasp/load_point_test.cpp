@@ -108,6 +108,62 @@ TEST(LoadPointIndex, EqualsTheBruteForceBitForBitOnSeededInputs) {
   EXPECT_EQ(mismatches, 0);
 }
 
+// Four contacts (a 2 + 2 finger, issue 17 §1): the distance is to the hull of their horizontal
+// projections. By hand, then the index against the brute force on seeded inputs as above.
+TEST(LoadPointIndex, FourContactsMeasureFromTheirHull) {
+  using Four = std::array<Vec3, 4>;
+  // A 20 × 10 rectangle of contacts (listed out of order): a point inside is at 0, one beside a
+  // side at its distance to that side, one beyond a corner at its distance to the corner.
+  const Four rect = {Vec3(10, 5, 0), Vec3(-10, -5, 0), Vec3(10, -5, 0), Vec3(-10, 5, 0)};
+  const std::vector<Vec3> pts = {Vec3(1, 1, 0), Vec3(0, 12, 3), Vec3(13, 9, -2)};
+  EXPECT_EQ(farthest_point_of_four(std::span<const Vec3>(pts.data(), 1), rect).distance, 0.0);
+  EXPECT_NEAR(farthest_point_of_four(std::span<const Vec3>(pts.data() + 1, 1), rect).distance, 7.0, 1e-12);
+  const LoadPoint far = farthest_point_of_four(pts, rect);
+  EXPECT_EQ(far.index, 1u);  // 7 beats the corner's hypot(3, 4) = 5
+  EXPECT_NEAR(farthest_point_of_four(std::span<const Vec3>(pts.data() + 2, 1), rect).distance, 5.0, 1e-12);
+  // A contact inside the triangle of the other three: the triangle's answer, bit for bit.
+  const Four inner = {Vec3(-10, 0, 0), Vec3(10, 8, 0), Vec3(10, -8, 0), Vec3(5, 0, 0)};
+  const std::array<Vec3, 3> tri = {inner[0], inner[1], inner[2]};
+  for (const Vec3& p : {Vec3(30, 0, 0), Vec3(-20, 15, 1), Vec3(0, 1, 0)}) {
+    const std::vector<Vec3> one = {p};
+    EXPECT_NEAR(farthest_point_of_four(one, inner).distance, farthest_point(one, tri).distance, 1e-12);
+  }
+  // The index against the brute force: 300 seeded point sets × 20 queries, with contacts in
+  // convex position, with one inside, collinear, coincident, covering every point, far away.
+  std::mt19937_64 rng(1704);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int queries = 0, mismatches = 0;
+  for (int set = 0; set < 300; ++set) {
+    const double size = 5.0 + 100.0 * std::abs(u(rng));
+    std::vector<Vec3> points;
+    const int n = 10 + static_cast<int>(400 * std::abs(u(rng)));
+    for (int i = 0; i < n; ++i) points.emplace_back(size * u(rng), size * u(rng), size * u(rng));
+    for (int k = 0; k < n / 5; ++k) points.push_back(points[static_cast<std::size_t>(std::abs(u(rng)) * (n - 1))]);
+    const LoadPointIndex index(points);
+    for (int q = 0; q < 20; ++q) {
+      Four c;
+      for (auto& v : c) v = Vec3(size * u(rng), size * u(rng), 0.0);
+      const int kind = q % 6;
+      if (kind == 1) c[3] = 0.3 * c[0] + 0.3 * c[1] + 0.4 * c[2];              // one inside
+      if (kind == 2) c[2] = c[0] + 0.4 * (c[1] - c[0]), c[3] = c[0] + 1.7 * (c[1] - c[0]);  // collinear
+      if (kind == 3) c[1] = c[2] = c[3] = c[0];                               // one point
+      if (kind == 4) c = {Vec3(-3 * size, -3 * size, 0), Vec3(3 * size, -3 * size, 0), Vec3(3 * size, 3 * size, 0),
+                          Vec3(-3 * size, 3 * size, 0)};                      // covers all
+      if (kind == 5 && q == 5) {
+        for (auto& v : c) v += Vec3(1e6 * size, 0, 0);  // far away: the fallback
+      }
+      const LoadPoint a = farthest_point_of_four(points, c), b = index.farthest_of_four(c);
+      ++queries;
+      if (!(a.index == b.index && a.distance == b.distance && a.p_O == b.p_O)) {
+        if (++mismatches <= 5) ADD_FAILURE() << "set " << set << " query " << q << ": " << a.index << " vs " << b.index;
+      }
+    }
+  }
+  std::printf("[ cross-check ] four-contact load point, index vs brute force: %d queries, %d mismatches\n", queries,
+              mismatches);
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST(LoadPointIndex, AMeshSizedCloudKeepsFewCandidates) {
   // 100,000 points in a disc: the hull's few hundred, and the same answers.
   std::mt19937_64 rng(5);

@@ -267,16 +267,14 @@ TEST(QualityCli, FourContactsOfATwoPlusTwoFinger) {
     EXPECT_NEAR(r.out["hold"]["f_req"].get<double>(), 1.962, 1e-9) << flags;
     EXPECT_EQ(r.out["hold"]["forces"].size(), 4u);
   }
-  // With four contacts the farthest-point rule (three contacts' triangle) is not defined.
+  // The load point: the farthest of the points from the hull of the four contacts, (0, 30, 0)
+  // (25 mm beyond the side y = 5; (22, 0) is 2 mm beyond x = 20).
   const CliRun p = quality(R"({"mu": 0.5, "contacts": [
     {"p": [-20, 5, 0], "n": [1, 0, 0]}, {"p": [-20, -5, 0], "n": [1, 0, 0]},
     {"p": [20, 5, 0], "n": [-1, 0, 0]}, {"p": [20, -5, 0], "n": [-1, 0, 0]}],
-    "hold": {"mass": 200, "points": [[0, 0, 0]]}})");
-  EXPECT_EQ(p.result.exit_code, 2);
-  EXPECT_NE(p.result.err.find("hold.points: the farthest point is defined from three contacts; with 4 give "
-                              "hold.load_point"),
-            std::string::npos)
-      << p.result.err;
+    "hold": {"mass": 200, "points": [[0, 0, 0], [22, 0, 0], [0, 30, 0]]}})");
+  ASSERT_EQ(p.result.exit_code, 0) << p.result.err;
+  EXPECT_EQ(p.out["hold"]["load_point"], json::parse("[0.0, 30.0, 0.0]"));
   const CliRun five = quality(R"({"mu": 0.5, "contacts": [{"p": [1, 0, 0], "n": [1, 0, 0]}, {"p": [2, 0, 0], "n": [1, 0, 0]},
     {"p": [3, 0, 0], "n": [1, 0, 0]}, {"p": [4, 0, 0], "n": [1, 0, 0]}, {"p": [5, 0, 0], "n": [1, 0, 0]}]})");
   EXPECT_EQ(five.result.exit_code, 2);

@@ -83,6 +83,11 @@ struct LoadPoint {
 };
 // The brute-force reference: every point.
 [[nodiscard]] LoadPoint farthest_point(std::span<const Vec3> points, const std::array<Vec3, 3>& triangle_O);
+// Four contacts (a 2 + 2 finger, issue 17 §1): the same from the convex hull of their
+// horizontal projections (a quadrilateral, or a triangle, segment or point when they are not in
+// convex position).
+// (Named apart: a braced list of three contacts would otherwise match both.)
+[[nodiscard]] LoadPoint farthest_point_of_four(std::span<const Vec3> points, const std::array<Vec3, 4>& contacts_O);
 // The same answer, bit for bit, from the candidates that can be farthest (the points on or
 // within 1e-8·(1 + the points' horizontal extent) of the boundary of their horizontal convex
 // hull, duplicates and collinear ones kept, and point 0, the answer when every point is inside
@@ -94,8 +99,11 @@ class LoadPointIndex {
  public:
   explicit LoadPointIndex(std::span<const Vec3> points);
   [[nodiscard]] LoadPoint farthest(const std::array<Vec3, 3>& triangle_O) const;
+  [[nodiscard]] LoadPoint farthest_of_four(const std::array<Vec3, 4>& contacts_O) const;
   [[nodiscard]] std::size_t candidates() const { return candidates_.size(); }
  private:
+  template <std::size_t N, class Shape>
+  LoadPoint farthest_of(const std::array<Vec3, N>& contacts_O, const Shape& shape) const;
   std::vector<Vec3> points_;             // the candidates' positions,
   std::vector<std::size_t> candidates_;  // and their indices in the input, increasing
   std::vector<Vec3> all_;                // every point, for the fallback
