@@ -21,31 +21,37 @@ using namespace fingerforge::grasp;
 
 constexpr double kMu = 0.6;
 
-struct Instance {
-  ContactSet contacts;
-  GraspMatrix G;
-  GraspSvd svd;
+// Three contacts, or four (issue 17 §1's 2 + 2 finger: G 6 × 12) from their own seed.
+template <int N>
+struct InstanceOf {
+  ContactSetOf<N> contacts;
+  GraspMatrixOf<N> G;
+  GraspSvdOf<N> svd;
 };
+using Instance = InstanceOf<3>;
 
 // Contacts on a 10–20 mm part, normals pointing roughly inwards with noise: about half are
-// force closure at µ = 0.6.
-const std::vector<Instance>& instances() {
-  static const std::vector<Instance> set = [] {
-    std::mt19937_64 rng(20240503);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    std::vector<Instance> out(512);
-    for (auto& inst : out) {
-      for (auto& c : inst.contacts) {
-        c.p_O = Vec3(15.0 * uni(rng), 15.0 * uni(rng), 3.0 * uni(rng));
-        const Vec3 noise(gauss(rng), gauss(rng), gauss(rng));
-        c.n_O = (-Vec3(c.p_O.x(), c.p_O.y(), 0.0).normalized() + 0.15 * noise).normalized();
-      }
-      inst.G = grasp_matrix(inst.contacts);
-      inst.svd = decompose(inst.G);
+// force closure at µ = 0.6 with three contacts.
+template <int N>
+std::vector<InstanceOf<N>> make_instances(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<InstanceOf<N>> out(512);
+  for (auto& inst : out) {
+    for (auto& c : inst.contacts) {
+      c.p_O = Vec3(15.0 * uni(rng), 15.0 * uni(rng), 3.0 * uni(rng));
+      const Vec3 noise(gauss(rng), gauss(rng), gauss(rng));
+      c.n_O = (-Vec3(c.p_O.x(), c.p_O.y(), 0.0).normalized() + 0.15 * noise).normalized();
     }
-    return out;
-  }();
+    inst.G = grasp_matrix(inst.contacts);
+    inst.svd = decompose(inst.G);
+  }
+  return out;
+}
+
+const std::vector<Instance>& instances() {
+  static const std::vector<Instance> set = make_instances<3>(20240503);
   return set;
 }
 
@@ -133,29 +139,9 @@ void BM_LpRatio(benchmark::State& state) {
 }
 BENCHMARK(BM_LpRatio)->Unit(benchmark::kMillisecond);
 
-// Four contacts (issue 17 §1's 2 + 2 finger): the same mixture with a fourth contact, G 6 × 12.
-struct Instance4 {
-  ContactSet4 contacts;
-  GraspMatrix4 G;
-  GraspSvd4 svd;
-};
-const std::vector<Instance4>& instances4() {
-  static const std::vector<Instance4> set = [] {
-    std::mt19937_64 rng(20261224);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    std::vector<Instance4> out(512);
-    for (auto& inst : out) {
-      for (auto& c : inst.contacts) {
-        c.p_O = Vec3(15.0 * uni(rng), 15.0 * uni(rng), 3.0 * uni(rng));
-        const Vec3 noise(gauss(rng), gauss(rng), gauss(rng));
-        c.n_O = (-Vec3(c.p_O.x(), c.p_O.y(), 0.0).normalized() + 0.15 * noise).normalized();
-      }
-      inst.G = grasp_matrix(inst.contacts);
-      inst.svd = decompose(inst.G);
-    }
-    return out;
-  }();
+// Four contacts: the same mixture with a fourth contact.
+const std::vector<InstanceOf<4>>& instances4() {
+  static const std::vector<InstanceOf<4>> set = make_instances<4>(20261224);
   return set;
 }
 void BM_Svd4(benchmark::State& state) {

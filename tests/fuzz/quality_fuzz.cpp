@@ -15,22 +15,15 @@ extern "C" int FINGERFORGE_FUZZ_ENTRY(const std::uint8_t* data, std::size_t size
     const grasp::QualityInput in = grasp::parse_quality_input(fuzz::bytes(data, size), "fuzz.json");
     const grasp::QualityModel model(in.settings);
     grasp::QualityWorkspace workspace;  // one per input, so that a finding replays alone
-    int rank = 0;
-    if (in.contacts.size() == 3) {
-      grasp::QualityRequest request;
-      request.contacts = in.three();
+    // Three contacts or four: the same request and result, of either count.
+    auto rank_of = [&](auto request, auto result, const auto& contacts) {
+      request.contacts = contacts;
       request.with_epsilon = true;
-      grasp::QualityResult result;
       (void)grasp::evaluate(model, workspace, request, result);
-      rank = result.rank();
-    } else {
-      grasp::QualityRequest4 request;
-      request.contacts = in.four();
-      request.with_epsilon = true;
-      grasp::QualityResult4 result;
-      (void)grasp::evaluate(model, workspace, request, result);
-      rank = result.rank();
-    }
+      return result.rank();
+    };
+    const int rank = in.contacts.size() == 3 ? rank_of(grasp::QualityRequest{}, grasp::QualityResult{}, in.three())
+                                             : rank_of(grasp::QualityRequest4{}, grasp::QualityResult4{}, in.four());
     if (rank < 0 || rank > 6) fuzz::violation("rank outside 0…6");
     if (in.hold) {
       const auto solver = grasp::make_hold_solver();

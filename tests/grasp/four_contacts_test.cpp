@@ -185,19 +185,8 @@ class CrossCheck4 {
   std::unique_ptr<LpSolver> ours_, clp_;
 };
 
-// Four contacts on a part of about `size` mm, normals roughly at the z axis plus noise.
 ContactSet4 random_inward4(std::mt19937_64& rng, double size, double noise, double z_extent) {
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  ContactSet4 c;
-  for (auto& k : c) {
-    k.p_O = Vec3(size * uni(rng), size * uni(rng), z_extent * uni(rng));
-    Vec3 radial(k.p_O.x(), k.p_O.y(), 0.0);
-    if (radial.norm() < 1e-3) radial = Vec3::UnitX();
-    const Vec3 n = -radial.normalized() + noise * Vec3(gauss(rng), gauss(rng), gauss(rng));
-    k.n_O = n.norm() > 1e-6 ? n : Vec3::UnitX();
-  }
-  return c;
+  return test::random_inward<4>(rng, size, noise, z_extent);
 }
 
 TEST(FourContacts, InHouseAgreesWithClpOnTenThousandSeededSets) {

@@ -41,11 +41,12 @@ inline ContactSet rotated(const ContactSet& in, const Mat3& R) {
 inline Mat3 rotation(const Vec3& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
 
 // Contacts on a part of about `size` mm, normals pointing roughly at the z axis plus Gaussian
-// noise of the given weight (0: straight in; 1: mostly random).
-inline ContactSet random_inward(std::mt19937_64& rng, double size, double noise, double z_extent) {
+// noise of the given weight (0: straight in; 1: mostly random); three, or N (four: a 2 + 2 finger).
+template <int N = kNumContacts>
+inline ContactSetOf<N> random_inward(std::mt19937_64& rng, double size, double noise, double z_extent) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  ContactSet c;
+  ContactSetOf<N> c;
   for (auto& k : c) {
     k.p_O = Vec3(size * uni(rng), size * uni(rng), z_extent * uni(rng));
     Vec3 radial(k.p_O.x(), k.p_O.y(), 0.0);
