@@ -33,13 +33,13 @@ CREATE TABLE IF NOT EXISTS parts(
   id INTEGER PRIMARY KEY, cache_key TEXT UNIQUE NOT NULL, name TEXT NOT NULL, file TEXT NOT NULL,
   info_json TEXT NOT NULL, warnings_json TEXT NOT NULL, section BLOB);
 CREATE TABLE IF NOT EXISTS pose_blocks(
-  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
-  data BLOB NOT NULL,
-  PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
+  part_id INTEGER NOT NULL, design TEXT NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL,
+  count INTEGER NOT NULL, data BLOB NOT NULL,
+  PRIMARY KEY(part_id, design, d_q, theta_q)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS epsilons(
-  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
-  cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
-  PRIMARY KEY(part_id, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
+  part_id INTEGER NOT NULL, design TEXT NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL,
+  y_q INTEGER NOT NULL, cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
+  PRIMARY KEY(part_id, design, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS runs(
   id INTEGER PRIMARY KEY, started TEXT NOT NULL, finished TEXT, version TEXT NOT NULL, git_revision TEXT NOT NULL,
   job_path TEXT NOT NULL, settings_json TEXT NOT NULL, seed INTEGER NOT NULL, schema_version INTEGER NOT NULL,
@@ -76,12 +76,40 @@ UPDATE meta SET value='4' WHERE key='schema_version';
 
 // Schema 4 → 5 (issue 16) keeps a block per (part, design, θ) instead of a row per pose
 // (encode_block below); the rows are converted in C++ (migrate_4_to_5), then the old table
-// goes.
+// goes. A store that old is migrated straight to schema 6's blocks (design key '').
 const char* kCreateBlocks = R"sql(
 CREATE TABLE IF NOT EXISTS pose_blocks(
-  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
-  data BLOB NOT NULL,
-  PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
+  part_id INTEGER NOT NULL, design TEXT NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL,
+  count INTEGER NOT NULL, data BLOB NOT NULL,
+  PRIMARY KEY(part_id, design, d_q, theta_q)) WITHOUT ROWID;
+)sql";
+
+// Schema 5 → 6 (issue 17 §1) keys blocks and ε by the design's parameters beyond d_f too (the
+// `design` column, store::design_key): every earlier row is of the paper's finger, whose key is
+// ''. A primary key cannot be altered in SQLite, so both tables are copied into new ones (a
+// version-5 store written before ε was kept has no epsilons table: an empty one stands in).
+const char* kMigrate5To6 = R"sql(
+CREATE TABLE IF NOT EXISTS epsilons(
+  part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
+  cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
+  PRIMARY KEY(part_id, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
+CREATE TABLE pose_blocks_6(
+  part_id INTEGER NOT NULL, design TEXT NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL,
+  count INTEGER NOT NULL, data BLOB NOT NULL,
+  PRIMARY KEY(part_id, design, d_q, theta_q)) WITHOUT ROWID;
+INSERT INTO pose_blocks_6(part_id, design, d_q, theta_q, count, data)
+  SELECT part_id, '', d_q, theta_q, count, data FROM pose_blocks;
+DROP TABLE pose_blocks;
+ALTER TABLE pose_blocks_6 RENAME TO pose_blocks;
+CREATE TABLE epsilons_6(
+  part_id INTEGER NOT NULL, design TEXT NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL,
+  y_q INTEGER NOT NULL, cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
+  PRIMARY KEY(part_id, design, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
+INSERT INTO epsilons_6(part_id, design, d_q, theta_q, y_q, cone_edges, torque_scale, epsilon)
+  SELECT part_id, '', d_q, theta_q, y_q, cone_edges, torque_scale, epsilon FROM epsilons;
+DROP TABLE epsilons;
+ALTER TABLE epsilons_6 RENAME TO epsilons;
+UPDATE meta SET value='6' WHERE key='schema_version';
 )sql";
 
 class Stmt {
@@ -202,7 +230,11 @@ std::unique_ptr<ResultsStore> ResultsStore::open(const fs::path& path) {
         if (found <= 3) im.exec(kMigrate3To4);
         im.exec(kCreateBlocks);
         migrate_4_to_5(im.db, im.where);
-        im.exec("DROP TABLE poses; UPDATE meta SET value='5' WHERE key='schema_version';");
+        im.exec("DROP TABLE poses; UPDATE meta SET value='6' WHERE key='schema_version';");
+        s->migrated_from_ = found;
+        found = kSchemaVersion;
+      } else if (found == 5) {
+        im.exec(kMigrate5To6);
         s->migrated_from_ = found;
         found = kSchemaVersion;
       }
@@ -388,8 +420,9 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
 }
 
 // A stored block decoded: every pose's y_q and check, the rich poses' rows in full.
-void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int64_t theta_q, const std::string& where,
-                  PoseBlock& out) {
+void decode_block(const void* data, std::size_t size, const std::string& design, std::int64_t d_q,
+                  std::int64_t theta_q, const std::string& where, PoseBlock& out) {
+  out.design = design;
   out.d_q = d_q;
   out.theta_q = theta_q;
   out.y_q.clear();
@@ -426,6 +459,7 @@ void decode_block(const void* data, std::size_t size, std::int64_t d_q, std::int
   for (std::size_t i = 0; i < count; ++i) {
     if (!keeps_outcome(out.check[i])) continue;
     PoseRow& r = out.rich.emplace_back();
+    r.design = design;
     r.d_q = d_q;
     r.theta_q = theta_q;
     r.y_q = out.y_q[i];
@@ -458,6 +492,7 @@ void append_rows(const PoseBlock& b, std::vector<PoseRow>& out) {
       continue;
     }
     PoseRow& r = out.emplace_back();
+    r.design = b.design;
     r.d_q = b.d_q;
     r.theta_q = b.theta_q;
     r.y_q = b.y_q[i];
@@ -470,8 +505,8 @@ std::vector<PoseRow> read_blocks(Stmt& q, const std::string& where) {
   PoseBlock b;
   while (q.step(where)) {
     std::size_t n = 0;
-    const void* data = q.blob(2, n);
-    decode_block(data, n, q.i64(0), q.i64(1), where, b);
+    const void* data = q.blob(3, n);
+    decode_block(data, n, q.text(0), q.i64(1), q.i64(2), where, b);
     append_rows(b, out);
   }
   return out;
@@ -481,32 +516,43 @@ std::vector<PoseRow> read_blocks(Stmt& q, const std::string& where) {
 // the caller's transaction. A block already stored keeps its poses and gains the new y_q.
 void write_blocks(sqlite3* db, std::int64_t id, std::vector<const PoseRow*> order, const std::string& where) {
   std::stable_sort(order.begin(), order.end(), [](const PoseRow* a, const PoseRow* b) {
-    return std::tie(a->d_q, a->theta_q, a->y_q) < std::tie(b->d_q, b->theta_q, b->y_q);
+    return std::tie(a->design, a->d_q, a->theta_q, a->y_q) < std::tie(b->design, b->d_q, b->theta_q, b->y_q);
   });
-  Stmt ins(db, "INSERT INTO pose_blocks(part_id, d_q, theta_q, count, data) VALUES(?,?,?,?,?) ON CONFLICT DO NOTHING",
+  Stmt ins(db,
+           "INSERT INTO pose_blocks(part_id, design, d_q, theta_q, count, data) VALUES(?,?,?,?,?,?) "
+           "ON CONFLICT DO NOTHING",
            where);
-  Stmt get(db, "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q = ?", where);
-  Stmt upd(db, "UPDATE pose_blocks SET count = ?, data = ? WHERE part_id = ? AND d_q = ? AND theta_q = ?", where);
+  Stmt get(db,
+           "SELECT design, d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND design = ? AND d_q = ? AND "
+           "theta_q = ?",
+           where);
+  Stmt upd(db,
+           "UPDATE pose_blocks SET count = ?, data = ? WHERE part_id = ? AND design = ? AND d_q = ? AND theta_q = ?",
+           where);
   std::vector<const PoseRow*> block;
   for (std::size_t i = 0; i < order.size();) {
+    const std::string& design = order[i]->design;
     const std::int64_t d_q = order[i]->d_q, theta_q = order[i]->theta_q;
     block.clear();
-    for (; i < order.size() && order[i]->d_q == d_q && order[i]->theta_q == theta_q; ++i) {
+    for (; i < order.size() && order[i]->design == design && order[i]->d_q == d_q && order[i]->theta_q == theta_q;
+         ++i) {
       if (block.empty() || block.back()->y_q != order[i]->y_q) block.push_back(order[i]);
     }
     const std::string data = encode_block(block);
     ins.bind(1, id);
-    ins.bind(2, d_q);
-    ins.bind(3, theta_q);
-    ins.bind(4, static_cast<std::int64_t>(block.size()));
-    ins.bind_blob(5, data.data(), data.size());
+    ins.bind(2, design);
+    ins.bind(3, d_q);
+    ins.bind(4, theta_q);
+    ins.bind(5, static_cast<std::int64_t>(block.size()));
+    ins.bind_blob(6, data.data(), data.size());
     ins.step(where);
     ins.reset();
     if (sqlite3_changes(db) != 0) continue;
     // Merge with the stored block: its poses are kept (they are equal), the new ones added.
     get.bind(1, id);
-    get.bind(2, d_q);
-    get.bind(3, theta_q);
+    get.bind(2, design);
+    get.bind(3, d_q);
+    get.bind(4, theta_q);
     std::vector<PoseRow> stored = read_blocks(get, where);
     get.reset();
     std::vector<const PoseRow*> merged;
@@ -524,8 +570,9 @@ void write_blocks(sqlite3* db, std::int64_t id, std::vector<const PoseRow*> orde
     upd.bind(1, static_cast<std::int64_t>(merged.size()));
     upd.bind_blob(2, m.data(), m.size());
     upd.bind(3, id);
-    upd.bind(4, d_q);
-    upd.bind(5, theta_q);
+    upd.bind(4, design);
+    upd.bind(5, d_q);
+    upd.bind(6, theta_q);
     upd.step(where);
     upd.reset();
   }
@@ -595,32 +642,44 @@ void migrate_4_to_5(sqlite3* db, const std::string& where) {
 
 std::vector<PoseRow> ResultsStore::rows(std::int64_t id) const {
   Impl& im = *impl_;
-  Stmt q(im.db, "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? ORDER BY d_q, theta_q", im.where);
+  Stmt q(im.db, "SELECT design, d_q, theta_q, data FROM pose_blocks WHERE part_id = ? ORDER BY design, d_q, theta_q",
+         im.where);
   q.bind(1, id);
   return read_blocks(q, im.where);
 }
 
 std::vector<PoseRow> ResultsStore::rows(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
+  return rows(id, std::string(), d_q, lo, hi);
+}
+
+std::vector<PoseRow> ResultsStore::rows(std::int64_t id, const std::string& design, std::int64_t d_q, std::int64_t lo,
+                                        std::int64_t hi) const {
   std::vector<PoseRow> out;
-  for (const PoseBlock& b : blocks(id, d_q, lo, hi)) append_rows(b, out);
+  for (const PoseBlock& b : blocks(id, design, d_q, lo, hi)) append_rows(b, out);
   return out;
 }
 
 std::vector<PoseBlock> ResultsStore::blocks(std::int64_t id, std::int64_t d_q, std::int64_t lo, std::int64_t hi) const {
+  return blocks(id, std::string(), d_q, lo, hi);
+}
+
+std::vector<PoseBlock> ResultsStore::blocks(std::int64_t id, const std::string& design, std::int64_t d_q,
+                                            std::int64_t lo, std::int64_t hi) const {
   Impl& im = *impl_;
   Stmt q(im.db,
-         "SELECT d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND d_q = ? AND theta_q BETWEEN ? AND ? "
-         "ORDER BY theta_q",
+         "SELECT design, d_q, theta_q, data FROM pose_blocks WHERE part_id = ? AND design = ? AND d_q = ? AND "
+         "theta_q BETWEEN ? AND ? ORDER BY theta_q",
          im.where);
   q.bind(1, id);
-  q.bind(2, d_q);
-  q.bind(3, lo);
-  q.bind(4, hi);
+  q.bind(2, design);
+  q.bind(3, d_q);
+  q.bind(4, lo);
+  q.bind(5, hi);
   std::vector<PoseBlock> out;
   while (q.step(im.where)) {
     std::size_t n = 0;
-    const void* data = q.blob(2, n);
-    decode_block(data, n, q.i64(0), q.i64(1), im.where, out.emplace_back());
+    const void* data = q.blob(3, n);
+    decode_block(data, n, q.text(0), q.i64(1), q.i64(2), im.where, out.emplace_back());
   }
   return out;
 }
@@ -628,13 +687,14 @@ std::vector<PoseBlock> ResultsStore::blocks(std::int64_t id, std::int64_t d_q, s
 std::vector<StoredEpsilon> ResultsStore::epsilons(std::int64_t id, int cone_edges, double torque_scale) const {
   Impl& im = *impl_;
   Stmt q(im.db,
-         "SELECT d_q, theta_q, y_q, epsilon FROM epsilons WHERE part_id = ? AND cone_edges = ? AND torque_scale = ?",
+         "SELECT d_q, theta_q, y_q, epsilon, design FROM epsilons WHERE part_id = ? AND cone_edges = ? AND "
+         "torque_scale = ?",
          im.where);
   q.bind(1, id);
   q.bind(2, static_cast<std::int64_t>(cone_edges));
   q.bind(3, torque_scale);
   std::vector<StoredEpsilon> out;
-  while (q.step(im.where)) out.push_back({q.i64(0), q.i64(1), q.i64(2), q.f64(3)});
+  while (q.step(im.where)) out.push_back({q.i64(0), q.i64(1), q.i64(2), q.f64(3), q.text(4)});
   return out;
 }
 
@@ -645,8 +705,8 @@ void ResultsStore::put_epsilons(std::int64_t id, int cone_edges, double torque_s
   im.exec("BEGIN IMMEDIATE;");
   try {
     Stmt ins(im.db,
-             "INSERT OR IGNORE INTO epsilons(part_id, d_q, theta_q, y_q, cone_edges, torque_scale, epsilon) "
-             "VALUES(?,?,?,?,?,?,?)",
+             "INSERT OR IGNORE INTO epsilons(part_id, d_q, theta_q, y_q, cone_edges, torque_scale, epsilon, design) "
+             "VALUES(?,?,?,?,?,?,?,?)",
              im.where);
     for (const StoredEpsilon& e : values) {
       ins.bind(1, id);
@@ -656,6 +716,7 @@ void ResultsStore::put_epsilons(std::int64_t id, int cone_edges, double torque_s
       ins.bind(5, static_cast<std::int64_t>(cone_edges));
       ins.bind(6, torque_scale);
       ins.bind(7, e.epsilon);
+      ins.bind(8, e.design);
       ins.step(im.where);
       ins.reset();
     }

@@ -167,7 +167,7 @@ TEST_F(BadInput, StoreOfAnotherSchemaVersion) {
   sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr);
   sqlite3_close(db);
   expect_error(design(job("parts/rect.stl")),
-               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 5");
+               "fingerforge.db: results store written with schema version 99; this fingerforge reads version 6");
 }
 
 // A store of an earlier schema (1: a row per pose, no attachments, no poses' finger, F_req,
@@ -234,7 +234,7 @@ TEST_F(BadInput, StoreOfTheOlderSchemaIsMigrated) {
   sqlite3_close(db);
   const auto r = design(job("parts/rect.stl"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") + ": results store migrated from schema version 1 to 5 ("),
+  EXPECT_NE(r.err.find("warning: " + path("out/fingerforge.db") + ": results store migrated from schema version 1 to 6 ("),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("; 0 rows computed,"), std::string::npos) << r.out;

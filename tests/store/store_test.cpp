@@ -229,7 +229,7 @@ TEST(Store, RefusesOtherSchemaVersionsAndForeignFiles) {
     (void)ResultsStore::open(dir / "old.db");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 5"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("schema version 0; this fingerforge reads version 6"), std::string::npos)
         << e.what();
   }
   ASSERT_EQ(sqlite3_open((dir / "other.db").c_str(), &db), SQLITE_OK);
@@ -410,6 +410,92 @@ TEST(Store, MigratesSchemaOneToFourInPlace) {
     EXPECT_EQ(again->migrated_from(), 0);
     EXPECT_EQ(*again->attachment(1, "x"), "y");
   }
+}
+
+// Schema 6 (issue 17 §1) keys blocks and ε by the design beyond d_f: rows of the same (d_f, θ,
+// y_o) under two design keys are two rows, each read back under its own key.
+TEST(Store, RowsOfDesignsBeyondDfAreKeyedApart) {
+  test::TempDir dir("ff-store");
+  auto s = ResultsStore::open(dir / "r.db");
+  const std::int64_t id = s->part_id(part_record("abc"));
+  PoseRow paper = feasible_row(1);
+  PoseRow offset = feasible_row(1);
+  offset.design = "o=2000000;t=1";
+  offset.m.q_net = 0.5;
+  s->insert(id, {paper, offset});
+  EXPECT_EQ(s->row_count(id), 2u);
+  const auto a = s->rows(id, paper.d_q, paper.theta_q, paper.theta_q);
+  const auto b = s->rows(id, offset.design, offset.d_q, offset.theta_q, offset.theta_q);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a[0].design, "");
+  EXPECT_EQ(a[0].m.q_net, paper.m.q_net);
+  EXPECT_EQ(b[0].design, offset.design);
+  EXPECT_EQ(b[0].m.q_net, 0.5);
+  EXPECT_TRUE(s->rows(id, "o=1;t=1", paper.d_q, paper.theta_q, paper.theta_q).empty());
+  s->put_epsilons(id, 8, 20.0, {{paper.d_q, paper.theta_q, paper.y_q, 0.125, ""},
+                                {offset.d_q, offset.theta_q, offset.y_q, 0.25, offset.design}});
+  const auto e = s->epsilons(id, 8, 20.0);
+  ASSERT_EQ(e.size(), 2u);
+  std::map<std::string, double> by_key;
+  for (const StoredEpsilon& x : e) by_key[x.design] = x.epsilon;
+  EXPECT_EQ(by_key.at(""), 0.125);
+  EXPECT_EQ(by_key.at(offset.design), 0.25);
+}
+
+// A schema-5 store (blocks and ε without the design key) is migrated in place: every row and ε
+// becomes the paper finger's (key ''), bit for bit, and new designs' rows go beside them.
+TEST(Store, MigratesSchemaFiveToSixInPlace) {
+  test::TempDir dir("ff-store");
+  const auto path = dir / "five.db";
+  {
+    auto s = ResultsStore::open(path);
+    const std::int64_t id = s->part_id(part_record("abc"));
+    std::vector<PoseRow> rows;
+    for (int i = 0; i < 5; ++i) rows.push_back(feasible_row(i));
+    s->insert(id, rows);
+    s->put_epsilons(id, 8, 20.0, {{rows[0].d_q, rows[0].theta_q, rows[0].y_q, 0.125, ""}});
+  }
+  {  // back to schema 5's tables, as a version-5 fingerforge wrote them
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    const char* to5 = R"sql(
+CREATE TABLE b5(part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, count INTEGER NOT NULL,
+  data BLOB NOT NULL, PRIMARY KEY(part_id, d_q, theta_q)) WITHOUT ROWID;
+INSERT INTO b5 SELECT part_id, d_q, theta_q, count, data FROM pose_blocks;
+DROP TABLE pose_blocks; ALTER TABLE b5 RENAME TO pose_blocks;
+CREATE TABLE e5(part_id INTEGER NOT NULL, d_q INTEGER NOT NULL, theta_q INTEGER NOT NULL, y_q INTEGER NOT NULL,
+  cone_edges INTEGER NOT NULL, torque_scale REAL NOT NULL, epsilon REAL NOT NULL,
+  PRIMARY KEY(part_id, d_q, theta_q, y_q, cone_edges, torque_scale)) WITHOUT ROWID;
+INSERT INTO e5 SELECT part_id, d_q, theta_q, y_q, cone_edges, torque_scale, epsilon FROM epsilons;
+DROP TABLE epsilons; ALTER TABLE e5 RENAME TO epsilons;
+UPDATE meta SET value='5' WHERE key='schema_version';
+)sql";
+    ASSERT_EQ(sqlite3_exec(db, to5, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  auto s = ResultsStore::open(path);
+  EXPECT_EQ(s->migrated_from(), 5);
+  const auto back = s->rows(1);
+  ASSERT_EQ(back.size(), 5u);
+  for (const PoseRow& r : back) {
+    const int i = static_cast<int>(std::llround(r.theta_q / 1e5));
+    const PoseRow e = feasible_row(i);
+    EXPECT_EQ(r.design, "");
+    EXPECT_EQ(r.s, e.s);
+    EXPECT_EQ(r.m.q_net, e.m.q_net);
+    EXPECT_EQ(r.contacts[2].n_O, e.contacts[2].n_O);
+  }
+  const auto eps = s->epsilons(1, 8, 20.0);
+  ASSERT_EQ(eps.size(), 1u);
+  EXPECT_EQ(eps[0].epsilon, 0.125);
+  EXPECT_EQ(eps[0].design, "");
+  PoseRow two = feasible_row(0);
+  two.design = "o=0;t=2;d1=11000000";
+  s->insert(1, {two});
+  EXPECT_EQ(s->row_count(1), 6u);
+  EXPECT_TRUE(s->integrity_ok());
+  EXPECT_EQ(ResultsStore::open(path)->migrated_from(), 0);
 }
 
 }  // namespace

@@ -87,6 +87,9 @@ struct PoseOutcome {
 
 // One pose as the results store holds it: its outcome, its key and its contacts.
 struct PoseRow : PoseOutcome {
+  // The design's parameters beyond d_f (issue 17 §1, design_key() in design/run.cpp): '' for the
+  // paper's finger (one tip on finger 1 at offset 0, the job's one h_t, which the part's key holds).
+  std::string design;
   std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm): quantize6 (core/rules.hpp)
   bool has_contacts = false;                   // every check but no_contact found them
   std::array<Contact, 3> contacts{};           // frame O, inward unit normals

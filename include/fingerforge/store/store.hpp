@@ -21,9 +21,11 @@ namespace fingerforge::store {
 // 1: parts, poses, runs, run_parts. 2: + attachments (files that belong to a run). 3: + the
 // poses' finger (the finger of a finger-collision depth, SPEC §11.2). 4: + the poses' F_req and
 // Q_hold. 5 (issue 16): a compressed block per (part, design, θ) instead of a row per pose, in
-// which a rejected pose keeps only its check (docs/performance.md, "The store"). A version 1–4
-// store is migrated in place when opened (migrated_from() tells); other versions are refused.
-inline constexpr int kSchemaVersion = 5;
+// which a rejected pose keeps only its check (docs/performance.md, "The store"). 6 (issue 17 §1):
+// blocks and ε keyed by the design's parameters beyond d_f too (design_key(); '' for the
+// paper's finger, which every earlier row is). A version 1–5 store is migrated in place when
+// opened (migrated_from() tells); other versions are refused.
+inline constexpr int kSchemaVersion = 6;
 
 // Values in rows are quantised to 1e-6 (mm or rad) for the key, as SPEC §6 keys Q_r.
 
@@ -39,6 +41,7 @@ using fingerforge::PoseRow;
 // in y_o order, and the whole rows of the rich ones (feasible, or rejected by the hold
 // check), in the same order.
 struct PoseBlock {
+  std::string design;  // the design key beyond d_f (PoseRow::design)
   std::int64_t d_q = 0, theta_q = 0;
   std::vector<std::int64_t> y_q;
   std::vector<Check> check;
@@ -49,6 +52,7 @@ struct PoseBlock {
 struct StoredEpsilon {
   std::int64_t d_q = 0, theta_q = 0, y_q = 0;
   double epsilon = 0;
+  std::string design;  // the design key beyond d_f (PoseRow::design)
 };
 
 struct PartRecord {
@@ -99,6 +103,11 @@ class ResultsStore {
   [[nodiscard]] std::vector<PoseBlock> blocks(std::int64_t part_id, std::int64_t d_q,
                                               std::int64_t theta_q_lo = std::numeric_limits<std::int64_t>::min(),
                                               std::int64_t theta_q_hi = std::numeric_limits<std::int64_t>::max()) const;
+  // Both for a design beyond d_f (its design key; the two above are the paper finger's, key '').
+  [[nodiscard]] std::vector<PoseRow> rows(std::int64_t part_id, const std::string& design, std::int64_t d_q,
+                                          std::int64_t theta_q_lo, std::int64_t theta_q_hi) const;
+  [[nodiscard]] std::vector<PoseBlock> blocks(std::int64_t part_id, const std::string& design, std::int64_t d_q,
+                                              std::int64_t theta_q_lo, std::int64_t theta_q_hi) const;
   // Inserts in one transaction; rows already present are kept (they are equal).
   void insert(std::int64_t part_id, const std::vector<PoseRow>& rows);
   // The same for rows held elsewhere (the search's batches, without copying them).
