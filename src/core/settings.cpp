@@ -81,6 +81,11 @@ double FingerSettings::effective_d_f_max() const {
   return d_f.empty() ? 0.0 : *std::max_element(d_f.begin(), d_f.end());
 }
 
+bool FingerSettings::beyond_d_f() const {
+  return !(tip_depth.single() && offset.single() && tips_1.single() && offset.front() == 0.0 &&
+           tips_1.front() == 1.0 && d_1.values.empty());
+}
+
 void FingerSettings::validate(const std::string& field) const {
   if (d_f.empty()) throw InputError(field + ".d_f: expected at least one contact spacing, found none");
   for (std::size_t i = 0; i < d_f.size(); ++i) {
@@ -120,7 +125,67 @@ void FingerSettings::validate(const std::string& field) const {
                        ".tip_radius or leave out the narrower spacings");
     }
   }
-  require_non_negative(tip_depth, field + ".tip_depth", "a depth in mm");
+  // The further design parameters (issue 17 §1): each a value, a list or a range; every
+  // combination must be a finger that can be built, as d_f's.
+  auto each = [&](const ParamSpace& p, const char* key, bool may_be_empty) {
+    if (p.values.empty() && !may_be_empty) throw InputError(field + "." + key + ": expected at least one value, found none");
+    std::vector<double> v = p.values;
+    std::sort(v.begin(), v.end());
+    if (std::adjacent_find(v.begin(), v.end()) != v.end()) {
+      throw InputError(field + "." + key + ": the same value is listed twice");
+    }
+  };
+  each(tip_depth, "tip_depth", false);
+  each(offset, "offset", false);
+  each(tips_1, "tips_1", false);
+  each(d_1, "d_1", true);
+  for (const double h : tip_depth.values) require_non_negative(h, field + ".tip_depth", "a depth in mm");
+  bool two = false;
+  for (const double t : tips_1.values) {
+    if (t != 1.0 && t != 2.0) {
+      throw InputError(field + ".tips_1: expected 1 or 2 tips on finger 1, found " + num(t));
+    }
+    two = two || t == 2.0;
+  }
+  const double half = shape.base_length / 2.0, flank = shape.tip_radius + kTipEdgeMargin;
+  for (const double o : offset.values) {
+    if (!std::isfinite(o)) throw InputError(field + ".offset: expected an offset in mm, found " + num(o));
+    if (std::abs(o) + flank > half + 1e-9) {
+      throw InputError(field + ".offset: " + num(o) + " mm puts finger 1's tip off its base: a tip of " + field +
+                       ".tip_radius " + num(shape.tip_radius) + " mm with " + num(kTipEdgeMargin) +
+                       " mm of base beyond it fits on " + field + ".base_length " + num(shape.base_length) +
+                       " mm only within ±" + num(half - flank) + " mm");
+    }
+  }
+  if (two) {
+    // Finger 1's pair: d_1 (or each d_f when null) from its narrowest to its widest, at every offset.
+    const std::vector<double>& spacings = d_1.values.empty() ? d_f : d_1.values;
+    // The widest pair at the farthest offset (the extremes only: the ranges may be long).
+    double widest = 0.0, farthest = 0.0, at = 0.0;
+    for (const double s : spacings) {
+      if (!(std::isfinite(s) && s > 0)) throw InputError(field + ".d_1: expected a spacing in mm > 0, found " + num(s));
+      if (s < lo - 1e-9) {
+        throw InputError(field + ".d_1: " + num(s) + " mm is too narrow for finger 1's two tips: they need at least " +
+                         num(lo) + " mm to leave a " + num(kTipGapMin) + " mm gap");
+      }
+      widest = std::max(widest, s);
+    }
+    for (const double o : offset.values) {
+      if (std::abs(o) >= farthest) {
+        farthest = std::abs(o);
+        at = o;
+      }
+    }
+    if (farthest + widest / 2.0 + flank > half + 1e-9) {
+      throw InputError(field + (d_1.values.empty() ? ".d_f" : ".d_1") + ": finger 1's two tips " + num(widest) +
+                       " mm apart at offset " + num(at) + " mm do not fit on " + field + ".base_length " +
+                       num(shape.base_length) + " mm: |offset| + spacing/2 must be at most " + num(half - flank) +
+                       " mm");
+    }
+  } else if (!d_1.values.empty()) {
+    throw InputError(field + ".d_1: finger 1's tip spacing needs finger 1 with two tips (" + field +
+                     ".tips_1: 2 or [1, 2]); leave d_1 out or null");
+  }
   require_non_negative(contact_tolerance, field + ".contact_tolerance", "a tolerance in mm");
   require_positive(point_cloud_radius, field + ".point_cloud_radius", "a radius in mm");
 }

@@ -320,6 +320,19 @@ class Reader {
                          "), found " + kind(n));
     }
   }
+  // A design parameter (issue 17 §1): one number, a list, or a range {from, to, step}; null
+  // (empty: the field's default meaning) only where the field allows it (finger.d_1).
+  void value(const YAML::Node& n, const std::string& field, ParamSpace& v, const FieldInfo& info) const {
+    if (n.IsNull()) {
+      v.values.clear();
+      return;
+    }
+    if (n.IsScalar()) {
+      v.values = {number(n, field, info.unit)};
+      return;
+    }
+    value(n, field, v.values, info);
+  }
   template <Described S>
   void value(const YAML::Node& n, const std::string& field, S& s, const FieldInfo& info) const {
     section(n, field, s, info);
@@ -456,7 +469,11 @@ grasp_space:
 finger:
   d_f: {from: 5, to: 33, step: 2}           # mm, tip spacing of finger 2; or a list [7, 11, 33]
   d_f_max: null                             # mm, the standard grasp's spacing; null: the largest d_f
-  tip_depth: 3                              # h_t, mm
+  tip_depth: 3                              # h_t, mm; or a list or range: a design parameter
+  offset: 0                                 # mm, finger 1's tips along the tip row from finger 2's
+                                            # centre; a value, a list or a range (docs/design.md)
+  tips_1: 1                                 # finger 1's tips: 1 (three contacts) or 2 (four); or [1, 2]
+  d_1: null                                 # mm, finger 1's tip spacing with two tips; null: as d_f
   contact_tolerance: 0.1                    # tau, mm
   point_cloud_radius: 0.5                   # r_pc, mm (point-cloud parts)
   tip_radius: 1                             # mm, printable finger: half-cylinder tips (docs/fingers.md)

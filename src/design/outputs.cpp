@@ -37,6 +37,22 @@ std::string csv_text(const std::string& s) {
   return out + "\"";
 }
 
+// The design's parameters beyond d_f (issue 17 §1): the CSVs' extra columns and result.json's
+// "design", only when the job's design space goes beyond d_f, so that a d_f-only run's outputs
+// stay byte for byte as they were.
+const char* const kDesignColumns = ",offset,tips_1,d_1,tip_depth";
+std::string design_cells(const DesignRun& run, const Design& d) {
+  if (!run.job.finger.beyond_d_f()) return "";
+  return "," + num(d.offset) + "," + std::to_string(d.tips_1) + "," + (d.tips_1 == 2 ? num(d.d_1) : "") + "," +
+         num(d.tip_depth);
+}
+std::string design_header(const DesignRun& run) { return run.job.finger.beyond_d_f() ? kDesignColumns : ""; }
+json design_json(const Design& d) {
+  json j{{"d_f", d.d_f}, {"offset", d.offset}, {"tips_1", d.tips_1}, {"tip_depth", d.tip_depth}};
+  j["d_1"] = d.tips_1 == 2 ? json(d.d_1) : json(nullptr);
+  return j;
+}
+
 json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps,
                 const std::optional<QrVariants>& q_r) {
   const SearchResult& r = run.result;
@@ -117,14 +133,16 @@ json result_json(const DesignRun& run) {
       e["worst"] = s.worst ? grasp_json(run, pi, di, *s.worst, std::nullopt, s.worst_q_r) : json(nullptr);
       dp.push_back(e);
     }
-    json d{{"d_f", ds.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};
+    json d{{"d_f", ds.design.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};
+    if (run.job.finger.beyond_d_f()) d["design"] = design_json(ds.design);
     d["fs"] = ds.feasible_for_set ? json(ds.score) : json(nullptr);
     d["why_infeasible"] = ds.why_infeasible.empty() ? json(nullptr) : json(ds.why_infeasible);
     designs.push_back(d);
   }
   j["designs"] = designs;
   if (r.chosen) {
-    j["chosen"] = {{"d_f", r.designs[*r.chosen]}, {"fs", r.summaries[*r.chosen].score}};
+    j["chosen"] = {{"d_f", r.designs[*r.chosen].d_f}, {"fs", r.summaries[*r.chosen].score}};
+    if (run.job.finger.beyond_d_f()) j["chosen"]["design"] = design_json(r.designs[*r.chosen]);
     // design --verify: the chosen design is the verified one; both choices are in "verify".
     if (run.verification) {
       j["chosen"]["by"] = "verify";
@@ -176,13 +194,14 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   {
     std::ostringstream f;
     const std::vector<Check> checks = method_checks(run.job.method);
-    f << "d_f,part,feasible";
+    f << "d_f" << design_header(run) << ",part,feasible";
     for (const Check c : checks) f << "," << check_name(c);
     f << "\n";
     for (const DesignSummary& ds : r.summaries) {
       for (std::size_t pi = 0; pi < np; ++pi) {
         const PartDesignSummary& s = ds.parts[pi];
-        f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << "," << s.feasible;
+        f << num(ds.design.d_f) << design_cells(run, ds.design) << "," << csv_text(run.parts[pi].spec.name) << ","
+          << s.feasible;
         for (const Check c : checks) f << "," << at(s.rejected, c);
         f << "\n";
       }
@@ -201,15 +220,17 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   // Tables 5–7: the best and the worst feasible grasp per design and part.
   {
     std::ostringstream f;
-    f << "d_f,part,grasp,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g" << (physical ? ",f_req,q_hold" : "") << "\n";
+    f << "d_f" << design_header(run) << ",part,grasp,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g"
+      << (physical ? ",f_req,q_hold" : "") << "\n";
     for (std::size_t di = 0; di < r.summaries.size(); ++di) {
       const DesignSummary& ds = r.summaries[di];
       for (std::size_t pi = 0; pi < np; ++pi) {
         const PartDesignSummary& s = ds.parts[pi];
         if (!s.best) continue;
-        f << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << ",best,";
+        const std::string d = num(ds.design.d_f) + design_cells(run, ds.design);
+        f << d << "," << csv_text(run.parts[pi].spec.name) << ",best,";
         grasp_row(f, pi, di, *s.best, s.best_epsilon);
-        f << "\n" << num(ds.d_f) << "," << csv_text(run.parts[pi].spec.name) << ",worst,";
+        f << "\n" << d << "," << csv_text(run.parts[pi].spec.name) << ",worst,";
         grasp_row(f, pi, di, *s.worst, std::nullopt);
         f << "\n";
       }
@@ -219,12 +240,12 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   // Tables 10–11: FS per design with each part's best Q_net.
   {
     std::ostringstream f;
-    f << "d_f,feasible_for_set,fs";
+    f << "d_f" << design_header(run) << ",feasible_for_set,fs";
     for (const PreparedPart& p : run.parts) f << ",q_net_" << csv_text(p.spec.name);
     f << "\n";
     for (std::size_t di = 0; di < r.summaries.size(); ++di) {
       const DesignSummary& ds = r.summaries[di];
-      f << num(ds.d_f) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.score) : "");
+      f << num(ds.design.d_f) << design_cells(run, ds.design) << "," << (ds.feasible_for_set ? "yes" : "no") << "," << (ds.feasible_for_set ? num(ds.score) : "");
       for (std::size_t pi = 0; pi < np; ++pi) {
         const auto& b = ds.parts[pi].best;
         f << "," << (b ? num(r.outcomes.at(pi, di, *b).m.q_net) : "");
@@ -371,8 +392,8 @@ std::string summary_text(const DesignRun& run) {
     return s.str();
   }
   const std::size_t di = *r.chosen;
-  std::snprintf(buf, sizeof buf, "chosen design: d_f = %g mm, fingertip score FS = %.4f (%s, %s, %s each)\n",
-                r.designs[di], r.summaries[di].score, count(run.parts.size(), "part", "parts").c_str(),
+  std::snprintf(buf, sizeof buf, "chosen design: %s, fingertip score FS = %.4f (%s, %s, %s each)\n",
+                design_label(r.designs[di], run.job.finger).c_str(), r.summaries[di].score, count(run.parts.size(), "part", "parts").c_str(),
                 count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
   if (run.verification) {  // design --verify chose it; the grasps below are the verified ones
@@ -382,8 +403,8 @@ std::string summary_text(const DesignRun& run) {
                   count(c.parts.size(), "part", "parts").c_str());
     s << buf;
     if (v.analytic != v.chosen) {
-      std::snprintf(buf, sizeof buf, " (the analytic choice was d_f = %g mm, FS = %.4f)", r.designs[v.analytic],
-                    r.summaries[v.analytic].score);
+      std::snprintf(buf, sizeof buf, " (the analytic choice was %s, FS = %.4f)",
+                    design_label(r.designs[v.analytic], run.job.finger).c_str(), r.summaries[v.analytic].score);
       s << buf;
     }
     s << "\n";

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
@@ -70,6 +71,11 @@ json job_settings_json(const Job& job) {
   // The values in force: the standard grasp's spacing, under physical an unset opening
   // bound is the Franka Hand's stroke, and an unset contact_check is the method's (SPEC §11.4).
   j["finger"]["d_f_max"] = job.finger.effective_d_f_max();
+  // The further design parameters (issue 17 §1) only when away from the paper's finger, so that
+  // the settings of a d_f-only run stay as they were.
+  if (job.finger.offset == ParamSpace{0.0}) j["finger"].erase("offset");
+  if (job.finger.tips_1 == ParamSpace{1.0}) j["finger"].erase("tips_1");
+  if (job.finger.d_1.values.empty()) j["finger"].erase("d_1");
   j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
                              {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
   j["quality"]["robustness"]["contact_check"] = job.quality.robustness.effective_contact_check(job.method);
@@ -93,6 +99,15 @@ json job_settings_json(const Job& job) {
   return j;
 }
 
+std::string design_key(const Design& d, const FingerSettings& finger) {
+  const bool h = !finger.tip_depth.single();
+  if (d.paper_layout() && !h) return "";
+  std::string k = "o=" + std::to_string(quantize6(d.offset)) + ";t=" + std::to_string(d.tips_1);
+  if (d.tips_1 == 2) k += ";d1=" + std::to_string(quantize6(d.d_1));
+  if (h) k += ";h=" + std::to_string(quantize6(d.tip_depth));
+  return k;
+}
+
 std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBackend lp) {
   Fnv f;
   f.str("fingerforge-rows");
@@ -110,7 +125,9 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
   f.f64(job.finger.point_cloud_radius);
   // Every setting a row depends on (d_f, θ, y_o are in the row's own key).
   f.f64(job.grasp_space.depth);
-  f.f64(job.finger.tip_depth);
+  // h_t: the one value of a job that does not search it; a searched h_t is in each row's design key.
+  if (job.finger.tip_depth.single()) f.f64(job.finger.tip_depth.front());
+  else f.str("finger.tip_depth: per design");
   f.f64(job.finger.contact_tolerance);
   f.f64(job.finger.effective_d_f_max());
   f.f64(job.gripper.opening_min.value_or(-1));
@@ -195,14 +212,15 @@ std::string count_of(std::uint64_t n, const char* one, const char* many) {
 RunEstimate estimate_run(const Job& job) {
   RunEstimate e;
   e.parts = job.parts.size();
-  e.designs = job.finger.d_f.size();
+  const double nd = design_space_size(job.finger);
+  e.designs = nd >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(nd);
   // The ranges' sizes without building them (a range may hold 10^7 values).
   const auto count = [](const RangeSpec& r) {
     return static_cast<std::uint64_t>(std::floor((r.to - r.from) / r.step + 1e-9)) + 1;
   };
   e.poses = count(job.grasp_space.theta) * count(job.grasp_space.y_o);
   // In floating point first: parts × designs × poses may overflow 64 bits.
-  const double n = static_cast<double>(e.parts) * static_cast<double>(e.designs) * static_cast<double>(e.poses);
+  const double n = static_cast<double>(e.parts) * nd * static_cast<double>(e.poses);
   e.evaluations = n >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : e.parts * e.designs * e.poses;
   e.memory_bytes = kMemoryBytesFixed + n * kMemoryBytesPerEvaluation;
   e.store_bytes = n * kStoreBytesPerEvaluation;
@@ -233,10 +251,11 @@ void ensure_output_dir(const fs::path& dir) {
 
 namespace {
 
-store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, double theta, double y,
-                      const PoseOutcome& o) {
+store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, const std::string& design, double theta,
+                      double y, const PoseOutcome& o) {
   store::PoseRow r;
   static_cast<PoseOutcome&>(r) = o;
+  r.design = design;
   r.d_q = quantize6(shape.d_f);
   r.theta_q = quantize6(theta);
   r.y_q = quantize6(y);
@@ -272,7 +291,10 @@ void refuse_oversized(const Job& job, const DesignRunOptions& options) {
   const RunEstimate estimate = estimate_run(job);
   if (estimate.evaluations > options.max_evaluations) {
     throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") +
-                     "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for " +
+                     (job.finger.beyond_d_f()
+                          ? "grasp_space.theta × grasp_space.y_o × the design space (finger.d_f, tip_depth, offset, "
+                            "tips_1, d_1) × parts: the job asks for "
+                          : "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for ") +
                      estimate_text(estimate) + ", more than the limit of " + grouped(options.max_evaluations) +
                      "; narrow those ranges, or raise the limit with --max-poses " + std::to_string(estimate.evaluations) +
                      " if the machine has the memory");
@@ -286,8 +308,13 @@ std::unique_ptr<store::ResultsStore> open_store(DesignRun& run) {
     run.warnings.push_back({"store_migrated", run.db_path.string() + ": results store migrated from schema version " +
                                                   std::to_string(db->migrated_from()) + " to " +
                                                   std::to_string(store::kSchemaVersion) +
-                                                  " (its rows packed into a block per design and θ, in which a rejected "
-                                                  "pose keeps its check; its runs and their results are kept)"});
+                                                  (db->migrated_from() < 5
+                                                       ? " (its rows packed into a block per design and θ, in which a "
+                                                         "rejected pose keeps its check; its runs and their results are "
+                                                         "kept)"
+                                                       : " (its blocks and ε keyed by the design's parameters beyond d_f "
+                                                         "too, all of them the paper finger's; its runs and their "
+                                                         "results are kept)")});
   }
   return db;
 }
@@ -435,7 +462,8 @@ class StoredSearch {
       grid_y_q_.push_back(quantize6(g.y_o[yi]));
     }
     total_tasks_ = run.parts.size() * g.theta.size();
-    for (const double d_f : r_.designs) shapes_.push_back(finger_shape(job_.finger, d_f));
+    shapes_ = design_shapes(job_.finger, r_.designs);
+    for (const Design& d : r_.designs) keys_.push_back(design_key(d, job_.finger));
   }
 
   void run() {
@@ -469,14 +497,15 @@ class StoredSearch {
     const auto t0 = Clock::now();
     EpsilonCache cache;
     const PoseGrid& g = r_.grid;
-    std::unordered_map<std::int64_t, std::size_t> d_index, t_index;
-    for (std::size_t di = 0; di < nd_; ++di) d_index.emplace(quantize6(r_.designs[di]), di);
+    std::map<std::pair<std::string, std::int64_t>, std::size_t> d_index;
+    std::unordered_map<std::int64_t, std::size_t> t_index;
+    for (std::size_t di = 0; di < nd_; ++di) d_index.emplace(std::pair(keys_[di], quantize6(r_.designs[di].d_f)), di);
     for (std::size_t ti = 0; ti < g.theta.size(); ++ti) t_index.emplace(quantize6(g.theta[ti]), ti);
     for (std::size_t pi = 0; pi < ids_.size(); ++pi) {
       const auto& eo = run_.parts[pi].model->epsilon_options();
       if (!eo) continue;
       for (const store::StoredEpsilon& e : db_.epsilons(ids_[pi], eo->cone_edges, eo->torque_scale)) {
-        const auto d = d_index.find(e.d_q);
+        const auto d = d_index.find(std::pair(e.design, e.d_q));
         const auto t = t_index.find(e.theta_q);
         const auto y = y_index_.find(e.y_q);
         if (d == d_index.end() || t == t_index.end() || y == y_index_.end()) continue;  // another grid's
@@ -492,8 +521,8 @@ class StoredSearch {
     const PoseGrid& g = r_.grid;
     std::vector<std::vector<store::StoredEpsilon>> per_part(ids_.size());
     for (const auto& [k, eps] : cache.computed) {
-      per_part[k.part].push_back({quantize6(r_.designs[k.design]), quantize6(g.theta_of(k.pose)),
-                                  quantize6(g.y_o_of(k.pose)), eps});
+      per_part[k.part].push_back({quantize6(r_.designs[k.design].d_f), quantize6(g.theta_of(k.pose)),
+                                  quantize6(g.y_o_of(k.pose)), eps, keys_[k.design]});
     }
     for (std::size_t pi = 0; pi < ids_.size(); ++pi) {
       const auto& eo = run_.parts[pi].model->epsilon_options();
@@ -544,7 +573,7 @@ class StoredSearch {
     std::vector<Found> stored;
     std::vector<std::int32_t> slot(nc * nd, -1);  // (θ − c0, design) → stored
     for (std::size_t di = 0; di < nd; ++di) {
-      for (store::PoseBlock& b : db_.blocks(part_id, quantize6(r.designs[di]), quantize6(g.theta[c0]),
+      for (store::PoseBlock& b : db_.blocks(part_id, keys_[di], quantize6(r.designs[di].d_f), quantize6(g.theta[c0]),
                                             quantize6(g.theta[c1 - 1]))) {
         const auto t = t_index.find(b.theta_q);
         if (t == t_index.end()) continue;  // another grid's θ
@@ -613,7 +642,7 @@ class StoredSearch {
         computed[k].reserve(nd * ny);
         for (std::size_t di = 0; di < nd; ++di) {
           for (std::size_t yi = 0; yi < ny; ++yi) {
-            computed[k].push_back(to_row(p, shapes_[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
+            computed[k].push_back(to_row(p, shapes_[di], keys_[di], g.theta[ti], g.y_o[yi], slab[di][yi]));
           }
         }
         if (options_.progress) options_.progress("search", ++done_, total_tasks_);
@@ -637,6 +666,7 @@ class StoredSearch {
   std::vector<std::int64_t> grid_y_q_;  // the grid's y_o, quantised, in order
   std::vector<std::int64_t> ids_;       // the parts' store ids
   std::vector<FingerShape> shapes_;  // per design, built once
+  std::vector<std::string> keys_;    // per design: its store key beyond d_f (design_key)
   std::atomic<std::size_t> done_{0};
   double store_s_ = 0.0;
   StoreWriter writer_;

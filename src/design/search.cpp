@@ -34,8 +34,9 @@ std::array<double, 3> tip_laterals(const GraspPose& pose, const FingerShape& sha
   const std::vector<Tip>& f1 = shape.finger_tips(1);
   const std::vector<Tip>& f2 = shape.finger_tips(2);
   if (f1.size() != 1 || f2.size() != 2) {
-    throw InputError("finger: the search takes SPEC §2's three contacts (one tip on finger 1, two on finger 2), found " +
-                     std::to_string(f1.size()) + " and " + std::to_string(f2.size()));
+    throw InputError("finger.tips_1: the search takes three contacts (one tip on finger 1, two on finger 2) so far, found " +
+                     std::to_string(f1.size()) + " and " + std::to_string(f2.size()) +
+                     "; finger 1 with two tips is evaluated by `fingerforge quality` (issue 17)");
   }
   return {pose.lateral(f1[0]), pose.lateral(f2[0]), pose.lateral(f2[1])};
 }
@@ -457,11 +458,11 @@ std::optional<double> solve_theta(const PreparedPart& part, const PoseChecks& pc
 
 // The checks and measures of every pose of one θ, on a mesh section or a point band.
 template <class Oriented>
-void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
-                       SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out, const Oriented& os) {
+void evaluate_oriented(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
+                       const PoseGrid& grid, std::size_t ti, SearchWorkspace& ws,
+                       std::vector<std::vector<PoseOutcome>>& out, const Oriented& os) {
   const double theta = grid.theta[ti];
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
-  const FingerSettings& finger = job.finger;
   const QualityWeights w = job.quality.weights.effective(job.method);
   const PoseChecks pc(job);
   // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
@@ -469,7 +470,7 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   std::vector<std::optional<SweepExtent>> plate(pc.physical ? grid.y_o.size() : 0);
   std::unordered_map<double, LineHits>& cache = ws.line_hits;  // this θ's: cleared, its buckets kept
   cache.clear();
-  cache.reserve(grid.y_o.size() * (1 + 2 * finger.d_f.size()));
+  cache.reserve(grid.y_o.size() * 3 * shapes.size());
   auto hits = [&](double l) -> const LineHits& {
     auto it = cache.find(l);
     if (it != cache.end()) return it->second;
@@ -483,9 +484,9 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
   for (auto& m : ws.solve_hits) m.clear();
   ws.solved_hits.clear();
   ws.solved_plates.clear();
-  out.resize(finger.d_f.size());
-  for (std::size_t di = 0; di < finger.d_f.size(); ++di) {
-    const FingerShape shape = finger_shape(finger, finger.d_f[di]);
+  out.resize(shapes.size());
+  for (std::size_t di = 0; di < shapes.size(); ++di) {
+    const FingerShape& shape = shapes[di];
     out[di].assign(grid.y_o.size(), PoseOutcome{});
     for (std::size_t yi = 0; yi < grid.y_o.size(); ++yi) {
       const double y = grid.y_o[yi];
@@ -528,13 +529,26 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const PoseGrid&
 
 }  // namespace
 
+void evaluate_theta(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
+                    const PoseGrid& grid, std::size_t ti, SearchWorkspace& ws,
+                    std::vector<std::vector<PoseOutcome>>& out) {
+  if (part.is_cloud()) {
+    evaluate_oriented(part, job, shapes, grid, ti, ws, out, OrientedBand(part.band, grid.theta[ti]));
+  } else {
+    evaluate_oriented(part, job, shapes, grid, ti, ws, out, OrientedSection(part.section, grid.theta[ti]));
+  }
+}
+
 void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t ti,
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out) {
-  if (part.is_cloud()) {
-    evaluate_oriented(part, job, grid, ti, ws, out, OrientedBand(part.band, grid.theta[ti]));
-  } else {
-    evaluate_oriented(part, job, grid, ti, ws, out, OrientedSection(part.section, grid.theta[ti]));
-  }
+  evaluate_theta(part, job, design_shapes(job.finger, design_space(job.finger)), grid, ti, ws, out);
+}
+
+std::vector<FingerShape> design_shapes(const FingerSettings& finger, const std::vector<Design>& designs) {
+  std::vector<FingerShape> shapes;
+  shapes.reserve(designs.size());
+  for (const Design& d : designs) shapes.push_back(finger_shape(finger, d));
+  return shapes;
 }
 
 bool ranks_above(const Measures& a, const GraspPose& pa, const Measures& b, const GraspPose& pb) {
@@ -596,7 +610,7 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
   r.summaries.assign(r.designs.size(), DesignSummary{});
   for (std::size_t di = 0; di < r.designs.size(); ++di) {
     DesignSummary& ds = r.summaries[di];
-    ds.d_f = r.designs[di];
+    ds.design = r.designs[di];
     ds.parts.resize(parts.size());
     std::vector<std::string> why;
     bool all = true;
@@ -648,8 +662,7 @@ void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, Searc
       if (r.summaries[di].parts[pi].best) jobs.emplace_back(di, pi);
     }
   }
-  std::vector<FingerShape> shapes;
-  for (const double d_f : r.designs) shapes.push_back(finger_shape(job.finger, d_f));
+  const std::vector<FingerShape> shapes = design_shapes(job.finger, r.designs);
   tbb::enumerable_thread_specific<grasp::QualityWorkspace> tws([lp] { return grasp::QualityWorkspace(lp); });
   std::vector<char> fresh(jobs.size(), 0);
   tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
@@ -692,8 +705,7 @@ void reported_q_r_variants(const std::vector<PreparedPart>& parts, const Job& jo
       if (s.worst) slots.push_back({di, pi, *s.worst, &s.worst_q_r});
     }
   }
-  std::vector<FingerShape> shapes;
-  for (const double d_f : r.designs) shapes.push_back(finger_shape(job.finger, d_f));
+  const std::vector<FingerShape> shapes = design_shapes(job.finger, r.designs);
   tbb::enumerable_thread_specific<SearchWorkspace> tws([lp] { return SearchWorkspace(lp); });
   tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t i) {
     const Slot& sl = slots[i];
@@ -704,8 +716,9 @@ void reported_q_r_variants(const std::vector<PreparedPart>& parts, const Job& jo
   });
 }
 
-// The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7).
-void choose_design(SearchResult& r) {
+// The chosen design: max FS rounded to 9 decimals; ties to the smaller d_f (SPEC §7), over the
+// design vector design_precedes().
+void choose_design(const Job& job, SearchResult& r) {
   r.chosen.reset();
   for (std::size_t di = 0; di < r.summaries.size(); ++di) {
     const DesignSummary& ds = r.summaries[di];
@@ -715,12 +728,16 @@ void choose_design(SearchResult& r) {
       continue;
     }
     const DesignSummary& c = r.summaries[*r.chosen];
-    if (round9(ds.score) > round9(c.score) || (round9(ds.score) == round9(c.score) && ds.d_f < c.d_f)) r.chosen = di;
+    if (round9(ds.score) > round9(c.score) || (round9(ds.score) == round9(c.score) && design_precedes(ds.design, c.design))) {
+      r.chosen = di;
+    }
   }
   r.why_none.clear();
   if (!r.chosen) {
     std::vector<std::string> why;
-    for (const DesignSummary& ds : r.summaries) why.push_back("d_f = " + fmt(ds.d_f) + " mm: " + ds.why_infeasible);
+    for (const DesignSummary& ds : r.summaries) {
+      why.push_back(design_label(ds.design, job.finger) + ": " + ds.why_infeasible);
+    }
     r.why_none = "no design is feasible for every part: " + join_parts(why);
   }
 }
@@ -805,7 +822,7 @@ void summarize(const std::vector<PreparedPart>& parts, const Job& job, SearchRes
   summarize_designs(parts, job, r);
   best_epsilons(parts, job, r, lp, cache);
   reported_q_r_variants(parts, job, r, lp);
-  choose_design(r);
+  choose_design(job, r);
   compare_chosen(parts, job, r, lp, cache);
 }
 
@@ -824,7 +841,8 @@ struct SearchLoop::Workspaces {
 SearchLoop::SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r)
     : parts_(parts), job_(job), r_(r), ws_(std::make_unique<Workspaces>(lp)) {
   r.grid = make_grid(job.grasp_space);
-  r.designs = job.finger.d_f;
+  r.designs = design_space(job.finger);
+  shapes_ = design_shapes(job.finger, r.designs);
   r.outcomes = OutcomeTable(parts.size(), r.designs.size(), r.grid.theta.size(), r.grid.y_o.size());
 }
 
@@ -836,7 +854,7 @@ void SearchLoop::run(const std::vector<SearchTask>& tasks, const Sink& sink) {
     SearchWorkspace& ws = ws_->tls.local();
     for (std::size_t k = br.begin(); k != br.end(); ++k) {
       const SearchTask t = tasks[k];
-      evaluate_theta(parts_[t.part], job_, r_.grid, t.theta, ws, ws.slab);
+      evaluate_theta(parts_[t.part], job_, shapes_, r_.grid, t.theta, ws, ws.slab);
       for (std::size_t di = 0; di < nd; ++di) r_.outcomes.set_row(t.part, di, t.theta, ws.slab[di].data());
       if (sink) sink(k, ws.slab);
     }

@@ -113,11 +113,11 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
         }
         v.score[di] = sum / static_cast<double>(np);
       }
-      // SPEC §7: max FS rounded to 9 decimals, ties to the smaller d_f.
+      // SPEC §7: max FS rounded to 9 decimals, ties to the smaller d_f (design_precedes).
       for (std::size_t di = 0; di < nd; ++di) {
         if (!v.score[di]) continue;
         if (!v.chosen || round9(*v.score[di]) > round9(*v.score[*v.chosen]) ||
-            (round9(*v.score[di]) == round9(*v.score[*v.chosen]) && r.designs[di] < r.designs[*v.chosen])) {
+            (round9(*v.score[di]) == round9(*v.score[*v.chosen]) && design_precedes(r.designs[di], r.designs[*v.chosen]))) {
           v.chosen = di;
         }
       }
@@ -159,7 +159,7 @@ nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& 
     }
     json e{{"weight", weight_key(v.weight)}, {"delta", v.delta}, {"weights", weights(v.weights)}, {"fs", scores},
            {"parts", parts}};
-    e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen]}, {"fs", *v.score[*v.chosen]}} : json(nullptr);
+    e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen].d_f}, {"fs", *v.score[*v.chosen]}} : json(nullptr);
     variants.push_back(std::move(e));
   }
   json skipped = json::array();

@@ -52,7 +52,7 @@ std::vector<std::size_t> verify_candidates(const SearchResult& r, const VerifySe
     const DesignSummary& x = r.summaries[a];
     const DesignSummary& y = r.summaries[b];
     if (round9(x.score) != round9(y.score)) return round9(x.score) > round9(y.score);
-    return x.d_f < y.d_f;
+    return design_precedes(x.design, y.design);
   });
   if (c.size() > static_cast<std::size_t>(s.max_designs)) c.resize(static_cast<std::size_t>(s.max_designs));
   return c;
@@ -86,7 +86,8 @@ Verification plan_verification(const SearchResult& r, const std::vector<std::str
   for (const std::size_t di : verify_candidates(r, s)) {
     VerifiedDesign d;
     d.design = di;
-    d.d_f = r.designs[di];
+    d.params = r.designs[di];
+    d.d_f = d.params.d_f;
     d.fs = r.summaries[di].score;
     for (std::size_t pi = 0; pi < part_names.size(); ++pi) {
       VerifiedPart p;
@@ -126,7 +127,7 @@ void choose_verified(Verification& v) {
     }
     if (!best || d.parts_held > best->parts_held ||
         (d.parts_held == best->parts_held &&
-         (round9(d.fs) > round9(best->fs) || (round9(d.fs) == round9(best->fs) && d.d_f < best->d_f)))) {
+         (round9(d.fs) > round9(best->fs) || (round9(d.fs) == round9(best->fs) && design_precedes(d.params, best->params))))) {
       best = &d;
     }
   }

@@ -153,7 +153,7 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
   for (const PreparedPart& p : run.parts) part_keys.push_back(part_key(p));
   for (std::size_t d = 0; d < v.designs.size(); ++d) {
     VerifiedDesign& vd = v.designs[d];
-    const FingerShape shape = finger_shape(job.finger, vd.d_f);
+    const FingerShape shape = finger_shape(job.finger, vd.params);
     for (std::size_t pi = 0; pi < run.parts.size(); ++pi) {
       const PreparedPart& pp = run.parts[pi];
       VerifiedPart& part = vd.parts[pi];

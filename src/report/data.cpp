@@ -112,7 +112,7 @@ void read_settings(const json& settings, ReportData& d) {
   if (settings.value("method", std::string("paper")) == "physical") d.checks = method_checks(Method::physical);
   FingerSettings finger;
   fields_from_json(settings.at("finger"), finger, "settings.finger");
-  d.finger.tip_depth = finger.tip_depth;
+  d.finger.tip_depth = finger.tip_depth.values.empty() ? 3.0 : finger.tip_depth.front();
   d.finger.tip_radius = finger.shape.tip_radius;
   d.finger.base_length = finger.shape.base_length;
   d.finger.base_width = finger.shape.base_width;

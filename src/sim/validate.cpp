@@ -25,6 +25,7 @@
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/core/version.hpp"
 #include "fingerforge/design/job.hpp"
+#include "fingerforge/design/run.hpp"
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/grasp/epsilon.hpp"
 #include "fingerforge/grasp/quality.hpp"
@@ -366,6 +367,21 @@ namespace {
 
 // What validate_run reads of the run once: result.json, the run's store and settings, and
 // the chosen design.
+// A design's parameters as result.json writes them ("design": d_f, offset, tips_1, d_1, tip_depth).
+Design design_of_json(const json& j, const std::string& where) {
+  Design d;
+  d.d_f = number(j, "d_f", where);
+  d.offset = number(j, "offset", where);
+  d.tip_depth = number(j, "tip_depth", where);
+  const json& t = field(j, "tips_1", where);
+  if (!t.is_number_integer() || (t.get<int>() != 1 && t.get<int>() != 2)) {
+    throw InputError(where + ": \"tips_1\": expected 1 or 2, found " + t.dump());
+  }
+  d.tips_1 = t.get<int>();
+  if (d.tips_1 == 2) d.d_1 = number(j, "d_1", where);
+  return d;
+}
+
 struct RunInputs {
   json result;
   std::string where;  // result.json's path, for messages
@@ -375,6 +391,8 @@ struct RunInputs {
   std::uint64_t seed = 0;
   double sigma_theta = 0, sigma_y = 0;
   FingerShape fingers;
+  Design chosen;            // the chosen design's parameters (issue 17 §1)
+  std::string design_key;   // … and its store key beyond d_f
   GripperSettings gripper;  // the job's (its force is the trials' unless overridden)
   HoldSettings hold;        // the job's (its load is the load phase's unless overridden)
   double d_f_max = 0;
@@ -449,7 +467,12 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   in.sigma_y = quality.robustness.sigma_y;
   out.samples = vs.samples.value_or(quality.robustness.samples);
   const FingerSettings& finger = in.job.finger;
-  in.fingers = finger_shape(finger, d_f);
+  // A run that searched beyond d_f names the chosen design's parameters (issue 17 §1); one that
+  // did not has the job's one value of each.
+  in.chosen = design_of(finger, d_f);
+  if (const auto it = chosen.find("design"); it != chosen.end()) in.chosen = design_of_json(*it, where + ": chosen.design");
+  in.design_key = design_key(in.chosen, finger);
+  in.fingers = finger_shape(finger, in.chosen);
   in.d_f_max = finger.effective_d_f_max();
   in.baseline = in.job.baseline;
   // A run from before SPEC §11.1 has no gripper section: its default is the gripper's; one from
@@ -461,8 +484,12 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   const json& designs = field(result, "designs", where);
   in.design = designs.size();
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    const double design_d_f = number(designs[i], "d_f", where + ": designs[" + std::to_string(i) + "]");
-    if (quantize6(design_d_f) == quantize6(d_f)) in.design = i;
+    const std::string w = where + ": designs[" + std::to_string(i) + "]";
+    const double design_d_f = number(designs[i], "d_f", w);
+    const auto it = designs[i].find("design");
+    if (it == designs[i].end() ? quantize6(design_d_f) == quantize6(d_f) : design_of_json(*it, w + ".design") == in.chosen) {
+      in.design = i;
+    }
   }
   if (in.design == designs.size()) {
     throw InputError(where + ": the chosen d_f = " + fmt("%g", d_f) + " mm is not among the designs");
@@ -526,7 +553,8 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   const std::int64_t dq = quantize6(d_f);
   // Keyed by the θ the pose was evaluated at (a solved θ under grasp_space.theta_solve), as
   // result.json names it.
-  for (store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
+  for (store::PoseRow& r : in.store->rows(in.part_ids[j], in.design_key, dq, std::numeric_limits<std::int64_t>::min(),
+                                          std::numeric_limits<std::int64_t>::max())) {
     rows.emplace(std::make_pair(r.solved_theta ? quantize6(*r.solved_theta) : r.theta_q, r.y_q), r);
   }
   grasp::QualityModelSettings qs;
@@ -889,7 +917,9 @@ std::vector<std::vector<GraspPose>> draw_sample(const RunInputs& in, const Valid
   const std::int64_t dq = quantize6(out.d_f);
   for (std::size_t j = 0; j < in.part_ids.size(); ++j) {
     std::vector<Candidate> part_pool;
-    for (const store::PoseRow& r : in.store->rows(in.part_ids[j], dq)) {
+    for (const store::PoseRow& r : in.store->rows(in.part_ids[j], in.design_key, dq,
+                                                  std::numeric_limits<std::int64_t>::min(),
+                                                  std::numeric_limits<std::int64_t>::max())) {
       if (r.feasible()) part_pool.push_back({j, r.theta_q, r.y_q, r.theta_at(static_cast<double>(r.theta_q) * 1e-6)});
     }
     std::sort(part_pool.begin(), part_pool.end(),

@@ -32,7 +32,12 @@ struct Perturb {
       else if constexpr (IsOpt<T>::value) v = 1.25;
       else if constexpr (std::is_same_v<T, std::string>) v = info.choices.empty() ? v + "x" : info.choices.back();
       else if constexpr (std::is_same_v<T, std::vector<double>>) v = {7, 11};
-      else if constexpr (std::is_same_v<T, std::uint64_t>) v = 7;
+      else if constexpr (std::is_same_v<T, ParamSpace>) {
+        // finger.tips_1's one other value is 2, which finger.d_1 (empty: as d_f) then measures.
+        if (v.values.empty()) v = {7.0};
+        else if (std::string(info.item) == "count") v = {2.0};
+        else v = {v.front() + 0.5};
+      } else if constexpr (std::is_same_v<T, std::uint64_t>) v = 7;
       else if constexpr (std::is_same_v<T, int>) v += 1;
       else v += 0.5;
     };
@@ -134,6 +139,10 @@ void yaml_of(const S& s, int indent, std::string& out) {
       std::string list;
       for (double x : v) list += (list.empty() ? "" : ", ") + number_text(x);
       out += p + key + ": [" + list + "]\n";
+    } else if constexpr (std::is_same_v<T, ParamSpace>) {
+      std::string list;
+      for (double x : v.values) list += (list.empty() ? "" : ", ") + number_text(x);
+      out += p + key + ": " + (v.values.empty() ? "null" : v.single() ? list : "[" + list + "]") + "\n";
     } else if constexpr (std::is_floating_point_v<T>) {
       out += p + key + ": " + number_text(v) + "\n";
     } else {
@@ -228,7 +237,7 @@ TEST(JobFields, TheSettingsJsonOfTheDefaultsReadsBackAsTheDefaults) {
     (void)from_settings_json(old);
     ADD_FAILURE() << "a text tip_depth was read";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "settings.finger.tip_depth: expected a number, found \"deep\"");
+    EXPECT_STREQ(e.what(), "settings.finger.tip_depth: expected a number, a list of numbers or null, found \"deep\"");
   }
 }
 
@@ -267,7 +276,7 @@ TEST(JobFields, ContactCheckIsTrueFalseOrNull) {
 
 TEST(JobFields, UnknownKeysListTheFieldsInFileOrder) {
   EXPECT_EQ(test::job_error("finger: {zzzzzzzzzzzz: 1}\nparts: []\n"),
-            "job.yaml:1: finger.zzzzzzzzzzzz: unknown key 'zzzzzzzzzzzz'; valid keys here: d_f d_f_max tip_depth "
+            "job.yaml:1: finger.zzzzzzzzzzzz: unknown key 'zzzzzzzzzzzz'; valid keys here: d_f d_f_max tip_depth offset tips_1 d_1 "
             "contact_tolerance point_cloud_radius tip_radius tip_height base_length base_width base_height mount flat");
   EXPECT_EQ(test::job_error("gripper: {opening: {mid: 1}}\nparts: []\n"),
             "job.yaml:1: gripper.opening.mid: unknown key 'mid'; did you mean 'min'?");

@@ -227,7 +227,7 @@ Margins margins_of(const PreparedPart& p, const Job& job, const std::vector<doub
   if (o.check == Check::no_contact) return m;
   m.tolerance = std::abs(std::abs(o.s[1] - o.s[2]) - (job.finger.contact_tolerance + kSlack));
   if (o.check == Check::contact_feasibility) return m;
-  m.base = std::abs(o.h - (job.finger.tip_depth + kSlack));
+  m.base = std::abs(o.h - (job.finger.tip_depth.front() + kSlack));
   if (o.check == Check::base_collision) return m;
   grasp::QualityRequest req;
   req.contacts = pose_contacts(p, GraspPose{theta, y}, with_three_contacts(FingerShape{}, d_f), o);
@@ -418,7 +418,7 @@ SlowPose slow_pose(const PreparedPart& p, const Job& job, double theta, double y
   }
   const std::optional<double> sup = slow_strip_sup(p.part.mesh_O, p.z_c, theta, y - d_f / 2, y + d_f / 2);
   out.h = sup ? *sup - std::max(h[1].s, h[2].s) : 0.0;
-  if (out.h > job.finger.tip_depth + kSlack) {
+  if (out.h > job.finger.tip_depth.front() + kSlack) {
     out.check = Check::base_collision;
     return out;
   }
@@ -654,7 +654,7 @@ Job scaled_job(Job job, double s) {
   job.grasp_space.depth *= s;
   job.grasp_space.y_o = {job.grasp_space.y_o.from * s, job.grasp_space.y_o.to * s, job.grasp_space.y_o.step * s};
   for (double& d : job.finger.d_f) d *= s;
-  job.finger.tip_depth *= s;
+  for (double& h : job.finger.tip_depth.values) h *= s;
   job.finger.contact_tolerance *= s;
   job.quality.robustness.sigma_y *= s;
   return job;
@@ -680,7 +680,7 @@ void expect_box_closed_form(const PreparedPart& p, const Job& job, const SearchR
   const PoseGrid& g = r.grid;
   const std::size_t ny = g.y_o.size();
   for (std::size_t di = 0; di < r.designs.size(); ++di) {
-    const double d_f = r.designs[di];
+    const double d_f = r.designs[di].d_f;
     std::size_t want_feasible = 0, corner_hits = 0, corner_misses = 0;
     for (std::size_t yi = 0; yi < ny; ++yi) {
       const double y = g.y_o[yi];

@@ -61,7 +61,7 @@ Check slow_checks(const PreparedPart& p, const Job& job, double theta, double y,
     const LineHits h = line(l);
     if (h.last.hit) sup = std::max(sup, h.last.s);
   }
-  if (sup - std::max(b.last.s, c.last.s) > job.finger.tip_depth + 1e-9) return Check::base_collision;
+  if (sup - std::max(b.last.s, c.last.s) > job.finger.tip_depth.front() + 1e-9) return Check::base_collision;
   return Check::feasible;
 }
 
@@ -71,7 +71,7 @@ TEST(Search, RectangleTipsTouchTogetherOnlyOnSquareFlatsOrLowCorners) {
   const SearchResult r = run_search({rect}, job);
   const PoseGrid& g = r.grid;
   for (std::size_t di = 0; di < r.designs.size(); ++di) {
-    const double d_f = r.designs[di];
+    const double d_f = r.designs[di].d_f;
     std::size_t at_zero = 0;
     for (std::size_t k = 0; k < g.size(); ++k) {
       const PoseOutcome& o = r.outcomes.at(0, di, k);

@@ -168,7 +168,7 @@ Choice choose(const std::string& parts_yaml, const std::filesystem::path& base, 
   const SearchResult r = run_search(parts, job);
   Choice c;
   if (r.chosen) {
-    c.d_f = r.designs[*r.chosen];
+    c.d_f = r.designs[*r.chosen].d_f;
     c.fs = r.summaries[*r.chosen].score;
   }
   return c;

@@ -19,9 +19,9 @@ SearchResult result_of(const std::vector<double>& scores, const std::vector<doub
   r.grid.y_o = {-3, -1, 1, 3};
   r.outcomes = OutcomeTable(1, scores.size(), 1, 4);
   for (std::size_t di = 0; di < scores.size(); ++di) {
-    r.designs.push_back(10.0 + 2.0 * static_cast<double>(di));
+    r.designs.push_back(Design{.d_f = 10.0 + 2.0 * static_cast<double>(di)});
     DesignSummary ds;
-    ds.d_f = r.designs.back();
+    ds.design = r.designs.back();
     ds.feasible_for_set = scores[di] >= 0;
     ds.score = ds.feasible_for_set ? scores[di] : 0.0;
     r.summaries.push_back(ds);

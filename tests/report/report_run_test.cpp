@@ -57,7 +57,7 @@ TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
   // Not a headline figure: SVG only (the page embeds it at 1 pixel per point); no PDF unless asked.
   EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "grasp_puck_df45.png"));
   EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "figures.pdf"));
-  const std::string chosen_map = "map_puck_df" + report::d_f_stem(run.result.summaries[*run.result.chosen].d_f);
+  const std::string chosen_map = "map_puck_df" + report::d_f_stem(run.result.summaries[*run.result.chosen].design.d_f);
   EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / (chosen_map + ".png"))) << chosen_map;
   o.pdf = true;
   const report::ReportFiles with_pdf = report::write_report(run.db_path, o);

@@ -22,7 +22,7 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
   SearchResult r;
   r.grid.theta = {0.0, 0.1, 0.2, 0.3};
   r.grid.y_o = {-2, -1, 0, 1, 2};
-  for (std::size_t i = 0; i < nd; ++i) r.designs.push_back(5.0 + 2.0 * static_cast<double>(i));
+  for (std::size_t i = 0; i < nd; ++i) r.designs.push_back(Design{.d_f = 5.0 + 2.0 * static_cast<double>(i)});
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<std::vector<std::vector<PoseOutcome>>> dense(
       np, std::vector<std::vector<PoseOutcome>>(nd, std::vector<PoseOutcome>(r.grid.size())));
@@ -54,7 +54,7 @@ SearchResult random_result(std::mt19937_64& rng, std::size_t np, std::size_t nd,
   r.summaries.resize(nd);
   for (std::size_t di = 0; di < nd; ++di) {
     DesignSummary& ds = r.summaries[di];
-    ds.d_f = r.designs[di];
+    ds.design = r.designs[di];
     ds.parts.resize(np);
     bool all = true;
     double sum = 0;

@@ -78,7 +78,7 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
   const ValidationResult r = validate_run(dir_->path(), o);
   std::printf("%s", validation_summary_text(r).c_str());
   EXPECT_EQ(r.run_id, run_->run_id);
-  EXPECT_EQ(r.d_f, run_->result.designs[*run_->result.chosen]);
+  EXPECT_EQ(r.d_f, run_->result.designs[*run_->result.chosen].d_f);
   ASSERT_EQ(r.parts.size(), run_->parts.size());
   for (std::size_t j = 0; j < r.parts.size(); ++j) {
     const PartValidation& p = r.parts[j];

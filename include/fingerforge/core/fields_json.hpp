@@ -11,6 +11,7 @@
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/fields.hpp"
+#include "fingerforge/core/settings.hpp"
 
 namespace fingerforge {
 
@@ -33,6 +34,12 @@ template <Described S>
     nlohmann::json x;
     if constexpr (Described<T>) x = fields_to_json(v);
     else if constexpr (detail::IsOptional<T>::value) x = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    else if constexpr (std::is_same_v<T, ParamSpace>) {
+      // One value as a number (a d_f-only job's settings as they always were), more as a list.
+      if (v.values.empty()) x = nullptr;
+      else if (v.single()) x = v.front();
+      else x = v.values;
+    }
     else x = v;
     const auto [group, key] = detail::split_field_name(name);
     if (group.empty()) j[key] = std::move(x);
@@ -90,6 +97,18 @@ void fields_from_json(const nlohmann::json& j, S& s, const std::string& where) {
     } else if constexpr (std::is_same_v<T, std::string>) {
       if (!x.is_string()) bad("a text value");
       v = x.get<std::string>();
+    } else if constexpr (std::is_same_v<T, ParamSpace>) {
+      v.values.clear();
+      if (x.is_null()) return;
+      if (x.is_number()) {
+        v.values = {x.get<double>()};
+        return;
+      }
+      if (!x.is_array()) bad("a number, a list of numbers or null");
+      for (const json& e : x) {
+        if (!e.is_number()) bad("a number, a list of numbers or null");
+        v.values.push_back(e.get<double>());
+      }
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
       if (!x.is_array()) bad("a list of numbers");
       v.clear();

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -41,6 +42,37 @@ using TipRows = std::array<std::vector<Tip>, kFingerCount>;  // [finger 1, finge
 // SPEC §2's three contacts: finger 1 {0}, finger 2 {+d_f/2 (CP2), −d_f/2 (CP3)}, all h_t deep.
 [[nodiscard]] TipRows three_contact_tips(double d_f, double h_t);
 
+// One fingertip design (issue 17 §1, docs/design.md "The design space"): a point of the job's
+// design space. The defaults besides d_f are the paper's finger (SPEC §2).
+struct Design {
+  double d_f = 33.0;       // mm, finger 2's tip spacing
+  double offset = 0.0;     // mm, finger 1's tip row along y_g from finger 2's centre
+  int tips_1 = 1;          // finger 1's tips: 1 (three contacts) or 2 (four)
+  double d_1 = 0.0;        // mm, finger 1's tip spacing (tips_1 = 2; 0 otherwise)
+  double tip_depth = 3.0;  // h_t, mm
+  bool operator==(const Design&) const = default;
+  [[nodiscard]] int contacts() const { return tips_1 + 2; }
+  // The paper's finger: one tip on finger 1, on finger 2's centre.
+  [[nodiscard]] bool paper_layout() const { return tips_1 == 1 && offset == 0.0; }
+};
+// The tips of a design: finger 1 {offset} or {offset + d_1/2, offset − d_1/2}, finger 2
+// {+d_f/2 (CP2), −d_f/2 (CP3)}, all h_t deep. The paper's design gives three_contact_tips.
+[[nodiscard]] TipRows design_tips(const Design& d);
+// The job's design space in its fixed order: tips_1, then d_1 (finger 1 with two tips only;
+// each d_f's own when finger.d_1 is null), offset, tip_depth, and d_f innermost in the job's
+// order, so that a d_f-only job's designs are its d_f list.
+[[nodiscard]] std::vector<Design> design_space(const FingerSettings& finger);
+// The number of designs design_space() gives, without building them (in floating point: a
+// product of large ranges may not fit 64 bits).
+[[nodiscard]] double design_space_size(const FingerSettings& finger);
+// SPEC §7's tie rule among designs of equal FS, extended to the design vector: fewer tips on
+// finger 1, then the smaller d_f, the smaller |offset|, the smaller offset, the shallower tips,
+// the narrower d_1. True when a is preferred to b.
+[[nodiscard]] bool design_precedes(const Design& a, const Design& b);
+// "d_f = 21 mm" — and ", offset = 2 mm", ", 2 tips at d_1 = 10 mm", ", h_t = 3 mm" for each
+// parameter the job's space varies or sets away from the paper's (finger.beyond_d_f()).
+[[nodiscard]] std::string design_label(const Design& d, const FingerSettings& finger);
+
 struct FingerShape {
   double d_f = 33.0;          // mm, the design parameter the tips were laid out from (SPEC §2)
   double tip_depth = 3.0;     // h_t, mm: the base face stands this far behind the foremost apex
@@ -69,8 +101,12 @@ struct FingerShape {
 // `shape` with SPEC §2's three contacts for d_f (and its own h_t).
 [[nodiscard]] FingerShape with_three_contacts(FingerShape shape, double d_f);
 
-// The job's finger (finger.tip_depth, finger.shape.*) for one design d_f. InputError
-// "finger.mount: …" for an unknown mount; buildability is the cad module's check.
+// The job's finger (finger.shape.*) for one design. InputError "finger.mount: …" for an
+// unknown mount; buildability is the cad module's check.
+[[nodiscard]] FingerShape finger_shape(const FingerSettings& finger, const Design& d);
+// The same for d_f with the job's first value of every other parameter (a d_f-only job's design).
 [[nodiscard]] FingerShape finger_shape(const FingerSettings& finger, double d_f);
+// That design: d_f with the job's first value of every other parameter.
+[[nodiscard]] Design design_of(const FingerSettings& finger, double d_f);
 
 }  // namespace fingerforge

@@ -4,6 +4,7 @@
 // and a validate() that names the field (CONVENTIONS habit 6). A user's value is never
 // clamped or rescaled silently.
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -42,6 +43,19 @@ struct RangeSpec {
   }
   void validate(const std::string& field) const;
   [[nodiscard]] std::vector<double> values() const;
+};
+
+// A design parameter's values (issue 17 §1, docs/design.md "The design space"): one value, a
+// list, or a range {from, to, step} in the job file; one number or a list in the settings JSON.
+// Empty only where the field says what empty means (finger.d_1: null, the pair as wide as d_f).
+struct ParamSpace {
+  std::vector<double> values;
+  ParamSpace() = default;
+  ParamSpace(double v) : values{v} {}  // NOLINT(google-explicit-constructor): a fixed value
+  ParamSpace(std::initializer_list<double> v) : values(v) {}
+  [[nodiscard]] bool single() const { return values.size() == 1; }
+  [[nodiscard]] double front() const { return values.front(); }
+  bool operator==(const ParamSpace&) const = default;
 };
 
 struct GraspSpaceSettings {
@@ -115,7 +129,12 @@ struct FingerShapeSettings {
 struct FingerSettings {
   std::vector<double> d_f = default_d_f();  // mm, the design space
   std::optional<double> d_f_max;           // mm; default: the largest d_f (SPEC §6)
-  double tip_depth = 3.0;                  // h_t, mm (§5.2)
+  ParamSpace tip_depth{3.0};               // h_t, mm (§5.2); more than one value: a design parameter
+  // Issue 17 §1's further design parameters (docs/design.md "The design space"); the defaults
+  // are the paper's finger, so a job without them searches d_f alone, as before.
+  ParamSpace offset{0.0};                  // mm, finger 1's tip row along y_g from finger 2's centre
+  ParamSpace tips_1{1.0};                  // finger 1's tips: 1 (SPEC §2) or 2 (four contacts)
+  ParamSpace d_1;                          // mm, finger 1's tip spacing when it has 2; empty: d_f
   double contact_tolerance = 0.1;          // τ, mm (§5.1)
   double point_cloud_radius = 0.5;         // r_pc, mm (SPEC §3)
   FingerShapeSettings shape;               // the printable finger (issue 6)
@@ -124,13 +143,22 @@ struct FingerSettings {
     using S = FingerSettings;
     v("d_f", &S::d_f, {.unit = "mm", .doc = "mm, tip spacing of finger 2; a range or a list", .item = "spacing"});
     v("d_f_max", &S::d_f_max, {.unit = "mm", .doc = "mm, the standard grasp's spacing; null: the largest d_f"});
-    v("tip_depth", &S::tip_depth, {.unit = "mm", .doc = "h_t, mm"});
+    v("tip_depth", &S::tip_depth, {.unit = "mm", .doc = "h_t, mm; a value, a range or a list", .item = "depth"});
+    v("offset", &S::offset,
+      {.unit = "mm", .doc = "mm, finger 1's tips along the tip row from finger 2's centre; a value, a range or a list",
+       .item = "offset"});
+    v("tips_1", &S::tips_1, {.doc = "finger 1's tips: 1 (three contacts) or 2 (four); a value or a list", .item = "count"});
+    v("d_1", &S::d_1,
+      {.unit = "mm", .doc = "mm, finger 1's tip spacing when it has two tips; null: as d_f", .item = "spacing"});
     v("contact_tolerance", &S::contact_tolerance, {.unit = "mm", .doc = "tau, mm"});
     v("point_cloud_radius", &S::point_cloud_radius, {.unit = "mm", .doc = "r_pc, mm (point-cloud parts)"});
     v("shape", &S::shape, {.doc = "the printable finger (docs/fingers.md)", .inline_in_file = true});
   }
   [[nodiscard]] static std::vector<double> default_d_f();  // 5, 7, …, 33
   [[nodiscard]] double effective_d_f_max() const;
+  // True when the job searches more than SPEC §2's d_f: a parameter other than d_f has more than
+  // one value or is not the paper's (offset 0, one tip on finger 1).
+  [[nodiscard]] bool beyond_d_f() const;
   void validate(const std::string& field) const;
 };
 

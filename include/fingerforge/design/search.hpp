@@ -121,6 +121,13 @@ struct SearchWorkspace {
 // (θ, lateral offset) and are shared across poses and designs.
 void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t theta_index,
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
+// The same for the finger shapes of the designs, built once (design_shapes): out[design] in
+// their order.
+void evaluate_theta(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
+                    const PoseGrid& grid, std::size_t theta_index, SearchWorkspace& ws,
+                    std::vector<std::vector<PoseOutcome>>& out);
+// The job's finger for each design, in order.
+[[nodiscard]] std::vector<FingerShape> design_shapes(const FingerSettings& finger, const std::vector<Design>& designs);
 
 // F_req of a pose that passed checks 1–5 (SPEC §11.3): the least grip force per finger that
 // holds the part against its weight and the job's test load at the load point, with the
@@ -164,7 +171,7 @@ struct PartDesignSummary {
 };
 
 struct DesignSummary {
-  double d_f = 0.0;
+  Design design;                      // the design's parameters (issue 17 §1)
   bool feasible_for_set = false;
   double score = 0.0;                 // FS, the fingertip score: mean best Q_net (only when feasible for the set)
   std::vector<PartDesignSummary> parts;
@@ -252,7 +259,7 @@ class OutcomeTable {
 
 struct SearchResult {
   PoseGrid grid;
-  std::vector<double> designs;                              // d_f, in job order
+  std::vector<Design> designs;                              // design_space(job.finger): d_f innermost, in job order
   OutcomeTable outcomes;
   std::vector<DesignSummary> summaries;                     // per design
   std::optional<std::size_t> chosen;                        // design index
@@ -290,6 +297,7 @@ class SearchLoop {
   const std::vector<PreparedPart>& parts_;
   const Job& job_;
   SearchResult& r_;
+  std::vector<FingerShape> shapes_;  // r_.designs'
   std::unique_ptr<Workspaces> ws_;
 };
 
