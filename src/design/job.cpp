@@ -418,6 +418,12 @@ void Job::validate() const {
     throw InputError("quality.weights.hold: Q_hold is method physical's measure (SPEC §11.3); under method: paper "
                      "(SPEC §§1-9 exactly) it must be 0, found " + g(*quality.weights.hold));
   }
+  if (method == Method::paper &&
+      std::find(finger.tips_1.values.begin(), finger.tips_1.values.end(), 2.0) != finger.tips_1.values.end()) {
+    throw InputError("finger.tips_1: two tips on finger 1 (four contacts) need method: physical; method: paper is "
+                     "SPEC §§1-9 exactly, whose grasp has three contacts and whose finger-base check (§5.2) one tip on "
+                     "finger 1");
+  }
   if (parts.empty()) throw InputError("parts: a job needs at least one part");
   std::set<std::string> names;
   for (std::size_t i = 0; i < parts.size(); ++i) {

@@ -63,7 +63,7 @@ json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_
   for (const Contact& x : c) contacts.push_back({{"p", vec_json(x.p_O)}, {"n", vec_json(x.n_O)}});
   json j{{"theta", t},          {"y_o", y},           {"q_fc", o.m.q_fc}, {"q_com", o.m.q_com},
          {"q_r", o.m.q_r},      {"q_v", o.m.q_v},     {"q_net", o.m.q_net}, {"v", o.m.v},
-         {"s", {o.s[0], o.s[1], o.s[2]}}, {"h", o.h}, {"contacts", contacts}};
+         {"s", std::vector<double>(o.s.begin(), o.s.begin() + o.n_contacts)}, {"h", o.h}, {"contacts", contacts}};
   j["epsilon"] = eps ? json(*eps) : json(nullptr);
   // grasp_space.theta_solve moved it: "theta" is the solved θ, this the grid's (issue 17 §2).
   if (o.solved_theta) j["theta_grid"] = r.grid.theta_of(k);
@@ -257,8 +257,11 @@ void write_tables(const DesignRun& run, const fs::path& dir) {
   // Table 12: the chosen design's grasps, with their contacts.
   {
     std::ostringstream f;
+    // The chosen design's contacts in tip order: p1 (finger 1), p2, p3 (finger 2); a 2 + 2 finger's
+    // p1, p2 (finger 1) and p3, p4 (finger 2).
     f << "part,theta,y_o,q_fc,q_com,q_r,q_v,q_net,epsilon,m_g" << (physical ? ",f_req,q_hold" : "")
-      << ",p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z\n";
+      << ",p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z"
+      << (r.chosen && r.designs[*r.chosen].tips_1 == 2 ? ",p4_x,p4_y,p4_z" : "") << "\n";
     if (r.chosen) {
       const std::size_t di = *r.chosen;
       for (std::size_t pi = 0; pi < np; ++pi) {

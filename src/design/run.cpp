@@ -261,7 +261,7 @@ store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, const 
   r.y_q = quantize6(y);
   if (o.check != Check::no_contact) {
     const auto c = pose_contacts(part, GraspPose{o.theta_at(theta), y}, shape, o);
-    for (int i = 0; i < 3; ++i) r.contacts[i] = c[i];
+    for (std::size_t i = 0; i < c.size(); ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
   }
   return r;

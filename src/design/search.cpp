@@ -28,17 +28,29 @@ namespace {
 constexpr double kLengthSlack = 1e-9;  // mm, in the accepting direction (SPEC §4)
 
 
-// The lateral offsets of a pose's three tip lines (SPEC §3): finger 1's tip, then finger 2's
-// two (CP1, CP2, CP3). The grasp model takes three contacts; another tip list is an InputError.
-std::array<double, 3> tip_laterals(const GraspPose& pose, const FingerShape& shape) {
+// How many contacts a shape's tips make: one or two tips on finger 1 and two on finger 2 (SPEC
+// §2's three contacts, or a 2 + 2 finger's four, issue 17 §1); another tip list is an InputError.
+int contact_count(const FingerShape& shape) {
+  const std::size_t n1 = shape.finger_tips(1).size(), n2 = shape.finger_tips(2).size();
+  if ((n1 != 1 && n1 != 2) || n2 != 2) {
+    throw InputError("finger: the search takes one or two tips on finger 1 and two on finger 2, found " +
+                     std::to_string(n1) + " and " + std::to_string(n2));
+  }
+  return static_cast<int>(n1 + n2);
+}
+
+// The lateral offsets of a pose's N tip lines (SPEC §3): finger 1's tips, then finger 2's two
+// (CP1, CP2, CP3; with two tips on finger 1 CP1a, CP1b, CP2, CP3).
+template <int N>
+std::array<double, N> tip_laterals(const GraspPose& pose, const FingerShape& shape) {
   const std::vector<Tip>& f1 = shape.finger_tips(1);
   const std::vector<Tip>& f2 = shape.finger_tips(2);
-  if (f1.size() != 1 || f2.size() != 2) {
-    throw InputError("finger.tips_1: the search takes three contacts (one tip on finger 1, two on finger 2) so far, found " +
-                     std::to_string(f1.size()) + " and " + std::to_string(f2.size()) +
-                     "; finger 1 with two tips is evaluated by `fingerforge quality` (issue 17)");
-  }
-  return {pose.lateral(f1[0]), pose.lateral(f2[0]), pose.lateral(f2[1])};
+  FF_ASSERT(f1.size() == N - 2 && f2.size() == 2, "the shape has N contacts (contact_count)");
+  std::array<double, N> l{};
+  for (int i = 0; i < N - 2; ++i) l[static_cast<std::size_t>(i)] = pose.lateral(f1[static_cast<std::size_t>(i)]);
+  l[N - 2] = pose.lateral(f2[0]);
+  l[N - 1] = pose.lateral(f2[1]);
+  return l;
 }
 
 std::string fmt(double v, int precision = 4) {
@@ -167,14 +179,17 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
   return p;
 }
 
-grasp::ContactSet pose_contacts(const PreparedPart& part, const GraspPose& pose, const FingerShape& shape,
-                                const PoseOutcome& o) {
-  const std::array<double, 3> lateral = tip_laterals(pose, shape);
-  grasp::ContactSet c;
-  for (int i = 0; i < 3; ++i) {
-    c[i].p_O = pose.point_at(lateral[i], part.z_c, o.s[i]);
-    c[i].n_O = -part.n_out(o.face[i]);
-  }
+std::vector<Contact> pose_contacts(const PreparedPart& part, const GraspPose& pose, const FingerShape& shape,
+                                   const PoseOutcome& o) {
+  std::vector<Contact> c(static_cast<std::size_t>(contact_count(shape)));
+  auto fill = [&](const auto& lateral) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i].p_O = pose.point_at(lateral[i], part.z_c, o.s[i]);
+      c[i].n_O = -part.n_out(o.face[i]);
+    }
+  };
+  if (c.size() == 4) fill(tip_laterals<4>(pose, shape));
+  else fill(tip_laterals<3>(pose, shape));
   return c;
 }
 
@@ -185,38 +200,56 @@ Vec3 PreparedPart::n_out(std::uint32_t id) const {
 
 namespace {
 
-// The contact set of three line hits.
-grasp::ContactSet contacts_of(const PreparedPart& part, const Vec3& x_g, const Vec3& y_g, const double lateral[3],
-                              const LineHit* h[3]) {
-  grasp::ContactSet c;
-  for (int i = 0; i < 3; ++i) {
-    c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + h[i]->s * x_g;
-    c[i].n_O = -h[i]->n_out_O;
+// The contact set of N line hits.
+template <int N>
+grasp::ContactSetOf<N> contacts_of(const PreparedPart& part, const Vec3& x_g, const Vec3& y_g,
+                                   const std::array<double, N>& lateral, const std::array<LineHit, N>& h) {
+  grasp::ContactSetOf<N> c;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    c[i].p_O = lateral[i] * y_g + Vec3(0, 0, part.z_c) + h[i].s * x_g;
+    c[i].n_O = -h[i].n_out_O;
   }
   return c;
+}
+
+// SPEC §11.3's hold LP of N contacts (hold_force's, below).
+template <int N>
+double hold_force_of(const PreparedPart& part, const Job& job, const Vec3& x_g, const grasp::ContactSetOf<N>& contacts,
+                     SearchWorkspace& ws) {
+  FF_ASSERT(part.load_points, "the part has its load point candidates (physical)");
+  grasp::HoldRequest& req = ws.hold_request;
+  req.contacts.resize(N);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    req.contacts[i].contact = contacts[i];
+    req.contacts[i].finger = i < static_cast<std::size_t>(N - 2) ? 1 : 2;
+    req.contacts[i].torsion = 0.0;  // SPEC §11.3: point contacts
+  }
+  req.x_g = x_g;
+  req.mu = part.quality.mu;
+  req.cone_edges = job.baseline.cone_edges;
+  grasp::LoadPoint lp;
+  if constexpr (N == 4) {
+    lp = part.load_points->farthest_of_four({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O, contacts[3].p_O});
+  } else {
+    lp = part.load_points->farthest({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O});
+  }
+  req.external = grasp::weight_and_load(part.spec.mass_g, job.quality.gravity, job.hold.load, lp.p_O);
+  ++ws.lp_solves;
+  const grasp::LpStatus st = ws.hold->solve(req, ws.hold_result);
+  if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
+  return st == grasp::LpStatus::optimal ? ws.hold_result.f_req : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
 
 double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g, const grasp::ContactSet& contacts,
                   SearchWorkspace& ws) {
-  FF_ASSERT(part.load_points, "the part has its load point candidates (physical)");
-  grasp::HoldRequest& req = ws.hold_request;
-  req.contacts.resize(3);
-  for (int i = 0; i < 3; ++i) {
-    req.contacts[i].contact = contacts[i];
-    req.contacts[i].finger = i == 0 ? 1 : 2;
-    req.contacts[i].torsion = 0.0;  // SPEC §11.3: point contacts
-  }
-  req.x_g = x_g;
-  req.mu = part.quality.mu;
-  req.cone_edges = job.baseline.cone_edges;
-  const grasp::LoadPoint lp = part.load_points->farthest({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O});
-  req.external = grasp::weight_and_load(part.spec.mass_g, job.quality.gravity, job.hold.load, lp.p_O);
-  ++ws.lp_solves;
-  const grasp::LpStatus st = ws.hold->solve(req, ws.hold_result);
-  if (st == grasp::LpStatus::numerical_trouble) ++ws.lp_numerical_trouble;
-  return st == grasp::LpStatus::optimal ? ws.hold_result.f_req : std::numeric_limits<double>::infinity();
+  return hold_force_of<3>(part, job, x_g, contacts, ws);
+}
+
+double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g, const grasp::ContactSet4& contacts,
+                  SearchWorkspace& ws) {
+  return hold_force_of<4>(part, job, x_g, contacts, ws);
 }
 
 namespace {
@@ -242,23 +275,39 @@ struct PoseChecks {
 // strip (check 3); plate(), the part's SweepExtent in the pose's plate region (§11.2). `h` gets
 // the three contacts' hits (CP1, CP2, CP3) and `o` the s, faces, h and finger found on the way.
 // With `only_contact`, check 1 alone (Q_r's perturbed poses without §11.4, SPEC §6).
-template <class Hits, class Strip, class Plate>
-Check pose_checks(const PoseChecks& pc, const FingerShape& shape, const std::array<double, 3>& lateral,
+//
+// N = 4 (a 2 + 2 finger, issue 17 §1; physical only): finger 1's two lines take their first hits,
+// contact feasibility holds for both fingers' pairs, and finger 1's apex is the foremost of its
+// two tips, min(s_1a, s_1b) (finger 1 closes along +x_g: the tip that touches first stops it).
+template <int N, class Hits, class Strip, class Plate>
+Check pose_checks(const PoseChecks& pc, const FingerShape& shape, const std::array<double, N>& lateral,
                   const Hits& hits, const Strip& strip, const Plate& plate, bool only_contact,
-                  std::array<LineHit, 3>& h, PoseOutcome& o) {
+                  std::array<LineHit, N>& h, PoseOutcome& o) {
+  constexpr std::size_t k2 = N - 2;  // finger 2's first contact
   // Copies, one after the other: a cache behind hits() may rehash between the calls.
-  h[0] = hits(lateral[0]).first;
-  h[1] = hits(lateral[1]).last;
-  h[2] = hits(lateral[2]).last;
-  // 1. Contact: all three lines hit the part.
-  if (!h[0].hit || !h[1].hit || !h[2].hit) return Check::no_contact;
-  o.s = {h[0].s, h[1].s, h[2].s};
-  o.face = {h[0].face, h[1].face, h[2].face};
+  for (std::size_t i = 0; i < k2; ++i) h[i] = hits(lateral[i]).first;
+  h[k2] = hits(lateral[k2]).last;
+  h[k2 + 1] = hits(lateral[k2 + 1]).last;
+  // 1. Contact: all the lines hit the part.
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    if (!h[i].hit) return Check::no_contact;
+  }
+  o.n_contacts = static_cast<std::uint8_t>(N);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    o.s[i] = h[i].s;
+    o.face[i] = h[i].face;
+  }
   if (only_contact) return Check::feasible;
-  // 2. Contact feasibility (§5.1): both tips of finger 2 touch.
-  if (!(std::abs(h[1].s - h[2].s) <= pc.tau + kLengthSlack)) return Check::contact_feasibility;
-  const double s_tips = std::max(h[1].s, h[2].s);
+  // 2. Contact feasibility (§5.1): both tips of finger 2 touch (and of finger 1, with two).
+  if (!(std::abs(h[k2].s - h[k2 + 1].s) <= pc.tau + kLengthSlack)) return Check::contact_feasibility;
+  if constexpr (N == 4) {
+    if (!(std::abs(h[0].s - h[1].s) <= pc.tau + kLengthSlack)) return Check::contact_feasibility;
+  }
+  const double s_tips = std::max(h[k2].s, h[k2 + 1].s);
+  double a_1 = h[0].s;  // finger 1's apex
+  if constexpr (N == 4) a_1 = std::min(h[0].s, h[1].s);
   if (!pc.physical) {
+    FF_ASSERT(N == 3, "method paper takes three contacts (Job::validate)");
     // 3. Finger-base collision (§5.2), exact on the section: the open strip between finger 2's tips.
     const std::optional<double> sup = strip(std::min(lateral[1], lateral[2]), std::max(lateral[1], lateral[2]));
     o.h = sup ? *sup - s_tips : 0.0;
@@ -266,25 +315,26 @@ Check pose_checks(const PoseChecks& pc, const FingerShape& shape, const std::arr
   } else {
     // 3'. Finger collision over both plates, swept along the closing direction (§11.2).
     const SweepExtent& e = plate();
-    const double h_1 = e.any ? h[0].s - e.min_s : 0.0;   // u_1 = −x_g, a_1 = −s_1
+    const double h_1 = e.any ? a_1 - e.min_s : 0.0;      // u_1 = −x_g, a_1 = −s_1
     const double h_2 = e.any ? e.max_s - s_tips : 0.0;   // u_2 = +x_g, a_2 = max(s_2, s_3)
     o.finger = h_2 > h_1 ? 2 : 1;
     o.h = std::max(h_1, h_2);
     if (!(o.h <= shape.tip_depth + kLengthSlack)) return Check::finger_collision;
   }
   // 4. Gripper stroke (when the job names the opening range; always under physical).
-  const double opening = s_tips - h[0].s;
+  const double opening = s_tips - a_1;
   if ((pc.open_min && opening < *pc.open_min - kLengthSlack) || (pc.open_max && opening > *pc.open_max + kLengthSlack)) {
     return Check::stroke;
   }
   return Check::feasible;
 }
 
-// 5. Force closure (§3.2.2) of three contacts: the LP solved, rank(G) = 6 and d* > 1e-9. `qr`
+// 5. Force closure (§3.2.2) of N contacts: the LP solved, rank(G) = 6 and d* > 1e-9. `qr`
 // holds the measures; the workspace counts the solve (and its numerical trouble).
-bool force_closure(const PreparedPart& part, SearchWorkspace& ws, const grasp::ContactSet& contacts,
-                   grasp::QualityResult& qr) {
-  grasp::QualityRequest req;
+template <int N>
+bool force_closure(const PreparedPart& part, SearchWorkspace& ws, const grasp::ContactSetOf<N>& contacts,
+                   grasp::QualityResultOf<N>& qr) {
+  grasp::QualityRequestOf<N> req;
   req.contacts = contacts;
   ++ws.lp_solves;
   const grasp::LpStatus st = grasp::evaluate(*part.model, ws.quality, req, qr);
@@ -299,18 +349,21 @@ double robustness(const PreparedPart& part, const Job& job, const GraspPose& pos
   return robustness(part, job, pose, shape, ws, job.quality.robustness.effective_contact_check(job.method));
 }
 
-double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
-                  SearchWorkspace& ws, bool contact_check) {
+namespace {
+
+template <int N>
+double robustness_of(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
+                     SearchWorkspace& ws, bool contact_check) {
   const RobustnessSettings& rs = job.quality.robustness;
   const PoseChecks pc(job);
   const std::uint64_t key = pose_key(job.quality.seed, part.part_key, pose.theta, pose.y_o);
   int successes = 0;
-  grasp::QualityResult qr;
-  std::array<LineHit, 3> h;
+  grasp::QualityResultOf<N> qr;
+  std::array<LineHit, N> h;
   for (int j = 0; j < rs.samples; ++j) {
     const PoseDraw d = pose_draw(key, static_cast<std::uint64_t>(j), rs.sigma_theta, rs.sigma_y);
     const GraspPose g{pose.theta + d.d_theta, pose.y_o + d.d_y};
-    const std::array<double, 3> lateral = tip_laterals(g, shape);
+    const std::array<double, N> lateral = tip_laterals<N>(g, shape);
     // Single queries at the perturbed θ, bitwise those of the grid's oriented views.
     auto hits = [&](double l) {
       ++ws.line_queries;
@@ -323,9 +376,8 @@ double robustness(const PreparedPart& part, const Job& job, const GraspPose& pos
     auto plate = [&] { return sweep_extent(part.sweep, g.theta, g.y_o - pc.half_plate, g.y_o + pc.half_plate); };
     // Without §11.4 only the contacts are taken again (checks 2–4 are skipped, SPEC §6).
     PoseOutcome o;
-    if (pose_checks(pc, shape, lateral, hits, strip, plate, !contact_check, h, o) != Check::feasible) continue;
-    const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
-    if (force_closure(part, ws, contacts_of(part, g.x_g(), g.y_g(), lateral.data(), hp), qr) &&
+    if (pose_checks<N>(pc, shape, lateral, hits, strip, plate, !contact_check, h, o) != Check::feasible) continue;
+    if (force_closure<N>(part, ws, contacts_of<N>(part, g.x_g(), g.y_g(), lateral, h), qr) &&
         qr.q_fc >= rs.alpha - 1e-9) {
       ++successes;
     }
@@ -333,31 +385,38 @@ double robustness(const PreparedPart& part, const Job& job, const GraspPose& pos
   return static_cast<double>(successes) / rs.samples;
 }
 
+}  // namespace
+
+double robustness(const PreparedPart& part, const Job& job, const GraspPose& pose, const FingerShape& shape,
+                  SearchWorkspace& ws, bool contact_check) {
+  if (contact_count(shape) == 4) return robustness_of<4>(part, job, pose, shape, ws, contact_check);
+  return robustness_of<3>(part, job, pose, shape, ws, contact_check);
+}
+
 namespace {
 
 // Checks 1–5, under physical the hold check, and the measures of one pose, on its geometry's
 // callables (pose_checks'); `o` gets the outcome. x_g and y_g are the pose's axes.
-template <class Hits, class Strip, class Plate>
-void evaluate_pose(const PreparedPart& part, const Job& job, const PoseChecks& pc, const QualityWeights& w,
-                   const GraspPose& pose, const Vec3& x_g, const Vec3& y_g, const FingerShape& shape, const Hits& hits,
-                   const Strip& strip, const Plate& plate, SearchWorkspace& ws, PoseOutcome& o) {
-  const std::array<double, 3> lateral = tip_laterals(pose, shape);
-  std::array<LineHit, 3> h;
+template <int N, class Hits, class Strip, class Plate>
+void evaluate_pose_of(const PreparedPart& part, const Job& job, const PoseChecks& pc, const QualityWeights& w,
+                      const GraspPose& pose, const Vec3& x_g, const Vec3& y_g, const FingerShape& shape,
+                      const Hits& hits, const Strip& strip, const Plate& plate, SearchWorkspace& ws, PoseOutcome& o) {
+  const std::array<double, N> lateral = tip_laterals<N>(pose, shape);
+  std::array<LineHit, N> h;
   // Checks 1–4.
-  o.check = pose_checks(pc, shape, lateral, hits, strip, plate, false, h, o);
+  o.check = pose_checks<N>(pc, shape, lateral, hits, strip, plate, false, h, o);
   if (o.check != Check::feasible) return;
   // 5. Force closure (§3.2.2).
-  const LineHit* hp[3] = {&h[0], &h[1], &h[2]};
-  const grasp::ContactSet contacts = contacts_of(part, x_g, y_g, lateral.data(), hp);
-  grasp::QualityResult& qr = ws.quality_result;
-  if (!force_closure(part, ws, contacts, qr)) {
+  const grasp::ContactSetOf<N> contacts = contacts_of<N>(part, x_g, y_g, lateral, h);
+  grasp::QualityResultOf<N>& qr = ws.quality_result_of<N>();
+  if (!force_closure<N>(part, ws, contacts, qr)) {
     o.check = Check::force_closure;
     return;
   }
   // 6. Hold (§11.3, physical): the gripper's force holds the part against its weight and the
   // test load.
   if (pc.physical) {
-    o.m.f_req = hold_force(part, job, x_g, contacts, ws);
+    o.m.f_req = hold_force_of<N>(part, job, x_g, contacts, ws);
     o.m.q_hold = grasp::q_hold(o.m.f_req, job.gripper.force);
     if (!(o.m.f_req <= job.gripper.force * (1 + 1e-9))) {
       o.check = Check::hold;
@@ -369,8 +428,20 @@ void evaluate_pose(const PreparedPart& part, const Job& job, const PoseChecks& p
   o.m.q_com = qr.q_com;
   o.m.q_v = qr.q_v.value_or(0.0);
   o.m.v = qr.v;
-  o.m.q_r = robustness(part, job, pose, shape, ws);
+  o.m.q_r = robustness_of<N>(part, job, pose, shape, ws, job.quality.robustness.effective_contact_check(job.method));
   o.m.q_net = q_net(w, o.m);
+}
+
+// evaluate_pose_of for the shape's three or four contacts.
+template <class Hits, class Strip, class Plate>
+void evaluate_pose(const PreparedPart& part, const Job& job, const PoseChecks& pc, const QualityWeights& w,
+                   const GraspPose& pose, const Vec3& x_g, const Vec3& y_g, const FingerShape& shape, const Hits& hits,
+                   const Strip& strip, const Plate& plate, SearchWorkspace& ws, PoseOutcome& o) {
+  if (contact_count(shape) == 4) {
+    evaluate_pose_of<4>(part, job, pc, w, pose, x_g, y_g, shape, hits, strip, plate, ws, o);
+  } else {
+    evaluate_pose_of<3>(part, job, pc, w, pose, x_g, y_g, shape, hits, strip, plate, ws, o);
+  }
 }
 
 // grasp_space.theta_solve (issue 17 §2, docs/design.md "Grasps solved in θ"): the θ nearest
@@ -500,7 +571,8 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const std::vect
       if (!solve || o.check != Check::contact_feasibility) continue;
       // §2 of issue 17: the nearest θ where finger 2's tips touch equally, evaluated instead.
       ++ws.theta_solve_tries;
-      const std::optional<double> t = solve_theta(part, pc, theta, half, y, shape, o.s[1] - o.s[2], ws);
+      const std::size_t k2 = o.n_contacts - 2u;  // finger 2's pair
+      const std::optional<double> t = solve_theta(part, pc, theta, half, y, shape, o.s[k2] - o.s[k2 + 1], ws);
       if (!t) continue;
       ++ws.theta_solved;
       const GraspPose g{*t, y};
@@ -572,13 +644,19 @@ bool eps_above(double ea, const GraspPose& pa, double eb, const GraspPose& pb) {
   return precedes(pa, pb);
 }
 
-double epsilon_of(const PreparedPart& part, const grasp::ContactSet& contacts, grasp::QualityWorkspace& ws) {
-  grasp::QualityRequest req;
-  req.contacts = contacts;
+template <int N>
+double epsilon_of_n(const PreparedPart& part, const std::vector<Contact>& contacts, grasp::QualityWorkspace& ws) {
+  grasp::QualityRequestOf<N> req;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) req.contacts[i] = contacts[i];
   req.with_epsilon = true;
-  grasp::QualityResult qr;
+  grasp::QualityResultOf<N> qr;
   (void)grasp::evaluate(*part.model, ws, req, qr);
   return qr.epsilon ? qr.epsilon->epsilon : 0.0;
+}
+
+// ε (SPEC §8) of a pose's three or four contacts.
+double epsilon_of(const PreparedPart& part, const std::vector<Contact>& contacts, grasp::QualityWorkspace& ws) {
+  return contacts.size() == 4 ? epsilon_of_n<4>(part, contacts, ws) : epsilon_of_n<3>(part, contacts, ws);
 }
 
 // Why a part is ruled out, in words: its decisive check (core decisive_check).

@@ -189,11 +189,11 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
           continue;
         }
         const GraspPose pose{g.theta, g.y_o};
-        const grasp::ContactSet c = pose_contacts(pp, pose, shape, run.result.outcomes.at(pi, vd.design, g.pose));
+        const std::vector<Contact> c = pose_contacts(pp, pose, shape, run.result.outcomes.at(pi, vd.design, g.pose));
         Task t;
         t.slot = slots.size();
         t.grasp = gi;
-        t.load_point = sim::farthest_point(pp.part.mesh_O, {c[0].p_O, c[1].p_O, c[2].p_O}).p_O;
+        t.load_point = sim::farthest_point(pp.part.mesh_O, std::span<const Contact>(c)).p_O;
         tasks.push_back(t);
         needed = true;
       }

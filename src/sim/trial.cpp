@@ -162,6 +162,12 @@ LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& 
   return grasp::farthest_point(mesh_O.vertices, tri);
 }
 
+LoadPoint farthest_point(const TriangleMesh& mesh_O, std::span<const Contact> c) {
+  FF_ASSERT(c.size() == 3 || c.size() == 4, "a grasp has three or four contacts");
+  if (c.size() == 4) return grasp::farthest_point_of_four(mesh_O.vertices, {c[0].p_O, c[1].p_O, c[2].p_O, c[3].p_O});
+  return grasp::farthest_point(mesh_O.vertices, {c[0].p_O, c[1].p_O, c[2].p_O});
+}
+
 namespace {
 
 // What a trial does before it steps (mm → m): the hand's pose over the grasp, the finger servo

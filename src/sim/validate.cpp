@@ -624,33 +624,39 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
     m.q_r_contact_check = fingerforge::robustness(prepared, in.job, gv.pose, fingers, ws, true);
     m.q_net_paper = fingerforge::q_net(QualityWeights{}, m.q_fc, m.q_com, m.q_r_lines, m.q_v, 0.0);
     // F_req and Q_hold (SPEC §11.3): stored under physical, computed here under paper.
-    m.f_req = paper ? fingerforge::hold_force(prepared, in.job, gv.pose.x_g(), row.contacts, ws) : row.m.f_req;
+    // The row's three or four contacts (finger 1's tips first; four: a 2 + 2 finger, issue 17 §1).
+    const std::size_t nc = row.n_contacts;
+    const std::span<const Contact> rc(row.contacts.data(), nc);
+    const grasp::ContactSet three{row.contacts[0], row.contacts[1], row.contacts[2]};
+    m.f_req = paper ? fingerforge::hold_force(prepared, in.job, gv.pose.x_g(), three, ws) : row.m.f_req;  // paper: 3
     m.q_hold = paper ? std::clamp(1.0 - m.f_req / in.gripper.force, 0.0, 1.0) : row.m.q_hold;
     if (!std::isfinite(m.q_hold)) m.q_hold = 0.0;
     {
       grasp::HoldRequest req;
       const double torsion = tip_torsion_mm(*sim_part, fingers, vs.physics);
-      for (int c = 0; c < 3; ++c) req.contacts.push_back({row.contacts[c], c == 0 ? 1 : 2, torsion});
+      for (std::size_t c = 0; c < nc; ++c) req.contacts.push_back({rc[c], c + 2 < nc ? 1 : 2, torsion});
       req.x_g = gv.pose.x_g();
       req.mu = vs.physics.friction.value_or(mu);
       req.cone_edges = 64;
-      const Vec3 lp = farthest_point(sim_part->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O}).p_O;
+      const Vec3 lp = farthest_point(sim_part->mesh_O, rc).p_O;
       req.external = grasp::weight_and_load(sim_part->mass_g, vs.physics.gravity, vs.trial.load, lp);
       grasp::HoldResult hr;
       m.f_req_sim_model = ws.hold->solve(req, hr) == grasp::LpStatus::optimal ? hr.f_req
                                                                                : std::numeric_limits<double>::infinity();
     }
-    for (int c = 0; c < 3; ++c) {
-      const Vec3 push = (c == 0 ? 1.0 : -1.0) * gv.pose.x_g();
-      const double cosine = std::clamp(row.contacts[c].n_O.dot(push), -1.0, 1.0);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const Vec3 push = (c + 2 < nc ? 1.0 : -1.0) * gv.pose.x_g();
+      const double cosine = std::clamp(rc[c].n_O.dot(push), -1.0, 1.0);
       m.obliquity_deg = std::max(m.obliquity_deg, std::acos(cosine) * 180.0 / std::numbers::pi);
     }
     grasp::EpsilonResult er;
+    const grasp::ContactSet4 four{row.contacts[0], row.contacts[1], row.contacts[2], row.contacts[3]};
     if (qmodel.epsilon_options() &&
-        grasp::ferrari_canny(row.contacts, mu, *qmodel.epsilon_options(), er) == grasp::EpsilonStatus::ok) {
+        (nc == 4 ? grasp::ferrari_canny(four, mu, *qmodel.epsilon_options(), er)
+                 : grasp::ferrari_canny(three, mu, *qmodel.epsilon_options(), er)) == grasp::EpsilonStatus::ok) {
       gv.epsilon = er.epsilon;
     }
-    gv.load_point = farthest_point(sim_part->mesh_O, {row.contacts[0].p_O, row.contacts[1].p_O, row.contacts[2].p_O});
+    gv.load_point = farthest_point(sim_part->mesh_O, rc);
     for (std::size_t e = 0; e < pv.grasps.size(); ++e) {
       const GraspValidation& earlier = pv.grasps[e];
       if (gv.same_as.empty() && earlier.same_as.empty() && quantize6(earlier.pose.theta) == quantize6(gv.pose.theta) &&

@@ -315,9 +315,12 @@ namespace {
 //   f_req q_hold f64, has_contacts u8, then 18 f64 (p_O, n_O of each contact) when it has them.
 // Stored as: format byte 1, varint raw size, zlib stream of the raw bytes.
 // 1: the schema-5 block; 2: the same with each kept row's solved θ (grasp_space.theta_solve,
-// issue 17 §2), written only when a kept row of the block has one, so blocks without stay 1.
+// issue 17 §2), written only when a kept row of the block has one, so blocks without stay 1;
+// 3: format 2 with four contacts per kept row (s, faces and contacts of finger 1's two tips and
+// finger 2's two: a 2 + 2 finger, issue 17 §1), written for such designs only.
 constexpr unsigned char kBlockFormat = 1;
 constexpr unsigned char kBlockFormatSolved = 2;
+constexpr unsigned char kBlockFormatFour = 3;
 
 void put_varint(std::string& out, std::uint64_t v) {
   while (v >= 0x80) {
@@ -373,8 +376,12 @@ std::int64_t unzigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1
 
 // `rows`: one (d_q, θ_q), sorted by y_q, no y_q twice.
 std::string encode_block(const std::vector<const PoseRow*>& rows) {
-  const bool solved = std::any_of(rows.begin(), rows.end(),
-                                  [](const PoseRow* r) { return keeps_outcome(r->check) && r->solved_theta; });
+  const bool four = std::any_of(rows.begin(), rows.end(),
+                                [](const PoseRow* r) { return keeps_outcome(r->check) && r->n_contacts == 4; });
+  const bool solved = four || std::any_of(rows.begin(), rows.end(), [](const PoseRow* r) {
+                        return keeps_outcome(r->check) && r->solved_theta;
+                      });
+  const int nc = four ? 4 : 3;
   std::string raw;
   raw.reserve(rows.size() * 3);
   put_varint(raw, rows.size());
@@ -386,8 +393,8 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
   for (const PoseRow* r : rows) raw += static_cast<char>(r->check);
   for (const PoseRow* r : rows) {
     if (!keeps_outcome(r->check)) continue;
-    for (const double v : r->s) put(raw, v);
-    for (const std::uint32_t f : r->face) put(raw, f);
+    for (int i = 0; i < nc; ++i) put(raw, r->s[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < nc; ++i) put(raw, r->face[static_cast<std::size_t>(i)]);
     put(raw, r->h);
     put(raw, r->finger);
     for (const double v : {r->m.q_fc, r->m.q_com, r->m.q_r, r->m.q_v, r->m.q_net, r->m.v, r->m.f_req, r->m.q_hold}) {
@@ -395,7 +402,8 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
     }
     put(raw, static_cast<std::uint8_t>(r->has_contacts ? 1 : 0));
     if (r->has_contacts) {
-      for (const Contact& c : r->contacts) {
+      for (int i = 0; i < nc; ++i) {
+        const Contact& c = r->contacts[static_cast<std::size_t>(i)];
         for (int k = 0; k < 3; ++k) put(raw, c.p_O[k]);
         for (int k = 0; k < 3; ++k) put(raw, c.n_O[k]);
       }
@@ -406,7 +414,7 @@ std::string encode_block(const std::vector<const PoseRow*>& rows) {
     }
   }
   std::string out;
-  out += static_cast<char>(solved ? kBlockFormatSolved : kBlockFormat);
+  out += static_cast<char>(four ? kBlockFormatFour : solved ? kBlockFormatSolved : kBlockFormat);
   put_varint(out, raw.size());
   uLongf n = compressBound(static_cast<uLong>(raw.size()));
   const std::size_t head = out.size();
@@ -430,7 +438,8 @@ void decode_block(const void* data, std::size_t size, const std::string& design,
   out.rich.clear();
   Reader head(static_cast<const unsigned char*>(data), size, where);
   const auto format = head.get<std::uint8_t>();
-  if (format != kBlockFormat && format != kBlockFormatSolved) head.bad();
+  if (format != kBlockFormat && format != kBlockFormatSolved && format != kBlockFormatFour) head.bad();
+  const int nc = format == kBlockFormatFour ? 4 : 3;
   const std::uint64_t raw_size = head.varint();
   const std::size_t used = head.consumed();
   if (raw_size > (std::uint64_t{1} << 32)) head.bad();
@@ -464,8 +473,9 @@ void decode_block(const void* data, std::size_t size, const std::string& design,
     r.theta_q = theta_q;
     r.y_q = out.y_q[i];
     r.check = out.check[i];
-    for (double& v : r.s) v = in.get<double>();
-    for (std::uint32_t& f : r.face) f = in.get<std::uint32_t>();
+    r.n_contacts = static_cast<std::uint8_t>(nc);
+    for (int k = 0; k < nc; ++k) r.s[static_cast<std::size_t>(k)] = in.get<double>();
+    for (int k = 0; k < nc; ++k) r.face[static_cast<std::size_t>(k)] = in.get<std::uint32_t>();
     r.h = in.get<double>();
     r.finger = in.get<std::uint8_t>();
     for (double* v : {&r.m.q_fc, &r.m.q_com, &r.m.q_r, &r.m.q_v, &r.m.q_net, &r.m.v, &r.m.f_req, &r.m.q_hold}) {
@@ -473,12 +483,13 @@ void decode_block(const void* data, std::size_t size, const std::string& design,
     }
     r.has_contacts = in.get<std::uint8_t>() != 0;
     if (r.has_contacts) {
-      for (Contact& c : r.contacts) {
+      for (int i = 0; i < nc; ++i) {
+        Contact& c = r.contacts[static_cast<std::size_t>(i)];
         for (int k = 0; k < 3; ++k) c.p_O[k] = in.get<double>();
         for (int k = 0; k < 3; ++k) c.n_O[k] = in.get<double>();
       }
     }
-    if (format == kBlockFormatSolved && in.get<std::uint8_t>() != 0) r.solved_theta = in.get<double>();
+    if (format != kBlockFormat && in.get<std::uint8_t>() != 0) r.solved_theta = in.get<double>();
   }
   if (!in.done()) in.bad();
 }

@@ -14,6 +14,7 @@
 #include "fingerforge/design/job.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/design/search.hpp"
+#include "fingerforge/grasp/quality.hpp"
 #include "support/support.hpp"
 #include "design/design_fixtures.hpp"
 
@@ -230,6 +231,119 @@ TEST(DesignSpace, AnOffsetTipOnABoxMatchesTheClosedForm) {
     }
   }
   EXPECT_GT(checked, 100u);
+}
+
+// A 2 + 2 finger (issue 17 §1): finger 1's two tips at y_o + o ± d_1/2 on a box's −x face,
+// finger 2's at y_o ± d_f/2 on its +x face, at θ = 0. The search's measures are those of the
+// grasp module's four-contact evaluation of the same contacts built by hand, and its F_req
+// the four-contact hold LP's with the load point farthest from their hull.
+TEST(DesignSpace, ATwoPlusTwoFingerIsMeasuredOnItsFourContacts) {
+  Job job;
+  job.method = Method::physical;
+  job.gripper.opening_max = 150;
+  job.grasp_space.theta = {0.0, 0.0, 0.1};
+  job.grasp_space.y_o = {-6, 6, 1};
+  job.finger.d_f = {11, 21};
+  job.finger.offset = {0, 3};
+  job.finger.tips_1 = {1, 2};
+  job.finger.d_1 = {8};
+  job.finger.validate("finger");
+  const PreparedPart p = box(job);
+  const SearchResult r = run_search({p}, job);
+  ASSERT_EQ(r.designs.size(), 8u);
+  const double a = 30;
+  std::size_t four = 0;
+  grasp::QualityWorkspace qws;
+  SearchWorkspace ws;
+  for (std::size_t di = 0; di < r.designs.size(); ++di) {
+    const Design& d = r.designs[di];
+    for (std::size_t yi = 0; yi < r.grid.y_o.size(); ++yi) {
+      const double y = r.grid.y_o[yi];
+      const PoseOutcome o = r.outcomes.at(0, di, yi);
+      const std::string where = design_label(d, job.finger) + " y_o " + std::to_string(y);
+      ASSERT_EQ(o.check, Check::feasible) << where << " " << check_name(o.check);  // every tip on a face
+      ASSERT_EQ(o.n_contacts, d.contacts()) << where;
+      if (d.tips_1 != 2) continue;
+      ++four;
+      EXPECT_NEAR(o.s[0], -a, 1e-9) << where;
+      EXPECT_NEAR(o.s[1], -a, 1e-9) << where;
+      EXPECT_NEAR(o.s[2], a, 1e-9) << where;
+      EXPECT_NEAR(o.s[3], a, 1e-9) << where;
+      const std::vector<Contact> c = pose_contacts(p, GraspPose{0.0, y}, finger_shape(job.finger, d), o);
+      ASSERT_EQ(c.size(), 4u);
+      const double ys[4] = {y + d.offset + d.d_1 / 2, y + d.offset - d.d_1 / 2, y + d.d_f / 2, y - d.d_f / 2};
+      grasp::QualityRequest4 req;
+      for (std::size_t i = 0; i < 4; ++i) {
+        EXPECT_NEAR(c[i].p_O.y(), ys[i], 1e-12) << where << " contact " << i;
+        EXPECT_NEAR(c[i].n_O.x(), i < 2 ? 1.0 : -1.0, 1e-12) << where;  // inward
+        req.contacts[i] = c[i];
+      }
+      grasp::QualityResult4 qr;
+      ASSERT_EQ(grasp::evaluate(*p.model, qws, req, qr), grasp::LpStatus::optimal) << where;
+      EXPECT_EQ(o.m.q_fc, qr.q_fc) << where;
+      EXPECT_EQ(o.m.q_com, qr.q_com) << where;
+      EXPECT_EQ(o.m.q_v, qr.q_v.value_or(0.0)) << where;
+      EXPECT_EQ(o.m.f_req, hold_force(p, job, Vec3::UnitX(), req.contacts, ws)) << where;
+      EXPECT_GT(o.m.q_fc, 0.0) << where;
+    }
+  }
+  EXPECT_EQ(four, 4u * r.grid.y_o.size());
+  // Under paper (SPEC §§1-9 exactly: three contacts) finger 1's two tips are refused.
+  std::string error = "(no error)";
+  try {
+    Job paper = job_of("  tips_1: [1, 2]\n");
+    paper.method = Method::paper;
+    paper.validate();
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("finger.tips_1: two tips on finger 1 (four contacts) need method: physical"), std::string::npos)
+      << error;
+}
+
+// Finger 1's two tips must both touch (contact feasibility for each finger's pair), and its
+// apex is the tip that touches first. A 60 × 36 box whose −x face has a recess 2 mm deep for
+// |y| < 3 (symmetric, so the COM stays on y = 0): a tip inside it meets the part 2 mm further in.
+// Finger 1's tips at y_o ± 1.2: both inside for |y_o| ≤ 1, one each side for 2 ≤ |y_o| ≤ 4,
+// both outside beyond.
+TEST(DesignSpace, FingerOnesTwoTipsMustBothTouch) {
+  const std::vector<Vec2> recess = {{-30, -18}, {30, -18}, {30, 18}, {-30, 18},
+                                    {-30, 3},   {-28, 3},  {-28, -3}, {-30, -3}};
+  for (const double h_t : {3.0, 1.5}) {
+    Job job;
+    job.method = Method::physical;
+    job.gripper.opening_max = 150;
+    job.grasp_space.theta = {0.0, 0.0, 0.1};
+    job.grasp_space.y_o = {-7, 7, 1};  // finger 2's tips on the +x face: |y_o| + 10.5 ≤ 18
+    job.finger.d_f = {21};
+    job.finger.tips_1 = {2};
+    job.finger.d_1 = {2.4};
+    job.finger.tip_depth = {h_t};
+    job.finger.validate("finger");
+    const PreparedPart p = test::prepared_mesh("recess", test::extrude_polygon(recess, 0, 18), job);
+    const SearchResult r = run_search({p}, job);
+    std::size_t inside = 0, straddling = 0, outside = 0;
+    for (std::size_t yi = 0; yi < r.grid.y_o.size(); ++yi) {
+      const double y = r.grid.y_o[yi];
+      const PoseOutcome o = r.outcomes.at(0, 0, yi);
+      const std::string where = "h_t " + std::to_string(h_t) + " y_o " + std::to_string(y);
+      const bool in1 = std::abs(y + 1.2) < 3, in2 = std::abs(y - 1.2) < 3;  // finger 1's tips
+      if (in1 != in2) {
+        ++straddling;
+        EXPECT_EQ(o.check, Check::contact_feasibility) << where << " " << check_name(o.check);
+      } else if (in1) {
+        ++inside;
+        // Both tips 2 mm in: finger 1's plate meets the face around the recess 2 mm behind them.
+        EXPECT_EQ(o.check, h_t >= 2 ? Check::feasible : Check::finger_collision) << where << " " << check_name(o.check);
+      } else {
+        ++outside;
+        EXPECT_EQ(o.check, Check::feasible) << where << " " << check_name(o.check);
+      }
+    }
+    EXPECT_GT(inside, 0u);
+    EXPECT_GT(straddling, 0u);
+    EXPECT_GT(outside, 0u);
+  }
 }
 
 }  // namespace

@@ -230,7 +230,8 @@ Margins margins_of(const PreparedPart& p, const Job& job, const std::vector<doub
   m.base = std::abs(o.h - (job.finger.tip_depth.front() + kSlack));
   if (o.check == Check::base_collision) return m;
   grasp::QualityRequest req;
-  req.contacts = pose_contacts(p, GraspPose{theta, y}, with_three_contacts(FingerShape{}, d_f), o);
+  const std::vector<Contact> c = pose_contacts(p, GraspPose{theta, y}, with_three_contacts(FingerShape{}, d_f), o);
+  std::copy(c.begin(), c.end(), req.contacts.begin());
   grasp::QualityResult qr;
   (void)grasp::evaluate(*p.model, qws, req, qr);
   m.closure = std::abs(qr.lp.d - grasp::kForceClosureTolerance);
@@ -517,7 +518,7 @@ SlowTally against_slow_reference(const PreparedPart& p, const Job& job, const Po
       if (o.check != ref.check || o.check == Check::no_contact) continue;
       for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(o.s[i], ref.s[i], 1e-9) << where;
       // Tips on the long sides of a spike (the only faces beyond x = 30 with normals ≈ ±y).
-      const grasp::ContactSet cs = pose_contacts(p, GraspPose{theta, y}, with_three_contacts(FingerShape{}, d_f), o);
+      const std::vector<Contact> cs = pose_contacts(p, GraspPose{theta, y}, with_three_contacts(FingerShape{}, d_f), o);
       for (std::size_t i = 1; i < 3; ++i) t.on_spike += cs[i].p_O.x() > 30 + 1e-9 && std::abs(cs[i].n_O.y()) > 0.99;
       if (o.check == Check::contact_feasibility) continue;
       EXPECT_NEAR(o.h, ref.h, 1e-9) << where;

@@ -352,8 +352,8 @@ TEST(Store, MigratesSchemaOneToFourInPlace) {
       const PoseRow& old = rows[0];
       EXPECT_EQ(old.y_q, -2000000);
       EXPECT_EQ(old.check, Check::feasible);
-      EXPECT_EQ(old.s, (std::array<double, 3>{-30.25, 29.5, 29.75}));
-      EXPECT_EQ(old.face, (std::array<std::uint32_t, 3>{7, 8, 9}));
+      EXPECT_EQ(old.s, (std::array<double, 4>{-30.25, 29.5, 29.75, 0.0}));
+      EXPECT_EQ(old.face, (std::array<std::uint32_t, 4>{7, 8, 9, 0}));
       EXPECT_EQ(old.h, 0.5);
       EXPECT_EQ(old.m.q_net, 0.1000000000000001);
       EXPECT_EQ(old.m.v, 1234.5);

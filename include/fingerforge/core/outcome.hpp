@@ -68,8 +68,12 @@ struct Measures {
 // One (part, design, pose): what the checks found and, when feasible, the measures.
 struct PoseOutcome {
   Check check = Check::no_contact;
-  std::array<double, 3> s{};                 // s_1, s_2, s_3 along x_g (valid unless no_contact)
-  std::array<std::uint32_t, 3> face{};       // the hit faces (meshes) or points (clouds)
+  // The contacts' s along x_g and hit faces (meshes) or points (clouds), valid unless
+  // no_contact: finger 1's tips, then finger 2's two — s_1, s_2, s_3 for SPEC §2's three
+  // contacts, and with two tips on finger 1 (issue 17 §1) s_1a, s_1b, s_2, s_3.
+  std::uint8_t n_contacts = 3;               // 3 or 4: how many of s and face are used
+  std::array<double, 4> s{};
+  std::array<std::uint32_t, 4> face{};
   // paper: the finger-base depth of check 3; physical: the larger finger-collision depth h_j of
   // §11.2 (valid from check 3 on). `finger` is the j of that h_j (1 or 2; 0 under paper).
   double h = 0.0;
@@ -92,7 +96,7 @@ struct PoseRow : PoseOutcome {
   std::string design;
   std::int64_t d_q = 0, theta_q = 0, y_q = 0;  // quantised d_f (mm), θ (rad), y_o (mm): quantize6 (core/rules.hpp)
   bool has_contacts = false;                   // every check but no_contact found them
-  std::array<Contact, 3> contacts{};           // frame O, inward unit normals
+  std::array<Contact, 4> contacts{};           // frame O, inward unit normals; the first n_contacts
 };
 
 // The figure files `fingerforge report` writes into figures/ (name prefixes, .svg and .png)

@@ -71,10 +71,11 @@ struct PreparedPart {
 [[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, const Job& job);
 [[nodiscard]] PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job);
 
-// The three contacts of a pose with contacts (inward unit normals, frame O), on the tip lines
-// of `shape` (finger 1's tip, then finger 2's two: SPEC §2's CP1, CP2, CP3).
-[[nodiscard]] grasp::ContactSet pose_contacts(const PreparedPart& part, const GraspPose& pose,
-                                              const FingerShape& shape, const PoseOutcome& outcome);
+// The contacts of a pose with contacts (inward unit normals, frame O), on the tip lines of
+// `shape`: finger 1's tips, then finger 2's two (SPEC §2's CP1, CP2, CP3; with two tips on
+// finger 1, issue 17 §1, CP1a, CP1b, CP2, CP3).
+[[nodiscard]] std::vector<Contact> pose_contacts(const PreparedPart& part, const GraspPose& pose,
+                                                 const FingerShape& shape, const PoseOutcome& outcome);
 
 // Per-thread scratch (the Model/Workspace pattern of CONVENTIONS habit 3): the LP solver and
 // one θ's line hits, kept between calls so that a θ allocates nothing once the first has run;
@@ -108,6 +109,12 @@ struct SearchWorkspace {
   std::unordered_map<SolvedKey, LineHits, SolvedHash> solved_hits;
   std::unordered_map<SolvedKey, SweepExtent, SolvedHash> solved_plates;
   grasp::QualityResult quality_result;             // force closure's, kept between poses
+  grasp::QualityResult4 quality_result4;           // … of four contacts (a 2 + 2 finger)
+  template <int N>
+  grasp::QualityResultOf<N>& quality_result_of() {
+    if constexpr (N == 4) return quality_result4;
+    else return quality_result;
+  }
   std::vector<std::vector<PoseOutcome>> slab;       // evaluate_theta's out[design][y_o] for the loop
   std::uint64_t lp_solves = 0;
   std::uint64_t line_queries = 0;
@@ -136,6 +143,9 @@ void evaluate_theta(const PreparedPart& part, const Job& job, const std::vector<
 // part.load_points (prepare_part builds it under physical).
 [[nodiscard]] double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g,
                                 const grasp::ContactSet& contacts, SearchWorkspace& ws);
+// … of four contacts (CP1a, CP1b on finger 1; the load point farthest from their hull).
+[[nodiscard]] double hold_force(const PreparedPart& part, const Job& job, const Vec3& x_g,
+                                const grasp::ContactSet4& contacts, SearchWorkspace& ws);
 
 // Q_r of a feasible pose (SPEC §6): k perturbed poses from the exact random stream, with the
 // job's choice of SPEC §11.4's contact check (quality.robustness.contact_check, by default on

@@ -138,5 +138,8 @@ struct Jaw {
 // (SPEC §11.3, grasp/hold.hpp), so that the hold check and the validation load the same point.
 using LoadPoint = grasp::LoadPoint;
 [[nodiscard]] LoadPoint farthest_point(const TriangleMesh& mesh_O, const std::array<Vec3, 3>& triangle_O);
+// The same for a grasp's three or four contacts (four: farthest from the hull of their
+// horizontal projections, grasp::farthest_point_of_four).
+[[nodiscard]] LoadPoint farthest_point(const TriangleMesh& mesh_O, std::span<const Contact> contacts_O);
 
 }  // namespace fingerforge::sim
