@@ -109,7 +109,8 @@ void write_manifest(const fs::path& path, const FingerDesign& design, const Fing
     m["tip_height_mm"] = rounded(f.measured.tip_height_mm, 6);
     json j;
     j["finger"] = f.finger;
-    j["tips"] = f.finger == 1 ? "CP1" : "CP2, CP3";
+    // The contacts the tips make (a 2 + 2 finger's finger 1 has two, CP1a and CP1b).
+    j["tips"] = f.finger == 2 ? "CP2, CP3" : design.shape.finger_tips(1).size() == 2 ? "CP1a, CP1b" : "CP1";
     j["step"] = f.step.filename().string();
     j["stl"] = f.stl.filename().string();
     j["3mf"] = f.threemf.filename().string();

@@ -185,6 +185,17 @@ void draw_shaded(cairo_surface_t* surface, const TriangleMesh& m, const View& v,
   cairo_surface_mark_dirty(surface);
 }
 
+// Finger 1's tips when they are not SPEC §2's one tip on finger 2's centre (issue 17 §1):
+// "d_1 = 20 mm, " for two, "offset = 2 mm, " off centre; "" for the paper's finger.
+std::string finger_1_text(const FingerShape& g) {
+  const std::vector<Tip>& t = g.finger_tips(1);
+  const double centre = t.size() == 2 ? (t[0].offset + t[1].offset) / 2 : t[0].offset;
+  std::string s;
+  if (t.size() == 2) s += "d_1 = " + num(std::abs(t[0].offset - t[1].offset)) + " mm, ";
+  if (centre != 0.0) s += "offset = " + num(centre) + " mm, ";
+  return s;
+}
+
 // The section of one finger at the contact plane, in plan (x along the closing axis of
 // the gripper, y lateral), drawn at `apex_x` facing `dir` (+1: towards +x).
 void draw_section(cairo_t* cr, const FingerDesign& d, const std::vector<double>& offsets, double apex_x, double dir,
@@ -254,8 +265,9 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
   const FingerShape& g = design.shape;
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   text(cr, 24, 36,
-       "fingerforge fingers: d_f = " + num(design.shape.d_f) + " mm, h_t = " + num(design.shape.tip_depth) + " mm, tips r " +
-           num(g.tip_radius) + " mm x " + num(g.tip_height) + " mm, mount: " + mount_name(g.mount),
+       "fingerforge fingers: d_f = " + num(design.shape.d_f) + " mm, " + finger_1_text(g) + "h_t = " +
+           num(design.shape.tip_depth) + " mm, tips r " + num(g.tip_radius) + " mm x " + num(g.tip_height) +
+           " mm, mount: " + mount_name(g.mount),
        22, true);
 
   // Shaded views: the contact face and the -y side, from above.
@@ -276,7 +288,9 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
   }
   const double panel_w = kWidth / 2.0;
   const double scale = std::min((panel_w - 80) / std::max(span_x, 1e-9), (kPanelH - 90) / std::max(span_y, 1e-9));
-  const char* labels[kFingerCount] = {"finger 1: one tip (CP1)", "finger 2: two tips d_f apart (CP2, CP3)"};
+  const bool two_on_1 = design.shape.finger_tips(1).size() == 2;  // a 2 + 2 finger (issue 17 §1)
+  const char* labels[kFingerCount] = {two_on_1 ? "finger 1: two tips d_1 apart (CP1a, CP1b)" : "finger 1: one tip (CP1)",
+                                      "finger 2: two tips d_f apart (CP2, CP3)"};
   for (int k = 0; k < kFingerCount; ++k) {
     const double cx = panel_w * (k + 0.5), cy = kTitleH + 30 + (kPanelH - 30) / 2.0;
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
@@ -295,7 +309,7 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
       cairo_new_path(cr);
       cairo_arc(cr, sx, sy, 5.0, 0, 2 * std::numbers::pi);
       cairo_fill(cr);
-      const std::string name = k == 0 ? "CP1" : (i == 0 ? "CP2" : "CP3");
+      const std::string name = k == 0 ? (two_on_1 ? (i == 0 ? "CP1a" : "CP1b") : "CP1") : (i == 0 ? "CP2" : "CP3");
       text(cr, sx + 9, sy + 22, name, 15, true);
     }
   }
@@ -313,9 +327,14 @@ void draw_finger_preview(const FingerDesign& design, const std::array<TriangleMe
   const double ox = kWidth / 2.0, oy = kPlanTop + 40 + (kHeight - kPlanTop - 40) / 2.0;
   cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
   text(cr, ox, oy + 5, "part", 15, false, 0.5);
-  draw_section(cr, design, {0.0}, -gap / 2, +1, ox, oy, s, kFingerColour[0]);
+  // Both fingers' tips at their lateral offsets along y_g (up in the plan): finger 1's one or
+  // two (at the design's offset), finger 2's ±d_f/2.
+  std::vector<double> lateral_1, lateral_2;
+  for (const Tip& t : design.shape.finger_tips(1)) lateral_1.push_back(t.offset);
+  for (const Tip& t : design.shape.finger_tips(2)) lateral_2.push_back(t.offset);
+  draw_section(cr, design, lateral_1, -gap / 2, +1, ox, oy, s, kFingerColour[0]);
   const double half = design.shape.d_f / 2;
-  draw_section(cr, design, {-half, half}, gap / 2, -1, ox, oy, s, kFingerColour[1]);
+  draw_section(cr, design, lateral_2, gap / 2, -1, ox, oy, s, kFingerColour[1]);
   // d_f beside finger 2, h_t under finger 1's tip.
   const double xd = ox + (gap / 2 + reach) * s + 30;
   dimension(cr, xd, oy - half * s, xd, oy + half * s);

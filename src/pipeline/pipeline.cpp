@@ -49,10 +49,8 @@ bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out
         if (std::filesystem::exists(p)) db->put_attachment(run.run_id, std::string("fingers/") + name, read_file(p));
       }
     }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", d.shape.d_f);
-    line = "fingers for d_f = " + std::string(buf) + " mm (finger1, finger2 as STEP, STL, 3MF; preview.png) in " +
-           files.dir.string();
+    line = "fingers for " + design_label(run.result.designs[*run.result.chosen], run.job.finger) +
+           " (finger1, finger2 as STEP, STL, 3MF; preview.png) in " + files.dir.string();
     return true;
   } catch (const InputError& e) {
     line = std::string("fingers not written: ") + e.what();

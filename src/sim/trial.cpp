@@ -123,15 +123,22 @@ Jaw jaw_of(const SimModel& model, const GraspPose& pose, double clearance) {
   // The tip lines of the shape's list: finger 1 closes along +x_g (first hit), finger 2 along −x_g (last).
   const std::vector<Tip>& tips1 = f.finger_tips(1);
   const std::vector<Tip>& tips2 = f.finger_tips(2);
-  require(tips1.size() == 1 && tips2.size() == 2, "sim: finger",
-          "the jaw takes SPEC §2's three contacts (one tip on finger 1, two on finger 2), found " +
-              std::to_string(tips1.size()) + " and " + std::to_string(tips2.size()));
+  require((tips1.size() == 1 || tips1.size() == 2) && tips2.size() == 2, "sim: finger",
+          "the jaw takes one or two tips on finger 1 and two on finger 2, found " + std::to_string(tips1.size()) +
+              " and " + std::to_string(tips2.size()));
   Jaw jaw;
-  const LineHits h1 = section_hits(part.section, pose.theta, pose.lateral(tips1[0]));
+  // Finger 1's apex is its foremost tip, the one that touches first (two tips: a 2 + 2 finger).
+  bool hit1 = true;
+  double s1 = kInf;
+  for (const Tip& t : tips1) {
+    const LineHits h = section_hits(part.section, pose.theta, pose.lateral(t));
+    hit1 = hit1 && h.first.hit;
+    if (h.first.hit) s1 = std::min(s1, h.first.s);
+  }
   const LineHits h2 = section_hits(part.section, pose.theta, pose.lateral(tips2[0]));
   const LineHits h3 = section_hits(part.section, pose.theta, pose.lateral(tips2[1]));
-  jaw.contacts = h1.first.hit && h2.last.hit && h3.last.hit;
-  if (h1.first.hit) jaw.s1 = h1.first.s;
+  jaw.contacts = hit1 && h2.last.hit && h3.last.hit;
+  if (hit1) jaw.s1 = s1;
   if (h2.last.hit) jaw.s2 = h2.last.s;
   if (h3.last.hit) jaw.s3 = h3.last.s;
   const double half = f.base_length / 2 + clearance;

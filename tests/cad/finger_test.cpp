@@ -239,6 +239,33 @@ TEST(FingerSolid, TipsComeFromTheShapesList) {
   EXPECT_NE(error_of(d).find("finger 2's tip at -21.5 mm does not fit"), std::string::npos) << error_of(d);
 }
 
+// A design beyond d_f (issue 17 §1): a 2 + 2 finger with its pair off centre prints with finger
+// 1's tips where design_tips() puts them (y_F = y_g on finger 1), measured on the mesh, and the
+// manifest names its contacts.
+TEST(FingerFiles, ATwoPlusTwoFingerOffCentrePrintsItsDesign) {
+  Design dd;
+  dd.d_f = 21;
+  dd.tips_1 = 2;
+  dd.d_1 = 12;
+  dd.offset = 4;
+  dd.tip_depth = 2.5;
+  FingerDesign d;
+  d.shape = finger_shape(FingerSettings{}, dd);
+  test::TempDir dir("ff-finger-22");
+  const FingerFiles files = write_fingers(d, dir.path());
+  const FingerMeasurement& m = files.fingers[0].measured;
+  ASSERT_EQ(m.tip_offsets_mm.size(), 2u);
+  EXPECT_NEAR(m.tip_offsets_mm[0], 4.0 - 6.0, 0.01);
+  EXPECT_NEAR(m.tip_offsets_mm[1], 4.0 + 6.0, 0.01);
+  EXPECT_NEAR(m.tip_distance_mm, 12.0, 0.01);
+  EXPECT_NEAR(m.tip_depth_mm, 2.5, 0.01);
+  EXPECT_NEAR(files.fingers[1].measured.tip_distance_mm, 21.0, 0.01);
+  const auto j = nlohmann::json::parse(slurp(dir.path() / "fingers.json"));
+  EXPECT_EQ(j.at("fingers").at(0).at("tips"), "CP1a, CP1b");
+  EXPECT_EQ(j.at("fingers").at(1).at("tips"), "CP2, CP3");
+  EXPECT_TRUE(fs::exists(dir.path() / "preview.png"));
+}
+
 TEST(FingerFiles, SameDesignSameBytes) {
   test::TempDir a("ff-finger-a"), b("ff-finger-b");
   FingerWriteOptions opt;

@@ -381,6 +381,39 @@ TEST(SimModelTips, TipGeomsAndLinesComeFromTheShape) {
   EXPECT_FALSE(jaw_of(model, {0.0, 12.0}, 5.0).contacts);
 }
 
+// A 2 + 2 finger (issue 17 §1): finger 1's two tips are two geoms, the jaw's s1 is the foremost
+// of their lines' first hits, and the box grasped square across its 40 mm with all four tips
+// holds under the 5 N load at the point farthest from the four contacts' hull, touching with
+// all four tips.
+TEST(SimTrial, ATwoPlusTwoFingerHoldsABoxWithFourTips) {
+  Design d;
+  d.d_f = 25;
+  d.tips_1 = 2;
+  d.d_1 = 16;
+  FingerShape f = with_three_contacts(FingerShape{}, 25.0);
+  f.tips = design_tips(d);
+  const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), 100, 0.6, 15.0, f);
+  const std::string x = model_mjcf(part, f, PhysicsSettings{});
+  EXPECT_NE(x.find("name=\"tip1_0\" type=\"mesh\" mesh=\"tip\" pos=\"0 0.008 0\""), std::string::npos) << x;
+  EXPECT_NE(x.find("name=\"tip1_1\" type=\"mesh\" mesh=\"tip\" pos=\"0 -0.008 0\""), std::string::npos) << x;
+  const SimModel model(part, f, at_20_newtons());
+  const Jaw jaw = jaw_of(model, {0.0, 0.0}, 5.0);
+  ASSERT_TRUE(jaw.contacts);
+  EXPECT_NEAR(jaw.s1, -20.0, 1e-9);
+  const std::array<Contact, 4> c{Contact{Vec3(jaw.s1, 8, 0), Vec3::UnitX()}, Contact{Vec3(jaw.s1, -8, 0), Vec3::UnitX()},
+                                 Contact{Vec3(jaw.s2, 12.5, 0), -Vec3::UnitX()},
+                                 Contact{Vec3(jaw.s3, -12.5, 0), -Vec3::UnitX()}};
+  const LoadPoint lp = farthest_point(part.mesh_O, std::span<const Contact>(c));
+  EXPECT_NEAR(std::abs(lp.p_O.y()), 15.0, 1e-9);  // a corner, as for three contacts
+  const TrialResult r = timed("box 2+2", model, {0.0, 0.0}, lp.p_O, TrialSettings{});
+  EXPECT_TRUE(r.success) << r.failed_phase;
+  EXPECT_EQ(r.tip_contacts, 4);
+  EXPECT_LT(r.max.slip_mm, 0.5);
+  EXPECT_FALSE(r.plate_contact);
+  // A finger 1 tip whose line misses the box (y_o + 8 + 8 > 15) leaves the jaw without contacts.
+  EXPECT_FALSE(jaw_of(model, {0.0, 8.0}, 5.0).contacts);
+}
+
 TEST(SimTrial, SettingsAreCheckedAndNamed) {
   TrialSettings ts;
   ts.slip_limit = 0;

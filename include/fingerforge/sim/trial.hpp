@@ -108,8 +108,9 @@ struct TrialResult {
 
 // The jaw of a pose (a top grasp, SPEC §2, on the model's part with its finger shape): the tip
 // lines' contacts in the section at z_c (SPEC §3), s along x_g; finger 1's tip, then finger 2's.
+// With two tips on finger 1 (a 2 + 2 finger) s1 is its foremost, the smaller of their s.
 struct Jaw {
-  bool contacts = false;         // all three lines hit the part
+  bool contacts = false;         // all the lines hit the part
   double s1 = 0.0, s2 = 0.0, s3 = 0.0;
   double centre = 0.0;           // (s1 + max(s2, s3)) / 2, or the band's middle without contacts
   double open1 = 0.0, open2 = 0.0;  // the open fingers' apex positions along x_g
