@@ -2,10 +2,12 @@
 #include "fingerforge/core/finger_shape.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/core/rules.hpp"
 
 namespace fingerforge {
 
@@ -74,6 +76,35 @@ bool design_precedes(const Design& a, const Design& b) {
   if (a.offset != b.offset) return a.offset < b.offset;
   if (a.tip_depth != b.tip_depth) return a.tip_depth < b.tip_depth;
   return a.d_1 < b.d_1;
+}
+
+std::string design_key(const Design& d, const FingerSettings& finger) {
+  const bool h = !finger.tip_depth.single();
+  if (d.paper_layout() && !h) return "";
+  std::string k = "o=" + std::to_string(quantize6(d.offset)) + ";t=" + std::to_string(d.tips_1);
+  if (d.tips_1 == 2) k += ";d1=" + std::to_string(quantize6(d.d_1));
+  if (h) k += ";h=" + std::to_string(quantize6(d.tip_depth));
+  return k;
+}
+
+std::string design_stem(const Design& d, const FingerSettings& finger) {
+  // Each number as "%g" with '.' → 'p' and '-' → 'm' (the report's d_f stems: "12p5", "m4").
+  auto g = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%g", v);
+    std::string t = b;
+    for (char& c : t) {
+      if (c == '.') c = 'p';
+      if (c == '-') c = 'm';
+    }
+    return t;
+  };
+  std::string s = "df" + g(d.d_f);
+  if (!finger.beyond_d_f()) return s;
+  s += "_o" + g(d.offset) + "_t" + std::to_string(d.tips_1);
+  if (d.tips_1 == 2) s += "_d" + g(d.d_1);
+  if (!finger.tip_depth.single()) s += "_h" + g(d.tip_depth);
+  return s;
 }
 
 std::string design_label(const Design& d, const FingerSettings& finger) {

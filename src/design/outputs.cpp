@@ -47,11 +47,6 @@ std::string design_cells(const DesignRun& run, const Design& d) {
          num(d.tip_depth);
 }
 std::string design_header(const DesignRun& run) { return run.job.finger.beyond_d_f() ? kDesignColumns : ""; }
-json design_json(const Design& d) {
-  json j{{"d_f", d.d_f}, {"offset", d.offset}, {"tips_1", d.tips_1}, {"tip_depth", d.tip_depth}};
-  j["d_1"] = d.tips_1 == 2 ? json(d.d_1) : json(nullptr);
-  return j;
-}
 
 json grasp_json(const DesignRun& run, std::size_t pi, std::size_t di, std::size_t k, std::optional<double> eps,
                 const std::optional<QrVariants>& q_r) {

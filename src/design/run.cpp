@@ -99,15 +99,6 @@ json job_settings_json(const Job& job) {
   return j;
 }
 
-std::string design_key(const Design& d, const FingerSettings& finger) {
-  const bool h = !finger.tip_depth.single();
-  if (d.paper_layout() && !h) return "";
-  std::string k = "o=" + std::to_string(quantize6(d.offset)) + ";t=" + std::to_string(d.tips_1);
-  if (d.tips_1 == 2) k += ";d1=" + std::to_string(quantize6(d.d_1));
-  if (h) k += ";h=" + std::to_string(quantize6(d.tip_depth));
-  return k;
-}
-
 std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBackend lp) {
   Fnv f;
   f.str("fingerforge-rows");

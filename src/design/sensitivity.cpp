@@ -135,8 +135,20 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
   return s;
 }
 
+nlohmann::json design_json(const Design& d) {
+  nlohmann::json j{{"d_f", d.d_f}, {"offset", d.offset}, {"tips_1", d.tips_1}, {"tip_depth", d.tip_depth}};
+  j["d_1"] = d.tips_1 == 2 ? nlohmann::json(d.d_1) : nlohmann::json(nullptr);
+  return j;
+}
+
 nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& r,
                                 const std::vector<std::string>& part_names) {
+  // The designs' parameters beyond d_f, as result.json's designs carry them (docs/design.md "The
+  // design space"): when any design is not the paper's finger or the h_t differ.
+  bool beyond = false;
+  for (const Design& d : r.designs) {
+    beyond = beyond || !d.paper_layout() || d.tip_depth != r.designs.front().tip_depth;
+  }
   using nlohmann::json;
   const bool hold = s.base.hold.value_or(0.0) > 0;  // Q_hold's weight only when the search gave it one
   const auto weights = [hold](const QualityWeights& w) {
@@ -160,6 +172,9 @@ nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& 
     json e{{"weight", weight_key(v.weight)}, {"delta", v.delta}, {"weights", weights(v.weights)}, {"fs", scores},
            {"parts", parts}};
     e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen].d_f}, {"fs", *v.score[*v.chosen]}} : json(nullptr);
+    if (v.chosen && beyond) {
+      e["chosen"]["design"] = design_json(r.designs[*v.chosen]);
+    }
     variants.push_back(std::move(e));
   }
   json skipped = json::array();

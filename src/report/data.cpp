@@ -43,13 +43,29 @@ GraspRecord grasp(const json& j) {
   g.f_req = opt_num(j, "f_req");
   g.q_hold = opt_num(j, "q_hold");
   const json& s = j.at("s");
-  for (int i = 0; i < 3; ++i) g.s[i] = s.at(i).get<double>();
   const json& c = j.at("contacts");
-  for (int i = 0; i < 3; ++i) {
+  g.n_contacts = s.size() == 4 && c.size() == 4 ? 4 : 3;
+  for (std::size_t i = 0; i < g.n_contacts; ++i) g.s[i] = s.at(i).get<double>();
+  for (std::size_t i = 0; i < g.n_contacts; ++i) {
     g.contacts[i].p_O = vec3(c.at(i).at("p"));
     g.contacts[i].n_O = vec3(c.at(i).at("n"));
   }
   return g;
+}
+
+// A design entry of result.json (a design, "chosen", a sensitivity variant's "chosen"): its
+// "design" when the run searched beyond d_f, else d_f with the run's one value of the rest.
+Design design_of_entry(const json& e, const FingerSettings& finger) {
+  const double d_f = e.at("d_f").get<double>();
+  const auto it = e.find("design");
+  if (it == e.end() || !it->is_object()) return design_of(finger, d_f);
+  Design p;
+  p.d_f = d_f;
+  p.offset = it->at("offset").get<double>();
+  p.tips_1 = it->at("tips_1").get<int>();
+  p.d_1 = p.tips_1 == 2 ? it->at("d_1").get<double>() : 0.0;
+  p.tip_depth = it->at("tip_depth").get<double>();
+  return p;
 }
 
 Weights weights(const json& j) {
@@ -116,6 +132,7 @@ void read_settings(const json& settings, ReportData& d) {
   d.finger.tip_radius = finger.shape.tip_radius;
   d.finger.base_length = finger.shape.base_length;
   d.finger.base_width = finger.shape.base_width;
+  d.finger_settings = finger;
   flatten(settings, "", d.settings);
 }
 
@@ -131,10 +148,12 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
                      " parts in run_parts but " + std::to_string(parts.size()) + " in its result");
   }
   const json& designs = r.at("designs");
-  std::map<std::int64_t, std::size_t> design_of, theta_of, y_of;
-  std::vector<double> d_f;
-  for (const json& dj : designs) d_f.push_back(dj.at("d_f").get<double>());
-  for (std::size_t i = 0; i < d_f.size(); ++i) design_of.emplace(quantize6(d_f[i]), i);
+  std::map<std::int64_t, std::size_t> theta_of, y_of;
+  std::map<std::pair<std::string, std::int64_t>, std::size_t> design_of;  // (design key, d_q)
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const Design p = design_of_entry(designs[i], d.finger_settings);
+    design_of.emplace(std::pair(design_key(p, d.finger_settings), quantize6(p.d_f)), i);
+  }
   for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(quantize6(d.theta[i]), i);
   for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(quantize6(d.y_o[i]), i);
   for (std::size_t pi = 0; pi < ids.size(); ++pi) {
@@ -164,11 +183,12 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
     for (std::size_t k = 0; k + 3 < rec->section.size(); k += 4) {
       p.section.push_back({rec->section[k], rec->section[k + 1], rec->section[k + 2], rec->section[k + 3]});
     }
-    p.poses.assign(d_f.size(), std::vector<PoseCell>(d.pose_count()));
+    p.poses.assign(designs.size(), std::vector<PoseCell>(d.pose_count()));
     // Block by block (a check per pose, whole rows for the feasible ones): a row per pose of
     // a large grid would cost ~250 bytes a pose here.
-    for (const auto& [d_q, di] : design_of) {
-      for (const store::PoseBlock& b : db.blocks(ids[pi], d_q)) {
+    for (const auto& [key, di] : design_of) {
+      for (const store::PoseBlock& b : db.blocks(ids[pi], key.first, key.second, std::numeric_limits<std::int64_t>::min(),
+                                                 std::numeric_limits<std::int64_t>::max())) {
         const auto t = theta_of.find(b.theta_q);
         if (t == theta_of.end()) continue;  // another job's grid
         std::size_t rich = 0;
@@ -192,6 +212,9 @@ void read_designs(const json& r, ReportData& d) {
   for (const json& dj : designs) {
     DesignRecord dr;
     dr.d_f = dj.at("d_f").get<double>();
+    dr.params = design_of_entry(dj, d.finger_settings);
+    dr.stem = design_stem(dr.params, d.finger_settings);
+    dr.label = design_label(dr.params, d.finger_settings);
     dr.feasible_for_set = dj.at("feasible_for_set").get<bool>();
     dr.score = opt_num(dj, "fs");
     if (const auto w = dj.find("why_infeasible"); w != dj.end() && w->is_string()) dr.why_infeasible = *w;
@@ -209,9 +232,9 @@ void read_designs(const json& r, ReportData& d) {
     d.designs.push_back(std::move(dr));
   }
   if (const json& c = r.at("chosen"); !c.is_null()) {
-    const double chosen_d_f = c.at("d_f").get<double>();
+    const Design chosen = design_of_entry(c, d.finger_settings);
     for (std::size_t i = 0; i < d.designs.size(); ++i) {
-      if (d.designs[i].d_f == chosen_d_f) d.chosen = i;
+      if (d.designs[i].params == chosen) d.chosen = i;
     }
   }
   if (const auto w = r.find("why_none"); w != r.end() && w->is_string()) d.why_none = *w;
@@ -247,9 +270,9 @@ void read_sensitivity(const json& r, ReportData& d) {
       vr.weights = weights(v.at("weights"));
       for (const json& f : v.at("fs")) vr.score.push_back(f.is_null() ? std::nullopt : std::optional<double>(f.get<double>()));
       if (const json& c = v.at("chosen"); !c.is_null()) {
-        const double cd_f = c.at("d_f").get<double>();
+        const Design cd = design_of_entry(c, d.finger_settings);
         for (std::size_t i = 0; i < d.designs.size(); ++i) {
-          if (d.designs[i].d_f == cd_f) vr.chosen = i;
+          if (d.designs[i].params == cd) vr.chosen = i;
         }
       }
       for (const json& pj : v.at("parts")) {

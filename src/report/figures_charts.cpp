@@ -102,6 +102,133 @@ void colour_bar(cairo_t* cr, double x, double y, double w, double h, double lo, 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
+namespace {
+
+// The design parameters a heat map can take, with their names and how to read them off a design.
+struct Param {
+  const char* key;    // "d_f", …: the figure name's
+  const char* axis;   // the axis title, in the figures' markup
+  double (*of)(const Design&);
+};
+const Param kParams[] = {
+    {"d_f", "d_{f} (mm)", [](const Design& p) { return p.d_f; }},
+    {"offset", "offset of finger 1's tips (mm)", [](const Design& p) { return p.offset; }},
+    {"tips_1", "tips on finger 1", [](const Design& p) { return static_cast<double>(p.tips_1); }},
+    {"d_1", "d_{1} (mm; 0: one tip)", [](const Design& p) { return p.d_1; }},
+    {"tip_depth", "h_{t} (mm)", [](const Design& p) { return p.tip_depth; }},
+};
+
+std::vector<double> values_of(const ReportData& d, const Param& p) {
+  std::vector<double> v;
+  for (const DesignRecord& ds : d.designs) v.push_back(p.of(ds.params));
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
+std::vector<Figure> fs_pair_figures(const ReportData& d) {
+  std::vector<const Param*> varying;
+  for (const Param& p : kParams) {
+    if (values_of(d, p).size() > 1) varying.push_back(&p);
+  }
+  if (varying.size() == 1 && std::string(varying[0]->key) != "d_f") varying.insert(varying.begin(), &kParams[0]);
+  std::vector<Figure> out;
+  for (std::size_t a = 0; a < varying.size(); ++a) {
+    for (std::size_t b = a + 1; b < varying.size(); ++b) {
+      const Param& px = *varying[a];
+      const Param& py = *varying[b];
+      const std::vector<double> xs = values_of(d, px), ys = values_of(d, py);
+      // The best FS of each cell over the other parameters, and the designs that reach it.
+      std::vector<std::optional<double>> best(xs.size() * ys.size());
+      for (const DesignRecord& ds : d.designs) {
+        if (!ds.score) continue;
+        const auto i = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), px.of(ds.params)) - xs.begin());
+        const auto j = static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), py.of(ds.params)) - ys.begin());
+        std::optional<double>& c = best[j * xs.size() + i];
+        if (!c || *ds.score > *c) c = *ds.score;
+      }
+      std::optional<std::pair<std::size_t, std::size_t>> chosen;
+      if (d.chosen) {
+        const Design& p = d.designs[*d.chosen].params;
+        chosen = std::pair(static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), px.of(p)) - xs.begin()),
+                           static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), py.of(p)) - ys.begin()));
+      }
+      double lo = 1, hi = 0;
+      for (const auto& c : best) {
+        if (c) lo = std::min(lo, *c), hi = std::max(hi, *c);
+      }
+      if (lo > hi) lo = 0, hi = 1;
+      if (hi - lo < 1e-6) lo = std::max(0.0, hi - 0.05);
+      const double cw = std::clamp(560.0 / static_cast<double>(xs.size()), 16.0, 64.0);
+      const double ch = std::clamp(300.0 / static_cast<double>(ys.size()), 16.0, 40.0);
+      const double pu = 86, pv = 46, pw = cw * static_cast<double>(xs.size()), ph = ch * static_cast<double>(ys.size());
+      Figure f;
+      f.name = std::string("fs_map_") + px.key + "_" + py.key;
+      f.caption = std::string("The best fingertip score FS over the other design parameters for each pair of ") +
+                  px.axis + " and " + py.axis + "; hatched cells have no design feasible for every part; the chosen "
+                  "design's cell is ringed.";
+      f.width = pu + pw + 120;
+      f.height = pv + ph + 64;
+      f.draw = [&d, xs, ys, best, chosen, lo, hi, cw, ch, pu, pv, pw, ph, &px, &py](cairo_t* cr) {
+        title(cr, 16, 12, std::string("Best FS over ") + px.axis + " × " + py.axis);
+        for (std::size_t j = 0; j < ys.size(); ++j) {
+          for (std::size_t i = 0; i < xs.size(); ++i) {
+            const double u = pu + cw * static_cast<double>(i), v = pv + ph - ch * static_cast<double>(j + 1);
+            cairo_rectangle(cr, u, v, cw, ch);
+            const auto& c = best[j * xs.size() + i];
+            if (c) {
+              const Rgb col = viridis((*c - lo) / (hi - lo));
+              set(cr, col);
+              cairo_fill(cr);
+              if (cw >= 30 && ch >= 16) {
+                set(cr, luminance(col) > 0.45 ? kBlack : kWhite);
+                text(cr, u + cw / 2, v + ch / 2, fmt("%.3f", *c), 7.5, Align::center, VAlign::middle);
+              }
+            } else {
+              fill_hatched(cr, {0.93, 0.93, 0.93}, {0.6, 0.6, 0.6}, Hatch::diagonal, 5);
+            }
+          }
+        }
+        if (chosen) {
+          const double u = pu + cw * static_cast<double>(chosen->first);
+          const double v = pv + ph - ch * static_cast<double>(chosen->second + 1);
+          set(cr, kWhite);
+          cairo_set_line_width(cr, 4.0);
+          cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, ch - 3);
+          cairo_stroke(cr);
+          set(cr, kBlack);
+          cairo_set_line_width(cr, 2.0);
+          cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, ch - 3);
+          cairo_stroke(cr);
+        }
+        set(cr, kAxis);
+        cairo_set_line_width(cr, 0.8);
+        cairo_rectangle(cr, pu, pv, pw, ph);
+        cairo_stroke(cr);
+        set(cr, kText);
+        const std::size_t every_x = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(24.0 / cw)));
+        for (std::size_t i = 0; i < xs.size(); i += every_x) {
+          text(cr, pu + cw * (static_cast<double>(i) + 0.5), pv + ph + 5, fmt("%g", xs[i]), 8.5, Align::center,
+               VAlign::top);
+        }
+        for (std::size_t j = 0; j < ys.size(); ++j) {
+          text(cr, pu - 6, pv + ph - ch * (static_cast<double>(j) + 0.5), fmt("%g", ys[j]), 8.5, Align::right,
+               VAlign::middle);
+        }
+        text(cr, pu + pw / 2, pv + ph + 22, px.axis, 10, Align::center, VAlign::top);
+        text_up(cr, 18, pv + ph / 2, py.axis, 10, false);
+        colour_bar(cr, pu + pw + 30, pv + 6, 12, std::max(60.0, ph - 12), lo, hi, "FS");
+        (void)d;
+      };
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
 Figure fs_figure(const ReportData& d) {
   Figure f;
   f.name = "fs_vs_df";
@@ -338,10 +465,10 @@ Figure map_figure(const ReportData& d, std::size_t pi, std::size_t di) {
   const double ch = std::clamp(kMapHeight / std::max<std::size_t>(1, my), 2.0, 14.0) / static_cast<double>(by);
   const double pu = 64, pv = 44, pw = cw * static_cast<double>(nt), ph = ch * static_cast<double>(ny);
   Figure f;
-  f.name = "map_" + file_stem(part.name) + "_df" + d_f_stem(ds.d_f);
-  f.caption = part.name + " on d_{f} = " + mm_text(ds.d_f) + ": every pose (θ, y_{o}) coloured by Q_{net}, rejected poses "
+  f.name = "map_" + file_stem(part.name) + "_" + record_stem(ds);
+  f.caption = part.name + " on " + design_text(ds) + ": every pose (θ, y_{o}) coloured by Q_{net}, rejected poses "
               "by the check that rejected them; the best grasp is ringed.";
-  f.title = part.name + " on d_{f} = " + mm_text(ds.d_f) + ": Q_{net} over the pose grid (" + std::to_string(pr.feasible) +
+  f.title = part.name + " on " + design_text(ds) + ": Q_{net} over the pose grid (" + std::to_string(pr.feasible) +
             " feasible of " + std::to_string(d.pose_count()) + ")";
   if (bt > 1 || by > 1) {
     f.caption += " Drawn downsampled, " + std::to_string(bt) + " θ × " + std::to_string(by) +
@@ -546,7 +673,7 @@ Figure measures_figure(const ReportData& d) {
       return;
     }
     const DesignRecord& ds = d.designs[*d.chosen];
-    title(cr, 16, 12, "Measures of each part's best grasp on the chosen design, d_{f} = " + mm_text(ds.d_f));
+    title(cr, 16, 12, "Measures of each part's best grasp on the chosen design, " + design_text(ds));
     Axes ax = make_axes(pu, pv, pw, ph, 0, static_cast<double>(np), 0, 1.08, 1, 5);
     ax.xt.clear();
     draw_axes(cr, ax, "", "measure value (–)", true, 10);

@@ -3,6 +3,7 @@
 // positions, the contacts with inward normals and friction cones, and the measures.
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <map>
 #include <memory>
 
@@ -120,8 +121,11 @@ struct GraspGeometry {
   std::vector<Vec2> finger1, finger2;
 };
 
-GraspGeometry geometry(const GraspRecord& g, double d_f, const FingerShape& job_finger) {
-  const FingerShape fd = with_three_contacts(job_finger, d_f);
+GraspGeometry geometry(const GraspRecord& g, const DesignRecord& ds, const FingerShape& job_finger) {
+  // The job's printable finger with the design's tips (issue 17 §1: any design's, SPEC §2's for d_f).
+  FingerShape fd = with_three_contacts(job_finger, ds.d_f);
+  fd.tip_depth = ds.params.tip_depth;
+  fd.tips = design_tips(ds.params);
   const GraspPose pose{g.theta, g.y_o};
   GraspGeometry k;
   k.x_g = pose.x_g().head<2>();
@@ -129,8 +133,11 @@ GraspGeometry geometry(const GraspRecord& g, double d_f, const FingerShape& job_
   const Vec2 axis = g.y_o * k.y_g;
   // Finger 1 closes along +x_g and stops at CP1; finger 2 closes along −x_g and stops
   // where its first tip touches, the larger of s_2 and s_3. Each finger drawn in its frame F.
-  k.finger1 = finger_outline(axis + g.s[0] * k.x_g, k.x_g, k.y_g, fd.tip_offsets_F(1), fd);
-  k.finger2 = finger_outline(axis + std::max(g.s[1], g.s[2]) * k.x_g, -k.x_g, -k.y_g, fd.tip_offsets_F(2), fd);
+  // A 2 + 2 finger's finger 1 stops where its first tip touches, the smaller of s_1a and s_1b.
+  const std::size_t n = g.n_contacts;
+  const double a_1 = n == 4 ? std::min(g.s[0], g.s[1]) : g.s[0];
+  k.finger1 = finger_outline(axis + a_1 * k.x_g, k.x_g, k.y_g, fd.tip_offsets_F(1), fd);
+  k.finger2 = finger_outline(axis + std::max(g.s[n - 2], g.s[n - 1]) * k.x_g, -k.x_g, -k.y_g, fd.tip_offsets_F(2), fd);
   return k;
 }
 
@@ -154,7 +161,7 @@ Extent part_extent(const ReportData& d, std::size_t pi, const Loops& L) {
     const PartDesignRecord& p = ds.parts[pi];
     for (const auto* g : {&p.best, &p.worst}) {
       if (!*g) continue;
-      const GraspGeometry k = geometry(**g, ds.d_f, d.finger);
+      const GraspGeometry k = geometry(**g, ds, d.finger);
       add(k.finger1);
       add(k.finger2);
     }
@@ -250,6 +257,8 @@ struct PanelStyle {
 constexpr double kTextGap = 58;
 
 const char* ordinal_label(int i) { return i == 0 ? "1" : i == 1 ? "2" : "3"; }
+// A 2 + 2 finger's contacts: CP1a, CP1b, CP2, CP3.
+const char* four_label(int i) { return i == 0 ? "1a" : i == 1 ? "1b" : i == 2 ? "2" : "3"; }
 
 // Draws one grasp panel whose plot box is at (u, v); returns its panel record.
 void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di, const GraspRecord* g,
@@ -290,7 +299,7 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
   cairo_stroke(cr);
 
   if (g) {
-    const GraspGeometry k = geometry(*g, ds.d_f, d.finger);
+    const GraspGeometry k = geometry(*g, ds, d.finger);
     // The gripping axis, across the whole box.
     const double reach = (w + h) / m.scale;
     const Vec2 a0 = g->y_o * k.y_g - reach * k.x_g, a1 = g->y_o * k.y_g + reach * k.x_g;
@@ -328,13 +337,13 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
 
     // Friction cones and inward normals (fixed lengths on the page).
     const double half = std::atan(part.friction);
-    for (const Contact& c : g->contacts) {
+    for (const Contact& c : std::span<const Contact>(g->contacts.data(), g->n_contacts)) {
       const Vec2 p = m.to_pt(c.p_O.x(), c.p_O.y());
       Vec2 n(c.n_O.x(), -c.n_O.y());
       if (n.norm() > 0) n.normalize();
       cone(cr, p.x(), p.y(), n.x(), n.y(), half, 24.0);
     }
-    for (const Contact& c : g->contacts) {
+    for (const Contact& c : std::span<const Contact>(g->contacts.data(), g->n_contacts)) {
       const Vec2 p = m.to_pt(c.p_O.x(), c.p_O.y());
       Vec2 n(c.n_O.x(), -c.n_O.y());
       if (n.norm() > 0) n.normalize();
@@ -348,25 +357,29 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
 
   if (g) {
     // Labels first, the markers on top of everything, so that no label hides a contact.
-    for (int i = 0; i < 3; ++i) {
-      const Contact& c = g->contacts[i];
+    const int nc = static_cast<int>(g->n_contacts);
+    for (int i = 0; i < nc; ++i) {
+      const Contact& c = g->contacts[static_cast<std::size_t>(i)];
       const Vec2 p = m.to_pt(c.p_O.x(), c.p_O.y());
       Vec2 n(c.n_O.x(), -c.n_O.y());
       if (n.norm() > 0) n.normalize();
-      // Outside the part, opposite the inward normal; CP2 and CP3 pushed apart sideways.
+      // Outside the part, opposite the inward normal; a finger's two contacts (CP2 and CP3, and a
+      // 2 + 2 finger's CP1a and CP1b) pushed apart sideways.
       Vec2 t = p - 11.5 * n;
-      if (i > 0) {
+      const int pair = nc == 4 ? (i < 2 ? 1 - i : 5 - i) : (i > 0 ? 3 - i : -1);
+      if (pair >= 0) {
         const Vec2 lat(-n.y(), n.x());
-        const Vec2 other = m.to_pt(g->contacts[3 - i].p_O.x(), g->contacts[3 - i].p_O.y());
+        const Contact& o = g->contacts[static_cast<std::size_t>(pair)];
+        const Vec2 other = m.to_pt(o.p_O.x(), o.p_O.y());
         t += (lat.dot(p - other) >= 0 ? 1.0 : -1.0) * 6.0 * lat;
       }
       set(cr, kWhite, 0.8);
       cairo_arc(cr, t.x(), t.y(), 5.2, 0, 2 * M_PI);
       cairo_fill(cr);
       set(cr, kText);
-      text(cr, t.x(), t.y(), ordinal_label(i), 8.5, Align::center, VAlign::middle, true);
+      text(cr, t.x(), t.y(), nc == 4 ? four_label(i) : ordinal_label(i), 8.5, Align::center, VAlign::middle, true);
     }
-    for (const Contact& c : g->contacts) {
+    for (const Contact& c : std::span<const Contact>(g->contacts.data(), g->n_contacts)) {
       const Vec2 p = m.to_pt(c.p_O.x(), c.p_O.y());
       marker(cr, Marker::circle, p.x(), p.y(), kContactMarkerRadius, kContactMarker, kBlack, 0.9);
     }
@@ -408,12 +421,12 @@ void draw_panel(cairo_t* cr, const ReportData& d, std::size_t pi, std::size_t di
   }
 }
 
-void legend(cairo_t* cr, double x, double y, double max_w, double friction) {
+void legend(cairo_t* cr, double x, double y, double max_w, double friction, bool four = false) {
   struct Item {
     int kind;
     std::string label;
   };
-  const std::vector<Item> items = {{0, "contact CP1–CP3"},
+  const std::vector<Item> items = {{0, four ? "contact CP1a, CP1b, CP2, CP3" : "contact CP1–CP3"},
                                    {1, "inward normal"},
                                    {2, "friction cone (µ = " + fmt("%.2g", friction) + ")"},
                                    {3, "centre of mass"},
@@ -465,7 +478,6 @@ void legend(cairo_t* cr, double x, double y, double max_w, double friction) {
   }
 }
 
-std::string d_f_text(double d_f) { return fmt("%g", d_f) + " mm"; }
 
 }  // namespace
 
@@ -478,8 +490,8 @@ Figure grasp_figure(const ReportData& d, std::size_t pi, std::size_t di) {
   const PanelStyle st{290, 10};
   const double left = 62, top = 62, gap = 84;
   Figure f;
-  f.name = "grasp_" + file_stem(part.name) + "_df" + d_f_stem(ds.d_f);
-  const std::string on = part.name + " on d_{f} = " + d_f_text(ds.d_f);
+  f.name = "grasp_" + file_stem(part.name) + "_" + record_stem(ds);
+  const std::string on = part.name + " on " + design_text(ds);
   if (pr.feasible == 0) {
     // Both panels are empty: the title says so instead of naming a best and a worst grasp.
     const std::string none = on + ": no feasible grasp (0 of " + plural(d.pose_count(), "pose") + ")";
@@ -518,7 +530,7 @@ Figure grasp_figure(const ReportData& d, std::size_t pi, std::size_t di) {
           !P.worst ? "Best grasp" : pr.feasible == 1 ? "Worst feasible grasp (the only one)" : "Worst feasible grasp";
       draw_panel(cr, d, pi, di, g ? &*g : nullptr, *L, P, heading, P.worst ? kWorst : kBest, st);
     }
-    legend(cr, 16, H - 30, W - 32, part.friction);
+    legend(cr, 16, H - 30, W - 32, part.friction, ds.params.tips_1 == 2);
   };
   return f;
 }
@@ -533,8 +545,10 @@ Figure chosen_grasp_figure(const ReportData& d, std::size_t pi) {
   const double left = 70, top = 64;
   Figure f;
   f.name = "chosen_" + file_stem(part.name);
-  f.caption = part.name + ": the best grasp on the chosen design, d_{f} = " + d_f_text(ds.d_f) + ".";
-  f.title = part.name + ": best grasp on the chosen design, d_{f} = " + d_f_text(ds.d_f);
+  f.caption = part.name + ": the best grasp on the chosen design, " + design_text(ds) + ".";
+  // A design beyond d_f names its parameters in the caption only: the title has one line.
+  f.title = part.name + ": best grasp on the chosen design" +
+            (d.finger_settings.beyond_d_f() ? std::string() : ", " + design_text(ds));
   f.width = left + st.box + 40;
   f.height = top + st.box + kTextGap + 3.1 * st.font + 18 + 62;
   GraspPanel P;
@@ -553,7 +567,7 @@ Figure chosen_grasp_figure(const ReportData& d, std::size_t pi) {
     const auto& g = ds.parts[pi].best;
     title(cr, 16, 12, title_line);
     draw_panel(cr, d, pi, di, g ? &*g : nullptr, *L, P, "Best grasp", kBest, st);
-    legend(cr, 16, H - 48, W - 32, part.friction);
+    legend(cr, 16, H - 48, W - 32, part.friction, ds.params.tips_1 == 2);
   };
   return f;
 }

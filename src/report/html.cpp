@@ -295,12 +295,39 @@ std::string validation_html(const json& v, const std::string& figure) {
 
 }  // namespace
 
-// The opening of design di's table row: its class (chosen, infeasible) and its d_f cell.
+// The opening of design di's table row: its class (chosen, infeasible) and its d_f cell, and for a
+// run beyond d_f (issue 17 §1) a cell per further parameter (design_header's).
 std::string design_row(const ReportData& d, std::size_t di) {
   const DesignRecord& ds = d.designs[di];
   const bool chosen = d.chosen && *d.chosen == di;
-  return std::string("<tr") + (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") +
-         "><td>" + g(ds.d_f) + "</td>";
+  std::string r = std::string("<tr") + (chosen ? " class=\"chosen\"" : ds.feasible_for_set ? "" : " class=\"infeasible\"") +
+                  "><td>" + g(ds.d_f) + "</td>";
+  if (d.finger_settings.beyond_d_f()) {
+    const Design& p = ds.params;
+    r += "<td>" + g(p.offset) + "</td><td>" + std::to_string(p.tips_1) + "</td><td>" + (p.tips_1 == 2 ? g(p.d_1) : "–") +
+         "</td><td>" + g(p.tip_depth) + "</td>";
+  }
+  return r;
+}
+
+// The header cells design_row's cells go under.
+std::string design_header(const ReportData& d) {
+  std::string h = "<th>d<sub>f</sub> (mm)</th>";
+  if (d.finger_settings.beyond_d_f()) {
+    h += "<th>offset (mm)</th><th>tips on finger 1</th><th>d<sub>1</sub> (mm)</th><th>h<sub>t</sub> (mm)</th>";
+  }
+  return h;
+}
+
+// A design in the text: "d<sub>f</sub> = 31 mm", with its further parameters beyond d_f.
+std::string design_words(const DesignRecord& ds) {
+  std::string s = esc(ds.label.empty() ? "d_f = " + g(ds.d_f) + " mm" : ds.label);
+  for (const auto& [a, b] : {std::pair<std::string, std::string>{"d_f", "d<sub>f</sub>"}, {"d_1", "d<sub>1</sub>"},
+                             {"h_t", "h<sub>t</sub>"}}) {
+    const auto k = s.find(a);
+    if (k != std::string::npos) s.replace(k, a.size(), b);
+  }
+  return s;
 }
 
 namespace {
@@ -412,7 +439,7 @@ void header_html(Html& h, const ReportData& d) {
   h << "<header>\n<h1>fingerforge design report</h1>\n";
   if (d.chosen) {
     const DesignRecord& c = d.designs[*d.chosen];
-    h << "<p class=\"verdict\">Chosen fingertip: <b>d<sub>f</sub> = " << g(c.d_f) << " mm</b>, fingertip score FS = <b>"
+    h << "<p class=\"verdict\">Chosen fingertip: <b>" << design_words(c) << "</b>, fingertip score FS = <b>"
       << num("%.4f", *c.score) << "</b>, grasping " << (np == 1 ? std::string("the part") : "all " + plural(np, "part"))
       << "; " << std::to_string(n_feasible_designs) << " of " << plural(nd, "design")
       << (n_feasible_designs == 1 ? " grasps" : " grasp") << " every part.</p>\n";
@@ -443,8 +470,19 @@ void header_html(Html& h, const ReportData& d) {
 void fingertip_score_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   const std::size_t np = d.parts.size();
   const std::size_t nd = d.designs.size();
-  h << "<section id=\"fs\">\n<h2>Fingertip score against d<sub>f</sub></h2>\n" << fig("fs_vs_df");
-  h << "<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
+  if (d.finger_settings.beyond_d_f()) {
+    // A design space beyond d_f (issue 17 §5): a heat map per pair of the parameters it varies.
+    h << "<section id=\"fs\">\n<h2>Fingertip score over the design space</h2>\n<p>"
+      << plural(nd, "design") << ": each map shows, for a pair of design parameters, the best FS over the others; "
+         "the table lists every design.</p>\n";
+    const char* keys[] = {"d_f", "offset", "tips_1", "d_1", "tip_depth"};
+    for (std::size_t a = 0; a < 5; ++a) {
+      for (std::size_t b = a + 1; b < 5; ++b) h << fig(std::string("fs_map_") + keys[a] + "_" + keys[b]);
+    }
+  } else {
+    h << "<section id=\"fs\">\n<h2>Fingertip score against d<sub>f</sub></h2>\n" << fig("fs_vs_df");
+  }
+  h << "<table>\n<tr>" << design_header(d);
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>best Q<sub>net</sub></th>";
   h << "<th>FS</th><th class=\"l\">note</th></tr>\n";
   for (std::size_t di = 0; di < nd; ++di) {
@@ -466,14 +504,14 @@ void chosen_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   const std::size_t np = d.parts.size();
   h << "<section id=\"chosen\">\n<h2>Grasps on the chosen design</h2>\n";
   if (d.chosen) {
-    h << "<p>Each part's best grasp on d<sub>f</sub> = " << g(d.designs[*d.chosen].d_f)
-      << " mm: the cross-section at the contact plane (frame O, COM at the origin), both fingers to scale at their "
+    h << "<p>Each part's best grasp on " << design_words(d.designs[*d.chosen])
+      << ": the cross-section at the contact plane (frame O, COM at the origin), both fingers to scale at their "
          "closed positions, the contacts with their inward normals and friction cones; beside it, every pose of the "
          "grid coloured by Q<sub>net</sub> or by the check that rejected it.</p>\n";
     for (std::size_t pi = 0; pi < np; ++pi) {
       h << "<h3>" << esc(d.parts[pi].name) << "</h3>\n<div class=\"pair\">\n"
         << fig("chosen_" + file_stem(d.parts[pi].name))
-        << fig("map_" + file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f)) << "</div>\n";
+        << fig("map_" + file_stem(d.parts[pi].name) + "_" + record_stem(d.designs[*d.chosen])) << "</div>\n";
     }
     // The printable fingers (issue 6) as fingerforge wrote them for this run.
     h << "<h3 id=\"fingers\">The printable fingers</h3>\n";
@@ -702,7 +740,7 @@ void validation_section_html(Html& h, const ReportData& d, const FigureHtml& fig
 void counts_html(Html& h, const ReportData& d) {
   const std::size_t np = d.parts.size();
   const std::size_t nd = d.designs.size();
-  h << "<section id=\"counts\">\n<h2>Feasible grasps per design (paper Table 4)</h2>\n<table>\n<tr><th>d<sub>f</sub> (mm)</th>";
+  h << "<section id=\"counts\">\n<h2>Feasible grasps per design (paper Table 4)</h2>\n<table>\n<tr>" << design_header(d);
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "</th>";
   h << "<th>feasible for the set</th></tr>\n";
   for (std::size_t di = 0; di < nd; ++di) {
@@ -752,8 +790,8 @@ void every_design_html(Html& h, const ReportData& d, const FigureHtml& fig) {
       << std::to_string(with) << " of " << plural(nd, "design") << (with == 1 ? " has" : " have")
       << " a feasible grasp</summary>\n";
     for (std::size_t di = 0; di < nd; ++di) {
-      const std::string stem = file_stem(d.parts[pi].name) + "_df" + d_f_stem(d.designs[di].d_f);
-      h << "<h3>" << esc(d.parts[pi].name) << ", d<sub>f</sub> = " << g(d.designs[di].d_f) << " mm"
+      const std::string stem = file_stem(d.parts[pi].name) + "_" + record_stem(d.designs[di]);
+      h << "<h3>" << esc(d.parts[pi].name) << ", " << design_words(d.designs[di])
         << (d.chosen && *d.chosen == di ? " (chosen)" : "") << "</h3>\n"
         << "<div class=\"grid2\">\n" << fig("grasp_" + stem) << fig("map_" + stem) << "</div>\n";
     }

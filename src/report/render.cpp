@@ -11,6 +11,8 @@
 #include <map>
 #include <string_view>
 
+#include "fingerforge/report/data.hpp"
+
 #include "canvas.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/report/figure.hpp"
@@ -202,6 +204,28 @@ std::string file_stem(const std::string& name) {
     s += ok ? c : '_';
   }
   return s.empty() ? "_" : s;
+}
+
+// "d_{f} = 31 mm", and a design beyond d_f's parameters in the figures' markup.
+namespace {
+std::string fmt_g(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
+
+std::string record_stem(const DesignRecord& ds) { return ds.stem.empty() ? "df" + d_f_stem(ds.d_f) : ds.stem; }
+
+std::string design_text(const DesignRecord& ds) {
+  std::string s = ds.label.empty() ? "d_f = " + fmt_g(ds.d_f) + " mm" : ds.label;
+  const std::string from = "d_f = ", to = "d_{f} = ";
+  if (s.rfind(from, 0) == 0) s = to + s.substr(from.size());
+  for (const auto& [a, b] : {std::pair<std::string, std::string>{"d_1 = ", "d_{1} = "}, {"h_t = ", "h_{t} = "}}) {
+    const auto k = s.find(a);
+    if (k != std::string::npos) s.replace(k, a.size(), b);
+  }
+  return s;
 }
 
 std::string d_f_stem(double d_f) {

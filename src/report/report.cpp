@@ -34,14 +34,18 @@ bool is_headline_figure(const ReportData& d, const std::string& name) {
   if (name.rfind("grasp_", 0) != 0 && name.rfind("map_", 0) != 0) return true;
   if (!d.chosen) return false;
   for (const PartData& p : d.parts) {
-    if (name == "map_" + file_stem(p.name) + "_df" + d_f_stem(d.designs[*d.chosen].d_f)) return true;
+    if (name == "map_" + file_stem(p.name) + "_" + record_stem(d.designs[*d.chosen])) return true;
   }
   return false;
 }
 
 std::vector<Figure> report_figures(const ReportData& d) {
   std::vector<Figure> f;
-  f.push_back(fs_figure(d));
+  if (d.finger_settings.beyond_d_f()) {
+    for (Figure& m : fs_pair_figures(d)) f.push_back(std::move(m));
+  } else {
+    f.push_back(fs_figure(d));
+  }
   if (d.chosen) {
     for (std::size_t pi = 0; pi < d.parts.size(); ++pi) f.push_back(chosen_grasp_figure(d, pi));
   }

@@ -32,6 +32,53 @@ DesignRun run_in(const fs::path& dir, const Job& job) {
   return run_design(job, o);
 }
 
+// A run beyond d_f (issue 17 §5): every design has its own figures (stems with its parameters),
+// the FS figure becomes a heat map per pair of the parameters the run varies, with the chosen
+// cell's value the chosen FS, the tables carry the parameters, and the pose maps are each
+// design's own rows from the store. A 2 + 2 finger's grasps read back with four contacts.
+TEST(ReportRun, ARunBeyondDfIsDrawnPerDesignAndPerParameterPair) {
+  test::TempDir tmp("ff-report");
+  Job job = test::plate_and_puck(tmp.path(), {11, 15}, Method::physical);
+  job.gripper.opening_max = 150;
+  job.finger.offset = {-2, 0};
+  job.finger.tips_1 = {1, 2};
+  job.finger.d_1 = {8};
+  job.finger.validate("finger");
+  job.validate();
+  const DesignRun run = run_in(tmp.path(), job);
+  ASSERT_EQ(run.result.designs.size(), 8u);
+  report::ReportOptions o;
+  o.out_dir = tmp / "report";
+  const report::ReportFiles files = report::write_report(run.db_path, o);
+  const fs::path figs = tmp / "report" / "figures";
+  EXPECT_FALSE(fs::exists(figs / "fs_vs_df.svg"));
+  for (const char* f : {"fs_map_d_f_offset.svg", "fs_map_d_f_tips_1.svg", "fs_map_offset_tips_1.svg",
+                        "map_puck_df11_om2_t1.svg", "map_puck_df11_o0_t2_d8.svg", "grasp_puck_df15_om2_t2_d8.svg"}) {
+    EXPECT_TRUE(fs::exists(figs / f)) << f;
+  }
+  const std::string html = read_bytes(files.html);
+  EXPECT_NE(html.find("<h2>Fingertip score over the design space</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<th>offset (mm)</th><th>tips on finger 1</th>"), std::string::npos);
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db);
+  ASSERT_EQ(d.designs.size(), 8u);
+  ASSERT_TRUE(d.chosen.has_value());
+  ASSERT_TRUE(run.result.chosen.has_value());
+  EXPECT_EQ(d.designs[*d.chosen].params, run.result.designs[*run.result.chosen]);
+  for (std::size_t di = 0; di < d.designs.size(); ++di) {
+    EXPECT_EQ(d.designs[di].params, run.result.designs[di]) << di;
+    // Each design's map is its own rows: the store's checks equal the search's.
+    for (std::size_t pi = 0; pi < d.parts.size(); ++pi) {
+      for (std::size_t k = 0; k < d.pose_count(); ++k) {
+        ASSERT_TRUE(d.parts[pi].poses[di][k].present);
+        ASSERT_EQ(d.parts[pi].poses[di][k].check, run.result.outcomes.check(pi, di, k)) << di << " " << k;
+      }
+      const auto& best = d.designs[di].parts[pi].best;
+      if (best) EXPECT_EQ(best->n_contacts, static_cast<std::size_t>(d.designs[di].params.contacts()));
+    }
+  }
+}
+
 TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
   test::TempDir tmp("ff-report");
   const DesignRun run = run_in(tmp.path(), small_job(tmp.path(), {5, 15, 45}));

@@ -69,6 +69,15 @@ struct Design {
 // finger 1, then the smaller d_f, the smaller |offset|, the smaller offset, the shallower tips,
 // the narrower d_1. True when a is preferred to b.
 [[nodiscard]] bool design_precedes(const Design& a, const Design& b);
+// A design's store key beyond d_f (schema 6, issue 17 §1): '' for the paper's finger (one tip on
+// finger 1 at offset 0) when the job has one h_t (the part's key holds it); otherwise its
+// quantised offset, finger 1's tips and d_1, and h_t when the job searches it. Used by the
+// search's store, the report and the validation alike.
+[[nodiscard]] std::string design_key(const Design& d, const FingerSettings& finger);
+// A design's file-name stem in the report's figures: "df31" as always for a job that searches d_f
+// alone, else "df31_om4_t2_d20_h2p5" with each parameter beyond d_f (offset, finger 1's tips
+// and d_1, h_t; '.' → 'p', '-' → 'm', as the d_f stems).
+[[nodiscard]] std::string design_stem(const Design& d, const FingerSettings& finger);
 // "d_f = 21 mm" — and ", offset = 2 mm", ", 2 tips at d_1 = 10 mm", ", h_t = 3 mm" for each
 // parameter the job's space varies or sets away from the paper's (finger.beyond_d_f()).
 [[nodiscard]] std::string design_label(const Design& d, const FingerSettings& finger);

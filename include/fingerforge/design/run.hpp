@@ -74,10 +74,7 @@ struct DesignRun {
 // The part's cache key: its loaded geometry, its name (it keys Q_r) and every setting
 // that affects a pose row (hex).
 [[nodiscard]] std::string part_cache_key(const PreparedPart& part, const Job& job, grasp::LpBackend lp);
-// A design's store key beyond d_f (schema 6, issue 17 §1): '' for the paper's finger (one tip on
-// finger 1 at offset 0) when the job has one h_t (the part's key holds it); otherwise its
-// quantised offset, finger 1's tips and d_1, and h_t when the job searches it.
-[[nodiscard]] std::string design_key(const Design& design, const FingerSettings& finger);
+
 
 // Outputs (issue 4 item 7), written into out_dir. result.json's text (docs/result-json.md).
 [[nodiscard]] nlohmann::json result_json(const DesignRun& run);

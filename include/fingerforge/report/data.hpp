@@ -22,11 +22,14 @@ namespace fingerforge::report {
 struct GraspRecord {
   double theta = 0, y_o = 0;                          // rad, mm
   double q_fc = 0, q_com = 0, q_r = 0, q_v = 0, q_net = 0, v = 0;
-  std::array<double, 3> s{};                          // s_1..s_3 along x_g (mm)
+  // s along x_g (mm) and the contacts (frame O, inward unit normals) in tip order: s_1..s_3, or
+  // a 2 + 2 finger's s_1a, s_1b, s_2, s_3 (issue 17 §1); the first n_contacts are used.
+  std::size_t n_contacts = 3;
+  std::array<double, 4> s{};
   double h = 0;                                       // finger-base depth (mm)
   std::optional<double> epsilon;                      // ε (best grasps only)
   double m_g = 0;                                     // N·mm
-  std::array<Contact, 3> contacts{};                  // frame O, inward unit normals
+  std::array<Contact, 4> contacts{};
   std::optional<double> f_req, q_hold;                // physical: the hold check (N; SPEC §11.3)
 };
 
@@ -38,6 +41,9 @@ struct PartDesignRecord {
 
 struct DesignRecord {
   double d_f = 0;                                     // mm
+  Design params;                                      // the design's parameters (issue 17 §1)
+  std::string stem;                                   // its figures' stem: "df31" (design_stem)
+  std::string label;                                  // "d_f = 31 mm" (design_label)
   bool feasible_for_set = false;
   std::optional<double> score;  // FS, the fingertip score
   std::string why_infeasible;
@@ -133,6 +139,7 @@ struct ReportData {
   // printable finger of docs/fingers.md unless the settings name other values; each design is
   // drawn with its own tips (with_three_contacts for its d_f).
   FingerShape finger;
+  FingerSettings finger_settings;                     // the run's finger keys (its design space)
   std::optional<FingerFilesRecord> finger_files;
   std::optional<std::string> validation_json;         // the run's validation.json (fingerforge validate)
   std::optional<std::string> verify_json;             // the run's verify.json (design --verify)

@@ -75,11 +75,21 @@ inline constexpr double kPngScale = 2.0;  // PNG pixels per point
 [[nodiscard]] std::string file_stem(const std::string& name);
 // "31", "12.5": a design's d_f in a file name.
 [[nodiscard]] std::string d_f_stem(double d_f);
+// "d_{f} = 31 mm" in the figures' markup, with a design beyond d_f's parameters (its label).
+struct DesignRecord;
+[[nodiscard]] std::string design_text(const DesignRecord& ds);
+// Its figures' stem ("df31", or DesignRecord::stem beyond d_f).
+[[nodiscard]] std::string record_stem(const DesignRecord& ds);
 
 // The figures (names in docs/report.md).
 // FS against d_f with each part's best Q_net, infeasible designs marked, the chosen one
 // highlighted (the paper's Figs. 19–20).
 [[nodiscard]] Figure fs_figure(const ReportData& d);
+// A run beyond d_f (issue 17 §5): for each pair of the design parameters that take more than
+// one value (with d_f when only one other does), a heat map of the best FS over the other
+// parameters, the chosen design's cell ringed: "fs_map_<p>_<q>" (p, q of d_f, offset, tips_1,
+// d_1, tip_depth). None for a run that searches d_f alone.
+[[nodiscard]] std::vector<Figure> fs_pair_figures(const ReportData& d);
 // One part on one design: its best and its worst feasible grasp side by side (Figs. 16–18).
 [[nodiscard]] Figure grasp_figure(const ReportData& d, std::size_t part, std::size_t design);
 // One part: the chosen design's best grasp, large.
