@@ -24,6 +24,7 @@ inline constexpr double kFrankaScrewHole = 3.4;         // mm, M3 clearance (est
 inline constexpr double kFrankaCounterbore = 8.0;       // mm, the stock seat's diameter
 // The base face must stay in front of the mount block.
 inline constexpr double kFrankaMaxTipDepth = kFrankaBlockFront;
+static_assert(kFrankaMaxTipDepth == kFrankaTipDepthLimit, "the job's h_t limit is the CAD's");
 
 // The exact solid of finger 1 or 2 in frame F. Precondition: design.validate() passed.
 // InputError when OpenCASCADE cannot build it (naming the finger).

@@ -139,7 +139,15 @@ void FingerSettings::validate(const std::string& field) const {
   each(offset, "offset", false);
   each(tips_1, "tips_1", false);
   each(d_1, "d_1", true);
-  for (const double h : tip_depth.values) require_non_negative(h, field + ".tip_depth", "a depth in mm");
+  for (const double h : tip_depth.values) {
+    require_non_negative(h, field + ".tip_depth", "a depth in mm");
+    // A searched h_t must be printable, as d_f must (issue 13): the Franka mount's limit.
+    if (shape.mount == "franka" && !(h < kFrankaTipDepthLimit)) {
+      throw InputError(field + ".tip_depth: " + num(h) + " mm is too deep for the Franka mount: the base face must "
+                       "stay in front of the mount block, so h_t must be less than " + num(kFrankaTipDepthLimit) +
+                       " mm (or finger.mount: flat)");
+    }
+  }
   bool two = false;
   for (const double t : tips_1.values) {
     if (t != 1.0 && t != 2.0) {

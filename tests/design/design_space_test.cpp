@@ -126,6 +126,10 @@ TEST(DesignSpace, AParameterThatCannotBeBuiltIsRefusedWhenTheJobIsRead) {
   EXPECT_NE(error_of("  tip_depth: [3, 3]\n").find("finger.tip_depth: the same value is listed twice"),
             std::string::npos);
   EXPECT_NE(error_of("  tip_depth: []\n").find("finger.tip_depth"), std::string::npos);
+  // A searched h_t must be printable on the mount (the CAD's limit, docs/fingers.md).
+  EXPECT_NE(error_of("  tip_depth: {from: 3, to: 11, step: 4}\n").find("finger.tip_depth: 11 mm is too deep for the Franka mount"),
+            std::string::npos);
+  EXPECT_EQ(error_of("  tip_depth: {from: 3, to: 11, step: 4}\n  mount: flat\n"), "(no error)");
   EXPECT_NE(error_of("  offset: fast\n").find("finger.offset"), std::string::npos);
 }
 

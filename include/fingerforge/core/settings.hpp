@@ -25,6 +25,9 @@ enum class Method : std::uint8_t { paper = 0, physical = 1 };
 // flanks, and the least gap between two tips (about one extrusion width).
 inline constexpr double kTipEdgeMargin = 1.0;  // mm
 inline constexpr double kTipGapMin = 0.4;      // mm
+// On the Franka mount the base face must stay in front of the mount block, 11 mm behind the
+// contact plane: h_t below this (cad/finger_shape.hpp's kFrankaBlockFront).
+inline constexpr double kFrankaTipDepthLimit = 11.0;  // mm
 
 // The finger mounts a job may name (finger.mount).
 inline constexpr const char* kFingerMounts[] = {"franka", "flat"};
