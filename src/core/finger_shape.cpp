@@ -87,18 +87,19 @@ std::string design_key(const Design& d, const FingerSettings& finger) {
   return k;
 }
 
+std::string stem_number(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%g", v);
+  std::string t = b;
+  for (char& c : t) {
+    if (c == '.') c = 'p';
+    if (c == '-') c = 'm';
+  }
+  return t;
+}
+
 std::string design_stem(const Design& d, const FingerSettings& finger) {
-  // Each number as "%g" with '.' → 'p' and '-' → 'm' (the report's d_f stems: "12p5", "m4").
-  auto g = [](double v) {
-    char b[40];
-    std::snprintf(b, sizeof b, "%g", v);
-    std::string t = b;
-    for (char& c : t) {
-      if (c == '.') c = 'p';
-      if (c == '-') c = 'm';
-    }
-    return t;
-  };
+  const auto g = stem_number;
   std::string s = "df" + g(d.d_f);
   if (!finger.beyond_d_f()) return s;
   s += "_o" + g(d.offset) + "_t" + std::to_string(d.tips_1);

@@ -104,6 +104,18 @@ void colour_bar(cairo_t* cr, double x, double y, double w, double h, double lo, 
 // ---------------------------------------------------------------------------------------
 namespace {
 
+// A chosen cell's ring: black on white, inside the cell (u, v, w, h).
+void ring_cell(cairo_t* cr, double u, double v, double w, double h) {
+  set(cr, kWhite);
+  cairo_set_line_width(cr, 4.0);
+  cairo_rectangle(cr, u + 1.5, v + 1.5, w - 3, h - 3);
+  cairo_stroke(cr);
+  set(cr, kBlack);
+  cairo_set_line_width(cr, 2.0);
+  cairo_rectangle(cr, u + 1.5, v + 1.5, w - 3, h - 3);
+  cairo_stroke(cr);
+}
+
 // The design parameters a heat map can take, with their names and how to read them off a design.
 struct Param {
   const char* key;    // "d_f", …: the figure name's
@@ -194,14 +206,7 @@ std::vector<Figure> fs_pair_figures(const ReportData& d) {
         if (chosen) {
           const double u = pu + cw * static_cast<double>(chosen->first);
           const double v = pv + ph - ch * static_cast<double>(chosen->second + 1);
-          set(cr, kWhite);
-          cairo_set_line_width(cr, 4.0);
-          cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, ch - 3);
-          cairo_stroke(cr);
-          set(cr, kBlack);
-          cairo_set_line_width(cr, 2.0);
-          cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, ch - 3);
-          cairo_stroke(cr);
+          ring_cell(cr, u, v, cw, ch);
         }
         set(cr, kAxis);
         cairo_set_line_width(cr, 0.8);
@@ -869,14 +874,7 @@ Figure sensitivity_figure(const ReportData& d) {
     for (std::size_t ri = 0; ri < rows.size(); ++ri) {
       if (!rows[ri].chosen) continue;
       const double u = pu + cw * static_cast<double>(*rows[ri].chosen), v = pv + rh * static_cast<double>(ri);
-      set(cr, kWhite);
-      cairo_set_line_width(cr, 4.0);
-      cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, rh - 3);
-      cairo_stroke(cr);
-      set(cr, kBlack);
-      cairo_set_line_width(cr, 2.0);
-      cairo_rectangle(cr, u + 1.5, v + 1.5, cw - 3, rh - 3);
-      cairo_stroke(cr);
+      ring_cell(cr, u, v, cw, rh);
     }
     set(cr, kAxis);
     cairo_set_line_width(cr, 0.8);

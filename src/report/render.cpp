@@ -228,15 +228,6 @@ std::string design_text(const DesignRecord& ds) {
   return s;
 }
 
-std::string d_f_stem(double d_f) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%g", d_f);
-  std::string s = b;
-  for (char& c : s) {
-    if (c == '.') c = 'p';
-    if (c == '-') c = 'm';
-  }
-  return s;
-}
+std::string d_f_stem(double d_f) { return stem_number(d_f); }
 
 }  // namespace fingerforge::report

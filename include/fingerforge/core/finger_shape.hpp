@@ -78,6 +78,8 @@ struct Design {
 // alone, else "df31_om4_t2_d20_h2p5" with each parameter beyond d_f (offset, finger 1's tips
 // and d_1, h_t; '.' → 'p', '-' → 'm', as the d_f stems).
 [[nodiscard]] std::string design_stem(const Design& d, const FingerSettings& finger);
+// A number in a file name: "%g" with '.' → 'p' and '-' → 'm' ("12p5", "m4").
+[[nodiscard]] std::string stem_number(double v);
 // "d_f = 21 mm" — and ", offset = 2 mm", ", 2 tips at d_1 = 10 mm", ", h_t = 3 mm" for each
 // parameter the job's space varies or sets away from the paper's (finger.beyond_d_f()).
 [[nodiscard]] std::string design_label(const Design& d, const FingerSettings& finger);
