@@ -140,8 +140,9 @@ void FingerSettings::validate(const std::string& field) const {
   each(tips_1, "tips_1", false);
   each(d_1, "d_1", true);
   for (const double h : tip_depth.values) {
-    require_non_negative(h, field + ".tip_depth", "a depth in mm");
-    // A searched h_t must be printable, as d_f must (issue 13): the Franka mount's limit.
+    // Every h_t must be printable, as every d_f must (issue 13): tips that stand proud of the base
+    // face, and on the Franka mount in front of its block.
+    require_positive(h, field + ".tip_depth", "a depth in mm");
     if (shape.mount == "franka" && !(h < kFrankaTipDepthLimit)) {
       throw InputError(field + ".tip_depth: " + num(h) + " mm is too deep for the Franka mount: the base face must "
                        "stay in front of the mount block, so h_t must be less than " + num(kFrankaTipDepthLimit) +

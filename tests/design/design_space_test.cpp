@@ -126,7 +126,10 @@ TEST(DesignSpace, AParameterThatCannotBeBuiltIsRefusedWhenTheJobIsRead) {
   EXPECT_NE(error_of("  tip_depth: [3, 3]\n").find("finger.tip_depth: the same value is listed twice"),
             std::string::npos);
   EXPECT_NE(error_of("  tip_depth: []\n").find("finger.tip_depth"), std::string::npos);
-  // A searched h_t must be printable on the mount (the CAD's limit, docs/fingers.md).
+  // Every h_t must be printable: tips that stand proud, in front of the Franka mount's block
+  // (the CAD's limits, docs/fingers.md).
+  EXPECT_NE(error_of("  tip_depth: 0\n").find("finger.tip_depth: expected a depth in mm > 0, found 0"), std::string::npos)
+      << error_of("  tip_depth: 0\n");
   EXPECT_NE(error_of("  tip_depth: {from: 3, to: 11, step: 4}\n").find("finger.tip_depth: 11 mm is too deep for the Franka mount"),
             std::string::npos);
   EXPECT_EQ(error_of("  tip_depth: {from: 3, to: 11, step: 4}\n  mount: flat\n"), "(no error)");

@@ -10,7 +10,11 @@ grasp_space:
 finger:
   d_f: {from: 5, to: 33, step: 2}           # mm, tip spacing of finger 2; or a list [7, 11, 33]
   d_f_max: null                             # mm, the standard grasp's spacing; null: the largest d_f
-  tip_depth: 3                              # h_t, mm
+  tip_depth: 3                              # h_t, mm; or a list or range: a design parameter
+  offset: 0                                 # mm, finger 1's tips along the tip row from finger 2's
+                                            # centre; a value, a list or a range (docs/design.md)
+  tips_1: 1                                 # finger 1's tips: 1 (three contacts) or 2 (four); or [1, 2]
+  d_1: null                                 # mm, finger 1's tip spacing with two tips; null: as d_f
   contact_tolerance: 0.1                    # tau, mm
   point_cloud_radius: 0.5                   # r_pc, mm (point-cloud parts)
   tip_radius: 1                             # mm, printable finger: half-cylinder tips (docs/fingers.md)
