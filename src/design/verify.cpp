@@ -214,10 +214,12 @@ std::string verification_text(const Verification& v) {
   const VerifiedDesign* a = nullptr;
   for (const VerifiedDesign& d : v.designs)
     if (d.design == v.analytic) a = &d;
-  o << "verified design: d_f = " << fmt("%g", c.d_f) << " mm, FS = " << fmt("%.4f", c.fs) << ", "
+  // A design's words: its label (with the parameters beyond d_f), else its d_f.
+  auto words = [](const VerifiedDesign& d) { return d.label.empty() ? "d_f = " + fmt("%g", d.d_f) + " mm" : d.label; };
+  o << "verified design: " << words(c) << ", FS = " << fmt("%.4f", c.fs) << ", "
     << c.parts_held << " of " << plural(c.parts.size(), "part") << " held by a simulated grasp";
   if (a && a != &c) {
-    o << " (the analytic choice d_f = " << fmt("%g", a->d_f) << " mm, FS = " << fmt("%.4f", a->fs) << ", "
+    o << " (the analytic choice " << words(*a) << ", FS = " << fmt("%.4f", a->fs) << ", "
       << a->parts_held << " of " << a->parts.size() << ")";
   } else {
     o << " (the analytic choice)";

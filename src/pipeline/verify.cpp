@@ -121,6 +121,7 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
   std::vector<std::string> names;
   for (const PreparedPart& p : run.parts) names.push_back(p.spec.name);
   Verification v = plan_verification(run.result, names, options.settings);
+  for (VerifiedDesign& d : v.designs) d.label = design_label(d.params, run.job.finger);
 
   // validate's protocol at the run's gripper.force and hold.load (SPEC §11.1, §11.3).
   sim::ValidationSettings vs;

@@ -48,6 +48,7 @@ struct VerifiedDesign {
   std::size_t design = 0;             // index into the run's designs
   double d_f = 0, fs = 0;
   Design params;  // the design's parameters (issue 17 §1); d_f is params.d_f
+  std::string label;  // design_label(params, the job's finger), set by the pipeline; empty: "d_f = … mm"
   std::vector<VerifiedPart> parts;    // job order
   int parts_held = 0;
 };
