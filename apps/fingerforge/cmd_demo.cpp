@@ -107,7 +107,7 @@ void run_demo(const DemoArgs& a) {
         if (run.result.chosen) {
           const std::size_t di = *run.result.chosen;
           std::printf("demo result: the fingertip with d_f = %g mm grasps all %zu demo parts, FS = %.4f\n",
-                      run.result.designs[di], run.parts.size(), run.result.summaries[di].score);
+                      run.result.designs[di].d_f, run.parts.size(), run.result.summaries[di].score);
         } else {
           std::printf("demo result: no fingertip design grasps all %zu demo parts\n", run.parts.size());
         }
