@@ -20,6 +20,12 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Qhull REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
+# The design optimiser (issue 17 §3). Debian's libnlopt-dev ships a second NLoptConfig.cmake
+# (cmake/nlopt, the C library alone); the C++ one is under cmake/nlopt_cxx.
+find_package(NLopt CONFIG REQUIRED HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+if(NOT TARGET NLopt::nlopt_cxx)
+  message(FATAL_ERROR "NLopt's C++ library (Debian's libnlopt-cxx-dev) was not found: found ${NLopt_DIR}")
+endif()
 
 find_package(OpenCASCADE QUIET)
 if(OpenCASCADE_FOUND)

@@ -14,7 +14,7 @@ build_pkgs=(
   lib3mf-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtbb-dev coinor-libclp-dev libqhull-dev libsqlite3-dev
+  libtbb-dev coinor-libclp-dev libqhull-dev libsqlite3-dev libnlopt-cxx-dev
   libcairo2-dev zlib1g-dev fonts-dejavu-core
   libmujoco-dev libcgal-dev
 )

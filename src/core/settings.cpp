@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
@@ -259,6 +260,39 @@ void BaselineSettings::validate(const std::string& field) const {
     throw InputError(field + ".cone_edges: expected a whole number from 3 to 64, found " + std::to_string(cone_edges));
   }
   if (torque_scale) require_positive(*torque_scale, field + ".torque_scale", "a length in mm");
+}
+
+namespace {
+void require_choice(const std::string& v, std::span<const char* const> choices, const std::string& field) {
+  std::string expected;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (v == choices[i]) return;
+    if (i > 0) expected += i + 1 == choices.size() ? " or " : ", ";
+    expected += std::string("'") + choices[i] + "'";
+  }
+  throw InputError(field + ": expected " + expected + ", found '" + v + "'");
+}
+}  // namespace
+
+double smallest_step(std::vector<double> v) {
+  if (v.size() < 2) return 0.0;
+  std::sort(v.begin(), v.end());
+  double step = 0.0;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const double d = v[i] - v[i - 1];
+    if (d > 0 && (step == 0.0 || d < step)) step = d;
+  }
+  return step > 0 ? step : (v.back() - v.front()) / 10.0;
+}
+
+void OptimiserSettings::validate(const std::string& field) const {
+  require_choice(method, kOptimiserMethods, field + ".method");
+  require_choice(algorithm, kOptimiserAlgorithms, field + ".algorithm");
+  require_choice(polish, kOptimiserPolishes, field + ".polish");
+  if (max_evaluations < 1 || max_evaluations > 1000000) {
+    throw InputError(field + ".max_evaluations: expected a whole number from 1 to 1000000, found " +
+                     std::to_string(max_evaluations));
+  }
 }
 
 }  // namespace fingerforge

@@ -6,6 +6,7 @@ fingerforge_module(design
   outputs.cpp
   sensitivity.cpp
   verify.cpp
+  optimise.cpp
 )
 target_link_libraries(fingerforge_design PUBLIC nlohmann_json::nlohmann_json fingerforge_contact fingerforge_grasp fingerforge_store fingerforge_part fingerforge_core
-                      PRIVATE yaml-cpp TBB::tbb)
+                      PRIVATE yaml-cpp TBB::tbb NLopt::nlopt_cxx)

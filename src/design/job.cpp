@@ -424,6 +424,12 @@ void Job::validate() const {
                      "SPEC §§1-9 exactly, whose grasp has three contacts and whose finger-base check (§5.2) one tip on "
                      "finger 1");
   }
+  if (optimiser.nlopt() && finger.d_f.size() < 2 && finger.offset.values.size() < 2 &&
+      finger.tip_depth.values.size() < 2 && finger.d_1.values.size() < 2) {
+    throw InputError("optimiser.method: nlopt searches the parameters given more than one value between their "
+                     "smallest and largest, but finger.d_f, offset, tip_depth and d_1 each have one value; give one of "
+                     "them a range or use method: grid");
+  }
   if (parts.empty()) throw InputError("parts: a job needs at least one part");
   std::set<std::string> names;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -507,6 +513,13 @@ quality:
 baseline:                                   # the Ferrari-Canny epsilon comparison
   cone_edges: 8
   torque_scale: null                        # mm; null: each part's standard-grasp radius
+optimiser:                                  # how the design space is searched (docs/design.md)
+  method: grid                              # grid (every design) | nlopt (NLopt over the ranges)
+  algorithm: direct_l                       # nlopt's global algorithm: direct_l | crs2 | esch
+  polish: bobyqa                            # then a local polish: bobyqa | neldermead | none
+  max_evaluations: 400                      # nlopt: designs evaluated at most
+  on_steps: null                            # nlopt: designs on the ranges' steps; false: anywhere (0.01 mm); null: true
+  seed: 0                                   # nlopt: crs2's and esch's random stream
 tessellation:                               # STEP/IGES import
   chordal_deflection: 0.05                  # mm
   angular_deflection: 0.1                   # rad

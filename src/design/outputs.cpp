@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -101,6 +102,48 @@ StoreRecord store_record(const fs::path& db, const fs::path& out_dir) {
   return r;
 }
 
+namespace {
+
+// optimiser: nlopt (issue 17 §3, docs/result-json.md): the settings and every evaluated design in
+// the order the optimiser asked for it, with its objective and the best so far.
+json optimiser_json(const DesignRun& run) {
+  const OptimiserSettings& o = run.job.optimiser;
+  const OptimiserTrace& t = *run.optimiser;
+  json ev = json::array();
+  double best = -std::numeric_limits<double>::infinity();
+  for (const OptimiserEvaluation& e : t.evaluations) {
+    best = std::max(best, e.objective);
+    ev.push_back({{"design", design_json(e.design)},
+                  {"stage", e.stage},
+                  {"fs", e.score.feasible_for_set ? json(e.score.score) : json(nullptr)},
+                  {"feasible_parts", e.score.feasible_parts},
+                  {"progress", e.score.progress},
+                  {"objective", e.objective},
+                  {"best_objective", best}});
+  }
+  json params = json::array();
+  for (const double t1 : run.job.finger.tips_1.values) {
+    for (const ContinuousParameter& p : continuous_parameters(run.job.finger, static_cast<int>(t1))) {
+      params.push_back({{"tips_1", static_cast<int>(t1)}, {"name", p.name}, {"from", p.lo}, {"to", p.hi}});
+    }
+  }
+  return {{"method", o.method},
+          {"algorithm", o.algorithm},
+          {"polish", o.polish},
+          {"max_evaluations", o.max_evaluations},
+          {"seed", o.seed},
+          {"on_steps", o.effective_on_steps()},
+          {"resolution", o.effective_on_steps() ? json(nullptr) : json(kDesignResolution)},
+          {"parameters", params},
+          {"grid_designs", design_space_size(run.job.finger)},
+          {"evaluations", t.evaluations.size()},
+          {"requests", t.requests},
+          {"notes", t.notes},
+          {"trace", ev}};
+}
+
+}  // namespace
+
 json result_json(const DesignRun& run) {
   const SearchResult& r = run.result;
   json j;
@@ -135,6 +178,7 @@ json result_json(const DesignRun& run) {
     designs.push_back(d);
   }
   j["designs"] = designs;
+  if (run.optimiser) j["optimiser"] = optimiser_json(run);
   if (r.chosen) {
     j["chosen"] = {{"d_f", r.designs[*r.chosen].d_f}, {"fs", r.summaries[*r.chosen].score}};
     if (run.job.finger.beyond_d_f()) j["chosen"]["design"] = design_json(r.designs[*r.chosen]);
@@ -394,6 +438,13 @@ std::string summary_text(const DesignRun& run) {
                 design_label(r.designs[di], run.job.finger).c_str(), r.summaries[di].score, count(run.parts.size(), "part", "parts").c_str(),
                 count(r.designs.size(), "design", "designs").c_str(), count(r.grid.size(), "pose", "poses").c_str());
   s << buf;
+  if (run.optimiser) {  // optimiser: nlopt: what it evaluated, against the grid it stands for
+    std::snprintf(buf, sizeof buf, "  found by nlopt %s + %s: %s evaluated of a grid of %.0f\n",
+                  run.job.optimiser.algorithm.c_str(), run.job.optimiser.polish.c_str(),
+                  count(run.optimiser->evaluations.size(), "design", "designs").c_str(),
+                  design_space_size(run.job.finger));
+    s << buf;
+  }
   if (run.verification) {  // design --verify chose it; the grasps below are the verified ones
     const Verification& v = *run.verification;
     const VerifiedDesign& c = v.chosen_design();

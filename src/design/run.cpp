@@ -83,6 +83,8 @@ json job_settings_json(const Job& job) {
   j["grasp_space"].erase("theta_solve");
   if (job.grasp_space.effective_theta_solve(job.method)) j["grasp_space"]["theta_solve"] = true;
   j["quality"]["weights"] = fields_to_json(job.quality.weights.effective(job.method));
+  // The optimiser (issue 17 §3) only when it is not the grid, so that the settings of a grid run stay as they were.
+  if (!job.optimiser.nlopt()) j.erase("optimiser");
   j["method"] = method_name(job.method);
   j["tessellation"] = {{"chordal_deflection", job.tessellation.chordal_deflection_mm},
                        {"angular_deflection", job.tessellation.angular_deflection_rad}};
@@ -203,7 +205,9 @@ std::string count_of(std::uint64_t n, const char* one, const char* many) {
 RunEstimate estimate_run(const Job& job) {
   RunEstimate e;
   e.parts = job.parts.size();
-  const double nd = design_space_size(job.finger);
+  // optimiser: nlopt evaluates at most max_evaluations designs (issue 17 §3).
+  double nd = design_space_size(job.finger);
+  if (job.optimiser.nlopt()) nd = static_cast<double>(job.optimiser.max_evaluations);
   e.designs = nd >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(nd);
   // The ranges' sizes without building them (a range may hold 10^7 values).
   const auto count = [](const RangeSpec& r) {
@@ -287,7 +291,8 @@ void refuse_oversized(const Job& job, const DesignRunOptions& options) {
                             "tips_1, d_1) × parts: the job asks for "
                           : "grasp_space.theta × grasp_space.y_o × finger.d_f × parts: the job asks for ") +
                      estimate_text(estimate) + ", more than the limit of " + grouped(options.max_evaluations) +
-                     "; narrow those ranges, or raise the limit with --max-poses " + std::to_string(estimate.evaluations) +
+                     (job.optimiser.nlopt() ? "; lower optimiser.max_evaluations, narrow grasp_space's ranges, or raise"
+                                            : "; narrow those ranges, or raise") + std::string(" the limit with --max-poses ") + std::to_string(estimate.evaluations) +
                      " if the machine has the memory");
   }
 }
@@ -441,9 +446,11 @@ class StoreWriter {
 // feasible grasps.
 class StoredSearch {
  public:
-  StoredSearch(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db, tbb::task_arena& arena)
-      : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(run.result),
-        loop_(run.parts, run.job, options.lp, run.result), writer_(run.db_path) {
+  // Over r's designs: `designs`, or else the job's design space. `writer` stores the computed rows.
+  StoredSearch(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db, tbb::task_arena& arena,
+               SearchResult& r, StoreWriter& writer, const std::vector<Design>* designs = nullptr)
+      : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(r),
+        loop_(run.parts, run.job, options.lp, r, designs), writer_(writer) {
     const PoseGrid& g = r_.grid;
     nd_ = r_.designs.size();
     ny_ = g.y_o.size();
@@ -461,8 +468,9 @@ class StoredSearch {
     const std::size_t nt = r_.grid.theta.size();
     // Every part's record first: during the search this connection only reads, so it never
     // waits for the writer's transactions.
-    ids_.clear();
-    for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) ids_.push_back(store_part(pi));
+    if (ids_.empty()) {
+      for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) ids_.push_back(store_part(pi));
+    }
     for (std::size_t pi = 0; pi < run_.parts.size(); ++pi) {
       const std::int64_t part_id = ids_[pi];
       for (std::size_t c0 = 0; c0 < nt; c0 += chunk_) {
@@ -482,6 +490,9 @@ class StoredSearch {
     store_s_ += seconds_since(t0);
   }
   [[nodiscard]] double writer_seconds() { return writer_.seconds(); }
+  // The parts' store ids: stored by the first run(), handed to the next search of the run.
+  [[nodiscard]] const std::vector<std::int64_t>& part_ids() const { return ids_; }
+  void set_part_ids(std::vector<std::int64_t> ids) { ids_ = std::move(ids); }
 
   // The ε earlier runs stored for these parts' poses of this grid (EpsilonCache).
   EpsilonCache stored_epsilons() {
@@ -660,8 +671,73 @@ class StoredSearch {
   std::vector<std::string> keys_;    // per design: its store key beyond d_f (design_key)
   std::atomic<std::size_t> done_{0};
   double store_s_ = 0.0;
-  StoreWriter writer_;
+  StoreWriter& writer_;
 };
+
+// optimiser: nlopt (issue 17 §3). Each design the optimiser asks for is one design's search
+// through the store (rows reused or computed and stored, as a grid design's), scored by its
+// summary; the run's result is then every evaluated design, in design-space order, with their
+// rows copied from the evaluations. Returns the search over those designs (for ε and the store).
+std::unique_ptr<StoredSearch> optimised_search(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db,
+                                               tbb::task_arena& arena, StoreWriter& writer, double& store_s) {
+  const Job& job = run.job;
+  DesignRunOptions inner = options;
+  inner.progress = {};  // progress by evaluations, below
+  std::vector<SearchResult> evaluated;
+  std::vector<std::int64_t> ids;
+  SearchStats counts;
+  const auto budget = static_cast<std::size_t>(job.optimiser.max_evaluations);
+  auto evaluate = [&](const Design& d) {
+    SearchResult& ev = evaluated.emplace_back();
+    const std::vector<Design> one{d};
+    StoredSearch s(run, inner, db, arena, ev, writer, &one);
+    s.set_part_ids(ids);
+    s.run();
+    if (ids.empty()) ids = s.part_ids();
+    store_s += s.store_seconds();
+    summarize_designs(run.parts, job, ev);
+    const DesignSummary& sum = ev.summaries.front();
+    DesignScore score{sum.feasible_for_set, sum.score, 0, run.parts.size()};
+    for (const PartDesignSummary& p : sum.parts) {
+      if (p.best) {
+        ++score.feasible_parts;
+      } else {
+        score.progress += checks_progress(p.rejected, job.method, ev.outcomes.poses());
+      }
+    }
+    counts.lp_solves += ev.stats.lp_solves;
+    counts.line_queries += ev.stats.line_queries;
+    counts.lp_numerical_trouble += ev.stats.lp_numerical_trouble;
+    counts.theta_solve_tries += ev.stats.theta_solve_tries;
+    counts.theta_solved += ev.stats.theta_solved;
+    ev.summaries.clear();
+    if (options.progress) options.progress("search", evaluated.size(), budget);
+    return score;
+  };
+  run.optimiser = optimise_designs(job.finger, job.optimiser, evaluate);
+  // The evaluated designs in design-space order (tips_1, d_1, offset, h_t, d_f).
+  std::vector<std::size_t> order(evaluated.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto rank = [](const Design& d) { return std::tuple(d.tips_1, d.d_1, d.offset, d.tip_depth, d.d_f); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return rank(evaluated[a].designs.front()) < rank(evaluated[b].designs.front());
+  });
+  std::vector<Design> designs;
+  for (const std::size_t i : order) designs.push_back(evaluated[i].designs.front());
+  SearchResult& r = run.result;
+  auto search = std::make_unique<StoredSearch>(run, inner, db, arena, r, writer, &designs);
+  search->set_part_ids(ids);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    r.outcomes.copy_design(evaluated[order[k]].outcomes, 0, k);
+    evaluated[order[k]] = SearchResult{};
+  }
+  r.stats.lp_solves = counts.lp_solves;
+  r.stats.line_queries = counts.line_queries;
+  r.stats.lp_numerical_trouble = counts.lp_numerical_trouble;
+  r.stats.theta_solve_tries = counts.theta_solve_tries;
+  r.stats.theta_solved = counts.theta_solved;
+  return search;
+}
 
 }  // namespace
 
@@ -682,17 +758,24 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
 
   SearchResult& r = run.result;
   const auto t_search = Clock::now();
-  StoredSearch search(run, options, *db, arena);
-  search.run();
-  EpsilonCache eps = search.stored_epsilons();
+  StoreWriter writer(run.db_path);
+  double store_s = 0.0;
+  std::unique_ptr<StoredSearch> search;
+  if (job.optimiser.nlopt()) {
+    search = optimised_search(run, options, *db, arena, writer, store_s);
+  } else {
+    search = std::make_unique<StoredSearch>(run, options, *db, arena, r, writer);
+    search->run();
+  }
+  EpsilonCache eps = search->stored_epsilons();
   arena.execute([&] { summarize(run.parts, job, r, options.lp, &eps); });
-  search.flush();  // the last batches were written beside the summaries
-  search.store_epsilons(eps);
+  search->flush();  // the last batches were written beside the summaries
+  search->store_epsilons(eps);
   run.epsilons_computed = eps.computed.size();
-  const double store_s = search.store_seconds();
+  store_s += search->store_seconds();
   r.stats.poses = run.computed_rows;
   run.times.store_s = store_s;
-  run.times.store_writer_s = search.writer_seconds();
+  run.times.store_writer_s = search->writer_seconds();
   run.times.search_s = seconds_since(t_search) - store_s;
   r.stats.search_s = run.times.search_s;
 

@@ -99,6 +99,17 @@ PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t p
   return it->second;
 }
 
+void OutcomeTable::copy_design(const OutcomeTable& from, std::size_t from_design, std::size_t to_design) {
+  FF_ASSERT(from.np_ == np_ && from.nt_ == nt_ && from.ny_ == ny_, "outcome tables of one grid and part list");
+  for (std::size_t p = 0; p < np_; ++p) {
+    const std::uint8_t* c = from.checks_.data() + (p * from.nd_ + from_design) * nt_ * ny_;
+    std::copy(c, c + nt_ * ny_, checks_.data() + (p * nd_ + to_design) * nt_ * ny_);
+    for (std::size_t t = 0; t < nt_; ++t) {
+      feasible_[(p * nd_ + to_design) * nt_ + t] = from.feasible_[(p * from.nd_ + from_design) * nt_ + t];
+    }
+  }
+}
+
 std::size_t OutcomeTable::bytes() const {
   std::size_t b = checks_.capacity() + feasible_.capacity() * sizeof(feasible_[0]);
   for (const auto& f : feasible_) b += f.capacity() * sizeof(f[0]);
@@ -683,6 +694,8 @@ std::string join_parts(const std::vector<std::string>& v) {
 }
 
 // Per design: each part's rejections, best and worst grasp, and the fingertip score FS.
+}  // namespace
+
 void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r) {
   const PoseGrid& g = r.grid;
   r.summaries.assign(r.designs.size(), DesignSummary{});
@@ -729,6 +742,8 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
     ds.why_infeasible = join_parts(why);
   }
 }
+
+namespace {
 
 // ε of every design's best grasps (Qhull, ~1.4 ms each), in parallel, one slot each.
 void best_epsilons(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& r, grasp::LpBackend lp,
@@ -916,10 +931,11 @@ struct SearchLoop::Workspaces {
   tbb::enumerable_thread_specific<SearchWorkspace> tls;
 };
 
-SearchLoop::SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r)
+SearchLoop::SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r,
+                       const std::vector<Design>* designs)
     : parts_(parts), job_(job), r_(r), ws_(std::make_unique<Workspaces>(lp)) {
   r.grid = make_grid(job.grasp_space);
-  r.designs = design_space(job.finger);
+  r.designs = designs ? *designs : design_space(job.finger);
   shapes_ = design_shapes(job.finger, r.designs);
   r.outcomes = OutcomeTable(parts.size(), r.designs.size(), r.grid.theta.size(), r.grid.y_o.size());
 }

@@ -165,6 +165,8 @@ std::string job_yaml(const Job& job) {
 Job from_settings_json(const nlohmann::json& j) {
   Job job;
   auto f = [&]<class T>(const char* name, T Job::*m, const FieldInfo&) {
+    // optimiser is written only when it is not the grid (issue 17 §3): absent, the default.
+    if (std::string(name) == "optimiser" && !j.contains(name)) return;
     fields_from_json(j.at(name), job.*m, std::string("settings.") + name);
   };
   Job::sections(f);

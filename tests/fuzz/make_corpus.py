@@ -283,6 +283,8 @@ JOB_BROKEN = {
     "method_unknown.yaml": "method: exact\n" + JOB_MIN,
     "grip_force_zero.yaml": "gripper: {force: 0}\n" + JOB_MIN,
     "d_f_too_wide.yaml": "finger: {d_f: [20, 60]}\n" + JOB_MIN,
+    "optimiser_unknown.yaml": "optimiser: {method: simplex, max_evaluations: 0}\n" + JOB_MIN,
+    "optimiser_nlopt.yaml": "optimiser: {method: nlopt, algorithm: crs2, on_steps: false, seed: 3}\n" + JOB_MIN,
 }
 
 

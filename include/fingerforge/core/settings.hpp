@@ -61,6 +61,10 @@ struct ParamSpace {
   bool operator==(const ParamSpace&) const = default;
 };
 
+// The smallest positive gap between values (a range's step), else a tenth of their span (0 for
+// one value): a design parameter's resolution for the optimiser's polish and the report's cells.
+[[nodiscard]] double smallest_step(std::vector<double> values);
+
 struct GraspSpaceSettings {
   double depth = 5.0;                      // δ, mm below z_top (SPEC §1)
   RangeSpec theta{0.0, 6.2, 0.1};          // rad (Table 3)
@@ -286,6 +290,43 @@ struct BaselineSettings {
     v("cone_edges", &S::cone_edges, {.doc = "m, friction cone edges", .min = 3, .max = 64});
     v("torque_scale", &S::torque_scale, {.unit = "mm", .doc = "mm; null: each part's standard-grasp radius"});
   }
+  void validate(const std::string& field) const;
+};
+
+// How the design space is searched (issue 17 §3, docs/design.md "The optimiser"): `grid` evaluates
+// every design of finger's keys (SPEC §2, §7); `nlopt` searches each parameter given more than one
+// value continuously between its smallest and largest value, with NLopt's derivative-free global
+// algorithm and then a local polish, finger 1's tip counts enumerated outside it, evaluating at
+// most max_evaluations designs.
+inline constexpr const char* kOptimiserMethods[] = {"grid", "nlopt"};
+inline constexpr const char* kOptimiserAlgorithms[] = {"direct_l", "crs2", "esch"};
+inline constexpr const char* kOptimiserPolishes[] = {"bobyqa", "neldermead", "none"};
+struct OptimiserSettings {
+  std::string method = "grid";
+  std::string algorithm = "direct_l";
+  std::string polish = "bobyqa";
+  int max_evaluations = 400;     // designs evaluated (nlopt), over all of finger 1's tip counts
+  // nlopt: each proposed value moved to the parameter's nearest listed value (the grid's designs,
+  // whose rows a grid run stored); false: to the nearest 0.01 mm anywhere in the range. Unset: true.
+  std::optional<bool> on_steps;
+  std::uint64_t seed = 0;        // the stochastic algorithms' (crs2, esch) stream
+  template <class V>
+  static void fields(V& v) {
+    using S = OptimiserSettings;
+    v("method", &S::method, {.doc = "grid | nlopt: every design, or NLopt over the parameters' ranges",
+                             .choices = kOptimiserMethods});
+    v("algorithm", &S::algorithm, {.doc = "nlopt's global algorithm: direct_l | crs2 | esch",
+                                   .choices = kOptimiserAlgorithms});
+    v("polish", &S::polish, {.doc = "nlopt's local polish of the global best: bobyqa | neldermead | none",
+                             .choices = kOptimiserPolishes});
+    v("max_evaluations", &S::max_evaluations,
+      {.doc = "nlopt: the designs evaluated at most, over all of finger 1's tip counts", .min = 1, .max = 1000000});
+    v("on_steps", &S::on_steps,
+      {.doc = "nlopt: designs on the ranges' steps (the grid's designs); false: anywhere, to 0.01 mm; null: true"});
+    v("seed", &S::seed, {.doc = "nlopt: the seed of crs2's and esch's random stream, a whole number >= 0"});
+  }
+  [[nodiscard]] bool nlopt() const { return method == "nlopt"; }
+  [[nodiscard]] bool effective_on_steps() const { return on_steps.value_or(true); }
   void validate(const std::string& field) const;
 };
 

@@ -40,6 +40,7 @@ struct Job {
   HoldSettings hold;             // physical: the hold check's test load (SPEC §11.3)
   QualitySettings quality;
   BaselineSettings baseline;
+  OptimiserSettings optimiser;   // how the design space is searched (issue 17 §3)
   ReadOptions tessellation;      // CAD import defaults for every part
   std::vector<PartSpec> parts;
 
@@ -53,6 +54,7 @@ struct Job {
     v("hold", &Job::hold, {.null_is_default = true});
     v("quality", &Job::quality, {});
     v("baseline", &Job::baseline, {});
+    v("optimiser", &Job::optimiser, {.null_is_default = true});
   }
 
   // Every setting (and quality.weights.hold = 0 under paper), and the parts: unique names, 0 < µ ≤ kMaxFriction, 0 < mass ≤ kMaxPartMassG.

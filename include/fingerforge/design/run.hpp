@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fingerforge/design/job.hpp"
+#include "fingerforge/design/optimise.hpp"
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/design/verify.hpp"
 
@@ -67,6 +68,9 @@ struct DesignRun {
   // design --verify (design/verify.hpp): set once the trials chose the design; result.chosen is
   // then the verified design, and result.json, the tables and the summary follow it.
   std::optional<Verification> verification;
+  // optimiser: nlopt (issue 17 §3): every design it evaluated, in order; result.designs are the
+  // same designs in design-space order.
+  std::optional<OptimiserTrace> optimiser;
 };
 
 [[nodiscard]] DesignRun run_design(const Job& job, const DesignRunOptions& options);

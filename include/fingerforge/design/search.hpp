@@ -258,6 +258,8 @@ class OutcomeTable {
       for (const auto& [y, o] : feasible_[base + t]) f(t * ny_ + y, o);
     }
   }
+  // Design `from_design` of `from` (a table of the same parts and grid) as design `to_design`.
+  void copy_design(const OutcomeTable& from, std::size_t from_design, std::size_t to_design);
   // The bytes held (for the run's memory figures).
   [[nodiscard]] std::size_t bytes() const;
 
@@ -288,8 +290,10 @@ struct SearchTask {
 // SearchWorkspace per thread.
 class SearchLoop {
  public:
-  // Sets r's grid, designs and an outcome table for `parts`; both must outlive the loop.
-  SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r);
+  // Sets r's grid, designs (`designs`, or else the job's design space) and an outcome table for
+  // `parts`; both must outlive the loop.
+  SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r,
+             const std::vector<Design>* designs = nullptr);
   ~SearchLoop();
   SearchLoop(const SearchLoop&) = delete;
   SearchLoop& operator=(const SearchLoop&) = delete;
@@ -343,6 +347,10 @@ struct EpsilonCache {
     known.emplace(k, eps);
   }
 };
+
+// Each design's summary (feasible poses, best and worst, FS) from the outcome table, without ε,
+// the Q_r variants or the chosen design: what the optimiser needs of a design (issue 17 §3).
+void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, SearchResult& result);
 
 // The summaries, chosen design and comparison from outcomes already computed (by this
 // process or read back from the results store); ε from `cache` where it has it.

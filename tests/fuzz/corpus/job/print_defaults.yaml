@@ -42,6 +42,13 @@ quality:
 baseline:                                   # the Ferrari-Canny epsilon comparison
   cone_edges: 8
   torque_scale: null                        # mm; null: each part's standard-grasp radius
+optimiser:                                  # how the design space is searched (docs/design.md)
+  method: grid                              # grid (every design) | nlopt (NLopt over the ranges)
+  algorithm: direct_l                       # nlopt's global algorithm: direct_l | crs2 | esch
+  polish: bobyqa                            # then a local polish: bobyqa | neldermead | none
+  max_evaluations: 400                      # nlopt: designs evaluated at most
+  on_steps: null                            # nlopt: designs on the ranges' steps; false: anywhere (0.01 mm); null: true
+  seed: 0                                   # nlopt: crs2's and esch's random stream
 tessellation:                               # STEP/IGES import
   chordal_deflection: 0.05                  # mm
   angular_deflection: 0.1                   # rad
