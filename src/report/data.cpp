@@ -258,6 +258,26 @@ void read_comparison(const json& r, ReportData& d) {
   }
 }
 
+void read_optimiser(const json& r, ReportData& d) {
+  const auto o = r.find("optimiser");
+  if (o == r.end() || o->is_null()) return;
+  OptimiserData od;
+  od.algorithm = o->at("algorithm").get<std::string>();
+  od.polish = o->at("polish").get<std::string>();
+  od.max_evaluations = o->at("max_evaluations").get<int>();
+  od.grid_designs = o->at("grid_designs").get<double>();
+  for (const json& t : o->at("trace")) {
+    const json& dj = t.at("design");
+    OptimiserEvaluationRecord e;
+    e.design = design_of_entry(json{{"d_f", dj.at("d_f")}, {"design", dj}}, d.finger_settings);
+    e.fs = opt_num(t, "fs");
+    e.objective = t.at("objective").get<double>();
+    e.stage = t.at("stage").get<std::string>();
+    od.trace.push_back(std::move(e));
+  }
+  d.optimiser = std::move(od);
+}
+
 void read_sensitivity(const json& r, ReportData& d) {
   if (const auto s = r.find("sensitivity"); s != r.end() && !s->is_null()) {
     SensitivityData sd;
@@ -349,6 +369,7 @@ ReportData load_report_data(const store::ResultsStore& db, std::optional<std::in
     read_designs(r, d);
     read_comparison(r, d);
     read_sensitivity(r, d);
+    read_optimiser(r, d);
   } catch (const json::exception& e) {
     throw InputError(where + ": run " + std::to_string(*run_id) + ": its stored result lacks what the report needs (" +
                      e.what() + "); was it written by another fingerforge version?");

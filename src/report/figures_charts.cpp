@@ -130,9 +130,39 @@ const Param kParams[] = {
     {"tip_depth", "h_{t} (mm)", [](const Design& p) { return p.tip_depth; }},
 };
 
+// The parameter's value of a design as a map's cell: the value itself for a grid run; for an
+// optimiser run (whose designs lie anywhere in the ranges) the nearest value of the grid the job's
+// range gives, so that each cell holds the best FS of the designs evaluated in it.
+double cell_of(const ReportData& d, const Param& p, const Design& x) {
+  const double v = p.of(x);
+  if (!d.optimiser) return v;
+  const std::string key = p.key;
+  const FingerSettings& f = d.finger_settings;
+  const std::vector<double>& values = key == "d_f" ? f.d_f
+                                      : key == "offset" ? f.offset.values
+                                      : key == "tip_depth" ? f.tip_depth.values
+                                      : key == "d_1" && !f.d_1.values.empty() ? f.d_1.values
+                                      : key == "d_1" && x.tips_1 == 2 ? f.d_f
+                                                                      : f.tips_1.values;
+  const double step = smallest_step(values);
+  if (key == "tips_1" || !(step > 0) || (key == "d_1" && x.tips_1 != 2)) return v;
+  const double lo = *std::min_element(values.begin(), values.end());
+  return lo + std::round((v - lo) / step) * step;
+}
+
 std::vector<double> values_of(const ReportData& d, const Param& p) {
   std::vector<double> v;
-  for (const DesignRecord& ds : d.designs) v.push_back(p.of(ds.params));
+  for (const DesignRecord& ds : d.designs) v.push_back(cell_of(d, p, ds.params));
+  // An optimiser run's maps span the job's whole ranges of d_f, offset and h_t, evaluated or not.
+  const std::string key = p.key;
+  if (d.optimiser && v.size() > 1) {
+    const FingerSettings& f = d.finger_settings;
+    const std::vector<double>* all = key == "d_f" ? &f.d_f
+                                     : key == "offset" ? &f.offset.values
+                                     : key == "tip_depth" ? &f.tip_depth.values
+                                                          : nullptr;
+    if (all) v.insert(v.end(), all->begin(), all->end());
+  }
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
   return v;
@@ -156,16 +186,16 @@ std::vector<Figure> fs_pair_figures(const ReportData& d) {
       std::vector<std::optional<double>> best(xs.size() * ys.size());
       for (const DesignRecord& ds : d.designs) {
         if (!ds.score) continue;
-        const auto i = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), px.of(ds.params)) - xs.begin());
-        const auto j = static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), py.of(ds.params)) - ys.begin());
+        const auto i = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), cell_of(d, px, ds.params)) - xs.begin());
+        const auto j = static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), cell_of(d, py, ds.params)) - ys.begin());
         std::optional<double>& c = best[j * xs.size() + i];
         if (!c || *ds.score > *c) c = *ds.score;
       }
       std::optional<std::pair<std::size_t, std::size_t>> chosen;
       if (d.chosen) {
         const Design& p = d.designs[*d.chosen].params;
-        chosen = std::pair(static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), px.of(p)) - xs.begin()),
-                           static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), py.of(p)) - ys.begin()));
+        chosen = std::pair(static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), cell_of(d, px, p)) - xs.begin()),
+                           static_cast<std::size_t>(std::lower_bound(ys.begin(), ys.end(), cell_of(d, py, p)) - ys.begin()));
       }
       double lo = 1, hi = 0;
       for (const auto& c : best) {
@@ -180,7 +210,10 @@ std::vector<Figure> fs_pair_figures(const ReportData& d) {
       f.name = std::string("fs_map_") + px.key + "_" + py.key;
       f.caption = std::string("The best fingertip score FS over the other design parameters for each pair of ") +
                   px.axis + " and " + py.axis + "; hatched cells have no design feasible for every part; the chosen "
-                  "design's cell is ringed.";
+                  "design's cell is ringed." +
+                  (d.optimiser ? " The optimiser's designs are binned to the cells of the job's ranges; a hatched cell "
+                                 "may also be one it did not evaluate."
+                               : "");
       f.width = pu + pw + 120;
       f.height = pv + ph + 64;
       f.draw = [&d, xs, ys, best, chosen, lo, hi, cw, ch, pu, pv, pw, ph, &px, &py](cairo_t* cr) {
@@ -234,6 +267,100 @@ std::vector<Figure> fs_pair_figures(const ReportData& d) {
 }
 
 // ---------------------------------------------------------------------------------------
+Figure optimiser_figure(const ReportData& d) {
+  Figure f;
+  f.name = "fs_vs_evaluations";
+  f.caption = "The optimiser's designs in the order it evaluated them (issue 17 §3): each feasible design's FS (a dot "
+              "per design, by finger 1's tips; the polish's outlined), the best FS so far (the line), and the designs "
+              "not feasible for every part (crosses along the foot).";
+  f.width = 820;
+  f.height = 420;
+  f.draw = [&d](cairo_t* cr) {
+    const OptimiserData& o = *d.optimiser;
+    const std::size_t n = o.trace.size();
+    title(cr, 16, 12, "Fingertip score against the designs evaluated (" + o.algorithm + " then " + o.polish + ")");
+    double lo = 1, hi = 0;
+    for (const OptimiserEvaluationRecord& e : o.trace) {
+      if (e.fs) lo = std::min(lo, *e.fs), hi = std::max(hi, *e.fs);
+    }
+    if (lo > hi) lo = 0, hi = 1;
+    lo = std::max(0.0, std::floor((lo - 0.04) * 10) / 10);
+    hi = std::min(1.0, std::ceil((hi + 0.04) * 10) / 10);
+    if (hi - lo < 0.2) hi = std::min(1.0, lo + 0.2);
+    const double pu = 66, pv = 44, pw = 520, ph = 300;
+    Axes ax = make_axes(pu, pv, pw, ph, 0, static_cast<double>(std::max<std::size_t>(n, 1)) + 1, lo, hi, 8, 6);
+    draw_axes(cr, ax, "designs evaluated", "FS (–)", true, 10);
+    cairo_save(cr);
+    cairo_rectangle(cr, pu, pv, pw, ph);
+    cairo_clip(cr);
+    const Rgb one = part_colour(0, 2), two = part_colour(1, 2);
+    for (std::size_t i = 0; i < n; ++i) {
+      const OptimiserEvaluationRecord& e = o.trace[i];
+      const double x = ax.x(static_cast<double>(i + 1));
+      const Rgb c = e.design.tips_1 == 2 ? two : one;
+      if (e.fs) {
+        marker(cr, Marker::circle, x, ax.y(*e.fs), 2.6, c, e.stage == "polish" ? kBlack : c, 0.8);
+      } else {
+        marker(cr, Marker::cross, x, pv + ph - 7, 2.6, c, c, 1.0);
+      }
+    }
+    // The best FS so far: a step line from the first feasible design on.
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.2);
+    std::optional<double> best;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& fs = o.trace[i].fs;
+      if (!fs || (best && *fs <= *best)) continue;
+      const double x = ax.x(static_cast<double>(i + 1));
+      if (best) {
+        cairo_line_to(cr, x, ax.y(*best));
+        cairo_line_to(cr, x, ax.y(*fs));
+      } else {
+        cairo_move_to(cr, x, ax.y(*fs));
+      }
+      best = *fs;
+    }
+    if (best) {
+      cairo_line_to(cr, ax.x(static_cast<double>(n)), ax.y(*best));
+      cairo_stroke(cr);
+    }
+    cairo_restore(cr);
+    double lx = pu + pw + 22, ly = pv + 8;
+    set(cr, kText);
+    text(cr, lx, ly, "Legend", 10.5, Align::left, VAlign::middle, true);
+    ly += 20;
+    const bool counts = d.finger_settings.tips_1.values.size() > 1;
+    for (int t = 1; t <= 2; ++t) {
+      if (!counts && d.finger_settings.tips_1.front() != t) continue;
+      marker(cr, Marker::circle, lx + 13, ly, 3.0, t == 2 ? two : one, t == 2 ? two : one, 0.8);
+      set(cr, kText);
+      text(cr, lx + 34, ly, std::string("FS, finger 1 with ") + (t == 2 ? "2 tips" : "1 tip"), 9.5, Align::left,
+           VAlign::middle);
+      ly += 19;
+    }
+    marker(cr, Marker::circle, lx + 13, ly, 3.0, kWhite, kBlack, 0.8);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "evaluated by the polish", 9.5, Align::left, VAlign::middle);
+    ly += 19;
+    set(cr, kBlack);
+    cairo_set_line_width(cr, 2.2);
+    cairo_move_to(cr, lx, ly);
+    cairo_line_to(cr, lx + 26, ly);
+    cairo_stroke(cr);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "best FS so far", 9.5, Align::left, VAlign::middle);
+    ly += 19;
+    marker(cr, Marker::cross, lx + 13, ly, 3.0, kBlack, kWorst, 1.2);
+    set(cr, kText);
+    text(cr, lx + 34, ly, "infeasible for the set", 9.5, Align::left, VAlign::middle);
+    ly += 28;
+    text(cr, lx, ly, fmt("%.0f", static_cast<double>(n)) + " of " + fmt("%.0f", o.grid_designs) + " grid designs",
+         10.5, Align::left, VAlign::middle, true);
+    if (best) text(cr, lx, ly + 17, "best FS = " + fmt("%.4f", *best), 10.5, Align::left, VAlign::middle, true);
+  };
+  return f;
+}
+
 Figure fs_figure(const ReportData& d) {
   Figure f;
   f.name = "fs_vs_df";

@@ -482,6 +482,13 @@ void fingertip_score_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   } else {
     h << "<section id=\"fs\">\n<h2>Fingertip score against d<sub>f</sub></h2>\n" << fig("fs_vs_df");
   }
+  if (d.optimiser) {  // optimiser: nlopt (issue 17 §3)
+    const OptimiserData& o = *d.optimiser;
+    h << "<p>The designs were chosen by NLopt's " << esc(o.algorithm) << " and then " << esc(o.polish) << ": "
+      << plural(o.trace.size(), "design") << " evaluated (at most " << std::to_string(o.max_evaluations) << ") of the "
+      << num("%.0f", o.grid_designs) << " the job's ranges give on their steps.</p>\n"
+      << fig("fs_vs_evaluations");
+  }
   h << "<table>\n<tr>" << design_header(d);
   for (const PartData& p : d.parts) h << "<th>" << esc(p.name) << "<br>best Q<sub>net</sub></th>";
   h << "<th>FS</th><th class=\"l\">note</th></tr>\n";
@@ -781,15 +788,21 @@ void counts_html(Html& h, const ReportData& d) {
 void every_design_html(Html& h, const ReportData& d, const FigureHtml& fig) {
   const std::size_t np = d.parts.size();
   const std::size_t nd = d.designs.size();
+  const std::vector<std::size_t> drawn = drawn_designs(d);
   h << "<section id=\"parts\">\n<h2>Every design, per part (paper Figs. 16–18)</h2>\n<p>For each part and design: the "
-       "best and the worst feasible grasp, and the map of every pose. Open a part to see its designs.</p>\n";
+       "best and the worst feasible grasp, and the map of every pose. Open a part to see its designs.";
+  if (drawn.size() < nd) {
+    h << " Of the run's " << plural(nd, "design") << ", the chosen and the best by FS are drawn, " << std::to_string(drawn.size())
+      << " in all; the fingertip score's table lists every design.";
+  }
+  h << "</p>\n";
   for (std::size_t pi = 0; pi < np; ++pi) {
     std::size_t with = 0;
     for (const DesignRecord& ds : d.designs) with += ds.parts[pi].best ? 1 : 0;
     h << "<details id=\"part-" << esc(file_stem(d.parts[pi].name)) << "\"><summary>" << esc(d.parts[pi].name) << ": "
       << std::to_string(with) << " of " << plural(nd, "design") << (with == 1 ? " has" : " have")
       << " a feasible grasp</summary>\n";
-    for (std::size_t di = 0; di < nd; ++di) {
+    for (const std::size_t di : drawn) {
       const std::string stem = file_stem(d.parts[pi].name) + "_" + record_stem(d.designs[di]);
       h << "<h3>" << esc(d.parts[pi].name) << ", " << design_words(d.designs[di])
         << (d.chosen && *d.chosen == di ? " (chosen)" : "") << "</h3>\n"

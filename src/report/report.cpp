@@ -5,6 +5,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <set>
 #include <system_error>
 
@@ -39,8 +42,25 @@ bool is_headline_figure(const ReportData& d, const std::string& name) {
   return false;
 }
 
+std::vector<std::size_t> drawn_designs(const ReportData& d) {
+  std::vector<std::size_t> all(d.designs.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  if (all.size() <= kEveryDesignLimit) return all;
+  // The best first: the chosen, then by FS rounded as the choice rounds it, then in design order.
+  auto r9 = [&](std::size_t i) { return d.designs[i].score ? std::round(*d.designs[i].score * 1e9) : -1.0; };
+  std::stable_sort(all.begin(), all.end(), [&](std::size_t a, std::size_t b) {
+    const bool ca = d.chosen && *d.chosen == a, cb = d.chosen && *d.chosen == b;
+    if (ca != cb) return ca;
+    return r9(a) > r9(b);
+  });
+  all.resize(kEveryDesignLimit);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 std::vector<Figure> report_figures(const ReportData& d) {
   std::vector<Figure> f;
+  if (d.optimiser) f.push_back(optimiser_figure(d));
   if (d.finger_settings.beyond_d_f()) {
     for (Figure& m : fs_pair_figures(d)) f.push_back(std::move(m));
   } else {
@@ -52,8 +72,9 @@ std::vector<Figure> report_figures(const ReportData& d) {
   f.push_back(measures_figure(d));
   f.push_back(sensitivity_figure(d));
   if (auto v = validation_agreement_figure(d)) f.push_back(std::move(*v));
+  const std::vector<std::size_t> drawn = drawn_designs(d);
   for (std::size_t pi = 0; pi < d.parts.size(); ++pi) {
-    for (std::size_t di = 0; di < d.designs.size(); ++di) {
+    for (const std::size_t di : drawn) {
       f.push_back(grasp_figure(d, pi, di));
       f.push_back(map_figure(d, pi, di));
     }

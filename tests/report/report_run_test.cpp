@@ -2,6 +2,7 @@
 // no feasible design, the colour scale, deterministic SVG, and reading runs back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -77,6 +78,63 @@ TEST(ReportRun, ARunBeyondDfIsDrawnPerDesignAndPerParameterPair) {
       if (best) EXPECT_EQ(best->n_contacts, static_cast<std::size_t>(d.designs[di].params.contacts()));
     }
   }
+}
+
+// An optimiser run (issue 17 §3): FS against the designs evaluated, the heat maps over the job's
+// whole ranges, and "Every design, per part" limited to kEveryDesignLimit designs.
+TEST(ReportRun, AnOptimiserRunDrawsItsTraceAndTheBestDesigns) {
+  test::TempDir tmp("ff-report");
+  Job job = test::plate_and_puck(tmp.path(), {9, 33}, Method::physical);
+  job.gripper.opening_max = 150;
+  job.finger.d_f = {};
+  for (double d = 9; d <= 33; d += 1) job.finger.d_f.push_back(d);
+  job.finger.offset = {-4, -3, -2, -1, 0, 1, 2, 3, 4};
+  job.grasp_space.theta = {0.0, 3.1, 0.1};
+  job.optimiser.method = "nlopt";
+  job.optimiser.max_evaluations = 60;
+  job.validate();
+  const DesignRun run = run_in(tmp.path(), job);
+  ASSERT_TRUE(run.optimiser.has_value());
+  const std::size_t n = run.optimiser->evaluations.size();
+  ASSERT_GT(n, report::kEveryDesignLimit);
+  report::ReportOptions o;
+  o.out_dir = tmp / "report";
+  const report::ReportFiles files = report::write_report(run.db_path, o);
+  const fs::path figs = tmp / "report" / "figures";
+  EXPECT_TRUE(fs::exists(figs / "fs_vs_evaluations.svg"));
+  EXPECT_TRUE(fs::exists(figs / "fs_vs_evaluations.png"));
+  EXPECT_TRUE(fs::exists(figs / "fs_map_d_f_offset.svg"));
+  const auto db = store::ResultsStore::open(run.db_path);
+  const report::ReportData d = report::load_report_data(*db);
+  ASSERT_TRUE(d.optimiser.has_value());
+  ASSERT_EQ(d.optimiser->trace.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(d.optimiser->trace[i].design, run.optimiser->evaluations[i].design) << i;
+    EXPECT_EQ(d.optimiser->trace[i].objective, run.optimiser->evaluations[i].objective) << i;
+  }
+  // The drawn designs: the chosen and the best by FS, 40 of them, in design order.
+  const std::vector<std::size_t> drawn = report::drawn_designs(d);
+  ASSERT_EQ(drawn.size(), report::kEveryDesignLimit);
+  EXPECT_TRUE(std::is_sorted(drawn.begin(), drawn.end()));
+  ASSERT_TRUE(d.chosen.has_value());
+  EXPECT_NE(std::find(drawn.begin(), drawn.end(), *d.chosen), drawn.end());
+  double lowest_drawn = 2;
+  for (const std::size_t di : drawn) lowest_drawn = std::min(lowest_drawn, d.designs[di].score.value_or(-1.0));
+  for (std::size_t di = 0; di < d.designs.size(); ++di) {
+    if (std::find(drawn.begin(), drawn.end(), di) == drawn.end()) {
+      EXPECT_LE(d.designs[di].score.value_or(-1.0), lowest_drawn + 1e-9) << di;
+      EXPECT_FALSE(fs::exists(figs / ("map_puck_" + report::record_stem(d.designs[di]) + ".svg"))) << di;
+    }
+  }
+  std::size_t maps = 0;
+  for (const auto& e : fs::directory_iterator(figs)) {
+    const std::string f = e.path().filename().string();
+    maps += f.rfind("map_puck_", 0) == 0 && e.path().extension() == ".svg" ? 1 : 0;
+  }
+  EXPECT_EQ(maps, report::kEveryDesignLimit);
+  const std::string html = read_bytes(files.html);
+  EXPECT_NE(html.find("evaluated (at most 60) of the 225 the job's ranges give"), std::string::npos);
+  EXPECT_NE(html.find("the chosen and the best by FS are drawn, 40 in all"), std::string::npos);
 }
 
 TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {

@@ -123,6 +123,20 @@ struct FingerFilesRecord {
   double measured_tip_depth = 0;                      // mm
 };
 
+// optimiser: nlopt (issue 17 §3): the designs in the order the optimiser evaluated them.
+struct OptimiserEvaluationRecord {
+  Design design;
+  std::optional<double> fs;                           // when feasible for the set
+  double objective = 0;                               // FS, or below 0 (docs/design.md "The optimiser")
+  std::string stage;                                  // "global" or "polish"
+};
+struct OptimiserData {
+  std::string algorithm, polish;
+  int max_evaluations = 0;
+  double grid_designs = 0;                            // the designs of the grid the ranges define
+  std::vector<OptimiserEvaluationRecord> trace;
+};
+
 struct ReportData {
   store::RunRecord run;                               // provenance, settings, result text
   std::uint64_t computed_rows = 0, reused_rows = 0;
@@ -134,6 +148,7 @@ struct ReportData {
   std::string why_none;
   std::optional<ComparisonData> comparison;
   std::optional<SensitivityData> sensitivity;         // absent in runs stored before it existed
+  std::optional<OptimiserData> optimiser;             // optimiser: nlopt runs only
   Weights weights;
   // The finger as drawn (top view at the contact plane): the job's tip depth and the default
   // printable finger of docs/fingers.md unless the settings name other values; each design is

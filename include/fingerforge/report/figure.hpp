@@ -90,6 +90,15 @@ struct DesignRecord;
 // parameters, the chosen design's cell ringed: "fs_map_<p>_<q>" (p, q of d_f, offset, tips_1,
 // d_1, tip_depth). None for a run that searches d_f alone.
 [[nodiscard]] std::vector<Figure> fs_pair_figures(const ReportData& d);
+// optimiser: nlopt (issue 17 §3): each evaluated design's FS in evaluation order and the best so
+// far: "fs_vs_evaluations". Only for a run with d.optimiser.
+[[nodiscard]] Figure optimiser_figure(const ReportData& d);
+// The designs whose grasps and pose maps the report draws per part ("Every design, per part"),
+// in design order: every design of a run of at most kEveryDesignLimit, else the chosen and the
+// best by FS up to that many (a grid of 8,526 designs or an optimiser's hundreds would be 10^4
+// figures no one reads; the table lists every design).
+inline constexpr std::size_t kEveryDesignLimit = 40;
+[[nodiscard]] std::vector<std::size_t> drawn_designs(const ReportData& d);
 // One part on one design: its best and its worst feasible grasp side by side (Figs. 16–18).
 [[nodiscard]] Figure grasp_figure(const ReportData& d, std::size_t part, std::size_t design);
 // One part: the chosen design's best grasp, large.
