@@ -490,6 +490,8 @@ class StoredSearch {
     store_s_ += seconds_since(t0);
   }
   [[nodiscard]] double writer_seconds() { return writer_.seconds(); }
+  // Each (part, θ)'s memo, kept between the optimiser's searches (SearchLoop::set_memos).
+  void set_memos(std::vector<ThetaMemo>* memos) { loop_.set_memos(memos); }
   // The parts' store ids: stored by the first run(), handed to the next search of the run.
   [[nodiscard]] const std::vector<std::int64_t>& part_ids() const { return ids_; }
   void set_part_ids(std::vector<std::int64_t> ids) { ids_ = std::move(ids); }
@@ -685,6 +687,8 @@ std::unique_ptr<StoredSearch> optimised_search(DesignRun& run, const DesignRunOp
   inner.progress = {};  // progress by evaluations, below
   std::vector<SearchResult> evaluated;
   std::vector<std::int64_t> ids;
+  // What each (part, θ) computes for every design, kept from one design's search to the next.
+  std::vector<ThetaMemo> memos(run.parts.size() * make_grid(job.grasp_space).theta.size());
   SearchStats counts;
   const auto budget = static_cast<std::size_t>(job.optimiser.max_evaluations);
   auto evaluate = [&](const Design& d) {
@@ -692,6 +696,7 @@ std::unique_ptr<StoredSearch> optimised_search(DesignRun& run, const DesignRunOp
     const std::vector<Design> one{d};
     StoredSearch s(run, inner, db, arena, ev, writer, &one);
     s.set_part_ids(ids);
+    s.set_memos(&memos);
     s.run();
     if (ids.empty()) ids = s.part_ids();
     store_s += s.store_seconds();

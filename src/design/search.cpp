@@ -539,20 +539,27 @@ std::optional<double> solve_theta(const PreparedPart& part, const PoseChecks& pc
 }
 
 // The checks and measures of every pose of one θ, on a mesh section or a point band.
+// With `memo` (ThetaMemo), its sweep and plate extents are used and kept, and ws's maps (the
+// memo's, swapped in by the caller) are not cleared.
 template <class Oriented>
 void evaluate_oriented(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
                        const PoseGrid& grid, std::size_t ti, SearchWorkspace& ws,
-                       std::vector<std::vector<PoseOutcome>>& out, const Oriented& os) {
+                       std::vector<std::vector<PoseOutcome>>& out, const Oriented& os, ThetaMemo* memo = nullptr) {
   const double theta = grid.theta[ti];
   const Vec3 x_g = os.x_g(), y_g = os.y_g();
   const QualityWeights w = job.quality.weights.effective(job.method);
   const PoseChecks pc(job);
   // §11.2: the plate's region depends on (θ, y_o) only, so one extent serves every design.
-  std::optional<OrientedSweep> sweep;
-  std::vector<std::optional<SweepExtent>> plate(pc.physical ? grid.y_o.size() : 0);
+  std::optional<OrientedSweep> sweep_here;
+  std::vector<std::optional<SweepExtent>> plate_here;
+  std::optional<OrientedSweep>& sweep = memo ? memo->sweep : sweep_here;
+  std::vector<std::optional<SweepExtent>>& plate = memo ? memo->plate : plate_here;
+  if (plate.size() != (pc.physical ? grid.y_o.size() : 0)) plate.assign(pc.physical ? grid.y_o.size() : 0, std::nullopt);
   std::unordered_map<double, LineHits>& cache = ws.line_hits;  // this θ's: cleared, its buckets kept
-  cache.clear();
-  cache.reserve(grid.y_o.size() * 3 * shapes.size());
+  if (!memo) {
+    cache.clear();
+    cache.reserve(grid.y_o.size() * 3 * shapes.size());
+  }
   auto hits = [&](double l) -> const LineHits& {
     auto it = cache.find(l);
     if (it != cache.end()) return it->second;
@@ -563,9 +570,11 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const std::vect
   const bool solve = job.grasp_space.effective_theta_solve(job.method) && !part.is_cloud();
   const double half = job.grasp_space.theta.step / 2.0;
   ws.solve_hits.resize(2 * kSolveSamples + 1);
-  for (auto& m : ws.solve_hits) m.clear();
-  ws.solved_hits.clear();
-  ws.solved_plates.clear();
+  if (!memo) {
+    for (auto& m : ws.solve_hits) m.clear();
+    ws.solved_hits.clear();
+    ws.solved_plates.clear();
+  }
   out.resize(shapes.size());
   for (std::size_t di = 0; di < shapes.size(); ++di) {
     const FingerShape& shape = shapes[di];
@@ -614,7 +623,28 @@ void evaluate_oriented(const PreparedPart& part, const Job& job, const std::vect
 
 void evaluate_theta(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
                     const PoseGrid& grid, std::size_t ti, SearchWorkspace& ws,
-                    std::vector<std::vector<PoseOutcome>>& out) {
+                    std::vector<std::vector<PoseOutcome>>& out, ThetaMemo* memo) {
+  if (memo && !part.is_cloud()) {
+    if (memo->line_hits.size() > kThetaMemoLimit || memo->solved_hits.size() > kThetaMemoLimit) *memo = ThetaMemo{};
+    if (!memo->section) memo->section.emplace(part.section, grid.theta[ti]);
+    // The memo's maps stand in for the workspace's for this task (swapped back however it ends).
+    struct Swap {
+      SearchWorkspace& ws;
+      ThetaMemo& m;
+      void swap_all() {
+        std::swap(ws.line_hits, m.line_hits);
+        std::swap(ws.solve_hits, m.solve_hits);
+        std::swap(ws.solved_hits, m.solved_hits);
+        std::swap(ws.solved_plates, m.solved_plates);
+      }
+      Swap(SearchWorkspace& w, ThetaMemo& t) : ws(w), m(t) { swap_all(); }
+      ~Swap() { swap_all(); }
+      Swap(const Swap&) = delete;
+      Swap& operator=(const Swap&) = delete;
+    } swap(ws, *memo);
+    evaluate_oriented(part, job, shapes, grid, ti, ws, out, *memo->section, memo);
+    return;
+  }
   if (part.is_cloud()) {
     evaluate_oriented(part, job, shapes, grid, ti, ws, out, OrientedBand(part.band, grid.theta[ti]));
   } else {
@@ -948,7 +978,8 @@ void SearchLoop::run(const std::vector<SearchTask>& tasks, const Sink& sink) {
     SearchWorkspace& ws = ws_->tls.local();
     for (std::size_t k = br.begin(); k != br.end(); ++k) {
       const SearchTask t = tasks[k];
-      evaluate_theta(parts_[t.part], job_, shapes_, r_.grid, t.theta, ws, ws.slab);
+      ThetaMemo* memo = memos_ ? &(*memos_)[t.part * r_.grid.theta.size() + t.theta] : nullptr;
+      evaluate_theta(parts_[t.part], job_, shapes_, r_.grid, t.theta, ws, ws.slab, memo);
       for (std::size_t di = 0; di < nd; ++di) r_.outcomes.set_row(t.part, di, t.theta, ws.slab[di].data());
       if (sink) sink(k, ws.slab);
     }

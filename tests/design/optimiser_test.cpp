@@ -17,6 +17,7 @@
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "support/support.hpp"
+#include "design/design_fixtures.hpp"
 
 namespace fingerforge {
 namespace {
@@ -222,6 +223,57 @@ TEST(Optimiser, TheJobKeysAreReadAndCheckedWithTheirNames) {
   // A grid run's settings JSON is as it was; an nlopt run's records the optimiser.
   EXPECT_FALSE(job_settings_json(job("  method: grid\n")).contains("optimiser"));
   EXPECT_EQ(job_settings_json(j).at("optimiser").at("algorithm"), "crs2");
+}
+
+// The memo of each (part, θ) kept between one-design searches (ThetaMemo) is memoisation only:
+// designs searched one at a time through it, in an order that revisits lateral offsets and
+// solved θs, give every pose's outcome bit for bit as the search of all designs at once.
+TEST(Optimiser, TheThetaMemoBetweenSearchesChangesNoOutcome) {
+  Job job;
+  job.method = Method::physical;
+  job.gripper.opening_max = 150;
+  job.grasp_space.theta = {0.0, 3.1, 0.1};
+  job.grasp_space.y_o = {-4, 4, 2};
+  job.finger.d_f = {9, 17, 25, 31};
+  job.finger.offset = {-3, 0, 2};
+  job.finger.tips_1 = {1, 2};
+  job.finger.d_1 = {8};
+  job.finger.validate("finger");
+  const std::vector<PreparedPart> parts = {
+      test::prepared_mesh("e", test::extrude_polygon(test::ellipse_polygon(40, 26, 160), 0, 20), job),
+      test::prepared_mesh("b", test::box_mesh(60, 40, 20, Vec3(-30, -20, 0)), job)};
+  const SearchResult all = run_search(parts, job);
+  const std::size_t nt = all.grid.theta.size();
+  std::vector<SearchTask> tasks;
+  for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+    for (std::size_t ti = 0; ti < nt; ++ti) tasks.push_back({pi, ti});
+  }
+  std::vector<ThetaMemo> memos(parts.size() * nt);
+  std::size_t feasible = 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass finds every query in the memos
+    for (std::size_t k = 0; k < all.designs.size(); ++k) {
+      const std::size_t di = (k * 7 + static_cast<std::size_t>(pass)) % all.designs.size();
+      const std::vector<Design> one{all.designs[di]};
+      SearchResult r;
+      SearchLoop loop(parts, job, grasp::LpBackend::in_house, r, &one);
+      loop.set_memos(&memos);
+      loop.run(tasks);
+      for (std::size_t pi = 0; pi < parts.size(); ++pi) {
+        for (std::size_t pose = 0; pose < r.outcomes.poses(); ++pose) {
+          const PoseOutcome a = all.outcomes.at(pi, di, pose), b = r.outcomes.at(pi, 0, pose);
+          ASSERT_EQ(a.check, b.check) << di << " " << pose;
+          if (!a.feasible()) continue;
+          feasible += pass == 0;
+          EXPECT_EQ(a.s, b.s);
+          EXPECT_EQ(a.m.q_net, b.m.q_net);
+          EXPECT_EQ(a.m.q_r, b.m.q_r);
+          EXPECT_EQ(a.solved_theta, b.solved_theta);
+        }
+      }
+    }
+  }
+  EXPECT_GT(feasible, 100u);
+  EXPECT_FALSE(memos.front().line_hits.empty());
 }
 
 // The whole run: each evaluated design is a grid design (on_steps) whose FS is the grid run's,

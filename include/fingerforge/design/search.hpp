@@ -124,15 +124,33 @@ struct SearchWorkspace {
   std::uint64_t theta_solve_tries = 0, theta_solved = 0;  // SearchStats'
 };
 
+// What one (part, θ) task computes that no design changes — the oriented section, the plate
+// extents, the line hits by lateral offset and those of θ solving — kept between the
+// optimiser's one-design searches of one grid (issue 17 §3), which would otherwise redo it for
+// every design. Memoisation only: every value is that of its single query. A memo holds at
+// most kThetaMemoLimit line hits (it starts again beyond: designs off the ranges' steps bring
+// new lateral offsets).
+struct ThetaMemo {
+  std::optional<OrientedSection> section;
+  std::optional<OrientedSweep> sweep;
+  std::vector<std::optional<SweepExtent>> plate;  // per y_o index
+  std::unordered_map<double, LineHits> line_hits;
+  std::vector<std::unordered_map<double, LineHit>> solve_hits;
+  std::unordered_map<SearchWorkspace::SolvedKey, LineHits, SearchWorkspace::SolvedHash> solved_hits;
+  std::unordered_map<SearchWorkspace::SolvedKey, SweepExtent, SearchWorkspace::SolvedHash> solved_plates;
+};
+inline constexpr std::size_t kThetaMemoLimit = 20000;
+
 // Every design for the poses of one θ: out[design][y_o index]. Line hits depend only on
-// (θ, lateral offset) and are shared across poses and designs.
+// (θ, lateral offset) and are shared across poses and designs. With `memo` (a mesh part's
+// (part, θ)), what it holds is used and what is computed is added to it.
 void evaluate_theta(const PreparedPart& part, const Job& job, const PoseGrid& grid, std::size_t theta_index,
                     SearchWorkspace& ws, std::vector<std::vector<PoseOutcome>>& out);
 // The same for the finger shapes of the designs, built once (design_shapes): out[design] in
 // their order.
 void evaluate_theta(const PreparedPart& part, const Job& job, const std::vector<FingerShape>& shapes,
                     const PoseGrid& grid, std::size_t theta_index, SearchWorkspace& ws,
-                    std::vector<std::vector<PoseOutcome>>& out);
+                    std::vector<std::vector<PoseOutcome>>& out, ThetaMemo* memo = nullptr);
 // The job's finger for each design, in order.
 [[nodiscard]] std::vector<FingerShape> design_shapes(const FingerSettings& finger, const std::vector<Design>& designs);
 
@@ -300,6 +318,9 @@ class SearchLoop {
 
   // slab[design][y_o index] of task k, from the worker thread that evaluated it.
   using Sink = std::function<void(std::size_t k, const std::vector<std::vector<PoseOutcome>>& slab)>;
+  // Keeps each (part, θ)'s memo between loops (ThetaMemo): memos[part × θ count + θ] (may be
+  // null; must outlive the loop's runs).
+  void set_memos(std::vector<ThetaMemo>* memos) { memos_ = memos; }
   // Evaluates the tasks in parallel (in the caller's task arena), sets their rows in the
   // outcome table and then hands each task's slab to `sink` (may be empty).
   void run(const std::vector<SearchTask>& tasks, const Sink& sink = {});
@@ -313,6 +334,7 @@ class SearchLoop {
   SearchResult& r_;
   std::vector<FingerShape> shapes_;  // r_.designs'
   std::unique_ptr<Workspaces> ws_;
+  std::vector<ThetaMemo>* memos_ = nullptr;
 };
 
 // Runs the search over prepared parts. `parts` must outlive the result's use of it.
