@@ -34,6 +34,8 @@ struct BenchArgs {
   std::string work;
   bool no_report = false;
   bool no_fingers = false;
+  bool optimiser = false;
+  std::uint64_t max_poses = kDefaultMaxEvaluations;
 };
 
 // The demo job exactly as `fingerforge demo` writes it (its gripper included: without it the
@@ -67,8 +69,50 @@ DesignRunOptions fresh_run(const fs::path& dir, const std::string& tag, int thre
   return opt;
 }
 
-DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp) {
-  return run_design(job, fresh_run(dir, tag, threads, lp));
+DesignRun timed_run(const Job& job, const fs::path& dir, const std::string& tag, int threads, grasp::LpBackend lp,
+                    std::uint64_t max_poses = kDefaultMaxEvaluations) {
+  DesignRunOptions o = fresh_run(dir, tag, threads, lp);
+  o.max_evaluations = max_poses;
+  return run_design(job, o);
+}
+
+// --optimiser (issue 17 §4): the job's design space as the grid and by NLopt (the job's optimiser
+// settings, or the defaults), each on a fresh store: both choices, the designs each evaluated and
+// their wall times, and the ratios the issue's goal is stated in.
+json optimiser_bench(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
+  Job grid = job, nlopt = job;
+  grid.optimiser.method = "grid";
+  nlopt.optimiser.method = "nlopt";
+  auto wall = [&](const Job& j, const char* tag, DesignRun& out) {
+    const auto t0 = std::chrono::steady_clock::now();
+    out = timed_run(j, dir, tag, a.threads, lp, a.max_poses);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  DesignRun g, n;
+  const double g_s = wall(grid, "grid", g), n_s = wall(nlopt, "nlopt", n);
+  auto fs_of = [](const DesignRun& r) {
+    return r.result.chosen ? json(r.result.summaries[*r.result.chosen].score) : json(nullptr);
+  };
+  auto label = [&](const DesignRun& r) {
+    return r.result.chosen ? json(design_label(r.result.designs[*r.result.chosen], job.finger)) : json(nullptr);
+  };
+  json o{{"algorithm", nlopt.optimiser.algorithm},
+         {"polish", nlopt.optimiser.polish},
+         {"max_evaluations", nlopt.optimiser.max_evaluations},
+         {"grid_designs", g.result.designs.size()},
+         {"grid_fs", fs_of(g)},
+         {"grid_design", label(g)},
+         {"grid_wall_s", g_s},
+         {"nlopt_designs", n.optimiser->evaluations.size()},
+         {"nlopt_fs", fs_of(n)},
+         {"nlopt_design", label(n)},
+         {"nlopt_wall_s", n_s},
+         {"evaluation_ratio", static_cast<double>(n.optimiser->evaluations.size()) /
+                                  static_cast<double>(std::max<std::size_t>(1, g.result.designs.size()))},
+         {"time_ratio", n_s / g_s}};
+  o["fs_ratio"] = g.result.chosen && n.result.chosen ? json(o["nlopt_fs"].get<double>() / o["grid_fs"].get<double>())
+                                                      : json(nullptr);
+  return o;
 }
 
 // The design run as `design` makes it: the run, then the fingers and the report when asked, each
@@ -81,6 +125,7 @@ struct FullRun {
 FullRun timed_full_run(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
   PipelineOptions po;
   po.design = fresh_run(dir, "base", a.threads, lp);
+  po.design.max_evaluations = a.max_poses;
   po.fingers = !a.no_fingers;
   po.report = !a.no_report;
   const auto t0 = std::chrono::steady_clock::now();
@@ -111,6 +156,35 @@ void run_bench(const BenchArgs& a) {
   ensure_output_dir(dir);
   Job job = a.job.empty() ? demo_job(dir) : read_job(a.job);
   const grasp::LpBackend lp = lp_backend_arg(a.lp);
+  if (a.optimiser) {  // instead of the stage timings
+    const json o = optimiser_bench(job, dir, a, lp);
+    if (a.json) {
+      std::cout << json{{"optimiser", o}}.dump(2) << "\n";
+    } else {
+      auto fs_text = [](const json& v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.4f", v.is_null() ? 0.0 : v.get<double>());
+        return v.is_null() ? std::string("none") : std::string(b);
+      };
+      std::printf("optimiser against the grid (fresh stores, wall):\n");
+      std::printf("  grid   %6zu designs  %9.2f s  FS %s  %s\n", o["grid_designs"].get<std::size_t>(),
+                  o["grid_wall_s"].get<double>(), fs_text(o["grid_fs"]).c_str(),
+                  o["grid_design"].is_null() ? "" : o["grid_design"].get<std::string>().c_str());
+      std::printf("  nlopt  %6zu designs  %9.2f s  FS %s  %s (%s + %s, at most %d)\n",
+                  o["nlopt_designs"].get<std::size_t>(), o["nlopt_wall_s"].get<double>(), fs_text(o["nlopt_fs"]).c_str(),
+                  o["nlopt_design"].is_null() ? "" : o["nlopt_design"].get<std::string>().c_str(),
+                  o["algorithm"].get<std::string>().c_str(), o["polish"].get<std::string>().c_str(),
+                  o["max_evaluations"].get<int>());
+      std::printf("  ratios: %.1f %% of the designs, %.1f %% of the time, FS %s of the grid's\n",
+                  100 * o["evaluation_ratio"].get<double>(), 100 * o["time_ratio"].get<double>(),
+                  o["fs_ratio"].is_null() ? "—" : (fs_text(100 * o["fs_ratio"].get<double>()) + " %").c_str());
+    }
+    if (a.work.empty()) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+    return;
+  }
   const FullRun full = timed_full_run(job, dir, a, lp);
   const DesignRun& base = full.result.run;
   const DesignRun one = timed_run(job, dir, "one", 1, lp);
@@ -195,6 +269,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--work", a->work, "keep the bench's parts, stores and outputs in this folder");
   cmd->add_flag("--no-report", a->no_report, "do not write (and time) the report");
   cmd->add_flag("--no-fingers", a->no_fingers, "do not write (and time) the chosen design's finger files");
+  cmd->add_flag("--optimiser", a->optimiser,
+                "instead of the stage timings: the job's design space as the grid and by NLopt (optimiser.method "
+                "nlopt with the job's settings), each on a fresh store: both choices, the designs evaluated, the "
+                "times and their ratios (issue 17 §4)");
+  cmd->add_option("--max-poses", a->max_poses,
+                  "as design's: refuse a run of more pose evaluations than this (default 20000000)");
   cmd->callback([a] { run_bench(*a); });
 }
 

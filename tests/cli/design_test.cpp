@@ -176,6 +176,39 @@ TEST(BenchCli, TimesEveryStageWithTheFingersAndTheReport) {
   EXPECT_EQ(c.at("poses"), b.at("poses"));
 }
 
+// fingerforge bench --optimiser (issue 17 §4): the job's space as the grid and by NLopt, fresh:
+// both choices, the designs each evaluated and the ratios. On a space the budget covers, NLopt
+// evaluates designs of the grid only (on the steps) and cannot choose a better one.
+TEST(BenchCli, TheOptimiserAgainstTheGridOnTheJobsSpace) {
+  test::TempDir dir("ff-bench");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "job.yaml", "finger: {d_f: {from: 5, to: 29, step: 2}, offset: [-2, 0, 2]}\n"
+                                     "optimiser: {max_evaluations: 12}\nparts:\n"
+                                     "  - {name: rect, file: parts/rect.stl, mass: 100}\n");
+  const auto r = test::run_fingerforge("bench '" + (dir / "job.yaml").string() + "' --optimiser --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json o = json::parse(r.out).at("optimiser");
+  EXPECT_EQ(o.at("grid_designs"), 39);
+  EXPECT_EQ(o.at("max_evaluations"), 12);
+  EXPECT_EQ(o.at("algorithm"), "direct_l");
+  const auto n = o.at("nlopt_designs").get<std::size_t>();
+  EXPECT_GT(n, 3u);
+  EXPECT_LE(n, 12u);
+  EXPECT_DOUBLE_EQ(o.at("evaluation_ratio").get<double>(), static_cast<double>(n) / 39.0);
+  ASSERT_TRUE(o.at("grid_fs").is_number()) << r.out;
+  if (o.at("nlopt_fs").is_number()) {
+    EXPECT_LE(o.at("nlopt_fs").get<double>(), o.at("grid_fs").get<double>());
+    EXPECT_DOUBLE_EQ(o.at("fs_ratio").get<double>(), o.at("nlopt_fs").get<double>() / o.at("grid_fs").get<double>());
+  }
+  EXPECT_GT(o.at("grid_wall_s").get<double>(), 0.0);
+  EXPECT_GT(o.at("nlopt_wall_s").get<double>(), 0.0);
+  // A job whose space has nothing to search is refused by name.
+  test::write_text(dir / "one.yaml", "finger: {d_f: [21]}\nparts:\n  - {name: rect, file: parts/rect.stl, mass: 100}\n");
+  const auto bad = test::run_fingerforge("bench '" + (dir / "one.yaml").string() + "' --optimiser");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("optimiser.method: nlopt searches the parameters"), std::string::npos) << bad.err;
+}
+
 TEST(DesignCli, PrintDefaultsIsAValidJob) {
   const auto r = test::run_fingerforge("design --print-defaults");
   ASSERT_EQ(r.exit_code, 0);
