@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "design/part_json.hpp"
+#include "fingerforge/core/design_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/io.hpp"
 #include "fingerforge/core/version.hpp"
@@ -113,7 +114,7 @@ json optimiser_json(const DesignRun& run) {
   double best = -std::numeric_limits<double>::infinity();
   for (const OptimiserEvaluation& e : t.evaluations) {
     best = std::max(best, e.objective);
-    ev.push_back({{"design", design_json(e.design)},
+    ev.push_back({{"design", design_to_json(e.design)},
                   {"stage", e.stage},
                   {"fs", e.score.feasible_for_set ? json(e.score.score) : json(nullptr)},
                   {"feasible_parts", e.score.feasible_parts},
@@ -172,7 +173,7 @@ json result_json(const DesignRun& run) {
       dp.push_back(e);
     }
     json d{{"d_f", ds.design.d_f}, {"feasible_for_set", ds.feasible_for_set}, {"parts", dp}};
-    if (run.job.finger.beyond_d_f()) d["design"] = design_json(ds.design);
+    if (run.job.finger.beyond_d_f()) d["design"] = design_to_json(ds.design);
     d["fs"] = ds.feasible_for_set ? json(ds.score) : json(nullptr);
     d["why_infeasible"] = ds.why_infeasible.empty() ? json(nullptr) : json(ds.why_infeasible);
     designs.push_back(d);
@@ -181,7 +182,7 @@ json result_json(const DesignRun& run) {
   if (run.optimiser) j["optimiser"] = optimiser_json(run);
   if (r.chosen) {
     j["chosen"] = {{"d_f", r.designs[*r.chosen].d_f}, {"fs", r.summaries[*r.chosen].score}};
-    if (run.job.finger.beyond_d_f()) j["chosen"]["design"] = design_json(r.designs[*r.chosen]);
+    if (run.job.finger.beyond_d_f()) j["chosen"]["design"] = design_to_json(r.designs[*r.chosen]);
     // design --verify: the chosen design is the verified one; both choices are in "verify".
     if (run.verification) {
       j["chosen"]["by"] = "verify";

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "fingerforge/core/design_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/rules.hpp"
 
@@ -135,12 +136,6 @@ WeightSensitivity weight_sensitivity(const SearchResult& r, const QualityWeights
   return s;
 }
 
-nlohmann::json design_json(const Design& d) {
-  nlohmann::json j{{"d_f", d.d_f}, {"offset", d.offset}, {"tips_1", d.tips_1}, {"tip_depth", d.tip_depth}};
-  j["d_1"] = d.tips_1 == 2 ? nlohmann::json(d.d_1) : nlohmann::json(nullptr);
-  return j;
-}
-
 nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& r,
                                 const std::vector<std::string>& part_names) {
   // The designs' parameters beyond d_f, as result.json's designs carry them (docs/design.md "The
@@ -173,7 +168,7 @@ nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& 
            {"parts", parts}};
     e["chosen"] = v.chosen ? json{{"d_f", r.designs[*v.chosen].d_f}, {"fs", *v.score[*v.chosen]}} : json(nullptr);
     if (v.chosen && beyond) {
-      e["chosen"]["design"] = design_json(r.designs[*v.chosen]);
+      e["chosen"]["design"] = design_to_json(r.designs[*v.chosen]);
     }
     variants.push_back(std::move(e));
   }

@@ -7,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "fingerforge/core/design_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/fields_json.hpp"
 #include "fingerforge/core/rules.hpp"
@@ -59,12 +60,8 @@ Design design_of_entry(const json& e, const FingerSettings& finger) {
   const double d_f = e.at("d_f").get<double>();
   const auto it = e.find("design");
   if (it == e.end() || !it->is_object()) return design_of(finger, d_f);
-  Design p;
+  Design p = design_from_json(*it, "design");
   p.d_f = d_f;
-  p.offset = it->at("offset").get<double>();
-  p.tips_1 = it->at("tips_1").get<int>();
-  p.d_1 = p.tips_1 == 2 ? it->at("d_1").get<double>() : 0.0;
-  p.tip_depth = it->at("tip_depth").get<double>();
   return p;
 }
 

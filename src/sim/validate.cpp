@@ -16,6 +16,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "fingerforge/core/design_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/io.hpp"
 #include "fingerforge/core/fields_json.hpp"
@@ -367,21 +368,6 @@ namespace {
 
 // What validate_run reads of the run once: result.json, the run's store and settings, and
 // the chosen design.
-// A design's parameters as result.json writes them ("design": d_f, offset, tips_1, d_1, tip_depth).
-Design design_of_json(const json& j, const std::string& where) {
-  Design d;
-  d.d_f = number(j, "d_f", where);
-  d.offset = number(j, "offset", where);
-  d.tip_depth = number(j, "tip_depth", where);
-  const json& t = field(j, "tips_1", where);
-  if (!t.is_number_integer() || (t.get<int>() != 1 && t.get<int>() != 2)) {
-    throw InputError(where + ": \"tips_1\": expected 1 or 2, found " + t.dump());
-  }
-  d.tips_1 = t.get<int>();
-  if (d.tips_1 == 2) d.d_1 = number(j, "d_1", where);
-  return d;
-}
-
 struct RunInputs {
   json result;
   std::string where;  // result.json's path, for messages
@@ -470,7 +456,7 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
   // A run that searched beyond d_f names the chosen design's parameters (issue 17 §1); one that
   // did not has the job's one value of each.
   in.chosen = design_of(finger, d_f);
-  if (const auto it = chosen.find("design"); it != chosen.end()) in.chosen = design_of_json(*it, where + ": chosen.design");
+  if (const auto it = chosen.find("design"); it != chosen.end()) in.chosen = design_from_json(*it, where + ": chosen.design");
   in.design_key = design_key(in.chosen, finger);
   in.fingers = finger_shape(finger, in.chosen);
   in.d_f_max = finger.effective_d_f_max();
@@ -487,7 +473,7 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
     const std::string w = where + ": designs[" + std::to_string(i) + "]";
     const double design_d_f = number(designs[i], "d_f", w);
     const auto it = designs[i].find("design");
-    if (it == designs[i].end() ? quantize6(design_d_f) == quantize6(d_f) : design_of_json(*it, w + ".design") == in.chosen) {
+    if (it == designs[i].end() ? quantize6(design_d_f) == quantize6(d_f) : design_from_json(*it, w + ".design") == in.chosen) {
       in.design = i;
     }
   }

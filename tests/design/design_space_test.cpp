@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fingerforge/core/design_json.hpp"
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/core/fields_json.hpp"
 #include "fingerforge/design/job.hpp"
@@ -56,6 +57,30 @@ TEST(DesignSpace, TheDefaultJobSearchesDfAloneAsBefore) {
   EXPECT_FALSE(j.at("finger").contains("tips_1"));
   EXPECT_FALSE(j.at("finger").contains("d_1"));
   EXPECT_EQ(j.at("finger").at("tip_depth").dump(), "3.0");
+}
+
+// result.json's DESIGN: the one writer and reader every module uses (outputs, report, validate).
+TEST(DesignSpace, TheDesignJsonReadsBackAndNamesWhatIsWrong) {
+  for (const Design& d : {Design{31, 0, 1, 0, 3}, Design{17.25, -4.5, 2, 10, 2.5}}) {
+    const nlohmann::json j = design_to_json(d);
+    EXPECT_EQ(design_from_json(j, "chosen.design"), d);
+    EXPECT_EQ(j.at("d_1").is_null(), d.tips_1 == 1);
+  }
+  auto error = [](const std::string& text) {
+    try {
+      (void)design_from_json(nlohmann::json::parse(text), "result.json: chosen.design");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error(R"({"d_f": 21, "offset": 0, "tip_depth": 3})"), "result.json: chosen.design: missing key \"tips_1\"");
+  EXPECT_EQ(error(R"({"d_f": 21, "offset": 0, "tip_depth": 3, "tips_1": 3})"),
+            "result.json: chosen.design: \"tips_1\": expected 1 or 2, found 3");
+  EXPECT_EQ(error(R"({"d_f": "21", "offset": 0, "tip_depth": 3, "tips_1": 1})"),
+            "result.json: chosen.design: \"d_f\": expected a number, found \"21\"");
+  EXPECT_EQ(error(R"({"d_f": 21, "offset": 0, "tip_depth": 3, "tips_1": 2, "d_1": null})"),
+            "result.json: chosen.design: \"d_1\": expected a number, found null");
 }
 
 TEST(DesignSpace, EveryParameterIsAValueAListOrARange) {

@@ -65,9 +65,6 @@ struct WeightSensitivity {
                                                    double step = 0.1);
 
 // The "sensitivity" object of result.json (docs/result-json.md). `part_names` in job order.
-// A design's parameters as result.json carries them beyond d_f ("design": d_f, offset, tips_1,
-// d_1 (null with one tip on finger 1), tip_depth; docs/result-json.md).
-[[nodiscard]] nlohmann::json design_json(const Design& d);
 [[nodiscard]] nlohmann::json sensitivity_json(const WeightSensitivity& s, const SearchResult& result,
                                               const std::vector<std::string>& part_names);
 
