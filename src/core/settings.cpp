@@ -264,13 +264,8 @@ void BaselineSettings::validate(const std::string& field) const {
 
 namespace {
 void require_choice(const std::string& v, std::span<const char* const> choices, const std::string& field) {
-  std::string expected;
-  for (std::size_t i = 0; i < choices.size(); ++i) {
-    if (v == choices[i]) return;
-    if (i > 0) expected += i + 1 == choices.size() ? " or " : ", ";
-    expected += std::string("'") + choices[i] + "'";
-  }
-  throw InputError(field + ": expected " + expected + ", found '" + v + "'");
+  if (std::find(choices.begin(), choices.end(), v) != choices.end()) return;
+  throw InputError(field + ": expected " + expected_choices(choices) + ", found '" + v + "'");
 }
 }  // namespace
 

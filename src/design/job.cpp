@@ -294,12 +294,7 @@ class Reader {
   void value(const YAML::Node& n, const std::string& field, std::string& v, const FieldInfo& info) const {
     v = text(n, field);
     if (info.choices.empty() || std::find(info.choices.begin(), info.choices.end(), v) != info.choices.end()) return;
-    std::string expected;
-    for (std::size_t i = 0; i < info.choices.size(); ++i) {
-      if (i > 0) expected += i + 1 == info.choices.size() ? " or " : ", ";
-      expected += std::string("'") + info.choices[i] + "'";
-    }
-    fail(n, field, "expected " + expected + ", found '" + v + "'");
+    fail(n, field, "expected " + expected_choices(info.choices) + ", found '" + v + "'");
   }
   void value(const YAML::Node& n, const std::string& field, RangeSpec& v, const FieldInfo& info) const {
     v = range(n, field, info.unit);

@@ -104,6 +104,18 @@ void colour_bar(cairo_t* cr, double x, double y, double w, double h, double lo, 
 // ---------------------------------------------------------------------------------------
 namespace {
 
+// A legend's entry of a black line: `length` long from (x, y), `width` wide, its label at label_x.
+void legend_line(cairo_t* cr, double x, double y, double length, double width, double label_x,
+                 const std::string& label) {
+  set(cr, kBlack);
+  cairo_set_line_width(cr, width);
+  cairo_move_to(cr, x, y);
+  cairo_line_to(cr, x + length, y);
+  cairo_stroke(cr);
+  set(cr, kText);
+  text(cr, label_x, y, label, 9.5, Align::left, VAlign::middle);
+}
+
 // A chosen cell's ring: black on white, inside the cell (u, v, w, h).
 void ring_cell(cairo_t* cr, double u, double v, double w, double h) {
   set(cr, kWhite);
@@ -342,13 +354,7 @@ Figure optimiser_figure(const ReportData& d) {
     set(cr, kText);
     text(cr, lx + 34, ly, "evaluated by the polish", 9.5, Align::left, VAlign::middle);
     ly += 19;
-    set(cr, kBlack);
-    cairo_set_line_width(cr, 2.2);
-    cairo_move_to(cr, lx, ly);
-    cairo_line_to(cr, lx + 26, ly);
-    cairo_stroke(cr);
-    set(cr, kText);
-    text(cr, lx + 34, ly, "best FS so far", 9.5, Align::left, VAlign::middle);
+    legend_line(cr, lx, ly, 26, 2.2, lx + 34, "best FS so far");
     ly += 19;
     marker(cr, Marker::cross, lx + 13, ly, 3.0, kBlack, kWorst, 1.2);
     set(cr, kText);
@@ -866,13 +872,7 @@ Figure measures_figure(const ReportData& d) {
       text(cr, lx + 22, ly, names[k], 9.5, Align::left, VAlign::middle);
       ly += 18;
     }
-    set(cr, kBlack);
-    cairo_set_line_width(cr, 2.2);
-    cairo_move_to(cr, lx, ly);
-    cairo_line_to(cr, lx + 16, ly);
-    cairo_stroke(cr);
-    set(cr, kText);
-    text(cr, lx + 22, ly, "Q_{net} (weighted sum)", 9.5, Align::left, VAlign::middle);
+    legend_line(cr, lx, ly, 16, 2.2, lx + 22, "Q_{net} (weighted sum)");
     ly += 18;
     const Weights& w = d.weights;
     const double wh = w.hold.value_or(0.0);

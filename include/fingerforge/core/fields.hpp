@@ -29,6 +29,16 @@ struct FieldInfo {
   bool null_is_default = false;  // a nested struct given as null in the job file keeps its defaults
 };
 
+// A text field's allowed values as its errors name them: "'a', 'b' or 'c'".
+inline std::string expected_choices(std::span<const char* const> choices) {
+  std::string expected;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) expected += i + 1 == choices.size() ? " or " : ", ";
+    expected += std::string("'") + choices[i] + "'";
+  }
+  return expected;
+}
+
 namespace detail {
 // "opening.min" → {"opening", "min"}; "depth" → {"", "depth"}.
 inline std::pair<std::string, std::string> split_field_name(const char* name) {
