@@ -12,7 +12,6 @@
 
 #include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
-#include "../src/grasp/lp_backends.hpp"  // the literal-form Clp (one plain run), for comparison
 
 namespace {
 
@@ -104,7 +103,7 @@ void BM_QfcInHouse(benchmark::State& state) { run_lp(state, make_lp_solver(LpBac
 // The reference as used by `--lp clp` and the cross-check: certified, retried when needed.
 void BM_QfcClp(benchmark::State& state) { run_lp(state, make_lp_solver(LpBackend::clp)); }
 // One plain Clp run on SPEC's literal LP, no certificate: Clp's floor.
-void BM_QfcClpSingleRun(benchmark::State& state) { run_lp(state, detail::make_clp_solver(detail::ClpForm::literal)); }
+void BM_QfcClpSingleRun(benchmark::State& state) { run_lp(state, make_clp_solver(ClpForm::literal)); }
 BENCHMARK(BM_QfcInHouse);
 BENCHMARK(BM_QfcClp);
 BENCHMARK(BM_QfcClpSingleRun);
@@ -114,7 +113,7 @@ void BM_LpRatio(benchmark::State& state) {
   const auto& set = instances();
   auto ours = make_lp_solver(LpBackend::in_house);
   auto clp = make_lp_solver(LpBackend::clp);
-  auto clp_single = detail::make_clp_solver(detail::ClpForm::literal);
+  auto clp_single = make_clp_solver(ClpForm::literal);
   LpResult r;
   double t_ours = 0.0;
   double t_clp = 0.0;

@@ -14,7 +14,7 @@ function(fingerforge_test_module name)
   add_executable(${name}_tests ${_srcs})
   target_link_libraries(${name}_tests PRIVATE ${_ff_UNPARSED_ARGUMENTS} fingerforge_test_support GTest::gtest_main
                                               fingerforge_warnings)
-  target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name}_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # not src/: tests use the public headers
   if(_ff_FIRST)
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${_ff_FIRST}" PROPERTIES COST 1000)
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_ff_FIRST}")

@@ -1,5 +1,4 @@
-#include "cad/iges_export.hpp"
-
+// write_demo_part_iges_surfaces (fingerforge/cad/demo_parts.hpp): a demo part as IGES trimmed surfaces.
 #include <BRepBndLib.hxx>
 #include <BRep_Builder.hxx>
 #include <Bnd_Box.hxx>
@@ -19,7 +18,7 @@
 #include "fingerforge/cad/demo_parts.hpp"
 #include "fingerforge/core/error.hpp"
 
-namespace fingerforge::detail {
+namespace fingerforge {
 
 void write_demo_part_iges_surfaces(const std::string& name, const std::filesystem::path& path, bool drop_top_face) {
   static std::mutex m;  // XSTEP statics are process-wide
@@ -27,7 +26,7 @@ void write_demo_part_iges_surfaces(const std::string& name, const std::filesyste
   const std::string target = path.string();
   const std::string part = demo_part(name).name;
   try {
-    const TopoDS_Shape solid = make_demo_shape(part);
+    const TopoDS_Shape solid = detail::make_demo_shape(part);
     const double top = demo_solid_info(part).top_z_mm;
     BRep_Builder builder;
     TopoDS_Compound faces;
@@ -58,4 +57,4 @@ void write_demo_part_iges_surfaces(const std::string& name, const std::filesyste
   }
 }
 
-}  // namespace fingerforge::detail
+}  // namespace fingerforge

@@ -31,7 +31,7 @@ std::optional<LpBackend> parse_lp_backend(std::string_view name) {
 std::unique_ptr<LpSolver> make_lp_solver(LpBackend backend) {
   switch (backend) {
     case LpBackend::in_house: return detail::make_in_house_solver();
-    case LpBackend::clp: return detail::make_clp_solver();
+    case LpBackend::clp: return make_clp_solver();
   }
   return detail::make_in_house_solver();
 }

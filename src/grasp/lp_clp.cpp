@@ -233,6 +233,10 @@ class ClpLpSolver final : public LpSolver {
 
 }  // namespace
 
-std::unique_ptr<LpSolver> make_clp_solver(ClpForm form) { return std::make_unique<ClpLpSolver>(form); }
-
 }  // namespace fingerforge::grasp::detail
+
+namespace fingerforge::grasp {
+
+std::unique_ptr<LpSolver> make_clp_solver(ClpForm form) { return std::make_unique<detail::ClpLpSolver>(form); }
+
+}  // namespace fingerforge::grasp

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <string>
 
-#include "cad/iges_export.hpp"
 #include "cad_test_util.hpp"
 #include "fingerforge/cad/demo_parts.hpp"
 #include "fingerforge/core/error.hpp"
@@ -129,7 +128,7 @@ TEST(CorpusIges, BearingIsSewnButStaysOpen) {
 TEST(IgesSurfaces, ClosedSurfacesAreSewnIntoASolid) {
   test::TempDir tmp("ff-iges");
   const fs::path file = tmp / "housing_faces.iges";
-  detail::write_demo_part_iges_surfaces("housing", file);
+  write_demo_part_iges_surfaces("housing", file);
   const RawGeometry g = read_iges(file, ReadOptions{});
   EXPECT_EQ(g.bodies, 1u);
   const Warning* w = find_warning(g.warnings, "sewn");
@@ -147,7 +146,7 @@ TEST(IgesSurfaces, ClosedSurfacesAreSewnIntoASolid) {
 TEST(IgesSurfaces, AMissingFaceLeavesTheShellOpenAndSaysSo) {
   test::TempDir tmp("ff-iges");
   const fs::path file = tmp / "plate_open.igs";
-  detail::write_demo_part_iges_surfaces("skew_plate", file, /*drop_top_face=*/true);
+  write_demo_part_iges_surfaces("skew_plate", file, /*drop_top_face=*/true);
   const RawGeometry g = read_iges(file, ReadOptions{});
   const Warning* w = find_warning(g.warnings, "sewn");
   ASSERT_NE(w, nullptr);
@@ -220,7 +219,7 @@ TEST(CadImportErrors, BadTessellationSettings) {
 TEST(CadImport, PrintsNothing) {
   test::TempDir tmp("ff-quiet");
   (void)write_demo_parts(tmp.path(), DemoPartOptions{{"clip"}, ReadOptions{}});
-  detail::write_demo_part_iges_surfaces("clip", tmp / "clip.iges");
+  write_demo_part_iges_surfaces("clip", tmp / "clip.iges");
   ::testing::internal::CaptureStdout();
   const RawGeometry a = read_step(tmp / "clip.step", ReadOptions{});
   const RawGeometry b = read_iges(tmp / "clip.iges", ReadOptions{});

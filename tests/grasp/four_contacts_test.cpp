@@ -11,7 +11,6 @@
 #include <string>
 
 #include "grasp/grasp_fixtures.hpp"
-#include "grasp/lp_backends.hpp"
 
 namespace fingerforge::grasp {
 namespace {
@@ -154,7 +153,7 @@ struct Tally {
 
 class CrossCheck4 {
  public:
-  CrossCheck4() : ours_(make_lp_solver(LpBackend::in_house)), clp_(detail::make_clp_solver()) {}
+  CrossCheck4() : ours_(make_lp_solver(LpBackend::in_house)), clp_(make_clp_solver()) {}
   double d_ours(const GraspMatrix4& G, const GraspSvd4& s, double mu) {
     LpResult4 r;
     (void)ours_->solve(ForceClosureLp4{G, s, mu}, r);

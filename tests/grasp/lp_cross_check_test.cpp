@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "grasp/grasp_fixtures.hpp"
-#include "grasp/lp_backends.hpp"
 
 namespace fingerforge::grasp {
 namespace {
@@ -42,8 +41,8 @@ double violation(const GraspMatrix& G, const ContactForces& l, double d, double 
 
 class CrossCheck {
  public:
-  explicit CrossCheck(detail::ClpForm form = detail::ClpForm::normalized)
-      : ours_(make_lp_solver(LpBackend::in_house)), clp_(detail::make_clp_solver(form)) {}
+  explicit CrossCheck(ClpForm form = ClpForm::normalized)
+      : ours_(make_lp_solver(LpBackend::in_house)), clp_(make_clp_solver(form)) {}
 
   double d_ours(const GraspMatrix& G, const GraspSvd& s, double mu) {
     LpResult r;
@@ -153,12 +152,12 @@ TEST(LpCrossCheck, InHouseAgreesWithClpOnTenThousandSeededSets) {
 }
 
 TEST(LpCrossCheck, ClpOnTheLiteralSpecFormAgreesAwayFromTheCriticalFriction) {
-  // The reference states the LP with Σλ_n = 3 and d ≥ 0 (lp_backends.hpp); SPEC's own form
+  // The reference states the LP with Σλ_n = 3 and d ≥ 0 (grasp/lp.hpp, ClpForm); SPEC's own form
   // (free variables, Σλ_n ≤ 3) gives the same optimum wherever Clp does not stall on the
   // degenerate origin, i.e. away from the critical µ.
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> mu_dist(0.1, 1.5);
-  CrossCheck check(detail::ClpForm::literal);
+  CrossCheck check(ClpForm::literal);
   Tally t;
   for (int i = 0; i < 2000; ++i) check.compare(test::random_inward(rng, 15.0, 0.2 + 0.2 * (i % 4), 4.0), mu_dist(rng), "literal", t);
   report("in-house vs Clp (literal SPEC form)", t, 2000);

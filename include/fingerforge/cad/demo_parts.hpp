@@ -73,4 +73,11 @@ std::vector<DemoPartFiles> write_demo_parts(const std::filesystem::path& out_dir
 // The file name of the manifest inside out_dir.
 inline constexpr const char* kDemoManifestName = "manifest.json";
 
+// Demo part `name`'s faces written as IGES trimmed surfaces only (entity 144, no solid, mm), the
+// form most real IGES files take: input for the importer's sewing path. With drop_top_face the
+// flat top face is left out, so the surfaces cannot close. InputError for an unknown name or
+// when the file cannot be written.
+void write_demo_part_iges_surfaces(const std::string& name, const std::filesystem::path& path,
+                                   bool drop_top_face = false);
+
 }  // namespace fingerforge

@@ -62,4 +62,14 @@ class LpSolver {
 
 [[nodiscard]] std::unique_ptr<LpSolver> make_lp_solver(LpBackend backend = LpBackend::in_house);
 
+// How the Clp reference states the LP (docs/quality.md, "The reference solver"):
+// - normalized (make_lp_solver(LpBackend::clp)): Σλ_n = 3 instead of ≤ 3, with d ≥ 0 and
+//   λ_n ≥ 0, d* = 0 when that is infeasible. Equivalent to SPEC §6 (a point with d > 0 scales
+//   onto Σλ_n = 3 without lowering d; d ≥ 0 implies λ_n ≥ 0), and it keeps Clp off the
+//   degenerate origin, where the literal form stalls on near-critical instances (d* ≲ 2e-9).
+// - literal: exactly the text of SPEC §6 (free variables, Σλ_n ≤ 3), for cross-checks and
+//   benchmarks.
+enum class ClpForm { normalized, literal };
+[[nodiscard]] std::unique_ptr<LpSolver> make_clp_solver(ClpForm form = ClpForm::normalized);
+
 }  // namespace fingerforge::grasp
