@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(FingerforgeOptions)
 include(FingerforgeDependencies)
 
@@ -17,6 +18,8 @@ include(FingerforgeVersion)
 
 add_subdirectory(src)
 add_subdirectory(apps/fingerforge)
+# cmake --install: the CLI, the headers, the libraries and find_package(fingerforge) (docs/cpp.md).
+include(FingerforgeInstall)
 
 if(FINGERFORGE_BUILD_TESTS)
   enable_testing()

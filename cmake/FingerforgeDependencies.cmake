@@ -11,9 +11,6 @@ find_package(PkgConfig REQUIRED)
 # shared library carries its own dependencies, so link it directly.
 pkg_check_modules(LIB3MF_PC REQUIRED lib3MF)
 find_library(LIB3MF_LIBRARY NAMES 3MF HINTS ${LIB3MF_PC_LIBRARY_DIRS} REQUIRED)
-add_library(fingerforge_lib3mf INTERFACE)
-target_include_directories(fingerforge_lib3mf SYSTEM INTERFACE ${LIB3MF_PC_INCLUDE_DIRS})
-target_link_libraries(fingerforge_lib3mf INTERFACE ${LIB3MF_LIBRARY})
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 # Cairo draws the finger previews (OpenCASCADE renders only through GLX, no headless PNG).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

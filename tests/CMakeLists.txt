@@ -35,4 +35,5 @@ foreach(_module IN LISTS FINGERFORGE_MODULES)
   endif()
 endforeach()
 add_subdirectory(cli)
+add_subdirectory(install)   # find_package(fingerforge) from an installed tree
 add_subdirectory(fuzz)

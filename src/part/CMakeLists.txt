@@ -12,7 +12,8 @@ fingerforge_module(part
   units.cpp
   part.cpp
 )
-target_link_libraries(fingerforge_part PUBLIC fingerforge_core PRIVATE fingerforge_lib3mf)
+target_include_directories(fingerforge_part SYSTEM PRIVATE ${LIB3MF_PC_INCLUDE_DIRS})
+target_link_libraries(fingerforge_part PUBLIC fingerforge_core PRIVATE ${LIB3MF_LIBRARY})
 
 # STEP/IGES import is its own target so that the part model builds without OpenCASCADE.
 if(FINGERFORGE_HAVE_OCCT)
