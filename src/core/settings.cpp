@@ -212,6 +212,20 @@ void GripperSettings::validate(const std::string& field) const {
     throw InputError(field + ".opening: min (" + num(*opening_min) + ") is greater than max (" + num(*opening_max) +
                      ")");
   }
+  hand.validate(field + ".hand");
+}
+
+void GripperSettings::Hand::validate(const std::string& field) const {
+  require_positive(mass, field + ".mass", "a mass in g");
+  require_positive(length, field + ".length", "a length in mm");
+  require_positive(width, field + ".width", "a width in mm");
+  require_positive(height, field + ".height", "a height in mm");
+  require_positive(finger_speed, field + ".finger_speed", "a speed in mm/s");
+  require_positive(finger_density, field + ".finger_density", "a density in g/cm3");
+  if (finger_density > 25) {
+    throw InputError(field + ".finger_density: " + num(finger_density) +
+                     " g/cm3 is denser than any material (osmium: 22.6); expected g/cm3, at most 25");
+  }
 }
 
 void QualityWeights::validate(const std::string& field) const {

@@ -78,6 +78,9 @@ json job_settings_json(const Job& job) {
   if (job.finger.d_1.values.empty()) j["finger"].erase("d_1");
   j["gripper"]["opening"] = {{"min", opt_json(job.gripper.effective_opening_min(job.method))},
                              {"max", opt_json(job.gripper.effective_opening_max(job.method))}};
+  // The robot model's hand (issue 18 §3) only when away from its defaults, so that the settings
+  // of a run without it stay as they were.
+  if (job.gripper.hand == GripperSettings::Hand{}) j["gripper"].erase("hand");
   j["quality"]["robustness"]["contact_check"] = job.quality.robustness.effective_contact_check(job.method);
   // θ solving (issue 17 §2) only when on, so that the settings of a run without it stay as they were.
   j["grasp_space"].erase("theta_solve");

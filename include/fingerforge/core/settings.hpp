@@ -177,12 +177,36 @@ struct GripperSettings {
   std::optional<double> opening_max;
   double force = 70.0;                     // N per finger, the continuous grip force (§11.1)
   static constexpr double kPhysicalOpeningMin = 0.0, kPhysicalOpeningMax = 80.0;
+  // The robot model's hand (issue 18 §3, docs/robot.md): finger.mount franka uses the Franka
+  // Hand's published values; finger.mount flat this generic two-finger hand, a box body whose
+  // fingers slide across its underside. The finger density is for both.
+  struct Hand {
+    double mass = 500.0;            // g, the hand body without the fingers
+    double length = 140.0;          // mm, the body along the closing axis
+    double width = 60.0;            // mm, the body along the tip row
+    double height = 60.0;           // mm, from the flange (the hand frame) down to the fingers' mount datum
+    double finger_speed = 100.0;    // mm/s, each finger's velocity limit
+    double finger_density = 1.24;   // g/cm³, the printed fingers' material (PLA): their masses and inertias
+    template <class V>
+    static void fields(V& v) {
+      using S = Hand;
+      v("mass", &S::mass, {.unit = "g", .doc = "g, the flat mount's hand body without the fingers"});
+      v("length", &S::length, {.unit = "mm", .doc = "mm, the flat mount's hand body along the closing axis"});
+      v("width", &S::width, {.unit = "mm", .doc = "mm, the flat mount's hand body along the tip row"});
+      v("height", &S::height, {.unit = "mm", .doc = "mm, the flat mount's flange (hand frame) to the finger datum"});
+      v("finger_speed", &S::finger_speed, {.unit = "mm/s", .doc = "mm/s, the flat mount's finger velocity limit"});
+      v("finger_density", &S::finger_density, {.unit = "g/cm3", .doc = "g/cm3, the printed fingers (both mounts)"});
+    }
+    bool operator==(const Hand&) const = default;
+    void validate(const std::string& field) const;
+  } hand;
   template <class V>
   static void fields(V& v) {
     using S = GripperSettings;
     v("force", &S::force, {.unit = "N per finger", .doc = "N per finger, the continuous grip force"});
     v("opening.min", &S::opening_min, {.unit = "mm", .doc = "mm; null: 0 under physical, no check under paper"});
     v("opening.max", &S::opening_max, {.unit = "mm", .doc = "mm; null: 80 under physical, no check under paper"});
+    v("hand", &S::hand, {.doc = "the robot model's hand (docs/robot.md)", .null_is_default = true});
   }
   [[nodiscard]] std::optional<double> effective_opening_min(Method m) const {
     return m == Method::physical ? std::optional<double>(opening_min.value_or(kPhysicalOpeningMin)) : opening_min;
