@@ -10,6 +10,7 @@ fingerforge_module(cad
   finger_measure.cpp
   finger_preview.cpp
   finger_files.cpp
+  robot.cpp
 )
 target_include_directories(fingerforge_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(fingerforge_cad PUBLIC fingerforge_part fingerforge_core PRIVATE nlohmann_json::nlohmann_json
