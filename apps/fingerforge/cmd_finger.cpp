@@ -15,6 +15,7 @@
 
 #ifdef FINGERFORGE_HAVE_OCCT
 #include "fingerforge/cad/finger.hpp"
+#include "fingerforge/cad/robot.hpp"
 #endif
 
 namespace fingerforge::cli {
@@ -25,6 +26,7 @@ struct FingerArgs {
   double d_f = 0.0;
 #ifdef FINGERFORGE_HAVE_OCCT
   FingerSettings finger;  // the options write straight into it: the job's field list and defaults
+  GripperSettings gripper;  // --robot: the hand (gripper.hand.* as --hand-*, gripper.force as --force)
 #endif
 #ifndef FINGERFORGE_HAVE_OCCT
   std::string mount = "franka";
@@ -32,6 +34,7 @@ struct FingerArgs {
   double grasp_depth = -1.0;
   std::string out = "fingers";
   bool no_preview = false;
+  bool robot = false;
 };
 
 #ifdef FINGERFORGE_HAVE_OCCT
@@ -42,14 +45,15 @@ template <class Settings>
 struct ShapeOptions {
   CLI::App* cmd;
   Settings& settings;
+  const char* prefix = "--";
   template <class S, class T>
   void operator()(const char* name, T S::*member, const FieldInfo& info = {}) {
     static_assert(std::is_same_v<S, Settings>);
     if constexpr (Described<T>) {
-      ShapeOptions<T> nested{cmd, settings.*member};
+      ShapeOptions<T> nested{cmd, settings.*member, prefix};
       T::fields(nested);
     } else {
-      std::string option = std::string("--") + name;
+      std::string option = std::string(prefix) + name;
       std::replace(option.begin(), option.end(), '_', '-');
       std::string doc = info.doc;
       if (!info.choices.empty()) {
@@ -80,6 +84,16 @@ void run_finger(const FingerArgs& a) {
   std::printf("fingers for d_f = %g mm, h_t = %g mm (mount %s, datum %g mm above the contact plane) in %s\n",
               d.shape.d_f, d.shape.tip_depth, mount_name(d.shape.mount), d.shape.datum_height(),
               files.dir.string().c_str());
+  if (a.robot) {
+    a.gripper.validate("gripper");
+    // An unset opening bound is physical's (0 and 80 mm).
+    const RobotModel model = robot_model(d, a.gripper, Method::physical);
+    const RobotFiles robot = write_robot(model, files, files.dir / kRobotDirName);
+    std::printf("robot: %s with these fingers (finger masses %.2f g and %.2f g) as %s and %s in %s\n",
+                model.hand.name.c_str(), model.fingers[0].mass * 1e3, model.fingers[1].mass * 1e3,
+                robot.urdf.filename().string().c_str(), robot.mjcf.filename().string().c_str(),
+                robot.dir.string().c_str());
+  }
 }
 #endif
 
@@ -96,6 +110,15 @@ void add_finger_command(CLI::App& app) {
   // finger.shape's keys of the job file, from their field list: a new key is an option too.
   ShapeOptions<FingerShapeSettings> shape{cmd, a->finger.shape};
   FingerShapeSettings::fields(shape);
+  cmd->add_flag("--robot", a->robot,
+                "also write the hand with these fingers as URDF and MJCF into OUT/robot (docs/robot.md)");
+  // gripper.hand's keys of the job file, as --hand-<key>; the flat mount's stroke and effort.
+  ShapeOptions<GripperSettings::Hand> hand{cmd, a->gripper.hand, "--hand-"};
+  GripperSettings::Hand::fields(hand);
+  cmd->add_option("--force", a->gripper.force, "--robot, flat mount: the finger joints' effort (N, gripper.force)")
+      ->capture_default_str();
+  cmd->add_option("--opening-min", a->gripper.opening_min, "--robot, flat mount: the jaw's smallest opening (mm)");
+  cmd->add_option("--opening-max", a->gripper.opening_max, "--robot, flat mount: the jaw's largest opening (mm)");
 #else
   cmd->add_option("--d-f", a->d_f, "tip distance d_f on finger 2 (mm)");
   cmd->add_option("--mount", a->mount, "gripper interface: franka (the Franka Hand) or flat");

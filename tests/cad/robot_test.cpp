@@ -1,7 +1,7 @@
 // The hand with the new fingers as a robot model (issue 18 §3, docs/robot.md): the URDF passes
 // check_urdf and carries the published Franka values and the finger solids' masses and
 // inertias; the flat mount's hand follows its job keys; the files are byte-identical; a grasp's
-// hand pose puts the tips on the contacts.
+// hand pose puts the tips on the contacts; `fingerforge finger --robot` writes the files.
 #include "fingerforge/cad/robot.hpp"
 
 #include <gtest/gtest.h>
@@ -224,6 +224,40 @@ TEST(Robot, HandGraspPutsTheTipsOnTheContacts) {
   }
   // An opening beyond the Franka Hand's 80 mm is outside the stroke.
   EXPECT_FALSE(hand_grasp(m, pose, -2.0, -45.0, 40.0).within_stroke);
+}
+
+TEST(RobotCli, FingerRobotWritesTheFiles) {
+  test::TempDir dir("ff-robot-cli");
+  const fs::path out = dir / "f";
+  const auto r = test::run_fingerforge("finger --d-f 33 --robot --no-preview --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* n : {"robot/hand.urdf", "robot/hand.xml", "robot/meshes/finger1.stl", "robot/meshes/finger2.stl"}) {
+    EXPECT_TRUE(fs::exists(out / n)) << n;
+  }
+  EXPECT_NE(r.out.find("robot: franka_hand with these fingers (finger masses 23.76 g and 23.78 g) as hand.urdf and "
+                       "hand.xml in " + (out / "robot").string()),
+            std::string::npos)
+      << r.out;
+  // The library's bytes.
+  const Written lib = write(dir / "lib", design(33));
+  EXPECT_TRUE(slurp(out / "robot" / "hand.urdf") == slurp(lib.files.urdf));
+  EXPECT_TRUE(slurp(out / "robot" / "hand.xml") == slurp(lib.files.mjcf));
+  // Without --robot, no robot folder.
+  const auto plain = test::run_fingerforge("finger --d-f 33 --no-preview --out '" + (dir / "p").string() + "'");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(fs::exists(dir / "p" / "robot"));
+  // The flat mount's hand from the --hand-* options.
+  const auto flat = test::run_fingerforge("finger --d-f 11 --mount flat --robot --hand-mass 800 --opening-max 60 "
+                                          "--no-preview --out '" + (dir / "flat").string() + "'");
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const std::string urdf = slurp(dir / "flat" / "robot" / "hand.urdf");
+  EXPECT_EQ(attr(element(urdf, "link", "hand"), "mass", "value"), 0.8);
+  EXPECT_EQ(attr(element(urdf, "joint", "finger2_joint"), "limit", "upper"), 0.03);
+  const auto bad = test::run_fingerforge("finger --d-f 11 --robot --hand-finger-density 0 --no-preview --out '" +
+                                         (dir / "bad").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("gripper.hand.finger_density: expected a density in g/cm3 > 0, found 0"), std::string::npos)
+      << bad.err;
 }
 
 }  // namespace
