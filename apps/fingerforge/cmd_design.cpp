@@ -27,6 +27,7 @@ struct DesignArgs {
   bool no_report = false;
   bool pdf = false;
   bool no_fingers = false;
+  bool no_robot = false;
   bool quiet = false;
   bool validate = false;
   std::string verify;                  // --verify [K]: "" when not given
@@ -73,7 +74,9 @@ void add_design_command(CLI::App& app) {
   cmd->add_flag("--print-defaults", a->print_defaults, "print a complete job with every default and exit");
   cmd->add_flag("--no-report", a->no_report, "do not write the report");
   cmd->add_flag("--pdf", a->pdf, "also write figures/figures.pdf, every figure of the report a page");
-  cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files");
+  cmd->add_flag("--no-fingers", a->no_fingers, "do not write the finger CAD files (nor the robot model)");
+  cmd->add_flag("--no-robot", a->no_robot,
+                "do not write the hand with the fingers as URDF/MJCF and grasps.json (fingers/robot/)");
   cmd->add_flag("--quiet", a->quiet, "no progress bar, load warnings or notes: the summary and what failed");
   cmd->add_option("--max-poses", a->max_poses,
                   "refuse a job of more pose evaluations (parts × designs × poses) than this (default 20000000)");
@@ -113,6 +116,7 @@ void add_design_command(CLI::App& app) {
     opt.threads = a->threads;
     opt.max_evaluations = a->max_poses;
     po.fingers = !a->no_fingers;
+    po.robot = !a->no_robot;
     po.report = !a->no_report;
     po.report_pdf = a->pdf;
     po.validate = a->validate;

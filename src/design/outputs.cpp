@@ -368,6 +368,15 @@ bool finger_file(const fs::path& p) {
   return false;
 }
 
+bool robot_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n == "hand.urdf" || n == "hand.xml" || n == "grasps.json";
+}
+bool robot_mesh_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n == "finger1.stl" || n == "finger2.stl";
+}
+
 // Removes dir's files that `ours` accepts, then dir itself if that left it empty: true when
 // anything was removed.
 bool remove_our_files(const fs::path& dir, bool (*ours)(const fs::path&)) {
@@ -390,9 +399,21 @@ bool remove_file(const fs::path& p) {
 
 }  // namespace
 
+bool remove_robot_files(const fs::path& robot_dir) {
+  bool gone = remove_our_files(robot_dir / "meshes", robot_mesh_file);
+  gone |= remove_our_files(robot_dir, robot_file);
+  return gone;
+}
+
 std::vector<std::string> remove_previous_outputs(const fs::path& out_dir, const RunOutputs& writes) {
   std::vector<std::string> removed;
-  if (!writes.fingers && remove_our_files(out_dir / "fingers", finger_file)) removed.push_back("fingers/");
+  // The robot folder inside fingers/ first, so that fingers/ can go when nothing else is left.
+  const bool robot_gone = !(writes.fingers && writes.robot) && remove_robot_files(out_dir / "fingers" / "robot");
+  if (!writes.fingers && remove_our_files(out_dir / "fingers", finger_file)) {
+    removed.push_back("fingers/");
+  } else if (robot_gone) {
+    removed.push_back("fingers/robot/");
+  }
   if (!writes.report) {
     if (remove_file(out_dir / "report.html")) removed.push_back("report.html");
     if (remove_our_files(out_dir / "figures", report_figure_file)) removed.push_back("figures/");

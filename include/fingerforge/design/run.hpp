@@ -104,19 +104,24 @@ struct StoreRecord {
 // and figures/), validation.json.
 struct RunOutputs {
   bool fingers = false;
+  bool robot = false;         // fingers/robot/: the hand as URDF and MJCF, grasps.json (docs/robot.md)
   bool report = false;
   bool validation = false;
   bool verification = false;  // verify.json (design --verify)
 };
 // Removes from out_dir the outputs of an earlier run that this one will not rewrite, so that
 // every output there belongs to the run result.json describes. Only the names fingerforge
-// writes are touched (finger1/2.step|stl|3mf, preview.png and fingers.json in fingers/;
+// writes are touched (finger1/2.step|stl|3mf, preview.png and fingers.json in fingers/; hand.urdf,
+// hand.xml, grasps.json and meshes/finger1/2.stl in fingers/robot/;
 // report.html; the report's figure files in figures/; validation.json; verify.json); a folder is removed
 // only when that leaves it empty, so a user's files and the results store (which keeps
-// earlier runs on purpose) stay. Returns what was removed ("fingers/", "report.html",
+// earlier runs on purpose) stay. Returns what was removed ("fingers/robot/", "fingers/", "report.html",
 // "figures/", "validation.json", "verify.json"), in that order.
 [[nodiscard]] std::vector<std::string> remove_previous_outputs(const std::filesystem::path& out_dir,
                                                                const RunOutputs& this_run_writes);
+// Removes the robot files (hand.urdf, hand.xml, grasps.json, meshes/finger1/2.stl) from a
+// fingers/robot/ folder, and the folder when that leaves it empty; true when anything went.
+bool remove_robot_files(const std::filesystem::path& robot_dir);
 // One line for stderr: "removed the previous run's fingers/ and report.html (this run
 // writes neither)"; "" for none.
 [[nodiscard]] std::string removed_outputs_line(const std::vector<std::string>& removed);

@@ -17,6 +17,9 @@ namespace fingerforge {
 struct PipelineOptions {
   DesignRunOptions design;     // out_dir, store, LP, threads, limit, load/search progress
   bool fingers = true;         // the chosen design's finger files (needs OpenCASCADE)
+  // With the fingers: the hand with them as URDF and MJCF and each part's chosen and next best
+  // grasp for a motion planner, in OUT/fingers/robot/ (docs/robot.md).
+  bool robot = true;
   bool report = true;          // report.html and figures/
   bool report_pdf = false;     // and figures/figures.pdf (design --pdf)
   // MuJoCo trials of the chosen, best-ε and worst grasps (docs/validation.md); InputError
@@ -63,7 +66,17 @@ struct PipelineResult {
 // (the report shows them from the store): true with `line` naming the folder, or false with
 // `line` saying why not ("" when no design was chosen). An unbuildable design is a note,
 // not an error: the design results stand.
-bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line);
+// With `robot`, also the hand with them (cad/robot.hpp) and grasps.json into out_dir/robot; a
+// robot that cannot be written (a bad gripper.hand key) is a second note in `line`, and leaves no
+// robot files behind.
+bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line,
+                          bool robot = true);
+// grasps.json's text (docs/robot.md) for the run's chosen design: per part the chosen grasp and
+// the next best by Q_net, each as the pose of the hand frame in the part's frame O and in its
+// file's frame (m), with the jaw opening and the finger joints' value. InputError when no design
+// was chosen, or when this fingerforge was built without OpenCASCADE (the hand needs the
+// finger solids).
+[[nodiscard]] std::string robot_grasps_text(const DesignRun& run);
 // The run's report into out_dir (with figures/figures.pdf when `pdf`): true with `line`
 // saying where, or false with why not. `before_page` (may be empty): report::ReportOptions.
 bool write_run_report(const std::filesystem::path& db, std::int64_t run_id, const std::filesystem::path& out_dir,
