@@ -164,6 +164,33 @@ TEST_F(RobotGrasps, HandPosesPutTheTipsOnTheContacts) {
   }
 }
 
+TEST_F(RobotGrasps, SameJobSameBytesAndTheFlatMountsHand) {
+  ASSERT_EQ(run_->exit_code, 0) << run_->err;
+  const fs::path& d = dir_->path();
+  const auto again = test::run_fingerforge("design " + q(d / "job.yaml") + " --no-report --threads 2 --out " + q(d / "o2"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const char* n : {"grasps.json", "hand.urdf", "hand.xml"}) {
+    EXPECT_TRUE(test::read_text(d / "o" / "fingers" / "robot" / n) == test::read_text(d / "o2" / "fingers" / "robot" / n))
+        << n;
+  }
+  // The flat mount: the job's generic hand, its datum 75 mm below the flange.
+  std::string job = test::read_text(d / "job.yaml");
+  job.replace(job.find("finger: {d_f: [9, 17]}"), std::string("finger: {d_f: [9, 17]}").size(),
+              "finger: {d_f: [9, 17], mount: flat}\ngripper: {hand: {height: 75, mass: 800}}");
+  test::write_text(d / "flat.yaml", job);
+  const auto flat = test::run_fingerforge("design " + q(d / "flat.yaml") + " --no-report --threads 2 --out " + q(d / "f"));
+  ASSERT_EQ(flat.exit_code, 0) << flat.err;
+  const json g = json::parse(test::read_text(d / "f" / "fingers" / "robot" / "grasps.json"));
+  EXPECT_EQ(g["hand"]["name"], "flat_hand");
+  EXPECT_NEAR(mat(g["hand"]["T_hand_tcp"])(2, 3), 0.075 + 0.045, 1e-15);
+  EXPECT_EQ(g["hand"]["joint_upper_m"].get<double>(), 0.04);  // physical's 80 mm stroke, halved
+  EXPECT_NE(test::read_text(d / "f" / "fingers" / "robot" / "hand.urdf").find("<mass value=\"0.8\"/>"), std::string::npos);
+  // result.json's settings carry the hand keys that are away from their defaults.
+  const json result = json::parse(test::read_text(d / "f" / "result.json"));
+  EXPECT_EQ(result["settings"]["gripper"]["hand"]["height"].get<double>(), 75.0);
+  EXPECT_FALSE(json::parse(test::read_text(d / "o" / "result.json"))["settings"]["gripper"].contains("hand"));
+}
+
 TEST_F(RobotGrasps, NoRobotAndNoFingersLeaveNoRobotFolder) {
   ASSERT_EQ(run_->exit_code, 0) << run_->err;
   const fs::path& d = dir_->path();
