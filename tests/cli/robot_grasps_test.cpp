@@ -80,6 +80,10 @@ class RobotGrasps : public ::testing::Test {
     delete run_;
     delete dir_;
   }
+  void SetUp() override {
+    // The fingers (and so the robot folder) need OpenCASCADE.
+    if ((run_->out + run_->err).find("built without OpenCASCADE") != std::string::npos) GTEST_SKIP() << "built without OpenCASCADE";
+  }
   static inline test::TempDir* dir_ = nullptr;
   static inline test::CommandResult* run_ = nullptr;
 };
