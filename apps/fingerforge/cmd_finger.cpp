@@ -111,7 +111,7 @@ void add_finger_command(CLI::App& app) {
   ShapeOptions<FingerShapeSettings> shape{cmd, a->finger.shape};
   FingerShapeSettings::fields(shape);
   cmd->add_flag("--robot", a->robot,
-                "also write the hand with these fingers as URDF and MJCF into OUT/robot (docs/robot.md)");
+                "also write the hand with these fingers as URDF and MJCF into OUT/robot (docs/robot-export.md)");
   // gripper.hand's keys of the job file, as --hand-<key>; the flat mount's stroke and effort.
   ShapeOptions<GripperSettings::Hand> hand{cmd, a->gripper.hand, "--hand-"};
   GripperSettings::Hand::fields(hand);

@@ -1,4 +1,4 @@
-// The hand with the new fingers as URDF and MJCF (docs/robot.md).
+// The hand with the new fingers as URDF and MJCF (docs/robot-export.md).
 #include "fingerforge/cad/robot.hpp"
 
 #include <BRepGProp.hxx>
@@ -198,7 +198,7 @@ std::string robot_urdf(const RobotModel& m) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\"?>\n"
     << "<!-- fingerforge: the " << h.name << " with the fingers for d_f = " << num(m.shape.d_f) << " mm, h_t = "
-    << num(m.shape.tip_depth) << " mm (docs/robot.md). Units: m, kg, kg*m^2. " << h.source << ". -->\n"
+    << num(m.shape.tip_depth) << " mm (docs/robot-export.md). Units: m, kg, kg*m^2. " << h.source << ". -->\n"
     << "<robot name=\"fingerforge_" << h.name << "\">\n"
     << "  <material name=\"hand\"><color rgba=\"0.85 0.85 0.85 1\"/></material>\n"
     << "  <material name=\"finger\"><color rgba=\"0.2 0.45 0.8 1\"/></material>\n"
@@ -289,7 +289,7 @@ std::string robot_mjcf(const RobotModel& m) {
   const double kp = h.effort / 2e-3;
   std::ostringstream x;
   x << "<!-- fingerforge: the " << h.name << " with the fingers for d_f = " << num(m.shape.d_f) << " mm, h_t = "
-    << num(m.shape.tip_depth) << " mm (docs/robot.md). Units: m, kg, s. " << h.source << ". -->\n"
+    << num(m.shape.tip_depth) << " mm (docs/robot-export.md). Units: m, kg, s. " << h.source << ". -->\n"
     << "<mujoco model=\"fingerforge_" << h.name << "\">\n"
     << "  <compiler angle=\"radian\" meshdir=\"meshes\" inertiafromgeom=\"false\"/>\n"
     << "  <option timestep=\"0.0005\"/>\n"

@@ -1,4 +1,4 @@
-// The hand with the new fingers as a robot model (issue 18 §3, docs/robot.md): the URDF passes
+// The hand with the new fingers as a robot model (issue 18 §3, docs/robot-export.md): the URDF passes
 // check_urdf and carries the published Franka values and the finger solids' masses and
 // inertias; the flat mount's hand follows its job keys; the files are byte-identical; a grasp's
 // hand pose puts the tips on the contacts; `fingerforge finger --robot` writes the files.

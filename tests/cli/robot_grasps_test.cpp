@@ -1,5 +1,5 @@
 // `fingerforge design` writes the hand with the chosen fingers and grasps.json into
-// fingers/robot/ (issue 18 §3, docs/robot.md): each part's chosen and next best grasp, whose
+// fingers/robot/ (issue 18 §3, docs/robot-export.md): each part's chosen and next best grasp, whose
 // T_O_hand puts the tips, given in the hand frame, on the grasp's contacts in O (those of
 // chosen_grasps.csv, written by another writer), and whose T_file_hand is T_file_O · T_O_hand
 // and puts the contacts on the part file's own faces. --no-robot and --no-fingers leave no
@@ -134,7 +134,7 @@ TEST_F(RobotGrasps, HandPosesPutTheTipsOnTheContacts) {
       const double joint = grasp["finger_joints_m"][0].get<double>();
       EXPECT_NEAR(joint, opening / 2, 1e-15);
       EXPECT_TRUE(grasp["within_stroke"].get<bool>());
-      // The tips' apexes in the hand frame at the grasp's joint value (docs/robot.md): finger 1's
+      // The tips' apexes in the hand frame at the grasp's joint value (docs/robot-export.md): finger 1's
       // (lateral 0) at y = −q, finger 2's (lateral ±d_f/2 along x) at y = +q, all on the TCP plane.
       const double z = T_hand_tcp(2, 3);
       const Vec3 tips_H[3] = {Vec3(0, -joint, z), Vec3(d_f / 2e3, joint, z), Vec3(-d_f / 2e3, joint, z)};

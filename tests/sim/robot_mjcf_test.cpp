@@ -1,4 +1,4 @@
-// The robot model's MJCF (issue 18 §3, docs/robot.md) compiles with MuJoCo, and, with a part
+// The robot model's MJCF (issue 18 §3, docs/robot-export.md) compiles with MuJoCo, and, with a part
 // placed in a grasp pose by T_O_hand, closing the fingers makes each of the three tips touch it.
 #ifdef FINGERFORGE_HAVE_OCCT
 #include <gtest/gtest.h>

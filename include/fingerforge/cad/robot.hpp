@@ -1,5 +1,5 @@
 #pragma once
-// The hand with the new fingers as a robot model (issue 18 §3, docs/robot.md): URDF (links, the
+// The hand with the new fingers as a robot model (issue 18 §3, docs/robot-export.md): URDF (links, the
 // prismatic finger joints with their stroke limits, visual and collision meshes, masses and
 // inertias from the finger solids) and MJCF, and the pose of the hand for a grasp.
 //
@@ -41,7 +41,7 @@ struct HandPrimitive {
   Vec3 size = Vec3::Zero();  // box: full edge lengths; capsule: (radius, cylinder length along y_H, 0)
 };
 
-// The hand the fingers mount on (docs/robot.md "The hands").
+// The hand the fingers mount on (docs/robot-export.md "The hands").
 struct RobotHand {
   std::string name;                 // "franka_hand" | "flat_hand"
   double datum_z = 0.0;             // m below the flange: the fingers' mount datum (the finger joints' origin)
@@ -117,7 +117,7 @@ inline constexpr const char* kRobotDirName = "robot";
 RobotFiles write_robot(const RobotModel& model, const FingerFiles& fingers, const std::filesystem::path& out_dir);
 
 // ---------------------------------------------------------------------------------------
-// A grasp for the robot (grasps.json, docs/robot.md)
+// A grasp for the robot (grasps.json, docs/robot-export.md)
 
 // Where each finger's rigid tip row stops (SPEC §11.2): finger 1's foremost contact
 // s_front1 = min over its tips' s, finger 2's s_front2 = max over its tips' s (mm along x_g).

@@ -177,7 +177,7 @@ struct GripperSettings {
   std::optional<double> opening_max;
   double force = 70.0;                     // N per finger, the continuous grip force (§11.1)
   static constexpr double kPhysicalOpeningMin = 0.0, kPhysicalOpeningMax = 80.0;
-  // The robot model's hand (issue 18 §3, docs/robot.md): finger.mount franka uses the Franka
+  // The robot model's hand (issue 18 §3, docs/robot-export.md): finger.mount franka uses the Franka
   // Hand's published values; finger.mount flat this generic two-finger hand, a box body whose
   // fingers slide across its underside. The finger density is for both.
   struct Hand {
@@ -206,7 +206,7 @@ struct GripperSettings {
     v("force", &S::force, {.unit = "N per finger", .doc = "N per finger, the continuous grip force"});
     v("opening.min", &S::opening_min, {.unit = "mm", .doc = "mm; null: 0 under physical, no check under paper"});
     v("opening.max", &S::opening_max, {.unit = "mm", .doc = "mm; null: 80 under physical, no check under paper"});
-    v("hand", &S::hand, {.doc = "the robot model's hand (docs/robot.md)", .null_is_default = true});
+    v("hand", &S::hand, {.doc = "the robot model's hand (docs/robot-export.md)", .null_is_default = true});
   }
   [[nodiscard]] std::optional<double> effective_opening_min(Method m) const {
     return m == Method::physical ? std::optional<double>(opening_min.value_or(kPhysicalOpeningMin)) : opening_min;

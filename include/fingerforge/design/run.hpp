@@ -104,7 +104,7 @@ struct StoreRecord {
 // and figures/), validation.json.
 struct RunOutputs {
   bool fingers = false;
-  bool robot = false;         // fingers/robot/: the hand as URDF and MJCF, grasps.json (docs/robot.md)
+  bool robot = false;         // fingers/robot/: the hand as URDF and MJCF, grasps.json (docs/robot-export.md)
   bool report = false;
   bool validation = false;
   bool verification = false;  // verify.json (design --verify)

@@ -18,7 +18,7 @@ struct PipelineOptions {
   DesignRunOptions design;     // out_dir, store, LP, threads, limit, load/search progress
   bool fingers = true;         // the chosen design's finger files (needs OpenCASCADE)
   // With the fingers: the hand with them as URDF and MJCF and each part's chosen and next best
-  // grasp for a motion planner, in OUT/fingers/robot/ (docs/robot.md).
+  // grasp for a motion planner, in OUT/fingers/robot/ (docs/robot-export.md).
   bool robot = true;
   bool report = true;          // report.html and figures/
   bool report_pdf = false;     // and figures/figures.pdf (design --pdf)
@@ -71,7 +71,7 @@ struct PipelineResult {
 // robot files behind.
 bool write_chosen_fingers(const DesignRun& run, const std::filesystem::path& out_dir, std::string& line,
                           bool robot = true);
-// grasps.json's text (docs/robot.md) for the run's chosen design: per part the chosen grasp and
+// grasps.json's text (docs/robot-export.md) for the run's chosen design: per part the chosen grasp and
 // the next best by Q_net, each as the pose of the hand frame in the part's frame O and in its
 // file's frame (m), with the jaw opening and the finger joints' value. InputError when no design
 // was chosen, or when this fingerforge was built without OpenCASCADE (the hand needs the

@@ -29,7 +29,7 @@ gripper:
   force: 70                                 # N per finger, the continuous grip force (Franka Hand)
   opening: {min: null, max: null}           # mm, jaw opening range; null: 0 and 80 under physical
                                             # (the Franka Hand's stroke), no stroke check under paper
-  hand: {mass: 500, length: 140, width: 60,   # the robot model's hand (docs/robot.md): finger.mount flat's
+  hand: {mass: 500, length: 140, width: 60,   # the robot model's hand (docs/robot-export.md): finger.mount flat's
          height: 60, finger_speed: 100,     # body (g, mm), flange to finger datum (mm), finger speed (mm/s);
          finger_density: 1.24}              # g/cm3, the printed fingers' masses (both mounts)
 hold:                                       # physical: can the gripper hold the part? (SPEC §11.3)
