@@ -479,6 +479,7 @@ class StoredSearch {
       for (std::size_t c0 = 0; c0 < nt; c0 += chunk_) {
         const std::vector<std::size_t> todo = reuse_stored(pi, part_id, c0, std::min(nt, c0 + chunk_));
         if (!todo.empty()) compute_and_store(pi, part_id, todo);
+        if (options_.should_stop && options_.should_stop()) stop();
       }
     }
     loop_.add_counts(r_.stats);
@@ -539,6 +540,15 @@ class StoredSearch {
   }
 
  private:
+  // should_stop fired: what was computed is committed before the run unwinds, so that the
+  // store holds every finished chunk (the run's record stays unfinished, as a killed run's).
+  [[noreturn]] void stop() {
+    flush();
+    throw Interrupted("design run interrupted after " + std::to_string(done_.load()) + " of " +
+                      std::to_string(total_tasks_) + " (part, θ) tasks; the computed rows are in " +
+                      run_.db_path.string() + ", and a rerun on that store reuses them");
+  }
+
   // Part pi's record (its cache key, info, warnings and section), linked to the run.
   std::int64_t store_part(std::size_t pi) {
     const PreparedPart& p = run_.parts[pi];
@@ -762,6 +772,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   const auto db = open_store(run);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   load_parts(run, options, arena);
+  if (options.should_stop && options.should_stop()) throw Interrupted("design run interrupted while loading the parts");
   begin_run(run, *db);
 
   SearchResult& r = run.result;

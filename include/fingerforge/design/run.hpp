@@ -7,6 +7,7 @@
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,19 @@ struct DesignRunOptions {
   std::uint64_t max_evaluations = kDefaultMaxEvaluations;
   // (stage, done, total): stage "load", "search"; called from worker threads.
   std::function<void(const char*, std::size_t, std::size_t)> progress;
+  // A cooperative stop (a binding's Ctrl-C, issue 18 §1): polled on the calling thread after
+  // the parts are loaded and after each chunk of θ is computed (for the optimiser, each design's
+  // chunks). When it returns true the run stores the rows it computed, as a killed run would
+  // have, and throws Interrupted; a rerun on the same store reuses them. Empty: never stops.
+  std::function<bool()> should_stop;
+};
+
+// What run_design throws when DesignRunOptions::should_stop asked it to stop. Not an
+// InputError: the job was fine. Declared here rather than in core/error.hpp, which nearly every
+// file includes, because only a design run stops this way.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct StageTimes {
