@@ -20,6 +20,9 @@ add_subdirectory(src)
 add_subdirectory(apps/fingerforge)
 # cmake --install: the CLI, the headers, the libraries and find_package(fingerforge) (docs/cpp.md).
 include(FingerforgeInstall)
+if(FINGERFORGE_PYTHON)
+  add_subdirectory(python)   # the pybind11 module; setup.py builds it (docs/python.md)
+endif()
 
 if(FINGERFORGE_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,22 @@
+# The Python module fingerforge._core (issue 18 §1, docs/python.md): a thin pybind11 layer over
+# the library; the Pythonic API is python/fingerforge/__init__.py. setup.py configures the
+# project with FINGERFORGE_PYTHON=ON, builds this one target and copies it into the package.
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)  # after Python: pybind11 then uses FindPython's interpreter
+find_package(TBB REQUIRED)
+
+pybind11_add_module(fingerforge_python MODULE
+  src/module.cpp
+  src/part.cpp
+  src/quality.cpp
+  src/design.cpp)
+set_target_properties(fingerforge_python PROPERTIES OUTPUT_NAME _core)
+target_link_libraries(fingerforge_python PRIVATE fingerforge::fingerforge TBB::tbb nlohmann_json::nlohmann_json
+                                                 fingerforge_warnings)
+target_include_directories(fingerforge_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+if(FINGERFORGE_HAVE_SIM)
+  target_compile_definitions(fingerforge_python PRIVATE FINGERFORGE_PY_HAVE_SIM=1)
+endif()
+if(FINGERFORGE_HAVE_OCCT)
+  target_compile_definitions(fingerforge_python PRIVATE FINGERFORGE_PY_HAVE_CAD=1)
+endif()
