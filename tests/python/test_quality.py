@@ -1,0 +1,111 @@
+"""fingerforge.quality: the paper's Table 1 (SPEC §9; the values tests/grasp/measures_test.cpp
+asserts), many grasps at once equal to one at a time on any thread count, the CLI's answer, and
+the errors."""
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import fingerforge as ff
+
+MU = 0.6  # SPEC §9
+S3 = math.sqrt(3.0)
+# Table 1, object 1 with SPEC §9's correction of the first point; object 2: 120° on a circle.
+OBJECT1 = (np.array([[-3, 5, 0], [3, 5, 0], [0, -5, 0]], float), np.array([[0, -1, 0], [0, -1, 0], [0, 1, 0]], float))
+OBJECT2 = (np.array([[5 * S3, 5, 0], [-5 * S3, 5, 0], [0, -10, 0]]),
+           np.array([[-S3 / 2, -0.5, 0], [S3 / 2, -0.5, 0], [0, 1, 0]]))
+
+
+@pytest.mark.parametrize("lp", ["in-house", "clp"])
+def test_table1_object1(lp):
+    q = ff.quality(*OBJECT1, MU, lp=lp)
+    assert q.lp_status == "optimal" and q.rank == 6 and q.force_closure
+    assert q.q_fc == pytest.approx(0.75, abs=1e-12)
+    assert q.d == pytest.approx(0.75 * MU / math.sqrt(2), abs=1e-12)
+    assert q.q_com == pytest.approx(2 / 3, abs=1e-12)
+    assert math.isnan(q.q_v) and math.isnan(q.epsilon)
+
+
+@pytest.mark.parametrize("lp", ["in-house", "clp"])
+def test_table1_object2(lp):
+    q = ff.quality(*OBJECT2, MU, lp=lp)
+    assert q.rank == 6 and q.force_closure
+    assert q.q_fc == pytest.approx(1.0, abs=1e-12)
+    assert q.q_com == pytest.approx(1.0, abs=1e-12)
+
+
+def test_printed_object1_is_rank_five():
+    p, n = OBJECT1[0].copy(), OBJECT1[1]
+    p[0] = [3, 5, 0]  # as the paper prints it: two contacts coincide
+    q = ff.quality(p, n, MU)
+    assert q.rank == 5 and not q.force_closure
+
+
+def random_grasps(count, contacts=3, seed=1):
+    rng = np.random.default_rng(seed)
+    p = rng.uniform(-20, 20, (count, contacts, 3))
+    n = -p * np.array([1, 1, 0]) + 0.3 * rng.normal(size=p.shape)
+    return p, n
+
+
+def test_vectorised_equals_one_at_a_time_and_threads_do_not_matter():
+    p, n = random_grasps(300)
+    p[:2], n[:2] = [OBJECT1[0], OBJECT2[0]], [OBJECT1[1], OBJECT2[1]]
+    kw = dict(bbox=[60, 40], d_f_max=80)
+    many = ff.quality(p, n, MU, threads=2, **kw)
+    assert many.q_fc.shape == (300,) and many.rank.dtype == np.int32
+    assert many.q_fc[0] == pytest.approx(0.75, abs=1e-12) and many.q_fc[1] == pytest.approx(1.0, abs=1e-12)
+    for i in range(0, 300, 37):
+        one = ff.quality(p[i], n[i], MU, **kw)
+        for k in ("rank", "force_closure", "q_fc", "q_com", "q_v", "v", "v_std", "d"):
+            a, b = getattr(one, k), getattr(many, k)[i]
+            assert (a == b) or (math.isnan(a) and math.isnan(b)), (i, k)
+    single = ff.quality(p, n, MU, threads=1, **kw)
+    for k in ("rank", "force_closure", "q_fc", "q_com", "q_v", "v", "d"):
+        np.testing.assert_array_equal(getattr(single, k), getattr(many, k))
+    np.testing.assert_array_equal(single.lp_status, many.lp_status)
+
+
+def test_a_hundred_thousand_grasps_and_four_contacts():
+    p, n = random_grasps(100_000, seed=2)
+    q = ff.quality(p, n, MU)
+    assert q.q_fc.shape == (100_000,) and np.isfinite(q.q_com).all()
+    assert 0 < q.force_closure.sum() < 100_000
+    p4, n4 = random_grasps(50, contacts=4, seed=3)
+    q4 = ff.quality(p4, n4, MU, epsilon=True, torque_scale=20)
+    assert q4.rank.shape == (50,) and np.isfinite(q4.epsilon).all()
+    df = q4.to_pandas()
+    assert len(df) == 50 and "q_fc" in df
+
+
+def test_matches_the_cli(cli, tmp_path):
+    p, n = random_grasps(5, seed=4)
+    for i in range(5):
+        inp = {"mu": MU, "bbox": [60, 40], "d_f_max": 80,
+               "contacts": [{"p": p[i, c].tolist(), "n": n[i, c].tolist()} for c in range(3)]}
+        (tmp_path / "in.json").write_text(json.dumps(inp))
+        out = json.loads(subprocess.run([str(cli), "quality", str(tmp_path / "in.json")], check=True,
+                                        capture_output=True, text=True).stdout)
+        q = ff.quality(p[i], n[i], MU, bbox=[60, 40], d_f_max=80, epsilon=True)
+        assert q.rank == out["rank"] and q.force_closure == out["force_closure"] and q.lp_status == out["lp_status"]
+        for k in ("q_com", "q_v", "v", "v_std", "epsilon") + (("q_fc", "d") if out["q_fc"] is not None else ()):
+            assert getattr(q, k) == pytest.approx(out[k], rel=1e-13, abs=1e-15), k
+
+
+def test_errors_name_the_field():
+    with pytest.raises(ff.InputError, match=r"^mu:"):
+        ff.quality(*OBJECT1, 0.0)
+    with pytest.raises(ff.InputError, match=r"^points: expected an array of shape \(N, 3, 3\)"):
+        ff.quality(np.zeros((4, 2, 3)), np.zeros((4, 2, 3)), MU)
+    with pytest.raises(ff.InputError, match=r"^normals:"):
+        ff.quality(np.zeros((4, 3, 3)), np.zeros((5, 3, 3)), MU)
+    with pytest.raises(ff.InputError, match=r"^lp:"):
+        ff.quality(*OBJECT1, MU, lp="simplex")
+    p, n = random_grasps(20)
+    p[7, 1, 0] = np.nan
+    n[12, 2] = 0
+    with pytest.raises(ff.InputError, match=r"^grasp 7: ") as e:
+        ff.quality(p, n, MU)
+    assert isinstance(e.value, ValueError)
