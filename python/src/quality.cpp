@@ -26,8 +26,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Grasps per block between two polls of Ctrl-C: a block of 10^4 three-contact grasps takes
-// well under a second.
+// well under a second; with ε (a Qhull hull, about a millisecond each) a smaller one does.
 constexpr std::size_t kBlock = 8192;
+constexpr std::size_t kEpsilonBlock = 256;
 
 using In = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
@@ -64,8 +65,9 @@ void run(const grasp::QualityModel& model, grasp::LpBackend backend, const doubl
   std::mutex m;
   std::optional<std::size_t> bad;  // the first grasp (by index) the library refused
   std::string bad_message;
-  for (std::size_t b0 = 0; b0 < count; b0 += kBlock) {
-    const std::size_t b1 = std::min(count, b0 + kBlock);
+  const std::size_t block = with_epsilon ? kEpsilonBlock : kBlock;
+  for (std::size_t b0 = 0; b0 < count; b0 += block) {
+    const std::size_t b1 = std::min(count, b0 + block);
     arena.execute([&] {
       tbb::parallel_for(b0, b1, [&](std::size_t i) {
         grasp::QualityRequestOf<N> req;
