@@ -43,6 +43,16 @@ def test_the_cli_and_the_library_give_the_same_run(run, job_dir, cli, tmp_path):
     assert run.chosen["fs"] == cli_json["chosen"]["fs"]
 
 
+def test_method_paper_gives_the_clis_run_too(job_dir, cli, tmp_path):
+    job = job_dir / "paper.yaml"
+    job.write_text("method: paper\n" + (job_dir / "job.yaml").read_text())
+    py = ff.design(job, tmp_path / "py")
+    subprocess.run([str(cli), "design", str(job), "--out", str(tmp_path / "cli"), "--no-report", "--no-fingers",
+                    "--quiet"], check=True, capture_output=True)
+    assert results_of(tmp_path / "py") == results_of(tmp_path / "cli")
+    assert py.json["settings"]["method"] == "paper"
+
+
 def test_the_result(run):
     assert run.parts == ["ellipse", "rect", "disc"]
     assert run.computed_rows == 3 * 4 * 63 * 21 and run.reused_rows == 0
@@ -136,3 +146,19 @@ def test_errors(job_dir, tmp_path):
         ff.design(ff.Job({"parts": [{"name": "a", "file": "nope.stl", "mass": 10}]}, base_dir=tmp_path))
     with pytest.raises(ff.InputError, match="max-poses|evaluations"):
         ff.design(job_dir / "job.yaml", max_poses=10)
+
+
+@pytest.mark.skipif(not ff.HAVE_SIM, reason="built without the sim module")
+def test_validate_gives_the_clis_validation(run, cli, tmp_path):
+    import shutil
+    a, b = tmp_path / "py", tmp_path / "cli"
+    shutil.copytree(run.out, a)
+    shutil.copytree(run.out, b)
+    v = ff.validate(a, samples=0, cycles=0, chosen_only=True)
+    assert "validation of run" in v.pop("summary_text")
+    subprocess.run([str(cli), "validate", str(b), "--samples", "0", "--cycles", "0", "--chosen-only", "--quiet"],
+                   check=True, capture_output=True)
+    assert v == json.loads((a / "validation.json").read_text()) == json.loads((b / "validation.json").read_text())
+    assert [p["name"] for p in v["parts"]] == run.parts
+    with pytest.raises(ff.InputError):
+        ff.validate(tmp_path / "nowhere")

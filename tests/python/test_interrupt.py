@@ -71,3 +71,30 @@ def test_progress_reports_both_stages(job_dir):
     ff.design(job_dir / "job.yaml", progress=progress)
     assert set(seen) == {"load", "search"}
     assert max(d for d, _ in seen["search"]) == seen["search"][0][1] == 3 * 63
+
+
+def test_ctrl_c_stops_the_optimiser_too(job_dir, tmp_path):
+    # optimiser: nlopt runs one design's search at a time, each polling the stop hook.
+    job = ff.Job("finger: {d_f: {from: 5, to: 29, step: 2}}\noptimiser: {method: nlopt, max_evaluations: 6}\n"
+                 "parts:\n  - {name: rect, file: parts/rect.stl, mass: 100}\n", base_dir=job_dir)
+    whole = ff.design(job, tmp_path / "whole")
+    progress, sent = interrupt_after_first_search_progress(_thread.interrupt_main)
+    with pytest.raises(KeyboardInterrupt):
+        ff.design(job, tmp_path / "out", db=tmp_path / "store.db", progress=progress)
+    assert sent
+    again = ff.design(job, tmp_path / "out", db=tmp_path / "store.db")
+    assert again.reused_rows > 0
+    same_results(whole, again)
+
+
+def test_ctrl_c_stops_quality():
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-20, 20, (200_000, 3, 3))
+    timer = threading.Timer(0.05, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            # ε at about a millisecond per grasp: minutes, were it not stopped
+            ff.quality(p, -p, 0.6, threads=1, epsilon=True, torque_scale=20)
+    finally:
+        timer.cancel()
