@@ -68,3 +68,13 @@ def test_a_missing_file_names_it(tmp_path):
         ff.Job.from_file(tmp_path / "nope.yaml")
     with pytest.raises(TypeError):
         ff.Job(42)
+
+
+def test_every_key_of_the_job_file_goes_through_a_dict(job_dir):
+    # default_job_yaml() spells out every key of docs/job-file.md; as a dict (JSON text to the
+    # reader) it must give the same job, numbers and nulls included.
+    yaml = pytest.importorskip("yaml")
+    text = ff.default_job_yaml()
+    d = yaml.safe_load(text)
+    assert {"grasp_space", "finger", "gripper", "hold", "quality", "baseline", "optimiser", "parts"} <= set(d)
+    assert ff.Job(d, base_dir=job_dir).settings() == ff.Job(text, base_dir=job_dir).settings()
