@@ -74,7 +74,8 @@ class Quality:
     Every field is an array of shape ``(N,)``, or a scalar when :func:`quality` was given one
     grasp. ``d`` and ``q_fc`` are NaN where the LP did not solve (``lp_status`` says why), as
     the CLI's JSON has null; ``q_v`` and ``v_std`` are NaN without ``bbox`` and ``d_f_max``;
-    ``epsilon`` is NaN unless asked for and possible.
+    ``epsilon`` is NaN unless asked for and possible. With ``hold``: ``f_req`` (N; NaN where the
+    hold LP did not solve, +inf where no force holds), ``q_hold`` and ``hold_status``; else None.
     """
 
     rank: Any
@@ -87,10 +88,13 @@ class Quality:
     v_std: Any
     epsilon: Any
     lp_status: Any
+    f_req: Any = None
+    q_hold: Any = None
+    hold_status: Any = None
 
     def to_dict(self) -> Dict[str, Any]:
-        """The fields as a dict (of arrays, or of scalars for one grasp)."""
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """The fields as a dict (of arrays, or of scalars for one grasp); without hold, no hold fields."""
+        return {k: getattr(self, k) for k in self.__dataclass_fields__ if getattr(self, k) is not None}
 
     def to_pandas(self):
         """A pandas DataFrame, a row per grasp (needs pandas)."""
@@ -101,7 +105,8 @@ class Quality:
 
 def quality(points: Any, normals: Any, mu: float, *, bbox: Optional[Sequence[float]] = None,
             d_f_max: Optional[float] = None, cone_edges: int = 8, torque_scale: Optional[float] = None,
-            epsilon: bool = False, lp: str = "in-house", threads: int = 0) -> Quality:
+            epsilon: bool = False, lp: str = "in-house", threads: int = 0,
+            hold: Optional[Mapping[str, Any]] = None) -> Quality:
     """The grasp measures of three (or four) contacts, for one grasp or many.
 
     ``points`` and ``normals``: ``(3, 3)`` / ``(4, 3)`` for one grasp, ``(N, 3, 3)`` /
@@ -111,16 +116,34 @@ def quality(points: Any, normals: Any, mu: float, *, bbox: Optional[Sequence[flo
     milliseconds per grasp). ``lp``: "in-house" or "clp". ``threads``: 0 for all cores. The
     results are the same on any thread count. Raises :class:`InputError` naming the field, or
     the first bad grasp by index.
+
+    ``hold`` adds SPEC §11.3's hold LP, F_req and Q_hold, with the keys of the CLI's "hold"
+    object (docs/quality.md): ``mass`` (g, required), ``gravity``, ``load`` (N), ``grip_force``
+    (N), ``torsion`` (mm), ``fingers`` (per contact, 1 or 2), ``x_g`` and ``load_point`` — each
+    ``[x, y, z]`` for every grasp or an ``(N, 3)`` array, one per grasp; unset, x_g is finger 1's
+    mean normal and the load point the farthest of ``points`` (e.g. ``part.vertices``) from the
+    contacts, else the COM (the origin), as the CLI derives them.
     """
     p = np.asarray(points, dtype=np.float64)
     n = np.asarray(normals, dtype=np.float64)
     single = p.ndim == 2
     if single:
         p, n = p[np.newaxis], n[np.newaxis]
+    hold_args: Dict[str, Any] = {}
+    if hold is not None:
+        h = dict(hold)
+        pts = h.pop("points", None)
+        hold_args["hold_points"] = None if pts is None else np.asarray(pts, dtype=np.float64).reshape(-1, 3)
+        for key in ("x_g", "load_point"):
+            if key in h and np.ndim(h[key]) == 2:  # one per grasp
+                hold_args["hold_" + key] = np.asarray(h.pop(key), dtype=np.float64)
+        hold_args["hold_json"] = json.dumps(_plain(h))
     out = _core.quality(p, n, float(mu), bbox=None if bbox is None else [float(x) for x in bbox],
                         d_f_max=d_f_max, cone_edges=cone_edges, torque_scale=torque_scale, epsilon=epsilon,
-                        lp=lp, threads=threads)
+                        lp=lp, threads=threads, **hold_args)
     out["lp_status"] = np.asarray(LP_STATUS_NAMES, dtype=object)[out["lp_status"]]
+    if "hold_status" in out:
+        out["hold_status"] = np.asarray(LP_STATUS_NAMES, dtype=object)[out["hold_status"]]
     if single:
         out = {k: (v[0].item() if hasattr(v[0], "item") else v[0]) for k, v in out.items()}
     return Quality(**out)

@@ -91,7 +91,9 @@ def load_part(path: _Path, *, units: Optional[str] = ..., scale: float = ..., up
 
 def quality(points: npt.ArrayLike, normals: npt.ArrayLike, mu: float, *, bbox: Optional[Sequence[float]] = ...,
             d_f_max: Optional[float] = ..., cone_edges: int = ..., torque_scale: Optional[float] = ...,
-            epsilon: bool = ..., lp: str = ..., threads: int = ...) -> Dict[str, npt.NDArray[Any]]: ...
+            epsilon: bool = ..., lp: str = ..., threads: int = ..., hold_json: Optional[str] = ...,
+            hold_points: Optional[npt.ArrayLike] = ..., hold_x_g: Optional[npt.ArrayLike] = ...,
+            hold_load_point: Optional[npt.ArrayLike] = ...) -> Dict[str, npt.NDArray[Any]]: ...
 
 class _Job:
     @staticmethod

@@ -13,12 +13,15 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "bindings.hpp"
 #include "fingerforge/core/error.hpp"
+#include "fingerforge/grasp/hold.hpp"
 #include "fingerforge/grasp/quality.hpp"
+#include "fingerforge/grasp/quality_input.hpp"
 
 namespace fingerforge::py_bindings {
 
@@ -38,15 +41,29 @@ std::string shape_text(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
+// The hold LP's settings (docs/quality.md "Hold (SPEC §11.3)"), read once by the library's own
+// reader from the CLI's "hold" object, so that its errors are the CLI's ("hold.mass: …"); x_g and
+// the load point may instead come per grasp, or (unset) from each grasp as the CLI derives them.
+struct HoldSettings {
+  grasp::QualityHoldInput input;
+  bool x_g_given = false, load_point_given = false;
+  const double* x_g = nullptr;          // (N, 3) per grasp, or null
+  const double* load_point = nullptr;   // (N, 3) per grasp, or null
+  std::optional<grasp::LoadPointIndex> points;  // the load point's candidates (hold.points)
+};
+
 struct Outputs {
   std::size_t n;
   py::array_t<std::int32_t> rank;
   py::array_t<bool> force_closure;
   py::array_t<double> d, q_fc, q_com, q_v, v, v_std, epsilon;
   py::array_t<std::int8_t> lp_status;
-  explicit Outputs(std::size_t count)
+  py::array_t<double> f_req, q_hold;    // with hold only (size 0 otherwise)
+  py::array_t<std::int8_t> hold_status;
+  Outputs(std::size_t count, bool hold)
       : n(count), rank(count), force_closure(count), d(count), q_fc(count), q_com(count), q_v(count), v(count),
-        v_std(count), epsilon(count), lp_status(count) {}
+        v_std(count), epsilon(count), lp_status(count), f_req(hold ? count : 0), q_hold(hold ? count : 0),
+        hold_status(hold ? count : 0) {}
 };
 
 // Raw pointers into the outputs, taken with the GIL held and written without it.
@@ -55,12 +72,59 @@ struct OutPtr {
   bool* force_closure;
   double *d, *q_fc, *q_com, *q_v, *v, *v_std, *epsilon;
   std::int8_t* lp_status;
+  double *f_req, *q_hold;
+  std::int8_t* hold_status;
 };
+
+// F_req and Q_hold of one grasp, as `fingerforge quality` computes them with "hold".
+template <int N>
+void hold_of(const grasp::QualityModel& model, const HoldSettings& hs, const grasp::ContactSetOf<N>& contacts,
+             std::size_t i, grasp::HoldSolver& solver, const OutPtr& o) {
+  grasp::QualityInput in;
+  in.settings = model.settings();
+  in.contacts.assign(contacts.begin(), contacts.end());
+  grasp::QualityHoldInput h = hs.input;
+  if (hs.x_g) {
+    const Vec3 x(hs.x_g[3 * i], hs.x_g[3 * i + 1], hs.x_g[3 * i + 2]);
+    if (!(x.norm() > 0.0)) throw InputError("hold.x_g: zero-length vector (expected a non-zero direction)");
+    h.x_g = x.normalized();
+  } else if (!hs.x_g_given) {
+    Vec3 sum = Vec3::Zero();
+    for (int c = 0; c < N; ++c) {
+      if (h.fingers[static_cast<std::size_t>(c)] == 1) sum += contacts[static_cast<std::size_t>(c)].n_O.normalized();
+    }
+    if (!(sum.norm() > 1e-9)) {
+      throw InputError("hold.x_g: missing, and finger 1's contact normals give no direction (add \"x_g\")");
+    }
+    h.x_g = sum.normalized();
+  }
+  if (hs.load_point) {
+    h.load_point_O = Vec3(hs.load_point[3 * i], hs.load_point[3 * i + 1], hs.load_point[3 * i + 2]);
+  } else if (!hs.load_point_given && hs.points) {
+    if constexpr (N == 3) {
+      h.load_point_O = hs.points->farthest({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O}).p_O;
+    } else {
+      h.load_point_O = hs.points->farthest_of_four({contacts[0].p_O, contacts[1].p_O, contacts[2].p_O, contacts[3].p_O}).p_O;
+    }
+  }
+  in.hold = h;
+  grasp::HoldResult r;
+  const grasp::LpStatus status = solver.solve(grasp::make_hold_request(in), r);
+  const bool solved = status == grasp::LpStatus::optimal;
+  // The CLI prints null unless solved; an array keeps infeasible's ∞ (no force holds) apart
+  // from numerical trouble's NaN.
+  o.f_req[i] = solved ? r.f_req : status == grasp::LpStatus::infeasible ? r.f_req : kNaN;
+  o.q_hold[i] = solved ? grasp::q_hold(r.f_req, h.grip_force) : 0.0;
+  o.hold_status[i] = static_cast<std::int8_t>(status);
+}
 
 template <int N>
 void run(const grasp::QualityModel& model, grasp::LpBackend backend, const double* p, const double* nrm,
-         std::size_t count, bool with_epsilon, int threads, const OutPtr& o, SignalPoll& poll) {
+         std::size_t count, bool with_epsilon, const HoldSettings* hold, int threads, const OutPtr& o,
+         SignalPoll& poll) {
   tbb::enumerable_thread_specific<grasp::QualityWorkspace> workspaces([backend] { return grasp::QualityWorkspace(backend); });
+  tbb::enumerable_thread_specific<std::unique_ptr<grasp::HoldSolver>> hold_solvers(
+      [backend] { return grasp::make_hold_solver(backend); });
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   std::mutex m;
   std::optional<std::size_t> bad;  // the first grasp (by index) the library refused
@@ -80,6 +144,7 @@ void run(const grasp::QualityModel& model, grasp::LpBackend backend, const doubl
         grasp::QualityResultOf<N> r;
         try {
           (void)grasp::evaluate(model, workspaces.local(), req, r);  // the status is returned as lp_status
+          if (hold) hold_of<N>(model, *hold, req.contacts, i, *hold_solvers.local(), o);
         } catch (const InputError& e) {
           std::lock_guard lk(m);
           if (!bad || i < *bad) {
@@ -107,9 +172,25 @@ void run(const grasp::QualityModel& model, grasp::LpBackend backend, const doubl
   if (bad) throw InputError("grasp " + std::to_string(*bad) + ": " + bad_message);
 }
 
+// Reads the CLI's "hold" object (without "points", which come as an array) with the library's
+// reader: a quality input of one dummy grasp, with x_g and load_point filled in when they are
+// not given, so that nothing about the dummy grasp is derived or refused.
+grasp::QualityHoldInput read_hold(double mu, int nc, const std::string& hold_json, bool& x_g_given,
+                                  bool& load_point_given) {
+  nlohmann::json hold = nlohmann::json::parse(hold_json);
+  x_g_given = hold.contains("x_g");
+  load_point_given = hold.contains("load_point");
+  if (!x_g_given) hold["x_g"] = {1, 0, 0};
+  if (!load_point_given) hold["load_point"] = {0, 0, 0};
+  nlohmann::json doc{{"mu", mu}, {"hold", hold}, {"contacts", nlohmann::json::array()}};
+  for (int c = 0; c < nc; ++c) doc["contacts"].push_back({{"p", {c, 0, 0}}, {"n", {1, 0, 0}}});
+  return *grasp::parse_quality_input(doc.dump(), "hold").hold;
+}
+
 py::dict quality(const In& points, const In& normals, double mu, std::optional<std::vector<double>> bbox,
                  std::optional<double> d_f_max, int cone_edges, std::optional<double> torque_scale, bool epsilon,
-                 const std::string& lp, int threads) {
+                 const std::string& lp, int threads, std::optional<std::string> hold_json,
+                 std::optional<In> hold_points, std::optional<In> hold_x_g, std::optional<In> hold_load_point) {
   if (points.ndim() != 3 || points.shape(2) != 3 || (points.shape(1) != 3 && points.shape(1) != 4)) {
     throw InputError("points: expected an array of shape (N, 3, 3) or (N, 4, 3), found " + shape_text(points));
   }
@@ -133,18 +214,45 @@ py::dict quality(const In& points, const In& normals, double mu, std::optional<s
 
   const auto count = static_cast<std::size_t>(points.shape(0));
   const int nc = static_cast<int>(points.shape(1));
-  Outputs out(count);
-  const OutPtr o{out.rank.mutable_data(), out.force_closure.mutable_data(), out.d.mutable_data(),
-                 out.q_fc.mutable_data(),  out.q_com.mutable_data(),        out.q_v.mutable_data(),
-                 out.v.mutable_data(),     out.v_std.mutable_data(),        out.epsilon.mutable_data(),
-                 out.lp_status.mutable_data()};
+  std::optional<HoldSettings> hold;
+  if (hold_json) {
+    hold.emplace();
+    hold->input = read_hold(mu, nc, *hold_json, hold->x_g_given, hold->load_point_given);
+    auto per_grasp = [&](const std::optional<In>& a, const char* field) -> const double* {
+      if (!a) return nullptr;
+      if (a->ndim() != 2 || a->shape(0) != points.shape(0) || a->shape(1) != 3) {
+        throw InputError(std::string(field) + ": expected [x, y, z] or an array of shape (N, 3), found " +
+                         shape_text(*a));
+      }
+      return a->data();
+    };
+    hold->x_g = per_grasp(hold_x_g, "hold.x_g");
+    hold->load_point = per_grasp(hold_load_point, "hold.load_point");
+    if (hold_points) {
+      if (hold_points->ndim() != 2 || hold_points->shape(1) != 3) {
+        throw InputError("hold.points: expected an array of shape (M, 3), found " + shape_text(*hold_points));
+      }
+      std::vector<Vec3> pts(static_cast<std::size_t>(hold_points->shape(0)));
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        pts[k] = Vec3(hold_points->at(k, 0), hold_points->at(k, 1), hold_points->at(k, 2));
+      }
+      if (!pts.empty()) hold->points.emplace(pts);  // InputError for a non-finite point
+    }
+  }
+  Outputs out(count, hold.has_value());
+  const OutPtr o{out.rank.mutable_data(),  out.force_closure.mutable_data(), out.d.mutable_data(),
+                 out.q_fc.mutable_data(),  out.q_com.mutable_data(),         out.q_v.mutable_data(),
+                 out.v.mutable_data(),     out.v_std.mutable_data(),         out.epsilon.mutable_data(),
+                 out.lp_status.mutable_data(), out.f_req.mutable_data(),     out.q_hold.mutable_data(),
+                 out.hold_status.mutable_data()};
   SignalPoll poll;
   {
     py::gil_scoped_release release;
+    const HoldSettings* hs = hold ? &*hold : nullptr;
     if (nc == 3) {
-      run<3>(model, *backend, points.data(), normals.data(), count, epsilon, threads, o, poll);
+      run<3>(model, *backend, points.data(), normals.data(), count, epsilon, hs, threads, o, poll);
     } else {
-      run<4>(model, *backend, points.data(), normals.data(), count, epsilon, threads, o, poll);
+      run<4>(model, *backend, points.data(), normals.data(), count, epsilon, hs, threads, o, poll);
     }
   }
   if (poll.has_error()) poll.rethrow();  // Ctrl-C: KeyboardInterrupt
@@ -159,6 +267,11 @@ py::dict quality(const In& points, const In& normals, double mu, std::optional<s
   d["v_std"] = out.v_std;
   d["epsilon"] = out.epsilon;
   d["lp_status"] = out.lp_status;
+  if (hold) {
+    d["f_req"] = out.f_req;
+    d["q_hold"] = out.q_hold;
+    d["hold_status"] = out.hold_status;
+  }
   return d;
 }
 
@@ -174,7 +287,8 @@ void init_quality(py::module_& m) {
   m.def("quality", &quality, py::arg("points"), py::arg("normals"), py::arg("mu"), py::kw_only(),
         py::arg("bbox") = py::none(), py::arg("d_f_max") = py::none(), py::arg("cone_edges") = 8,
         py::arg("torque_scale") = py::none(), py::arg("epsilon") = false, py::arg("lp") = "in-house",
-        py::arg("threads") = 0);
+        py::arg("threads") = 0, py::arg("hold_json") = py::none(), py::arg("hold_points") = py::none(),
+        py::arg("hold_x_g") = py::none(), py::arg("hold_load_point") = py::none());
 }
 
 }  // namespace fingerforge::py_bindings

@@ -109,3 +109,55 @@ def test_errors_name_the_field():
     with pytest.raises(ff.InputError, match=r"^grasp 7: ") as e:
         ff.quality(p, n, MU)
     assert isinstance(e.value, ValueError)
+
+
+def box_grasp(a=30.0, d=20.0):
+    # Finger 1 at (−a, 0, 0) pushing +x, finger 2's two tips at (a, ±d/2, 0) pushing −x.
+    p = np.array([[-a, 0, 0], [a, d / 2, 0], [a, -d / 2, 0]])
+    n = np.array([[1, 0, 0], [-1, 0, 0], [-1, 0, 0]], float)
+    return p, n
+
+
+def test_hold_of_a_box_grasp_is_half_its_weight_over_mu():
+    p, n = box_grasp()
+    q = ff.quality(p, n, MU, hold={"mass": 100, "load": 0})
+    assert q.hold_status == "optimal"
+    assert q.f_req == pytest.approx(0.1 * 9.81 / (2 * MU), rel=1e-9)
+    assert q.q_hold == pytest.approx(1 - q.f_req / 70, rel=1e-12)
+    one_finger = ff.quality(p, n, MU, hold={"mass": 100, "fingers": [2, 2, 2], "x_g": [1, 0, 0]})
+    assert one_finger.hold_status == "infeasible" and one_finger.f_req == math.inf and one_finger.q_hold == 0
+    assert ff.quality(p, n, MU).f_req is None and "f_req" not in ff.quality(p, n, MU).to_dict()
+
+
+def test_hold_matches_the_cli_with_points_and_per_grasp_values(cli, tmp_path):
+    rng = np.random.default_rng(5)
+    p, n = random_grasps(6, seed=6)
+    cloud = rng.uniform(-30, 30, (200, 3))
+    hold = {"mass": 250, "load": 3, "grip_force": 40, "torsion": 0.5, "points": cloud}
+    many = ff.quality(p, n, MU, hold=hold)
+    x_g = np.tile([1.0, 0.2, 0.0], (6, 1))
+    per_grasp = ff.quality(p, n, MU, hold=dict(hold, x_g=x_g, load_point=cloud[:6]))
+    for i in range(6):
+        for q, extra in ((many, {"points": cloud.tolist()}),
+                         (per_grasp, {"x_g": x_g[i].tolist(), "load_point": cloud[i].tolist()})):
+            inp = {"mu": MU, "contacts": [{"p": p[i, c].tolist(), "n": n[i, c].tolist()} for c in range(3)],
+                   "hold": {"mass": 250, "load": 3, "grip_force": 40, "torsion": 0.5, **extra}}
+            (tmp_path / "in.json").write_text(json.dumps(inp))
+            out = json.loads(subprocess.run([str(cli), "quality", str(tmp_path / "in.json")], check=True,
+                                            capture_output=True, text=True).stdout)["hold"]
+            assert q.hold_status[i] == out["status"]
+            assert q.q_hold[i] == pytest.approx(out["q_hold"], rel=1e-12, abs=1e-15)
+            if out["f_req"] is not None:
+                assert q.f_req[i] == pytest.approx(out["f_req"], rel=1e-12)
+
+
+def test_hold_errors_are_the_clis():
+    p, n = box_grasp()
+    with pytest.raises(ff.InputError, match=r"hold\.mass: missing"):
+        ff.quality(p, n, MU, hold={"load": 1})
+    with pytest.raises(ff.InputError, match=r"hold\.fingers"):
+        ff.quality(p, n, MU, hold={"mass": 1, "fingers": [1, 3, 2]})
+    with pytest.raises(ff.InputError, match=r"hold\.x_g: expected \[x, y, z\] or an array of shape \(N, 3\)"):
+        ff.quality(np.stack([p, p]), np.stack([n, n]), MU, hold={"mass": 1, "x_g": np.ones((3, 3))})
+    with pytest.raises(ff.InputError, match=r"unknown key"):
+        ff.quality(p, n, MU, hold={"mass": 1, "masss": 2})
