@@ -22,7 +22,8 @@ py::array_t<T> readonly_view(const T* data, std::size_t count, std::size_t cols,
 class SignalPoll {
  public:
   bool operator()();
-  // Sets an error raised by a Python callback (with the GIL held) if none is kept yet.
+  // Sets an error raised by a Python callback (with the GIL held) if none is kept yet. The kept
+  // error is read and written only with the GIL held.
   void keep_current_error();
   [[nodiscard]] bool has_error() const { return static_cast<bool>(error_); }
   // With the GIL held: raises the kept error (throws error_already_set).

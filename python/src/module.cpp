@@ -26,8 +26,8 @@ template py::array_t<double> readonly_view(const double*, std::size_t, std::size
 template py::array_t<std::uint32_t> readonly_view(const std::uint32_t*, std::size_t, std::size_t, py::handle);
 
 bool SignalPoll::operator()() {
+  py::gil_scoped_acquire gil;  // first: a callback on a worker may be setting error_ under it
   if (error_) return true;
-  py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() != 0) {
     error_ = std::make_exception_ptr(py::error_already_set());
     return true;
