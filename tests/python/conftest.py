@@ -3,7 +3,6 @@ here as binary STL (no third-party model), the small design job the C++ CLI test
 CLI built from this checkout, when there is one, to compare against."""
 import math
 import os
-import shutil
 import struct
 from pathlib import Path
 

@@ -1,4 +1,5 @@
 """examples/*.py run as a user would run them (docs that run: CONVENTIONS habit 14)."""
+import importlib.util
 import os
 import subprocess
 import sys
@@ -21,9 +22,7 @@ def test_design_folder(job_dir, tmp_path):
     r = run_example("design_folder.py", job_dir / "parts", "--out", tmp_path / "out", cwd=tmp_path)
     assert "3 parts" in r.stdout
     assert (tmp_path / "out" / "result.json").exists()
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
+    if importlib.util.find_spec("matplotlib") is None:
         assert "no plot" in r.stdout
     else:
         assert (tmp_path / "out" / "fs.png").stat().st_size > 0

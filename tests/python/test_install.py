@@ -4,7 +4,6 @@ package imported from outside the checkout. The build folder persists (build/pyt
 is incremental after the first build. Offline: pip is told to use no index."""
 import os
 import subprocess
-import sys
 
 import pytest
 

@@ -1,5 +1,6 @@
 """fingerforge.Job: a file, YAML text and a dict read by the library's one job reader, so that
 their settings are equal and their errors name the field identically."""
+import json
 import re
 
 import pytest
@@ -55,7 +56,6 @@ def test_errors_name_the_field_as_a_file_does(job_dir, tmp_path, bad_key, bad_va
     with pytest.raises(ff.InputError) as from_dict:
         ff.Job(d, base_dir=job_dir)
     assert str(from_dict.value).startswith("<dict>:")
-    import json
     (tmp_path / "bad.yaml").write_text(json.dumps(d))
     with pytest.raises(ff.InputError) as from_file:
         ff.Job(tmp_path / "bad.yaml")

@@ -1,7 +1,6 @@
 """fingerforge.load_part: the library's part pipeline, its geometry as zero-copy read-only views
 kept alive by the Part, and its errors."""
 import gc
-import math
 
 import numpy as np
 import pytest
