@@ -43,6 +43,17 @@ def test_the_cli_and_the_library_give_the_same_run(run, job_dir, cli, tmp_path):
     assert run.chosen["fs"] == cli_json["chosen"]["fs"]
 
 
+@pytest.mark.skipif(not ff.HAVE_CAD, reason="the demo parts are OpenCASCADE solids")
+def test_the_demo_job_gives_the_demos_choice(cli, tmp_path):
+    # `fingerforge demo` writes its five parts and demo.yaml, and runs them (a few seconds).
+    r = subprocess.run([str(cli), "demo", "--out", str(tmp_path / "demo")], check=True, capture_output=True,
+                       encoding="utf-8")
+    py = ff.design(tmp_path / "demo" / "demo.yaml", tmp_path / "py")
+    assert results_of(tmp_path / "py") == results_of(tmp_path / "demo")
+    assert f"d_f = {py.chosen['d_f']:g} mm" in r.stdout and f"FS = {py.chosen['fs']:.4f}" in r.stdout
+    assert len(py.parts) == 5
+
+
 def test_method_paper_gives_the_clis_run_too(job_dir, cli, tmp_path):
     job = job_dir / "paper.yaml"
     job.write_text("method: paper\n" + (job_dir / "job.yaml").read_text())
