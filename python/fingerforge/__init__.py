@@ -30,6 +30,11 @@ import numpy as np
 from . import _core
 from ._core import InputError, Interrupted, Part
 
+# The compiled types under the package's name, as users see and import them.
+for _t in (InputError, Interrupted, Part):
+    _t.__module__ = __name__
+del _t
+
 __version__: str = _core.__version__
 __all__ = [
     "InputError", "Interrupted", "Part", "load_part", "Quality", "quality", "Job", "Result", "design",

@@ -148,6 +148,16 @@ def test_write_fingers(run, tmp_path):
     assert any(out.rglob("*.step"))
 
 
+def test_no_design_chosen_is_a_result(tmp_path):
+    # A part wider than the gripper opens: every pose fails the stroke check.
+    from conftest import extrude_polygon, rectangle_polygon, write_stl
+    write_stl(tmp_path / "wide.stl", *extrude_polygon(rectangle_polygon(200, 200), 0, 10))
+    r = ff.design({"parts": [{"name": "wide", "file": str(tmp_path / "wide.stl"), "mass": 100}]})
+    assert r.chosen is None and r.chosen_index is None and r.best_grasps == {}
+    assert "wide" in r.why_none and np.isnan(r.fs).all()
+    assert "no design" in repr(r)
+
+
 def test_errors(job_dir, tmp_path):
     with pytest.raises(ff.InputError, match=r"^threads:"):
         ff.design(job_dir / "job.yaml", threads=-1)
