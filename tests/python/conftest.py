@@ -87,4 +87,8 @@ def cli():
     exe = find_cli()
     if exe is None:
         pytest.skip("no fingerforge executable in build/*/ (set FINGERFORGE_EXE): the CLI comparison is skipped")
+    # The asan preset's test environment (CMakePresets.json), should the executable be that build's:
+    # third-party leaks (OCCT) are suppressed so that a report means ours. No effect on other builds.
+    os.environ.setdefault("LSAN_OPTIONS", f"suppressions={ROOT / 'tests' / 'lsan.supp'}:print_suppressions=0")
+    os.environ.setdefault("UBSAN_OPTIONS", "print_stacktrace=1:halt_on_error=1")
     return exe
