@@ -281,6 +281,7 @@ class Result:
 
     @property
     def run_id(self) -> int:
+        """The run's id in its results store."""
         return self._run.run_id
 
     @property
@@ -295,6 +296,7 @@ class Result:
 
     @property
     def times(self) -> Dict[str, float]:
+        """Seconds per stage: load_s, search_s, store_s, output_s, total_s (and fingers_s, report_s)."""
         return self._run.times
 
     @property
@@ -334,6 +336,9 @@ class Result:
 
     @property
     def designs(self) -> Dict[str, Any]:
+        """Per design, arrays: d_f, offset, tips_1, d_1 (NaN with one tip), tip_depth, feasible_for_set,
+        fs (NaN when infeasible); (designs, parts) arrays best_pose, worst_pose (-1: none),
+        feasible_count; and why_infeasible, a list."""
         if self._designs is None:
             self._designs = self._run.design_table()
         return self._designs
@@ -345,6 +350,10 @@ class Result:
 
     @property
     def poses(self) -> Dict[str, np.ndarray]:
+        """The per-pose table: equal-length arrays, a row per (part, design, pose) in that order —
+        part, design, pose, theta, theta_grid, y_o, check (CHECK_NAMES), q_fc, q_com, q_r, q_v, q_net,
+        v, f_req, q_hold (NaN for rejected poses). Built on first use (15 columns of 8 bytes or less
+        per pose: use feasible_poses() for a large run)."""
         if self._poses is None:
             self._poses = self._run.pose_table(False)
         return self._poses

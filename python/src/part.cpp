@@ -63,10 +63,12 @@ storage (no copy): they keep the Part alive.)")
       .def_property_readonly("source", [](const PyPart& p) { return p.part.source; }, "The file it was read from.")
       .def_property_readonly("format", [](const PyPart& p) { return std::string(format_name(p.part.format)); },
                              "The file's format: 'STL', 'OBJ', 'PLY', 'OFF', '3MF', 'STEP', 'IGES'.")
-      .def_property_readonly("is_point_cloud", [](const PyPart& p) { return p.part.is_point_cloud; })
+      .def_property_readonly("is_point_cloud", [](const PyPart& p) { return p.part.is_point_cloud; },
+                             "True for an oriented point cloud (points and normals), False for a mesh.")
       .def_property_readonly("units", [](const PyPart& p) { return std::string(unit_name(p.part.units)); },
                              "The units applied to the file ('mm' for a file that declares its own).")
-      .def_property_readonly("scale", [](const PyPart& p) { return p.part.scale; })
+      .def_property_readonly("scale", [](const PyPart& p) { return p.part.scale; },
+                             "The caller's factor after the units.")
       .def_property_readonly("volume", [](const PyPart& p) { return p.part.mass.volume; }, "Volume, mm³.")
       .def_property_readonly("mass", [](const PyPart& p) { return p.mass_g; },
                              "The mass given to load_part (g), or None.")
@@ -94,7 +96,8 @@ storage (no copy): they keep the Part alive.)")
       .def_property_readonly("extents", [](const PyPart& p) { return Vec3(p.part.bbox_O.extents()); },
                              "(3,) float64: the bounding box's extents in O, mm.")
       .def_property_readonly("z_top", [](const PyPart& p) { return p.part.z_top; }, "The largest z in O, mm.")
-      .def_property_readonly("bodies", [](const PyPart& p) { return p.part.bodies; })
+      .def_property_readonly("bodies", [](const PyPart& p) { return p.part.bodies; },
+                             "Solids or objects in the file (an assembly becomes one part).")
       .def_property_readonly(
           "warnings",
           [](const PyPart& p) {
