@@ -143,6 +143,18 @@ def test_report_from_the_store(run, tmp_path):
 
 
 @pytest.mark.skipif(not ff.HAVE_CAD, reason="built without OpenCASCADE")
+def test_fingers_and_report_as_the_cli_writes_them(job_dir, cli, tmp_path):
+    py = ff.design(job_dir / "job.yaml", tmp_path / "py", fingers=True, report=True)
+    subprocess.run([str(cli), "design", str(job_dir / "job.yaml"), "--out", str(tmp_path / "cli"), "--quiet"],
+                   check=True, capture_output=True)
+    for name in ("finger1.step", "finger2.stl", "finger1.3mf", "fingers.json"):
+        assert (tmp_path / "py" / "fingers" / name).read_bytes() == (tmp_path / "cli" / "fingers" / name).read_bytes()
+    assert (tmp_path / "py" / "report.html").exists() and "report_s" in py.times
+    with pytest.raises(ff.InputError, match="^out:"):
+        ff.design(job_dir / "job.yaml", report=True)
+
+
+@pytest.mark.skipif(not ff.HAVE_CAD, reason="built without OpenCASCADE")
 def test_write_fingers(run, tmp_path):
     out = ff.write_fingers(run, tmp_path / "fingers")
     assert any(out.rglob("*.step"))
