@@ -390,6 +390,7 @@ ProgressCallback = Callable[[str, int, int], None]
 def design(job: Union[Job, PathLike, str, Mapping[str, Any]], out: Optional[PathLike] = None,
            db: Optional[PathLike] = None, *, threads: int = 0, lp: str = "in-house",
            max_poses: Optional[int] = None, fingers: bool = False, report: bool = False, pdf: bool = False,
+           verify: Union[bool, int, Mapping[str, Any]] = False,
            progress: Optional[ProgressCallback] = None) -> Result:
     """Runs a design job: every grasp pose on every part for every fingertip design.
 
@@ -402,7 +403,18 @@ def design(job: Union[Job, PathLike, str, Mapping[str, Any]], out: Optional[Path
     The GIL is released while the run works; Ctrl-C stops it at the next chunk of θ with what
     was computed stored, and raises ``KeyboardInterrupt``. Same job and seed, same results on
     any thread count. Raises :class:`InputError` for a bad job or argument.
+
+    ``verify`` is ``design --verify`` (docs/validation.md; needs the sim module): True, K (the
+    grasps per part), or a dict of ``grasps`` (K, 3), ``within`` (a share of the best FS, 0.05;
+    the CLI's --verify-within is in percent), ``max_designs`` (5) and ``cycles`` (5). The chosen
+    design is then the verified one, and result.json's "verify" says how it was chosen.
     """
+    if verify is True:
+        verify = {}
+    elif verify is False or verify is None:
+        verify = None
+    elif isinstance(verify, int):
+        verify = {"grasps": verify}
     if not isinstance(job, Job):
         job = Job(job)
     if out is None and (fingers or report):
@@ -417,7 +429,7 @@ def design(job: Union[Job, PathLike, str, Mapping[str, Any]], out: Optional[Path
             out_dir = Path(out)
             db_path = Path(db) if db is not None else out_dir / "fingerforge.db"
         run = _core.design(job._job, os.fspath(out_dir), os.fspath(db_path), out is not None, threads, lp,
-                           max_poses, fingers, report, pdf, progress)
+                           max_poses, fingers, report, pdf, None if verify is None else dict(verify), progress)
         return Result(run, out=None if out is None else out_dir, db=None if (out is None and db is None) else db_path)
     finally:
         if tmp is not None:

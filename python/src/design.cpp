@@ -187,10 +187,34 @@ py::dict design_table(const PyRun& self) {
   return out;
 }
 
+// design --verify's settings (pipeline/verify.hpp): K, the share of the best FS, the designs, the
+// cycles; keys as result.json's "verify.settings" names them.
+std::optional<VerifyOptions> verify_arg(const std::optional<py::dict>& verify) {
+  if (!verify) return std::nullopt;
+  VerifyOptions v;
+  for (auto [key, value] : *verify) {
+    const std::string k = py::str(key);
+    if (k == "grasps") {
+      v.settings.grasps = value.cast<int>();
+    } else if (k == "within") {
+      v.settings.within = value.cast<double>();
+    } else if (k == "max_designs") {
+      v.settings.max_designs = value.cast<int>();
+    } else if (k == "cycles") {
+      if (!value.is_none()) v.cycles = value.cast<int>();
+    } else {
+      throw InputError("verify: unknown key '" + k + "'; valid keys: grasps, within, max_designs, cycles");
+    }
+  }
+  v.settings.validate("verify");
+  if (v.cycles && *v.cycles < 0) throw InputError("verify.cycles: expected a whole number ≥ 0, found " + std::to_string(*v.cycles));
+  return v;
+}
+
 std::shared_ptr<PyRun> design(const Job& job, const std::filesystem::path& out, std::optional<std::filesystem::path> db,
                               bool write_outputs, int threads, const std::string& lp,
                               std::optional<std::uint64_t> max_poses, bool fingers, bool report, bool pdf,
-                              std::optional<py::function> progress) {
+                              std::optional<py::dict> verify, std::optional<py::function> progress) {
   threads_arg(threads);
   PipelineOptions po;
   DesignRunOptions& o = po.design;
@@ -203,6 +227,7 @@ std::shared_ptr<PyRun> design(const Job& job, const std::filesystem::path& out, 
   po.fingers = fingers;
   po.report = report;
   po.report_pdf = pdf;
+  po.verify = verify_arg(verify);  // its threads and LP are the design's (run_job)
   SignalPoll poll;
   std::atomic<bool> failed{false};  // a progress callback raised: stop at the next poll
   std::mutex callback;              // one callback at a time, in the order of their calls' GIL
@@ -347,7 +372,7 @@ void init_design(py::module_& m) {
 
   m.def("design", &design, py::arg("job"), py::arg("out"), py::arg("db"), py::arg("write_outputs"),
         py::arg("threads"), py::arg("lp"), py::arg("max_poses"), py::arg("fingers"), py::arg("report"),
-        py::arg("pdf"), py::arg("progress"));
+        py::arg("pdf"), py::arg("verify"), py::arg("progress"));
 
   m.def(
       "report",

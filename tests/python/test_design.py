@@ -154,6 +154,22 @@ def test_fingers_and_report_as_the_cli_writes_them(job_dir, cli, tmp_path):
         ff.design(job_dir / "job.yaml", report=True)
 
 
+@pytest.mark.skipif(not ff.HAVE_SIM, reason="built without the sim module")
+def test_verify_gives_the_clis_verified_choice(job_dir, cli, tmp_path):
+    py = ff.design(job_dir / "job.yaml", tmp_path / "py", verify={"grasps": 2, "max_designs": 2, "cycles": 0})
+    subprocess.run([str(cli), "design", str(job_dir / "job.yaml"), "--out", str(tmp_path / "cli"), "--no-report",
+                    "--no-fingers", "--quiet", "--verify=2", "--verify-designs", "2", "--verify-cycles", "0"],
+                   check=True, capture_output=True)
+    assert results_of(tmp_path / "py") == results_of(tmp_path / "cli")
+    assert json.loads((tmp_path / "py" / "verify.json").read_text()) == \
+        json.loads((tmp_path / "cli" / "verify.json").read_text())
+    assert py.json["chosen"].get("by") == "verify" or py.json["verify"]["verified"]["d_f"] == py.chosen["d_f"]
+    with pytest.raises(ff.InputError, match=r"^verify\.within: "):
+        ff.design(job_dir / "job.yaml", verify={"within": 2})
+    with pytest.raises(ff.InputError, match=r"^verify: unknown key 'grasp'"):
+        ff.design(job_dir / "job.yaml", verify={"grasp": 2})
+
+
 @pytest.mark.skipif(not ff.HAVE_CAD, reason="built without OpenCASCADE")
 def test_write_fingers(run, tmp_path):
     out = ff.write_fingers(run, tmp_path / "fingers")
