@@ -2,7 +2,6 @@
 // library's job reader (design/job.hpp) and pipeline (pipeline/pipeline.hpp), the call the CLI's
 // `design` makes. A run releases the GIL; Ctrl-C stops it through DesignRunOptions::should_stop
 // with the finished chunks stored, and is raised as KeyboardInterrupt once the call returns.
-#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>

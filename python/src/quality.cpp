@@ -10,7 +10,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <cmath>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
