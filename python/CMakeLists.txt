@@ -5,7 +5,9 @@ find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)  # after Python: pybind11 then uses FindPython's interpreter
 find_package(TBB REQUIRED)
 
-pybind11_add_module(fingerforge_python MODULE
+# NO_EXTRAS: no link-time optimisation (it made every link after a change take a minute; the
+# work is in the static libraries, which are optimised as they are) and no stripping.
+pybind11_add_module(fingerforge_python MODULE NO_EXTRAS
   src/module.cpp
   src/part.cpp
   src/quality.cpp
@@ -13,7 +15,6 @@ pybind11_add_module(fingerforge_python MODULE
 set_target_properties(fingerforge_python PROPERTIES OUTPUT_NAME _core)
 target_link_libraries(fingerforge_python PRIVATE fingerforge::fingerforge TBB::tbb nlohmann_json::nlohmann_json
                                                  fingerforge_warnings)
-target_include_directories(fingerforge_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(FINGERFORGE_HAVE_SIM)
   target_compile_definitions(fingerforge_python PRIVATE FINGERFORGE_PY_HAVE_SIM=1)
 endif()
