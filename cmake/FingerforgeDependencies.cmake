@@ -46,6 +46,21 @@ else()
   message(WARNING "MuJoCo (libmujoco-dev) or CGAL (libcgal-dev) not found: physics validation is disabled")
 endif()
 
+# Cluster runs (issue 19, docs/scaling.md): Open MPI's C API (Debian's libopenmpi-dev), optional;
+# without it fingerforge is the single-process tool it always was.
+if(FINGERFORGE_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(FINGERFORGE_MPI AND MPI_C_FOUND)
+  set(FINGERFORGE_HAVE_MPI ON)
+  message(STATUS "MPI ${MPI_C_VERSION}: cluster runs enabled (mpirun -n N fingerforge design)")
+else()
+  set(FINGERFORGE_HAVE_MPI OFF)
+  if(FINGERFORGE_MPI)
+    message(STATUS "MPI (libopenmpi-dev) not found: cluster runs are disabled")
+  endif()
+endif()
+
 if(FINGERFORGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -17,6 +17,9 @@ endif()
 if(NOT FINGERFORGE_HAVE_SIM)
   list(APPEND _ff_header_excludes PATTERN sim EXCLUDE)
 endif()
+if(NOT FINGERFORGE_HAVE_MPI)
+  list(APPEND _ff_header_excludes PATTERN cluster EXCLUDE)
+endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fingerforge DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp" ${_ff_header_excludes})
 install(FILES ${PROJECT_BINARY_DIR}/generated/fingerforge/core/version.hpp

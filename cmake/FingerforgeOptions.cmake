@@ -2,6 +2,7 @@ option(FINGERFORGE_BUILD_TESTS "Build the test suite" ON)
 option(FINGERFORGE_BUILD_BENCH "Build the benchmarks" ON)
 option(FINGERFORGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FINGERFORGE_PYTHON "Build the Python module fingerforge._core (python/, docs/python.md)" OFF)
+option(FINGERFORGE_MPI "Cluster runs through MPI when MPI is found (docs/scaling.md)" ON)
 option(FINGERFORGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset, scripts/fuzz)" OFF)
 
 # ccache makes a repeat build of the test command incremental.

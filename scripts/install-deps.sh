@@ -23,6 +23,7 @@ test_pkgs=(
   chromium
   python3-dev python3-venv pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas
   liburdfdom-tools
+  openmpi-bin libopenmpi-dev
 )
 # The report's browser test drives chromium with playwright-core under Node.js (>= 18):
 # Debian's nodejs and npm, unless a node and npm are already installed (e.g. NodeSource's).

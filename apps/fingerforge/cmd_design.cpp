@@ -12,6 +12,9 @@
 #include "fingerforge/pipeline/pipeline.hpp"
 #include "progress.hpp"
 #include "run_text.hpp"
+#ifdef FINGERFORGE_HAVE_MPI
+#include "fingerforge/cluster/cluster.hpp"
+#endif
 
 namespace fingerforge::cli {
 
@@ -107,9 +110,22 @@ void add_design_command(CLI::App& app) {
     if (verify->count() > 0) (void)verify_grasps_arg(a->verify);  // before the job: `--verify JOB` took the job
     if (a->job.empty()) throw InputError("design: give a job file (or --print-defaults for a template)");
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
+#ifdef FINGERFORGE_HAVE_MPI
+    // mpirun -n N (docs/scaling.md): ranks 1 … N−1 evaluate rank 0's search tasks and print nothing.
+    cluster::Session* session = cluster::current_session();
+    if (session != nullptr && session->active() && session->rank() > 0) {
+      cluster::serve(*session, a->job, lp_backend_arg(a->lp), a->threads);
+      return;
+    }
+    std::unique_ptr<cluster::ClusterExecutor> executor;
+    if (session != nullptr && session->active()) executor = std::make_unique<cluster::ClusterExecutor>(*session);
+#endif
     const Job job = read_job(a->job);
     PipelineOptions po;
     DesignRunOptions& opt = po.design;
+#ifdef FINGERFORGE_HAVE_MPI
+    opt.executor = executor.get();
+#endif
     opt.out_dir = a->out;
     if (!a->db.empty()) opt.db = a->db;
     opt.lp = lp_backend_arg(a->lp);

@@ -15,6 +15,9 @@
 #ifdef FINGERFORGE_HAVE_SIM
 #include "fingerforge/sim/model.hpp"
 #endif
+#ifdef FINGERFORGE_HAVE_MPI
+#include "fingerforge/cluster/cluster.hpp"
+#endif
 
 namespace {
 
@@ -75,9 +78,39 @@ std::string parse_error_text(const CLI::App* cmd, const CLI::ParseError& e) {
   return name + ": expected " + type + ", found '" + value + "'";
 }
 
+int run_cli(int argc, char** argv);
+
 }  // namespace
 
+// Under mpirun (docs/scaling.md) every rank runs main: rank 0 is the fingerforge a user runs;
+// the others serve `design`'s search and run no other command. An error on rank 0 ends every
+// rank (MPI_Abort), so that no rank waits for a message that will not come.
 int main(int argc, char** argv) {
+#ifdef FINGERFORGE_HAVE_MPI
+  fingerforge::cluster::Session session(argc, argv);
+  if (session.active() && session.rank() > 0) {
+    if (argc < 2 || std::string(argv[1]) != "design") return fingerforge::cli::kExitOk;
+    try {
+      (void)run_cli(argc, argv);
+    } catch (...) {
+    }
+    return fingerforge::cli::kExitOk;
+  }
+  const int status = run_cli(argc, argv);
+  if (session.active() && status != fingerforge::cli::kExitOk && status != fingerforge::cli::kExitNoFeasibleDesign) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    session.abort(status);
+  }
+  return status;
+#else
+  return run_cli(argc, argv);
+#endif
+}
+
+namespace {
+
+int run_cli(int argc, char** argv) {
 #ifdef FINGERFORGE_HAVE_SIM
   fingerforge::sim::install_mujoco_error_handler();  // MuJoCo's fatal errors as exceptions (exit status 1)
 #endif
@@ -132,3 +165,5 @@ int main(int argc, char** argv) {
   }
   return fingerforge::cli::kExitOk;
 }
+
+}  // namespace

@@ -257,7 +257,8 @@ store::PoseRow to_row(const PreparedPart& part, const FingerShape& shape, const 
   r.d_q = quantize6(shape.d_f);
   r.theta_q = quantize6(theta);
   r.y_q = quantize6(y);
-  if (o.check != Check::no_contact) {
+  // The store keeps the contacts of the rows it keeps whole only (store::keeps_outcome).
+  if (store::keeps_outcome(o.check)) {
     const auto c = pose_contacts(part, GraspPose{o.theta_at(theta), y}, shape, o);
     for (std::size_t i = 0; i < c.size(); ++i) r.contacts[i] = c[i];
     r.has_contacts = true;
@@ -454,6 +455,7 @@ class StoredSearch {
                SearchResult& r, StoreWriter& writer, const std::vector<Design>* designs = nullptr)
       : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(r),
         loop_(run.parts, run.job, options.lp, r, designs), writer_(writer) {
+    loop_.set_executor(options.executor);
     const PoseGrid& g = r_.grid;
     nd_ = r_.designs.size();
     ny_ = g.y_o.size();
@@ -773,6 +775,7 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   load_parts(run, options, arena);
   if (options.should_stop && options.should_stop()) throw Interrupted("design run interrupted while loading the parts");
+  if (options.executor) options.executor->begin(run.parts, job, options.lp);
   begin_run(run, *db);
 
   SearchResult& r = run.result;

@@ -974,6 +974,20 @@ SearchLoop::~SearchLoop() = default;
 
 void SearchLoop::run(const std::vector<SearchTask>& tasks, const Sink& sink) {
   const std::size_t nd = r_.designs.size();
+  if (executor_ != nullptr) {
+    executor_->evaluate(tasks, r_.designs, [&](std::size_t k, std::vector<std::vector<PoseOutcome>>& slab,
+                                               const SearchStats& counts) {
+      const SearchTask t = tasks[k];
+      for (std::size_t di = 0; di < nd; ++di) r_.outcomes.set_row(t.part, di, t.theta, slab[di].data());
+      remote_counts_.lp_solves += counts.lp_solves;
+      remote_counts_.line_queries += counts.line_queries;
+      remote_counts_.lp_numerical_trouble += counts.lp_numerical_trouble;
+      remote_counts_.theta_solve_tries += counts.theta_solve_tries;
+      remote_counts_.theta_solved += counts.theta_solved;
+      if (sink) sink(k, slab);
+    });
+    return;
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), 1), [&](const tbb::blocked_range<std::size_t>& br) {
     SearchWorkspace& ws = ws_->tls.local();
     for (std::size_t k = br.begin(); k != br.end(); ++k) {
@@ -987,6 +1001,11 @@ void SearchLoop::run(const std::vector<SearchTask>& tasks, const Sink& sink) {
 }
 
 void SearchLoop::add_counts(SearchStats& stats) const {
+  stats.lp_solves += remote_counts_.lp_solves;
+  stats.line_queries += remote_counts_.line_queries;
+  stats.lp_numerical_trouble += remote_counts_.lp_numerical_trouble;
+  stats.theta_solve_tries += remote_counts_.theta_solve_tries;
+  stats.theta_solved += remote_counts_.theta_solved;
   for (const SearchWorkspace& ws : ws_->tls) {
     stats.lp_solves += ws.lp_solves;
     stats.line_queries += ws.line_queries;

@@ -49,6 +49,9 @@ struct DesignRunOptions {
   // chunks). When it returns true the run stores the rows it computed, as a killed run would
   // have, and throws Interrupted; a rerun on the same store reuses them. Empty: never stops.
   std::function<bool()> should_stop;
+  // The search's tasks evaluated elsewhere (issue 19: the other ranks of an MPI run); null: on
+  // this process's threads. The results are the same either way.
+  TaskExecutor* executor = nullptr;
 };
 
 // What run_design throws when DesignRunOptions::should_stop asked it to stop. Not an

@@ -303,6 +303,21 @@ struct SearchTask {
   std::size_t part = 0, theta = 0;
 };
 
+// Where a SearchLoop's tasks are evaluated when not on this process's threads (issue 19: the
+// other ranks of an MPI run, fingerforge/cluster/cluster.hpp). `evaluate` must hand back, for
+// every task, the slab the local loop would have computed (slab[design][y_o index]; only each
+// pose's check and, for the poses the store keeps whole — feasible or rejected by the hold
+// check — its whole outcome, are read) with the counts its evaluation added; on the calling
+// thread, in any order. An error is rethrown to the run.
+class TaskExecutor {
+ public:
+  virtual ~TaskExecutor() = default;
+  using Done = std::function<void(std::size_t k, std::vector<std::vector<PoseOutcome>>& slab, const SearchStats& counts)>;
+  // Once per run, after its parts are prepared: what the tasks will be evaluated on.
+  virtual void begin(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp) = 0;
+  virtual void evaluate(const std::vector<SearchTask>& tasks, const std::vector<Design>& designs, const Done& done) = 0;
+};
+
 // The search loop, shared by run_search and run_design (which reuses stored rows and stores
 // the rest): the outcome table of a result filled by (part, θ) tasks in parallel, one
 // SearchWorkspace per thread.
@@ -321,6 +336,8 @@ class SearchLoop {
   // Keeps each (part, θ)'s memo between loops (ThetaMemo): memos[part × θ count + θ] (may be
   // null; must outlive the loop's runs).
   void set_memos(std::vector<ThetaMemo>* memos) { memos_ = memos; }
+  // Evaluates the tasks through `executor` instead of on this process's threads (may be null).
+  void set_executor(TaskExecutor* executor) { executor_ = executor; }
   // Evaluates the tasks in parallel (in the caller's task arena), sets their rows in the
   // outcome table and then hands each task's slab to `sink` (may be empty).
   void run(const std::vector<SearchTask>& tasks, const Sink& sink = {});
@@ -335,6 +352,8 @@ class SearchLoop {
   std::vector<FingerShape> shapes_;  // r_.designs'
   std::unique_ptr<Workspaces> ws_;
   std::vector<ThetaMemo>* memos_ = nullptr;
+  TaskExecutor* executor_ = nullptr;
+  SearchStats remote_counts_;  // what the executor's evaluations counted
 };
 
 // Runs the search over prepared parts. `parts` must outlive the result's use of it.
