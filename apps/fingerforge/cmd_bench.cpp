@@ -14,6 +14,8 @@
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/design/search.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
+#include "fingerforge/store/store.hpp"
+#include <tbb/task_arena.h>
 
 
 namespace fingerforge::cli {
@@ -35,6 +37,7 @@ struct BenchArgs {
   bool no_report = false;
   bool no_fingers = false;
   bool optimiser = false;
+  bool cluster = false;
   std::uint64_t max_poses = kDefaultMaxEvaluations;
 };
 
@@ -115,6 +118,85 @@ json optimiser_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gr
   return o;
 }
 
+// docs/scaling.md's model of `mpirun -n N fingerforge design` (issue 19): its inputs measured on
+// this machine — each work unit's (a (part, θ) task's) time on one thread and the bytes of its
+// compact result, rank 0's store cost per row (its writer thread's), the parts' preparation
+// (each rank's own) — and the search time it predicts for N ranks of T threads: the units in
+// the run's chunks (the search stores a chunk before it reads the next, a barrier) scheduled
+// in order on (N − 1)·T lanes, against rank 0's store writing the rows beside them.
+json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
+  const DesignRun base = timed_run(job, dir, "cluster", a.threads, lp, a.max_poses);
+  SearchResult r;
+  SearchLoop loop(base.parts, job, lp, r);
+  const std::size_t nt = r.grid.theta.size(), nd = r.designs.size(), ny = r.grid.y_o.size();
+  std::vector<double> unit_s;
+  std::vector<double> unit_bytes;
+  tbb::task_arena one(1);
+  for (std::size_t pi = 0; pi < base.parts.size(); ++pi) {
+    for (std::size_t ti = 0; ti < nt; ++ti) {
+      double bytes = 0.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      one.execute([&] {
+        loop.run({{pi, ti}}, [&](std::size_t, const std::vector<std::vector<PoseOutcome>>& slab) {
+          for (const auto& row : slab) {
+            bytes += static_cast<double>(row.size()) + 4.0;  // a check byte per pose, the kept count
+            for (const PoseOutcome& o : row) {
+              if (store::keeps_outcome(o.check)) bytes += 4.0 + static_cast<double>(sizeof(PoseOutcome));
+            }
+          }
+        });
+      });
+      unit_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      unit_bytes.push_back(bytes);
+    }
+  }
+  std::vector<double> sorted = unit_s;
+  std::sort(sorted.begin(), sorted.end());
+  const auto quantile = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))]; };
+  double work = 0.0, bytes = 0.0;
+  for (double s : unit_s) work += s;
+  for (double b : unit_bytes) bytes += b;
+  const double rows = static_cast<double>(base.computed_rows);
+  const double row_s = rows > 0 ? base.times.store_writer_s / rows : 0.0;
+  // The search's chunks, as StoredSearch cuts them for L lanes (run.cpp).
+  const std::size_t chunk1 = std::clamp<std::size_t>((std::size_t{1} << 16) / std::max<std::size_t>(1, nd * ny), 1, 64);
+  const std::size_t most = std::max<std::size_t>(1, 16 * (std::size_t{1} << 16) / std::max<std::size_t>(1, nd * ny));
+  const auto search_time = [&](std::size_t lanes, bool cluster) {
+    const std::size_t chunk = cluster ? std::max(chunk1, std::min(lanes, most)) : chunk1;
+    double total = 0.0;
+    for (std::size_t pi = 0; pi < base.parts.size(); ++pi) {
+      for (std::size_t c0 = 0; c0 < nt; c0 += chunk) {
+        std::vector<double> lane(lanes, 0.0);  // the units in order, each to the lane free first
+        for (std::size_t ti = c0; ti < std::min(nt, c0 + chunk); ++ti) {
+          *std::min_element(lane.begin(), lane.end()) += unit_s[pi * nt + ti];
+        }
+        total += *std::max_element(lane.begin(), lane.end());
+      }
+    }
+    return std::max(total, cluster ? rows * row_s : 0.0);
+  };
+  const int threads = a.threads > 0 ? a.threads : 1;
+  json predictions = json::array();
+  const double one_process = search_time(static_cast<std::size_t>(threads), false);
+  for (int n : {2, 3, 16, 64, 256, 1024}) {
+    const double t = search_time(static_cast<std::size_t>((n - 1) * threads), true);
+    predictions.push_back({{"ranks", n}, {"search_s", t}, {"speedup", one_process / t}});
+  }
+  return {{"units", unit_s.size()},
+          {"poses_per_unit", nd * ny},
+          {"unit_s", {{"mean", work / static_cast<double>(unit_s.size())}, {"median", quantile(0.5)},
+                      {"p90", quantile(0.9)}, {"max", sorted.back()}, {"min", sorted.front()}}},
+          {"work_s", work},
+          {"bytes_per_unit", bytes / static_cast<double>(unit_s.size())},
+          {"rows", rows},
+          {"store_writer_s_per_row", row_s},
+          {"parts_load_s", base.times.load_s},
+          {"chunk_units", chunk1},
+          {"threads_per_rank", threads},
+          {"one_process_search_s", one_process},
+          {"predictions", predictions}};
+}
+
 // The design run as `design` makes it: the run, then the fingers and the report when asked, each
 // timed (PipelineResult); the wall time of all of it, as a user waits for it.
 struct FullRun {
@@ -156,6 +238,32 @@ void run_bench(const BenchArgs& a) {
   ensure_output_dir(dir);
   Job job = a.job.empty() ? demo_job(dir) : read_job(a.job);
   const grasp::LpBackend lp = lp_backend_arg(a.lp);
+  if (a.cluster) {  // instead of the stage timings
+    const json c = cluster_bench(job, dir, a, lp);
+    if (a.json) {
+      std::cout << json{{"cluster", c}}.dump(2) << "\n";
+    } else {
+      const json& u = c["unit_s"];
+      std::printf("work units ((part, θ) tasks): %zu of %zu poses each; one thread: mean %.3f ms, median %.3f ms, "
+                  "p90 %.3f ms, max %.3f ms; %.0f bytes of result each\n",
+                  c["units"].get<std::size_t>(), c["poses_per_unit"].get<std::size_t>(), 1e3 * u["mean"].get<double>(),
+                  1e3 * u["median"].get<double>(), 1e3 * u["p90"].get<double>(), 1e3 * u["max"].get<double>(),
+                  c["bytes_per_unit"].get<double>());
+      std::printf("rank 0's store: %.3f us per row (%.0f rows); parts prepared in %.3f s (by every rank)\n",
+                  1e6 * c["store_writer_s_per_row"].get<double>(), c["rows"].get<double>(), c["parts_load_s"].get<double>());
+      std::printf("predicted search, %d thread(s) per rank (one process: %.3f s):\n", c["threads_per_rank"].get<int>(),
+                  c["one_process_search_s"].get<double>());
+      for (const json& p : c["predictions"]) {
+        std::printf("  %5d ranks  %9.4f s  %6.2fx\n", p["ranks"].get<int>(), p["search_s"].get<double>(),
+                    p["speedup"].get<double>());
+      }
+    }
+    if (a.work.empty()) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+    return;
+  }
   if (a.optimiser) {  // instead of the stage timings
     const json o = optimiser_bench(job, dir, a, lp);
     if (a.json) {
@@ -273,6 +381,10 @@ void add_bench_command(CLI::App& app) {
                 "instead of the stage timings: the job's design space as the grid and by NLopt (optimiser.method "
                 "nlopt with the job's settings), each on a fresh store: both choices, the designs evaluated, the "
                 "times and their ratios (issue 17 §4)");
+  cmd->add_flag("--cluster", a->cluster,
+                "instead of the stage timings: the inputs of docs/scaling.md's model of an MPI run (each work unit's "
+                "time and result size, rank 0's store cost per row, the parts' preparation) and the search time it "
+                "predicts on 2 … 1024 ranks of --threads threads (issue 19)");
   cmd->add_option("--max-poses", a->max_poses,
                   "as design's: refuse a run of more pose evaluations than this (default 20000000)");
   cmd->callback([a] { run_bench(*a); });

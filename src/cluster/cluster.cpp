@@ -83,7 +83,7 @@ struct Message {
 };
 // Open MPI's blocking probe spins a core while it waits; a rank that waits (rank 0 for results,
 // a worker for its next batch) would take that core from the ranks that compute. So it polls,
-// sleeping a little longer each time up to 1 ms: a batch takes milliseconds to evaluate.
+// yielding, then sleeping a little longer each time up to 0.1 ms: a batch takes milliseconds.
 Message receive(int from) {
   MPI_Status st;
   int flag = 0;
@@ -93,7 +93,7 @@ Message receive(int from) {
     if (idle < 200) {
       std::this_thread::yield();  // a result or a batch is often microseconds away
     } else {
-      std::this_thread::sleep_for(std::chrono::microseconds(std::min(1000, 10 * (idle - 199))));
+      std::this_thread::sleep_for(std::chrono::microseconds(std::min(100, 10 * (idle - 199))));
     }
   }
   int n = 0;
@@ -213,6 +213,12 @@ void ClusterExecutor::begin(const std::vector<PreparedPart>& parts, const Job& j
     s.threads[static_cast<std::size_t>(r)] = std::max(1, static_cast<int>(threads));
   }
   s.begun = true;
+}
+
+std::size_t ClusterExecutor::lanes() const {
+  std::size_t n = 0;
+  for (int t : state_->threads) n += static_cast<std::size_t>(t);
+  return std::max<std::size_t>(1, n);
 }
 
 void ClusterExecutor::evaluate(const std::vector<SearchTask>& tasks, const std::vector<Design>& designs,

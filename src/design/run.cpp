@@ -460,6 +460,12 @@ class StoredSearch {
     nd_ = r_.designs.size();
     ny_ = g.y_o.size();
     chunk_ = std::clamp<std::size_t>(kChunkRows / std::max<std::size_t>(1, nd_ * ny_), 1, 64);
+    if (options.executor) {
+      // A chunk is a barrier (its rows are stored before the next is read): give the other
+      // ranks' lanes a task each at least, within 16 × the rows in flight of one process.
+      const std::size_t most = std::max<std::size_t>(1, 16 * kChunkRows / std::max<std::size_t>(1, nd_ * ny_));
+      chunk_ = std::max(chunk_, std::min(options.executor->lanes(), most));
+    }
     for (std::size_t yi = 0; yi < ny_; ++yi) {
       y_index_.emplace(quantize6(g.y_o[yi]), yi);
       grid_y_q_.push_back(quantize6(g.y_o[yi]));

@@ -49,6 +49,7 @@ class ClusterExecutor final : public TaskExecutor {
   ~ClusterExecutor() override;
   void begin(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp) override;
   void evaluate(const std::vector<SearchTask>& tasks, const std::vector<Design>& designs, const Done& done) override;
+  [[nodiscard]] std::size_t lanes() const override;  // the workers' threads
 
   // What it sent and received (bench and docs/scaling.md's model).
   struct Counts {

@@ -316,6 +316,8 @@ class TaskExecutor {
   // Once per run, after its parts are prepared: what the tasks will be evaluated on.
   virtual void begin(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp) = 0;
   virtual void evaluate(const std::vector<SearchTask>& tasks, const std::vector<Design>& designs, const Done& done) = 0;
+  // How many tasks it evaluates at once (after begin): the search hands it at least that many.
+  [[nodiscard]] virtual std::size_t lanes() const = 0;
 };
 
 // The search loop, shared by run_search and run_design (which reuses stored rows and stores
