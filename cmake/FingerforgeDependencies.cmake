@@ -48,12 +48,15 @@ endif()
 
 # Cluster runs (issue 19, docs/scaling.md): Open MPI's C API (Debian's libopenmpi-dev), optional;
 # without it fingerforge is the single-process tool it always was.
+# The C API from C++ (MPI::MPI_CXX without the deprecated C++ bindings, so that a C++-only project
+# finds it too: the installed package's config does the same).
 if(FINGERFORGE_MPI)
-  find_package(MPI COMPONENTS C QUIET)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX QUIET)
 endif()
-if(FINGERFORGE_MPI AND MPI_C_FOUND)
+if(FINGERFORGE_MPI AND MPI_CXX_FOUND)
   set(FINGERFORGE_HAVE_MPI ON)
-  message(STATUS "MPI ${MPI_C_VERSION}: cluster runs enabled (mpirun -n N fingerforge design)")
+  message(STATUS "MPI ${MPI_CXX_VERSION}: cluster runs enabled (mpirun -n N fingerforge design)")
 else()
   set(FINGERFORGE_HAVE_MPI OFF)
   if(FINGERFORGE_MPI)

@@ -123,7 +123,8 @@ json optimiser_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gr
 // compact result, rank 0's store cost per row (its writer thread's), the parts' preparation
 // (each rank's own) — and the search time it predicts for N ranks of T threads: the units in
 // the run's chunks (the search stores a chunk before it reads the next, a barrier) scheduled
-// in order on (N − 1)·T lanes, against rank 0's store writing the rows beside them.
+// in order on (N − 1)·T lanes, against rank 0's store writing the rows beside them, then rank
+// 0's summaries.
 json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
   const DesignRun base = timed_run(job, dir, "cluster", a.threads, lp, a.max_poses);
   SearchResult r;
@@ -150,6 +151,12 @@ json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gras
       unit_bytes.push_back(bytes);
     }
   }
+  // The summaries (each design's FS, the best and worst grasps, their ε hulls): rank 0's own
+  // work after the search, on its threads, whatever the number of ranks.
+  const auto t_sum = std::chrono::steady_clock::now();
+  tbb::task_arena rank0(a.threads > 0 ? a.threads : 1);
+  rank0.execute([&] { summarize(base.parts, job, r, lp); });
+  const double summaries_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sum).count();
   std::vector<double> sorted = unit_s;
   std::sort(sorted.begin(), sorted.end());
   const auto quantile = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * sorted.size()))]; };
@@ -173,7 +180,7 @@ json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gras
         total += *std::max_element(lane.begin(), lane.end());
       }
     }
-    return std::max(total, cluster ? rows * row_s : 0.0);
+    return std::max(total, cluster ? rows * row_s : 0.0) + summaries_s;
   };
   const int threads = a.threads > 0 ? a.threads : 1;
   json predictions = json::array();
@@ -191,6 +198,7 @@ json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gras
           {"rows", rows},
           {"store_writer_s_per_row", row_s},
           {"parts_load_s", base.times.load_s},
+          {"summaries_s", summaries_s},
           {"chunk_units", chunk1},
           {"threads_per_rank", threads},
           {"one_process_search_s", one_process},
@@ -249,8 +257,10 @@ void run_bench(const BenchArgs& a) {
                   c["units"].get<std::size_t>(), c["poses_per_unit"].get<std::size_t>(), 1e3 * u["mean"].get<double>(),
                   1e3 * u["median"].get<double>(), 1e3 * u["p90"].get<double>(), 1e3 * u["max"].get<double>(),
                   c["bytes_per_unit"].get<double>());
-      std::printf("rank 0's store: %.3f us per row (%.0f rows); parts prepared in %.3f s (by every rank)\n",
-                  1e6 * c["store_writer_s_per_row"].get<double>(), c["rows"].get<double>(), c["parts_load_s"].get<double>());
+      std::printf("rank 0's store: %.3f us per row (%.0f rows); its summaries %.3f s; parts prepared in %.3f s (by every "
+                  "rank)\n",
+                  1e6 * c["store_writer_s_per_row"].get<double>(), c["rows"].get<double>(), c["summaries_s"].get<double>(),
+                  c["parts_load_s"].get<double>());
       std::printf("predicted search, %d thread(s) per rank (one process: %.3f s):\n", c["threads_per_rank"].get<int>(),
                   c["one_process_search_s"].get<double>());
       for (const json& p : c["predictions"]) {

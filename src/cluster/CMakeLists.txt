@@ -1,6 +1,6 @@
 # Cluster runs (issue 19, docs/scaling.md): the design search's tasks across MPI ranks.
 fingerforge_module(cluster cluster.cpp)
 target_link_libraries(fingerforge_cluster PUBLIC fingerforge_design fingerforge_store fingerforge_core
-                      PRIVATE MPI::MPI_C TBB::tbb)
+                      PRIVATE MPI::MPI_CXX TBB::tbb)
 # The C API only: mpi.h in C++ would pull in the deprecated C++ bindings (libmpi_cxx).
 target_compile_definitions(fingerforge_cluster PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
