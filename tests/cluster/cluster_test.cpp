@@ -4,6 +4,7 @@
 // any number of ranks finishes with the same results, computing only what is missing.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -112,8 +113,27 @@ int rank_of(pid_t pid) {
   return -1;
 }
 
+// The pose blocks the store at `db` holds now (0 while it is not there or not readable), read
+// beside the run's writer (the store is in WAL mode: a reader never blocks it).
+long stored_blocks(const fs::path& db) {
+  if (!fs::exists(db)) return 0;
+  sqlite3* h = nullptr;
+  long n = 0;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(h, 100);
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(h, "SELECT count(*) FROM pose_blocks", -1, &st, nullptr) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      n = sqlite3_column_int64(st, 0);
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(h);
+  return n;
+}
+
 // Runs the long job on 3 ranks in the background, kills `victim` with SIGKILL once the run has
-// stored rows, and returns mpirun's exit status.
+// stored rows (so that the rerun has something to reuse), and returns mpirun's exit status.
 int kill_rank_during_run(const fs::path& dir, const std::string& job, const fs::path& out, int victim) {
   const std::string tag = out.filename().string();
   const std::string cmd = mpirun(3) + "design '" + job + "' --out '" + out.string() + "' --threads 1" + kQuick +
@@ -128,12 +148,11 @@ int kill_rank_during_run(const fs::path& dir, const std::string& job, const fs::
   bool killed = false;
   while (!killed && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (!fs::exists(out / "fingerforge.db-wal") && !fs::exists(out / "fingerforge.db")) continue;
+    if (stored_blocks(out / "fingerforge.db") == 0) continue;
     const auto ps = test::run_command("pgrep -f -- '--out " + out.string() + " '");
     std::istringstream pids(ps.out);
     for (pid_t p; pids >> p;) {
       if (rank_of(p) == victim) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the search
         ::kill(p, SIGKILL);
         killed = true;
         break;
