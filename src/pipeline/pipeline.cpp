@@ -346,6 +346,7 @@ PipelineResult run_job(const Job& job, const PipelineOptions& options,
       o.db = run.db_path;
       o.run_id = run.run_id;
       o.progress = options.validation_progress;
+      o.executor = options.validation_executor;
       const sim::ValidationResult v = sim::validate_run(out, o);
       e.line = sim::validation_summary_text(v);
       emit(e);

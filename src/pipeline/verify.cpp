@@ -17,6 +17,7 @@
 #include "fingerforge/core/io.hpp"
 #include "fingerforge/core/rules.hpp"
 #include "fingerforge/core/version.hpp"
+#include "fingerforge/sim/executor.hpp"
 #include "fingerforge/sim/model.hpp"
 #include "fingerforge/sim/trial.hpp"
 #include "fingerforge/sim/validate.hpp"
@@ -141,13 +142,13 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
     std::optional<sim::SimPart> part;
     std::unique_ptr<sim::SimModel> model;
   };
+  // A task per simulated grasp: its slot and grasp, the trial through sim::TrialTask.
   std::vector<Slot> slots;
   struct Task {
     std::size_t slot = 0, grasp = 0;
-    Vec3 load_point = Vec3::Zero();
-    sim::TrialResult result;
   };
   std::vector<Task> tasks;
+  std::vector<sim::TrialTask> trials;
   const auto db = store::ResultsStore::open(run.db_path);
   const std::map<std::string, VerifiedGrasp> stored = stored_trials(*db, run.run_id);
   std::vector<Key> part_keys;
@@ -191,11 +192,13 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
         }
         const GraspPose pose{g.theta, g.y_o};
         const std::vector<Contact> c = pose_contacts(pp, pose, shape, run.result.outcomes.at(pi, vd.design, g.pose));
-        Task t;
-        t.slot = slots.size();
-        t.grasp = gi;
-        t.load_point = sim::farthest_point(pp.part.mesh_O, std::span<const Contact>(c)).p_O;
-        tasks.push_back(t);
+        tasks.push_back({slots.size(), gi});
+        sim::TrialTask t;
+        t.model = slots.size();
+        t.pose = pose;
+        t.load_point_O = sim::farthest_point(pp.part.mesh_O, std::span<const Contact>(c)).p_O;
+        t.trial = vs.trial;
+        trials.push_back(std::move(t));
         needed = true;
       }
       if (needed) slots.push_back(std::move(slot));
@@ -203,38 +206,50 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
   }
   v.simulated = tasks.size();
 
-  // The models, then the trials, in parallel; every task writes only its own slot.
+  // The models, in parallel, then the trials through the options' executor (this process's
+  // threads when none).
+  std::vector<sim::TrialModel> models(slots.size());
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, slots.size(), [&](std::size_t i) {
       Slot& s = slots[i];
       const PreparedPart& pp = run.parts[s.p];
-      s.part = sim::make_sim_part(pp.spec.name, pp.part.mesh_O, pp.spec.mass_g, pp.spec.friction,
-                                  pp.part.mass.inertia_per_density, pp.part.mass.volume, pp.z_c, s.shape, vs.collision);
+      sim::TrialModel& m = models[i];
+      m.inputs = sim::SimPartInputs{.name = pp.spec.name,
+                                    .mesh_O = pp.part.mesh_O,
+                                    .mass_g = pp.spec.mass_g,
+                                    .friction = pp.spec.friction,
+                                    .inertia_per_density = pp.part.mass.inertia_per_density,
+                                    .volume_mm3 = pp.part.mass.volume,
+                                    .z_c = pp.z_c,
+                                    .fingers = s.shape,
+                                    .collision = vs.collision};
+      m.physics = vs.physics;
+      s.part = sim::make_sim_part(m.inputs);
       s.model = std::make_unique<sim::SimModel>(*s.part, s.shape, vs.physics);
+      m.part = &*s.part;
+      m.model = s.model.get();
     });
-    tbb::parallel_for(
-        std::size_t{0}, tasks.size(),
-        [&](std::size_t i) {
-          Task& t = tasks[i];
-          const Slot& s = slots[t.slot];
-          const VerifiedGrasp& g = v.designs[s.d].parts[s.p].grasps[t.grasp];
-          t.result = sim::run_trial(*s.model, GraspPose{g.theta, g.y_o}, t.load_point, vs.trial);
-          const std::size_t n = ++done;
-          if (options.progress) options.progress(n, tasks.size());
-        },
-        tbb::simple_partitioner{});
   });
-  for (const Task& t : tasks) {
+  const auto finished = [&](std::size_t) {
+    const std::size_t n = ++done;
+    if (options.progress) options.progress(n, trials.size());
+  };
+  const std::vector<sim::TrialOutcome> outcomes = options.executor
+                                                      ? options.executor->run(models, trials, finished)
+                                                      : sim::run_here(models, trials, options.threads, finished);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Task& t = tasks[i];
+    const sim::TrialResult& r = outcomes[i].trial;
     const Slot& s = slots[t.slot];
     VerifiedGrasp& g = v.designs[s.d].parts[s.p].grasps[t.grasp];
     g.simulated = true;
-    g.held = t.result.success;
-    g.failed_phase = t.result.failed_phase;
-    g.slip_mm = t.result.max.slip_mm;
-    g.rotation_deg = t.result.max.rotation_deg;
-    g.tip_contacts = t.result.tip_contacts;
+    g.held = r.success;
+    g.failed_phase = r.failed_phase;
+    g.slip_mm = r.max.slip_mm;
+    g.rotation_deg = r.max.rotation_deg;
+    g.tip_contacts = r.tip_contacts;
   }
 
   choose_verified(v);

@@ -2,6 +2,7 @@
 # MuJoCo 2.2, the part's collision geometry cut into convex pieces with CGAL 5.5.
 fingerforge_module(sim
   decomposition.cpp
+  executor.cpp
   grip_force.cpp
   model.cpp
   statistics.cpp

@@ -31,6 +31,7 @@
 #include "fingerforge/grasp/epsilon.hpp"
 #include "fingerforge/grasp/quality.hpp"
 #include "fingerforge/part/part.hpp"
+#include "fingerforge/sim/executor.hpp"
 #include "fingerforge/sim/statistics.hpp"
 #include "fingerforge/store/store.hpp"
 
@@ -494,7 +495,7 @@ RunInputs read_run(const fs::path& result_dir, const ValidationOptions& options,
 // for a part that is skipped.
 std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions& options, std::size_t j,
                                     const std::vector<GraspPose>& samples, ValidationResult& out,
-                                    std::vector<std::size_t>& unique) {
+                                    std::vector<std::size_t>& unique, SimPartInputs& inputs) {
   const ValidationSettings& vs = options.settings;
   const json& result = in.result;
   const json& settings = *in.settings;
@@ -528,8 +529,16 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
                      "); run the design again");
   }
   const double mu = number(info, "friction", pw);
-  sim_part = make_sim_part(pv.name, part.mesh_O, number(info, "mass", pw), mu, part.mass.inertia_per_density,
-                               part.mass.volume, number(info, "z_c", pw), fingers, vs.collision);
+  inputs = SimPartInputs{.name = pv.name,
+                         .mesh_O = part.mesh_O,
+                         .mass_g = number(info, "mass", pw),
+                         .friction = mu,
+                         .inertia_per_density = part.mass.inertia_per_density,
+                         .volume_mm3 = part.mass.volume,
+                         .z_c = number(info, "z_c", pw),
+                         .fingers = fingers,
+                         .collision = vs.collision};
+  sim_part = make_sim_part(inputs);
   pv.collision = sim_part->collision;
   pv.prisms = pv.collision.prisms.size();
   pv.slabs = pv.collision.slab_bounds.empty() ? 0 : pv.collision.slab_bounds.size() - 1;
@@ -666,23 +675,37 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
   return sim_part;
 }
 
-// The models, then every trial, in parallel (every task writes only its own slot); the
-// models are returned for the summary (their geoms) and --write-mjcf.
+// The models, in parallel, then every trial and then the grip-force searches through the
+// options' executor (this process's threads when none); the models are returned for the
+// summary (their geoms) and --write-mjcf.
 std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const ValidationOptions& options,
                                                   const std::vector<std::optional<SimPart>>& sim_parts,
+                                                  std::vector<SimPartInputs> inputs,
                                                   const std::vector<std::vector<std::size_t>>& unique,
                                                   ValidationResult& out) {
   const ValidationSettings& vs = options.settings;
   const FingerShape& fingers = in.fingers;
   const std::size_t np = sim_parts.size();
-  struct Task {
+  struct Slot {
     std::size_t part, grasp;
     int trial;  // 0: nominal; k ≥ 1: perturbed draw k − 1
   };
-  std::vector<Task> tasks;
-  for (std::size_t j = 0; j < np; ++j)
-    for (std::size_t g : unique[j])
-      for (int t = 0; t <= out.samples; ++t) tasks.push_back({j, g, t});
+  std::vector<Slot> slots;
+  std::vector<TrialTask> tasks;
+  for (std::size_t j = 0; j < np; ++j) {
+    for (std::size_t g : unique[j]) {
+      const GraspValidation& gv = out.parts[j].grasps[g];
+      for (int t = 0; t <= out.samples; ++t) {
+        slots.push_back({j, g, t});
+        TrialTask task;
+        task.model = j;
+        task.pose = t == 0 ? gv.pose : gv.perturbed[static_cast<std::size_t>(t - 1)].pose;
+        task.load_point_O = gv.load_point.p_O;
+        task.trial = vs.trial;
+        tasks.push_back(std::move(task));
+      }
+    }
+  }
   // The grip-force searches: one per simulated grasp, after its trials (its nominal trial is a
   // known point of the bracket).
   std::vector<std::pair<std::size_t, std::size_t>> searches;
@@ -692,8 +715,6 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
   }
   const std::size_t total = tasks.size() + searches.size();
   std::vector<std::unique_ptr<SimModel>> models(np);
-  std::vector<double> task_seconds(tasks.size(), 0.0), search_seconds(searches.size(), 0.0);
-  std::atomic<std::size_t> done{0};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, np, [&](std::size_t j) {
@@ -702,44 +723,48 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
       models[j] = std::make_unique<SimModel>(*sim_parts[j], fingers, vs.physics);
       out.parts[j].model_seconds = seconds_since(t0);
     });
-    tbb::parallel_for(
-        std::size_t{0}, tasks.size(),
-        [&](std::size_t i) {
-          const Task& t = tasks[i];
-          GraspValidation& g = out.parts[t.part].grasps[t.grasp];
-          const auto t0 = std::chrono::steady_clock::now();
-          if (t.trial == 0) {
-            g.nominal = run_trial(*models[t.part], g.pose, g.load_point.p_O, vs.trial);
-          } else {
-            PerturbedTrial& pt = g.perturbed[static_cast<std::size_t>(t.trial - 1)];
-            pt.result = run_trial(*models[t.part], pt.pose, g.load_point.p_O, vs.trial);
-          }
-          task_seconds[i] = seconds_since(t0);
-          const std::size_t n = ++done;
-          if (options.progress) options.progress(n, total);
-        },
-        tbb::simple_partitioner{});
-    tbb::parallel_for(
-        std::size_t{0}, searches.size(),
-        [&](std::size_t i) {
-          const auto [j, gi] = searches[i];
-          GraspValidation& g = out.parts[j].grasps[gi];
-          const auto t0 = std::chrono::steady_clock::now();
-          ThresholdSearch search = vs.grip_force_search;
-          // Start from the hold LP's answer when it has one (SPEC §11.3).
-          if (std::isfinite(g.measures.f_req) && g.measures.f_req > 0) search.start = g.measures.f_req;
-          g.grip_force = least_holding_force(*sim_parts[j], fingers, vs.physics, g.pose, g.load_point.p_O, vs.trial,
-                                             search, {{vs.physics.grip_force, g.nominal.success}},
-                                             {{vs.physics.grip_force, g.nominal.at_rest}});
-          search_seconds[i] = seconds_since(t0);
-          const std::size_t n = ++done;
-          if (options.progress) options.progress(n, total);
-        },
-        tbb::simple_partitioner{});
   });
-  for (std::size_t i = 0; i < tasks.size(); ++i) out.parts[tasks[i].part].grasps[tasks[i].grasp].seconds += task_seconds[i];
+  std::vector<TrialModel> trial_models(np);
+  for (std::size_t j = 0; j < np; ++j) {
+    trial_models[j] = TrialModel{std::move(inputs[j]), vs.physics, sim_parts[j] ? &*sim_parts[j] : nullptr, models[j].get()};
+  }
+  std::atomic<std::size_t> done{0};
+  const auto finished = [&](std::size_t) {
+    const std::size_t n = ++done;
+    if (options.progress) options.progress(n, total);
+  };
+  const auto run = [&](const std::vector<TrialTask>& t) {
+    return options.executor ? options.executor->run(trial_models, t, finished)
+                            : run_here(trial_models, t, options.threads, finished);
+  };
+  const std::vector<TrialOutcome> trials = run(tasks);
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const Slot& t = slots[i];
+    GraspValidation& g = out.parts[t.part].grasps[t.grasp];
+    (t.trial == 0 ? g.nominal : g.perturbed[static_cast<std::size_t>(t.trial - 1)].result) = trials[i].trial;
+    g.seconds += trials[i].seconds;
+  }
+  std::vector<TrialTask> search_tasks;
+  for (const auto& [j, gi] : searches) {
+    const GraspValidation& g = out.parts[j].grasps[gi];
+    TrialTask task;
+    task.model = j;
+    task.pose = g.pose;
+    task.load_point_O = g.load_point.p_O;
+    task.trial = vs.trial;
+    task.grip_search = true;
+    task.search = vs.grip_force_search;
+    // Start from the hold LP's answer when it has one (SPEC §11.3).
+    if (std::isfinite(g.measures.f_req) && g.measures.f_req > 0) task.search.start = g.measures.f_req;
+    task.known = {{vs.physics.grip_force, g.nominal.success}};
+    task.known_rest = {{vs.physics.grip_force, g.nominal.at_rest}};
+    search_tasks.push_back(std::move(task));
+  }
+  const std::vector<TrialOutcome> found = search_tasks.empty() ? std::vector<TrialOutcome>{} : run(search_tasks);
   for (std::size_t i = 0; i < searches.size(); ++i) {
-    out.parts[searches[i].first].grasps[searches[i].second].seconds += search_seconds[i];
+    GraspValidation& g = out.parts[searches[i].first].grasps[searches[i].second];
+    g.grip_force = found[i].grip;
+    g.seconds += found[i].seconds;
   }
   if (options.mjcf_dir) {
     std::error_code ec;
@@ -1125,13 +1150,15 @@ ValidationResult validate_run(const fs::path& result_dir, const ValidationOption
   const std::size_t np = in.part_ids.size();
   out.parts.resize(np);
   std::vector<std::optional<SimPart>> sim_parts(np);
+  std::vector<SimPartInputs> inputs(np);
   std::vector<std::vector<std::size_t>> unique(np);  // indices into grasps that are simulated
   const std::uint64_t sample_seed = vs.sample_seed.value_or(in.seed);
   const std::vector<std::vector<GraspPose>> samples =
       vs.sample > 0 ? draw_sample(in, out, vs.sample, sample_seed) : std::vector<std::vector<GraspPose>>(np);
-  for (std::size_t j = 0; j < np; ++j) sim_parts[j] = prepare_part(in, options, j, samples[j], out, unique[j]);
+  for (std::size_t j = 0; j < np; ++j) sim_parts[j] = prepare_part(in, options, j, samples[j], out, unique[j], inputs[j]);
 
-  const std::vector<std::unique_ptr<SimModel>> models = run_trials(in, options, sim_parts, unique, out);
+  const std::vector<std::unique_ptr<SimModel>> models =
+      run_trials(in, options, sim_parts, std::move(inputs), unique, out);
 
   // Summaries, in a fixed order.
   std::map<std::string, Agreement> agreement;

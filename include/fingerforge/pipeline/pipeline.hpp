@@ -31,6 +31,9 @@ struct PipelineOptions {
   std::optional<VerifyOptions> verify;
   // (done, total) trials of the validation; called from worker threads; may be empty.
   std::function<void(std::size_t, std::size_t)> validation_progress;
+  // Where the validation's trials run (sim/executor.hpp). Null: on the design's threads here.
+  // (--verify's: VerifyOptions::executor.)
+  sim::TrialExecutor* validation_executor = nullptr;
 };
 
 // One stage's end, in the order they run.

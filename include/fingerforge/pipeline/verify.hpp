@@ -20,6 +20,10 @@
 
 namespace fingerforge {
 
+namespace sim {
+class TrialExecutor;
+}
+
 inline constexpr const char* kVerifyFile = "verify.json";
 inline constexpr int kVerifySchema = 1;
 
@@ -32,6 +36,8 @@ struct VerifyOptions {
   bool write_file = true;            // OUT/verify.json (and rewrite result.json and the tables)
   // (done, total) trials simulated; called from worker threads; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Where the trials run (sim/executor.hpp; e.g. other MPI ranks). Null: on `threads` here.
+  sim::TrialExecutor* executor = nullptr;
 };
 
 // Verifies a finished design run in place (run.verification, run.result.chosen) and stores

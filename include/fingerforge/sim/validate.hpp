@@ -26,6 +26,8 @@ class ResultsStore;
 
 namespace fingerforge::sim {
 
+class TrialExecutor;
+
 inline constexpr int kValidationSchema = 1;
 inline constexpr const char* kValidationFile = "validation.json";
 
@@ -69,6 +71,9 @@ struct ValidationOptions {
   std::optional<std::filesystem::path> mjcf_dir;  // write each part's model as PART.xml (debugging)
   // (done, total) trials; called from worker threads; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Where the trials run (sim/executor.hpp; e.g. other MPI ranks). Null: on `threads` here.
+  // The same validation.json either way.
+  TrialExecutor* executor = nullptr;
 };
 
 struct PerturbedTrial {
