@@ -14,6 +14,9 @@
 #include "run_text.hpp"
 #ifdef FINGERFORGE_HAVE_MPI
 #include "fingerforge/cluster/cluster.hpp"
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/cluster/trials.hpp"
+#endif
 #endif
 
 namespace fingerforge::cli {
@@ -119,12 +122,20 @@ void add_design_command(CLI::App& app) {
     }
     std::unique_ptr<cluster::ClusterExecutor> executor;
     if (session != nullptr && session->active()) executor = std::make_unique<cluster::ClusterExecutor>(*session);
+#ifdef FINGERFORGE_HAVE_SIM
+    // --verify's and --validate's trials to the same workers, one trial per free thread.
+    std::unique_ptr<cluster::ClusterTrialExecutor> trial_executor;
+    if (executor) trial_executor = std::make_unique<cluster::ClusterTrialExecutor>(*session, executor.get());
+#endif
 #endif
     const Job job = read_job(a->job);
     PipelineOptions po;
     DesignRunOptions& opt = po.design;
 #ifdef FINGERFORGE_HAVE_MPI
     opt.executor = executor.get();
+#ifdef FINGERFORGE_HAVE_SIM
+    po.validation_executor = trial_executor.get();
+#endif
 #endif
     opt.out_dir = a->out;
     if (!a->db.empty()) opt.db = a->db;
@@ -153,6 +164,9 @@ void add_design_command(CLI::App& app) {
         throw InputError("--verify-cycles: expected a whole number ≥ 0, found " + std::to_string(*a->verify_cycles));
       }
       vo.cycles = a->verify_cycles;
+#if defined(FINGERFORGE_HAVE_MPI) && defined(FINGERFORGE_HAVE_SIM)
+      vo.executor = trial_executor.get();
+#endif
       po.verify = vo;
     }
     // The run's size before any work (issue 13); run_design refuses it above the limit.

@@ -15,6 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/sim/validate.hpp"
+#ifdef FINGERFORGE_HAVE_MPI
+#include "fingerforge/cluster/trials.hpp"
+#endif
 #endif
 
 namespace fingerforge::cli {
@@ -115,6 +118,12 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
   cmd->callback([a, grip, load, torsion, step, held, noslip, impratio, min_slab, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
+#ifdef FINGERFORGE_HAVE_MPI
+    cluster::Session* session = cluster::current_session();
+    const bool cluster_run = session != nullptr && session->active();
+    // Under mpirun only a validation of a run has trials to share: the other ranks do nothing else.
+    if (cluster_run && session->rank() > 0 && (!a->agreement_of.empty() || a->dir.empty())) return;
+#endif
     if (!a->agreement_of.empty()) {
       if (!a->dir.empty()) throw InputError("--agreement-of pools validations already made: give no RESULT_DIR with it");
       std::vector<std::filesystem::path> files(a->agreement_of.begin(), a->agreement_of.end());
@@ -130,6 +139,18 @@ void add_validate_command(CLI::App& app) {
     if (a->threads < 0) throw InputError("--threads: expected a number of threads ≥ 1 (0: all cores)");
     sim::ValidationOptions o;
     o.threads = a->threads;
+#ifdef FINGERFORGE_HAVE_MPI
+    // mpirun -n N (docs/scaling.md): ranks 1 … N−1 run rank 0's trials and print nothing.
+    std::unique_ptr<cluster::ClusterTrialExecutor> executor;
+    if (cluster_run) {
+      if (session->rank() > 0) {
+        cluster::serve_trials(*session, a->threads);
+        return;
+      }
+      executor = std::make_unique<cluster::ClusterTrialExecutor>(*session, nullptr);
+      o.executor = executor.get();
+    }
+#endif
     if (!a->db.empty()) o.db = a->db;
     if (a->run != 0) o.run_id = a->run;
     if (a->samples >= 0) o.settings.samples = a->samples;

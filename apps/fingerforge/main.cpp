@@ -83,13 +83,16 @@ int run_cli(int argc, char** argv);
 }  // namespace
 
 // Under mpirun (docs/scaling.md) every rank runs main: rank 0 is the fingerforge a user runs;
-// the others serve `design`'s search and run no other command. An error on rank 0 ends every
+// the others serve `design`'s search and the trials of `design --verify/--validate` and
+// `validate`, and run no other command. An error on rank 0 ends every
 // rank (MPI_Abort), so that no rank waits for a message that will not come.
 int main(int argc, char** argv) {
 #ifdef FINGERFORGE_HAVE_MPI
   fingerforge::cluster::Session session(argc, argv);
   if (session.active() && session.rank() > 0) {
-    if (argc < 2 || std::string(argv[1]) != "design") return fingerforge::cli::kExitOk;
+    if (argc < 2 || (std::string(argv[1]) != "design" && std::string(argv[1]) != "validate")) {
+      return fingerforge::cli::kExitOk;
+    }
     try {
       (void)run_cli(argc, argv);
     } catch (...) {

@@ -20,80 +20,23 @@
 #include "fingerforge/core/rules.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/store/store.hpp"
+#include "protocol.hpp"
 
 namespace fingerforge::cluster {
 
-namespace {
+namespace detail {
 
-// The outcomes are sent as their bytes (and compared bit for bit in the tests).
-static_assert(std::is_trivially_copyable_v<PoseOutcome>, "PoseOutcome is sent as its bytes");
-
-enum Tag : int {
-  kHello = 1,    // worker → 0: ok u8, threads i32, parts key hash u64, then the error text when not ok
-  kDesigns = 2,  // 0 → worker: the designs of the tasks that follow, 5 f64 each
-  kTasks = 3,    // 0 → worker: (part u64, θ index u64) per task
-  kResult = 4,   // worker → 0: per task, per design: a check byte per y_o, the kept poses
-                 // (count u32, then (y_o index u32, PoseOutcome) each); then 5 u64 counts
-  kError = 5,    // worker → 0: kind u8 (1 bad input, 2 internal), the message
-  kStop = 6,     // 0 → worker: the run is over
-};
-
-Session* g_session = nullptr;
-
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
-    if (std::getenv(v) != nullptr) return true;
-  }
-  return false;
-}
-
-struct Out {
-  std::vector<unsigned char> b;
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const unsigned char*>(&v);
-    b.insert(b.end(), p, p + sizeof(T));
-  }
-  void put_text(const std::string& s) { b.insert(b.end(), s.begin(), s.end()); }
-};
-
-struct In {
-  const unsigned char* p;
-  const unsigned char* end;
-  template <class T>
-  T get() {
-    if (static_cast<std::size_t>(end - p) < sizeof(T)) throw std::runtime_error("cluster: a truncated message");
-    T v;
-    std::memcpy(&v, p, sizeof(T));
-    p += sizeof(T);
-    return v;
-  }
-  std::string rest() { return {reinterpret_cast<const char*>(p), reinterpret_cast<const char*>(end)}; }
-};
-
-void send(int to, int tag, const std::vector<unsigned char>& b) {
-  MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
-}
-
-// The next message for this rank from `from` (MPI_ANY_SOURCE: anyone): its source, tag and bytes.
-struct Message {
-  int source = 0, tag = 0;
-  std::vector<unsigned char> b;
-};
-// Open MPI's blocking probe spins a core while it waits; a rank that waits (rank 0 for results,
-// a worker for its next batch) would take that core from the ranks that compute. So it polls,
-// yielding, then sleeping a little longer each time up to 0.1 ms: a batch takes milliseconds.
-Message receive(int from) {
+Message receive(int from, const std::function<void()>& idle) {
   MPI_Status st;
   int flag = 0;
-  for (int idle = 0;; ++idle) {
+  for (int waited = 0;; ++waited) {
     MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
     if (flag) break;
-    if (idle < 200) {
+    if (idle) idle();
+    if (waited < 200) {
       std::this_thread::yield();  // a result or a batch is often microseconds away
     } else {
-      std::this_thread::sleep_for(std::chrono::microseconds(std::min(100, 10 * (idle - 199))));
+      std::this_thread::sleep_for(std::chrono::microseconds(std::min(100, 10 * (waited - 199))));
     }
   }
   int n = 0;
@@ -104,6 +47,24 @@ Message receive(int from) {
   m.b.resize(static_cast<std::size_t>(n));
   MPI_Recv(m.b.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return m;
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
+
+// The outcomes are sent as their bytes (and compared bit for bit in the tests).
+static_assert(std::is_trivially_copyable_v<PoseOutcome>, "PoseOutcome is sent as its bytes");
+
+Session* g_session = nullptr;
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"}) {
+    if (std::getenv(v) != nullptr) return true;
+  }
+  return false;
 }
 
 std::vector<unsigned char> designs_message(const std::vector<Design>& designs) {
@@ -215,6 +176,8 @@ void ClusterExecutor::begin(const std::vector<PreparedPart>& parts, const Job& j
   s.begun = true;
 }
 
+const std::vector<int>& ClusterExecutor::worker_threads() const { return state_->threads; }
+
 std::size_t ClusterExecutor::lanes() const {
   std::size_t n = 0;
   for (int t : state_->threads) n += static_cast<std::size_t>(t);
@@ -313,7 +276,7 @@ void ClusterExecutor::evaluate(const std::vector<SearchTask>& tasks, const std::
 // ---------------------------------------------------------------------------------------
 // Workers
 
-namespace {
+namespace detail {
 
 void send_error(int kind, const std::string& what) {
   Out o;
@@ -322,56 +285,49 @@ void send_error(int kind, const std::string& what) {
   send(0, kError, o.b);
 }
 
-}  // namespace
+#ifndef FINGERFORGE_HAVE_SIM
+std::unique_ptr<TrialService> make_trial_service(int) { return nullptr; }
+#endif
 
-void serve(const Session& session, const std::filesystem::path& job_file, grasp::LpBackend lp, int threads) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+}  // namespace detail
+
+namespace {
+
+// What a worker of `design` searches with (none for a trials-only worker).
+struct SearchContext {
   Job job;
   std::vector<PreparedPart> parts;
-  Out hello;
-  try {
-    job = read_job(job_file);
-    job.validate();
-    parts.resize(job.parts.size());
-    std::vector<std::string> errors(job.parts.size());
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, job.parts.size(), [&](std::size_t i) {
-        try {
-          parts[i] = prepare_part(job.parts[i], job);
-        } catch (const std::exception& e) {
-          errors[i] = "parts[" + std::to_string(i) + "] '" + job.parts[i].name + "': " + e.what();
-        }
-      });
-    });
-    for (const std::string& e : errors) {
-      if (!e.empty()) throw InputError(e);
-    }
-    hello.put(static_cast<std::uint8_t>(1));
-    hello.put(static_cast<std::int32_t>(arena.max_concurrency()));
-    hello.put(parts_key_hash(parts, job, lp));
-  } catch (const std::exception& e) {
-    hello.b.clear();
-    hello.put(static_cast<std::uint8_t>(0));
-    hello.put(static_cast<std::int32_t>(0));
-    hello.put(std::uint64_t{0});
-    hello.put_text(e.what());
-  }
-  send(0, kHello, hello.b);
-  (void)session;
+  grasp::LpBackend lp = grasp::LpBackend::in_house;
+};
 
+// A worker's loop: rank 0's messages until kStop — the search's batches (with a context) and
+// the trials, which run on their own threads while the search's batches and further trials are
+// received.
+void worker_loop(tbb::task_arena& arena, const SearchContext* search) {
+  const std::unique_ptr<TrialService> trials = make_trial_service(arena.max_concurrency());
+  const std::function<void()> idle = trials ? std::function<void()>([&] { trials->poll(); }) : std::function<void()>();
   std::vector<Design> designs;
   std::unique_ptr<SearchResult> r;
   std::unique_ptr<SearchLoop> loop;
   SearchStats before;
   for (;;) {
-    const Message m = receive(0);
-    if (m.tag == kStop) return;
+    const Message m = receive(0, idle);
+    if (m.tag == kStop) {
+      if (trials) trials->finish();
+      return;
+    }
     try {
+      if (m.tag == kTrialModel || m.tag == kTrial) {
+        if (!trials) throw std::runtime_error("this fingerforge was built without the sim module: it cannot run trials");
+        trials->handle(m);
+        continue;
+      }
+      if (search == nullptr) throw std::runtime_error("cluster: a search message to a trials-only worker");
       if (m.tag == kDesigns) {
         designs = parse_designs(m.b);
         loop.reset();
         r = std::make_unique<SearchResult>();
-        loop = std::make_unique<SearchLoop>(parts, job, lp, *r, &designs);
+        loop = std::make_unique<SearchLoop>(search->parts, search->job, search->lp, *r, &designs);
         before = SearchStats{};
         continue;
       }
@@ -382,7 +338,9 @@ void serve(const Session& session, const std::filesystem::path& job_file, grasp:
         SearchTask t;
         t.part = static_cast<std::size_t>(in.get<std::uint64_t>());
         t.theta = static_cast<std::size_t>(in.get<std::uint64_t>());
-        if (t.part >= parts.size() || t.theta >= r->grid.theta.size()) throw std::runtime_error("cluster: a task out of range");
+        if (t.part >= search->parts.size() || t.theta >= r->grid.theta.size()) {
+          throw std::runtime_error("cluster: a task out of range");
+        }
         tasks.push_back(t);
       }
       // Each task's compact rows into its own buffer (the sink runs on the loop's threads).
@@ -422,6 +380,56 @@ void serve(const Session& session, const std::filesystem::path& job_file, grasp:
       send_error(2, e.what());
     }
   }
+}
+
+void send_hello(bool ok, int threads, std::uint64_t hash, const std::string& error) {
+  Out hello;
+  hello.put(static_cast<std::uint8_t>(ok ? 1 : 0));
+  hello.put(static_cast<std::int32_t>(threads));
+  hello.put(hash);
+  hello.put_text(error);
+  send(0, kHello, hello.b);
+}
+
+}  // namespace
+
+void serve(const Session& session, const std::filesystem::path& job_file, grasp::LpBackend lp, int threads) {
+  (void)session;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  SearchContext context;
+  context.lp = lp;
+  try {
+    context.job = read_job(job_file);
+    context.job.validate();
+    const Job& job = context.job;
+    context.parts.resize(job.parts.size());
+    std::vector<std::string> errors(job.parts.size());
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, job.parts.size(), [&](std::size_t i) {
+        try {
+          context.parts[i] = prepare_part(job.parts[i], job);
+        } catch (const std::exception& e) {
+          errors[i] = "parts[" + std::to_string(i) + "] '" + job.parts[i].name + "': " + e.what();
+        }
+      });
+    });
+    for (const std::string& e : errors) {
+      if (!e.empty()) throw InputError(e);
+    }
+  } catch (const std::exception& e) {
+    send_hello(false, 0, 0, e.what());
+    worker_loop(arena, nullptr);  // rank 0 stops the run on the error
+    return;
+  }
+  send_hello(true, arena.max_concurrency(), parts_key_hash(context.parts, context.job, lp), "");
+  worker_loop(arena, &context);
+}
+
+void serve_trials(const Session& session, int threads) {
+  (void)session;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  send_hello(true, arena.max_concurrency(), 0, "");
+  worker_loop(arena, nullptr);
 }
 
 }  // namespace fingerforge::cluster

@@ -9,11 +9,15 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "fingerforge/part/readers.hpp"
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/cluster/trials.hpp"
+#endif
 #include "fingerforge/store/store.hpp"
 #include "support/support.hpp"
 
@@ -191,6 +195,169 @@ TEST_F(ClusterRun, AKilledRankStopsTheRunAndARerunOnAnyRankCountFinishesIt) {
     EXPECT_EQ(std::stoull(computed) + reused, 3u * 5u * 629u * 21u) << m.out;
   }
 }
+
+#ifdef FINGERFORGE_HAVE_SIM
+// Rank 0's dispatch rule: the first unsent task, unless one within the window is on a model the
+// rank already has.
+TEST(TrialQueue, PrefersATaskOnAModelTheRankHasWithinTheWindow) {
+  cluster::TrialQueue q({0, 0, 1, 1, 2}, 2);
+  EXPECT_EQ(q.take({false, false, false}), 0u);  // nothing built: the first
+  EXPECT_EQ(q.take({false, true, false}), 2u);   // unsent 1, 2: task 2 is on model 1
+  EXPECT_EQ(q.take({false, false, true}), 1u);   // unsent 1, 3: neither on model 2
+  EXPECT_EQ(q.take({false, false, true}), 4u);   // unsent 3, 4: task 4 is
+  EXPECT_FALSE(q.empty());
+  EXPECT_EQ(q.take({}), 3u);
+  EXPECT_TRUE(q.empty());
+}
+
+// docs/scaling.md's model of the physics, on cases worked by hand: four 1 s trials on one
+// model that takes 0.5 s to build, where its rank first needs it.
+TEST(PredictTrials, SchedulesTheTrialsAndEachRanksBuildsAsTheExecutorDoes) {
+  const std::vector<double> task_s(4, 1.0), build{0.5};
+  const std::vector<std::size_t> model(4, 0);
+  // One worker of 2 threads: lane 0 builds and runs task 0 (1.5 s), lane 1 runs task 1 (1.0),
+  // then task 2 (2.0); lane 0 task 3 (2.5).
+  EXPECT_DOUBLE_EQ(cluster::predict_trials(task_s, model, build, 2, 2), 2.5);
+  // Two workers of one thread: each builds the model once: 1.5 + 1.0 on each.
+  EXPECT_DOUBLE_EQ(cluster::predict_trials(task_s, model, build, 3, 1), 2.5);
+  // Four workers: every trial in parallel, each after a build.
+  EXPECT_DOUBLE_EQ(cluster::predict_trials(task_s, model, build, 5, 1), 1.5);
+  EXPECT_DOUBLE_EQ(cluster::predict_trials(task_s, model, build, 1, 1), 0.0);  // no worker
+}
+
+// bench --cluster --physics: the model's inputs and its predictions, against what they must be.
+TEST_F(ClusterRun, BenchMeasuresTheUnitsAndPredictsFromThem) {
+  const auto r = test::run_fingerforge("bench '" + job("grid.yaml") + "' --cluster --physics 0 --threads 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json c = nlohmann::json::parse(r.out).at("cluster");
+  EXPECT_EQ(c.at("units").get<int>(), 3 * 63);             // parts × θ
+  EXPECT_EQ(c.at("poses_per_unit").get<int>(), 5 * 21);    // designs × y_o
+  double last = 1e300;
+  for (const auto& p : c.at("predictions")) {
+    EXPECT_LE(p.at("search_s").get<double>(), last + 1e-12) << "more ranks, never slower";
+    last = p.at("search_s").get<double>();
+  }
+  const nlohmann::json& ph = c.at("physics");
+  // The chosen, best-ε and worst grasp of each part, each its nominal trial only (--physics 0);
+  // a repeated pose is simulated once.
+  EXPECT_GE(ph.at("trials").get<int>(), 3);
+  EXPECT_LE(ph.at("trials").get<int>(), 9);
+  EXPECT_EQ(ph.at("models").get<int>(), 3);
+  EXPECT_GT(ph.at("result_bytes").at("min").get<double>(), 100.0);
+  EXPECT_GT(ph.at("model_bytes").at("min").get<double>(), 12.0 * 50);  // a mesh's vertices at least
+  const double work = ph.at("work_s").get<double>(), longest = ph.at("trial_s").at("max").get<double>();
+  for (const auto& p : ph.at("predictions")) {
+    const int n = p.at("ranks").get<int>();
+    // One worker of one thread is one process of one thread; many are never faster than the
+    // longest trial.
+    if (n == 2) {
+      EXPECT_NEAR(p.at("validation_speedup").get<double>(), 1.0, 1e-9);
+    }
+    EXPECT_GE(p.at("validation_s").get<double>(), longest);
+    EXPECT_LE(p.at("validation_s").get<double>(), work + 1.0);
+    EXPECT_GE(p.at("verify_10000_speedup").get<double>(), 0.99);
+    EXPECT_LE(p.at("verify_10000_speedup").get<double>(), n - 1 + 1e-9) << "at most the workers' count";
+  }
+}
+
+// The physics on ranks (cluster/trials.hpp): trials and grip-force searches sent one per free
+// thread to the workers, which build the models themselves, give validation.json byte for
+// byte as one process does.
+TEST_F(ClusterRun, AValidationIsTheSameOnOneTwoAndThreeRanks) {
+  const fs::path out = dir_ / "validated";
+  const auto d = test::run_fingerforge("design '" + job("grid.yaml") + "' --out '" + out.string() + "'" + kQuick);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::string args = " validate '" + out.string() + "' --chosen-only --samples 2 --cycles 1 --find-grip-force --no-report --quiet";
+  const auto r = test::run_fingerforge(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string one = test::read_text(out / "validation.json");
+  EXPECT_NE(one.find("\"least\""), std::string::npos) << "the grip-force searches ran";
+  for (int n : {1, 2, 3}) {
+    fs::remove(out / "validation.json");
+    const auto m = test::run_command(mpirun(n) + args + " --threads " + (n == 2 ? "2" : "1"));
+    ASSERT_EQ(m.exit_code, 0) << n << " ranks:\n" << m.out << m.err;
+    EXPECT_EQ(m.out, r.out) << n << " ranks";
+    EXPECT_EQ(test::read_text(out / "validation.json"), one) << n << " ranks: validation.json";
+  }
+}
+
+// design --verify and --validate on 3 ranks: the verified choice, verify.json, validation.json
+// and the outputs that follow them are one process's.
+TEST_F(ClusterRun, VerifyAndValidateInADesignAreTheSameOnThreeRanks) {
+  test::write_text(dir_ / "verify.yaml", test::read_text(dir_ / "grid.yaml") + "quality: {robustness: {samples: 1}}\n");
+  const std::string tail = " --verify 2 --verify-designs 2 --verify-cycles 1 --validate" + std::string(kQuick);
+  const fs::path one = dir_ / "verify-process", three = dir_ / "verify-3-ranks";
+  const auto r = test::run_fingerforge("design '" + job("verify.yaml") + "' --out '" + one.string() + "'" + tail);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = test::run_command(mpirun(3) + "design '" + job("verify.yaml") + "' --out '" + three.string() +
+                                   "' --threads 1" + tail);
+  ASSERT_EQ(m.exit_code, 0) << m.out << m.err;
+  EXPECT_EQ(m.out, r.out);
+  EXPECT_EQ(test::run_results(three), test::run_results(one));
+  for (const char* f : {"verify.json", "validation.json"}) {
+    ASSERT_TRUE(fs::exists(one / f)) << f;
+    EXPECT_EQ(test::read_text(three / f), test::read_text(one / f)) << f;
+  }
+}
+
+// The CPU time a process has used (s), from /proc/PID/stat (0 when it is gone).
+double cpu_seconds(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return 0.0;
+  std::istringstream fields(line.substr(line.rfind(')') + 2));
+  std::string f;
+  double ticks = 0.0;
+  for (int i = 3; fields >> f && i <= 15; ++i) {
+    if (i == 14 || i == 15) ticks += std::stod(f);  // utime, stime
+  }
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// A worker killed while it runs trials stops the validation with an error (no hang, nothing
+// written); the rerun on another number of ranks gives one process's validation.json.
+TEST_F(ClusterRun, AKilledRankStopsAValidationAndARerunFinishesIt) {
+  const fs::path out = dir_ / "validate-killed";
+  const auto d = test::run_fingerforge("design '" + job("grid.yaml") + "' --out '" + out.string() + "'" + kQuick);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::string args = " validate '" + out.string() + "' --samples 1 --cycles 2 --no-report --quiet";
+  ASSERT_EQ(test::run_fingerforge(args).exit_code, 0);
+  const std::string one = test::read_text(out / "validation.json");
+  fs::remove(out / "validation.json");
+  const std::string cmd = mpirun(3) + args + " --threads 1 > '" + (dir_ / "validate-killed.log").string() + "' 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Rank 1 is found, then killed once it has run trials for half a second of CPU (a waiting
+  // worker sleeps between its polls).
+  const auto t0 = std::chrono::steady_clock::now();
+  bool killed = false;
+  while (!killed && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto ps = test::run_command("pgrep -f -- 'validate " + out.string() + " '");
+    std::istringstream pids(ps.out);
+    for (pid_t p; pids >> p;) {
+      if (rank_of(p) == 1 && cpu_seconds(p) > 0.5) {
+        ::kill(p, SIGKILL);
+        killed = true;
+        break;
+      }
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(killed) << "rank 1 was not found running trials";
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  EXPECT_NE(code, 0) << "killing rank 1 must fail the validation";
+  EXPECT_NE(code, 124) << "the validation hung after rank 1 was killed (timeout)";
+  EXPECT_FALSE(fs::exists(out / "validation.json")) << "a failed validation wrote its file";
+  const auto m = test::run_command(mpirun(2) + args + " --threads 2");
+  ASSERT_EQ(m.exit_code, 0) << m.out << m.err;
+  EXPECT_EQ(test::read_text(out / "validation.json"), one);
+}
+#endif
 
 }  // namespace
 }  // namespace fingerforge

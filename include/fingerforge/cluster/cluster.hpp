@@ -57,6 +57,8 @@ class ClusterExecutor final : public TaskExecutor {
     double wait_s = 0.0;  // rank 0 blocked on a result
   };
   [[nodiscard]] const Counts& counts() const { return counts_; }
+  // Each rank's threads, from its hello (index 0, rank 0, is 0); empty before begin.
+  [[nodiscard]] const std::vector<int>& worker_threads() const;
 
  private:
   struct State;
@@ -69,6 +71,11 @@ class ClusterExecutor final : public TaskExecutor {
 // (an error goes to rank 0, which stops the run with it) and evaluates rank 0's batches on
 // `threads` threads (0: all cores) until rank 0 ends the run.
 void serve(const Session& session, const std::filesystem::path& job_file, grasp::LpBackend lp, int threads);
+
+// A worker rank of `fingerforge validate` (and of any command whose only distributed work is
+// physics): says hello with its threads and runs the trials rank 0 sends (cluster/trials.hpp)
+// until rank 0 ends the run.
+void serve_trials(const Session& session, int threads);
 
 // The cache keys a worker compares with rank 0's, hashed (FNV-1a 64 of every part's key).
 [[nodiscard]] std::uint64_t parts_key_hash(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp);
