@@ -17,6 +17,14 @@
 #include "fingerforge/store/store.hpp"
 #include <tbb/task_arena.h>
 
+#ifdef FINGERFORGE_HAVE_SIM
+#include "fingerforge/sim/executor.hpp"
+#include "fingerforge/sim/validate.hpp"
+#ifdef FINGERFORGE_HAVE_MPI
+#include "fingerforge/cluster/trials.hpp"
+#endif
+#endif
+
 
 namespace fingerforge::cli {
 
@@ -38,6 +46,7 @@ struct BenchArgs {
   bool no_fingers = false;
   bool optimiser = false;
   bool cluster = false;
+  int physics = -1;  // with --cluster: the validation's perturbed trials per grasp (-1: no physics)
   std::uint64_t max_poses = kDefaultMaxEvaluations;
 };
 
@@ -118,6 +127,104 @@ json optimiser_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gr
   return o;
 }
 
+#ifdef FINGERFORGE_HAVE_SIM
+// The physics' units (issue 19, docs/scaling.md "The physics"): the trials of a validation of
+// the bench's run, each on one thread here, timed, with the bytes its messages would take on
+// ranks and each model's build (make_sim_part and the MuJoCo model: what a worker does before
+// its first trial on it).
+class MeasuringExecutor final : public sim::TrialExecutor {
+ public:
+  std::vector<double> task_s, task_bytes, sent_bytes, model_bytes, build_s;
+  std::vector<std::size_t> task_model;  // into build_s, over every run's models
+  std::vector<sim::TrialOutcome> run(const std::vector<sim::TrialModel>& models, const std::vector<sim::TrialTask>& tasks,
+                                     const std::function<void(std::size_t)>& finished) override {
+    std::vector<std::size_t> id(models.size(), SIZE_MAX);
+    for (const sim::TrialTask& t : tasks) {
+      if (id[t.model] != SIZE_MAX) continue;
+      id[t.model] = build_s.size();
+      const auto t0 = std::chrono::steady_clock::now();
+      const sim::SimPart part = sim::make_sim_part(models[t.model].inputs);
+      const sim::SimModel model(part, models[t.model].inputs.fingers, models[t.model].physics);
+      build_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+#ifdef FINGERFORGE_HAVE_MPI
+      model_bytes.push_back(static_cast<double>(cluster::model_message_bytes(models[t.model])));
+#endif
+    }
+    std::vector<sim::TrialOutcome> out = sim::run_here(models, tasks, 1, finished);
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      task_s.push_back(out[i].seconds);
+      task_model.push_back(id[tasks[i].model]);
+#ifdef FINGERFORGE_HAVE_MPI
+      task_bytes.push_back(static_cast<double>(cluster::outcome_message_bytes(out[i], tasks[i].grip_search)));
+      sent_bytes.push_back(static_cast<double>(cluster::task_message_bytes(tasks[i])));
+#endif
+    }
+    return out;
+  }
+};
+
+json stats_json(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  std::sort(v.begin(), v.end());
+  const auto q = [&](double f) { return v[std::min(v.size() - 1, static_cast<std::size_t>(f * v.size()))]; };
+  return {{"mean", sum / static_cast<double>(v.size())}, {"median", q(0.5)}, {"p90", q(0.9)}, {"max", v.back()},
+          {"min", v.front()}, {"count", v.size()}};
+}
+
+// The validation of the bench's run (its chosen, best-ε and worst grasps, `samples` perturbed
+// trials each) through the measuring executor, and the predicted wall time of it and of a
+// 10,000-trial verification (its units drawn in turn from the measured ones, 3 trials per
+// model as --verify's default top 3 grasps) on N ranks of T threads.
+json physics_bench(const fs::path& result_dir, const fs::path& db, int samples, int threads) {
+  MeasuringExecutor m;
+  sim::ValidationOptions o;
+  o.db = db;
+  o.settings.samples = samples;
+  o.write_file = false;
+  o.store = false;
+  o.executor = &m;
+  const auto t0 = std::chrono::steady_clock::now();
+  (void)sim::validate_run(result_dir, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<double> big_s, big_build;
+  std::vector<std::size_t> big_model;
+  for (std::size_t i = 0; i < 10000; ++i) {
+    big_s.push_back(m.task_s[i % m.task_s.size()]);
+    big_model.push_back(i / 3);
+    if (i % 3 == 0) big_build.push_back(m.build_s[big_build.size() % m.build_s.size()]);
+  }
+  double work = 0.0, big_work = 0.0, build = 0.0;
+  for (double x : m.task_s) work += x;
+  for (double x : big_s) big_work += x;
+  for (double x : m.build_s) build += x;
+  json predictions = json::array();
+#ifdef FINGERFORGE_HAVE_MPI
+  const int t = std::max(1, threads);
+  for (int n : {2, 3, 16, 64, 256, 1024}) {
+    const double v = cluster::predict_trials(m.task_s, m.task_model, m.build_s, n, t);
+    const double b = cluster::predict_trials(big_s, big_model, big_build, n, t);
+    predictions.push_back({{"ranks", n}, {"validation_s", v}, {"validation_speedup", (work + build) / t / v},
+                           {"verify_10000_s", b}, {"verify_10000_speedup", (big_work + build) / t / b}});
+  }
+#else
+  (void)threads;
+#endif
+  return {{"trials", m.task_s.size()},
+          {"models", m.build_s.size()},
+          {"trial_s", stats_json(m.task_s)},
+          {"model_build_s", stats_json(m.build_s)},
+          {"result_bytes", stats_json(m.task_bytes)},
+          {"task_bytes", stats_json(m.sent_bytes)},
+          {"model_bytes", stats_json(m.model_bytes)},
+          {"work_s", work},
+          {"validation_wall_s", wall},
+          {"verify_10000_work_s", big_work},
+          {"predictions", predictions}};
+}
+#endif
+
 // docs/scaling.md's model of `mpirun -n N fingerforge design` (issue 19): its inputs measured on
 // this machine — each work unit's (a (part, θ) task's) time on one thread and the bytes of its
 // compact result, rank 0's store cost per row (its writer thread's), the parts' preparation
@@ -189,7 +296,14 @@ json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, gras
     const double t = search_time(static_cast<std::size_t>((n - 1) * threads), true);
     predictions.push_back({{"ranks", n}, {"search_s", t}, {"speedup", one_process / t}});
   }
+  json physics = nullptr;
+#ifdef FINGERFORGE_HAVE_SIM
+  if (a.physics >= 0) physics = physics_bench(dir / "cluster", dir / "cluster.db", a.physics, threads);
+#else
+  if (a.physics >= 0) throw InputError("--physics: this fingerforge was built without MuJoCo and CGAL");
+#endif
   return {{"units", unit_s.size()},
+          {"physics", physics},
           {"poses_per_unit", nd * ny},
           {"unit_s", {{"mean", work / static_cast<double>(unit_s.size())}, {"median", quantile(0.5)},
                       {"p90", quantile(0.9)}, {"max", sorted.back()}, {"min", sorted.front()}}},
@@ -266,6 +380,26 @@ void run_bench(const BenchArgs& a) {
       for (const json& p : c["predictions"]) {
         std::printf("  %5d ranks  %9.4f s  %6.2fx\n", p["ranks"].get<int>(), p["search_s"].get<double>(),
                     p["speedup"].get<double>());
+      }
+      if (const json& ph = c["physics"]; ph.is_object()) {
+        const json& t = ph["trial_s"];
+        const json& b = ph["model_build_s"];
+        std::printf("physics units (trials and grip searches): %zu on %zu models; one thread: mean %.3f s, median "
+                    "%.3f s, p90 %.3f s, max %.3f s; model build mean %.3f s, max %.3f s\n",
+                    ph["trials"].get<std::size_t>(), ph["models"].get<std::size_t>(), t["mean"].get<double>(),
+                    t["median"].get<double>(), t["p90"].get<double>(), t["max"].get<double>(), b["mean"].get<double>(),
+                    b["max"].get<double>());
+        if (ph["result_bytes"].is_object()) {
+          std::printf("  bytes: a result %.0f mean (max %.0f), a model %.0f mean (max %.0f), a task %.0f mean\n",
+                      ph["result_bytes"]["mean"].get<double>(), ph["result_bytes"]["max"].get<double>(),
+                      ph["model_bytes"]["mean"].get<double>(), ph["model_bytes"]["max"].get<double>(),
+                      ph["task_bytes"]["mean"].get<double>());
+        }
+        for (const json& p : ph["predictions"]) {
+          std::printf("  %5d ranks  this validation %8.2f s (%6.2fx)   a 10,000-trial --verify %9.1f s (%7.2fx)\n",
+                      p["ranks"].get<int>(), p["validation_s"].get<double>(), p["validation_speedup"].get<double>(),
+                      p["verify_10000_s"].get<double>(), p["verify_10000_speedup"].get<double>());
+        }
       }
     }
     if (a.work.empty()) {
@@ -395,6 +529,10 @@ void add_bench_command(CLI::App& app) {
                 "instead of the stage timings: the inputs of docs/scaling.md's model of an MPI run (each work unit's "
                 "time and result size, rank 0's store cost per row, the parts' preparation) and the search time it "
                 "predicts on 2 … 1024 ranks of --threads threads (issue 19)");
+  cmd->add_option("--physics", a->physics,
+                  "with --cluster: also the physics' units, the trials of a validation of the run with this many "
+                  "perturbed trials per grasp, and the wall time predicted for it and a 10,000-trial --verify")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-poses", a->max_poses,
                   "as design's: refuse a run of more pose evaluations than this (default 20000000)");
   cmd->callback([a] { run_bench(*a); });
