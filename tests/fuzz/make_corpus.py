@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Writes the fuzz targets' seed corpora, tests/fuzz/corpus/<target>/ (docs/reliability.md
-"Fuzzing"): small hand-made files, valid ones and slightly broken ones, for every path the
-readers take. Everything here is made from scratch; no third-party file is copied.
+"""Writes the fuzz targets' seed corpora, DIR/<target>/ (docs/reliability.md "Fuzzing"): small
+hand-made files, valid ones and slightly broken ones, for every path the readers take.
+Everything here is made from scratch; no third-party file is copied. The build runs it
+(tests/fuzz/CMakeLists.txt) into <build>/tests/fuzz/corpus/; the seeds are not kept in git.
 
-    tests/fuzz/make_corpus.py [--job-defaults FILE]
+    tests/fuzz/make_corpus.py [--out DIR] [--job-defaults FILE]
 
+--out: the folder to write (default tests/fuzz/corpus/, which git ignores); each target's
+       subfolder is written anew.
 --job-defaults: the output of `fingerforge design --print-defaults`, added as a job seed.
 """
 import argparse
@@ -342,27 +345,26 @@ QUALITY = {
 }
 
 
-def write(target, files):
-    d = HERE / "corpus" / target
+def write(out, target, files):
+    d = out / target
     if d.exists():
         shutil.rmtree(d)
     d.mkdir(parents=True)
     for name, data in sorted(files.items()):
         (d / name).write_bytes(data)
-    print(f"{d.relative_to(HERE.parent.parent)}: {len(files)} files, {sum(len(v) for v in files.values())} bytes")
+    print(f"{d}: {len(files)} files, {sum(len(v) for v in files.values())} bytes")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=pathlib.Path, default=HERE / "corpus")
     ap.add_argument("--job-defaults", type=pathlib.Path)
     args = ap.parse_args()
     defaults = args.job_defaults.read_text() if args.job_defaults else None
-    write("stl", stl_seeds())
-    write("obj", obj_seeds())
-    write("ply", ply_seeds())
-    write("off", off_seeds())
-    write("job", job_seeds(defaults))
-    write("quality", {k: v.encode() for k, v in QUALITY.items()})
+    seeds = {"stl": stl_seeds(), "obj": obj_seeds(), "ply": ply_seeds(), "off": off_seeds(),
+             "job": job_seeds(defaults), "quality": {k: v.encode() for k, v in QUALITY.items()}}
+    for target, files in seeds.items():
+        write(args.out, target, files)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
-// The fuzz targets' seed corpora and regression inputs, replayed in every normal test run
-// (docs/reliability.md "Fuzzing"): the same LLVMFuzzerTestOneInput sources, each built with
-// its entry point renamed (FINGERFORGE_FUZZ_ENTRY) and with an unexpected exception
-// propagating (FINGERFORGE_FUZZ_REPLAY), so that a failure names the file.
+// The fuzz targets' seed corpora (build output: the target fuzz_corpus writes them into the
+// build tree) and regression inputs, replayed in every normal test run (docs/reliability.md
+// "Fuzzing"): the same LLVMFuzzerTestOneInput sources, each built with its entry point renamed
+// (FINGERFORGE_FUZZ_ENTRY) and with an unexpected exception propagating
+// (FINGERFORGE_FUZZ_REPLAY), so that a failure names the file.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,10 +63,10 @@ class FuzzReplay : public testing::TestWithParam<Target> {};
 
 TEST_P(FuzzReplay, SeedCorpusAndRegressionsGiveAResultOrInputError) {
   const Target& t = GetParam();
-  const fs::path root = FINGERFORGE_FUZZ_DIR;
-  const std::vector<fs::path> seeds = files_in(root / "corpus" / t.name);
-  const std::vector<fs::path> regressions = files_in(root / "regressions" / t.name);
-  EXPECT_FALSE(seeds.empty()) << "no seed corpus in " << (root / "corpus" / t.name);
+  const fs::path corpus = fs::path(FINGERFORGE_FUZZ_CORPUS_DIR) / t.name;
+  const std::vector<fs::path> seeds = files_in(corpus);
+  const std::vector<fs::path> regressions = files_in(fs::path(FINGERFORGE_FUZZ_REGRESSIONS_DIR) / t.name);
+  EXPECT_FALSE(seeds.empty()) << "no seed corpus in " << corpus << " (the build's target fuzz_corpus writes it)";
   std::vector<fs::path> all = seeds;
   all.insert(all.end(), regressions.begin(), regressions.end());
   for (const fs::path& p : all) {

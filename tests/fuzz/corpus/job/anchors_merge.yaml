@@ -1,3 +1,0 @@
-defaults: &part {mass: 100, friction: 0.6}
-parts:
-  - {<<: *part, name: a, file: a.stl}

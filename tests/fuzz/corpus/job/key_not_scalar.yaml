@@ -1,4 +1,0 @@
-? [a, b]
-: 1
-parts:
-  - {name: box, file: parts/box.stl, mass: 120}

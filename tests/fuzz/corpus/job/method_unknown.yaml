@@ -1,3 +1,0 @@
-method: exact
-parts:
-  - {name: box, file: parts/box.stl, mass: 120}

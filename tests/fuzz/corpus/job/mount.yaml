@@ -1,3 +1,0 @@
-finger: {mount: clamp}
-parts:
-  - {name: box, file: parts/box.stl, mass: 120}

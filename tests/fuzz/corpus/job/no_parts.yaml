@@ -1,1 +1,0 @@
-grasp_space: {depth: 5}

@@ -1,1 +1,0 @@
-parts: [ {name: a, file: b

@@ -1,3 +1,0 @@
-quality: {seed: -1}
-parts:
-  - {name: box, file: parts/box.stl, mass: 120}

@@ -1,2 +1,0 @@
-parts:
-	- name: a
