@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -23,13 +22,6 @@ namespace fingerforge {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 FingerDesign design(double d_f, double h_t = 3.0, FingerMount mount = FingerMount::franka) {
   FingerDesign d;
@@ -124,7 +116,7 @@ TEST_F(FingerFilesTest, StlIsWatertightAndConsistentlyOriented) {
   for (std::size_t i = 0; i < files_->size(); ++i) {
     for (const FingerFile& f : (*files_)[i].fingers) {
       SCOPED_TRACE(name_of(kCases[i]) + " finger " + std::to_string(f.finger));
-      RawGeometry g = parse_stl(slurp(f.stl), f.stl.string());
+      RawGeometry g = parse_stl(test::read_text(f.stl), f.stl.string());
       Warnings w;
       const ValidationReport rep = clean_mesh(g.mesh, CleanOptions{}, w);
       EXPECT_EQ(rep.boundary_edges, 0u);
@@ -147,7 +139,7 @@ TEST_F(FingerFilesTest, TipDistanceAndDepthMeasuredOnTheMesh) {
     const Case& c = kCases[i];
     for (const FingerFile& f : (*files_)[i].fingers) {
       SCOPED_TRACE(name_of(c) + " finger " + std::to_string(f.finger));
-      const RawGeometry g = parse_stl(slurp(f.stl), f.stl.string());
+      const RawGeometry g = parse_stl(test::read_text(f.stl), f.stl.string());
       const FingerMeasurement m = measure_finger_mesh(g.mesh);
       ASSERT_EQ(m.tip_offsets_mm.size(), static_cast<std::size_t>(f.finger));
       if (f.finger == 1) {
@@ -187,10 +179,10 @@ TEST_F(FingerFilesTest, StepReimportsToTheSameVolume) {
 TEST_F(FingerFilesTest, ManifestAndPreview) {
   const FingerFiles& files = (*files_)[0];
   ASSERT_TRUE(fs::exists(files.preview));
-  const std::string png = slurp(files.preview);
+  const std::string png = test::read_text(files.preview);
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  const auto j = nlohmann::json::parse(slurp(files.manifest));
+  const auto j = nlohmann::json::parse(test::read_text(files.manifest));
   EXPECT_EQ(j["design"]["d_f_mm"], 33.0);
   EXPECT_EQ(j["design"]["mount"], "franka");
   EXPECT_EQ(j["design"]["datum_height_mm"], 45.0);
@@ -260,7 +252,7 @@ TEST(FingerFiles, ATwoPlusTwoFingerOffCentrePrintsItsDesign) {
   EXPECT_NEAR(m.tip_distance_mm, 12.0, 0.01);
   EXPECT_NEAR(m.tip_depth_mm, 2.5, 0.01);
   EXPECT_NEAR(files.fingers[1].measured.tip_distance_mm, 21.0, 0.01);
-  const auto j = nlohmann::json::parse(slurp(dir.path() / "fingers.json"));
+  const auto j = nlohmann::json::parse(test::read_text(dir.path() / "fingers.json"));
   EXPECT_EQ(j.at("fingers").at(0).at("tips"), "CP1a, CP1b");
   EXPECT_EQ(j.at("fingers").at(1).at("tips"), "CP2, CP3");
   EXPECT_TRUE(fs::exists(dir.path() / "preview.png"));
@@ -277,15 +269,15 @@ TEST(FingerFiles, SameDesignSameBytes) {
   for (const char* n :
        {"finger1.step", "finger1.stl", "finger1.3mf", "finger2.step", "finger2.stl", "finger2.3mf", "fingers.json"}) {
     SCOPED_TRACE(n);
-    const std::string x = slurp(a / n), y = slurp(b / n);
+    const std::string x = test::read_text(a / n), y = test::read_text(b / n);
     EXPECT_FALSE(x.empty());
     EXPECT_TRUE(x == y);
   }
   // And a different design gives different files.
   test::TempDir c("ff-finger-c");
   (void)write_fingers(design(31), c.path(), opt);
-  EXPECT_FALSE(slurp(a / "finger2.step") == slurp(c / "finger2.step"));
-  EXPECT_TRUE(slurp(a / "finger1.stl") == slurp(c / "finger1.stl"));  // finger 1 does not depend on d_f
+  EXPECT_FALSE(test::read_text(a / "finger2.step") == test::read_text(c / "finger2.step"));
+  EXPECT_TRUE(test::read_text(a / "finger1.stl") == test::read_text(c / "finger1.stl"));  // finger 1 does not depend on d_f
 }
 
 TEST(FingerSettings, DefaultsAreBuildable) {
@@ -404,8 +396,8 @@ TEST(FingerCli, WritesTheFiles) {
   FingerWriteOptions opt;
   opt.preview = false;
   (void)write_fingers(design(33), dir / "lib", opt);
-  EXPECT_TRUE(slurp(out / "finger2.step") == slurp(dir / "lib" / "finger2.step"));
-  EXPECT_TRUE(slurp(out / "finger2.3mf") == slurp(dir / "lib" / "finger2.3mf"));
+  EXPECT_TRUE(test::read_text(out / "finger2.step") == test::read_text(dir / "lib" / "finger2.step"));
+  EXPECT_TRUE(test::read_text(out / "finger2.3mf") == test::read_text(dir / "lib" / "finger2.3mf"));
 
   const auto flat = test::run_fingerforge("finger --d-f 11 --tip-depth 2 --mount flat --no-preview --out '" +
                                           (dir / "flat").string() + "'");
@@ -440,11 +432,11 @@ TEST(FingerCli, DesignWritesTheChosenFingers) {
   const std::string job = "design '" + (dir / "job.yaml").string() + "' --no-report --threads 1 --out '";
   const auto r = test::run_fingerforge(job + (dir / "o").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto result = nlohmann::json::parse(slurp(dir / "o" / "result.json"));
+  const auto result = nlohmann::json::parse(test::read_text(dir / "o" / "result.json"));
   ASSERT_TRUE(result["chosen"].is_object()) << r.out;
   EXPECT_NE(r.out.find("fingers for d_f = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find((dir / "o" / "fingers").string()), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(dir / "o" / "fingers" / "fingers.json"));
+  const auto j = nlohmann::json::parse(test::read_text(dir / "o" / "fingers" / "fingers.json"));
   EXPECT_EQ(j["design"]["d_f_mm"].get<double>(), result["chosen"]["d_f"].get<double>());
   EXPECT_EQ(j["design"]["tip_depth_mm"], 2.5);
   EXPECT_EQ(j["design"]["grasp_depth_mm"], 5.0);

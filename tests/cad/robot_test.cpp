@@ -7,9 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
 
 #include "fingerforge/core/error.hpp"
@@ -21,13 +19,6 @@ namespace fingerforge {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 FingerDesign design(double d_f, FingerMount mount = FingerMount::franka) {
   FingerDesign d;
@@ -77,7 +68,7 @@ std::optional<test::CommandResult> check_urdf(const fs::path& urdf) {
 TEST(Robot, FrankaUrdfPassesCheckUrdfWithThePublishedValuesAndTheSolidsMasses) {
   test::TempDir dir("ff-robot-franka");
   const Written w = write(dir / "f", design(33));
-  const std::string urdf = slurp(w.files.urdf);
+  const std::string urdf = test::read_text(w.files.urdf);
   const auto check = check_urdf(w.files.urdf);
   if (!check) GTEST_SKIP() << "/usr/bin/check_urdf is not installed (Debian liburdfdom-tools)";
   ASSERT_EQ(check->exit_code, 0) << check->out << check->err;
@@ -125,7 +116,7 @@ TEST(Robot, FrankaUrdfPassesCheckUrdfWithThePublishedValuesAndTheSolidsMasses) {
     EXPECT_NEAR(attr(link, "inertia", "ixx"), I(0, 0), 1e-8 * I(0, 0));
     EXPECT_NEAR(attr(link, "inertia", "ixz"), I(0, 2), 1e-8 * std::abs(I(0, 2)));
     // The copied mesh is the finger's STL.
-    EXPECT_TRUE(slurp(w.files.meshes[f - 1]) == slurp(dir / "f" / ("finger" + std::to_string(f) + ".stl")));
+    EXPECT_TRUE(test::read_text(w.files.meshes[f - 1]) == test::read_text(dir / "f" / ("finger" + std::to_string(f) + ".stl")));
   }
 }
 
@@ -140,7 +131,7 @@ TEST(Robot, FlatHandFollowsItsJobKeys) {
   g.hand.finger_speed = 50;
   g.hand.finger_density = 2.0;
   const Written w = write(dir / "f", design(11, FingerMount::flat), g);
-  const std::string urdf = slurp(w.files.urdf);
+  const std::string urdf = test::read_text(w.files.urdf);
   if (const auto check = check_urdf(w.files.urdf)) {
     EXPECT_EQ(check->exit_code, 0) << check->out << check->err;
   }
@@ -185,9 +176,9 @@ TEST(Robot, FilesAreByteIdentical) {
   test::TempDir dir("ff-robot-same");
   const Written a = write(dir / "a", design(20));
   const Written b = write(dir / "b", design(20));
-  EXPECT_TRUE(slurp(a.files.urdf) == slurp(b.files.urdf));
-  EXPECT_TRUE(slurp(a.files.mjcf) == slurp(b.files.mjcf));
-  EXPECT_EQ(robot_urdf(a.model), slurp(a.files.urdf));
+  EXPECT_TRUE(test::read_text(a.files.urdf) == test::read_text(b.files.urdf));
+  EXPECT_TRUE(test::read_text(a.files.mjcf) == test::read_text(b.files.mjcf));
+  EXPECT_EQ(robot_urdf(a.model), test::read_text(a.files.urdf));
 }
 
 // Hand-derived: θ = 0.7, y_o = 3 mm, z_c = −2 mm, finger 1's contact at s = −20 mm and finger 2's
@@ -240,8 +231,8 @@ TEST(RobotCli, FingerRobotWritesTheFiles) {
       << r.out;
   // The library's bytes.
   const Written lib = write(dir / "lib", design(33));
-  EXPECT_TRUE(slurp(out / "robot" / "hand.urdf") == slurp(lib.files.urdf));
-  EXPECT_TRUE(slurp(out / "robot" / "hand.xml") == slurp(lib.files.mjcf));
+  EXPECT_TRUE(test::read_text(out / "robot" / "hand.urdf") == test::read_text(lib.files.urdf));
+  EXPECT_TRUE(test::read_text(out / "robot" / "hand.xml") == test::read_text(lib.files.mjcf));
   // Without --robot, no robot folder.
   const auto plain = test::run_fingerforge("finger --d-f 33 --no-preview --out '" + (dir / "p").string() + "'");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
@@ -250,7 +241,7 @@ TEST(RobotCli, FingerRobotWritesTheFiles) {
   const auto flat = test::run_fingerforge("finger --d-f 11 --mount flat --robot --hand-mass 800 --opening-max 60 "
                                           "--no-preview --out '" + (dir / "flat").string() + "'");
   ASSERT_EQ(flat.exit_code, 0) << flat.err;
-  const std::string urdf = slurp(dir / "flat" / "robot" / "hand.urdf");
+  const std::string urdf = test::read_text(dir / "flat" / "robot" / "hand.urdf");
   EXPECT_EQ(attr(element(urdf, "link", "hand"), "mass", "value"), 0.8);
   EXPECT_EQ(attr(element(urdf, "joint", "finger2_joint"), "limit", "upper"), 0.03);
   const auto bad = test::run_fingerforge("finger --d-f 11 --robot --hand-finger-density 0 --no-preview --out '" +

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -23,7 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) { return test::read_text(p); }
 std::string results_of(const fs::path& out) { return test::run_results(out); }
 
 void write_parts(const fs::path& dir) {
@@ -246,7 +244,7 @@ TEST(DemoCli, DemoJobRunsEndToEnd) {
   const auto r = test::run_fingerforge("demo --out '" + dir.path().string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("demo result: the fingertip with d_f = "), std::string::npos) << r.out;
-  const json j = json::parse(slurp(dir / "result.json"));
+  const json j = json::parse(test::read_text(dir / "result.json"));
   ASSERT_EQ(j["parts"].size(), 5u);
   ASSERT_EQ(j["designs"].size(), 15u);
   ASSERT_FALSE(j["chosen"].is_null());
@@ -298,7 +296,7 @@ TEST(DesignCli, JobOverThreeCorpusParts) {
   // Either a chosen design (status 0) or the reason there is none (status 3): the 104 mm
   // block is wider than the default Franka stroke.
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
-  const json j = json::parse(slurp(dir / "result.json"));
+  const json j = json::parse(test::read_text(dir / "result.json"));
   ASSERT_EQ(j["parts"].size(), 3u);
   EXPECT_NEAR(j["parts"][0]["bbox"]["extents"][2].get<double>(), 206, 2);
   EXPECT_EQ(j["chosen"].is_null(), r.exit_code == 3);

@@ -62,7 +62,8 @@ if(FINGERFORGE_BUILD_TESTS)
   target_compile_definitions(fuzz_tests PRIVATE FINGERFORGE_FUZZ_REPLAY=1
                              FINGERFORGE_FUZZ_CORPUS_DIR="${_corpus}"
                              FINGERFORGE_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regressions")
-  target_link_libraries(fuzz_tests PRIVATE ${_replay_links} GTest::gtest_main fingerforge_warnings)
+  target_link_libraries(fuzz_tests PRIVATE ${_replay_links} fingerforge_test_support GTest::gtest_main
+                                           fingerforge_warnings)
   add_dependencies(fuzz_tests fuzz_corpus)
   gtest_discover_tests(fuzz_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -11,13 +11,13 @@
 #include <cstdint>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <ostream>
-#include <sstream>
 #include <string>
 #include <typeinfo>
 #include <vector>
+
+#include "support/support.hpp"
 
 extern "C" int fingerforge_fuzz_stl(const std::uint8_t* data, std::size_t size);
 extern "C" int fingerforge_fuzz_obj(const std::uint8_t* data, std::size_t size);
@@ -49,13 +49,6 @@ std::vector<fs::path> files_in(const fs::path& dir) {
   return out;
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // Names the target in ctest's listing (instead of the struct's bytes).
 void PrintTo(const Target& t, std::ostream* os) { *os << t.name; }
 
@@ -70,7 +63,7 @@ TEST_P(FuzzReplay, SeedCorpusAndRegressionsGiveAResultOrInputError) {
   std::vector<fs::path> all = seeds;
   all.insert(all.end(), regressions.begin(), regressions.end());
   for (const fs::path& p : all) {
-    const std::string data = read_bytes(p);
+    const std::string data = fingerforge::test::read_text(p);
     const auto start = std::chrono::steady_clock::now();
     try {
       (void)t.entry(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <cstring>
 #include <set>
+#include <sstream>
 
 #include "fingerforge/report/report.hpp"
 #include "report_fixture.hpp"
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using test::demo_dir;
-using test::read_bytes;
+using test::read_text;
 using test::run_fingerforge;
 
 struct Demo {
@@ -33,7 +34,7 @@ const Demo& demo() {
   static const Demo d = [] {
     Demo x;
     x.dir = demo_dir();
-    x.result = json::parse(read_bytes(x.dir / "result.json"));
+    x.result = json::parse(read_text(x.dir / "result.json"));
     const auto db = store::ResultsStore::open(x.dir / "fingerforge.db");
     x.data = report::load_report_data(*db);
     x.figures = report::report_figures(x.data);
@@ -96,7 +97,7 @@ TEST(ReportDemo, PngsDecodeWithTheirSize) {
     EXPECT_EQ(png.width(), std::lround(f.width * report::kPngScale)) << f.name;
     EXPECT_EQ(png.height(), std::lround(f.height * report::kPngScale)) << f.name;
     // And the SVG says the same size in points.
-    const std::string svg = read_bytes(d.dir / "figures" / (f.name + ".svg"));
+    const std::string svg = read_text(d.dir / "figures" / (f.name + ".svg"));
     char size[96];
     std::snprintf(size, sizeof size, "width=\"%gpt\" height=\"%gpt\"", f.width, f.height);
     EXPECT_NE(svg.find(size), std::string::npos) << f.name << ": " << size;
@@ -190,7 +191,7 @@ TEST(ReportDemo, GraspPanelsDrawFrameOToScale) {
 
 // Every resource of report.html is a data: URI; nothing reaches out.
 TEST(ReportDemo, ReportIsSelfContained) {
-  const std::string html = read_bytes(demo().dir / "report.html");
+  const std::string html = read_text(demo().dir / "report.html");
   ASSERT_GT(html.size(), 100000u);
   // Every attribute that can fetch something (std::regex recurses too deep on megabytes).
   std::size_t data_uris = 0, attributes = 0;
@@ -216,7 +217,7 @@ TEST(ReportDemo, ReportIsSelfContained) {
 // The header names the chosen design, the provenance and the settings; the tables are there.
 TEST(ReportDemo, ReportShowsTheAnswerProvenanceAndTables) {
   const Demo& d = demo();
-  const std::string html = read_bytes(d.dir / "report.html");
+  const std::string html = read_text(d.dir / "report.html");
   const double d_f = d.result.at("chosen").at("d_f").get<double>();
   char chosen[64];
   std::snprintf(chosen, sizeof chosen, "d<sub>f</sub> = %g mm</b>", d_f);
@@ -249,14 +250,14 @@ TEST(ReportDemo, RedrawIsByteIdentical) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
   }
-  EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "a" / "report.html"), read_bytes(tmp / "b" / "report.html")));
-  EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "a" / "report.html"), read_bytes(d.dir / "report.html")));
+  EXPECT_TRUE(test::same_bytes(read_text(tmp / "a" / "report.html"), read_text(tmp / "b" / "report.html")));
+  EXPECT_TRUE(test::same_bytes(read_text(tmp / "a" / "report.html"), read_text(d.dir / "report.html")));
   std::size_t n = 0;
   for (const auto& e : fs::directory_iterator(d.dir / "figures")) {
     const std::string name = e.path().filename().string();
     ++n;
-    EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "a" / "figures" / name), read_bytes(e.path()))) << name;
-    EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "b" / "figures" / name), read_bytes(e.path()))) << name;
+    EXPECT_TRUE(test::same_bytes(read_text(tmp / "a" / "figures" / name), read_text(e.path()))) << name;
+    EXPECT_TRUE(test::same_bytes(read_text(tmp / "b" / "figures" / name), read_text(e.path()))) << name;
   }
   std::size_t headline = 0;
   for (const report::Figure& f : d.figures) headline += report::is_headline_figure(d.data, f.name) ? 1 : 0;
@@ -284,13 +285,13 @@ TEST(ReportDemo, RerunIsByteIdenticalApartFromProvenance) {
                                  "' --db '" + (tmp / "copy.db").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("report in " + (tmp / "out" / "report.html").string()), std::string::npos) << r.out;
-  const std::string a = read_bytes(d.dir / "report.html"), b = read_bytes(tmp / "out" / "report.html");
+  const std::string a = read_text(d.dir / "report.html"), b = read_text(tmp / "out" / "report.html");
   EXPECT_NE(a, b);  // run id, dates, store, reused rows
   EXPECT_TRUE(test::same_bytes(without_provenance(a), without_provenance(b)));
   for (const auto& e : fs::directory_iterator(d.dir / "figures")) {
     const std::string name = e.path().filename().string();
     if (name == "figures.pdf") continue;  // carries the run's date
-    EXPECT_TRUE(test::same_bytes(read_bytes(tmp / "out" / "figures" / name), read_bytes(e.path()))) << name;
+    EXPECT_TRUE(test::same_bytes(read_text(tmp / "out" / "figures" / name), read_text(e.path()))) << name;
   }
 }
 
@@ -318,8 +319,8 @@ std::string base64_of(const std::string& in) {
 // measured tip distance of fingers.json; a run with --no-fingers says so instead.
 TEST(ReportDemo, ReportShowsTheFingerPreview) {
   const Demo& d = demo();
-  const std::string html = read_bytes(d.dir / "report.html");
-  const std::string png = read_bytes(d.dir / "fingers" / "preview.png");
+  const std::string html = read_text(d.dir / "report.html");
+  const std::string png = read_text(d.dir / "fingers" / "preview.png");
   ASSERT_GT(png.size(), 1000u);
   const std::string open = "<figure id=\"fig-fingers\"><img alt=\"The two printable fingers of the chosen design\" "
                            "src=\"data:image/png;base64,";
@@ -327,7 +328,7 @@ TEST(ReportDemo, ReportShowsTheFingerPreview) {
   ASSERT_NE(at, std::string::npos);
   const std::size_t end = html.find('"', at + open.size());
   EXPECT_EQ(html.substr(at + open.size(), end - at - open.size()), base64_of(png));
-  const json manifest = json::parse(read_bytes(d.dir / "fingers" / "fingers.json"));
+  const json manifest = json::parse(read_text(d.dir / "fingers" / "fingers.json"));
   const double measured = manifest.at("fingers").at(1).at("measured_on_mesh").at("tip_distance_mm").get<double>();
   char line[96];
   std::snprintf(line, sizeof line, "tip distance %.4f mm", measured);
@@ -339,7 +340,7 @@ TEST(ReportDemo, ReportShowsTheFingerPreview) {
   const auto r = run_fingerforge("design '" + (d.dir / "demo.yaml").string() + "' --out '" + (tmp / "out").string() +
                                  "' --db '" + (tmp / "copy.db").string() + "' --no-fingers");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string none = read_bytes(tmp / "out" / "report.html");
+  const std::string none = read_text(tmp / "out" / "report.html");
   EXPECT_EQ(none.find("id=\"fig-fingers\""), std::string::npos);
   EXPECT_NE(none.find("This run did not write the fingers"), std::string::npos);
 }
@@ -367,7 +368,7 @@ TEST(ReportCli, PdfOnlyWhenAsked) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path pdf = tmp / "out" / "figures" / "figures.pdf";
   ASSERT_TRUE(fs::exists(pdf));
-  EXPECT_EQ(read_bytes(pdf).rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(read_text(pdf).rfind("%PDF-", 0), 0u);
   const std::string db = "'" + (tmp / "copy.db").string() + "'", out = "'" + (tmp / "out").string() + "'";
   ASSERT_EQ(run_fingerforge("report " + db + " --out " + out).exit_code, 0);
   EXPECT_FALSE(fs::exists(pdf));
@@ -388,12 +389,12 @@ TEST(ReportCli, RedrawsAnEarlierRunById) {
   const auto one = run_fingerforge("report '" + (tmp / "copy.db").string() + "' --run 1 --out '" + (tmp / "r1").string() + "'");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_NE(one.out.find("report of run 1"), std::string::npos) << one.out;
-  EXPECT_TRUE(test::same_bytes(without_provenance(read_bytes(tmp / "r1" / "report.html")), without_provenance(read_bytes(d.dir / "report.html"))));
+  EXPECT_TRUE(test::same_bytes(without_provenance(read_text(tmp / "r1" / "report.html")), without_provenance(read_text(d.dir / "report.html"))));
   const auto latest = run_fingerforge("report '" + (tmp / "copy.db").string() + "' --out '" + (tmp / "r2").string() + "'");
   ASSERT_EQ(latest.exit_code, 0) << latest.err;
   EXPECT_NE(latest.out.find("report of run 2"), std::string::npos) << latest.out;
-  EXPECT_TRUE(test::same_bytes(without_provenance(read_bytes(tmp / "r1" / "report.html")),
-                               without_provenance(read_bytes(tmp / "r2" / "report.html"))));
+  EXPECT_TRUE(test::same_bytes(without_provenance(read_text(tmp / "r1" / "report.html")),
+                               without_provenance(read_text(tmp / "r2" / "report.html"))));
 }
 
 TEST(ReportCli, ErrorsNameTheStoreTheRunAndThePath) {

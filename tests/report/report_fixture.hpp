@@ -11,8 +11,6 @@
 #include <cairo.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "fingerforge/design/job.hpp"
@@ -52,13 +50,6 @@ inline Job plate_and_puck(const std::filesystem::path& dir, std::vector<double> 
   return job;
 }
 
-inline std::string read_bytes(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 // Equal bytes, or where the first difference is (without printing megabytes).
 inline ::testing::AssertionResult same_bytes(const std::string& a, const std::string& b) {
   if (a == b) return ::testing::AssertionSuccess();
@@ -90,7 +81,7 @@ inline std::filesystem::path demo_dir() {
   if (fd >= 0) ::flock(fd, LOCK_EX);
   const fs::path stamp = dir / ".stamp";
   const std::string want = exe_stamp();
-  if (!(fs::exists(stamp) && read_bytes(stamp) == want && fs::exists(dir / "report.html"))) {
+  if (!(fs::exists(stamp) && read_text(stamp) == want && fs::exists(dir / "report.html"))) {
     std::error_code ec;
     fs::remove_all(dir, ec);
     const CommandResult r = run_fingerforge("demo --out '" + dir.string() + "'");

@@ -21,7 +21,7 @@ namespace fingerforge {
 namespace {
 
 namespace fs = std::filesystem;
-using test::read_bytes;
+using test::read_text;
 
 // The plate and the puck (report_fixture.hpp), as the paper ran it (method paper).
 Job small_job(const fs::path& dir, std::vector<double> d_f) { return test::plate_and_puck(dir, std::move(d_f), Method::paper); }
@@ -57,7 +57,7 @@ TEST(ReportRun, ARunBeyondDfIsDrawnPerDesignAndPerParameterPair) {
                         "map_puck_df11_om2_t1.svg", "map_puck_df11_o0_t2_d8.svg", "grasp_puck_df15_om2_t2_d8.svg"}) {
     EXPECT_TRUE(fs::exists(figs / f)) << f;
   }
-  const std::string html = read_bytes(files.html);
+  const std::string html = read_text(files.html);
   EXPECT_NE(html.find("<h2>Fingertip score over the design space</h2>"), std::string::npos);
   EXPECT_NE(html.find("<th>offset (mm)</th><th>tips on finger 1</th>"), std::string::npos);
   const auto db = store::ResultsStore::open(run.db_path);
@@ -132,7 +132,7 @@ TEST(ReportRun, AnOptimiserRunDrawsItsTraceAndTheBestDesigns) {
     maps += f.rfind("map_puck_", 0) == 0 && e.path().extension() == ".svg" ? 1 : 0;
   }
   EXPECT_EQ(maps, report::kEveryDesignLimit);
-  const std::string html = read_bytes(files.html);
+  const std::string html = read_text(files.html);
   EXPECT_NE(html.find("evaluated (at most 60) of the 225 the job's ranges give"), std::string::npos);
   EXPECT_NE(html.find("the chosen and the best by FS are drawn, 40 in all"), std::string::npos);
 }
@@ -146,7 +146,7 @@ TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
   o.out_dir = tmp / "report";
   const report::ReportFiles files = report::write_report(run.db_path, o);
   EXPECT_EQ(files.run_id, run.run_id);
-  const std::string html = read_bytes(files.html);
+  const std::string html = read_text(files.html);
   EXPECT_NE(html.find("<tr class=\"infeasible\"><td>45</td>"), std::string::npos);
   EXPECT_NE(html.find("infeasible: part 'puck' has no feasible grasp"), std::string::npos);
   // The puck on d_f = 45: a grasp figure with no grasp and a map with only rejections.
@@ -166,7 +166,7 @@ TEST(ReportRun, InfeasibleDesignsAreMarkedAndStillDrawn) {
   EXPECT_TRUE(fs::exists(tmp / "report" / "figures" / (chosen_map + ".png"))) << chosen_map;
   o.pdf = true;
   const report::ReportFiles with_pdf = report::write_report(run.db_path, o);
-  EXPECT_EQ(read_bytes(tmp / "report" / "figures" / "figures.pdf").rfind("%PDF-", 0), 0u);
+  EXPECT_EQ(read_text(tmp / "report" / "figures" / "figures.pdf").rfind("%PDF-", 0), 0u);
   EXPECT_EQ(with_pdf.files.size(), files.files.size() + 1);
   // Every pose of the map came from the store.
   for (const auto& cells : d.parts[1].poses) {
@@ -183,7 +183,7 @@ TEST(ReportRun, NoFeasibleDesignSaysWhy) {
   o.out_dir = tmp / "report";
   o.pdf = false;
   const report::ReportFiles files = report::write_report(run.db_path, o);
-  const std::string html = read_bytes(files.html);
+  const std::string html = read_text(files.html);
   EXPECT_NE(html.find("No fingertip design grasps every part."), std::string::npos);
   EXPECT_NE(html.find("part 'puck' has no feasible grasp"), std::string::npos);
   EXPECT_FALSE(fs::exists(tmp / "report" / "figures" / "figures.pdf"));
@@ -376,7 +376,7 @@ TEST(ReportRun, VerifySectionNamesTheGraspToUseAndThePartsNoGraspHeld) {
   report::ReportOptions o;
   o.out_dir = tmp / "report";
   o.pdf = false;
-  const std::string html = read_bytes(report::write_report(run.db_path, o).html);
+  const std::string html = read_text(report::write_report(run.db_path, o).html);
   EXPECT_NE(html.find("<section class=\"verify\" id=\"verify\">"), std::string::npos);
   EXPECT_NE(html.find("<a href=\"#verify\">Verified design</a>"), std::string::npos);
   EXPECT_NE(html.find("plate: its analytic best grasp failed; use the verified grasp"), std::string::npos);

@@ -15,7 +15,7 @@ namespace fingerforge {
 namespace {
 
 namespace fs = std::filesystem;
-using test::read_bytes;
+using test::read_text;
 
 // The plate and the puck (report_fixture.hpp), under the default method.
 // Without the hold check's test load: a 5 mm finger cannot hold the plate against 5 N at its
@@ -60,7 +60,7 @@ TEST(ReportUsability, GraspFigureWithNoFeasibleGraspSaysSoInItsTitle) {
   report::ReportOptions ro;
   ro.out_dir = tmp / "report";
   ro.pdf = false;
-  const std::string html = read_bytes(report::write_report(run.db_path, ro).html);
+  const std::string html = read_text(report::write_report(run.db_path, ro).html);
   EXPECT_NE(html.find("alt=\"puck on d_f = 45 mm: no feasible grasp (0 of 224 poses).\""), std::string::npos);
   EXPECT_NE(html.find("<figcaption>puck on d<sub>f</sub> = 45 mm: no feasible grasp (0 of 224 poses)."),
             std::string::npos);

@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 std::string nums(const Vec3& v) {
   std::ostringstream s;
   s.precision(17);
@@ -85,7 +78,7 @@ Closed close_on_box(const FingerDesign& d, const GripperSettings& g, const fs::p
   T_O_B.block<3, 1>(0, 3) = c_O * 1e-3;
   const Mat4 T_W_B = grasp.T_O_hand.inverse() * T_O_B;
   const Mat3 R = T_W_B.block<3, 3>(0, 0);
-  std::string scene = slurp(files.mjcf);
+  std::string scene = test::read_text(files.mjcf);
   const std::string part = "    <body name=\"part\" pos=\"" + nums(T_W_B.block<3, 1>(0, 3)) + "\" xyaxes=\"" +
                            nums(R.col(0)) + " " + nums(R.col(1)) + "\">\n      <geom name=\"part\" type=\"box\" size=\"" +
                            nums(Vec3(a, b, c) * 1e-3) + "\"/>\n    </body>\n  </worldbody>";

@@ -182,13 +182,6 @@ std::string test_name(std::string text) {
   return text;
 }
 
-static std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 std::string fingerforge_exe() {
   const char* exe = std::getenv("FINGERFORGE_EXE");
   if (exe == nullptr || *exe == '\0') exe = FINGERFORGE_EXE_DEFAULT;
@@ -210,8 +203,8 @@ CommandResult run_command(const std::string& command) {
   } else if (WIFSIGNALED(status)) {
     r.signal = WTERMSIG(status);
   }
-  r.out = slurp(tmp / "out");
-  r.err = slurp(tmp / "err");
+  r.out = read_text(tmp / "out");
+  r.err = read_text(tmp / "err");
   return r;
 }
 
