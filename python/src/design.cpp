@@ -52,6 +52,30 @@ py::dict design_dict(const Design& d) {
   return out;
 }
 
+// A table handed to Python as a dict of NumPy arrays, its keys in the order the columns are
+// added (Result.poses' and Result.designs' order, and so a DataFrame's). add() makes a column of
+// `rows` (or rows × cols, C order) values for the caller to fill through the pointer it returns.
+class Columns {
+ public:
+  template <class T>
+  T* add(const char* name, std::size_t rows) {
+    return put(name, py::array_t<T>(static_cast<py::ssize_t>(rows)));
+  }
+  template <class T>
+  T* add(const char* name, std::size_t rows, std::size_t cols) {
+    return put(name, py::array_t<T>({rows, cols}));
+  }
+  py::dict& dict() { return dict_; }
+
+ private:
+  template <class T>
+  T* put(const char* name, py::array_t<T> a) {
+    dict_[name] = a;
+    return a.mutable_data();
+  }
+  py::dict dict_;
+};
+
 // One design run's outcome, shared by the Python Result and the arrays it hands out.
 struct PyRun {
   PipelineResult result;
@@ -74,18 +98,15 @@ py::dict pose_table(const PyRun& self, bool feasible_only) {
       }
     }
   }
-  py::array_t<std::int32_t> part(n), design(n);
-  py::array_t<std::int64_t> pose(n);
-  py::array_t<std::uint8_t> check(n);
-  py::array_t<double> theta(n), theta_grid(n), y_o(n), q_fc(n), q_com(n), q_r(n), q_v(n), q_net(n), v(n), f_req(n),
-      q_hold(n);
-  auto* pp = part.mutable_data();
-  auto* pd = design.mutable_data();
-  auto* pk = pose.mutable_data();
-  auto* pc = check.mutable_data();
-  double* col[] = {theta.mutable_data(), theta_grid.mutable_data(), y_o.mutable_data(), q_fc.mutable_data(),
-                   q_com.mutable_data(), q_r.mutable_data(),        q_v.mutable_data(), q_net.mutable_data(),
-                   v.mutable_data(),     f_req.mutable_data(),      q_hold.mutable_data()};
+  Columns out;
+  auto* pp = out.add<std::int32_t>("part", n);
+  auto* pd = out.add<std::int32_t>("design", n);
+  auto* pk = out.add<std::int64_t>("pose", n);
+  // θ (solved), the grid's θ, y_o, then (after the check) the measures.
+  double* col[11] = {out.add<double>("theta", n), out.add<double>("theta_grid", n), out.add<double>("y_o", n)};
+  auto* pc = out.add<std::uint8_t>("check", n);
+  double** measure = col + 3;
+  for (const char* m : {"q_fc", "q_com", "q_r", "q_v", "q_net", "v", "f_req", "q_hold"}) *measure++ = out.add<double>(m, n);
   std::size_t i = 0;
   auto put = [&](std::size_t pi, std::size_t di, std::size_t k, Check c, const PoseOutcome* o) {
     pp[i] = static_cast<std::int32_t>(pi);
@@ -125,23 +146,7 @@ py::dict pose_table(const PyRun& self, bool feasible_only) {
       }
     }
   }
-  py::dict out;
-  out["part"] = part;
-  out["design"] = design;
-  out["pose"] = pose;
-  out["theta"] = theta;
-  out["theta_grid"] = theta_grid;
-  out["y_o"] = y_o;
-  out["check"] = check;
-  out["q_fc"] = q_fc;
-  out["q_com"] = q_com;
-  out["q_r"] = q_r;
-  out["q_v"] = q_v;
-  out["q_net"] = q_net;
-  out["v"] = v;
-  out["f_req"] = f_req;
-  out["q_hold"] = q_hold;
-  return out;
+  return out.dict();
 }
 
 // Per design: its parameters, feasible for the set, FS (NaN when not), and per part the best
@@ -149,41 +154,38 @@ py::dict pose_table(const PyRun& self, bool feasible_only) {
 py::dict design_table(const PyRun& self) {
   const SearchResult& r = self.run().result;
   const std::size_t nd = r.summaries.size(), np = self.run().parts.size();
-  py::array_t<double> d_f(nd), offset(nd), d_1(nd), tip_depth(nd), fs(nd);
-  py::array_t<std::int32_t> tips_1(nd);
-  py::array_t<bool> feasible(nd);
-  py::array_t<std::int64_t> best({nd, np}), worst({nd, np}), count({nd, np});
+  Columns out;
+  double* d_f = out.add<double>("d_f", nd);
+  double* offset = out.add<double>("offset", nd);
+  auto* tips_1 = out.add<std::int32_t>("tips_1", nd);
+  double* d_1 = out.add<double>("d_1", nd);
+  double* tip_depth = out.add<double>("tip_depth", nd);
+  bool* feasible = out.add<bool>("feasible_for_set", nd);
+  double* fs = out.add<double>("fs", nd);
+  auto* best = out.add<std::int64_t>("best_pose", nd, np);
+  auto* worst = out.add<std::int64_t>("worst_pose", nd, np);
+  auto* count = out.add<std::int64_t>("feasible_count", nd, np);
   py::list why;
   for (std::size_t di = 0; di < nd; ++di) {
     const DesignSummary& s = r.summaries[di];
-    d_f.mutable_at(di) = s.design.d_f;
-    offset.mutable_at(di) = s.design.offset;
-    d_1.mutable_at(di) = s.design.tips_1 == 2 ? s.design.d_1 : kNaN;
-    tip_depth.mutable_at(di) = s.design.tip_depth;
-    tips_1.mutable_at(di) = s.design.tips_1;
-    feasible.mutable_at(di) = s.feasible_for_set;
-    fs.mutable_at(di) = s.feasible_for_set ? s.score : kNaN;
+    d_f[di] = s.design.d_f;
+    offset[di] = s.design.offset;
+    d_1[di] = s.design.tips_1 == 2 ? s.design.d_1 : kNaN;
+    tip_depth[di] = s.design.tip_depth;
+    tips_1[di] = s.design.tips_1;
+    feasible[di] = s.feasible_for_set;
+    fs[di] = s.feasible_for_set ? s.score : kNaN;
     why.append(s.why_infeasible);
     for (std::size_t pi = 0; pi < np; ++pi) {
       const PartDesignSummary& p = s.parts[pi];
-      best.mutable_at(di, pi) = p.best ? static_cast<std::int64_t>(*p.best) : -1;
-      worst.mutable_at(di, pi) = p.worst ? static_cast<std::int64_t>(*p.worst) : -1;
-      count.mutable_at(di, pi) = static_cast<std::int64_t>(p.feasible);
+      const std::size_t at = di * np + pi;
+      best[at] = p.best ? static_cast<std::int64_t>(*p.best) : -1;
+      worst[at] = p.worst ? static_cast<std::int64_t>(*p.worst) : -1;
+      count[at] = static_cast<std::int64_t>(p.feasible);
     }
   }
-  py::dict out;
-  out["d_f"] = d_f;
-  out["offset"] = offset;
-  out["tips_1"] = tips_1;
-  out["d_1"] = d_1;
-  out["tip_depth"] = tip_depth;
-  out["feasible_for_set"] = feasible;
-  out["fs"] = fs;
-  out["best_pose"] = best;
-  out["worst_pose"] = worst;
-  out["feasible_count"] = count;
-  out["why_infeasible"] = why;
-  return out;
+  out.dict()["why_infeasible"] = why;
+  return out.dict();
 }
 
 // design --verify's settings (pipeline/verify.hpp): K, the share of the best FS, the designs, the
