@@ -64,6 +64,17 @@ else()
   endif()
 endif()
 
+# The optional backends found above as compile definitions of `target`, for its sources'
+# #ifdef FINGERFORGE_HAVE_OCCT / FINGERFORGE_HAVE_SIM / FINGERFORGE_HAVE_MPI: their names and
+# conditions in one place.
+function(fingerforge_have_definitions target)
+  foreach(_backend OCCT SIM MPI)
+    if(FINGERFORGE_HAVE_${_backend})
+      target_compile_definitions(${target} PRIVATE FINGERFORGE_HAVE_${_backend}=1)
+    endif()
+  endforeach()
+endfunction()
+
 if(FINGERFORGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -15,9 +15,4 @@ pybind11_add_module(fingerforge_python MODULE NO_EXTRAS
 set_target_properties(fingerforge_python PROPERTIES OUTPUT_NAME _core)
 target_link_libraries(fingerforge_python PRIVATE fingerforge::fingerforge TBB::tbb nlohmann_json::nlohmann_json
                                                  fingerforge_warnings)
-if(FINGERFORGE_HAVE_SIM)
-  target_compile_definitions(fingerforge_python PRIVATE FINGERFORGE_PY_HAVE_SIM=1)
-endif()
-if(FINGERFORGE_HAVE_OCCT)
-  target_compile_definitions(fingerforge_python PRIVATE FINGERFORGE_PY_HAVE_CAD=1)
-endif()
+fingerforge_have_definitions(fingerforge_python)

@@ -22,7 +22,7 @@
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
 #include "fingerforge/report/report.hpp"
-#ifdef FINGERFORGE_PY_HAVE_SIM
+#ifdef FINGERFORGE_HAVE_SIM
 #include "fingerforge/sim/validate.hpp"
 #endif
 
@@ -397,7 +397,7 @@ void init_design(py::module_& m) {
       },
       py::arg("db"), py::arg("out"), py::arg("run") = py::none(), py::arg("pdf") = false);
 
-#ifdef FINGERFORGE_PY_HAVE_SIM
+#ifdef FINGERFORGE_HAVE_SIM
   m.def(
       "validate",
       [](const std::filesystem::path& result_dir, std::optional<std::filesystem::path> db, int threads,

@@ -53,12 +53,12 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "fingerforge's compiled core; use the fingerforge package, not this module.";
   m.attr("__version__") = fingerforge::kVersion;
   m.attr("git_revision") = fingerforge::kGitRevision;
-#ifdef FINGERFORGE_PY_HAVE_SIM
+#ifdef FINGERFORGE_HAVE_SIM
   m.attr("have_sim") = true;
 #else
   m.attr("have_sim") = false;
 #endif
-#ifdef FINGERFORGE_PY_HAVE_CAD
+#ifdef FINGERFORGE_HAVE_OCCT
   m.attr("have_cad") = true;
 #else
   m.attr("have_cad") = false;

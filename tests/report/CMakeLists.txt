@@ -5,10 +5,10 @@ set(_report_demo ${CMAKE_CURRENT_BINARY_DIR}/demo)
 target_compile_definitions(report_tests PRIVATE
   FINGERFORGE_EXE_DEFAULT="$<TARGET_FILE:fingerforge_cli>"
   FINGERFORGE_REPORT_DEMO_DIR="${_report_demo}")
+fingerforge_have_definitions(report_tests)
 if(NOT FINGERFORGE_HAVE_OCCT)
   return()  # the demo parts are generated with OpenCASCADE; the demo tests skip themselves
 endif()
-target_compile_definitions(report_tests PRIVATE FINGERFORGE_HAVE_OCCT=1)
 
 # The demo's report for the browser test, made by the gtest that every other demo test shares.
 add_test(NAME report_demo_fixture COMMAND report_tests --gtest_filter=ReportDemo.Generate)
