@@ -6,12 +6,4 @@ set_target_properties(fingerforge_cli PROPERTIES OUTPUT_NAME fingerforge
 target_link_libraries(fingerforge_cli PRIVATE fingerforge::fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
                       spdlog::spdlog fingerforge_warnings)
 target_include_directories(fingerforge_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-if(FINGERFORGE_HAVE_OCCT)
-  target_compile_definitions(fingerforge_cli PRIVATE FINGERFORGE_HAVE_OCCT=1)
-endif()
-if(FINGERFORGE_HAVE_SIM)
-  target_compile_definitions(fingerforge_cli PRIVATE FINGERFORGE_HAVE_SIM=1)
-endif()
-if(FINGERFORGE_HAVE_MPI)
-  target_compile_definitions(fingerforge_cli PRIVATE FINGERFORGE_HAVE_MPI=1)
-endif()
+fingerforge_have_definitions(fingerforge_cli)

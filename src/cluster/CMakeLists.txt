@@ -6,7 +6,7 @@ target_link_libraries(fingerforge_cluster PUBLIC fingerforge_design fingerforge_
 if(FINGERFORGE_HAVE_SIM)
   target_sources(fingerforge_cluster PRIVATE trials.cpp)
   target_link_libraries(fingerforge_cluster PUBLIC fingerforge_sim)
-  target_compile_definitions(fingerforge_cluster PRIVATE FINGERFORGE_HAVE_SIM=1)
 endif()
+fingerforge_have_definitions(fingerforge_cluster)
 # The C API only: mpi.h in C++ would pull in the deprecated C++ bindings (libmpi_cxx).
 target_compile_definitions(fingerforge_cluster PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
