@@ -75,7 +75,9 @@ TEST(ReportRun, ARunBeyondDfIsDrawnPerDesignAndPerParameterPair) {
         ASSERT_EQ(d.parts[pi].poses[di][k].check, run.result.outcomes.check(pi, di, k)) << di << " " << k;
       }
       const auto& best = d.designs[di].parts[pi].best;
-      if (best) EXPECT_EQ(best->n_contacts, static_cast<std::size_t>(d.designs[di].params.contacts()));
+      if (best) {
+        EXPECT_EQ(best->n_contacts, static_cast<std::size_t>(d.designs[di].params.contacts()));
+      }
     }
   }
 }
