@@ -35,8 +35,13 @@ Message receive(int from, const std::function<void()>& idle) {
     if (idle) idle();
     if (waited < 200) {
       std::this_thread::yield();  // a result or a batch is often microseconds away
-    } else {
+    } else if (waited < 400) {
+      // a search batch takes milliseconds: look every 10 … 100 µs for 20 ms
       std::this_thread::sleep_for(std::chrono::microseconds(std::min(100, 10 * (waited - 199))));
+    } else {
+      // a trial takes a second: every millisecond (polling at 0.1 ms cost the waiting ranks a
+      // fifth of a core between them)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
   int n = 0;

@@ -107,8 +107,9 @@ struct Message {
 };
 // Open MPI's blocking probe spins a core while it waits; a rank that waits (rank 0 for results,
 // a worker for its next batch) would take that core from the ranks that compute. So it polls,
-// yielding, then sleeping a little longer each time up to 0.1 ms. `idle`, when given, runs
-// between the polls (a worker sends the trials its threads finished).
+// yielding, then sleeping a little longer each time up to 0.1 ms, and after about 20 ms every
+// millisecond. `idle`, when given, runs between the polls (a worker sends the trials its
+// threads finished).
 Message receive(int from, const std::function<void()>& idle = {});
 
 // To rank 0: kind 1 (bad input: InputError there) or 2 (internal), and the message.
