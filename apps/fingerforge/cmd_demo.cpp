@@ -25,6 +25,7 @@ struct DemoArgs {
   std::string out = "demo-out";
   int threads = 0;
   std::string lp = "in-house";
+  bool job_only = false;
 };
 
 #ifdef FINGERFORGE_HAVE_OCCT
@@ -82,6 +83,10 @@ void run_demo(const DemoArgs& a) {
   std::size_t parts = 0;
   const fs::path job_path = write_demo_job(out, &parts);
   std::printf("generated %zu demo parts in %s\n", parts, (out / "parts").string().c_str());
+  if (a.job_only) {  // e.g. to run it on a cluster: mpirun -n N fingerforge design OUT/demo.yaml
+    std::printf("the demo job in %s\n", job_path.string().c_str());
+    return;
+  }
   const Job job = read_job(job_path);
   PipelineOptions po;
   po.design.out_dir = out;
@@ -133,6 +138,9 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder (default: demo-out)");
   add_threads_option(cmd, a->threads);
   add_lp_option(cmd, a->lp);
+  cmd->add_flag("--job-only", a->job_only,
+                "only write the demo parts and the demo job (OUT/demo.yaml), to run it yourself, e.g. with "
+                "mpirun -n N fingerforge design OUT/demo.yaml");
   cmd->callback([a] { run_demo(*a); });
 }
 
