@@ -103,6 +103,16 @@ TEST_F(ClusterRun, AGridIsTheSameOnOneTwoAndThreeRanks) {
   expect_same_as_one_process(dir_.path(), job("grid.yaml"), "grid");
 }
 
+// The demo job (5 parts, 15 designs, 99,225 poses; fingerforge demo --job-only writes it).
+TEST_F(ClusterRun, TheDemoJobIsTheSameOnOneTwoAndThreeRanks) {
+  const fs::path demo = dir_ / "demo";
+  const auto w = test::run_fingerforge("demo --job-only --out '" + demo.string() + "'");
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  ASSERT_TRUE(fs::exists(demo / "demo.yaml")) << w.out;
+  ASSERT_FALSE(fs::exists(demo / "result.json")) << "--job-only runs nothing";
+  expect_same_as_one_process(dir_.path(), (demo / "demo.yaml").string(), "demo");
+}
+
 TEST_F(ClusterRun, AnOptimiserRunIsTheSameOnOneTwoAndThreeRanks) {
   expect_same_as_one_process(dir_.path(), job("optimiser.yaml"), "optimiser");
 }
