@@ -237,12 +237,7 @@ void ClusterExecutor::evaluate(const std::vector<SearchTask>& tasks, const std::
     counts_.bytes_received += m.b.size();
     --busy;
     In in{m.b.data(), m.b.data() + m.b.size()};
-    if (m.tag == kError) {
-      const auto kind = in.get<std::uint8_t>();
-      const std::string what = "rank " + std::to_string(m.source) + ": " + in.rest();
-      if (kind == 1) throw InputError(what);
-      throw std::runtime_error(what);
-    }
+    if (m.tag == kError) throw_worker_error(m);
     if (m.tag != kResult) throw std::runtime_error("cluster: rank " + std::to_string(m.source) + " sent an unexpected message");
     const auto& batch = in_flight[static_cast<std::size_t>(m.source)];
     // The counts are at the end, for the whole batch: given with its first task.
@@ -288,6 +283,14 @@ void send_error(int kind, const std::string& what) {
   o.put(static_cast<std::uint8_t>(kind));
   o.put_text(what);
   send(0, kError, o.b);
+}
+
+void throw_worker_error(const Message& m) {
+  In in{m.b.data(), m.b.data() + m.b.size()};
+  const auto kind = in.get<std::uint8_t>();
+  const std::string what = "rank " + std::to_string(m.source) + ": " + in.rest();
+  if (kind == 1) throw InputError(what);
+  throw std::runtime_error(what);
 }
 
 #ifndef FINGERFORGE_HAVE_SIM

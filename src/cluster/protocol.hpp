@@ -114,6 +114,8 @@ Message receive(int from, const std::function<void()>& idle = {});
 
 // To rank 0: kind 1 (bad input: InputError there) or 2 (internal), and the message.
 void send_error(int kind, const std::string& what);
+// On rank 0, for a kError message from a worker: throws its error, naming the rank.
+[[noreturn]] void throw_worker_error(const Message& m);
 
 // A worker's trials (trials.cpp): the models it is sent, built here, and the tasks run on its
 // own threads as they come, their outcomes sent back as each finishes.

@@ -581,12 +581,7 @@ std::vector<sim::TrialOutcome> ClusterTrialExecutor::run(const std::vector<sim::
     const Message m = receive(MPI_ANY_SOURCE);
     counts_.bytes_received += m.b.size();
     In in{m.b.data(), m.b.data() + m.b.size()};
-    if (m.tag == kError) {
-      const auto kind = in.get<std::uint8_t>();
-      const std::string what = "rank " + std::to_string(m.source) + ": " + in.rest();
-      if (kind == 1) throw InputError(what);
-      throw std::runtime_error(what);
-    }
+    if (m.tag == kError) throw_worker_error(m);
     if (m.tag != kTrialResult) {
       throw std::runtime_error("cluster: rank " + std::to_string(m.source) + " sent an unexpected message");
     }

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -146,27 +147,24 @@ long stored_blocks(const fs::path& db) {
   return n;
 }
 
-// Runs the long job on 3 ranks in the background, kills `victim` with SIGKILL once the run has
-// stored rows (so that the rerun has something to reuse), and returns mpirun's exit status.
-int kill_rank_during_run(const fs::path& dir, const std::string& job, const fs::path& out, int victim) {
-  const std::string tag = out.filename().string();
-  const std::string cmd = mpirun(3) + "design '" + job + "' --out '" + out.string() + "' --threads 1" + kQuick +
-                          " > '" + (dir / (tag + ".log")).string() + "' 2>&1";
+// Runs `cmd` in the background, kills with SIGKILL the rank `victim` among the processes
+// whose command line matches `pattern` once `ready(pid)` says so, and returns the command's
+// exit status.
+int run_and_kill_rank(const std::string& cmd, const std::string& pattern, int victim,
+                      const std::function<bool(pid_t)>& ready) {
   const pid_t pid = fork();
   if (pid == 0) {
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Once the store has rows (the run is under way), find the victim among the ranks.
   const auto t0 = std::chrono::steady_clock::now();
   bool killed = false;
   while (!killed && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (stored_blocks(out / "fingerforge.db") == 0) continue;
-    const auto ps = test::run_command("pgrep -f -- '--out " + out.string() + " '");
+    const auto ps = test::run_command("pgrep -f -- '" + pattern + "'");
     std::istringstream pids(ps.out);
     for (pid_t p; pids >> p;) {
-      if (rank_of(p) == victim) {
+      if (rank_of(p) == victim && ready(p)) {
         ::kill(p, SIGKILL);
         killed = true;
         break;
@@ -175,8 +173,18 @@ int kill_rank_during_run(const fs::path& dir, const std::string& job, const fs::
   }
   int status = 0;
   waitpid(pid, &status, 0);
-  EXPECT_TRUE(killed) << "rank " << victim << " was not found running";
+  EXPECT_TRUE(killed) << "rank " << victim << " was not found running (" << pattern << ")";
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Runs the long job on 3 ranks in the background, kills `victim` with SIGKILL once the run has
+// stored rows (so that the rerun has something to reuse), and returns mpirun's exit status.
+int kill_rank_during_run(const fs::path& dir, const std::string& job, const fs::path& out, int victim) {
+  const std::string tag = out.filename().string();
+  const std::string cmd = mpirun(3) + "design '" + job + "' --out '" + out.string() + "' --threads 1" + kQuick +
+                          " > '" + (dir / (tag + ".log")).string() + "' 2>&1";
+  return run_and_kill_rank(cmd, "--out " + out.string() + " ", victim,
+                           [&](pid_t) { return stored_blocks(out / "fingerforge.db") > 0; });
 }
 
 TEST_F(ClusterRun, AKilledRankStopsTheRunAndARerunOnAnyRankCountFinishesIt) {
@@ -335,31 +343,9 @@ TEST_F(ClusterRun, AKilledRankStopsAValidationAndARerunFinishesIt) {
   const std::string one = test::read_text(out / "validation.json");
   fs::remove(out / "validation.json");
   const std::string cmd = mpirun(3) + args + " --threads 1 > '" + (dir_ / "validate-killed.log").string() + "' 2>&1";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Rank 1 is found, then killed once it has run trials for half a second of CPU (a waiting
-  // worker sleeps between its polls).
-  const auto t0 = std::chrono::steady_clock::now();
-  bool killed = false;
-  while (!killed && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const auto ps = test::run_command("pgrep -f -- 'validate " + out.string() + " '");
-    std::istringstream pids(ps.out);
-    for (pid_t p; pids >> p;) {
-      if (rank_of(p) == 1 && cpu_seconds(p) > 0.5) {
-        ::kill(p, SIGKILL);
-        killed = true;
-        break;
-      }
-    }
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  EXPECT_TRUE(killed) << "rank 1 was not found running trials";
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  // Rank 1 is killed once it has run trials for half a second of CPU (a waiting worker sleeps
+  // between its polls).
+  const int code = run_and_kill_rank(cmd, "validate " + out.string() + " ", 1, [](pid_t p) { return cpu_seconds(p) > 0.5; });
   EXPECT_NE(code, 0) << "killing rank 1 must fail the validation";
   EXPECT_NE(code, 124) << "the validation hung after rank 1 was killed (timeout)";
   EXPECT_FALSE(fs::exists(out / "validation.json")) << "a failed validation wrote its file";
