@@ -114,6 +114,33 @@ TEST_F(ClusterRun, TheDemoJobIsTheSameOnOneTwoAndThreeRanks) {
   expect_same_as_one_process(dir_.path(), (demo / "demo.yaml").string(), "demo");
 }
 
+// report.html (its provenance line aside: times, the store's path) and every figure file.
+std::string report_of(const fs::path& out) {
+  std::string page = test::read_text(out / "report.html");
+  const auto at = page.find("<p class=\"provenance\">");
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) page.erase(at, page.find("</p>", at) - at);
+  std::vector<fs::path> figures;
+  for (const auto& e : fs::recursive_directory_iterator(out / "figures")) {
+    if (e.is_regular_file()) figures.push_back(fs::relative(e.path(), out));
+  }
+  std::sort(figures.begin(), figures.end());
+  for (const fs::path& f : figures) page += "\n--" + f.string() + "\n" + test::read_text(out / f);
+  return page;
+}
+
+TEST_F(ClusterRun, TheReportIsTheSameOnThreeRanks) {
+  const fs::path one = dir_ / "report-process", three = dir_ / "report-3-ranks";
+  const auto r = test::run_fingerforge("design '" + job("grid.yaml") + "' --out '" + one.string() + "' --no-fingers --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = test::run_command(mpirun(3) + "design '" + job("grid.yaml") + "' --out '" + three.string() +
+                                   "' --threads 1 --no-fingers --quiet");
+  ASSERT_EQ(m.exit_code, 0) << m.out << m.err;
+  const std::string page = report_of(one);
+  EXPECT_GT(page.size(), 10000u);
+  EXPECT_EQ(report_of(three), page);
+}
+
 TEST_F(ClusterRun, AnOptimiserRunIsTheSameOnOneTwoAndThreeRanks) {
   expect_same_as_one_process(dir_.path(), job("optimiser.yaml"), "optimiser");
 }
