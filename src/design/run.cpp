@@ -319,23 +319,63 @@ std::unique_ptr<store::ResultsStore> open_store(DesignRun& run) {
   return db;
 }
 
-// Every part loaded and prepared (in parallel; each slot is its own); the first error names
-// the part.
+// The order in which to start loading the parts: the likely slowest first, so that a STEP or
+// IGES part's transfer (one thread: XSTEP is serialised) overlaps the other parts' loading
+// rather than starting after them (issue 16: the corpus nut's transfer waited for the block).
+// CAD files first (tessellation is most of their time), then larger files first; ties and
+// unreadable sizes keep the job's order. The order only schedules: each part fills its own
+// slot, so the parts and the first error reported are the same in any order.
+std::vector<std::size_t> load_order(const Job& job) {
+  struct Cost {
+    bool cad = false;
+    std::uintmax_t bytes = 0;
+  };
+  std::vector<Cost> cost(job.parts.size());
+  for (std::size_t i = 0; i < job.parts.size(); ++i) {
+    const fs::path& f = job.parts[i].file;
+    try {
+      const FileFormat fmt = format_from_extension(f);
+      cost[i].cad = fmt == FileFormat::step || fmt == FileFormat::iges;
+    } catch (const InputError&) {
+      // an unknown extension: prepare_part says so, in its slot
+    }
+    std::error_code ec;
+    const std::uintmax_t n = fs::file_size(f, ec);
+    cost[i].bytes = ec ? 0 : n;
+  }
+  std::vector<std::size_t> order(job.parts.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::tie(cost[a].cad, cost[a].bytes) > std::tie(cost[b].cad, cost[b].bytes);
+  });
+  return order;
+}
+
+// Every part loaded and prepared (in parallel, the likely slowest first; each slot is its
+// own); the first error names the part.
 void load_parts(DesignRun& run, const DesignRunOptions& options, tbb::task_arena& arena) {
   const Job& job = run.job;
   const auto t_load = Clock::now();
   run.parts.resize(job.parts.size());
   std::vector<std::string> errors(job.parts.size());
   std::atomic<std::size_t> loaded{0};
+  const std::vector<std::size_t> order = load_order(job);
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, job.parts.size(), [&](std::size_t i) {
+    // One part per task, started in `order`.
+    const auto load_one = [&](std::size_t i) {
       try {
         run.parts[i] = prepare_part(job.parts[i], job);
       } catch (const InputError& e) {
         errors[i] = "parts[" + std::to_string(i) + "] '" + job.parts[i].name + "': " + e.what();
       }
       if (options.progress) options.progress("load", ++loaded, job.parts.size());
-    });
+    };
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, order.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t k = r.begin(); k != r.end(); ++k) load_one(order[k]);
+        },
+        tbb::simple_partitioner());
   });
   for (const std::string& e : errors) {
     if (!e.empty()) throw InputError((job.path.empty() ? std::string() : job.path.string() + ": ") + e);
