@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -164,20 +165,33 @@ PreparedPart prepare_part(const PartSpec& spec, Part part, const Job& job) {
     throw InputError("grasp_space.depth: " + fmt(depth) + " mm is not inside part '" + spec.name + "', which is " +
                      fmt(height) + " mm tall; the contact plane must cut the part" + (hint.empty() ? "" : "; " + hint));
   }
-  if (p.part.is_point_cloud) {
-    p.band = point_band(p.part.cloud_O, p.z_c, job.finger.point_cloud_radius);
-  } else {
-    p.section = cross_section(p.part.mesh_O, p.z_c);
-    p.section_index = SectionIndex(p.section);
-  }
+  // The section, the sweep and the load points each read the part alone and fill their own
+  // member: built side by side (issue 16: the last part loaded is on the run's critical path).
+  const auto contact_plane = [&] {
+    if (p.part.is_point_cloud) {
+      p.band = point_band(p.part.cloud_O, p.z_c, job.finger.point_cloud_radius);
+    } else {
+      p.section = cross_section(p.part.mesh_O, p.z_c);
+      p.section_index = SectionIndex(p.section);
+    }
+  };
   if (job.method == Method::physical) {
     // §11.2: the plates reach from the tips' bottom edge up past the part's top.
     const double z_lo = p.z_c - job.finger.shape.tip_height / 2.0;
-    p.sweep = p.part.is_point_cloud ? SweepIndex(p.part.cloud_O, z_lo, p.part.z_top)
-                                    : SweepIndex(p.part.mesh_O, z_lo, p.part.z_top);
-    // §11.3: the load point is one of the part's vertices (a cloud's points).
-    p.load_points = std::make_shared<const grasp::LoadPointIndex>(
-        p.part.is_point_cloud ? std::span<const Vec3>(p.part.cloud_O.points) : std::span<const Vec3>(p.part.mesh_O.vertices));
+    tbb::parallel_invoke(
+        contact_plane,
+        [&] {
+          p.sweep = p.part.is_point_cloud ? SweepIndex(p.part.cloud_O, z_lo, p.part.z_top)
+                                          : SweepIndex(p.part.mesh_O, z_lo, p.part.z_top);
+        },
+        [&] {
+          // §11.3: the load point is one of the part's vertices (a cloud's points).
+          p.load_points = std::make_shared<const grasp::LoadPointIndex>(
+              p.part.is_point_cloud ? std::span<const Vec3>(p.part.cloud_O.points)
+                                    : std::span<const Vec3>(p.part.mesh_O.vertices));
+        });
+  } else {
+    contact_plane();
   }
   p.part_key = fnv1a64(spec.name);
   const Vec3 e = p.part.bbox_O.extents();
