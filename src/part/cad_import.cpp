@@ -409,9 +409,9 @@ RawGeometry shape_to_geometry(const TopoDS_Shape& shape, const std::string& sour
   // Faces meshed in parallel (issue 16: the nut of the corpus 0.30 -> 0.22 s). Each face is
   // meshed on its own from the shared edge discretisation and the triangles are gathered in
   // the faces' topological order below, so the mesh is the serial one: checked on every
-  // STEP and IGES file of the corpus and the demo (docs/performance.md, "Loading").
+  // STEP and IGES file of the corpus and the demo (tests/cad/cad_import_test.cpp, CadMeshing).
   BRepMesh_IncrementalMesh mesher(all, options.chordal_deflection_mm, /*isRelative=*/false,
-                                  options.angular_deflection_rad, /*isInParallel=*/true);
+                                  options.angular_deflection_rad, options.parallel_meshing);
   const double weld_tol = kTopologicalWeldRelTolerance * box_diagonal(all);
   MeshStats stats;
   for (const auto& b : bodies.shapes) append_body(b, weld_tol, raw.mesh, stats);

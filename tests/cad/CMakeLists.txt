@@ -1,1 +1,1 @@
-fingerforge_test_module(cad fingerforge_cad)
+fingerforge_test_module(cad fingerforge_cad TBB::tbb)

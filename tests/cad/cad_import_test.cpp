@@ -3,9 +3,13 @@
 // warning; unreadable files refused with the file named; no OCCT chatter on stdout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include <tbb/task_arena.h>
 
 #include "cad_test_util.hpp"
 #include "fingerforge/cad/demo_parts.hpp"
@@ -247,6 +251,65 @@ TEST(CadImport, DeflectionControlsTheTessellation) {
   const double ef = std::abs(mass_properties(gf.mesh).volume - exact);
   EXPECT_LT(ef, ec);
   EXPECT_LT(ef, 1e-3 * exact);
+}
+
+// ---- parallel meshing ----------------------------------------------------------------
+
+// OpenCASCADE meshes the faces in parallel (issue 16, ReadOptions::parallel_meshing): the mesh
+// must be the serial mesher's, vertex for vertex and triangle for triangle, on 1 and 2 threads
+// and on every load. `serial` is read with parallel_meshing off on one thread.
+void expect_parallel_mesh_is_serial(const fs::path& file, std::size_t& triangles) {
+  const bool iges = file.extension() == ".iges" || file.extension() == ".igs";
+  auto read = [&](bool parallel, int threads) {
+    ReadOptions o;
+    o.parallel_meshing = parallel;
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return iges ? read_iges(file, o) : read_step(file, o); });
+  };
+  const RawGeometry serial = read(false, 1);
+  ASSERT_GT(serial.mesh.triangles.size(), 100u) << file;
+  triangles += serial.mesh.triangles.size();
+  for (const int threads : {2, 1, 2}) {
+    const RawGeometry g = read(true, threads);
+    const std::string where = file.string() + ", " + std::to_string(threads) + " threads";
+    ASSERT_EQ(g.mesh.vertices.size(), serial.mesh.vertices.size()) << where;
+    ASSERT_EQ(g.mesh.triangles.size(), serial.mesh.triangles.size()) << where;
+    for (std::size_t i = 0; i < serial.mesh.vertices.size(); ++i) {
+      ASSERT_EQ(g.mesh.vertices[i], serial.mesh.vertices[i]) << where << ", vertex " << i;
+    }
+    for (std::size_t i = 0; i < serial.mesh.triangles.size(); ++i) {
+      ASSERT_EQ(g.mesh.triangles[i], serial.mesh.triangles[i]) << where << ", triangle " << i;
+    }
+    EXPECT_EQ(g.bodies, serial.bodies) << where;
+    EXPECT_EQ(g.warnings.size(), serial.warnings.size()) << where;
+  }
+}
+
+TEST(CadMeshing, ParallelIsSerialOnTheDemoParts) {
+  test::TempDir tmp("ff-parmesh");
+  const std::vector<DemoPartFiles> parts = write_demo_parts(tmp.path(), DemoPartOptions{});
+  ASSERT_EQ(parts.size(), 5u);
+  std::size_t triangles = 0;
+  for (const DemoPartFiles& f : parts) expect_parallel_mesh_is_serial(f.step, triangles);
+  // The sewing path: the housing as trimmed surfaces only.
+  write_demo_part_iges_surfaces("housing", tmp / "housing_faces.iges");
+  expect_parallel_mesh_is_serial(tmp / "housing_faces.iges", triangles);
+  EXPECT_GT(triangles, 10000u);
+}
+
+TEST(CadMeshing, ParallelIsSerialOnEveryCorpusStepAndIgesFile) {
+  const auto dir = test::corpus_dir();
+  if (!dir) GTEST_SKIP() << "../shared/data/objects is not present: the corpus's STEP and IGES files were not meshed";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(*dir)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs")) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 7u) << "the corpus had 6 STEP files and 1 IGES file when this test was written";
+  std::size_t triangles = 0;
+  for (const fs::path& f : files) expect_parallel_mesh_is_serial(f, triangles);
+  EXPECT_GT(triangles, 50000u);
 }
 
 }  // namespace

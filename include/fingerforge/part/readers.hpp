@@ -50,6 +50,10 @@ struct RawGeometry {
 struct ReadOptions {
   double chordal_deflection_mm = 0.05;  // SPEC §1
   double angular_deflection_rad = 0.1;  // SPEC §1
+  // OpenCASCADE meshes a STEP or IGES part's faces in parallel, on the caller's TBB arena
+  // (issue 16); false meshes them one after the other. The triangles are the same either
+  // way, bit for bit (tests/cad/cad_import_test.cpp, CadMeshing): a check, not a setting.
+  bool parallel_meshing = true;
 };
 // InputError unless both deflections are finite and positive, naming the field.
 void validate_tessellation(const ReadOptions& options);
