@@ -254,7 +254,9 @@ TEST(DesignSpace, AnOffsetTipOnABoxMatchesTheClosedForm) {
       ++checked;
       EXPECT_NEAR(o.s[0], -a, 1e-9) << where;
       EXPECT_NEAR(o.s[1], a, 1e-9) << where;
-      if (d.offset == 0.0) EXPECT_NEAR(o.m.q_fc, 0.75, 1e-9) << where;  // the centred box's (robustness_test)
+      if (d.offset == 0.0) {
+        EXPECT_NEAR(o.m.q_fc, 0.75, 1e-9) << where;  // the centred box's (robustness_test)
+      }
       EXPECT_NEAR(o.m.q_com, 1 / (3 * std::max(0.5, 0.25 + std::abs(y + d.offset / 2) / d.d_f)), 1e-9) << where;
       // The contacts are where the design puts its tips.
       const auto c = pose_contacts(p, GraspPose{0.0, y}, finger_shape(job.finger, d), o);
