@@ -507,7 +507,7 @@ ClusterTrialExecutor::~ClusterTrialExecutor() {
 
 std::vector<sim::TrialOutcome> ClusterTrialExecutor::run(const std::vector<sim::TrialModel>& models,
                                                          const std::vector<sim::TrialTask>& tasks,
-                                                         const std::function<void(std::size_t)>& finished) {
+                                                         const sim::TrialExecutor::Finished& finished) {
   const int ranks = session_.size();
   if (threads_.empty()) {
     if (search_ != nullptr) {
@@ -592,7 +592,7 @@ std::vector<sim::TrialOutcome> ClusterTrialExecutor::run(const std::vector<sim::
     ++free[static_cast<std::size_t>(m.source)];
     --busy;
     ++counts_.tasks;
-    if (finished) finished(index);
+    if (finished) finished(index, out[index]);
     dispatch();
   }
   return out;

@@ -30,7 +30,7 @@ TrialOutcome run_task(const TrialModel& m, const TrialTask& t) {
 }
 
 std::vector<TrialOutcome> run_here(const std::vector<TrialModel>& models, const std::vector<TrialTask>& tasks,
-                                   int threads, const std::function<void(std::size_t)>& finished) {
+                                   int threads, const TrialExecutor::Finished& finished) {
   std::vector<TrialOutcome> out(tasks.size());
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -38,7 +38,7 @@ std::vector<TrialOutcome> run_here(const std::vector<TrialModel>& models, const 
         std::size_t{0}, tasks.size(),
         [&](std::size_t i) {
           out[i] = run_task(models.at(tasks[i].model), tasks[i]);
-          if (finished) finished(i);
+          if (finished) finished(i, out[i]);
         },
         tbb::simple_partitioner{});
   });

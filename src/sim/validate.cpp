@@ -729,7 +729,7 @@ std::vector<std::unique_ptr<SimModel>> run_trials(const RunInputs& in, const Val
     trial_models[j] = TrialModel{std::move(inputs[j]), vs.physics, sim_parts[j] ? &*sim_parts[j] : nullptr, models[j].get()};
   }
   std::atomic<std::size_t> done{0};
-  const auto finished = [&](std::size_t) {
+  const auto finished = [&](std::size_t, const TrialOutcome&) {
     const std::size_t n = ++done;
     if (options.progress) options.progress(n, total);
   };

@@ -56,7 +56,7 @@ class ClusterTrialExecutor final : public sim::TrialExecutor {
   ~ClusterTrialExecutor() override;
   [[nodiscard]] std::vector<sim::TrialOutcome> run(const std::vector<sim::TrialModel>& models,
                                                    const std::vector<sim::TrialTask>& tasks,
-                                                   const std::function<void(std::size_t)>& finished) override;
+                                                   const sim::TrialExecutor::Finished& finished) override;
 
   struct Counts {
     std::uint64_t tasks = 0, models_sent = 0, bytes_sent = 0, bytes_received = 0;

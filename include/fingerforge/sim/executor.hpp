@@ -67,17 +67,20 @@ struct TrialOutcome {
 
 class TrialExecutor {
  public:
+  // Called once per task as its outcome comes in: (task index, outcome).
+  using Finished = std::function<void(std::size_t, const TrialOutcome&)>;
   virtual ~TrialExecutor() = default;
-  // Every task's outcome, in the tasks' order. `finished(i)` after task i's outcome is in
-  // (from any thread; may be empty). Errors (InputError for a model MuJoCo refuses) propagate.
+  // Every task's outcome, in the tasks' order. `finished` as each comes in (from any thread,
+  // one at a time or not; may be empty). Errors (InputError for a model MuJoCo refuses)
+  // propagate; the outcomes `finished` was given before are kept by the caller's choice.
   [[nodiscard]] virtual std::vector<TrialOutcome> run(const std::vector<TrialModel>& models,
                                                       const std::vector<TrialTask>& tasks,
-                                                      const std::function<void(std::size_t)>& finished) = 0;
+                                                      const Finished& finished) = 0;
 };
 
 // On this process's threads (0: all cores), each task on a thread as one frees.
 [[nodiscard]] std::vector<TrialOutcome> run_here(const std::vector<TrialModel>& models,
                                                  const std::vector<TrialTask>& tasks, int threads,
-                                                 const std::function<void(std::size_t)>& finished);
+                                                 const TrialExecutor::Finished& finished);
 
 }  // namespace fingerforge::sim
