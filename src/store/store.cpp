@@ -847,6 +847,14 @@ void ResultsStore::put_attachment(std::int64_t run_id, const std::string& name, 
   ins.step(im.where);
 }
 
+void ResultsStore::remove_attachment(std::int64_t run_id, const std::string& name) {
+  Impl& im = *impl_;
+  Stmt del(im.db, "DELETE FROM attachments WHERE run_id = ? AND name = ?", im.where);
+  del.bind(1, run_id);
+  del.bind(2, name);
+  del.step(im.where);
+}
+
 std::optional<std::string> ResultsStore::attachment(std::int64_t run_id, const std::string& name) const {
   Impl& im = *impl_;
   Stmt q(im.db, "SELECT data FROM attachments WHERE run_id = ? AND name = ?", im.where);

@@ -272,6 +272,10 @@ TEST(Store, AttachmentsRoundTripPerRun) {
   s->put_attachment(b, "empty", "");
   ASSERT_TRUE(s->attachment(b, "empty"));
   EXPECT_TRUE(s->attachment(b, "empty")->empty());
+  s->remove_attachment(a, "fingers/preview.png");
+  s->remove_attachment(a, "not there");
+  EXPECT_EQ(s->attachment_names(a), (std::vector<std::string>{"fingers/fingers.json"}));
+  EXPECT_TRUE(s->attachment(b, "empty"));
 }
 
 // A schema-1 store (no attachments table) is migrated in place, its runs kept.

@@ -130,6 +130,7 @@ class ResultsStore {
   // Files that belong to a run (e.g. "fingers/preview.png", "validation.json"), so that the
   // report can be drawn from the store alone. Putting a name again replaces its data.
   void put_attachment(std::int64_t run_id, const std::string& name, const std::string& data);
+  void remove_attachment(std::int64_t run_id, const std::string& name);  // none there: nothing
   [[nodiscard]] std::optional<std::string> attachment(std::int64_t run_id, const std::string& name) const;
   [[nodiscard]] std::vector<std::string> attachment_names(std::int64_t run_id) const;
 
