@@ -10,9 +10,11 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include "fingerforge/core/io.hpp"
 #include "fingerforge/core/rules.hpp"
@@ -78,11 +80,13 @@ void add_shape(Key& k, const FingerShape& s) {
   }
 }
 
-// Every trial of the store's earlier runs, newest first: key → the grasp's outcome.
+// Every trial of the store's earlier runs, newest first: key → the grasp's outcome (from a run's
+// verify.json, or the checkpoint of one that did not finish it).
 std::map<std::string, VerifiedGrasp> stored_trials(const store::ResultsStore& db, std::int64_t before_run) {
   std::map<std::string, VerifiedGrasp> out;
   for (std::int64_t id = before_run - 1; id >= 1; --id) {
-    const auto text = db.attachment(id, kVerifyFile);
+    auto text = db.attachment(id, kVerifyFile);
+    if (!text) text = db.attachment(id, kVerifyPartialFile);
     if (!text) continue;
     json j;
     try {
@@ -109,6 +113,48 @@ std::map<std::string, VerifiedGrasp> stored_trials(const store::ResultsStore& db
   }
   return out;
 }
+
+// The checkpoint of the trials simulated so far (kVerifyPartialFile), in the shape of
+// verify.json's grasps that stored_trials reads. add() may be called from any thread.
+class Checkpoint {
+ public:
+  Checkpoint(store::ResultsStore& db, std::int64_t run_id) : db_(db), run_id_(run_id) {}
+  void add(const VerifiedGrasp& g) {
+    const std::lock_guard lock(mu_);
+    grasps_.push_back({{"key", g.key},
+                       {"simulated", true},
+                       {"held", g.held},
+                       {"failed_phase", g.failed_phase.empty() ? json(nullptr) : json(g.failed_phase)},
+                       {"slip_mm", g.slip_mm},
+                       {"rotation_deg", g.rotation_deg},
+                       {"tip_contacts", g.tip_contacts}});
+    const std::size_t n = grasps_.size();
+    if (n >= std::max<std::size_t>(8, written_ + written_ / 4) ||
+        std::chrono::steady_clock::now() - last_ > std::chrono::seconds(30)) {
+      write_locked();
+    }
+  }
+  void write() {
+    const std::lock_guard lock(mu_);
+    if (grasps_.size() > written_) write_locked();
+  }
+
+ private:
+  void write_locked() {
+    const json j{{"schema", kVerifySchema},
+                 {"partial", true},
+                 {"verification", {{"designs", json::array({{{"parts", json::array({{{"grasps", grasps_}}})}}})}}}};
+    db_.put_attachment(run_id_, kVerifyPartialFile, j.dump());
+    written_ = grasps_.size();
+    last_ = std::chrono::steady_clock::now();
+  }
+  store::ResultsStore& db_;
+  const std::int64_t run_id_;
+  std::mutex mu_;
+  json grasps_ = json::array();
+  std::size_t written_ = 0;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 }  // namespace
 
@@ -232,16 +278,9 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
       m.model = s.model.get();
     });
   });
-  const auto finished = [&](std::size_t) {
-    const std::size_t n = ++done;
-    if (options.progress) options.progress(n, trials.size());
-  };
-  const std::vector<sim::TrialOutcome> outcomes = options.executor
-                                                      ? options.executor->run(models, trials, finished)
-                                                      : sim::run_here(models, trials, options.threads, finished);
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
+  // Each trial's outcome into its grasp as it comes in, and into the checkpoint.
+  const auto apply = [&](std::size_t i, const sim::TrialResult& r) -> VerifiedGrasp& {
     const Task& t = tasks[i];
-    const sim::TrialResult& r = outcomes[i].trial;
     const Slot& s = slots[t.slot];
     VerifiedGrasp& g = v.designs[s.d].parts[s.p].grasps[t.grasp];
     g.simulated = true;
@@ -250,7 +289,23 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
     g.slip_mm = r.max.slip_mm;
     g.rotation_deg = r.max.rotation_deg;
     g.tip_contacts = r.tip_contacts;
+    return g;
+  };
+  Checkpoint checkpoint(*db, run.run_id);
+  const auto finished = [&](std::size_t i, const sim::TrialOutcome& o) {
+    checkpoint.add(apply(i, o.trial));
+    const std::size_t n = ++done;
+    if (options.progress) options.progress(n, trials.size());
+  };
+  std::vector<sim::TrialOutcome> outcomes;
+  try {
+    outcomes = options.executor ? options.executor->run(models, trials, finished)
+                                : sim::run_here(models, trials, options.threads, finished);
+  } catch (...) {
+    checkpoint.write();  // what came in is kept for the next run
+    throw;
   }
+  for (std::size_t i = 0; i < tasks.size(); ++i) (void)apply(i, outcomes[i].trial);
 
   choose_verified(v);
   run.verification = std::move(v);
@@ -271,6 +326,7 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
   const std::string text = vj.dump(2) + "\n";
   if (options.write_file) write_file(run.out_dir / kVerifyFile, text);
   db->put_attachment(run.run_id, kVerifyFile, text);
+  db->remove_attachment(run.run_id, kVerifyPartialFile);
   return &*run.verification;
 }
 

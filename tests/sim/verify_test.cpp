@@ -10,6 +10,7 @@
 
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
+#include "fingerforge/sim/executor.hpp"
 #include "fingerforge/store/store.hpp"
 #include "sim/sim_fixtures.hpp"
 #include "support/support.hpp"
@@ -31,7 +32,8 @@ std::filesystem::path box_job(const test::TempDir& dir) {
   return job;
 }
 
-PipelineResult verify_box(const Job& job, const std::filesystem::path& out, int threads) {
+PipelineResult verify_box(const Job& job, const std::filesystem::path& out, int threads,
+                          sim::TrialExecutor* executor = nullptr) {
   PipelineOptions po;
   po.design.out_dir = out;
   po.design.threads = threads;
@@ -40,6 +42,7 @@ PipelineResult verify_box(const Job& job, const std::filesystem::path& out, int 
   VerifyOptions vo;
   vo.settings.grasps = 2;
   vo.cycles = 1;
+  vo.executor = executor;
   po.verify = vo;
   return run_job(job, po);
 }
@@ -112,6 +115,54 @@ TEST(SimVerify, BoxJobIsVerifiedTheSameOnOneAndTwoThreadsAndARerunSimulatesNothi
   const PipelineResult c = run_job(job, po);
   EXPECT_EQ(c.run.verification->trials, 1u);
   EXPECT_EQ(c.run.verification->simulated, 1u);
+}
+
+// Runs the first `n` trials here, then fails, as a run whose rank dies or that is stopped does.
+class FailingAfter final : public sim::TrialExecutor {
+ public:
+  explicit FailingAfter(std::size_t n) : n_(n) {}
+  std::vector<sim::TrialOutcome> run(const std::vector<sim::TrialModel>& models, const std::vector<sim::TrialTask>& tasks,
+                                     const Finished& finished) override {
+    const std::vector<sim::TrialTask> first(tasks.begin(), tasks.begin() + std::min(n_, tasks.size()));
+    (void)sim::run_here(models, first, 1, finished);
+    throw std::runtime_error("a rank died");
+  }
+
+ private:
+  std::size_t n_;
+};
+
+// A verification that fails keeps the trials it simulated in the store (verify-partial.json);
+// the next run reuses them, simulates only the rest and comes to the same outcomes; a finished
+// verification leaves no checkpoint behind.
+TEST(SimVerify, AFailedVerificationKeepsItsTrialsAndTheRerunReusesThem) {
+  test::TempDir dir("sim-verify-resume");
+  const Job job = read_job(box_job(dir));
+  const std::filesystem::path whole = dir.path() / "whole", out = dir.path() / "resumed";
+  (void)verify_box(job, whole, 1);
+  FailingAfter failing(3);
+  EXPECT_THROW((void)verify_box(job, out, 1, &failing), std::runtime_error);
+  {
+    const auto db = store::ResultsStore::open(out / "fingerforge.db");
+    EXPECT_FALSE(db->attachment(1, kVerifyFile));
+    const auto partial = db->attachment(1, kVerifyPartialFile);
+    ASSERT_TRUE(partial) << "the failed run kept no checkpoint";
+    const json p = json::parse(*partial);
+    EXPECT_EQ(p.at("partial"), true);
+    EXPECT_EQ(p.at("verification").at("designs")[0].at("parts")[0].at("grasps").size(), 3u);
+  }
+  const PipelineResult b = verify_box(job, out, 2);
+  ASSERT_TRUE(b.run.verification.has_value());
+  EXPECT_EQ(b.run.run_id, 2);
+  EXPECT_EQ(b.run.verification->trials, 4u);
+  EXPECT_EQ(b.run.verification->reused, 3u);
+  EXPECT_EQ(b.run.verification->simulated, 1u);
+  const json first = read_json(whole / kVerifyFile), again = read_json(out / kVerifyFile);
+  EXPECT_EQ(again.at("verification").at("designs"), first.at("verification").at("designs"));
+  EXPECT_EQ(again.at("verification").at("verified"), first.at("verification").at("verified"));
+  const auto db = store::ResultsStore::open(out / "fingerforge.db");
+  EXPECT_FALSE(db->attachment(2, kVerifyPartialFile)) << "a finished verification removes its checkpoint";
+  EXPECT_TRUE(db->attachment(2, kVerifyFile));
 }
 
 TEST(SimVerify, DesignVerifyPrintsBothChoicesAndTheReportHasTheTable) {

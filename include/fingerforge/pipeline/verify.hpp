@@ -25,6 +25,11 @@ class TrialExecutor;
 }
 
 inline constexpr const char* kVerifyFile = "verify.json";
+// The trials simulated so far, in the store while --verify runs (written as they come in: after
+// the first 8, then each time their number has grown by a quarter, or 30 s after the last
+// write, and when the verification fails), and removed once verify.json is stored: a run that
+// is killed or fails keeps what it simulated, and the next run of the store reuses it.
+inline constexpr const char* kVerifyPartialFile = "verify-partial.json";
 inline constexpr int kVerifySchema = 1;
 
 struct VerifyOptions {
