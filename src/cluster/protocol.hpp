@@ -86,7 +86,7 @@ struct In {
     const auto n = get<std::uint64_t>();
     if (n > static_cast<std::uint64_t>(end - p) / sizeof(T)) throw std::runtime_error("cluster: a truncated message");
     std::vector<T> v(n);
-    std::memcpy(v.data(), p, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), p, n * sizeof(T));
     p += n * sizeof(T);
     return v;
   }
