@@ -137,7 +137,7 @@ class MeasuringExecutor final : public sim::TrialExecutor {
   std::vector<double> task_s, task_bytes, sent_bytes, model_bytes, build_s;
   std::vector<std::size_t> task_model;  // into build_s, over every run's models
   std::vector<sim::TrialOutcome> run(const std::vector<sim::TrialModel>& models, const std::vector<sim::TrialTask>& tasks,
-                                     const std::function<void(std::size_t)>& finished) override {
+                                     const sim::TrialExecutor::Finished& finished) override {
     std::vector<std::size_t> id(models.size(), SIZE_MAX);
     for (const sim::TrialTask& t : tasks) {
       if (id[t.model] != SIZE_MAX) continue;
@@ -195,10 +195,11 @@ json physics_bench(const fs::path& result_dir, const fs::path& db, int samples, 
     big_model.push_back(i / 3);
     if (i % 3 == 0) big_build.push_back(m.build_s[big_build.size() % m.build_s.size()]);
   }
-  double work = 0.0, big_work = 0.0, build = 0.0;
+  double work = 0.0, big_work = 0.0, build = 0.0, big_build_s = 0.0;
   for (double x : m.task_s) work += x;
   for (double x : big_s) big_work += x;
   for (double x : m.build_s) build += x;
+  for (double x : big_build) big_build_s += x;
   json predictions = json::array();
 #ifdef FINGERFORGE_HAVE_MPI
   const int t = std::max(1, threads);
@@ -206,7 +207,7 @@ json physics_bench(const fs::path& result_dir, const fs::path& db, int samples, 
     const double v = cluster::predict_trials(m.task_s, m.task_model, m.build_s, n, t);
     const double b = cluster::predict_trials(big_s, big_model, big_build, n, t);
     predictions.push_back({{"ranks", n}, {"validation_s", v}, {"validation_speedup", (work + build) / t / v},
-                           {"verify_10000_s", b}, {"verify_10000_speedup", (big_work + build) / t / b}});
+                           {"verify_10000_s", b}, {"verify_10000_speedup", (big_work + big_build_s) / t / b}});
   }
 #else
   (void)threads;

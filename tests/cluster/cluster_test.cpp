@@ -297,10 +297,11 @@ TEST_F(ClusterRun, BenchMeasuresTheUnitsAndPredictsFromThem) {
     // longest trial.
     if (n == 2) {
       EXPECT_NEAR(p.at("validation_speedup").get<double>(), 1.0, 1e-9);
+      EXPECT_NEAR(p.at("verify_10000_speedup").get<double>(), 1.0, 1e-9);
     }
     EXPECT_GE(p.at("validation_s").get<double>(), longest);
     EXPECT_LE(p.at("validation_s").get<double>(), work + 1.0);
-    EXPECT_GE(p.at("verify_10000_speedup").get<double>(), 0.99);
+    EXPECT_GE(p.at("verify_10000_speedup").get<double>(), 1.0 - 1e-9);
     EXPECT_LE(p.at("verify_10000_speedup").get<double>(), n - 1 + 1e-9) << "at most the workers' count";
   }
 }
