@@ -297,15 +297,14 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
     const std::size_t n = ++done;
     if (options.progress) options.progress(n, trials.size());
   };
-  std::vector<sim::TrialOutcome> outcomes;
   try {
-    outcomes = options.executor ? options.executor->run(models, trials, finished)
-                                : sim::run_here(models, trials, options.threads, finished);
+    // (each outcome went into its grasp through `finished`)
+    (void)(options.executor ? options.executor->run(models, trials, finished)
+                                : sim::run_here(models, trials, options.threads, finished));
   } catch (...) {
     checkpoint.write();  // what came in is kept for the next run
     throw;
   }
-  for (std::size_t i = 0; i < tasks.size(); ++i) (void)apply(i, outcomes[i].trial);
 
   choose_verified(v);
   run.verification = std::move(v);

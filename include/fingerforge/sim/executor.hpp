@@ -70,8 +70,8 @@ class TrialExecutor {
   // Called once per task as its outcome comes in: (task index, outcome).
   using Finished = std::function<void(std::size_t, const TrialOutcome&)>;
   virtual ~TrialExecutor() = default;
-  // Every task's outcome, in the tasks' order. `finished` as each comes in (from any thread,
-  // one at a time or not; may be empty). Errors (InputError for a model MuJoCo refuses)
+  // Every task's outcome, in the tasks' order. `finished` once per task as its outcome comes
+  // in (from any thread, one at a time or not; may be empty). Errors (InputError for a model MuJoCo refuses)
   // propagate; the outcomes `finished` was given before are kept by the caller's choice.
   [[nodiscard]] virtual std::vector<TrialOutcome> run(const std::vector<TrialModel>& models,
                                                       const std::vector<TrialTask>& tasks,
