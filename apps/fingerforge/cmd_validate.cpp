@@ -43,6 +43,7 @@ struct ValidateArgs {
   int noslip_iterations = 0;  // used only when --noslip-iterations is given
   double impratio = 0.0;      // used only when --impratio is given
   double min_slab = 0.0;      // used only when --min-slab is given
+  double dent_tolerance = 0.0;  // used only when --dent-tolerance is given
   bool no_tip_slab = false;
   double slip_limit = 2.0;
   double rotation_limit = 2.0;
@@ -96,6 +97,9 @@ void add_validate_command(CLI::App& app) {
   CLI::Option* min_slab = cmd->add_option("--min-slab", a->min_slab,
                                           "collision model: mesh vertex levels closer than this share a slab, mm "
                                           "(default 0.25)");
+  CLI::Option* dent = cmd->add_option("--dent-tolerance", a->dent_tolerance,
+                                      "collision model: a section's reflex vertices shallower than this are filled "
+                                      "before its convex pieces are cut, mm (default 0.01)");
   cmd->add_flag("--no-tip-slab", a->no_tip_slab,
                 "collision model: cut the tips' heights at the mesh's vertex levels too, as above them (the model "
                 "before the tips' slab; default: one slab there, the section at the contact plane)");
@@ -116,7 +120,7 @@ void add_validate_command(CLI::App& app) {
                   "no trials: pool the validation.json of these result folders (or files) and print the agreement "
                   "of the measures with their trials (without RESULT_DIR)");
   cmd->add_option("--agreement-json", a->agreement_json, "with --agreement-of: also write the pooled agreement here");
-  cmd->callback([a, grip, load, torsion, step, held, noslip, impratio, min_slab, seed] {
+  cmd->callback([a, grip, load, torsion, step, held, noslip, impratio, min_slab, dent, seed] {
 #ifdef FINGERFORGE_HAVE_SIM
 #ifdef FINGERFORGE_HAVE_MPI
     cluster::Session* session = cluster::current_session();
@@ -178,6 +182,7 @@ void add_validate_command(CLI::App& app) {
       o.settings.collision.decomposition.min_slab = a->min_slab;
       o.settings.collision.decomposition.max_slab = std::max(o.settings.collision.decomposition.max_slab, a->min_slab);
     }
+    if (dent->count() > 0) o.settings.collision.decomposition.dent_tolerance = a->dent_tolerance;
     if (!a->write_mjcf.empty()) o.mjcf_dir = a->write_mjcf;
     ProgressBar bar(a->quiet);
     o.progress = [&bar](std::size_t done, std::size_t total) { bar.update("trials", done, total); };

@@ -282,7 +282,8 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   EXPECT_EQ(v.at("settings").at("physics").at("held_step_factor"), 4);
   EXPECT_EQ(v.at("settings").at("collision").at("min_slab"), 0.25);
   const auto k = test::run_fingerforge("validate '" + out.string() + "'" + quick +
-                                       " --held-step-factor 1 --noslip-iterations 0 --impratio 10 --min-slab 3");
+                                       " --held-step-factor 1 --noslip-iterations 0 --impratio 10 --min-slab 3"
+                                       " --dent-tolerance 0.05");
   ASSERT_EQ(k.exit_code, 0) << k.err;
   v = validation();
   EXPECT_EQ(v.at("settings").at("physics").at("held_step_factor"), 1);
@@ -290,9 +291,13 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
   EXPECT_EQ(v.at("settings").at("physics").at("friction_impedance_ratio"), 10.0);
   EXPECT_EQ(v.at("settings").at("collision").at("min_slab"), 3.0);
   EXPECT_EQ(v.at("settings").at("collision").at("max_slab"), 3.0);  // raised to it: no slab thinner
+  EXPECT_EQ(v.at("settings").at("collision").at("dent_tolerance"), 0.05);
   const auto bad = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --impratio 0");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("friction_impedance_ratio"), std::string::npos) << bad.err;
+  const auto bad_dent = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --dent-tolerance -1");
+  EXPECT_EQ(bad_dent.exit_code, 2);
+  EXPECT_NE(bad_dent.err.find("dent_tolerance"), std::string::npos) << bad_dent.err;
   const auto bad_step = test::run_fingerforge("validate '" + out.string() + "'" + quick + " --held-step-factor 0");
   EXPECT_EQ(bad_step.exit_code, 2);
   EXPECT_NE(bad_step.err.find("held_step_factor"), std::string::npos) << bad_step.err;
