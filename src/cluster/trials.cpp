@@ -39,9 +39,9 @@ static_assert(std::is_trivially_copyable_v<Triangle>);
 // with one process's).
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(FingerShape) == 176, "FingerShape changed: send its new fields (put/get below)");
-static_assert(sizeof(sim::TrialContact) == 80, "TrialContact changed: send its new fields");
-static_assert(sizeof(sim::ContactSet) == 104, "ContactSet changed: send its new fields");
-static_assert(sizeof(sim::TrialResult) == 424, "TrialResult changed: send its new fields");
+static_assert(sizeof(sim::TrialContact) == 88, "TrialContact changed: send its new fields");
+static_assert(sizeof(sim::ContactSet) == 112, "ContactSet changed: send its new fields");
+static_assert(sizeof(sim::TrialResult) == 440, "TrialResult changed: send its new fields");
 static_assert(sizeof(sim::GripForceResult) == 88, "GripForceResult changed: send its new fields");
 static_assert(sizeof(sim::SimPartInputs) == 408, "SimPartInputs changed: send its new fields");
 #endif
@@ -136,6 +136,7 @@ void put(Out& o, const sim::TrialContact& c) {
   o.put(c.mu);
   o.put(c.torsion);
   o.put(c.depth_mm);
+  o.put(c.tip);
 }
 
 sim::TrialContact get_contact(In& in) {
@@ -147,6 +148,7 @@ sim::TrialContact get_contact(In& in) {
   c.mu = in.get<double>();
   c.torsion = in.get<double>();
   c.depth_mm = in.get<double>();
+  c.tip = in.get<int>();
   return c;
 }
 
@@ -178,6 +180,7 @@ void put(Out& o, const sim::TrialResult& r) {
   o.put_string(r.rest_contacts.at);
   o.put_vec3(r.rest_contacts.x_g_O);
   o.put_vec3(r.rest_contacts.up_O);
+  o.put(r.rest_contacts.finger_tips);
   o.put(r.tip_contacts);
   o.put(r.apex_s);
   o.put(r.grip_shift_mm);
@@ -190,6 +193,7 @@ void put(Out& o, const sim::TrialResult& r) {
   o.put_string(r.held_contacts_at);
   o.put_vec3(r.x_g_O);
   o.put_vec3(r.up_O);
+  o.put(r.finger_tips);
   o.put(r.pair_decisions);
   o.put(r.pairs_enabled);
 }
@@ -209,6 +213,7 @@ sim::TrialResult get_trial(In& in) {
   r.rest_contacts.at = in.get_string();
   r.rest_contacts.x_g_O = in.get_vec3();
   r.rest_contacts.up_O = in.get_vec3();
+  r.rest_contacts.finger_tips = in.get<std::array<int, 2>>();
   r.tip_contacts = in.get<int>();
   r.apex_s = in.get<std::array<double, 2>>();
   r.grip_shift_mm = in.get<double>();
@@ -221,6 +226,7 @@ sim::TrialResult get_trial(In& in) {
   r.held_contacts_at = in.get_string();
   r.x_g_O = in.get_vec3();
   r.up_O = in.get_vec3();
+  r.finger_tips = in.get<std::array<int, 2>>();
   r.pair_decisions = in.get<long>();
   r.pairs_enabled = in.get<double>();
   return r;

@@ -431,6 +431,11 @@ SimModel::SimModel(const SimPart& part, const FingerShape& fingers, const Physic
     impl_->finger_actuator[i] = mj_name2id(m, mjOBJ_ACTUATOR, n.c_str());
     impl_->plate_geom[i] = mj_name2id(m, mjOBJ_GEOM, ("plate" + std::to_string(i + 1)).c_str());
     impl_->finger_body[i] = mj_name2id(m, mjOBJ_BODY, n.c_str());
+    for (int t = 0;; ++t) {
+      const int g = mj_name2id(m, mjOBJ_GEOM, ("tip" + std::to_string(i + 1) + "_" + std::to_string(t)).c_str());
+      if (g < 0) break;
+      impl_->tip_geoms[i].push_back(g);
+    }
   }
   impl_->pruning = pair_pruning(m, impl_->part_body, impl_->finger_body);
 }

@@ -42,6 +42,7 @@ struct SimModel::Impl {
   int part_body = -1, hand_body = -1, target_mocap = -1;
   int part_qpos = -1, hand_qpos = -1;
   std::array<int, 2> finger_qpos{}, finger_dof{}, finger_actuator{}, plate_geom{}, finger_body{};
+  std::array<std::vector<int>, 2> tip_geoms;  // finger f's tips' geoms ("tip<f>_<t>"), in its tip order
   PairPruning pruning;
 };
 

@@ -564,6 +564,7 @@ class TrialRun {
     r_.held_contacts_at = std::move(s.at);
     r_.x_g_O = s.x_g_O;
     r_.up_O = s.up_O;
+    r_.finger_tips = s.finger_tips;
   }
 
   ContactSet contacts_now(const std::string& at) const {
@@ -585,11 +586,15 @@ class TrialRun {
       c.mu = con.friction[0];
       c.torsion = con.dim >= 4 ? con.friction[2] / kM : 0.0;  // MuJoCo expands [slide, spin, roll] to [slide, slide, spin, roll, roll]
       c.depth_mm = -con.dist / kM;
+      const std::vector<int>& tips = im_.tip_geoms[static_cast<std::size_t>(c.finger - 1)];
+      const auto it = std::find(tips.begin(), tips.end(), g);
+      c.tip = it == tips.end() ? -1 : static_cast<int>(it - tips.begin());
       s.contacts.push_back(c);
     });
     const Mat3 R_WH = mat_of(d_->xmat + 9 * im_.hand_body);
     s.x_g_O = R_WP.transpose() * R_WH.col(0);
     s.up_O = R_WP.transpose() * Vec3::UnitZ();
+    for (std::size_t f = 0; f < 2; ++f) s.finger_tips[f] = static_cast<int>(im_.tip_geoms[f].size());
     return s;
   }
 
@@ -673,7 +678,7 @@ class TrialRun {
 
 grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity, double load_n,
                                    const Vec3& load_point_O, int cone_edges) {
-  return hold_request_of(ContactSet{trial.held_contacts, trial.held_contacts_at, trial.x_g_O, trial.up_O}, mass_g,
+  return hold_request_of(ContactSet{trial.held_contacts, trial.held_contacts_at, trial.x_g_O, trial.up_O, trial.finger_tips}, mass_g,
                          gravity, load_n, load_point_O, cone_edges);
 }
 
@@ -706,6 +711,26 @@ grasp::HoldRequest hold_request_of(const ContactSet& set, double mass_g, double 
   req.external.force = (mass_g * 1e-3 * gravity + load_n) * down;
   req.external.torque = load_point_O.cross(load_n * down);
   return req;
+}
+
+std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips) {
+  std::array<std::vector<bool>, 2> out;
+  for (std::size_t f = 0; f < 2; ++f) out[f].assign(static_cast<std::size_t>(std::max(finger_tips[f], 0)), false);
+  for (const TrialContact& c : contacts) {
+    if (c.plate || c.tip < 0 || c.finger < 1 || c.finger > 2) continue;
+    std::vector<bool>& v = out[static_cast<std::size_t>(c.finger - 1)];
+    if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] = true;
+  }
+  return out;
+}
+
+bool every_tip_bears(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips) {
+  if (finger_tips[0] < 1 || finger_tips[1] < 1) return false;
+  const auto b = tips_bearing(contacts, finger_tips);
+  for (const std::vector<bool>& v : b) {
+    if (std::find(v.begin(), v.end(), false) != v.end()) return false;
+  }
+  return true;
 }
 
 TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,

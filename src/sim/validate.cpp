@@ -127,9 +127,11 @@ json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver&
     ++(c.plate ? plates : tips);
     if (!c.plate) ++per_finger[static_cast<std::size_t>(c.finger - 1)];
   }
+  const auto bearing = tips_bearing(s.contacts, s.finger_tips);
   json j{{"at", s.at.empty() ? json(nullptr) : json(s.at)},
          {"tips", tips},
          {"tips_per_finger", {per_finger[0], per_finger[1]}},
+         {"tips_bearing", {bearing[0], bearing[1]}},
          {"plates", plates},
          {"f_req", nullptr}};
   bool on1 = false, on2 = false;
@@ -144,7 +146,7 @@ json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver&
 }
 
 json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
-  return contacts_json(ContactSet{r.held_contacts, r.held_contacts_at, r.x_g_O, r.up_O}, h, lp);
+  return contacts_json(ContactSet{r.held_contacts, r.held_contacts_at, r.x_g_O, r.up_O, r.finger_tips}, h, lp);
 }
 
 json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
@@ -872,6 +874,7 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"obliquity_deg", m.obliquity_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
+            {"every_tip_bore", every_tip_bears(g.nominal.held_contacts, g.nominal.finger_tips)},
             {"nominal", trial_json(g.nominal, hc, *lp)},
             {"perturbed_successes", g.perturbed_successes},
             {"sim_robustness", g.sim_robustness},
@@ -1015,6 +1018,7 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
       if (a.searched && g.contains("least_resting_force") && g["least_resting_force"].is_number()) {
         a.least_rest = g["least_resting_force"].get<double>();
       }
+      if (g.contains("every_tip_bore") && g["every_tip_bore"].is_boolean()) a.every_tip_bore = g["every_tip_bore"].get<bool>();
       a.censored = censored;
       out.push_back(std::move(a));
     }
@@ -1048,10 +1052,15 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     measures.push_back(e);
   }
   // The least force against an analytic force (F_req or the LP with the simulator's contacts).
+  // `tips`: only the grasps whose nominal trial bore on every tip (true) or not (false).
   auto against = [&](double AgreementGrasp::*analytic,
-                     std::optional<double> AgreementGrasp::*simulated = &AgreementGrasp::least) -> json {
+                     std::optional<double> AgreementGrasp::*simulated = &AgreementGrasp::least,
+                     std::optional<bool> tips = std::nullopt) -> json {
     std::vector<double> f, l, ratio;
+    std::size_t considered = 0;
     for (const AgreementGrasp& g : gs) {
+      if (tips && g.every_tip_bore != tips) continue;
+      ++considered;
       const double a = g.*analytic;
       if (!std::isfinite(a) || !(a > 0) || !(g.*simulated)) continue;
       f.push_back(a);
@@ -1060,7 +1069,7 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     }
     auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
     return {{"n", f.size()},
-            {"left_out", gs.size() - f.size()},
+            {"left_out", considered - f.size()},
             {"pearson", opt(pearson(f, l))},
             {"median_ratio", opt(quantile(ratio, 0.5))},
             {"ratio_p10", opt(quantile(ratio, 0.1))},
@@ -1095,6 +1104,12 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     fr = against(&AgreementGrasp::f_req);
     fr["sim_model"] = against(&AgreementGrasp::f_req_sim_model);
     fr["rest"] = against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest);
+    // Split by whether the simulated close kept the planned grasp: every tip bore in the nominal
+    // trial (the grasps F_req describes) or one did not (the close squeezed the part onto fewer).
+    fr["every_tip_bore"] = {{"holding", against(&AgreementGrasp::f_req, &AgreementGrasp::least, true)},
+                            {"resting", against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest, true)}};
+    fr["a_tip_off"] = {{"holding", against(&AgreementGrasp::f_req, &AgreementGrasp::least, false)},
+                       {"resting", against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest, false)}};
   }
   return {{"grasps", gs.size()},
           {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
@@ -1257,6 +1272,17 @@ std::string agreement_text(const json& a) {
     if (f.contains("rest") && f.at("rest").at("n").get<std::size_t>() > 0) {
       o << "  least resting force (the part comes to rest under the load, past the limits or not) against F_req over "
         << f.at("rest").at("n").get<std::size_t>() << " grasps: " << figure(f.at("rest")) << "\n";
+    }
+    // Split by whether the nominal trial bore on every tip (the grasp F_req is of).
+    for (const auto& [key, what] : {std::pair<const char*, const char*>{"every_tip_bore", "every tip bore in the nominal trial"},
+                                    {"a_tip_off", "a tip bore nothing in the nominal trial"}}) {
+      if (!f.contains(key)) continue;
+      for (const char* force : {"holding", "resting"}) {
+        const json& x = f.at(key).at(force);
+        if (x.at("n").get<std::size_t>() == 0) continue;
+        o << "  … " << force << ", where " << what << ", over " << x.at("n").get<std::size_t>()
+          << " grasps: " << figure(x) << "\n";
+      }
     }
   }
   return o.str();

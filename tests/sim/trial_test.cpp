@@ -3,9 +3,12 @@
 // the COM rotates under the 5 N load; the same inputs give the same result.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "fingerforge/core/error.hpp"
 #include "fingerforge/sim/trial.hpp"
@@ -87,6 +90,42 @@ TEST(SimTrial, BoxSquareGraspHolds) {
   EXPECT_NEAR(r.apex_s[1], jaw.s2, 0.15);
   ASSERT_EQ(r.cycles.size(), 5u);
   EXPECT_GT(r.simulated_s, 20.0);
+  // Each contact names its tip: finger 1's one, and finger 2's at +12.5 and −12.5 mm along y_g
+  // (its tip list's order), so every tip bears: the planned grasp is the one the trial made.
+  EXPECT_EQ(r.finger_tips, (std::array<int, 2>{1, 2}));
+  ASSERT_EQ(r.held_contacts.size(), 3u);
+  for (const TrialContact& c : r.held_contacts) {
+    ASSERT_GE(c.tip, 0);
+    const double offset = f.finger_tips(c.finger)[static_cast<std::size_t>(c.tip)].offset;
+    EXPECT_NEAR(c.p_O.y(), offset, 0.5) << "finger " << c.finger << " tip " << c.tip;
+  }
+  EXPECT_EQ(tips_bearing(r.held_contacts, r.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
+  EXPECT_TRUE(every_tip_bears(r.held_contacts, r.finger_tips));
+}
+
+// A tip that has nothing to bear on is seen as such: at y_o = 10 mm finger 2's tip at +7.5 mm
+// stands at 17.5 mm, beside the 30 mm box (its half-disc 1.5 mm clear of the y = 15 face), and
+// only the tip at 2.5 mm and finger 1's touch. The close made a two-tip grasp of a three-tip
+// plan: the case the study sets apart (docs/validation.md "The study").
+TEST(SimTrial, ATipBesideThePartBearsNothing) {
+  const FingerShape f = fingers_15();
+  const SimModel model(box_part(100, 0.6), f, PhysicsSettings{});
+  TrialSettings ts;
+  ts.cycles = 1;
+  const TrialResult r = timed("box, a tip beside it", model, {0.0, 10.0}, Vec3(20, 15, 10), ts);
+  ASSERT_EQ(r.finger_tips, (std::array<int, 2>{1, 2}));
+  ASSERT_FALSE(r.held_contacts_at.empty());
+  std::array<std::vector<bool>, 2> expected{{{true}, {}}};
+  for (const Tip& t : f.finger_tips(2)) expected[1].push_back(std::abs(10.0 + t.offset) < 15.0);
+  ASSERT_EQ(std::count(expected[1].begin(), expected[1].end(), true), 1);
+  EXPECT_EQ(tips_bearing(r.held_contacts, r.finger_tips), expected);
+  EXPECT_FALSE(every_tip_bears(r.held_contacts, r.finger_tips));
+  // A plate contact bears no tip, and a set without a finger's tips has none that bear.
+  std::vector<TrialContact> plate_only{TrialContact{}};
+  plate_only[0].finger = 2;
+  plate_only[0].plate = true;
+  EXPECT_EQ(tips_bearing(plate_only, r.finger_tips), (std::array<std::vector<bool>, 2>{{{false}, {false, false}}}));
+  EXPECT_FALSE(every_tip_bears(r.held_contacts, {0, 0}));
 }
 
 // A trial past its limits is still at rest when the part stops moving: the box held square (it

@@ -108,6 +108,8 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
     }
     EXPECT_GE(on1, 1) << p.name << ": finger 1 touched";
     EXPECT_GT(hi2 - lo2, 0.5 * r.d_f) << p.name << ": both of finger 2's tips touched";
+    // … as each contact's tip says: every tip bore, so the trial's grasp is the planned one.
+    EXPECT_TRUE(every_tip_bears(g.nominal.held_contacts, g.nominal.finger_tips)) << p.name;
     EXPECT_GT(g.nominal.steps, 0);
     ASSERT_EQ(g.perturbed.size(), 1u);
     EXPECT_GT(g.load_point.distance, 0.0);
@@ -122,6 +124,8 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
       const nlohmann::json& hc = g.at("nominal").at("held_contacts");
       EXPECT_EQ(hc.at("at"), "load") << p.at("name");
       EXPECT_GE(hc.at("tips").get<int>(), 3) << p.at("name");
+      EXPECT_EQ(hc.at("tips_bearing"), nlohmann::json::parse("[[true], [true, true]]")) << p.at("name");
+      EXPECT_TRUE(g.at("every_tip_bore").get<bool>()) << p.at("name");
       if (!g.at("nominal").at("success").get<bool>()) continue;
       ASSERT_TRUE(hc.at("f_req").is_number()) << p.at("name");
       EXPECT_LE(hc.at("f_req").get<double>(), r.grip_force) << p.at("name");
@@ -321,6 +325,52 @@ TEST(SimCli, ValidateGripsWithTheRunsGripperForceUnlessOverridden) {
 
 // --- Issue 15 §3 and §5: validate --sample draws grasps from the chosen design's feasible ones
 // (seeded), records every measure, --find-grip-force the least holding force, and the
+// F_req against the least forces, split by the nominal trial's tips (hand-made grasps): the
+// every_tip_bore half has the three whose tips all bore, the other the two that lost one, and
+// a grasp from a file written before the field is in neither half but in the whole.
+TEST(SimAgreement, FreqAgainstTheLeastForceIsSplitByTheTipsThatBore) {
+  std::vector<AgreementGrasp> gs;
+  auto grasp = [&](double f_req, double least, double rest, std::optional<bool> tips) {
+    AgreementGrasp g;
+    g.measures.assign(10, 0.5);
+    g.measures[8] = -f_req;
+    g.share_held = 1.0;
+    g.searched = true;
+    g.least = least;
+    g.least_rest = rest;
+    g.f_req = f_req;
+    g.f_req_sim_model = f_req;
+    g.every_tip_bore = tips;
+    gs.push_back(g);
+  };
+  grasp(20, 21, 20, true);
+  grasp(30, 29, 30, true);
+  grasp(40, 44, 41, true);
+  grasp(25, 90, 70, false);
+  grasp(35, 60, 40, false);
+  grasp(50, 52, 50, std::nullopt);
+  const nlohmann::json fr = agreement_json(gs, 200, 1).at("f_req_vs_least_force");
+  EXPECT_EQ(fr.at("n").get<std::size_t>(), 6u);
+  const nlohmann::json& bore = fr.at("every_tip_bore");
+  EXPECT_EQ(bore.at("holding").at("n").get<std::size_t>(), 3u);
+  EXPECT_EQ(bore.at("holding").at("left_out").get<std::size_t>(), 0u);
+  EXPECT_NEAR(bore.at("holding").at("pearson").get<double>(), *pearson({20, 30, 40}, {21, 29, 44}), 1e-12);
+  EXPECT_NEAR(bore.at("resting").at("pearson").get<double>(), *pearson({20, 30, 40}, {20, 30, 41}), 1e-12);
+  EXPECT_NEAR(bore.at("holding").at("median_ratio").get<double>(), 1.05, 1e-12);  // 21/20, 29/30, 44/40
+  const nlohmann::json& off = fr.at("a_tip_off");
+  EXPECT_EQ(off.at("holding").at("n").get<std::size_t>(), 2u);
+  EXPECT_NEAR(off.at("holding").at("median_ratio").get<double>(), (90.0 / 25 + 60.0 / 35) / 2, 1e-12);
+  EXPECT_NEAR(off.at("resting").at("ratio_p10").get<double>(), 40.0 / 35 + 0.1 * (70.0 / 25 - 40.0 / 35), 1e-12);
+  // The text names both halves.
+  nlohmann::json block;
+  block["grasps"] = gs.size();
+  block["f_req_vs_least_force"] = fr;
+  block["measures"] = nlohmann::json::array();
+  const std::string text = agreement_text(block);
+  EXPECT_NE(text.find("resting, where every tip bore in the nominal trial, over 3 grasps"), std::string::npos) << text;
+  EXPECT_NE(text.find("holding, where a tip bore nothing in the nominal trial, over 2 grasps"), std::string::npos) << text;
+}
+
 // "agreement" block ranks the measures against the trials (a box, one short cycle).
 TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
   test::TempDir dir("sim-sample");
@@ -412,6 +462,28 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
   }
   EXPECT_TRUE(a.at("f_req_vs_least_force").is_object());
   EXPECT_EQ(a.at("f_req_vs_least_force").at("rest").at("n").get<std::size_t>(), q_fc.size());
+  // Split by the nominal trial's tips: a grasp's every_tip_bore is its held contacts' tips_bearing
+  // all true (finger 1's one tip, finger 2's two), and the two halves share out the grasps.
+  std::size_t bore = 0, off = 0;
+  for (const nlohmann::json& g : gs) {
+    if (!g.at("same_as").is_null()) continue;
+    const nlohmann::json& tb = g.at("nominal").at("held_contacts").at("tips_bearing");
+    ASSERT_EQ(tb.size(), 2u);
+    EXPECT_EQ(tb[0].size(), 1u);
+    EXPECT_EQ(tb[1].size(), 2u);
+    bool all = true;
+    for (const nlohmann::json& finger : tb) {
+      for (const nlohmann::json& b : finger) all = all && b.get<bool>();
+    }
+    EXPECT_EQ(g.at("every_tip_bore").get<bool>(), all) << g.dump();
+    ++(all ? bore : off);
+  }
+  const nlohmann::json& split = a.at("f_req_vs_least_force");
+  EXPECT_EQ(split.at("every_tip_bore").at("resting").at("n").get<std::size_t>(), bore);
+  EXPECT_EQ(split.at("a_tip_off").at("resting").at("n").get<std::size_t>(), off);
+  if (off == 0) {
+    EXPECT_EQ(split.at("every_tip_bore").at("resting"), split.at("rest"));
+  }
   // The hold-weight sweep: w = 0, 0.1, …, 1 of Q_net with the four equal. At 1 it is Q_hold's
   // ranking; at 0 it gains nothing over itself; each gain is its τ-b less w = 0's.
   const nlohmann::json& sweep = a.at("hold_weight");

@@ -6,6 +6,7 @@
 // given point of the part for a while. The trial succeeds when the part's pose relative
 // to the hand never drifts more than the limits while it is held.
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,7 @@ struct TrialContact {
   double mu = 0.0;           // the contact's sliding friction
   double torsion = 0.0;      // mm: its torsional friction (condim 4), 0 for a point contact
   double depth_mm = 0.0;     // how far the geoms overlap
+  int tip = -1;              // which of its finger's tips (FingerShape::finger_tips order); −1: the plate
 };
 
 // Contacts taken at one moment of a trial, with the hand's x_g and world up in frame O then.
@@ -64,7 +66,17 @@ struct ContactSet {
   std::vector<TrialContact> contacts;
   std::string at;  // the phase ("" when not taken)
   Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
+  std::array<int, 2> finger_tips{};  // how many tips each finger has (0: not taken)
 };
+
+// Which of each finger's tips bear on the part in `contacts` (at least one contact on that tip),
+// finger 1's then finger 2's, each in its finger's tip order. The planned grasp (SPEC §2: CP1,
+// CP2, CP3) is the one the trial made only when every tip bears: where the close squeezes the
+// part onto fewer tips, the hold LP's F_req (which takes every tip) is not the grasp's
+// (docs/validation.md "The study").
+[[nodiscard]] std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> contacts,
+                                                            const std::array<int, 2>& finger_tips);
+[[nodiscard]] bool every_tip_bears(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips);
 
 struct TrialResult {
   bool success = false;
@@ -102,6 +114,7 @@ struct TrialResult {
   std::vector<TrialContact> held_contacts;
   std::string held_contacts_at;  // the phase they were taken at ("" when no grip settled)
   Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
+  std::array<int, 2> finger_tips{};  // each finger's tip count (tips_bearing of held_contacts)
   long pair_decisions = 0;       // how often the pair pruning chose the finger–piece pairs
   double pairs_enabled = 0.0;    // and how many it enabled, on average (of fingers' geoms × pieces)
 };

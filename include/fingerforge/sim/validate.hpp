@@ -179,6 +179,9 @@ struct AgreementGrasp {
   double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
   double f_req = 0.0;               // N, +∞ when no force holds
   double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
+  // The nominal trial bore on every tip of both fingers when the load began (validation.json's
+  // every_tip_bore; nullopt in files written before it): the grasp F_req is of.
+  std::optional<bool> every_tip_bore;
   // For the hold-weight sweep: the run's Q_fc, Q_com, Q_r (its own variant), Q_v and Q_hold.
   double q_fc = 0.0, q_com = 0.0, q_r = 0.0, q_v = 0.0, q_hold = 0.0;
 };
