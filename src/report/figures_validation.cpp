@@ -36,6 +36,7 @@ std::string measure_text(const std::string& m) {
 struct Scatter {
   double f_req = 0;
   std::optional<double> least, rest;  // the least holding and resting forces (N)
+  bool tip_off = false;               // the nominal trial's close left a tip bearing nothing
 };
 
 }  // namespace
@@ -61,6 +62,7 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
       Scatter s{m["f_req"].get<double>(), std::nullopt, std::nullopt};
       if (l.is_number()) s.least = l.get<double>();
       if (r.is_number()) s.rest = r.get<double>();
+      s.tip_off = g.contains("every_tip_bore") && g["every_tip_bore"].is_boolean() && !g["every_tip_bore"].get<bool>();
       pts.push_back(s);
     }
   }
@@ -70,15 +72,17 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
   f.caption = "How well each measure predicts the simulated trials: Kendall's τ-b (with its bootstrap 95 % interval) "
               "against the share of trials held" +
               std::string(least ? " and against the least holding force; right: the least holding force (filled) and "
-                                  "the least force at which the part comes to rest under the load (hollow) against F_{req}"
+                                  "the least force at which the part comes to rest under the load (hollow) against F_{req}; "
+                                  "a cross marks a grasp whose close left one of its tips bearing nothing (F_{req} takes "
+                                  "every tip)"
                                 : "") +
               ".";
   const double lu = 170, pv = 50, lw = 300, rowh = 22;
   const double n = static_cast<double>(a["measures"].size());
   const double ph = std::max(160.0, rowh * n);
   const double ru = lu + lw + 80, rw = pts.empty() ? 0.0 : 260.0;
-  f.width = ru + rw + (pts.empty() ? -40 : 30);
-  f.height = pv + ph + 80;
+  f.width = ru + rw + (pts.empty() ? -40 : 60);
+  f.height = pv + ph + 84;
   f.draw = [a, pts, least, lu, pv, lw, ph, rowh, ru, rw](cairo_t* cr) {
     title(cr, 16, 12, "Measures against the simulation over " + std::to_string(a.value("grasps", 0)) + " grasps");
     Axes ax = make_axes(lu, pv, lw, ph, -1, 1, 0, 1, 8, 1);
@@ -142,19 +146,27 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
         cairo_stroke(cr);
       }
       if (p.least) marker(cr, Marker::diamond, sx.x(p.f_req), sx.y(*p.least), 3.2, least_c, kBlack, 0.6);
+      if (p.tip_off) {
+        for (const std::optional<double>& y : {p.rest, p.least}) {
+          if (y) marker(cr, Marker::cross, sx.x(p.f_req), sx.y(*y), 5.5, kBlack, kBlack, 1.0);
+        }
+      }
     }
     const json& fr = a["f_req_vs_least_force"];
     auto line = [&](const json& x, const char* what, double dy) {
       if (!x.is_object() || !x["pearson"].is_number() || !x["median_ratio"].is_number()) return;
       set(cr, kText);
-      text(cr, ru + 6, pv + 12 + dy,
+      text(cr, ru, pv + ph + 50 + dy,
            std::string(what) + ": Pearson " + fmt("%.2f", x["pearson"].get<double>()) + ", median ratio " +
                fmt("%.2f", x["median_ratio"].get<double>()),
            9, Align::left, VAlign::middle);
     };
     if (fr.is_object()) {
       line(fr, "holding", 0);
-      if (fr.contains("rest")) line(fr["rest"], "resting", 13);
+      if (fr.contains("rest")) line(fr["rest"], "resting", 12);
+      if (fr.contains("every_tip_bore") && fr["a_tip_off"]["resting"]["n"].get<std::size_t>() > 0) {
+        line(fr["every_tip_bore"]["resting"], "resting, every tip bore (no ×)", 24);
+      }
     }
   };
   return f;

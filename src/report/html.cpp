@@ -6,6 +6,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "fingerforge/core/text.hpp"
 #include "fingerforge/report/report.hpp"
@@ -199,11 +201,12 @@ std::string validation_html(const json& v, const std::string& figure) {
   o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
     << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
     << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th>"
-    << "<th>F<sub>req</sub> (N)</th><th>least holding force (N)</th><th>at rest from (N)</th></tr></thead>\n<tbody>\n";
+    << "<th>every tip bore</th><th>F<sub>req</sub> (N)</th><th>least holding force (N)</th><th>at rest from (N)</th></tr>"
+    << "</thead>\n<tbody>\n";
   for (const json& p : v.at("parts")) {
     const std::string name = p.at("name").get<std::string>();
     if (!p.at("skipped").is_null()) {
-      o << "<tr><td>" << esc(name) << "</td><td colspan=\"15\">skipped: " << esc(p.at("skipped").get<std::string>())
+      o << "<tr><td>" << esc(name) << "</td><td colspan=\"16\">skipped: " << esc(p.at("skipped").get<std::string>())
         << "</td></tr>\n";
       continue;
     }
@@ -222,6 +225,10 @@ std::string validation_html(const json& v, const std::string& figure) {
         << "</td><td>" << g.at("perturbed_successes").get<int>() << "/" << g.at("perturbed").size() << " ("
         << val(g.at("sim_robustness"), "%.2f") << ")</td><td>" << r.at("q_net").get<int>() << " / "
         << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>() << "</td><td>"
+        << (g.contains("every_tip_bore") && g.at("every_tip_bore").is_boolean()
+                ? std::string(g.at("every_tip_bore").get<bool>() ? "yes" : "no")
+                : std::string("—"))
+        << "</td><td>"
         << (g.contains("measures") ? val(g.at("measures").at("f_req"), "%.1f") : std::string("—")) << "</td><td>"
         << (g.contains("least_holding_force") ? val(g.at("least_holding_force"), "%g") : std::string("—")) << "</td><td>"
         << (g.contains("least_resting_force") ? val(g.at("least_resting_force"), "%g") : std::string("—"))
@@ -286,6 +293,20 @@ std::string validation_html(const json& v, const std::string& figure) {
           << val(r.at("pearson"), "%.3f") << ", median ratio " << val(r.at("median_ratio"), "%.3f")
           << ", 10th–90th percentile " << val(r.at("ratio_p10"), "%.3f") << "–" << val(r.at("ratio_p90"), "%.3f")
           << ".</p>\n";
+      }
+      // Split by the nominal trial's tips (F_req takes every tip: where the close left one bearing
+      // nothing, the simulated grasp is not the one F_req is of).
+      if (fr.contains("a_tip_off") && fr.at("a_tip_off").at("resting").at("n").get<int>() > 0) {
+        o << "<p>Where the close left a tip bearing nothing (the table's \"every tip bore\": no), F<sub>req</sub>, "
+             "which takes every tip, is not the simulated grasp's. Split so:";
+        for (const auto& [key, what] : {std::pair<const char*, const char*>{"every_tip_bore", "every tip bore"},
+                                        {"a_tip_off", "a tip bore nothing"}}) {
+          const json& x = fr.at(key).at("resting");
+          o << " " << what << ", " << x.at("n").get<int>() << " grasps: resting force Pearson "
+            << val(x.at("pearson"), "%.3f") << ", median ratio " << val(x.at("median_ratio"), "%.3f")
+            << (std::string(key) == "every_tip_bore" ? ";" : ".");
+        }
+        o << "</p>\n";
       }
     }
   }
