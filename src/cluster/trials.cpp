@@ -39,7 +39,7 @@ static_assert(std::is_trivially_copyable_v<Triangle>);
 // with one process's).
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(FingerShape) == 176, "FingerShape changed: send its new fields (put/get below)");
-static_assert(sizeof(sim::TrialContact) == 88, "TrialContact changed: send its new fields");
+static_assert(sizeof(sim::TrialContact) == 96, "TrialContact changed: send its new fields");
 static_assert(sizeof(sim::ContactSet) == 112, "ContactSet changed: send its new fields");
 static_assert(sizeof(sim::TrialResult) == 440, "TrialResult changed: send its new fields");
 static_assert(sizeof(sim::GripForceResult) == 88, "GripForceResult changed: send its new fields");
@@ -137,6 +137,7 @@ void put(Out& o, const sim::TrialContact& c) {
   o.put(c.torsion);
   o.put(c.depth_mm);
   o.put(c.tip);
+  o.put(c.normal_n);
 }
 
 sim::TrialContact get_contact(In& in) {
@@ -149,6 +150,7 @@ sim::TrialContact get_contact(In& in) {
   c.torsion = in.get<double>();
   c.depth_mm = in.get<double>();
   c.tip = in.get<int>();
+  c.normal_n = in.get<double>();
   return c;
 }
 

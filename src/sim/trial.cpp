@@ -589,6 +589,9 @@ class TrialRun {
       const std::vector<int>& tips = im_.tip_geoms[static_cast<std::size_t>(c.finger - 1)];
       const auto it = std::find(tips.begin(), tips.end(), g);
       c.tip = it == tips.end() ? -1 : static_cast<int>(it - tips.begin());
+      mjtNum force[6];
+      mj_contactForce(m_, d_.get(), static_cast<int>(&con - d_->contact), force);
+      c.normal_n = force[0];
       s.contacts.push_back(c);
     });
     const Mat3 R_WH = mat_of(d_->xmat + 9 * im_.hand_body);
@@ -720,6 +723,18 @@ std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> cont
     if (c.plate || c.tip < 0 || c.finger < 1 || c.finger > 2) continue;
     std::vector<bool>& v = out[static_cast<std::size_t>(c.finger - 1)];
     if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] = true;
+  }
+  return out;
+}
+
+std::array<std::vector<double>, 2> tip_normal_forces(std::span<const TrialContact> contacts,
+                                                     const std::array<int, 2>& finger_tips) {
+  std::array<std::vector<double>, 2> out;
+  for (std::size_t f = 0; f < 2; ++f) out[f].assign(static_cast<std::size_t>(std::max(finger_tips[f], 0)), 0.0);
+  for (const TrialContact& c : contacts) {
+    if (c.plate || c.tip < 0 || c.finger < 1 || c.finger > 2) continue;
+    std::vector<double>& v = out[static_cast<std::size_t>(c.finger - 1)];
+    if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] += c.normal_n;
   }
   return out;
 }

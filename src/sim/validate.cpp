@@ -120,6 +120,20 @@ struct HoldContext {
   Vec3 load_point_O = Vec3::Zero();
 };
 
+// The least-force search's try nearest F_req (ties to the lower force): the grasp at the force
+// F_req is about. nullptr without tries or F_req.
+const GripForceTry* try_nearest(const GripForceResult& search, double f_req) {
+  const GripForceTry* near = nullptr;
+  if (!std::isfinite(f_req)) return near;
+  for (const GripForceTry& t : search.tries) {
+    const double d = std::abs(t.force - f_req);
+    if (near == nullptr || d < std::abs(near->force - f_req) || (d == std::abs(near->force - f_req) && t.force < near->force)) {
+      near = &t;
+    }
+  }
+  return near;
+}
+
 json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver& lp) {
   int tips = 0, plates = 0;
   std::array<int, 2> per_finger{};
@@ -132,6 +146,10 @@ json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver&
          {"tips", tips},
          {"tips_per_finger", {per_finger[0], per_finger[1]}},
          {"tips_bearing", {bearing[0], bearing[1]}},
+         {"tip_normal_forces", [&] {
+            const auto f = tip_normal_forces(s.contacts, s.finger_tips);
+            return json{f[0], f[1]};
+          }()},
          {"plates", plates},
          {"f_req", nullptr}};
   bool on1 = false, on2 = false;
@@ -906,12 +924,18 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
                          {"held_contacts", held_contacts_json(t.result, hc, *lp)},
                          {"rest_contacts", contacts_json(t.result.rest_contacts, hc, *lp)}});
       }
+      // The grasp at F_req: the search's try nearest it (ties to the lower force). Did its close
+      // bear on every tip, as F_req assumes?
+      const GripForceTry* near = try_nearest(*g.grip_force, m.f_req);
+      gj["every_tip_bore_at_f_req"] =
+          near ? json(every_tip_bears(near->result.held_contacts, near->result.finger_tips)) : json(nullptr);
       gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
                                  {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
                                  {"rest_least", gj["least_resting_force"]},
                                  {"rest_below", g.grip_force->rest_below ? json(*g.grip_force->rest_below) : json(nullptr)},
                                  {"tries", tries}};
     } else {
+      gj["every_tip_bore_at_f_req"] = nullptr;
       gj["grip_force_search"] = nullptr;
     }
     // The grasp's place among the part's distinct grasps (a repeated pose shares its ranks).
@@ -1019,6 +1043,9 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
         a.least_rest = g["least_resting_force"].get<double>();
       }
       if (g.contains("every_tip_bore") && g["every_tip_bore"].is_boolean()) a.every_tip_bore = g["every_tip_bore"].get<bool>();
+      if (g.contains("every_tip_bore_at_f_req") && g["every_tip_bore_at_f_req"].is_boolean()) {
+        a.every_tip_bore_at_f_req = g["every_tip_bore_at_f_req"].get<bool>();
+      }
       a.censored = censored;
       out.push_back(std::move(a));
     }
@@ -1052,14 +1079,15 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     measures.push_back(e);
   }
   // The least force against an analytic force (F_req or the LP with the simulator's contacts).
-  // `tips`: only the grasps whose nominal trial bore on every tip (true) or not (false).
+  // With `by`: only the grasps whose `by` is `tips` (every tip bore, or not).
+  using TipFlag = std::optional<bool> AgreementGrasp::*;
   auto against = [&](double AgreementGrasp::*analytic,
-                     std::optional<double> AgreementGrasp::*simulated = &AgreementGrasp::least,
-                     std::optional<bool> tips = std::nullopt) -> json {
+                     std::optional<double> AgreementGrasp::*simulated = &AgreementGrasp::least, TipFlag by = nullptr,
+                     bool tips = true) -> json {
     std::vector<double> f, l, ratio;
     std::size_t considered = 0;
     for (const AgreementGrasp& g : gs) {
-      if (tips && g.every_tip_bore != tips) continue;
+      if (by != nullptr && g.*by != tips) continue;
       ++considered;
       const double a = g.*analytic;
       if (!std::isfinite(a) || !(a > 0) || !(g.*simulated)) continue;
@@ -1104,12 +1132,20 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
     fr = against(&AgreementGrasp::f_req);
     fr["sim_model"] = against(&AgreementGrasp::f_req_sim_model);
     fr["rest"] = against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest);
-    // Split by whether the simulated close kept the planned grasp: every tip bore in the nominal
-    // trial (the grasps F_req describes) or one did not (the close squeezed the part onto fewer).
-    fr["every_tip_bore"] = {{"holding", against(&AgreementGrasp::f_req, &AgreementGrasp::least, true)},
-                            {"resting", against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest, true)}};
-    fr["a_tip_off"] = {{"holding", against(&AgreementGrasp::f_req, &AgreementGrasp::least, false)},
-                       {"resting", against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest, false)}};
+    // Split by whether the simulated close made the planned grasp (F_req takes every tip): every
+    // tip bore, or one bore nothing; in the nominal trial (at the validation's grip) and in the
+    // least-force search's try nearest F_req (the grasp F_req is of).
+    auto split = [&](TipFlag by) {
+      json out;
+      for (const bool tips : {true, false}) {
+        out[tips ? "every_tip_bore" : "a_tip_off"] = {
+            {"holding", against(&AgreementGrasp::f_req, &AgreementGrasp::least, by, tips)},
+            {"resting", against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest, by, tips)}};
+      }
+      return out;
+    };
+    fr["tips"] = {{"nominal", split(&AgreementGrasp::every_tip_bore)},
+                  {"at_f_req", split(&AgreementGrasp::every_tip_bore_at_f_req)}};
   }
   return {{"grasps", gs.size()},
           {"bootstrap", {{"resamples", resamples}, {"seed", seed}, {"level", 0.95}}},
@@ -1273,15 +1309,19 @@ std::string agreement_text(const json& a) {
       o << "  least resting force (the part comes to rest under the load, past the limits or not) against F_req over "
         << f.at("rest").at("n").get<std::size_t>() << " grasps: " << figure(f.at("rest")) << "\n";
     }
-    // Split by whether the nominal trial bore on every tip (the grasp F_req is of).
-    for (const auto& [key, what] : {std::pair<const char*, const char*>{"every_tip_bore", "every tip bore in the nominal trial"},
-                                    {"a_tip_off", "a tip bore nothing in the nominal trial"}}) {
-      if (!f.contains(key)) continue;
-      for (const char* force : {"holding", "resting"}) {
-        const json& x = f.at(key).at(force);
-        if (x.at("n").get<std::size_t>() == 0) continue;
-        o << "  … " << force << ", where " << what << ", over " << x.at("n").get<std::size_t>()
-          << " grasps: " << figure(x) << "\n";
+    // Split by whether every tip bore (F_req takes every tip): at F_req, and at the validation's grip.
+    if (f.contains("tips")) {
+      for (const auto& [at, where] : {std::pair<const char*, const char*>{"at_f_req", "at F_req (the search's try nearest it)"},
+                                      {"nominal", "in the nominal trial"}}) {
+        for (const auto& [key, what] : {std::pair<const char*, const char*>{"every_tip_bore", "every tip bore"},
+                                        {"a_tip_off", "a tip bore nothing"}}) {
+          for (const char* force : {"holding", "resting"}) {
+            const json& x = f.at("tips").at(at).at(key).at(force);
+            if (x.at("n").get<std::size_t>() == 0) continue;
+            o << "  … " << force << ", where " << what << " " << where << ", over " << x.at("n").get<std::size_t>()
+              << " grasps: " << figure(x) << "\n";
+          }
+        }
       }
     }
   }
@@ -1319,7 +1359,12 @@ std::string validation_summary_text(const ValidationResult& r) {
           << (g.grip_force->least ? fmt("%g N", *g.grip_force->least) : "none up to the search's max") << ", at rest from "
           << (g.grip_force->rest_least ? fmt("%g N", *g.grip_force->rest_least) : "none") << " (F_req "
           << (std::isfinite(g.measures.f_req) ? fmt("%.1f N", g.measures.f_req) : std::string("none")) << ")";
+        const GripForceTry* near = try_nearest(*g.grip_force, g.measures.f_req);
+        if (near != nullptr && !every_tip_bears(near->result.held_contacts, near->result.finger_tips)) {
+          o << ", a tip bore nothing at " << fmt("%g N", near->force);
+        }
       }
+      if (!every_tip_bears(n.held_contacts, n.finger_tips)) o << "; a tip bore nothing in the grip";
       if (!g.same_as.empty()) {
         o << "; same pose as " << g.same_as << "\n";
       } else {

@@ -101,6 +101,14 @@ TEST(SimTrial, BoxSquareGraspHolds) {
   }
   EXPECT_EQ(tips_bearing(r.held_contacts, r.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
   EXPECT_TRUE(every_tip_bears(r.held_contacts, r.finger_tips));
+  // The solver's normal forces: each finger presses its 20 N on the square faces, finger 2's
+  // split between its two tips (the load not yet on; the weight is carried by friction).
+  const auto forces = tip_normal_forces(r.held_contacts, r.finger_tips);
+  ASSERT_EQ(forces[0].size(), 1u);
+  ASSERT_EQ(forces[1].size(), 2u);
+  EXPECT_NEAR(forces[0][0], 20.0, 1.0);
+  EXPECT_NEAR(forces[1][0] + forces[1][1], 20.0, 1.0);
+  EXPECT_GT(std::min(forces[1][0], forces[1][1]), 2.0);
 }
 
 // A tip that has nothing to bear on is seen as such: at y_o = 10 mm finger 2's tip at +7.5 mm
@@ -125,6 +133,12 @@ TEST(SimTrial, ATipBesideThePartBearsNothing) {
   plate_only[0].finger = 2;
   plate_only[0].plate = true;
   EXPECT_EQ(tips_bearing(plate_only, r.finger_tips), (std::array<std::vector<bool>, 2>{{{false}, {false, false}}}));
+  // Each tip's normal force is the sum over its contacts; a plate's counts for no tip.
+  std::vector<TrialContact> two_on_one(3);
+  two_on_one[0].finger = 2, two_on_one[0].tip = 1, two_on_one[0].normal_n = 4.0;
+  two_on_one[1].finger = 2, two_on_one[1].tip = 1, two_on_one[1].normal_n = 2.5;
+  two_on_one[2].finger = 1, two_on_one[2].plate = true, two_on_one[2].normal_n = 9.0;
+  EXPECT_EQ(tip_normal_forces(two_on_one, {1, 2}), (std::array<std::vector<double>, 2>{{{0.0}, {0.0, 6.5}}}));
   EXPECT_FALSE(every_tip_bears(r.held_contacts, {0, 0}));
 }
 

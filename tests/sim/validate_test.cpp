@@ -341,6 +341,7 @@ TEST(SimAgreement, FreqAgainstTheLeastForceIsSplitByTheTipsThatBore) {
     g.f_req = f_req;
     g.f_req_sim_model = f_req;
     g.every_tip_bore = tips;
+    g.every_tip_bore_at_f_req = tips;
     gs.push_back(g);
   };
   grasp(20, 21, 20, true);
@@ -349,15 +350,20 @@ TEST(SimAgreement, FreqAgainstTheLeastForceIsSplitByTheTipsThatBore) {
   grasp(25, 90, 70, false);
   grasp(35, 60, 40, false);
   grasp(50, 52, 50, std::nullopt);
+  gs[2].every_tip_bore_at_f_req = false;  // at F_req it lost a tip: it moves to the other half there
   const nlohmann::json fr = agreement_json(gs, 200, 1).at("f_req_vs_least_force");
   EXPECT_EQ(fr.at("n").get<std::size_t>(), 6u);
-  const nlohmann::json& bore = fr.at("every_tip_bore");
+  const nlohmann::json& at = fr.at("tips").at("at_f_req");
+  EXPECT_EQ(at.at("every_tip_bore").at("holding").at("n").get<std::size_t>(), 2u);
+  EXPECT_EQ(at.at("a_tip_off").at("holding").at("n").get<std::size_t>(), 3u);
+  EXPECT_NEAR(at.at("every_tip_bore").at("holding").at("median_ratio").get<double>(), (21.0 / 20 + 29.0 / 30) / 2, 1e-12);
+  const nlohmann::json& bore = fr.at("tips").at("nominal").at("every_tip_bore");
   EXPECT_EQ(bore.at("holding").at("n").get<std::size_t>(), 3u);
   EXPECT_EQ(bore.at("holding").at("left_out").get<std::size_t>(), 0u);
   EXPECT_NEAR(bore.at("holding").at("pearson").get<double>(), *pearson({20, 30, 40}, {21, 29, 44}), 1e-12);
   EXPECT_NEAR(bore.at("resting").at("pearson").get<double>(), *pearson({20, 30, 40}, {20, 30, 41}), 1e-12);
   EXPECT_NEAR(bore.at("holding").at("median_ratio").get<double>(), 1.05, 1e-12);  // 21/20, 29/30, 44/40
-  const nlohmann::json& off = fr.at("a_tip_off");
+  const nlohmann::json& off = fr.at("tips").at("nominal").at("a_tip_off");
   EXPECT_EQ(off.at("holding").at("n").get<std::size_t>(), 2u);
   EXPECT_NEAR(off.at("holding").at("median_ratio").get<double>(), (90.0 / 25 + 60.0 / 35) / 2, 1e-12);
   EXPECT_NEAR(off.at("resting").at("ratio_p10").get<double>(), 40.0 / 35 + 0.1 * (70.0 / 25 - 40.0 / 35), 1e-12);
@@ -369,6 +375,48 @@ TEST(SimAgreement, FreqAgainstTheLeastForceIsSplitByTheTipsThatBore) {
   const std::string text = agreement_text(block);
   EXPECT_NE(text.find("resting, where every tip bore in the nominal trial, over 3 grasps"), std::string::npos) << text;
   EXPECT_NE(text.find("holding, where a tip bore nothing in the nominal trial, over 2 grasps"), std::string::npos) << text;
+  EXPECT_NE(text.find("holding, where every tip bore at F_req (the search's try nearest it), over 2 grasps"),
+            std::string::npos)
+      << text;
+}
+
+// The summary line says where a tip bore nothing: in the grip, and at the search's try nearest
+// F_req (23 N, nearer 23.4 N than 30 N), but not of a grasp whose every tip bore.
+TEST(SimAgreement, TheSummarySaysWhereATipBoreNothing) {
+  auto contact = [](int finger, int tip) {
+    TrialContact c;
+    c.finger = finger;
+    c.tip = tip;
+    return c;
+  };
+  TrialResult two;  // finger 2's second tip off
+  two.finger_tips = {1, 2};
+  two.held_contacts = {contact(1, 0), contact(2, 0)};
+  TrialResult three = two;
+  three.held_contacts.push_back(contact(2, 1));
+  ValidationResult r;
+  r.json = nlohmann::json::object();  // no agreement block
+  r.parts.resize(1);
+  r.parts[0].name = "nut";
+  GraspValidation g;
+  g.role = "chosen";
+  g.measures.f_req = 23.4;
+  g.nominal = two;
+  g.grip_force = GripForceResult{};
+  g.grip_force->least = 54;
+  g.grip_force->tries = {GripForceTry{30.0, three}, GripForceTry{23.0, two}};
+  r.parts[0].grasps.push_back(g);
+  g.role = "sample";
+  g.nominal = three;
+  g.grip_force->tries = {GripForceTry{23.0, three}};
+  r.parts[0].grasps.push_back(g);
+  const std::string text = validation_summary_text(r);
+  const std::size_t second = text.find("sample");
+  ASSERT_NE(second, std::string::npos) << text;
+  const std::string first_line = text.substr(0, second), second_line = text.substr(second);
+  EXPECT_NE(first_line.find("(F_req 23.4 N), a tip bore nothing at 23 N; a tip bore nothing in the grip"), std::string::npos)
+      << text;
+  EXPECT_EQ(second_line.find("a tip bore nothing"), std::string::npos) << text;
 }
 
 // "agreement" block ranks the measures against the trials (a box, one short cycle).
@@ -478,12 +526,35 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_EQ(g.at("every_tip_bore").get<bool>(), all) << g.dump();
     ++(all ? bore : off);
   }
-  const nlohmann::json& split = a.at("f_req_vs_least_force");
-  EXPECT_EQ(split.at("every_tip_bore").at("resting").at("n").get<std::size_t>(), bore);
-  EXPECT_EQ(split.at("a_tip_off").at("resting").at("n").get<std::size_t>(), off);
+  const nlohmann::json& split = a.at("f_req_vs_least_force").at("tips");
+  EXPECT_EQ(split.at("nominal").at("every_tip_bore").at("resting").at("n").get<std::size_t>(), bore);
+  EXPECT_EQ(split.at("nominal").at("a_tip_off").at("resting").at("n").get<std::size_t>(), off);
   if (off == 0) {
-    EXPECT_EQ(split.at("every_tip_bore").at("resting"), split.at("rest"));
+    EXPECT_EQ(split.at("nominal").at("every_tip_bore").at("resting"), a.at("f_req_vs_least_force").at("rest"));
   }
+  // At F_req: the search's try nearest F_req (ties to the lower force), its tips as above.
+  std::size_t bore_at = 0, off_at = 0;
+  for (const nlohmann::json& g : gs) {
+    if (!g.at("same_as").is_null()) continue;
+    const double f_req = g.at("measures").at("f_req").get<double>();
+    const nlohmann::json* near = nullptr;
+    for (const nlohmann::json& t : g.at("grip_force_search").at("tries")) {
+      const double d = std::abs(t.at("force").get<double>() - f_req);
+      if (near == nullptr || d < std::abs(near->at("force").get<double>() - f_req) ||
+          (d == std::abs(near->at("force").get<double>() - f_req) && t.at("force") < near->at("force"))) {
+        near = &t;
+      }
+    }
+    ASSERT_NE(near, nullptr);
+    bool all = true;
+    for (const nlohmann::json& finger : near->at("held_contacts").at("tips_bearing")) {
+      for (const nlohmann::json& b : finger) all = all && b.get<bool>();
+    }
+    EXPECT_EQ(g.at("every_tip_bore_at_f_req").get<bool>(), all) << g.dump();
+    ++(all ? bore_at : off_at);
+  }
+  EXPECT_EQ(split.at("at_f_req").at("every_tip_bore").at("holding").at("n").get<std::size_t>(), bore_at);
+  EXPECT_EQ(split.at("at_f_req").at("a_tip_off").at("holding").at("n").get<std::size_t>(), off_at);
   // The hold-weight sweep: w = 0, 0.1, …, 1 of Q_net with the four equal. At 1 it is Q_hold's
   // ranking; at 0 it gains nothing over itself; each gain is its τ-b less w = 0's.
   const nlohmann::json& sweep = a.at("hold_weight");

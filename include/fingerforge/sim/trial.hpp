@@ -59,6 +59,7 @@ struct TrialContact {
   double torsion = 0.0;      // mm: its torsional friction (condim 4), 0 for a point contact
   double depth_mm = 0.0;     // how far the geoms overlap
   int tip = -1;              // which of its finger's tips (FingerShape::finger_tips order); −1: the plate
+  double normal_n = 0.0;     // N: the normal force MuJoCo's solver put on it (mj_contactForce)
 };
 
 // Contacts taken at one moment of a trial, with the hand's x_g and world up in frame O then.
@@ -77,6 +78,9 @@ struct ContactSet {
 [[nodiscard]] std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> contacts,
                                                             const std::array<int, 2>& finger_tips);
 [[nodiscard]] bool every_tip_bears(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips);
+// The normal force each tip carries (N, the sum over its contacts), in tips_bearing's layout.
+[[nodiscard]] std::array<std::vector<double>, 2> tip_normal_forces(std::span<const TrialContact> contacts,
+                                                                   const std::array<int, 2>& finger_tips);
 
 struct TrialResult {
   bool success = false;

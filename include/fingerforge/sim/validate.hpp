@@ -182,6 +182,9 @@ struct AgreementGrasp {
   // The nominal trial bore on every tip of both fingers when the load began (validation.json's
   // every_tip_bore; nullopt in files written before it): the grasp F_req is of.
   std::optional<bool> every_tip_bore;
+  // The same in the least-force search's try nearest F_req (every_tip_bore_at_f_req; nullopt
+  // without a search): whether the grasp at F_req is the one F_req takes.
+  std::optional<bool> every_tip_bore_at_f_req;
   // For the hold-weight sweep: the run's Q_fc, Q_com, Q_r (its own variant), Q_v and Q_hold.
   double q_fc = 0.0, q_com = 0.0, q_r = 0.0, q_v = 0.0, q_hold = 0.0;
 };
