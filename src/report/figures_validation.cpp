@@ -36,7 +36,7 @@ std::string measure_text(const std::string& m) {
 struct Scatter {
   double f_req = 0;
   std::optional<double> least, rest;  // the least holding and resting forces (N)
-  bool tip_off = false;               // the nominal trial's close left a tip bearing nothing
+  bool tip_off = false;               // the close left a tip bearing nothing at F_req (else: at the grip)
 };
 
 }  // namespace
@@ -62,7 +62,10 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
       Scatter s{m["f_req"].get<double>(), std::nullopt, std::nullopt};
       if (l.is_number()) s.least = l.get<double>();
       if (r.is_number()) s.rest = r.get<double>();
-      s.tip_off = g.contains("every_tip_bore") && g["every_tip_bore"].is_boolean() && !g["every_tip_bore"].get<bool>();
+      const char* flag = g.contains("every_tip_bore_at_f_req") && g["every_tip_bore_at_f_req"].is_boolean()
+                             ? "every_tip_bore_at_f_req"
+                             : "every_tip_bore";
+      s.tip_off = g.contains(flag) && g[flag].is_boolean() && !g[flag].get<bool>();
       pts.push_back(s);
     }
   }
@@ -73,8 +76,8 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
               "against the share of trials held" +
               std::string(least ? " and against the least holding force; right: the least holding force (filled) and "
                                   "the least force at which the part comes to rest under the load (hollow) against F_{req}; "
-                                  "a cross marks a grasp whose close left one of its tips bearing nothing (F_{req} takes "
-                                  "every tip)"
+                                  "a cross marks a grasp whose close at F_{req} left one of its tips bearing nothing "
+                                  "(F_{req} takes every tip)"
                                 : "") +
               ".";
   const double lu = 170, pv = 50, lw = 300, rowh = 22;
@@ -82,7 +85,7 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
   const double ph = std::max(160.0, rowh * n);
   const double ru = lu + lw + 80, rw = pts.empty() ? 0.0 : 260.0;
   f.width = ru + rw + (pts.empty() ? -40 : 60);
-  f.height = pv + ph + 84;
+  f.height = pv + ph + 96;
   f.draw = [a, pts, least, lu, pv, lw, ph, rowh, ru, rw](cairo_t* cr) {
     title(cr, 16, 12, "Measures against the simulation over " + std::to_string(a.value("grasps", 0)) + " grasps");
     Axes ax = make_axes(lu, pv, lw, ph, -1, 1, 0, 1, 8, 1);
@@ -164,8 +167,10 @@ std::optional<Figure> validation_agreement_figure(const ReportData& d) {
     if (fr.is_object()) {
       line(fr, "holding", 0);
       if (fr.contains("rest")) line(fr["rest"], "resting", 12);
-      if (fr.contains("every_tip_bore") && fr["a_tip_off"]["resting"]["n"].get<std::size_t>() > 0) {
-        line(fr["every_tip_bore"]["resting"], "resting, every tip bore (no ×)", 24);
+      if (fr.contains("tips") && fr["tips"]["at_f_req"]["a_tip_off"]["resting"]["n"].get<std::size_t>() > 0) {
+        const json& bore = fr["tips"]["at_f_req"]["every_tip_bore"];
+        line(bore["holding"], "holding, every tip bore (no ×)", 24);
+        line(bore["resting"], "resting, every tip bore (no ×)", 36);
       }
     }
   };

@@ -185,6 +185,9 @@ using json = nlohmann::json;
 std::string validation_html(const json& v, const std::string& figure) {
   std::ostringstream o;
   auto val = [](const json& j, const char* f) { return j.is_number() ? num(f, j.get<double>()) : std::string("—"); };
+  auto yes_no = [](const json& g, const char* key) {
+    return g.contains(key) && g.at(key).is_boolean() ? std::string(g.at(key).get<bool>() ? "yes" : "no") : std::string("—");
+  };
   const int k = v.value("samples", 0);
   o << "<section class=\"validation\" id=\"validation\">\n<h2>Validation in physics (MuJoCo)</h2>\n";
   const json& ts = v.at("settings").at("trial");
@@ -201,7 +204,7 @@ std::string validation_html(const json& v, const std::string& figure) {
   o << "<table class=\"validation\">\n<thead><tr><th>part</th><th>grasp</th><th>θ (rad)</th><th>y<sub>o</sub> (mm)</th>"
     << "<th>Q<sub>net</sub></th><th>Q<sub>r</sub></th><th>ε</th><th>holds</th><th>slip (mm)</th><th>rotation (°)</th>"
     << "<th>fails in</th><th>sim. robustness</th><th>rank Q<sub>net</sub> / Q<sub>r</sub> / ε / sim</th>"
-    << "<th>every tip bore</th><th>F<sub>req</sub> (N)</th><th>least holding force (N)</th><th>at rest from (N)</th></tr>"
+    << "<th>every tip bore: at the grip / at F<sub>req</sub></th><th>F<sub>req</sub> (N)</th><th>least holding force (N)</th><th>at rest from (N)</th></tr>"
     << "</thead>\n<tbody>\n";
   for (const json& p : v.at("parts")) {
     const std::string name = p.at("name").get<std::string>();
@@ -225,9 +228,7 @@ std::string validation_html(const json& v, const std::string& figure) {
         << "</td><td>" << g.at("perturbed_successes").get<int>() << "/" << g.at("perturbed").size() << " ("
         << val(g.at("sim_robustness"), "%.2f") << ")</td><td>" << r.at("q_net").get<int>() << " / "
         << r.at("q_r").get<int>() << " / " << r.at("epsilon").get<int>() << " / " << r.at("sim").get<int>() << "</td><td>"
-        << (g.contains("every_tip_bore") && g.at("every_tip_bore").is_boolean()
-                ? std::string(g.at("every_tip_bore").get<bool>() ? "yes" : "no")
-                : std::string("—"))
+        << yes_no(g, "every_tip_bore") << " / " << yes_no(g, "every_tip_bore_at_f_req")
         << "</td><td>"
         << (g.contains("measures") ? val(g.at("measures").at("f_req"), "%.1f") : std::string("—")) << "</td><td>"
         << (g.contains("least_holding_force") ? val(g.at("least_holding_force"), "%g") : std::string("—")) << "</td><td>"
@@ -296,15 +297,18 @@ std::string validation_html(const json& v, const std::string& figure) {
       }
       // Split by the nominal trial's tips (F_req takes every tip: where the close left one bearing
       // nothing, the simulated grasp is not the one F_req is of).
-      if (fr.contains("a_tip_off") && fr.at("a_tip_off").at("resting").at("n").get<int>() > 0) {
-        o << "<p>Where the close left a tip bearing nothing (the table's \"every tip bore\": no), F<sub>req</sub>, "
-             "which takes every tip, is not the simulated grasp's. Split so:";
+      if (fr.contains("tips") && fr.at("tips").at("at_f_req").at("a_tip_off").at("resting").at("n").get<int>() > 0) {
+        const json& t = fr.at("tips").at("at_f_req");
+        o << "<p>Where the close at F<sub>req</sub> left a tip bearing nothing (the table's \"every tip bore … at "
+             "F<sub>req</sub>\": no), F<sub>req</sub>, which takes every tip, is not the simulated grasp's. Split so:";
         for (const auto& [key, what] : {std::pair<const char*, const char*>{"every_tip_bore", "every tip bore"},
                                         {"a_tip_off", "a tip bore nothing"}}) {
-          const json& x = fr.at(key).at("resting");
-          o << " " << what << ", " << x.at("n").get<int>() << " grasps: resting force Pearson "
-            << val(x.at("pearson"), "%.3f") << ", median ratio " << val(x.at("median_ratio"), "%.3f")
-            << (std::string(key) == "every_tip_bore" ? ";" : ".");
+          const json& h = t.at(key).at("holding");
+          const json& x = t.at(key).at("resting");
+          o << " " << what << ", " << x.at("n").get<int>() << " grasps: holding force Pearson "
+            << val(h.at("pearson"), "%.3f") << ", median ratio " << val(h.at("median_ratio"), "%.3f")
+            << "; resting force Pearson " << val(x.at("pearson"), "%.3f") << ", median ratio "
+            << val(x.at("median_ratio"), "%.3f") << (std::string(key) == "every_tip_bore" ? ";" : ".");
         }
         o << "</p>\n";
       }

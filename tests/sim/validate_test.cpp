@@ -591,7 +591,7 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
   EXPECT_TRUE(std::filesystem::exists(out / "figures" / "validation_agreement.svg"));
   // … with each grasp's resting force in the table and the pooled resting figure below it.
   EXPECT_NE(html.find("<th>at rest from (N)</th>"), std::string::npos);
-  EXPECT_NE(html.find("<th>every tip bore</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th>every tip bore: at the grip / at F<sub>req</sub></th>"), std::string::npos);
   EXPECT_NE(html.find("comes to rest under the load (past the slip and rotation limits or not) against F<sub>req</sub> over " +
                       std::to_string(q_fc.size()) + " grasps"),
             std::string::npos);
