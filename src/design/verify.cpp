@@ -157,6 +157,7 @@ nlohmann::json verification_json(const Verification& v) {
                           {"slip_mm", g.slip_mm},
                           {"rotation_deg", g.rotation_deg},
                           {"tip_contacts", g.tip_contacts},
+                          {"every_tip_bore", g.every_tip_bore ? json(*g.every_tip_bore) : json(nullptr)},
                           {"key", g.key}});
       }
       parts.push_back({{"name", p.name},
@@ -245,7 +246,8 @@ std::string verification_text(const Verification& v) {
                   g.q_net, p.chosen + 1, p.grasps.size());
     o << buf;
     if (p.held) {
-      std::snprintf(buf, sizeof buf, ", held (slip %.2f mm, %.2f deg)\n", g.slip_mm, g.rotation_deg);
+      std::snprintf(buf, sizeof buf, ", held (slip %.2f mm, %.2f deg%s)\n", g.slip_mm, g.rotation_deg,
+                    g.every_tip_bore && !*g.every_tip_bore ? "; on fewer tips than planned: one bore nothing" : "");
       o << buf;
     } else {
       o << ", no simulated grasp held (the best failed in " << (g.failed_phase.empty() ? "?" : g.failed_phase) << ")\n";

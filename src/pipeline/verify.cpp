@@ -103,6 +103,9 @@ std::map<std::string, VerifiedGrasp> stored_trials(const store::ResultsStore& db
             v.slip_mm = g.at("slip_mm").get<double>();
             v.rotation_deg = g.at("rotation_deg").get<double>();
             v.tip_contacts = g.at("tip_contacts").get<int>();
+            if (g.contains("every_tip_bore") && g.at("every_tip_bore").is_boolean()) {
+              v.every_tip_bore = g.at("every_tip_bore").get<bool>();
+            }
             out.emplace(g.at("key").get<std::string>(), v);  // the newest run's first
           }
         }
@@ -127,7 +130,8 @@ class Checkpoint {
                        {"failed_phase", g.failed_phase.empty() ? json(nullptr) : json(g.failed_phase)},
                        {"slip_mm", g.slip_mm},
                        {"rotation_deg", g.rotation_deg},
-                       {"tip_contacts", g.tip_contacts}});
+                       {"tip_contacts", g.tip_contacts},
+                       {"every_tip_bore", g.every_tip_bore ? json(*g.every_tip_bore) : json(nullptr)}});
     const std::size_t n = grasps_.size();
     if (n >= std::max<std::size_t>(8, written_ + written_ / 4) ||
         std::chrono::steady_clock::now() - last_ > std::chrono::seconds(30)) {
@@ -289,6 +293,7 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
     g.slip_mm = r.max.slip_mm;
     g.rotation_deg = r.max.rotation_deg;
     g.tip_contacts = r.tip_contacts;
+    g.every_tip_bore = sim::every_tip_bears(r.held_contacts, r.finger_tips);
     return g;
   };
   Checkpoint checkpoint(*db, run.run_id);

@@ -166,6 +166,19 @@ TEST(VerifyChoice, JsonAndTextNameBothChoicesAndTheFailingPhase) {
   EXPECT_EQ(ja.at("parts")[0].at("failed_phase"), "load");
   EXPECT_NE(verification_text(a).find("no simulated grasp held (the best failed in load)"), std::string::npos)
       << verification_text(a);
+  // A verified grasp that held on fewer tips than planned says so; one that bore on every tip,
+  // or was reused without the field, does not.
+  VerifiedPart& part0 = v.designs[v.chosen].parts[0];
+  VerifiedGrasp& held = part0.grasps[part0.chosen];
+  ASSERT_TRUE(v.chosen_design().parts[0].held);
+  EXPECT_EQ(verification_text(v).find("fewer tips"), std::string::npos);
+  held.every_tip_bore = true;
+  EXPECT_EQ(verification_text(v).find("fewer tips"), std::string::npos);
+  EXPECT_EQ(verification_json(v).at("designs")[v.chosen].at("parts")[0].at("grasps")[part0.chosen].at("every_tip_bore"),
+            true);
+  held.every_tip_bore = false;
+  EXPECT_NE(verification_text(v).find("; on fewer tips than planned: one bore nothing)"), std::string::npos)
+      << verification_text(v);
 }
 
 TEST(VerifyChoice, BadSettingsNameTheField) {

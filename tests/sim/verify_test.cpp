@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/pipeline/pipeline.hpp"
@@ -73,6 +74,7 @@ TEST(SimVerify, BoxJobIsVerifiedTheSameOnOneAndTwoThreadsAndARerunSimulatesNothi
       EXPECT_TRUE(g.simulated);
       EXPECT_TRUE(g.held) << d.d_f << " " << g.theta << " " << g.y_o << ": " << g.failed_phase;
       EXPECT_EQ(g.tip_contacts, 3);
+      EXPECT_EQ(g.every_tip_bore, std::optional<bool>(true));  // each of the three tips bore
     }
   }
   EXPECT_EQ(v.chosen, v.analytic);
@@ -101,6 +103,10 @@ TEST(SimVerify, BoxJobIsVerifiedTheSameOnOneAndTwoThreadsAndARerunSimulatesNothi
   const json first = read_json(two / kVerifyFile), again = read_json(one / kVerifyFile);
   EXPECT_EQ(again.at("verification").at("designs"), first.at("verification").at("designs"));
   EXPECT_EQ(again.at("verification").at("verified"), first.at("verification").at("verified"));
+  for (const VerifiedDesign& d : b.run.verification->designs) {  // reused with the trial's tips
+    for (const VerifiedGrasp& g : d.parts[0].grasps) EXPECT_EQ(g.every_tip_bore, std::optional<bool>(true));
+  }
+  EXPECT_EQ(first.at("verification").at("designs")[0].at("parts")[0].at("grasps")[0].at("every_tip_bore"), true);
 
   // Another trial setting is another key: two cycles simulate again.
   PipelineOptions po;

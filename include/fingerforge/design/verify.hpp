@@ -31,6 +31,9 @@ struct VerifiedGrasp {
   std::string failed_phase;          // "" when it held
   double slip_mm = 0, rotation_deg = 0;
   int tip_contacts = 0;
+  // Every tip of both fingers bore on the part when the load began (sim::every_tip_bears):
+  // the grasp the trial made is the planned one. nullopt: reused from a verify.json without it.
+  std::optional<bool> every_tip_bore;
   bool reused = false;               // taken from an earlier run's verify.json
   std::string key;                   // what determines the trial (hex), the cache key
 };
