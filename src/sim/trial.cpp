@@ -716,27 +716,32 @@ grasp::HoldRequest hold_request_of(const ContactSet& set, double mass_g, double 
   return req;
 }
 
-std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips) {
-  std::array<std::vector<bool>, 2> out;
-  for (std::size_t f = 0; f < 2; ++f) out[f].assign(static_cast<std::size_t>(std::max(finger_tips[f], 0)), false);
+namespace {
+
+// Per tip of each finger (in tips_bearing's layout): `init`, then add(value, contact) for each
+// contact on that tip (plates and contacts without a tip left out).
+template <class T, class Add>
+std::array<std::vector<T>, 2> per_tip(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips,
+                                      T init, Add add) {
+  std::array<std::vector<T>, 2> out;
+  for (std::size_t f = 0; f < 2; ++f) out[f].assign(static_cast<std::size_t>(std::max(finger_tips[f], 0)), init);
   for (const TrialContact& c : contacts) {
     if (c.plate || c.tip < 0 || c.finger < 1 || c.finger > 2) continue;
-    std::vector<bool>& v = out[static_cast<std::size_t>(c.finger - 1)];
-    if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] = true;
+    std::vector<T>& v = out[static_cast<std::size_t>(c.finger - 1)];
+    if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] = add(v[static_cast<std::size_t>(c.tip)], c);
   }
   return out;
 }
 
+}  // namespace
+
+std::array<std::vector<bool>, 2> tips_bearing(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips) {
+  return per_tip(contacts, finger_tips, false, [](bool, const TrialContact&) { return true; });
+}
+
 std::array<std::vector<double>, 2> tip_normal_forces(std::span<const TrialContact> contacts,
                                                      const std::array<int, 2>& finger_tips) {
-  std::array<std::vector<double>, 2> out;
-  for (std::size_t f = 0; f < 2; ++f) out[f].assign(static_cast<std::size_t>(std::max(finger_tips[f], 0)), 0.0);
-  for (const TrialContact& c : contacts) {
-    if (c.plate || c.tip < 0 || c.finger < 1 || c.finger > 2) continue;
-    std::vector<double>& v = out[static_cast<std::size_t>(c.finger - 1)];
-    if (static_cast<std::size_t>(c.tip) < v.size()) v[static_cast<std::size_t>(c.tip)] += c.normal_n;
-  }
-  return out;
+  return per_tip(contacts, finger_tips, 0.0, [](double sum, const TrialContact& c) { return sum + c.normal_n; });
 }
 
 bool every_tip_bears(std::span<const TrialContact> contacts, const std::array<int, 2>& finger_tips) {

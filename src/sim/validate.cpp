@@ -142,14 +142,12 @@ json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver&
     if (!c.plate) ++per_finger[static_cast<std::size_t>(c.finger - 1)];
   }
   const auto bearing = tips_bearing(s.contacts, s.finger_tips);
+  const auto forces = tip_normal_forces(s.contacts, s.finger_tips);
   json j{{"at", s.at.empty() ? json(nullptr) : json(s.at)},
          {"tips", tips},
          {"tips_per_finger", {per_finger[0], per_finger[1]}},
          {"tips_bearing", {bearing[0], bearing[1]}},
-         {"tip_normal_forces", [&] {
-            const auto f = tip_normal_forces(s.contacts, s.finger_tips);
-            return json{f[0], f[1]};
-          }()},
+         {"tip_normal_forces", {forces[0], forces[1]}},
          {"plates", plates},
          {"f_req", nullptr}};
   bool on1 = false, on2 = false;
