@@ -236,7 +236,7 @@ json physics_bench(const fs::path& result_dir, const fs::path& db, int samples, 
 json cluster_bench(const Job& job, const fs::path& dir, const BenchArgs& a, grasp::LpBackend lp) {
   const DesignRun base = timed_run(job, dir, "cluster", a.threads, lp, a.max_poses);
   SearchResult r;
-  SearchLoop loop(base.parts, job, lp, r);
+  SearchLoop loop(base.parts, job, lp, r, nullptr, /*pose_checks=*/false);
   const std::size_t nt = r.grid.theta.size(), nd = r.designs.size(), ny = r.grid.y_o.size();
   std::vector<double> unit_s;
   std::vector<double> unit_bytes;

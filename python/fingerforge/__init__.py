@@ -428,7 +428,10 @@ def design(job: Union[Job, PathLike, str, Mapping[str, Any]], out: Optional[Path
         else:
             out_dir = Path(out)
             db_path = Path(db) if db is not None else out_dir / "fingerforge.db"
-        run = _core.design(job._job, os.fspath(out_dir), os.fspath(db_path), out is not None, threads, lp,
+        # A temporary store is gone once this returns: the run keeps every pose's check in memory
+        # for Result.poses (a byte per pose); otherwise they are read from the store.
+        temporary = out is None and db is None
+        run = _core.design(job._job, os.fspath(out_dir), os.fspath(db_path), out is not None, temporary, threads, lp,
                            max_poses, fingers, report, pdf, None if verify is None else dict(verify), progress)
         return Result(run, out=None if out is None else out_dir, db=None if (out is None and db is None) else db_path)
     finally:

@@ -83,7 +83,8 @@ struct PyRun {
 };
 
 // Every (part, design, pose) of the run, or its feasible poses only, as columns. The measures
-// of a rejected pose are NaN (the outcome table keeps only its check; its row is in the store).
+// of a rejected pose are NaN, its check read from the store (the outcome table keeps only the
+// feasible outcomes and counts; the row is in the store).
 py::dict pose_table(const PyRun& self, bool feasible_only) {
   const SearchResult& r = self.run().result;
   const OutcomeTable& t = r.outcomes;
@@ -132,16 +133,18 @@ py::dict pose_table(const PyRun& self, bool feasible_only) {
         t.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) { put(pi, di, k, Check::feasible, &o); });
         continue;
       }
-      // Feasible poses come in pose order from for_each_feasible; the rest only by their check.
+      // Feasible poses come in pose order from for_each_feasible; the rest only by their check,
+      // which the run's store holds (the outcome table keeps no byte per pose).
       std::vector<std::pair<std::size_t, PoseOutcome>> feasible;
       t.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) { feasible.emplace_back(k, o); });
+      const std::vector<Check> checks = pose_checks(self.run(), pi, di);
       std::size_t f = 0;
       for (std::size_t k = 0; k < t.poses(); ++k) {
         if (f < feasible.size() && feasible[f].first == k) {
           put(pi, di, k, Check::feasible, &feasible[f].second);
           ++f;
         } else {
-          put(pi, di, k, t.check(pi, di, k), nullptr);
+          put(pi, di, k, checks[k], nullptr);
         }
       }
     }
@@ -213,7 +216,7 @@ std::optional<VerifyOptions> verify_arg(const std::optional<py::dict>& verify) {
 }
 
 std::shared_ptr<PyRun> design(const Job& job, const std::filesystem::path& out, std::optional<std::filesystem::path> db,
-                              bool write_outputs, int threads, const std::string& lp,
+                              bool write_outputs, bool keep_pose_checks, int threads, const std::string& lp,
                               std::optional<std::uint64_t> max_poses, bool fingers, bool report, bool pdf,
                               std::optional<py::dict> verify, std::optional<py::function> progress) {
   threads_arg(threads);
@@ -224,6 +227,7 @@ std::shared_ptr<PyRun> design(const Job& job, const std::filesystem::path& out, 
   o.lp = lp_arg(lp);
   o.threads = threads;
   o.write_outputs = write_outputs;
+  o.keep_pose_checks = keep_pose_checks;  // a temporary store: the per-pose table cannot read it later
   if (max_poses) o.max_evaluations = *max_poses;
   po.fingers = fingers;
   po.report = report;
@@ -372,7 +376,7 @@ void init_design(py::module_& m) {
           py::arg("out"));
 
   m.def("design", &design, py::arg("job"), py::arg("out"), py::arg("db"), py::arg("write_outputs"),
-        py::arg("threads"), py::arg("lp"), py::arg("max_poses"), py::arg("fingers"), py::arg("report"),
+        py::arg("keep_pose_checks"), py::arg("threads"), py::arg("lp"), py::arg("max_poses"), py::arg("fingers"), py::arg("report"),
         py::arg("pdf"), py::arg("verify"), py::arg("progress"));
 
   m.def(

@@ -335,7 +335,8 @@ void worker_loop(tbb::task_arena& arena, const SearchContext* search) {
         designs = parse_designs(m.b);
         loop.reset();
         r = std::make_unique<SearchResult>();
-        loop = std::make_unique<SearchLoop>(search->parts, search->job, search->lp, *r, &designs);
+        // The worker's table is scratch (rank 0 keeps the results): no pose checks.
+        loop = std::make_unique<SearchLoop>(search->parts, search->job, search->lp, *r, &designs, false);
         before = SearchStats{};
         continue;
       }

@@ -175,9 +175,10 @@ std::string part_cache_key(const PreparedPart& p, const Job& job, grasp::LpBacke
 namespace {
 
 // Measured (docs/performance.md "Size of a run"): the peak resident memory of a run is a fixed
-// part (the program, its libraries, one chunk of rows: ~75 MB) and a part per pose evaluation
-// (the outcome table's byte and the feasible grasps: 10–13 bytes on real parts), rounded up;
-// the store grows by ~231 bytes per evaluation.
+// part (the program, its libraries, the chunks of rows in flight: ~75–95 MB) and a part per pose
+// evaluation: the feasible grasps' outcomes, ~160 bytes each (the outcome table keeps no byte per
+// pose since issue 16), so 16 bytes covers a part feasible at a tenth of its poses; the store
+// grows by about 16 bytes per evaluation (schema 5 and later, "The store").
 constexpr double kMemoryBytesFixed = 100e6;
 constexpr double kMemoryBytesPerEvaluation = 16.0;
 constexpr double kStoreBytesPerEvaluation = 16.0;  // schema 5: 0.5–11 measured (docs/performance.md)
@@ -494,7 +495,7 @@ class StoredSearch {
   StoredSearch(DesignRun& run, const DesignRunOptions& options, store::ResultsStore& db, tbb::task_arena& arena,
                SearchResult& r, StoreWriter& writer, const std::vector<Design>* designs = nullptr)
       : run_(run), job_(run.job), options_(options), db_(db), arena_(arena), r_(r),
-        loop_(run.parts, run.job, options.lp, r, designs), writer_(writer) {
+        loop_(run.parts, run.job, options.lp, r, designs, options.keep_pose_checks), writer_(writer) {
     loop_.set_executor(options.executor);
     const PoseGrid& g = r_.grid;
     nd_ = r_.designs.size();
@@ -859,6 +860,50 @@ DesignRun run_design(const Job& job_in, const DesignRunOptions& options) {
   run.times.store_s += seconds_since(t_fin);
   run.times.total_s = seconds_since(t_start);
   return run;
+}
+
+
+std::vector<Check> pose_checks(const DesignRun& run, std::size_t part, std::size_t design) {
+  const SearchResult& r = run.result;
+  const OutcomeTable& t = r.outcomes;
+  FF_ASSERT(part < t.parts() && design < t.designs(), "a part and a design of the run");
+  std::vector<Check> out(t.poses(), Check::no_contact);
+  if (t.has_pose_checks()) {
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = t.check(part, design, k);
+    return out;
+  }
+  if (!fs::exists(run.db_path)) {
+    throw InputError(run.db_path.string() + ": the run's results store is gone, and with it every rejected pose's check");
+  }
+  const auto db = store::ResultsStore::open(run.db_path);
+  const std::vector<std::int64_t> ids = db->run_parts(run.run_id);
+  const std::string where = run.db_path.string() + ": run " + std::to_string(run.run_id);
+  if (part >= ids.size()) throw InputError(where + " lists " + std::to_string(ids.size()) + " parts");
+  std::unordered_map<std::int64_t, std::size_t> theta_of, y_of;
+  for (std::size_t i = 0; i < r.grid.theta.size(); ++i) theta_of.emplace(quantize6(r.grid.theta[i]), i);
+  for (std::size_t i = 0; i < r.grid.y_o.size(); ++i) y_of.emplace(quantize6(r.grid.y_o[i]), i);
+  const Design& d = r.designs[design];
+  std::vector<char> found(out.size(), 0);
+  for (const store::PoseBlock& b : db->blocks(ids[part], design_key(d, run.job.finger), quantize6(d.d_f),
+                                              std::numeric_limits<std::int64_t>::min(),
+                                              std::numeric_limits<std::int64_t>::max())) {
+    const auto ti = theta_of.find(b.theta_q);
+    if (ti == theta_of.end()) continue;  // another grid's θ
+    for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+      const auto yi = y_of.find(b.y_q[i]);
+      if (yi == y_of.end()) continue;
+      const std::size_t k = ti->second * r.grid.y_o.size() + yi->second;
+      out[k] = b.check[i];
+      found[k] = 1;
+    }
+  }
+  const auto missing = static_cast<std::size_t>(std::count(found.begin(), found.end(), 0));
+  if (missing > 0) {
+    throw InputError(where + ": " + std::to_string(missing) + " of the " + std::to_string(out.size()) +
+                     " poses of part " + std::to_string(part) + ", design " + std::to_string(design) +
+                     " are not in the store");
+  }
+  return out;
 }
 
 }  // namespace fingerforge

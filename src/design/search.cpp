@@ -65,54 +65,105 @@ std::string fmt(double v, int precision = 4) {
 
 PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
 
-OutcomeTable::OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os)
+OutcomeTable::OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os, bool pose_checks)
     : np_(parts), nd_(designs), nt_(thetas), ny_(y_os),
-      checks_(parts * designs * thetas * y_os, static_cast<std::uint8_t>(Check::no_contact)),
-      feasible_(parts * designs * thetas) {}
+      checks_(pose_checks ? parts * designs * thetas * y_os : 0, static_cast<std::uint8_t>(Check::no_contact)),
+      feasible_(parts * designs * thetas),
+      counts_(parts * designs * kNumChecks),
+      row_set_(parts * designs * thetas, 0) {}
+
+void OutcomeTable::count_row(std::size_t part, std::size_t design, std::size_t theta, const RejectionCounts& row) {
+  std::uint8_t& set = row_set_[(part * nd_ + design) * nt_ + theta];
+  FF_ASSERT(!set, "each row of the outcome table is set once");
+  set = 1;
+  Count* c = counts_.data() + (part * nd_ + design) * kNumChecks;
+  for (int i = 0; i < kNumChecks; ++i) {
+    if (row[static_cast<std::size_t>(i)] != 0) c[i].n.fetch_add(row[static_cast<std::size_t>(i)], std::memory_order_relaxed);
+  }
+}
 
 void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t theta, const PoseOutcome* row) {
-  std::uint8_t* c = checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
   auto& f = feasible_[(part * nd_ + design) * nt_ + theta];
   f.clear();
+  RejectionCounts n{};
+  std::uint8_t* c = checks_.empty() ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
   for (std::size_t y = 0; y < ny_; ++y) {
-    c[y] = static_cast<std::uint8_t>(row[y].check);
+    if (c) c[y] = static_cast<std::uint8_t>(row[y].check);
+    ++fingerforge::at(n, row[y].check);
     if (row[y].feasible()) f.emplace_back(static_cast<std::uint32_t>(y), row[y]);
   }
   f.shrink_to_fit();
+  count_row(part, design, theta, n);
 }
 
 void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t theta, const Check* checks,
                            std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible) {
-  std::uint8_t* c = checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
-  for (std::size_t y = 0; y < ny_; ++y) c[y] = static_cast<std::uint8_t>(checks[y]);
+  RejectionCounts n{};
+  std::uint8_t* c = checks_.empty() ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
+  for (std::size_t y = 0; y < ny_; ++y) {
+    if (c) c[y] = static_cast<std::uint8_t>(checks[y]);
+    ++fingerforge::at(n, checks[y]);
+  }
+  FF_ASSERT(feasible.size() == fingerforge::at(n, Check::feasible), "a row's feasible outcomes are its feasible checks");
   feasible.shrink_to_fit();
   feasible_[(part * nd_ + design) * nt_ + theta] = std::move(feasible);
+  count_row(part, design, theta, n);
 }
 
-PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t pose) const {
-  PoseOutcome o;
-  o.check = check(part, design, pose);
-  if (o.check != Check::feasible) return o;
+Check OutcomeTable::check(std::size_t part, std::size_t design, std::size_t pose) const {
+  FF_ASSERT(!checks_.empty(), "a rejected pose's check is read from the store (this table keeps no pose checks)");
+  return static_cast<Check>(checks_[(part * nd_ + design) * nt_ * ny_ + pose]);
+}
+
+const PoseOutcome* OutcomeTable::find(std::size_t part, std::size_t design, std::size_t pose) const {
   const auto& f = feasible_[(part * nd_ + design) * nt_ + pose / ny_];
   const auto y = static_cast<std::uint32_t>(pose % ny_);
   const auto it = std::lower_bound(f.begin(), f.end(), y, [](const auto& e, std::uint32_t v) { return e.first < v; });
-  FF_ASSERT(it != f.end() && it->first == y, "a feasible pose has its outcome");
-  return it->second;
+  return it != f.end() && it->first == y ? &it->second : nullptr;
+}
+
+RejectionCounts OutcomeTable::rejected(std::size_t part, std::size_t design) const {
+  RejectionCounts r{};
+  const Count* c = counts_.data() + (part * nd_ + design) * kNumChecks;
+  for (int i = 1; i < kNumChecks; ++i) r[static_cast<std::size_t>(i)] = c[i].n.load(std::memory_order_relaxed);
+  const std::uint8_t* set = row_set_.data() + (part * nd_ + design) * nt_;
+  fingerforge::at(r, Check::no_contact) += static_cast<std::size_t>(std::count(set, set + nt_, 0)) * ny_;
+  return r;
+}
+
+std::size_t OutcomeTable::feasible_count(std::size_t part, std::size_t design) const {
+  return counts_[(part * nd_ + design) * kNumChecks].n.load(std::memory_order_relaxed);
+}
+
+PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t pose) const {
+  if (const PoseOutcome* o = find(part, design, pose)) return *o;
+  PoseOutcome o;
+  o.check = check(part, design, pose);  // asserts the table keeps pose checks
+  return o;
 }
 
 void OutcomeTable::copy_design(const OutcomeTable& from, std::size_t from_design, std::size_t to_design) {
   FF_ASSERT(from.np_ == np_ && from.nt_ == nt_ && from.ny_ == ny_, "outcome tables of one grid and part list");
   for (std::size_t p = 0; p < np_; ++p) {
-    const std::uint8_t* c = from.checks_.data() + (p * from.nd_ + from_design) * nt_ * ny_;
-    std::copy(c, c + nt_ * ny_, checks_.data() + (p * nd_ + to_design) * nt_ * ny_);
+    if (!checks_.empty()) {
+      FF_ASSERT(!from.checks_.empty(), "pose checks are copied from a table that keeps them");
+      const std::uint8_t* c = from.checks_.data() + (p * from.nd_ + from_design) * nt_ * ny_;
+      std::copy(c, c + nt_ * ny_, checks_.data() + (p * nd_ + to_design) * nt_ * ny_);
+    }
     for (std::size_t t = 0; t < nt_; ++t) {
       feasible_[(p * nd_ + to_design) * nt_ + t] = from.feasible_[(p * from.nd_ + from_design) * nt_ + t];
+      row_set_[(p * nd_ + to_design) * nt_ + t] = from.row_set_[(p * from.nd_ + from_design) * nt_ + t];
+    }
+    for (int i = 0; i < kNumChecks; ++i) {
+      counts_[(p * nd_ + to_design) * kNumChecks + static_cast<std::size_t>(i)] =
+          from.counts_[(p * from.nd_ + from_design) * kNumChecks + static_cast<std::size_t>(i)];
     }
   }
 }
 
 std::size_t OutcomeTable::bytes() const {
-  std::size_t b = checks_.capacity() + feasible_.capacity() * sizeof(feasible_[0]);
+  std::size_t b = checks_.capacity() + feasible_.capacity() * sizeof(feasible_[0]) +
+                  counts_.capacity() * sizeof(Count) + row_set_.capacity();
   for (const auto& f : feasible_) b += f.capacity() * sizeof(f[0]);
   return b;
 }
@@ -753,10 +804,7 @@ void summarize_designs(const std::vector<PreparedPart>& parts, const Job& job, S
     for (std::size_t pi = 0; pi < parts.size(); ++pi) {
       PartDesignSummary& s = ds.parts[pi];
       const std::size_t n = r.outcomes.poses();
-      for (std::size_t k = 0; k < n; ++k) {
-        const Check c = r.outcomes.check(pi, di, k);
-        if (c != Check::feasible) ++at(s.rejected, c);
-      }
+      s.rejected = r.outcomes.rejected(pi, di);
       Measures best_m, worst_m;
       GraspPose best_p, worst_p;
       r.outcomes.for_each_feasible(pi, di, [&](std::size_t k, const PoseOutcome& o) {
@@ -976,12 +1024,12 @@ struct SearchLoop::Workspaces {
 };
 
 SearchLoop::SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r,
-                       const std::vector<Design>* designs)
+                       const std::vector<Design>* designs, bool pose_checks)
     : parts_(parts), job_(job), r_(r), ws_(std::make_unique<Workspaces>(lp)) {
   r.grid = make_grid(job.grasp_space);
   r.designs = designs ? *designs : design_space(job.finger);
   shapes_ = design_shapes(job.finger, r.designs);
-  r.outcomes = OutcomeTable(parts.size(), r.designs.size(), r.grid.theta.size(), r.grid.y_o.size());
+  r.outcomes = OutcomeTable(parts.size(), r.designs.size(), r.grid.theta.size(), r.grid.y_o.size(), pose_checks);
 }
 
 SearchLoop::~SearchLoop() = default;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fingerforge/core/error.hpp"
 #include "fingerforge/design/run.hpp"
 #include "fingerforge/part/readers.hpp"
 #include "fingerforge/store/store.hpp"
@@ -53,12 +54,19 @@ TEST(DesignRun, AddingAPartComputesOnlyThatPart) {
   const DesignRun b = run_design(read_job(dir / "three.yaml"), opt);
   EXPECT_EQ(b.computed_rows, per_part);
   EXPECT_EQ(b.reused_rows, 2 * per_part);
-  // The reused parts' results are those computed before.
+  // The reused parts' results are those computed before: their feasible outcomes, and every
+  // pose's check (the design runs keep these in the store only) is the in-memory search's.
+  const SearchResult mem = run_search(a.parts, a.job);
   for (std::size_t p = 0; p < 2; ++p) {
     for (std::size_t d = 0; d < 4; ++d) {
+      const std::vector<Check> checks = pose_checks(b, p, d);
       for (std::size_t k = 0; k < a.result.grid.size(); ++k) {
+        ASSERT_EQ(checks[k], mem.outcomes.check(p, d, k));
+        ASSERT_EQ(a.result.outcomes.feasible(p, d, k), checks[k] == Check::feasible);
+        ASSERT_EQ(b.result.outcomes.feasible(p, d, k), checks[k] == Check::feasible);
+        if (checks[k] != Check::feasible) continue;
         ASSERT_EQ(a.result.outcomes.at(p, d, k).m.q_net, b.result.outcomes.at(p, d, k).m.q_net);
-        ASSERT_EQ(a.result.outcomes.at(p, d, k).check, b.result.outcomes.at(p, d, k).check);
+        ASSERT_EQ(mem.outcomes.at(p, d, k).m.q_net, b.result.outcomes.at(p, d, k).m.q_net);
       }
     }
   }
@@ -67,6 +75,46 @@ TEST(DesignRun, AddingAPartComputesOnlyThatPart) {
   opt.out_dir = dir / "outs";
   const DesignRun c = run_design(read_job(dir / "seed.yaml"), opt);
   EXPECT_EQ(c.computed_rows, per_part);
+}
+
+// A design run's outcome table keeps no byte per pose (issue 16): pose_checks() reads each pose's
+// check from the store, and gives what a run that kept them in memory (keep_pose_checks, the
+// Python package's temporary store) holds. Without its store it is an error naming the store.
+TEST(DesignRun, PoseChecksFromTheStoreAreThoseKeptInMemory) {
+  test::TempDir dir("ff-design");
+  write_parts(dir.path() / "parts");
+  test::write_text(dir / "job.yaml", job_text({"ellipse", "rect"}));
+  DesignRunOptions opt;
+  opt.out_dir = dir / "lean";
+  const DesignRun lean = run_design(read_job(dir / "job.yaml"), opt);
+  opt.out_dir = dir / "kept";
+  opt.keep_pose_checks = true;
+  const DesignRun kept = run_design(read_job(dir / "job.yaml"), opt);
+  EXPECT_FALSE(lean.result.outcomes.has_pose_checks());
+  ASSERT_TRUE(kept.result.outcomes.has_pose_checks());
+  std::size_t rejected = 0;
+  for (std::size_t p = 0; p < 2; ++p) {
+    for (std::size_t d = 0; d < 4; ++d) {
+      const std::vector<Check> a = pose_checks(lean, p, d), b = pose_checks(kept, p, d);
+      ASSERT_EQ(a, b) << p << " " << d;
+      RejectionCounts tally{};
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(b[k], kept.result.outcomes.check(p, d, k));
+        if (a[k] != Check::feasible) ++at(tally, a[k]);
+      }
+      EXPECT_EQ(lean.result.outcomes.rejected(p, d), tally);
+      EXPECT_EQ(kept.result.outcomes.rejected(p, d), tally);
+      for (const std::size_t n : tally) rejected += n;
+    }
+  }
+  EXPECT_GT(rejected, 0u);
+  fs::remove(lean.db_path);
+  try {
+    (void)pose_checks(lean, 0, 0);
+    FAIL() << "no store, no checks";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(lean.db_path.string()), std::string::npos) << e.what();
+  }
 }
 
 TEST(DesignRun, SameResultsOnOneAndTwoThreads) {

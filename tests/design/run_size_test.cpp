@@ -76,9 +76,11 @@ TEST(RunSize, Defect5_HugeGridIsRefusedBeforeAnyWork) {
   }
 }
 
-// Memory follows the feasible grasps, not the grid: the outcome table holds one byte per pose
-// and the whole outcome of the feasible poses only (before issue 13, 112 bytes per pose).
-TEST(RunSize, Defect5_OutcomeTableHoldsAByteAPosePlusTheFeasibleGrasps) {
+// Memory follows the feasible grasps, not the grid: the outcome table holds the whole outcome of
+// the feasible poses only (before issue 13, 112 bytes per pose), per (part, design, θ) row a
+// vector and a flag, and per (part, design) a count per check; run_search's table (no store to
+// read a rejected pose's check from) adds one byte per pose, a design run's does not (issue 16).
+TEST(RunSize, Defect5_OutcomeTableHoldsTheFeasibleGraspsAndNoBytePerPose) {
   Job job;
   job.finger.d_f = {7, 11, 21};
   const PreparedPart p = test::prepared_mesh("box", test::box_mesh(60, 40, 20), job);
@@ -88,11 +90,25 @@ TEST(RunSize, Defect5_OutcomeTableHoldsAByteAPosePlusTheFeasibleGrasps) {
   ASSERT_GT(feasible, 0u);
   const std::size_t poses = 3 * r.grid.size();
   const std::size_t rows = 3 * r.grid.theta.size();
-  const std::size_t bound = poses + rows * 3 * sizeof(void*) + feasible * (sizeof(PoseOutcome) + 8);
-  EXPECT_LE(r.outcomes.bytes(), bound);
-  EXPECT_GE(r.outcomes.bytes(), poses + feasible * sizeof(PoseOutcome));
-  std::printf("[run size] %zu poses, %zu feasible: %zu bytes held (%zu as whole outcomes)\n", poses, feasible,
-              r.outcomes.bytes(), poses * sizeof(PoseOutcome));
+  const std::size_t counts = 3 * kNumChecks * sizeof(std::uint64_t);
+  const std::size_t bound = rows * (3 * sizeof(void*) + 1) + counts + feasible * (sizeof(PoseOutcome) + 8);
+  // The design run's kind of table: the same search without pose checks.
+  SearchResult lean;
+  const std::vector<PreparedPart> parts{p};  // the loop keeps a reference
+  SearchLoop loop(parts, job, grasp::LpBackend::in_house, lean, nullptr, /*pose_checks=*/false);
+  std::vector<SearchTask> tasks;
+  for (std::size_t t = 0; t < r.grid.theta.size(); ++t) tasks.push_back({0, t});
+  loop.run(tasks);
+  ASSERT_FALSE(lean.outcomes.has_pose_checks());
+  EXPECT_LE(lean.outcomes.bytes(), bound);
+  EXPECT_GE(lean.outcomes.bytes(), feasible * sizeof(PoseOutcome));
+  EXPECT_EQ(r.outcomes.bytes(), lean.outcomes.bytes() + poses);
+  for (std::size_t d = 0; d < 3; ++d) {
+    EXPECT_EQ(lean.outcomes.rejected(0, d), r.summaries[d].parts[0].rejected) << d;
+    EXPECT_EQ(lean.outcomes.feasible_count(0, d), r.summaries[d].parts[0].feasible) << d;
+  }
+  std::printf("[run size] %zu poses, %zu feasible: %zu bytes held (%zu with pose checks, %zu as whole outcomes)\n",
+              poses, feasible, lean.outcomes.bytes(), r.outcomes.bytes(), poses * sizeof(PoseOutcome));
 }
 
 }  // namespace

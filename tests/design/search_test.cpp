@@ -225,5 +225,87 @@ TEST(Search, IdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(r1.stats.lp_solves, r2.stats.lp_solves);
 }
 
+
+// The outcome table (issue 16): its counts are the tallies of the rows' checks, a row never set
+// counts as no contact, the feasible poses keep their whole outcome, and without pose checks it
+// holds no byte per pose: the same table with them is larger by exactly one byte per pose.
+TEST(OutcomeTable, CountsAreTheRowsTalliesAndPoseChecksCostOneBytePerPose) {
+  const std::size_t nt = 4, ny = 5;
+  for (const bool keep : {true, false}) {
+    OutcomeTable t(2, 3, nt, ny, keep);
+    EXPECT_EQ(t.has_pose_checks(), keep);
+    std::vector<PoseOutcome> row(ny);
+    const Check pattern[] = {Check::feasible, Check::stroke, Check::feasible, Check::force_closure, Check::hold};
+    for (std::size_t y = 0; y < ny; ++y) {
+      row[y].check = pattern[y];
+      row[y].m.q_net = 0.1 * static_cast<double>(y);
+    }
+    t.set_row(1, 2, 0, row.data());  // θ 0 and 3 of (1, 2); θ 1 and 2 never set
+    std::vector<Check> checks(ny, Check::contact_feasibility);
+    checks[4] = Check::feasible;
+    PoseOutcome f;
+    f.check = Check::feasible;
+    f.m.q_net = 0.7;
+    t.set_row(1, 2, 3, checks.data(), {{4u, f}});
+    const RejectionCounts r = t.rejected(1, 2);
+    EXPECT_EQ(at(r, Check::stroke), 1u);
+    EXPECT_EQ(at(r, Check::force_closure), 1u);
+    EXPECT_EQ(at(r, Check::hold), 1u);
+    EXPECT_EQ(at(r, Check::contact_feasibility), 4u);
+    EXPECT_EQ(at(r, Check::no_contact), 2 * ny);  // the two rows never set
+    EXPECT_EQ(t.feasible_count(1, 2), 3u);
+    EXPECT_EQ(at(t.rejected(0, 0), Check::no_contact), nt * ny);
+    EXPECT_TRUE(t.feasible(1, 2, 0));
+    EXPECT_FALSE(t.feasible(1, 2, 1));
+    EXPECT_TRUE(t.feasible(1, 2, 3 * ny + 4));
+    EXPECT_EQ(t.at(1, 2, 2).m.q_net, 0.2);
+    EXPECT_EQ(t.at(1, 2, 3 * ny + 4).m.q_net, 0.7);
+    std::vector<std::size_t> seen;
+    t.for_each_feasible(1, 2, [&](std::size_t k, const PoseOutcome&) { seen.push_back(k); });
+    EXPECT_EQ(seen, (std::vector<std::size_t>{0, 2, 3 * ny + 4}));
+    if (keep) {
+      EXPECT_EQ(t.check(1, 2, 1), Check::stroke);
+      EXPECT_EQ(t.check(1, 2, 3 * ny), Check::contact_feasibility);
+      EXPECT_EQ(t.check(1, 2, ny), Check::no_contact);
+      EXPECT_EQ(t.at(1, 2, 4).check, Check::hold);
+    }
+    // A design copied keeps its counts and outcomes.
+    OutcomeTable u(2, 1, nt, ny, keep);
+    u.copy_design(t, 2, 0);
+    EXPECT_EQ(u.rejected(1, 0), r);
+    EXPECT_EQ(u.feasible_count(1, 0), 3u);
+    EXPECT_EQ(u.at(1, 0, 3 * ny + 4).m.q_net, 0.7);
+  }
+  const std::size_t big_t = 100, big_y = 1000;
+  EXPECT_EQ(OutcomeTable(2, 3, big_t, big_y, true).bytes() - OutcomeTable(2, 3, big_t, big_y, false).bytes(),
+            2 * 3 * big_t * big_y);
+  EXPECT_LT(OutcomeTable(2, 3, big_t, big_y, false).bytes(), 2 * 3 * big_t * big_y / 10);
+}
+
+// run_search keeps every pose's check (it has no store); its counts are those checks' tallies.
+TEST(Search, TheCountsOfTheSummariesAreThePoseChecksTallies) {
+  Job job = job_with({7, 13, 21});
+  const PreparedPart a = prism_part("a", test::extrude_polygon(test::ellipse_polygon(40, 25, 300), 0, 20), job);
+  const SearchResult r = run_search({a}, job);
+  ASSERT_TRUE(r.outcomes.has_pose_checks());
+  for (std::size_t d = 0; d < 3; ++d) {
+    RejectionCounts tally{};
+    std::size_t feasible = 0;
+    for (std::size_t k = 0; k < r.outcomes.poses(); ++k) {
+      const Check c = r.outcomes.check(0, d, k);
+      EXPECT_EQ(r.outcomes.feasible(0, d, k), c == Check::feasible);
+      if (c == Check::feasible) {
+        ++feasible;
+      } else {
+        ++at(tally, c);
+      }
+    }
+    EXPECT_GT(feasible, 0u);
+    EXPECT_EQ(r.summaries[d].parts[0].rejected, tally) << d;
+    EXPECT_EQ(r.summaries[d].parts[0].feasible, feasible) << d;
+    EXPECT_EQ(r.outcomes.feasible_count(0, d), feasible) << d;
+  }
+}
+
 }  // namespace
 }  // namespace fingerforge

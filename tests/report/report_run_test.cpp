@@ -66,14 +66,36 @@ TEST(ReportRun, ARunBeyondDfIsDrawnPerDesignAndPerParameterPair) {
   ASSERT_TRUE(d.chosen.has_value());
   ASSERT_TRUE(run.result.chosen.has_value());
   EXPECT_EQ(d.designs[*d.chosen].params, run.result.designs[*run.result.chosen]);
+  // The design run's outcome table keeps no pose checks (they are in the store); the in-memory
+  // search of the same parts and job keeps them.
+  EXPECT_FALSE(run.result.outcomes.has_pose_checks());
+  const SearchResult mem = run_search(run.parts, run.job);
+  ASSERT_TRUE(mem.outcomes.has_pose_checks());
+  ASSERT_EQ(mem.designs, run.result.designs);
   for (std::size_t di = 0; di < d.designs.size(); ++di) {
     EXPECT_EQ(d.designs[di].params, run.result.designs[di]) << di;
-    // Each design's map is its own rows: the store's checks equal the search's.
+    // Each design's map is its own rows: the store's checks equal the in-memory search's, and
+    // the design run's counts are their tallies.
     for (std::size_t pi = 0; pi < d.parts.size(); ++pi) {
+      RejectionCounts tally{};
+      std::size_t feasible = 0;
+      const std::vector<Check> stored = pose_checks(run, pi, di);
+      ASSERT_EQ(stored.size(), d.pose_count());
       for (std::size_t k = 0; k < d.pose_count(); ++k) {
         ASSERT_TRUE(d.parts[pi].poses[di][k].present);
-        ASSERT_EQ(d.parts[pi].poses[di][k].check, run.result.outcomes.check(pi, di, k)) << di << " " << k;
+        const Check c = mem.outcomes.check(pi, di, k);
+        ASSERT_EQ(d.parts[pi].poses[di][k].check, c) << di << " " << k;
+        ASSERT_EQ(stored[k], c) << di << " " << k;
+        ASSERT_EQ(run.result.outcomes.feasible(pi, di, k), c == Check::feasible) << di << " " << k;
+        if (c == Check::feasible) {
+          ++feasible;
+        } else {
+          ++at(tally, c);
+        }
       }
+      EXPECT_EQ(run.result.outcomes.rejected(pi, di), tally) << di << " " << pi;
+      EXPECT_EQ(run.result.outcomes.feasible_count(pi, di), feasible) << di << " " << pi;
+      EXPECT_EQ(run.result.summaries[di].parts[pi].rejected, tally) << di << " " << pi;
       const auto& best = d.designs[di].parts[pi].best;
       if (best) {
         EXPECT_EQ(best->n_contacts, static_cast<std::size_t>(d.designs[di].params.contacts()));

@@ -49,6 +49,10 @@ struct DesignRunOptions {
   // chunks). When it returns true the run stores the rows it computed, as a killed run would
   // have, and throws Interrupted; a rerun on the same store reuses them. Empty: never stops.
   std::function<bool()> should_stop;
+  // The outcome table keeps every pose's check in memory too (a byte per pose), for a caller
+  // whose store does not outlive the run (the Python package's temporary store); otherwise
+  // pose_checks() reads a rejected pose's check from the store.
+  bool keep_pose_checks = false;
   // The search's tasks evaluated elsewhere (issue 19: the other ranks of an MPI run); null: on
   // this process's threads. The results are the same either way.
   TaskExecutor* executor = nullptr;
@@ -91,6 +95,12 @@ struct DesignRun {
 };
 
 [[nodiscard]] DesignRun run_design(const Job& job, const DesignRunOptions& options);
+
+// Every pose's check of (part, design) of a run, in pose order: from the outcome table when it
+// keeps them (run_search's), else read from the run's results store, where a design run's
+// table leaves them (issue 16: no byte per pose in memory). InputError when the store lacks a
+// pose of the run.
+[[nodiscard]] std::vector<Check> pose_checks(const DesignRun& run, std::size_t part, std::size_t design);
 
 // The part's cache key: its loaded geometry, its name (it keys Q_r) and every setting
 // that affects a pose row (hex).

@@ -3,6 +3,7 @@
 // every part for every fingertip design, the feasibility checks in SPEC §4 order, the four
 // measures, the best grasp per part and design, the fingertip score and the chosen design.
 // Pure functions of (job, seed): the same on any thread count.
+#include <atomic>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -241,32 +242,40 @@ struct SearchStats {
 };
 
 // Every (part, design, pose) outcome of a run, compactly (issue 13: memory must not grow with
-// the whole outcome of every pose): one byte per pose for its check, and the whole outcome of
-// the feasible poses only. A rejected pose's contacts and depths are in the results store.
+// the whole outcome of every pose; issue 16: nor with a byte per pose): the whole outcome of
+// the feasible poses, and per (part, design) how many poses each check rejected. A rejected
+// pose's check (and its contacts and depths) is in the results store; a table made with
+// `pose_checks` (run_search's, which has no store) also keeps one byte per pose for it.
 class OutcomeTable {
  public:
   OutcomeTable() = default;
-  OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os);
+  OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os, bool pose_checks = true);
 
   [[nodiscard]] std::size_t parts() const { return np_; }
   [[nodiscard]] std::size_t designs() const { return nd_; }
   [[nodiscard]] std::size_t poses() const { return nt_ * ny_; }
 
   // One θ's row of one (part, design): `row` holds the y_o count outcomes. Rows of distinct
-  // (part, design, θ) may be set from different threads at once.
+  // (part, design, θ) may be set from different threads at once; each row once.
   void set_row(std::size_t part, std::size_t design, std::size_t theta, const PoseOutcome* row);
   // The same from its parts: the y_o count checks, and the feasible poses' (y_o index,
   // outcome) in y_o order (a rerun's reuse, without a whole outcome per rejected pose).
   void set_row(std::size_t part, std::size_t design, std::size_t theta, const Check* checks,
                std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible);
 
-  [[nodiscard]] Check check(std::size_t part, std::size_t design, std::size_t pose) const {
-    return static_cast<Check>(checks_[(part * nd_ + design) * nt_ * ny_ + pose]);
-  }
+  // Whether every pose's check is kept (check() may be called).
+  [[nodiscard]] bool has_pose_checks() const { return !checks_.empty() || poses() == 0; }
+  // A pose's check: only on a table with pose checks (otherwise read it from the store).
+  [[nodiscard]] Check check(std::size_t part, std::size_t design, std::size_t pose) const;
+  // From the feasible outcomes, on every table.
   [[nodiscard]] bool feasible(std::size_t part, std::size_t design, std::size_t pose) const {
-    return check(part, design, pose) == Check::feasible;
+    return find(part, design, pose) != nullptr;
   }
-  // The whole outcome of a feasible pose; of a rejected one, only its check.
+  // The poses of (part, design) each check rejected; a row never set counts as no contact.
+  [[nodiscard]] RejectionCounts rejected(std::size_t part, std::size_t design) const;
+  [[nodiscard]] std::size_t feasible_count(std::size_t part, std::size_t design) const;
+  // The whole outcome of a feasible pose; of a rejected one, only its check (on a table with
+  // pose checks; an assertion otherwise).
   [[nodiscard]] PoseOutcome at(std::size_t part, std::size_t design, std::size_t pose) const;
   // f(pose, outcome) for each feasible pose of (part, design), in pose order.
   template <class F>
@@ -282,9 +291,24 @@ class OutcomeTable {
   [[nodiscard]] std::size_t bytes() const;
 
  private:
+  // A count that rows of different θ add to from their threads; copied by value.
+  struct Count {
+    std::atomic<std::uint64_t> n{0};
+    Count() = default;
+    Count(const Count& o) : n(o.n.load(std::memory_order_relaxed)) {}
+    Count& operator=(const Count& o) {
+      n.store(o.n.load(std::memory_order_relaxed), std::memory_order_relaxed);
+      return *this;
+    }
+  };
+  [[nodiscard]] const PoseOutcome* find(std::size_t part, std::size_t design, std::size_t pose) const;
+  void count_row(std::size_t part, std::size_t design, std::size_t theta, const RejectionCounts& row);
+
   std::size_t np_ = 0, nd_ = 0, nt_ = 0, ny_ = 0;
-  std::vector<std::uint8_t> checks_;                                        // [part][design][pose]
+  std::vector<std::uint8_t> checks_;                                        // [part][design][pose]; empty without pose checks
   std::vector<std::vector<std::pair<std::uint32_t, PoseOutcome>>> feasible_;  // [part][design][θ]: (y_o index, outcome)
+  std::vector<Count> counts_;                                               // [part][design][check]: poses (feasible's slot: feasible)
+  std::vector<std::uint8_t> row_set_;                                       // [part][design][θ]: the row was set
 };
 
 struct SearchResult {
@@ -326,9 +350,10 @@ class TaskExecutor {
 class SearchLoop {
  public:
   // Sets r's grid, designs (`designs`, or else the job's design space) and an outcome table for
-  // `parts`; both must outlive the loop.
+  // `parts`; both must outlive the loop. `pose_checks`: the table keeps every pose's check
+  // (OutcomeTable; false where a store holds them, as in a design run).
   SearchLoop(const std::vector<PreparedPart>& parts, const Job& job, grasp::LpBackend lp, SearchResult& r,
-             const std::vector<Design>* designs = nullptr);
+             const std::vector<Design>* designs = nullptr, bool pose_checks = true);
   ~SearchLoop();
   SearchLoop(const SearchLoop&) = delete;
   SearchLoop& operator=(const SearchLoop&) = delete;
