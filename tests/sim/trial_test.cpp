@@ -142,6 +142,45 @@ TEST(SimTrial, ATipBesideThePartBearsNothing) {
   EXPECT_FALSE(every_tip_bears(r.held_contacts, {0, 0}));
 }
 
+// MuJoCo's soft contacts are mass-normalised (its reference acceleration, not a force, follows
+// the penetration): at the same 20 N and time constant a tip sinks 0.15 mm into a 30 g box, 0.074
+// mm into a 100 g one and 0.044 mm into a 400 g one (the contact's effective mass is the part's
+// in series with ~100 g of finger). So whether finger 2's second tip, 0.1 mm behind the first
+// (SPEC's τ), bears depends on the part's mass: on the 30 g box both tips bear (3.4 N on the
+// second) and it holds, on the 100 g box one bears nothing and the load turns it 2.3° (docs/
+// validation.md "The tips' sink and the part's mass"). The box is turned by 0.004 rad, so finger 2's tips 25 mm apart stand 0.1 mm apart.
+TEST(SimTrial, TheTipsSinkLessIntoAHeavierPartSoASecondTipBearsOnlyOnALightOne) {
+  const FingerShape f = with_three_contacts(FingerShape{}, 25.0);
+  TrialSettings ts;
+  ts.cycles = 1;
+  auto sink_of = [](const TrialResult& r) {
+    double d = 0.0;
+    for (const TrialContact& c : r.held_contacts) d = std::max(d, c.depth_mm);
+    return d;
+  };
+  auto trial = [&](double mass_g, double theta) {
+    const SimPart part = sim_part_of("box", box_mesh(40, 30, 20), mass_g, 0.6, 15.0, f);  // the model keeps a reference
+    const SimModel model(part, f, at_20_newtons());
+    return timed("box, turned", model, {theta, 0.0}, Vec3(20, 0, 10), ts);
+  };
+  const TrialResult light = trial(30, 0.004), mid = trial(100, 0.004), heavy = trial(400, 0.0);
+  const double s30 = sink_of(light), s100 = sink_of(mid), s400 = sink_of(heavy);
+  std::printf("tip sink at 20 N: %.4f mm (30 g), %.4f mm (100 g), %.4f mm (400 g)\n", s30, s100, s400);
+  EXPECT_NEAR(s100, 0.074, 0.01);
+  EXPECT_GT(s30 / s400, 2.5);
+  EXPECT_LT(s30 / s400, 4.5);
+  EXPECT_GT(s30 / s100, 1.5);
+  EXPECT_EQ(tips_bearing(light.held_contacts, light.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
+  const auto mid_bearing = tips_bearing(mid.held_contacts, mid.finger_tips);
+  EXPECT_EQ(std::count(mid_bearing[1].begin(), mid_bearing[1].end(), true), 1);
+  const auto forces = tip_normal_forces(light.held_contacts, light.finger_tips);
+  EXPECT_GT(std::min(forces[1][0], forces[1][1]), 1.0);
+  EXPECT_TRUE(every_tip_bears(heavy.held_contacts, heavy.finger_tips));
+  EXPECT_TRUE(light.success) << light.failed_phase;
+  EXPECT_FALSE(mid.success);
+  EXPECT_TRUE(heavy.success) << heavy.failed_phase;
+}
+
 // A trial past its limits is still at rest when the part stops moving: the box held square (it
 // moves micrometres) against limits of 1e-4 mm and 1e-4° fails them, but over the load's last
 // 0.5 s it moves less than rest_slip and rest_rotation. The slippery box below is not at rest.

@@ -68,8 +68,11 @@ struct PhysicsSettings {
     return std::max(timestep, std::min(held_step_factor * timestep, contact_time_constant / 2));
   }
   // s, MuJoCo solref[0] (≥ 2 timesteps). The contacts' softness stands for the tips' anti-slip
-  // tape: at 20 N a tip sinks 0.07 mm, of the order of SPEC's τ = 0.1 mm by which finger 2's two
-  // tips may differ, so that both touch (1 ms: 0.02 mm, and one of them stood off).
+  // tape: at 20 N a tip sinks 0.07 mm into a 100 g part, of the order of SPEC's τ = 0.1 mm by
+  // which finger 2's two tips may differ, so that both touch (1 ms: 0.02 mm, and one of them
+  // stood off). MuJoCo's soft contacts are mass-normalised, so the sink falls with the part's
+  // mass (0.15 mm at 30 g, 0.044 mm at 400 g; docs/validation.md "The tips' sink and the part's
+  // mass"): scaling this constant per part to even it out was measured and not taken.
   double contact_time_constant = 2e-3;
   double contact_damping_ratio = 1.0;   // MuJoCo solref[1]
   double contact_dmin = 0.95, contact_dmax = 0.99;  // MuJoCo solimp[0..1]
