@@ -68,6 +68,16 @@ void validate_hold_request(const HoldRequest& rq) {
     bad("cone_edges", "expected an integer from 3 to " + std::to_string(kMaxHoldConeEdges) + ", found " +
                           std::to_string(rq.cone_edges));
   }
+  for (std::size_t i = 0; i < rq.shares.size(); ++i) {
+    const HoldPushShare& sh = rq.shares[i];
+    const std::string where = "shares[" + std::to_string(i) + "]";
+    if (sh.contact >= rq.contacts.size()) {
+      bad(where + ".contact", "expected a contact index below " + std::to_string(rq.contacts.size()) + ", found " +
+                                  std::to_string(sh.contact));
+    }
+    if (!std::isfinite(sh.share)) bad(where + ".share", "expected a finite share of F, found " + str(sh.share));
+    if (!std::isfinite(sh.offset)) bad(where + ".offset", "expected a finite force (N), found " + str(sh.offset));
+  }
   if (!rq.external.force.allFinite()) bad("external.force", "expected finite components (N), found " + str(rq.external.force));
   if (!rq.external.torque.allFinite()) {
     bad("external.torque", "expected finite components (N·mm), found " + str(rq.external.torque));
@@ -83,6 +93,7 @@ bool both_fingers_touch(const HoldRequest& rq) {
 
 void HoldLp::build(const HoldRequest& rq) {
   const int m = rq.cone_edges;
+  rows = kHoldRows + static_cast<int>(rq.shares.size());
   cols = 1;
   torque_scale = 0.0;
   for (const HoldContact& c : rq.contacts) {
@@ -150,6 +161,17 @@ void HoldLp::build(const HoldRequest& rq) {
   FF_ASSERT(col + 1 == ncols, "every generator has its column");
   A[6 * ncols + ncols - 1] = -1.0;
   A[7 * ncols + ncols - 1] = -1.0;
+  // The shares' rows: push_i − share·F = offset.
+  for (std::size_t s = 0; s < rq.shares.size(); ++s) {
+    const HoldPushShare& sh = rq.shares[s];
+    const std::size_t r = static_cast<std::size_t>(kHoldRows) + s;
+    const double sign = rq.contacts[sh.contact].finger == 1 ? 1.0 : -1.0;
+    for (std::size_t k = 0; k + 1 < ncols; ++k) {
+      if (static_cast<std::size_t>(contact[k]) == sh.contact) A[r * ncols + k] = sign * rq.x_g.dot(force[k]);
+    }
+    A[r * ncols + ncols - 1] = -sh.share;
+    b[r] = sh.offset;
+  }
   for (int r = 0; r < 3; ++r) {
     b[static_cast<std::size_t>(r)] = -rq.external.force(r);
     b[static_cast<std::size_t>(3 + r)] = -rq.external.torque(r) * inv_l;
@@ -217,6 +239,92 @@ class InHouseHoldSolver final : public HoldSolver {
 }  // namespace
 
 }  // namespace detail
+
+LpStatus hold_after_close(HoldSolver& solver, const HoldRequest& request, double tip_stiffness, CloseHoldResult& out) {
+  detail::validate_hold_request(request);
+  if (!request.shares.empty()) bad("shares", "expected none (hold_after_close sets them), found " + std::to_string(request.shares.size()));
+  if (!(tip_stiffness > 0.0)) bad("tip_stiffness", "expected a stiffness > 0 (N/mm), found " + str(tip_stiffness));
+  out = CloseHoldResult{};
+  detail::reset_hold_result(request.contacts.size(), out.hold);
+  out.hold.status = LpStatus::infeasible;
+  // Per finger with two contacts: the near one (touching first) and the far one, δ behind.
+  struct Pair {
+    int finger = 0;
+    std::size_t near = 0, far = 0;
+    double gap = 0.0, onset = 0.0;  // δ (mm) and k δ (N): the far tip bears from F > k δ
+  };
+  std::vector<Pair> pairs;
+  for (int finger = 1; finger <= 2; ++finger) {
+    std::vector<std::size_t> on;
+    for (std::size_t i = 0; i < request.contacts.size(); ++i) {
+      if (request.contacts[i].finger == finger) on.push_back(i);
+    }
+    if (on.size() != 2) continue;
+    // Along the finger's push direction: the contact with the smaller coordinate is nearer the
+    // finger, so it touches first.
+    const double sign = finger == 1 ? 1.0 : -1.0;
+    const double a = sign * request.x_g.dot(request.contacts[on[0]].contact.p_O);
+    const double b = sign * request.x_g.dot(request.contacts[on[1]].contact.p_O);
+    Pair p;
+    p.finger = finger;
+    p.near = b < a ? on[1] : on[0];  // ties: the first is near
+    p.far = b < a ? on[0] : on[1];
+    p.gap = std::abs(a - b);
+    // Rigid tips (k = +∞) reach a far tip only without a gap.
+    p.onset = p.gap == 0.0 ? 0.0 : tip_stiffness * p.gap;
+    out.gap_mm[static_cast<std::size_t>(finger - 1)] = p.gap;
+    pairs.push_back(p);
+  }
+  // Each far tip off (F ≤ k δ) or bearing (F ≥ k δ): every combination, the least valid F.
+  const std::size_t combos = std::size_t{1} << pairs.size();
+  HoldRequest rq;
+  HoldResult hr;
+  double best = std::numeric_limits<double>::infinity();
+  bool trouble = false;
+  for (std::size_t mask = 0; mask < combos; ++mask) {
+    rq = request;
+    rq.contacts.clear();
+    std::vector<std::size_t> index(request.contacts.size(), request.contacts.size());  // request → rq
+    for (std::size_t i = 0; i < request.contacts.size(); ++i) {
+      bool off = false;
+      for (std::size_t q = 0; q < pairs.size(); ++q) off = off || ((mask >> q & 1U) == 0 && pairs[q].far == i);
+      if (off) continue;
+      index[i] = rq.contacts.size();
+      rq.contacts.push_back(request.contacts[i]);
+    }
+    bool reachable = true;
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      if ((mask >> q & 1U) == 0) continue;
+      reachable = reachable && std::isfinite(pairs[q].onset);
+      rq.shares.push_back({index[pairs[q].far], 0.5, -pairs[q].onset / 2.0});
+    }
+    if (!reachable) continue;
+    const LpStatus st = solver.solve(rq, hr);
+    if (st == LpStatus::numerical_trouble || st == LpStatus::unbounded) trouble = true;
+    if (st != LpStatus::optimal) continue;
+    // The regime must be the one its F makes (a relative tolerance of 1e-9 at the onset).
+    bool valid = true;
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const double tol = 1e-9 * std::max(1.0, pairs[q].onset);
+      valid = valid && ((mask >> q & 1U) != 0 ? hr.f_req >= pairs[q].onset - tol : hr.f_req <= pairs[q].onset + tol);
+    }
+    if (!valid || !(hr.f_req < best)) continue;
+    best = hr.f_req;
+    out.hold.status = LpStatus::optimal;
+    out.hold.f_req = hr.f_req;
+    out.hold.iterations = hr.iterations;
+    for (std::size_t i = 0; i < request.contacts.size(); ++i) {
+      const bool kept = index[i] < request.contacts.size();
+      out.hold.forces[i] = kept ? hr.forces[index[i]] : Vec3::Zero();
+      out.hold.torsion_moments[i] = kept ? hr.torsion_moments[index[i]] : 0.0;
+    }
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      out.far_tip_bears[static_cast<std::size_t>(pairs[q].finger - 1)] = (mask >> q & 1U) != 0;
+    }
+  }
+  if (out.hold.status != LpStatus::optimal && trouble) out.hold.status = LpStatus::numerical_trouble;
+  return out.hold.status;
+}
 
 std::unique_ptr<HoldSolver> make_hold_solver(LpBackend backend) {
   switch (backend) {

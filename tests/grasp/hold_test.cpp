@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -297,6 +298,10 @@ TEST(HoldLp, MalformedRequestsNameTheField) {
   add([](HoldRequest& r) { r.cone_edges = 2; }, "hold: cone_edges: expected an integer from 3 to 1024, found 2");
   add([](HoldRequest& r) { r.external.torque.y() = std::numeric_limits<double>::infinity(); }, "hold: external.torque");
   add([](HoldRequest& r) { r.external.force.z() = std::nan(""); }, "hold: external.force");
+  add([](HoldRequest& r) { r.shares = {{3, 0.5, 0.0}}; }, "hold: shares[0].contact: expected a contact index below 3, found 3");
+  add([](HoldRequest& r) { r.shares = {{1, std::nan(""), 0.0}}; }, "hold: shares[0].share: expected a finite share");
+  add([](HoldRequest& r) { r.shares = {{1, 0.5, 0.0}, {2, 0.5, std::numeric_limits<double>::infinity()}}; },
+      "hold: shares[1].offset: expected a finite force");
   Solvers s;
   for (const Case& c : cases) {
     for (HoldSolver* solver : {s.ours.get(), s.clp.get()}) {
@@ -349,6 +354,90 @@ TEST(HoldLp, AWarmInHouseSolverDoesNotAllocate) {
   for (const HoldRequest& rq : requests) optimal += solver->solve(rq, r) == LpStatus::optimal ? 1 : 0;
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(optimal, 150);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The close's split (hold_after_close).
+
+// A torque T about z on a box squeezed along x: finger 1's tip at (−w, 0, 0), finger 2's near
+// tip B at (w + δ, a, 0) and far tip C at (w, −a, 0) (B touches first: finger 2 comes from +x).
+// In the plane z = 0 only the normals N and the friction along y act; the contacts' torque about
+// z is a(N_B − N_C) + (2w + δ) f_yB + 2w f_yC (f_yA = −f_yB − f_yC), at most
+// a(N_B − N_C) + µ((2w + δ) N_B + 2w N_C) with N_B + N_C = F. So:
+//   free split (SPEC §11.3) and the far tip off (F ≤ kδ): N_B = F,  F = T / (a + µ(2w + δ));
+//   the far tip bearing, N_B − N_C = kδ:  F = (T − a kδ − µ kδ²/2) / (µ(2w + δ/2)).
+// 1024 edges: the friction along y within 5e-6 of µN.
+TEST(HoldClose, ATorqueAboutTheGripIsHeldByTheCloseSplitByHand) {
+  const double w = 20, a = 12, delta = 0.08, mu = 0.5, T = 400;
+  HoldRequest rq;
+  rq.contacts = {at(Vec3(-w, 0, 0), Vec3(1, 0, 0), 1), at(Vec3(w, -a, 0), Vec3(-1, 0, 0), 2),
+                 at(Vec3(w + delta, a, 0), Vec3(-1, 0, 0), 2)};  // C before B: the order does not matter
+  rq.mu = mu;
+  rq.cone_edges = 1024;
+  rq.external.torque = Vec3(0, 0, -T);
+  const double free_split = T / (a + mu * (2 * w + delta));
+  Solvers s;
+  for (HoldSolver* solver : {s.ours.get(), s.clp.get()}) {
+    HoldResult r;
+    ASSERT_EQ(solver->solve(rq, r), LpStatus::optimal);
+    EXPECT_NEAR(r.f_req, free_split, 1e-4 * free_split);
+    // Stiff tips: the far tip bears only from k δ = 800 N, beyond the near tip's F alone.
+    CloseHoldResult stiff;
+    ASSERT_EQ(hold_after_close(*solver, rq, 1e4, stiff), LpStatus::optimal);
+    EXPECT_NEAR(stiff.hold.f_req, free_split, 1e-4 * free_split);
+    EXPECT_FALSE(stiff.far_tip_bears[1]);
+    EXPECT_TRUE(stiff.far_tip_bears[0]);  // finger 1 has one tip
+    EXPECT_NEAR(stiff.gap_mm[1], delta, 1e-12);
+    EXPECT_EQ(stiff.gap_mm[0], 0.0);
+    EXPECT_EQ(stiff.hold.forces[1], Vec3::Zero());  // C, off
+    // Soft tips: k δ = 4 N, the far tip bears at F_req and takes (F − kδ)/2 of the squeeze.
+    const double k = 50, kd = k * delta;
+    const double expect = (T - a * kd - mu * kd * delta / 2) / (mu * (2 * w + delta / 2));
+    CloseHoldResult soft;
+    ASSERT_EQ(hold_after_close(*solver, rq, k, soft), LpStatus::optimal);
+    EXPECT_NEAR(soft.hold.f_req, expect, 1e-4 * expect);
+    EXPECT_TRUE(soft.far_tip_bears[1]);
+    EXPECT_GT(soft.hold.f_req, free_split * 1.2);  // the free split leans on B alone
+    EXPECT_NEAR(-soft.hold.forces[1].x(), (soft.hold.f_req - kd) / 2, 1e-7 * soft.hold.f_req);
+    EXPECT_NEAR(-soft.hold.forces[2].x(), (soft.hold.f_req + kd) / 2, 1e-7 * soft.hold.f_req);
+    // Rigid tips (+∞) never reach the far tip; nearly limp ones split the squeeze equally.
+    CloseHoldResult rigid, equal;
+    ASSERT_EQ(hold_after_close(*solver, rq, std::numeric_limits<double>::infinity(), rigid), LpStatus::optimal);
+    EXPECT_NEAR(rigid.hold.f_req, free_split, 1e-4 * free_split);
+    EXPECT_FALSE(rigid.far_tip_bears[1]);
+    ASSERT_EQ(hold_after_close(*solver, rq, 1e-9, equal), LpStatus::optimal);
+    EXPECT_NEAR(equal.hold.f_req, T / (mu * (2 * w + delta / 2)), 1e-4 * equal.hold.f_req);
+    EXPECT_TRUE(equal.far_tip_bears[1]);
+    // No gap: the equal split at any stiffness, rigid ones too.
+    HoldRequest flush = rq;
+    flush.contacts[2].contact.p_O.x() = w;
+    CloseHoldResult f0, f1;
+    ASSERT_EQ(hold_after_close(*solver, flush, std::numeric_limits<double>::infinity(), f0), LpStatus::optimal);
+    ASSERT_EQ(hold_after_close(*solver, flush, 300, f1), LpStatus::optimal);
+    EXPECT_NEAR(f0.hold.f_req, T / (mu * 2 * w), 1e-4 * f0.hold.f_req);
+    EXPECT_NEAR(f0.hold.f_req, f1.hold.f_req, 1e-9 * f1.hold.f_req);
+  }
+}
+
+TEST(HoldClose, MalformedRequestsNameTheField) {
+  Solvers s;
+  HoldRequest rq = box_squeeze(20, 25, 0.6, 8);
+  CloseHoldResult r;
+  auto message = [&](const HoldRequest& q, double k) {
+    try {
+      (void)hold_after_close(*s.ours, q, k, r);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(rq, 0.0), "hold: tip_stiffness: expected a stiffness > 0 (N/mm), found 0");
+  EXPECT_EQ(message(rq, std::nan("")), "hold: tip_stiffness: expected a stiffness > 0 (N/mm), found nan");
+  rq.shares = {{1, 0.5, 0.0}};
+  EXPECT_EQ(message(rq, 100.0), "hold: shares: expected none (hold_after_close sets them), found 1");
+  rq.shares.clear();
+  rq.mu = -1;
+  EXPECT_NE(message(rq, 100.0).find("hold: mu: expected a friction coefficient > 0"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -405,52 +494,62 @@ struct CrossTally {
   long iterations = 0;
 };
 
+// One seeded grasp: a random box, elliptic cylinder or ellipsoid gripped along a random line by
+// one, two or a 2 + 2 finger's tips, random µ, cone, torsion, normals' noise and load. False
+// when a tip's line misses the shape (draw again).
+bool seeded_request(std::mt19937_64& rng, Shape& sh, HoldRequest& rq, bool& torsion) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  rq = HoldRequest{};
+  sh.kind = static_cast<int>(u(rng) * 3);
+  sh.r = Vec3(5 + 35 * u(rng), 5 + 35 * u(rng), 5 + 25 * u(rng));
+  const double theta = 2 * kPi * u(rng);
+  const Vec3 x(std::cos(theta), std::sin(theta), 0), y(-std::sin(theta), std::cos(theta), 0);
+  const double y_o = (2 * u(rng) - 1) * 0.6 * std::min(sh.r.x(), sh.r.y());
+  const double z_c = (2 * u(rng) - 1) * 0.9 * sh.r.z();
+  const double d_f = 2 + 0.8 * std::min(sh.r.x(), sh.r.y()) * u(rng);
+  // Tips: finger 1 at lateral 0 (sometimes two, ±d1/2), finger 2 at ±d_f/2 (sometimes one).
+  const int layout = static_cast<int>(u(rng) * 10);
+  std::vector<std::pair<double, int>> tips;  // (lateral offset, finger)
+  if (layout == 0) {
+    tips = {{0.0, 1}, {0.0, 2}};
+  } else if (layout == 1) {
+    const double d1 = d_f * u(rng);
+    tips = {{d1 / 2, 1}, {-d1 / 2, 1}, {d_f / 2, 2}, {-d_f / 2, 2}};
+  } else {
+    tips = {{0.0, 1}, {d_f / 2, 2}, {-d_f / 2, 2}};
+  }
+  rq.x_g = x;
+  rq.mu = 0.05 + 1.45 * u(rng);
+  rq.cone_edges = 3 + static_cast<int>(u(rng) * 10);
+  torsion = u(rng) < 0.25 || layout == 0;
+  const double noise = u(rng) < 0.3 ? 0.3 * u(rng) : 0.0;  // normals off the surface's
+  bool ok = true;
+  for (const auto& [lat, finger] : tips) {
+    Contact entry, exit;
+    if (!hits(sh, (y_o + lat) * y + z_c * Vec3::UnitZ(), x, entry, exit)) {
+      ok = false;
+      break;
+    }
+    Contact c = finger == 1 ? entry : exit;
+    if (noise > 0) c.n_O = (c.n_O + noise * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).normalized();
+    rq.contacts.push_back({c, finger, torsion ? 0.1 + 3 * u(rng) : 0.0});
+  }
+  if (!ok) return false;
+  const Vec3 load_point(sh.r.x() * (2 * u(rng) - 1), sh.r.y() * (2 * u(rng) - 1), sh.r.z() * (2 * u(rng) - 1));
+  rq.external = weight_and_load(10 + 990 * u(rng), 9.81, u(rng) < 0.2 ? 0.0 : 10 * u(rng), load_point);
+  return true;
+}
+
 TEST(HoldCrossCheck, InHouseAgreesWithClpOnTenThousandSeededGrasps) {
   std::mt19937_64 rng(20241115);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   Solvers s;
   CrossTally t;
   HoldResult a, b;
   while (t.compared < 10000) {
     Shape sh;
-    sh.kind = static_cast<int>(u(rng) * 3);
-    sh.r = Vec3(5 + 35 * u(rng), 5 + 35 * u(rng), 5 + 25 * u(rng));
-    const double theta = 2 * kPi * u(rng);
-    const Vec3 x(std::cos(theta), std::sin(theta), 0), y(-std::sin(theta), std::cos(theta), 0);
-    const double y_o = (2 * u(rng) - 1) * 0.6 * std::min(sh.r.x(), sh.r.y());
-    const double z_c = (2 * u(rng) - 1) * 0.9 * sh.r.z();
-    const double d_f = 2 + 0.8 * std::min(sh.r.x(), sh.r.y()) * u(rng);
-    // Tips: finger 1 at lateral 0 (sometimes two, ±d1/2), finger 2 at ±d_f/2 (sometimes one).
-    const int layout = static_cast<int>(u(rng) * 10);
-    std::vector<std::pair<double, int>> tips;  // (lateral offset, finger)
-    if (layout == 0) {
-      tips = {{0.0, 1}, {0.0, 2}};
-    } else if (layout == 1) {
-      const double d1 = d_f * u(rng);
-      tips = {{d1 / 2, 1}, {-d1 / 2, 1}, {d_f / 2, 2}, {-d_f / 2, 2}};
-    } else {
-      tips = {{0.0, 1}, {d_f / 2, 2}, {-d_f / 2, 2}};
-    }
     HoldRequest rq;
-    rq.x_g = x;
-    rq.mu = 0.05 + 1.45 * u(rng);
-    rq.cone_edges = 3 + static_cast<int>(u(rng) * 10);
-    const bool torsion = u(rng) < 0.25 || layout == 0;
-    const double noise = u(rng) < 0.3 ? 0.3 * u(rng) : 0.0;  // normals off the surface's
-    bool ok = true;
-    for (const auto& [lat, finger] : tips) {
-      Contact entry, exit;
-      if (!hits(sh, (y_o + lat) * y + z_c * Vec3::UnitZ(), x, entry, exit)) {
-        ok = false;
-        break;
-      }
-      Contact c = finger == 1 ? entry : exit;
-      if (noise > 0) c.n_O = (c.n_O + noise * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)).normalized();
-      rq.contacts.push_back({c, finger, torsion ? 0.1 + 3 * u(rng) : 0.0});
-    }
-    if (!ok) continue;
-    const Vec3 load_point(sh.r.x() * (2 * u(rng) - 1), sh.r.y() * (2 * u(rng) - 1), sh.r.z() * (2 * u(rng) - 1));
-    rq.external = weight_and_load(10 + 990 * u(rng), 9.81, u(rng) < 0.2 ? 0.0 : 10 * u(rng), load_point);
+    bool torsion = false;
+    if (!seeded_request(rng, sh, rq, torsion)) continue;
     const LpStatus sa = s.ours->solve(rq, a);
     const LpStatus sb = s.clp->solve(rq, b);
     ++t.compared;
@@ -491,6 +590,77 @@ TEST(HoldCrossCheck, InHouseAgreesWithClpOnTenThousandSeededGrasps) {
   EXPECT_GE(t.optimal, 5000);
   EXPECT_GE(t.infeasible, 300);
   EXPECT_GE(t.torsion, 2000);
+}
+
+// hold_after_close on seeded grasps (three contacts and a 2 + 2 finger's four), a random tip
+// stiffness: both solvers give the same F, it is never below the free split's (each regime
+// restricts SPEC §11.3's LP), and the forces keep the close's split — a far tip that bears takes
+// (F − kδ)/2 of its finger's squeeze, from F ≥ kδ; one that does not bears nothing, below kδ.
+TEST(HoldCrossCheck, TheCloseSplitAgreesWithClpAndNeverNeedsLessForce) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Solvers s;
+  int compared = 0, optimal = 0, far_off = 0, far_on = 0, raised = 0, failures = 0, four = 0;
+  double max_rel = 0.0;
+  HoldResult free_split;
+  CloseHoldResult a, b;
+  while (compared < 600) {
+    Shape sh;
+    HoldRequest rq;
+    bool torsion = false;
+    if (!seeded_request(rng, sh, rq, torsion)) continue;
+    if (rq.contacts.size() < 3) continue;
+    const double k = 20 + 1000 * u(rng);  // N/mm
+    ++compared;
+    four += rq.contacts.size() == 4 ? 1 : 0;
+    const LpStatus sa = hold_after_close(*s.ours, rq, k, a);
+    const LpStatus sb = hold_after_close(*s.clp, rq, k, b);
+    const LpStatus sf = s.clp->solve(rq, free_split);
+    bool ok = sa == sb || (sa == LpStatus::numerical_trouble && sb == LpStatus::optimal && b.hold.f_req > 1e5);
+    if (sa == LpStatus::optimal && sb == LpStatus::optimal) {
+      ++optimal;
+      const double rel = std::abs(a.hold.f_req - b.hold.f_req) / std::max(1.0, b.hold.f_req);
+      max_rel = std::max(max_rel, rel);
+      ok = ok && rel <= 1e-6 && a.far_tip_bears == b.far_tip_bears && a.gap_mm == b.gap_mm;
+      ok = ok && sf == LpStatus::optimal && a.hold.f_req >= free_split.f_req * (1 - 1e-7) - 1e-9;
+      raised += a.hold.f_req > free_split.f_req * (1 + 1e-6) ? 1 : 0;
+      for (int finger = 1; finger <= 2; ++finger) {
+        std::vector<std::size_t> on;
+        for (std::size_t i = 0; i < rq.contacts.size(); ++i) {
+          if (rq.contacts[i].finger == finger) on.push_back(i);
+        }
+        if (on.size() != 2) continue;
+        const double sign = finger == 1 ? 1.0 : -1.0;
+        const double p0 = sign * rq.x_g.dot(rq.contacts[on[0]].contact.p_O), p1 = sign * rq.x_g.dot(rq.contacts[on[1]].contact.p_O);
+        const std::size_t far = p1 < p0 ? on[0] : on[1];
+        const double gap = std::abs(p0 - p1), onset = gap == 0.0 ? 0.0 : k * gap;
+        ok = ok && a.gap_mm[static_cast<std::size_t>(finger - 1)] == gap;
+        const double push_far = sign * rq.x_g.dot(a.hold.forces[far]);
+        const double tol = 1e-7 * std::max(1.0, a.hold.f_req);
+        if (a.far_tip_bears[static_cast<std::size_t>(finger - 1)]) {
+          ++far_on;
+          ok = ok && a.hold.f_req >= onset - tol && std::abs(push_far - (a.hold.f_req - onset) / 2) <= tol;
+        } else {
+          ++far_off;
+          ok = ok && a.hold.f_req <= onset + tol && a.hold.forces[far] == Vec3::Zero();
+        }
+      }
+    }
+    if (!ok && ++failures <= 10) {
+      ADD_FAILURE() << "grasp " << compared << " (" << rq.contacts.size() << " contacts, k = " << k << "): in-house "
+                    << to_string(sa) << " F = " << a.hold.f_req << ", Clp " << to_string(sb) << " F = " << b.hold.f_req
+                    << ", free split " << to_string(sf) << " F = " << free_split.f_req;
+    }
+  }
+  std::printf("[ cross-check ] the close's split, in-house vs Clp: %d grasps (%d of four contacts, %d optimal; far tips "
+              "bearing %d, off %d; %d needing more force than the free split), max relative ΔF = %.3g\n",
+              compared, four, optimal, far_on, far_off, raised, max_rel);
+  EXPECT_EQ(failures, 0);
+  EXPECT_GE(optimal, 250);
+  EXPECT_GE(far_on, 100);
+  EXPECT_GE(far_off, 30);
+  EXPECT_GE(four, 30);
+  EXPECT_GE(raised, 100);
 }
 
 }  // namespace

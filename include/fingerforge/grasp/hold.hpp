@@ -38,6 +38,15 @@ struct ExternalWrench {
 // mass in g, gravity in m/s².
 [[nodiscard]] ExternalWrench weight_and_load(double mass_g, double gravity, double load_n, const Vec3& load_point_O);
 
+// A fixed share of a finger's squeeze on one contact (the close's split, hold_after_close):
+// the row  push_i − share·F = offset,  push_i the force on the part at contact i along its
+// finger's push direction (+x_g for finger 1, −x_g for finger 2), N.
+struct HoldPushShare {
+  std::size_t contact = 0;
+  double share = 0.0;
+  double offset = 0.0;  // N
+};
+
 // The largest cone_edges a HoldRequest may ask for (the LP has one column per edge).
 inline constexpr int kMaxHoldConeEdges = 1024;
 
@@ -47,6 +56,9 @@ struct HoldRequest {
   double mu = 0.6;                     // > 0
   int cone_edges = 8;                  // m, 3 … kMaxHoldConeEdges
   ExternalWrench external;
+  // Empty: SPEC §11.3, the split of a finger's squeeze between its contacts is free (the LP
+  // chooses it). Each entry adds one row (above).
+  std::vector<HoldPushShare> shares;
 };
 
 struct HoldResult {
@@ -69,6 +81,24 @@ class HoldSolver {
   [[nodiscard]] virtual LpBackend backend() const = 0;
 };
 [[nodiscard]] std::unique_ptr<HoldSolver> make_hold_solver(LpBackend backend = LpBackend::in_house);
+
+// The hold LP with the split of each two-contact finger's squeeze fixed by the close (issue 15;
+// validate's f_req_close, docs/validation.md "The close's split"). The finger is pushed onto the
+// part until its squeeze is F, its two tips as springs of `tip_stiffness` N/mm along the grip
+// (the part held still): the tip whose contact is nearer the other finger along x_g touches
+// first, and the other, δ mm behind it (the difference of the two contacts' positions along
+// x_g), bears (F − k δ)/2 once F > k δ, nothing before. The result is the least F at which the
+// LP holds with that split: the LP on the contacts without the far tip where its F is ≤ k δ,
+// else the LP with the far tip's push fixed at (F − k δ)/2. A finger with one contact is as in
+// SPEC §11.3. tip_stiffness = +∞ (rigid tips) never reaches a far tip behind a gap, and splits
+// equally without one; the request's own `shares` must be empty. InputError for a malformed request or tip_stiffness ≤ 0.
+struct CloseHoldResult {
+  HoldResult hold;                              // at F_req: every contact's force (0 for a tip off)
+  std::array<double, 2> gap_mm{0.0, 0.0};       // δ per finger (0 with one contact)
+  std::array<bool, 2> far_tip_bears{true, true}; // at F_req, per finger (true with one contact)
+};
+[[nodiscard]] LpStatus hold_after_close(HoldSolver& solver, const HoldRequest& request, double tip_stiffness,
+                                        CloseHoldResult& result);
 
 // Q_hold = clamp(1 − F_req / grip_force, 0, 1) (SPEC §11.3); 0 for F_req = ∞.
 [[nodiscard]] double q_hold(double f_req, double grip_force);
