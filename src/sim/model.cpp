@@ -244,6 +244,16 @@ double tip_torsion_mm(const SimPart& part, const FingerShape& f, const PhysicsSe
   return ph.friction.value_or(part.friction) * tip_contact_length_mm(part, f) / 4;
 }
 
+double tip_stiffness_n_per_mm(const PhysicsSettings& ph, double part_mass_g) {
+  constexpr double kFitted = 1.215;  // κ (model.hpp)
+  const double fingers_g = 2.0 * ph.finger_mass;
+  const double m_eff_kg = part_mass_g * fingers_g / (part_mass_g + fingers_g) / 1000.0;
+  const double d = ph.contact_dmin;
+  const double tau = ph.contact_time_constant, zeta = ph.contact_damping_ratio;
+  const double n_per_m = kFitted * m_eff_kg * d * d / ((1.0 - d) * ph.contact_dmax * ph.contact_dmax * tau * tau * zeta * zeta);
+  return n_per_m / 1000.0;
+}
+
 std::string model_mjcf(const SimPart& part, const FingerShape& f, const PhysicsSettings& ph) {
   ph.validate("sim.physics");
   const double mu = ph.friction.value_or(part.friction);

@@ -656,6 +656,14 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
       grasp::HoldResult hr;
       m.f_req_sim_model = ws.hold->solve(req, hr) == grasp::LpStatus::optimal ? hr.f_req
                                                                                : std::numeric_limits<double>::infinity();
+      // The same with the close's split of each two-tip finger's squeeze (hold_after_close).
+      m.tip_stiffness = tip_stiffness_n_per_mm(vs.physics, sim_part->mass_g);
+      grasp::CloseHoldResult cr;
+      m.f_req_close = grasp::hold_after_close(*ws.hold, req, m.tip_stiffness, cr) == grasp::LpStatus::optimal
+                          ? cr.hold.f_req
+                          : std::numeric_limits<double>::infinity();
+      m.tip_gap_mm = cr.gap_mm;
+      m.every_tip_bears_from = m.tip_stiffness * std::max(cr.gap_mm[0], cr.gap_mm[1]);
     }
     for (std::size_t c = 0; c < nc; ++c) {
       const Vec3 push = (c + 2 < nc ? 1.0 : -1.0) * gv.pose.x_g();
@@ -887,6 +895,10 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"f_req", std::isfinite(m.f_req) ? json(m.f_req) : json(nullptr)},
               {"q_hold", m.q_hold},
               {"f_req_sim_model", std::isfinite(m.f_req_sim_model) ? json(m.f_req_sim_model) : json(nullptr)},
+              {"f_req_close", std::isfinite(m.f_req_close) ? json(m.f_req_close) : json(nullptr)},
+              {"tip_gap_mm", json::array({m.tip_gap_mm[0], m.tip_gap_mm[1]})},
+              {"tip_stiffness", m.tip_stiffness},
+              {"every_tip_bears_from", m.every_tip_bears_from},
               {"obliquity_deg", m.obliquity_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
@@ -1029,6 +1041,11 @@ std::vector<AgreementGrasp> agreement_grasps(const json& v, const std::string& w
       a.f_req_sim_model = m.contains("f_req_sim_model") && m["f_req_sim_model"].is_number()
                               ? m["f_req_sim_model"].get<double>()
                               : std::numeric_limits<double>::infinity();
+      a.f_req_close = m.contains("f_req_close") && m["f_req_close"].is_number() ? m["f_req_close"].get<double>()
+                                                                              : std::numeric_limits<double>::infinity();
+      if (m.contains("every_tip_bears_from") && m["every_tip_bears_from"].is_number()) {
+        a.every_tip_bears_from = m["every_tip_bears_from"].get<double>();
+      }
       a.q_fc = number(m, "q_fc", gw);
       a.q_com = number(m, "q_com", gw);
       a.q_v = number(m, "q_v", gw);
@@ -1129,6 +1146,17 @@ json agreement_json(const std::vector<AgreementGrasp>& gs, int resamples, std::u
   if (searched) {
     fr = against(&AgreementGrasp::f_req);
     fr["sim_model"] = against(&AgreementGrasp::f_req_sim_model);
+    // The close's split (hold_after_close): its F_req against both forces, and whether the grip
+    // force from which its far tips bear tells the grasps whose tips all bore at F_req.
+    json close = against(&AgreementGrasp::f_req_close);
+    close["rest"] = against(&AgreementGrasp::f_req_close, &AgreementGrasp::least_rest);
+    std::size_t agree = 0, disagree = 0;
+    for (const AgreementGrasp& g : gs) {
+      if (!g.every_tip_bears_from || !g.every_tip_bore_at_f_req || !std::isfinite(g.f_req)) continue;
+      ((g.f_req > *g.every_tip_bears_from) == *g.every_tip_bore_at_f_req ? agree : disagree) += 1;
+    }
+    close["tips_at_f_req"] = {{"agree", agree}, {"disagree", disagree}};
+    fr["close"] = close;
     fr["rest"] = against(&AgreementGrasp::f_req, &AgreementGrasp::least_rest);
     // Split by whether the simulated close made the planned grasp (F_req takes every tip): every
     // tip bore, or one bore nothing; in the nominal trial (at the validation's grip) and in the
@@ -1302,6 +1330,13 @@ std::string agreement_text(const json& a) {
     if (f.contains("sim_model")) {
       o << "  … against the hold LP with the simulator's contact model (tip torsion, 64 cone edges) over "
         << f.at("sim_model").at("n").get<std::size_t>() << " grasps: " << figure(f.at("sim_model")) << "\n";
+    }
+    if (f.contains("close")) {
+      const json& c = f.at("close");
+      o << "  … against the hold LP with the close's split of finger 2's squeeze over " << c.at("n").get<std::size_t>()
+        << " grasps: " << figure(c) << "; the least resting force: " << figure(c.at("rest")) << "; whether every tip bears at F_req: "
+        << c.at("tips_at_f_req").at("agree").get<std::size_t>() << " agree, "
+        << c.at("tips_at_f_req").at("disagree").get<std::size_t>() << " disagree\n";
     }
     if (f.contains("rest") && f.at("rest").at("n").get<std::size_t>() > 0) {
       o << "  least resting force (the part comes to rest under the load, past the limits or not) against F_req over "

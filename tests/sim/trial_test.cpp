@@ -167,6 +167,13 @@ TEST(SimTrial, TheTipsSinkLessIntoAHeavierPartSoASecondTipBearsOnlyOnALightOne) 
   const double s30 = sink_of(light), s100 = sink_of(mid), s400 = sink_of(heavy);
   std::printf("tip sink at 20 N: %.4f mm (30 g), %.4f mm (100 g), %.4f mm (400 g)\n", s30, s100, s400);
   EXPECT_NEAR(s100, 0.074, 0.01);
+  // The tip stiffness the close's split takes (tip_stiffness_n_per_mm, fitted to these sinks):
+  // 20 N over it is the sink measured here within 8 %.
+  for (const auto& [mass, sink] : {std::pair{30.0, s30}, {100.0, s100}, {400.0, s400}}) {
+    const double k = tip_stiffness_n_per_mm(at_20_newtons(), mass);
+    std::printf("  %g g: tip stiffness %.1f N/mm, 20 N sinks %.4f mm (measured %.4f)\n", mass, k, 20 / k, sink);
+    EXPECT_NEAR(20 / k, sink, 0.08 * sink) << mass << " g";
+  }
   EXPECT_GT(s30 / s400, 2.5);
   EXPECT_LT(s30 / s400, 4.5);
   EXPECT_GT(s30 / s100, 1.5);

@@ -458,6 +458,15 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     ASSERT_TRUE(m.at("f_req_sim_model").is_number());
     EXPECT_LE(m.at("f_req_sim_model").get<double>(), m.at("f_req").get<double>() * (1 + 1e-9));
     EXPECT_GT(m.at("f_req_sim_model").get<double>(), 0.5 * m.at("f_req").get<double>());
+    // The same LP with the close's split: a restriction of it, so never less force; the gap of
+    // finger 2's tips within the contact tolerance τ, and the force from which both bear k·δ.
+    ASSERT_TRUE(m.at("f_req_close").is_number());
+    EXPECT_GE(m.at("f_req_close").get<double>(), m.at("f_req_sim_model").get<double>() * (1 - 1e-7));
+    EXPECT_EQ(m.at("tip_gap_mm").at(0).get<double>(), 0.0);  // finger 1 has one tip
+    EXPECT_GE(m.at("tip_gap_mm").at(1).get<double>(), 0.0);
+    EXPECT_LE(m.at("tip_gap_mm").at(1).get<double>(), 0.1 + 1e-9);
+    EXPECT_NEAR(m.at("every_tip_bears_from").get<double>(),
+                m.at("tip_stiffness").get<double>() * m.at("tip_gap_mm").at(1).get<double>(), 1e-9);
     if (!g.at("same_as").is_null()) continue;
     // The least holding force: a whole number of newtons that held, 1 N above one that did not.
     const nlohmann::json& s = g.at("grip_force_search");

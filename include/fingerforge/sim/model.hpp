@@ -137,6 +137,13 @@ struct CollisionSettings {
 // L the length of the tip's line contact on the part's wall, the tip's height clipped to the
 // part's height range (its bounding box), µ the tips' friction.
 [[nodiscard]] double tip_torsion_mm(const SimPart& part, const FingerShape& fingers, const PhysicsSettings& physics);
+// The tips' contact stiffness along the grip (N/mm) on a part of `part_mass_g`: the form of
+// MuJoCo's soft contact at rest, force = κ·m_eff·d²/((1 − d)·dmax²·τ²·ζ²) × sink (solref τ, ζ;
+// solimp's d at dmin), with m_eff the part's mass in series with the two fingers' (m·M/(m + M),
+// M = 2 × finger_mass) and κ = 1.215: M and κ fitted to the sinks measured at 20 N on a box of
+// 30 g to 1 kg (within 4 %; docs/validation.md "The close's split"). 280 N/mm on 100 g at the
+// defaults. What hold_after_close takes for the close's split of finger 2's squeeze.
+[[nodiscard]] double tip_stiffness_n_per_mm(const PhysicsSettings& physics, double part_mass_g);
 // That line's length L (mm): tip_height where the part's wall is at least as tall.
 [[nodiscard]] double tip_contact_length_mm(const SimPart& part, const FingerShape& fingers);
 

@@ -8,6 +8,7 @@
 // run's results store as the attachment "validation.json".
 //
 // The library side of `fingerforge validate RESULT_DIR` (and of `design --validate`).
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -98,6 +99,16 @@ struct GraspMeasures {
   // model's point contacts and inscribed cone are the cause; where it and the simulated least
   // force differ, the simulation (or the contacts it made) is.
   double f_req_sim_model = 0.0;
+  // The close's split (docs/validation.md "The close's split"): the same LP with the split of
+  // each two-tip finger's squeeze fixed as two springs of the simulator's tip stiffness
+  // (tip_stiffness_n_per_mm, N/mm, on this part's mass) would fix it, the tip nearer the other
+  // finger touching first (grasp::hold_after_close). tip_gap_mm: per finger, how far its far tip
+  // is behind its near one along x_g (0 with one tip); every_tip_bears_from (N): the grip force
+  // from which the far tips bear, k·δ at the larger gap.
+  double f_req_close = 0.0;
+  std::array<double, 2> tip_gap_mm{0.0, 0.0};
+  double tip_stiffness = 0.0;
+  double every_tip_bears_from = 0.0;
   // Degrees: the largest angle between a contact's inward normal and the direction its finger
   // pushes (+x_g for finger 1, −x_g for finger 2). 0 on walls square to the grip.
   double obliquity_deg = 0.0;
@@ -179,6 +190,8 @@ struct AgreementGrasp {
   double censored = 0.0;            // where a grasp that never held ranks: the search's max + tolerance
   double f_req = 0.0;               // N, +∞ when no force holds
   double f_req_sim_model = 0.0;     // N, GraspMeasures::f_req_sim_model (+∞ when none holds)
+  double f_req_close = 0.0;         // N, GraspMeasures::f_req_close (+∞ when none holds or not in the file)
+  std::optional<double> every_tip_bears_from;  // N, GraspMeasures::every_tip_bears_from (nullopt: not in the file)
   // The nominal trial bore on every tip of both fingers when the load began (validation.json's
   // every_tip_bore; nullopt in files written before it): the grasp F_req is of.
   std::optional<bool> every_tip_bore;
