@@ -879,23 +879,17 @@ std::vector<Check> pose_checks(const DesignRun& run, std::size_t part, std::size
   const std::vector<std::int64_t> ids = db->run_parts(run.run_id);
   const std::string where = run.db_path.string() + ": run " + std::to_string(run.run_id);
   if (part >= ids.size()) throw InputError(where + " lists " + std::to_string(ids.size()) + " parts");
-  std::unordered_map<std::int64_t, std::size_t> theta_of, y_of;
-  for (std::size_t i = 0; i < r.grid.theta.size(); ++i) theta_of.emplace(quantize6(r.grid.theta[i]), i);
-  for (std::size_t i = 0; i < r.grid.y_o.size(); ++i) y_of.emplace(quantize6(r.grid.y_o[i]), i);
+  const store::GridIndex grid(r.grid.theta, r.grid.y_o);
   const Design& d = r.designs[design];
   std::vector<char> found(out.size(), 0);
   for (const store::PoseBlock& b : db->blocks(ids[part], design_key(d, run.job.finger), quantize6(d.d_f),
                                               std::numeric_limits<std::int64_t>::min(),
                                               std::numeric_limits<std::int64_t>::max())) {
-    const auto ti = theta_of.find(b.theta_q);
-    if (ti == theta_of.end()) continue;  // another grid's θ
-    for (std::size_t i = 0; i < b.y_q.size(); ++i) {
-      const auto yi = y_of.find(b.y_q[i]);
-      if (yi == y_of.end()) continue;
-      const std::size_t k = ti->second * r.grid.y_o.size() + yi->second;
+    grid.for_each_pose(b, [&](std::size_t i, std::size_t k) {  // another grid's θ or y_o: skipped
+      if (k == store::GridIndex::npos) return;
       out[k] = b.check[i];
       found[k] = 1;
-    }
+    });
   }
   const auto missing = static_cast<std::size_t>(std::count(found.begin(), found.end(), 0));
   if (missing > 0) {

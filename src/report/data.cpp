@@ -145,14 +145,12 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
                      " parts in run_parts but " + std::to_string(parts.size()) + " in its result");
   }
   const json& designs = r.at("designs");
-  std::map<std::int64_t, std::size_t> theta_of, y_of;
   std::map<std::pair<std::string, std::int64_t>, std::size_t> design_of;  // (design key, d_q)
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const Design p = design_of_entry(designs[i], d.finger_settings);
     design_of.emplace(std::pair(design_key(p, d.finger_settings), quantize6(p.d_f)), i);
   }
-  for (std::size_t i = 0; i < d.theta.size(); ++i) theta_of.emplace(quantize6(d.theta[i]), i);
-  for (std::size_t i = 0; i < d.y_o.size(); ++i) y_of.emplace(quantize6(d.y_o[i]), i);
+  const store::GridIndex grid(d.theta, d.y_o);
   for (std::size_t pi = 0; pi < ids.size(); ++pi) {
     const auto rec = db.part(ids[pi]);
     if (!rec) throw InputError(where + ": part " + std::to_string(ids[pi]) + " of run " + std::to_string(run_id) + " is missing");
@@ -186,18 +184,15 @@ void read_parts(const store::ResultsStore& db, std::int64_t run_id, const json& 
     for (const auto& [key, di] : design_of) {
       for (const store::PoseBlock& b : db.blocks(ids[pi], key.first, key.second, std::numeric_limits<std::int64_t>::min(),
                                                  std::numeric_limits<std::int64_t>::max())) {
-        const auto t = theta_of.find(b.theta_q);
-        if (t == theta_of.end()) continue;  // another job's grid
         std::size_t rich = 0;
-        for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+        grid.for_each_pose(b, [&](std::size_t i, std::size_t k) {  // another job's grid: skipped
           const double q_net = store::keeps_outcome(b.check[i]) ? b.rich[rich++].m.q_net : 0.0;
-          const auto y = y_of.find(b.y_q[i]);
-          if (y == y_of.end()) continue;
-          PoseCell& cell = p.poses[di][t->second * d.y_o.size() + y->second];
+          if (k == store::GridIndex::npos) return;
+          PoseCell& cell = p.poses[di][k];
           cell.present = true;
           cell.check = b.check[i];
           cell.q_net = q_net;
-        }
+        });
       }
     }
     d.parts.push_back(std::move(p));

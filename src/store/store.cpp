@@ -14,6 +14,11 @@
 
 namespace fingerforge::store {
 
+GridIndex::GridIndex(const std::vector<double>& theta, const std::vector<double>& y_o) : ny_(y_o.size()) {
+  for (std::size_t i = 0; i < theta.size(); ++i) theta_.emplace(quantize6(theta[i]), i);
+  for (std::size_t i = 0; i < y_o.size(); ++i) y_.emplace(quantize6(y_o[i]), i);
+}
+
 namespace fs = std::filesystem;
 
 std::string utc_now() {

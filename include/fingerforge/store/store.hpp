@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "fingerforge/core/outcome.hpp"
@@ -46,6 +47,31 @@ struct PoseBlock {
   std::vector<std::int64_t> y_q;
   std::vector<Check> check;
   std::vector<PoseRow> rich;
+};
+
+// A pose grid's quantised θ and y_o (quantize6) to their indices, to read a store's blocks back
+// onto the grid (the report's pose maps, a run's per-pose checks). Immutable.
+class GridIndex {
+ public:
+  GridIndex(const std::vector<double>& theta, const std::vector<double>& y_o);
+  static constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+  // For a block of this grid's θ: f(i, k) for each of its poses i in order, k the pose's grid
+  // index (θ index × |y_o| + y_o index), npos for a y_o not on the grid. False (and no call)
+  // for another grid's θ.
+  template <class F>
+  bool for_each_pose(const PoseBlock& b, F&& f) const {
+    const auto t = theta_.find(b.theta_q);
+    if (t == theta_.end()) return false;
+    for (std::size_t i = 0; i < b.y_q.size(); ++i) {
+      const auto y = y_.find(b.y_q[i]);
+      f(i, y == y_.end() ? npos : t->second * ny_ + y->second);
+    }
+    return true;
+  }
+
+ private:
+  std::unordered_map<std::int64_t, std::size_t> theta_, y_;
+  std::size_t ny_ = 0;
 };
 
 // A Ferrari–Canny ε the summaries computed for a stored pose (design/search.hpp EpsilonCache).
