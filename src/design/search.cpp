@@ -66,7 +66,7 @@ std::string fmt(double v, int precision = 4) {
 PoseGrid make_grid(const GraspSpaceSettings& space) { return {space.theta.values(), space.y_o.values()}; }
 
 OutcomeTable::OutcomeTable(std::size_t parts, std::size_t designs, std::size_t thetas, std::size_t y_os, bool pose_checks)
-    : np_(parts), nd_(designs), nt_(thetas), ny_(y_os),
+    : np_(parts), nd_(designs), nt_(thetas), ny_(y_os), pose_checks_(pose_checks),
       checks_(pose_checks ? parts * designs * thetas * y_os : 0, static_cast<std::uint8_t>(Check::no_contact)),
       feasible_(parts * designs * thetas),
       counts_(parts * designs * kNumChecks),
@@ -86,7 +86,7 @@ void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t the
   auto& f = feasible_[(part * nd_ + design) * nt_ + theta];
   f.clear();
   RejectionCounts n{};
-  std::uint8_t* c = checks_.empty() ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
+  std::uint8_t* c = !pose_checks_ ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
   for (std::size_t y = 0; y < ny_; ++y) {
     if (c) c[y] = static_cast<std::uint8_t>(row[y].check);
     ++fingerforge::at(n, row[y].check);
@@ -99,7 +99,7 @@ void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t the
 void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t theta, const Check* checks,
                            std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible) {
   RejectionCounts n{};
-  std::uint8_t* c = checks_.empty() ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
+  std::uint8_t* c = !pose_checks_ ? nullptr : checks_.data() + (part * nd_ + design) * nt_ * ny_ + theta * ny_;
   for (std::size_t y = 0; y < ny_; ++y) {
     if (c) c[y] = static_cast<std::uint8_t>(checks[y]);
     ++fingerforge::at(n, checks[y]);
@@ -111,7 +111,7 @@ void OutcomeTable::set_row(std::size_t part, std::size_t design, std::size_t the
 }
 
 Check OutcomeTable::check(std::size_t part, std::size_t design, std::size_t pose) const {
-  FF_ASSERT(!checks_.empty(), "a rejected pose's check is read from the store (this table keeps no pose checks)");
+  FF_ASSERT(pose_checks_, "a rejected pose's check is read from the store (this table keeps no pose checks)");
   return static_cast<Check>(checks_[(part * nd_ + design) * nt_ * ny_ + pose]);
 }
 
@@ -145,8 +145,8 @@ PoseOutcome OutcomeTable::at(std::size_t part, std::size_t design, std::size_t p
 void OutcomeTable::copy_design(const OutcomeTable& from, std::size_t from_design, std::size_t to_design) {
   FF_ASSERT(from.np_ == np_ && from.nt_ == nt_ && from.ny_ == ny_, "outcome tables of one grid and part list");
   for (std::size_t p = 0; p < np_; ++p) {
-    if (!checks_.empty()) {
-      FF_ASSERT(!from.checks_.empty(), "pose checks are copied from a table that keeps them");
+    if (pose_checks_) {
+      FF_ASSERT(from.pose_checks_, "pose checks are copied from a table that keeps them");
       const std::uint8_t* c = from.checks_.data() + (p * from.nd_ + from_design) * nt_ * ny_;
       std::copy(c, c + nt_ * ny_, checks_.data() + (p * nd_ + to_design) * nt_ * ny_);
     }

@@ -264,7 +264,7 @@ class OutcomeTable {
                std::vector<std::pair<std::uint32_t, PoseOutcome>> feasible);
 
   // Whether every pose's check is kept (check() may be called).
-  [[nodiscard]] bool has_pose_checks() const { return !checks_.empty() || poses() == 0; }
+  [[nodiscard]] bool has_pose_checks() const { return pose_checks_; }
   // A pose's check: only on a table with pose checks (otherwise read it from the store).
   [[nodiscard]] Check check(std::size_t part, std::size_t design, std::size_t pose) const;
   // From the feasible outcomes, on every table.
@@ -305,6 +305,7 @@ class OutcomeTable {
   void count_row(std::size_t part, std::size_t design, std::size_t theta, const RejectionCounts& row);
 
   std::size_t np_ = 0, nd_ = 0, nt_ = 0, ny_ = 0;
+  bool pose_checks_ = true;                                                 // the constructor's pose_checks
   std::vector<std::uint8_t> checks_;                                        // [part][design][pose]; empty without pose checks
   std::vector<std::vector<std::pair<std::uint32_t, PoseOutcome>>> feasible_;  // [part][design][θ]: (y_o index, outcome)
   std::vector<Count> counts_;                                               // [part][design][check]: poses (feasible's slot: feasible)
