@@ -168,6 +168,25 @@ std::vector<sim::TrialContact> get_contacts(In& in) {
   return v;
 }
 
+// A ContactSet: its contacts, phase, x_g, up and tip counts, in that order.
+void put(Out& o, const sim::ContactSet& s) {
+  put(o, s.contacts);
+  o.put_string(s.at);
+  o.put_vec3(s.x_g_O);
+  o.put_vec3(s.up_O);
+  o.put(s.finger_tips);
+}
+
+sim::ContactSet get_contact_set(In& in) {
+  sim::ContactSet s;
+  s.contacts = get_contacts(in);
+  s.at = in.get_string();
+  s.x_g_O = in.get_vec3();
+  s.up_O = in.get_vec3();
+  s.finger_tips = in.get<std::array<int, 2>>();
+  return s;
+}
+
 void put(Out& o, const sim::TrialResult& r) {
   o.put(r.success);
   o.put_string(r.failed_phase);
@@ -178,11 +197,7 @@ void put(Out& o, const sim::TrialResult& r) {
   o.put(r.load);
   o.put(r.rest_motion);
   o.put(r.at_rest);
-  put(o, r.rest_contacts.contacts);
-  o.put_string(r.rest_contacts.at);
-  o.put_vec3(r.rest_contacts.x_g_O);
-  o.put_vec3(r.rest_contacts.up_O);
-  o.put(r.rest_contacts.finger_tips);
+  put(o, r.rest_contacts);
   o.put(r.tip_contacts);
   o.put(r.apex_s);
   o.put(r.grip_shift_mm);
@@ -191,11 +206,7 @@ void put(Out& o, const sim::TrialResult& r) {
   o.put(r.penetration_mm);
   o.put(r.simulated_s);
   o.put(r.steps);
-  put(o, r.held_contacts);
-  o.put_string(r.held_contacts_at);
-  o.put_vec3(r.x_g_O);
-  o.put_vec3(r.up_O);
-  o.put(r.finger_tips);
+  put(o, r.held);
   o.put(r.pair_decisions);
   o.put(r.pairs_enabled);
 }
@@ -211,11 +222,7 @@ sim::TrialResult get_trial(In& in) {
   r.load = in.get<sim::Drift>();
   r.rest_motion = in.get<sim::Drift>();
   r.at_rest = in.get<bool>();
-  r.rest_contacts.contacts = get_contacts(in);
-  r.rest_contacts.at = in.get_string();
-  r.rest_contacts.x_g_O = in.get_vec3();
-  r.rest_contacts.up_O = in.get_vec3();
-  r.rest_contacts.finger_tips = in.get<std::array<int, 2>>();
+  r.rest_contacts = get_contact_set(in);
   r.tip_contacts = in.get<int>();
   r.apex_s = in.get<std::array<double, 2>>();
   r.grip_shift_mm = in.get<double>();
@@ -224,11 +231,7 @@ sim::TrialResult get_trial(In& in) {
   r.penetration_mm = in.get<double>();
   r.simulated_s = in.get<double>();
   r.steps = in.get<long>();
-  r.held_contacts = get_contacts(in);
-  r.held_contacts_at = in.get_string();
-  r.x_g_O = in.get_vec3();
-  r.up_O = in.get_vec3();
-  r.finger_tips = in.get<std::array<int, 2>>();
+  r.held = get_contact_set(in);
   r.pair_decisions = in.get<long>();
   r.pairs_enabled = in.get<double>();
   return r;

@@ -293,7 +293,7 @@ const Verification* verify_run(DesignRun& run, const VerifyOptions& options) {
     g.slip_mm = r.max.slip_mm;
     g.rotation_deg = r.max.rotation_deg;
     g.tip_contacts = r.tip_contacts;
-    g.every_tip_bore = sim::every_tip_bears(r.held_contacts, r.finger_tips);
+    g.every_tip_bore = sim::every_tip_bears(r.held.contacts, r.held.finger_tips);
     return g;
   };
   Checkpoint checkpoint(*db, run.run_id);

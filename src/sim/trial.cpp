@@ -557,15 +557,8 @@ class TrialRun {
     return true;
   }
 
-  // The finger–part contacts now, in frame O, with x_g and up (TrialResult::held_contacts).
-  void record_contacts(const std::string& at) {
-    ContactSet s = contacts_now(at);
-    r_.held_contacts = std::move(s.contacts);
-    r_.held_contacts_at = std::move(s.at);
-    r_.x_g_O = s.x_g_O;
-    r_.up_O = s.up_O;
-    r_.finger_tips = s.finger_tips;
-  }
+  // The finger–part contacts now, in frame O, with x_g and up (TrialResult::held).
+  void record_contacts(const std::string& at) { r_.held = contacts_now(at); }
 
   ContactSet contacts_now(const std::string& at) const {
     ContactSet s;
@@ -681,7 +674,7 @@ class TrialRun {
 
 grasp::HoldRequest hold_request_of(const TrialResult& trial, double mass_g, double gravity, double load_n,
                                    const Vec3& load_point_O, int cone_edges) {
-  return hold_request_of(ContactSet{trial.held_contacts, trial.held_contacts_at, trial.x_g_O, trial.up_O, trial.finger_tips}, mass_g,
+  return hold_request_of(trial.held, mass_g,
                          gravity, load_n, load_point_O, cone_edges);
 }
 

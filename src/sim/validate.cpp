@@ -162,7 +162,7 @@ json contacts_json(const ContactSet& s, const HoldContext& h, grasp::HoldSolver&
 }
 
 json held_contacts_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
-  return contacts_json(ContactSet{r.held_contacts, r.held_contacts_at, r.x_g_O, r.up_O, r.finger_tips}, h, lp);
+  return contacts_json(r.held, h, lp);
 }
 
 json trial_json(const TrialResult& r, const HoldContext& h, grasp::HoldSolver& lp) {
@@ -902,7 +902,7 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"obliquity_deg", m.obliquity_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
-            {"every_tip_bore", every_tip_bears(g.nominal.held_contacts, g.nominal.finger_tips)},
+            {"every_tip_bore", every_tip_bears(g.nominal.held.contacts, g.nominal.held.finger_tips)},
             {"nominal", trial_json(g.nominal, hc, *lp)},
             {"perturbed_successes", g.perturbed_successes},
             {"sim_robustness", g.sim_robustness},
@@ -938,7 +938,7 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
       // bear on every tip, as F_req assumes?
       const GripForceTry* near = try_nearest(*g.grip_force, m.f_req);
       gj["every_tip_bore_at_f_req"] =
-          near ? json(every_tip_bears(near->result.held_contacts, near->result.finger_tips)) : json(nullptr);
+          near ? json(every_tip_bears(near->result.held.contacts, near->result.held.finger_tips)) : json(nullptr);
       gj["grip_force_search"] = {{"least", gj["least_holding_force"]},
                                  {"below", g.grip_force->below ? json(*g.grip_force->below) : json(nullptr)},
                                  {"rest_least", gj["least_resting_force"]},
@@ -1393,11 +1393,11 @@ std::string validation_summary_text(const ValidationResult& r) {
           << (g.grip_force->rest_least ? fmt("%g N", *g.grip_force->rest_least) : "none") << " (F_req "
           << (std::isfinite(g.measures.f_req) ? fmt("%.1f N", g.measures.f_req) : std::string("none")) << ")";
         const GripForceTry* near = try_nearest(*g.grip_force, g.measures.f_req);
-        if (near != nullptr && !every_tip_bears(near->result.held_contacts, near->result.finger_tips)) {
+        if (near != nullptr && !every_tip_bears(near->result.held.contacts, near->result.held.finger_tips)) {
           o << ", a tip bore nothing at " << fmt("%g N", near->force);
         }
       }
-      if (!every_tip_bears(n.held_contacts, n.finger_tips)) o << "; a tip bore nothing in the grip";
+      if (!every_tip_bears(n.held.contacts, n.held.finger_tips)) o << "; a tip bore nothing in the grip";
       if (!g.same_as.empty()) {
         o << "; same pose as " << g.same_as << "\n";
       } else {

@@ -2,7 +2,7 @@
 // `method: physical` at the default gripper (70 N) and validated at the defaults. Its chosen
 // grasp holds at µ 0.6 and slips at µ 0.02; and every trial's outcome, nominal and perturbed,
 // is set against SPEC §11.3's hold LP on the contacts that trial actually made
-// (TrialResult::held_contacts, each with MuJoCo's torsion). docs/validation.md "Trials against
+// (TrialResult::held, each with MuJoCo's torsion). docs/validation.md "Trials against
 // the hold LP" has the figures this test prints.
 #include <gtest/gtest.h>
 
@@ -62,8 +62,8 @@ struct Verdict {
 
 Verdict lp_verdict(const TrialResult& t, const ValidationResult& v, const GraspValidation& g) {
   Verdict out;
-  out.contacts = t.held_contacts.size();
-  for (const TrialContact& c : t.held_contacts) out.tip_contacts += !c.plate;
+  out.contacts = t.held.contacts.size();
+  for (const TrialContact& c : t.held.contacts) out.tip_contacts += !c.plate;
   const grasp::HoldRequest req = hold_request_of(t, 500, 9.81, v.load, g.load_point.p_O);
   grasp::HoldResult res;
   (void)grasp::make_hold_solver()->solve(req, res);
@@ -79,26 +79,26 @@ Verdict lp_verdict(const TrialResult& t, const ValidationResult& v, const GraspV
 // along x_g).
 TEST(HoldRequestOf, ATrialsContactsGiveTheHandDerivedGripForce) {
   TrialResult t;
-  t.held_contacts = {TrialContact{Vec3(-30, 0, 10), Vec3::UnitX(), 1, false, 0.6, 0.0, 0.1},
+  t.held.contacts = {TrialContact{Vec3(-30, 0, 10), Vec3::UnitX(), 1, false, 0.6, 0.0, 0.1},
                      TrialContact{Vec3(30, 0, 10), -Vec3::UnitX(), 2, false, 0.6, 0.0, 0.1}};
-  t.held_contacts_at = "load";
+  t.held.at = "load";
   const double w = 0.5 * 9.81;
   grasp::HoldResult level;
   ASSERT_EQ(grasp::make_hold_solver()->solve(hold_request_of(t, 500, 9.81, 0, Vec3::Zero()), level),
             grasp::LpStatus::optimal);
   EXPECT_GE(level.f_req, w / 2 / 0.6 - 1e-9);
   EXPECT_LE(level.f_req, w / 2 / (0.6 * std::cos(std::numbers::pi / 64)) + 1e-9);
-  t.x_g_O = Vec3(1, 0, 1e-6).normalized();
+  t.held.x_g_O = Vec3(1, 0, 1e-6).normalized();
   grasp::HoldResult tilted;
   ASSERT_EQ(grasp::make_hold_solver()->solve(hold_request_of(t, 500, 9.81, 0, Vec3::Zero()), tilted),
             grasp::LpStatus::optimal);
   EXPECT_NEAR(tilted.f_req, level.f_req, 1e-6 * level.f_req);
   // Torsion only helps; a finger without a contact is named.
-  for (TrialContact& c : t.held_contacts) c.torsion = 0.6;
+  for (TrialContact& c : t.held.contacts) c.torsion = 0.6;
   grasp::HoldResult soft;
   ASSERT_EQ(grasp::make_hold_solver()->solve(hold_request_of(t, 500, 9.81, 5, Vec3(-30, 20, -15)), soft),
             grasp::LpStatus::optimal);
-  t.held_contacts.pop_back();
+  t.held.contacts.pop_back();
   try {
     (void)hold_request_of(t, 500, 9.81, 5, Vec3::Zero());
     ADD_FAILURE() << "expected an InputError";
@@ -121,7 +121,7 @@ TEST_F(BoxHold, ChosenGraspHoldsAtMuPointSixAndSlipsAtMuPointZeroTwo) {
                                  << " mm";
   const Verdict held = lp_verdict(g.nominal, grippy, g);
   EXPECT_TRUE(held.lp_holds) << "LP on the trial's contacts: F_req " << held.f_req << " N";
-  EXPECT_EQ(g.nominal.held_contacts_at, "load");
+  EXPECT_EQ(g.nominal.held.at, "load");
 
   // µ 0.02: 2·µ·70 N = 2.8 N of friction against 4.9 N of weight: it slides out at the first lift.
   const ValidationResult slippery = validate(0.02, 0);

@@ -92,18 +92,18 @@ TEST(SimTrial, BoxSquareGraspHolds) {
   EXPECT_GT(r.simulated_s, 20.0);
   // Each contact names its tip: finger 1's one, and finger 2's at +12.5 and −12.5 mm along y_g
   // (its tip list's order), so every tip bears: the planned grasp is the one the trial made.
-  EXPECT_EQ(r.finger_tips, (std::array<int, 2>{1, 2}));
-  ASSERT_EQ(r.held_contacts.size(), 3u);
-  for (const TrialContact& c : r.held_contacts) {
+  EXPECT_EQ(r.held.finger_tips, (std::array<int, 2>{1, 2}));
+  ASSERT_EQ(r.held.contacts.size(), 3u);
+  for (const TrialContact& c : r.held.contacts) {
     ASSERT_GE(c.tip, 0);
     const double offset = f.finger_tips(c.finger)[static_cast<std::size_t>(c.tip)].offset;
     EXPECT_NEAR(c.p_O.y(), offset, 0.5) << "finger " << c.finger << " tip " << c.tip;
   }
-  EXPECT_EQ(tips_bearing(r.held_contacts, r.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
-  EXPECT_TRUE(every_tip_bears(r.held_contacts, r.finger_tips));
+  EXPECT_EQ(tips_bearing(r.held.contacts, r.held.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
+  EXPECT_TRUE(every_tip_bears(r.held.contacts, r.held.finger_tips));
   // The solver's normal forces: each finger presses its 20 N on the square faces, finger 2's
   // split between its two tips (the load not yet on; the weight is carried by friction).
-  const auto forces = tip_normal_forces(r.held_contacts, r.finger_tips);
+  const auto forces = tip_normal_forces(r.held.contacts, r.held.finger_tips);
   ASSERT_EQ(forces[0].size(), 1u);
   ASSERT_EQ(forces[1].size(), 2u);
   EXPECT_NEAR(forces[0][0], 20.0, 1.0);
@@ -121,25 +121,25 @@ TEST(SimTrial, ATipBesideThePartBearsNothing) {
   TrialSettings ts;
   ts.cycles = 1;
   const TrialResult r = timed("box, a tip beside it", model, {0.0, 10.0}, Vec3(20, 15, 10), ts);
-  ASSERT_EQ(r.finger_tips, (std::array<int, 2>{1, 2}));
-  ASSERT_FALSE(r.held_contacts_at.empty());
+  ASSERT_EQ(r.held.finger_tips, (std::array<int, 2>{1, 2}));
+  ASSERT_FALSE(r.held.at.empty());
   std::array<std::vector<bool>, 2> expected{{{true}, {}}};
   for (const Tip& t : f.finger_tips(2)) expected[1].push_back(std::abs(10.0 + t.offset) < 15.0);
   ASSERT_EQ(std::count(expected[1].begin(), expected[1].end(), true), 1);
-  EXPECT_EQ(tips_bearing(r.held_contacts, r.finger_tips), expected);
-  EXPECT_FALSE(every_tip_bears(r.held_contacts, r.finger_tips));
+  EXPECT_EQ(tips_bearing(r.held.contacts, r.held.finger_tips), expected);
+  EXPECT_FALSE(every_tip_bears(r.held.contacts, r.held.finger_tips));
   // A plate contact bears no tip, and a set without a finger's tips has none that bear.
   std::vector<TrialContact> plate_only{TrialContact{}};
   plate_only[0].finger = 2;
   plate_only[0].plate = true;
-  EXPECT_EQ(tips_bearing(plate_only, r.finger_tips), (std::array<std::vector<bool>, 2>{{{false}, {false, false}}}));
+  EXPECT_EQ(tips_bearing(plate_only, r.held.finger_tips), (std::array<std::vector<bool>, 2>{{{false}, {false, false}}}));
   // Each tip's normal force is the sum over its contacts; a plate's counts for no tip.
   std::vector<TrialContact> two_on_one(3);
   two_on_one[0].finger = 2, two_on_one[0].tip = 1, two_on_one[0].normal_n = 4.0;
   two_on_one[1].finger = 2, two_on_one[1].tip = 1, two_on_one[1].normal_n = 2.5;
   two_on_one[2].finger = 1, two_on_one[2].plate = true, two_on_one[2].normal_n = 9.0;
   EXPECT_EQ(tip_normal_forces(two_on_one, {1, 2}), (std::array<std::vector<double>, 2>{{{0.0}, {0.0, 6.5}}}));
-  EXPECT_FALSE(every_tip_bears(r.held_contacts, {0, 0}));
+  EXPECT_FALSE(every_tip_bears(r.held.contacts, {0, 0}));
 }
 
 // MuJoCo's soft contacts are mass-normalised (its reference acceleration, not a force, follows
@@ -155,7 +155,7 @@ TEST(SimTrial, TheTipsSinkLessIntoAHeavierPartSoASecondTipBearsOnlyOnALightOne) 
   ts.cycles = 1;
   auto sink_of = [](const TrialResult& r) {
     double d = 0.0;
-    for (const TrialContact& c : r.held_contacts) d = std::max(d, c.depth_mm);
+    for (const TrialContact& c : r.held.contacts) d = std::max(d, c.depth_mm);
     return d;
   };
   auto trial = [&](double mass_g, double theta) {
@@ -177,12 +177,12 @@ TEST(SimTrial, TheTipsSinkLessIntoAHeavierPartSoASecondTipBearsOnlyOnALightOne) 
   EXPECT_GT(s30 / s400, 2.5);
   EXPECT_LT(s30 / s400, 4.5);
   EXPECT_GT(s30 / s100, 1.5);
-  EXPECT_EQ(tips_bearing(light.held_contacts, light.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
-  const auto mid_bearing = tips_bearing(mid.held_contacts, mid.finger_tips);
+  EXPECT_EQ(tips_bearing(light.held.contacts, light.held.finger_tips), (std::array<std::vector<bool>, 2>{{{true}, {true, true}}}));
+  const auto mid_bearing = tips_bearing(mid.held.contacts, mid.held.finger_tips);
   EXPECT_EQ(std::count(mid_bearing[1].begin(), mid_bearing[1].end(), true), 1);
-  const auto forces = tip_normal_forces(light.held_contacts, light.finger_tips);
+  const auto forces = tip_normal_forces(light.held.contacts, light.held.finger_tips);
   EXPECT_GT(std::min(forces[1][0], forces[1][1]), 1.0);
-  EXPECT_TRUE(every_tip_bears(heavy.held_contacts, heavy.finger_tips));
+  EXPECT_TRUE(every_tip_bears(heavy.held.contacts, heavy.held.finger_tips));
   EXPECT_TRUE(light.success) << light.failed_phase;
   EXPECT_FALSE(mid.success);
   EXPECT_TRUE(heavy.success) << heavy.failed_phase;
@@ -358,8 +358,8 @@ TEST(SimTrial, ScanLikeWallRowsGiveTheTipsOnlySideContacts) {
   EXPECT_TRUE(r.success) << r.failed_phase;
   EXPECT_LT(r.max.slip_mm, 0.1);
   EXPECT_EQ(r.tip_contacts, 3);
-  ASSERT_EQ(r.held_contacts.size(), 3u);
-  for (const TrialContact& c : r.held_contacts) {
+  ASSERT_EQ(r.held.contacts.size(), 3u);
+  for (const TrialContact& c : r.held.contacts) {
     EXPECT_FALSE(c.plate);
     EXPECT_LT(std::abs(c.n_O.z()), 0.01) << "finger " << c.finger << " at z " << c.p_O.z() << " mm";
   }
@@ -368,8 +368,8 @@ TEST(SimTrial, ScanLikeWallRowsGiveTheTipsOnlySideContacts) {
   EXPECT_EQ(r.rest_contacts.at, "load end");
   ASSERT_EQ(r.rest_contacts.contacts.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(r.rest_contacts.contacts[i].finger, r.held_contacts[i].finger);
-    EXPECT_LT((r.rest_contacts.contacts[i].p_O - r.held_contacts[i].p_O).norm(), 0.1);
+    EXPECT_EQ(r.rest_contacts.contacts[i].finger, r.held.contacts[i].finger);
+    EXPECT_LT((r.rest_contacts.contacts[i].p_O - r.held.contacts[i].p_O).norm(), 0.1);
   }
 }
 

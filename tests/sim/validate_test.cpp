@@ -97,7 +97,7 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
     EXPECT_GE(g.nominal.tip_contacts, 3) << p.name;
     double lo2 = 1e9, hi2 = -1e9;
     int on1 = 0;
-    for (const TrialContact& c : g.nominal.held_contacts) {
+    for (const TrialContact& c : g.nominal.held.contacts) {
       if (c.plate) continue;  // a plate may touch too (the skew plate's slope), besides the tips
       if (c.finger == 1) {
         ++on1;
@@ -109,7 +109,7 @@ TEST_F(SimDemo, ChosenGraspsAreValidatedAndStoredWithTheRun) {
     EXPECT_GE(on1, 1) << p.name << ": finger 1 touched";
     EXPECT_GT(hi2 - lo2, 0.5 * r.d_f) << p.name << ": both of finger 2's tips touched";
     // … as each contact's tip says: every tip bore, so the trial's grasp is the planned one.
-    EXPECT_TRUE(every_tip_bears(g.nominal.held_contacts, g.nominal.finger_tips)) << p.name;
+    EXPECT_TRUE(every_tip_bears(g.nominal.held.contacts, g.nominal.held.finger_tips)) << p.name;
     EXPECT_GT(g.nominal.steps, 0);
     ASSERT_EQ(g.perturbed.size(), 1u);
     EXPECT_GT(g.load_point.distance, 0.0);
@@ -390,10 +390,10 @@ TEST(SimAgreement, TheSummarySaysWhereATipBoreNothing) {
     return c;
   };
   TrialResult two;  // finger 2's second tip off
-  two.finger_tips = {1, 2};
-  two.held_contacts = {contact(1, 0), contact(2, 0)};
+  two.held.finger_tips = {1, 2};
+  two.held.contacts = {contact(1, 0), contact(2, 0)};
   TrialResult three = two;
-  three.held_contacts.push_back(contact(2, 1));
+  three.held.contacts.push_back(contact(2, 1));
   ValidationResult r;
   r.json = nlohmann::json::object();  // no agreement block
   r.parts.resize(1);

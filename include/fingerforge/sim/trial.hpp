@@ -115,10 +115,8 @@ struct TrialResult {
   // hand's x_g (finger 1 pushes along it) and world up, both in frame O at that moment.
   // The hold LP on these contacts is the analytic verdict on the grasp the trial made
   // (hold_request_of below).
-  std::vector<TrialContact> held_contacts;
-  std::string held_contacts_at;  // the phase they were taken at ("" when no grip settled)
-  Vec3 x_g_O = Vec3::UnitX(), up_O = Vec3::UnitZ();
-  std::array<int, 2> finger_tips{};  // each finger's tip count (tips_bearing of held_contacts)
+  // held.at: the phase they were taken at ("" when no grip settled).
+  ContactSet held;
   long pair_decisions = 0;       // how often the pair pruning chose the finger–piece pairs
   double pairs_enabled = 0.0;    // and how many it enabled, on average (of fingers' geoms × pieces)
 };
@@ -139,7 +137,7 @@ struct Jaw {
 [[nodiscard]] TrialResult run_trial(const SimModel& model, const GraspPose& pose, const Vec3& load_point_O,
                                     const TrialSettings& settings);
 
-// SPEC §11.3's hold LP on the contacts a trial made (TrialResult::held_contacts, plates
+// SPEC §11.3's hold LP on the contacts a trial made (TrialResult::held, plates
 // included, each with its torsion): the part's weight (mass_g g, m·g along −up) and `load_n` N along −up
 // at `load_point_O`, x_g the hand's. Its F_req against the trial's grip force says whether the
 // contacts the simulator made can hold (docs/validation.md "Trials against the hold LP").
