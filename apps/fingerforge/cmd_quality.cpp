@@ -118,6 +118,14 @@ void add_quality_command(CLI::App& app) {
       (void)hold_solver->solve(hold_request, hold);  // the status is printed
       out["hold"] = hold_json(hold, in.hold->grip_force);
       out["hold"]["load_point"] = vec_json(in.hold->load_point_O);
+      if (in.hold->tip_stiffness) {  // the close's split (docs/quality.md "Hold")
+        grasp::CloseHoldResult close;
+        (void)grasp::hold_after_close(*hold_solver, hold_request, *in.hold->tip_stiffness, close);
+        ordered_json c = hold_json(close.hold, in.hold->grip_force);
+        c["tip_gap_mm"] = ordered_json::array({rounded(close.gap_mm[0]), rounded(close.gap_mm[1])});
+        c["far_tip_bears"] = ordered_json::array({close.far_tip_bears[0], close.far_tip_bears[1]});
+        out["hold"]["close"] = c;
+      }
     }
     std::cout << out.dump(2) << "\n";
   });

@@ -81,6 +81,8 @@ class Quality:
     the CLI's JSON has null; ``q_v`` and ``v_std`` are NaN without ``bbox`` and ``d_f_max``;
     ``epsilon`` is NaN unless asked for and possible. With ``hold``: ``f_req`` (N; NaN where the
     hold LP did not solve, +inf where no force holds), ``q_hold`` and ``hold_status``; else None.
+    With ``hold["tip_stiffness"]`` (N/mm): ``f_req_close``, the hold LP with the close's split
+    (docs/quality.md "Hold"; the CLI's ``hold.close.f_req``); else None.
     """
 
     rank: Any
@@ -96,6 +98,7 @@ class Quality:
     f_req: Any = None
     q_hold: Any = None
     hold_status: Any = None
+    f_req_close: Any = None
 
     def to_dict(self) -> Dict[str, Any]:
         """The fields as a dict (of arrays, or of scalars for one grasp); without hold, no hold fields."""
@@ -127,7 +130,8 @@ def quality(points: Any, normals: Any, mu: float, *, bbox: Optional[Sequence[flo
     (N), ``torsion`` (mm), ``fingers`` (per contact, 1 or 2), ``x_g`` and ``load_point`` — each
     ``[x, y, z]`` for every grasp or an ``(N, 3)`` array, one per grasp; unset, x_g is finger 1's
     mean normal and the load point the farthest of ``points`` (e.g. ``part.vertices``) from the
-    contacts, else the COM (the origin), as the CLI derives them.
+    contacts, else the COM (the origin), as the CLI derives them. ``tip_stiffness`` (N/mm) adds
+    ``f_req_close``.
     """
     p = np.asarray(points, dtype=np.float64)
     n = np.asarray(normals, dtype=np.float64)

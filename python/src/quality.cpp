@@ -59,10 +59,11 @@ struct Outputs {
   py::array_t<std::int8_t> lp_status;
   py::array_t<double> f_req, q_hold;    // with hold only (size 0 otherwise)
   py::array_t<std::int8_t> hold_status;
-  Outputs(std::size_t count, bool hold)
+  py::array_t<double> f_req_close;      // with hold.tip_stiffness only
+  Outputs(std::size_t count, bool hold, bool close)
       : n(count), rank(count), force_closure(count), d(count), q_fc(count), q_com(count), q_v(count), v(count),
         v_std(count), epsilon(count), lp_status(count), f_req(hold ? count : 0), q_hold(hold ? count : 0),
-        hold_status(hold ? count : 0) {}
+        hold_status(hold ? count : 0), f_req_close(close ? count : 0) {}
 };
 
 // Raw pointers into the outputs, taken with the GIL held and written without it.
@@ -73,6 +74,7 @@ struct OutPtr {
   std::int8_t* lp_status;
   double *f_req, *q_hold;
   std::int8_t* hold_status;
+  double* f_req_close;
 };
 
 // F_req and Q_hold of one grasp, as `fingerforge quality` computes them with "hold".
@@ -108,13 +110,19 @@ void hold_of(const grasp::QualityModel& model, const HoldSettings& hs, const gra
   }
   in.hold = h;
   grasp::HoldResult r;
-  const grasp::LpStatus status = solver.solve(grasp::make_hold_request(in), r);
+  const grasp::HoldRequest request = grasp::make_hold_request(in);
+  const grasp::LpStatus status = solver.solve(request, r);
   const bool solved = status == grasp::LpStatus::optimal;
   // The CLI prints null unless solved; an array keeps infeasible's ∞ (no force holds) apart
   // from numerical trouble's NaN.
   o.f_req[i] = solved ? r.f_req : status == grasp::LpStatus::infeasible ? r.f_req : kNaN;
   o.q_hold[i] = solved ? grasp::q_hold(r.f_req, h.grip_force) : 0.0;
   o.hold_status[i] = static_cast<std::int8_t>(status);
+  if (h.tip_stiffness) {  // the close's split: the CLI's hold.close.f_req
+    grasp::CloseHoldResult c;
+    const grasp::LpStatus cs = grasp::hold_after_close(solver, request, *h.tip_stiffness, c);
+    o.f_req_close[i] = cs == grasp::LpStatus::optimal || cs == grasp::LpStatus::infeasible ? c.hold.f_req : kNaN;
+  }
 }
 
 template <int N>
@@ -238,12 +246,12 @@ py::dict quality(const In& points, const In& normals, double mu, std::optional<s
       if (!pts.empty()) hold->points.emplace(pts);  // InputError for a non-finite point
     }
   }
-  Outputs out(count, hold.has_value());
+  Outputs out(count, hold.has_value(), hold && hold->input.tip_stiffness.has_value());
   const OutPtr o{out.rank.mutable_data(),  out.force_closure.mutable_data(), out.d.mutable_data(),
                  out.q_fc.mutable_data(),  out.q_com.mutable_data(),         out.q_v.mutable_data(),
                  out.v.mutable_data(),     out.v_std.mutable_data(),         out.epsilon.mutable_data(),
                  out.lp_status.mutable_data(), out.f_req.mutable_data(),     out.q_hold.mutable_data(),
-                 out.hold_status.mutable_data()};
+                 out.hold_status.mutable_data(), out.f_req_close.mutable_data()};
   SignalPoll poll;
   {
     py::gil_scoped_release release;
@@ -270,6 +278,7 @@ py::dict quality(const In& points, const In& normals, double mu, std::optional<s
     d["f_req"] = out.f_req;
     d["q_hold"] = out.q_hold;
     d["hold_status"] = out.hold_status;
+    if (hold->input.tip_stiffness) d["f_req_close"] = out.f_req_close;
   }
   return d;
 }

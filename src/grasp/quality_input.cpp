@@ -77,7 +77,8 @@ QualityHoldInput parse_hold(const json& h, const std::vector<Contact>& contacts)
   const std::string object = "an object {\"mass\": g, ...}";
   if (!h.is_object()) expected("hold", object, h);
   reject_unknown_keys(h, "hold",
-                      {"mass", "gravity", "load", "load_point", "points", "fingers", "x_g", "grip_force", "torsion"});
+                      {"mass", "gravity", "load", "load_point", "points", "fingers", "x_g", "grip_force", "torsion",
+                       "tip_stiffness"});
   QualityHoldInput out;
   if (!h.contains("mass")) throw InputError("hold.mass: missing (expected the part's mass >= 0, in g)");
   out.mass_g = non_negative(h["mass"], "hold.mass", "a mass >= 0 (g)");
@@ -85,6 +86,9 @@ QualityHoldInput parse_hold(const json& h, const std::vector<Contact>& contacts)
   if (h.contains("load")) out.load_n = non_negative(h["load"], "hold.load", "a force >= 0 (N)");
   if (h.contains("grip_force")) out.grip_force = positive(h["grip_force"], "hold.grip_force", "a force > 0 (N)");
   if (h.contains("torsion")) out.torsion = non_negative(h["torsion"], "hold.torsion", "a torsional friction length >= 0 (mm)");
+  if (h.contains("tip_stiffness")) {
+    out.tip_stiffness = positive(h["tip_stiffness"], "hold.tip_stiffness", "a tip stiffness > 0 (N/mm)");
+  }
   const std::size_t n = contacts.size();
   out.fingers = n == 4 ? std::vector<int>{1, 1, 2, 2} : std::vector<int>{1, 2, 2};
   if (h.contains("fingers")) {

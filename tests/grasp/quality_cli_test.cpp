@@ -209,6 +209,36 @@ TEST(QualityCli, HoldReportsTheLeastGripForce) {
   EXPECT_EQ(one.out["hold"]["q_hold"], 0.0);
 }
 
+// "tip_stiffness" adds the close's split (hold_after_close). Finger 2's near tip at x = 20.05,
+// its far tip at 20 (δ = 0.05 mm). The balances about x and y give finger 2's tips Z = W/4.0025
+// upwards each and finger 1's 2.0025 Z, so the free split needs F = 2.0025 Z/µ (finger 1's
+// friction), and the far tip, bearing (F − kδ)/2 ≥ Z/µ, needs F = 2Z/µ + kδ: at k = 10 N/mm
+// and at 1000 N/mm alike, since the near tip alone cannot balance the weight's moment about x.
+TEST(QualityCli, HoldWithATipStiffnessReportsTheClosesSplit) {
+  const double w = 0.2 * 9.81, z = w / 4.0025, mu = 0.5;
+  const char* contacts = R"("contacts": [{"p": [-20, 0, 0], "n": [1, 0, 0]},
+    {"p": [20.05, 12.5, 0], "n": [-1, 0, 0]}, {"p": [20, -12.5, 0], "n": [-1, 0, 0]}])";
+  for (const char* flags : {"", "--lp clp"}) {
+    for (const double k : {10.0, 1000.0}) {
+      const double expect = 2 * z / mu + k * 0.05;
+      const CliRun r = quality(std::string(R"({"mu": 0.5, )") + contacts +
+                                   R"(, "hold": {"mass": 200, "load": 0, "tip_stiffness": )" + std::to_string(k) + "}}",
+                               flags);
+      ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+      const json& c = r.out["hold"]["close"];
+      EXPECT_EQ(keys(c), (std::vector<std::string>{"status", "f_req", "q_hold", "forces", "tip_gap_mm", "far_tip_bears"}));
+      EXPECT_EQ(c["status"], "optimal");
+      EXPECT_NEAR(c["f_req"].get<double>(), expect, 1e-9 * expect) << k << " " << flags;
+      EXPECT_NEAR(c["tip_gap_mm"][1].get<double>(), 0.05, 1e-12);
+      EXPECT_EQ(c["tip_gap_mm"][0].get<double>(), 0.0);
+      EXPECT_EQ(c["far_tip_bears"], json::parse("[true, true]"));
+      EXPECT_NEAR(r.out["hold"]["f_req"].get<double>(), 2.0025 * z / mu, 1e-9);  // the free split, as before
+    }
+  }
+  const CliRun none = quality(std::string(R"({"mu": 0.5, )") + contacts + R"(, "hold": {"mass": 200}})");
+  EXPECT_FALSE(none.out["hold"].contains("close"));
+}
+
 TEST(QualityCli, MalformedHoldNamesTheKey) {
   const std::string head = std::string(R"({"mu": 0.6, )") + kBoxContacts + R"(, "hold": )";
   const std::vector<BadInput> cases = {
@@ -220,6 +250,7 @@ TEST(QualityCli, MalformedHoldNamesTheKey) {
       {head + R"({"mass": 100, "load": -5}})", "hold.load: expected a force >= 0 (N), found -5"},
       {head + R"({"mass": 100, "grip_force": 0}})", "hold.grip_force: expected a force > 0 (N), found 0"},
       {head + R"({"mass": 100, "torsion": -1}})", "hold.torsion: expected a torsional friction length >= 0"},
+      {head + R"({"mass": 100, "tip_stiffness": 0}})", "hold.tip_stiffness: expected a tip stiffness > 0 (N/mm), found 0"},
       {head + R"({"mass": 100, "fingers": [1, 3, 2]}})", "hold.fingers: expected an array of 3 fingers (one per contact), each 1 or 2"},
       {head + R"({"mass": 100, "fingers": [1, 2]}})", "hold.fingers: expected an array of 3 fingers"},
       {head + R"({"mass": 100, "fingers": [2, 2, 2]}})", "hold.x_g: missing, and finger 1's contact normals give no direction"},

@@ -151,6 +151,33 @@ def test_hold_matches_the_cli_with_points_and_per_grasp_values(cli, tmp_path):
                 assert q.f_req[i] == pytest.approx(out["f_req"], rel=1e-12)
 
 
+def test_tip_stiffness_adds_the_closes_split_as_the_cli_gives_it(cli, tmp_path):
+    # A box: finger 2's far tip 0.05 mm behind its twin; each of finger 2's tips lifts
+    # Z = W/4.0025, finger 1's 2.0025 Z, so F = 2.0025 Z/µ free and 2Z/µ + kδ with the close's
+    # split (tests/grasp/quality_cli_test.cpp).
+    z = 0.2 * 9.81 / 4.0025
+    p = np.array([[-20, 0, 0], [20.05, 12.5, 0], [20, -12.5, 0]], dtype=float)
+    n = np.array([[1, 0, 0], [-1, 0, 0], [-1, 0, 0]], dtype=float)
+    q = ff.quality(p, n, 0.5, hold={"mass": 200, "load": 0, "tip_stiffness": 10})
+    assert q.f_req == pytest.approx(2.0025 * z / 0.5, rel=1e-9)
+    assert q.f_req_close == pytest.approx(2 * z / 0.5 + 0.5, rel=1e-9)
+    assert "f_req_close" not in ff.quality(p, n, 0.5, hold={"mass": 200}).to_dict()
+    ps, ns = random_grasps(6, seed=9)
+    many = ff.quality(ps, ns, MU, hold={"mass": 250, "load": 3, "tip_stiffness": 300}, threads=2)
+    assert many.f_req_close.shape == (6,)
+    for i in range(6):
+        inp = {"mu": MU, "contacts": [{"p": ps[i, c].tolist(), "n": ns[i, c].tolist()} for c in range(3)],
+               "hold": {"mass": 250, "load": 3, "tip_stiffness": 300}}
+        (tmp_path / "in.json").write_text(json.dumps(inp))
+        out = json.loads(subprocess.run([str(cli), "quality", str(tmp_path / "in.json")], check=True,
+                                        capture_output=True, text=True).stdout)["hold"]
+        if out["close"]["f_req"] is None:
+            assert not np.isfinite(many.f_req_close[i])
+        else:
+            assert many.f_req_close[i] == pytest.approx(out["close"]["f_req"], rel=1e-9)
+            assert many.f_req_close[i] >= many.f_req[i] * (1 - 1e-7)
+
+
 def test_hold_errors_are_the_clis():
     p, n = box_grasp()
     with pytest.raises(ff.InputError, match=r"hold\.mass: missing"):

@@ -26,6 +26,9 @@ struct QualityHoldInput {
   Vec3 x_g = Vec3::UnitX();              // unit; given (normalised), else finger 1's mean normal
   double grip_force = 70.0;              // N per finger, for Q_hold
   double torsion = 0.0;                  // mm, every contact
+  // N/mm: with it, also the hold LP with the close's split (hold_after_close; "close" in the
+  // output, f_req_close in Python).
+  std::optional<double> tip_stiffness;
 };
 
 struct QualityInput {
