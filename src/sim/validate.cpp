@@ -664,6 +664,7 @@ std::optional<SimPart> prepare_part(const RunInputs& in, const ValidationOptions
                           : std::numeric_limits<double>::infinity();
       m.tip_gap_mm = cr.gap_mm;
       m.every_tip_bears_from = m.tip_stiffness * std::max(cr.gap_mm[0], cr.gap_mm[1]);
+      m.friction_angle_deg = std::atan(req.mu) * 180.0 / std::numbers::pi;
     }
     for (std::size_t c = 0; c < nc; ++c) {
       const Vec3 push = (c + 2 < nc ? 1.0 : -1.0) * gv.pose.x_g();
@@ -899,7 +900,8 @@ json part_summary_json(PartValidation& pv, const SimModel* model, const std::opt
               {"tip_gap_mm", json::array({m.tip_gap_mm[0], m.tip_gap_mm[1]})},
               {"tip_stiffness", m.tip_stiffness},
               {"every_tip_bears_from", m.every_tip_bears_from},
-              {"obliquity_deg", m.obliquity_deg}}},
+              {"obliquity_deg", m.obliquity_deg},
+              {"friction_angle_deg", m.friction_angle_deg}}},
             {"load_point", {g.load_point.p_O.x(), g.load_point.p_O.y(), g.load_point.p_O.z()}},
             {"load_distance", g.load_point.distance},
             {"every_tip_bore", every_tip_bears(g.nominal.held.contacts, g.nominal.held.finger_tips)},
@@ -1398,6 +1400,10 @@ std::string validation_summary_text(const ValidationResult& r) {
         }
       }
       if (!every_tip_bears(n.held.contacts, n.held.finger_tips)) o << "; a tip bore nothing in the grip";
+      if (g.measures.obliquity_deg > g.measures.friction_angle_deg) {
+        o << "; a contact " << fmt("%.0f", g.measures.obliquity_deg) << " deg from its finger's push, past the friction angle ("
+          << fmt("%.0f", g.measures.friction_angle_deg) << " deg): its tip slides as the jaw closes";
+      }
       if (!g.same_as.empty()) {
         o << "; same pose as " << g.same_as << "\n";
       } else {

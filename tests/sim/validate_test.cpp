@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "fingerforge/core/error.hpp"
@@ -401,6 +402,8 @@ TEST(SimAgreement, TheSummarySaysWhereATipBoreNothing) {
   GraspValidation g;
   g.role = "chosen";
   g.measures.f_req = 23.4;
+  g.measures.obliquity_deg = 57.6;  // past atan 0.6
+  g.measures.friction_angle_deg = 30.96;
   g.nominal = two;
   g.grip_force = GripForceResult{};
   g.grip_force->least = 54;
@@ -408,6 +411,7 @@ TEST(SimAgreement, TheSummarySaysWhereATipBoreNothing) {
   r.parts[0].grasps.push_back(g);
   g.role = "sample";
   g.nominal = three;
+  g.measures.obliquity_deg = 30.9;
   g.grip_force->tries = {GripForceTry{23.0, three}};
   r.parts[0].grasps.push_back(g);
   const std::string text = validation_summary_text(r);
@@ -417,6 +421,11 @@ TEST(SimAgreement, TheSummarySaysWhereATipBoreNothing) {
   EXPECT_NE(first_line.find("(F_req 23.4 N), a tip bore nothing at 23 N; a tip bore nothing in the grip"), std::string::npos)
       << text;
   EXPECT_EQ(second_line.find("a tip bore nothing"), std::string::npos) << text;
+  EXPECT_NE(first_line.find("; a contact 58 deg from its finger's push, past the friction angle (31 deg): its tip slides as "
+                            "the jaw closes"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(second_line.find("friction angle"), std::string::npos) << text;
 }
 
 // "agreement" block ranks the measures against the trials (a box, one short cycle).
@@ -465,6 +474,7 @@ TEST(SimCli, SampleAndLeastHoldingForceAndAgreement) {
     EXPECT_EQ(m.at("tip_gap_mm").at(0).get<double>(), 0.0);  // finger 1 has one tip
     EXPECT_GE(m.at("tip_gap_mm").at(1).get<double>(), 0.0);
     EXPECT_LE(m.at("tip_gap_mm").at(1).get<double>(), 0.1 + 1e-9);
+    EXPECT_NEAR(m.at("friction_angle_deg").get<double>(), std::atan(0.6) * 180 / std::numbers::pi, 1e-12);
     EXPECT_NEAR(m.at("every_tip_bears_from").get<double>(),
                 m.at("tip_stiffness").get<double>() * m.at("tip_gap_mm").at(1).get<double>(), 1e-9);
     if (!g.at("same_as").is_null()) continue;

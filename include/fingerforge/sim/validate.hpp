@@ -112,6 +112,10 @@ struct GraspMeasures {
   // Degrees: the largest angle between a contact's inward normal and the direction its finger
   // pushes (+x_g for finger 1, −x_g for finger 2). 0 on walls square to the grip.
   double obliquity_deg = 0.0;
+  // Degrees: atan µ at the tips. A contact more oblique than it cannot be pushed without its tip
+  // sliding along the wall, so the part moves while the jaw closes (docs/validation.md "The
+  // close's split": every such grasp of the study lost a tip at F_req); validate's summary says so.
+  double friction_angle_deg = 0.0;
 };
 
 struct GraspValidation {
