@@ -91,7 +91,11 @@ class HoldSolver {
 // LP holds with that split: the LP on the contacts without the far tip where its F is ≤ k δ,
 // else the LP with the far tip's push fixed at (F − k δ)/2. A finger with one contact is as in
 // SPEC §11.3. tip_stiffness = +∞ (rigid tips) never reaches a far tip behind a gap, and splits
-// equally without one; the request's own `shares` must be empty. InputError for a malformed request or tip_stiffness ≤ 0.
+// equally without one; the request's own `shares` must be empty. InputError for a malformed
+// request or tip_stiffness ≤ 0. A regime's F ≥ kδ is checked, not imposed: it follows from the
+// share row while every generator of the far contact pushes along the grip (its normal within
+// 90° − atan µ of the push, 59° at µ = 0.6); a far contact more oblique than that could pull, and
+// an optimum below kδ is then dropped rather than searched at F = kδ.
 struct CloseHoldResult {
   HoldResult hold;                              // at F_req: every contact's force (0 for a tip off)
   std::array<double, 2> gap_mm{0.0, 0.0};       // δ per finger (0 with one contact)
